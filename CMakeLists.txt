@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.16)
+project(handeye VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HANDEYE_BUILD_TESTS "Build the unit tests" ON)
+option(HANDEYE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(HANDEYE_BUILD_TOOLS "Build the handeye command" ON)
+option(HANDEYE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(HANDEYE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(HANDEYE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(glog REQUIRED)
+find_package(gflags REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+# Only the OpenCV modules the project uses (Debian ships no CMake config
+# without the full libopencv-dev meta package).
+include(HandeyeOpenCV)
+handeye_find_opencv(core imgproc calib3d imgcodecs)
+
+add_subdirectory(core)
+foreach(module refine io)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
+    add_subdirectory(${module})
+  endif()
+endforeach()
+if(HANDEYE_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(HANDEYE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HANDEYE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# Installed, exported package: find_package(handeye) in a downstream project.
+install(EXPORT handeyeTargets
+        NAMESPACE handeye::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handeye)
+configure_package_config_file(
+  cmake/handeyeConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/handeyeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handeye)
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/handeyeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/handeyeConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/handeyeConfigVersion.cmake
+              cmake/HandeyeOpenCV.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handeye)

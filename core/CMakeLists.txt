@@ -1,0 +1,21 @@
+# handeye::core — Eigen only (glog inside .cc files).
+add_library(handeye_core
+  rigid3.h
+  rotation.h rotation.cc
+  dual_quaternion.h dual_quaternion.cc
+  kinematics.h kinematics.cc
+)
+# [closed-form sources]
+# [camera / target / scene sources]
+add_library(handeye::core ALIAS handeye_core)
+set_target_properties(handeye_core PROPERTIES EXPORT_NAME core)
+target_include_directories(handeye_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/handeye>)
+target_link_libraries(handeye_core PUBLIC Eigen3::Eigen PRIVATE glog::glog)
+
+install(TARGETS handeye_core EXPORT handeyeTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ./ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handeye/core
+        FILES_MATCHING PATTERN "*.h")
