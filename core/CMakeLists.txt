@@ -4,6 +4,8 @@ add_library(handeye_core
   rotation.h rotation.cc
   dual_quaternion.h dual_quaternion.cc
   kinematics.h kinematics.cc
+  camera.h
+  target.h target.cc
 )
 # [closed-form sources]
 # [camera / target / scene sources]

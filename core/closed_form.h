@@ -1,0 +1,111 @@
+// Closed-form robot-world / hand-eye calibration, A_i X = Y B_i.
+//
+// Five solvers (../shared-independent spec, summarised):
+//   kDqTwoStep   the dual-quaternion two-step method: rotation from the top
+//                singular pair of C_r = sum Q_R(q_Bi)^T Q_L(q_Ai), the dual
+//                parts from the 5x4 least-squares systems built with
+//                C_d (mu = sigma_1^2 by default, n^2 as an option).
+//   kQuatTwoStep Dornaika & Horaud 1998: the same rotation, translation from
+//                the 3n x 6 linear least squares.
+//   kDqOneStep   the one-step dual-quaternion null space (8n x 16).
+//   kLi          Li, Wang & Wu 2010 Kronecker one-step (12n x 24).
+//   kShah        Shah 2013 Kronecker rotation, then the 3n x 6 LS.
+// Quaternion signs are aligned before any sum (mandatory).
+//
+// Frames: for eye_in_hand A_i = base_from_flange, X = flange_from_camera,
+// Y = base_from_target, B_i = target_from_camera. Any consistent mapping
+// works; the caller (see formats.md) does it.
+#ifndef HANDEYE_CORE_CLOSED_FORM_H_
+#define HANDEYE_CORE_CLOSED_FORM_H_
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/rigid3.h"
+
+namespace handeye {
+
+enum class ClosedFormMethod {
+  kDqTwoStep,
+  kQuatTwoStep,
+  kDqOneStep,
+  kLi,
+  kShah
+};
+
+// "dq_two_step", "quat_two_step", "dq_one_step", "li", "shah".
+const char* ClosedFormMethodName(ClosedFormMethod method);
+bool ParseClosedFormMethod(const std::string& name, ClosedFormMethod* method);
+// All five, in the order above.
+std::vector<ClosedFormMethod> AllClosedFormMethods();
+
+enum class ClosedFormStatus { kOk, kWeak, kDegenerate, kInconsistent };
+// "ok", "weak", "degenerate", "inconsistent".
+const char* ClosedFormStatusName(ClosedFormStatus status);
+
+struct ClosedFormOptions {
+  ClosedFormMethod method = ClosedFormMethod::kDqTwoStep;
+  // Dual-part shift of the DQ two-step: sigma_1^2 (exact first-order dual
+  // SVD) or the paper's n^2.
+  enum class DualShift { kSigma1Squared, kNSquared };
+  DualShift dual_shift = DualShift::kSigma1Squared;
+
+  // Expected rotation noise per pose (rad); 0 when unknown. The data are
+  // "inconsistent" when phi_rms exceeds max(5 * expected, the absolute
+  // limit below).
+  double expected_rotation_noise = 0.0;
+  double inconsistent_rotation_rms = 2.0 * M_PI / 180.0;
+  // Degeneracy thresholds on the gap g = (s1 - s2) / n and the
+  // noise-relative gap rho = (s1 - s2) / (n - s1).
+  double exact_degenerate_gap = 1e-9;
+  double degenerate_rho = 10.0;
+  double weak_rho = 1000.0;
+  double weak_gap = 5e-3;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct ClosedFormSummary {
+  ClosedFormMethod method = ClosedFormMethod::kDqTwoStep;
+  ClosedFormStatus status = ClosedFormStatus::kOk;
+  // Why the solver could not answer, or what to be careful about; empty when
+  // status is kOk.
+  std::string message;
+
+  int num_poses = 0;
+  // Singular values of C_r (descending) and the diagnostics built on them.
+  Eigen::Vector4d singular_values = Eigen::Vector4d::Zero();
+  double gap = 0.0;                         // (s1 - s2) / n
+  double rho = 0.0;                         // (s1 - s2) / (n - s1)
+  double rotation_noise_rms = 0.0;          // phi_rms = sqrt(8 (n - s1) / n)
+  double predicted_rotation_error = 0.0;    // 0.6 phi_rms / sqrt(s1 - s2)
+  // For degenerate motion: the rotation axis common to all relative motions,
+  // in the frame of B's source (the camera for eye_in_hand); zero otherwise.
+  Eigen::Vector3d undetermined_axis = Eigen::Vector3d::Zero();
+
+  // The paper's per-pose residuals at the solution (means over poses):
+  // angle((R_Y R_Bi)^T R_Ai R_X) [rad] and |R_Ai t_X + t_Ai - R_Y t_Bi - t_Y|
+  // [input length unit].
+  double mean_rotation_residual = 0.0;
+  double mean_translation_residual = 0.0;
+
+  bool Usable() const {
+    return status == ClosedFormStatus::kOk || status == ClosedFormStatus::kWeak;
+  }
+};
+
+// Solves A_i X = Y B_i with options.method. Returns true and fills x, y when
+// the status is ok or weak; returns false with summary->status degenerate
+// (fewer than 3 poses, parallel relative rotation axes, pure translation) or
+// inconsistent (rotation residual far above the noise: an inverted pose, a
+// mismatched ordering, outliers), with a message that names the problem and
+// the motion that would fix it. a.size() must equal b.size().
+bool SolveAxyb(const std::vector<Rigid3d>& a, const std::vector<Rigid3d>& b,
+               const ClosedFormOptions& options, Rigid3d* x, Rigid3d* y,
+               ClosedFormSummary* summary);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_CORE_CLOSED_FORM_H_
