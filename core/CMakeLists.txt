@@ -6,6 +6,7 @@ add_library(handeye_core
   kinematics.h kinematics.cc
   camera.h
   target.h target.cc
+  dataset.h dataset.cc
 )
 # [closed-form sources]
 # [camera / target / scene sources]
