@@ -1,0 +1,15 @@
+find_package(benchmark REQUIRED)
+
+# handeye_add_benchmark(<name> SOURCES <files...> LIBS <targets...>)
+function(handeye_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${ARG_LIBS})
+  set_target_properties(${name} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endfunction()
+
+handeye_add_benchmark(closed_form_benchmark
+  SOURCES closed_form_benchmark.cc
+  LIBS handeye::core handeye_opencv::core handeye_opencv::calib3d)
+# [more benchmarks]

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages handeye needs and builds it in
+# Release into ./build. Safe to run again: apt-get skips what is there and
+# the build is incremental.
+#
+#   bash scripts/setup.sh            # install + build
+#   HANDEYE_NO_INSTALL=1 bash scripts/setup.sh   # build only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  cmake g++ make
+  libeigen3-dev libceres-dev libgflags-dev libgoogle-glog-dev libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # Only the OpenCV modules the project links.
+  libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
+  libopencv-imgcodecs-dev
+)
+
+if [ -z "${HANDEYE_NO_INSTALL:-}" ]; then
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${PACKAGES[@]}"
+fi
+
+BUILD_DIR="${HANDEYE_BUILD_DIR:-build}"
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${HANDEYE_CMAKE_ARGS:-}
+cmake --build "$BUILD_DIR" -j"${HANDEYE_JOBS:-2}"

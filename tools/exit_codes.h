@@ -1,0 +1,14 @@
+// Exit codes of the handeye command (formats.md).
+#ifndef HANDEYE_TOOLS_EXIT_CODES_H_
+#define HANDEYE_TOOLS_EXIT_CODES_H_
+
+namespace handeye {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;       // anything else
+inline constexpr int kExitBadInput = 2;      // unusable input or flags
+inline constexpr int kExitUndetermined = 3;  // the data cannot determine it
+
+}  // namespace handeye
+
+#endif  // HANDEYE_TOOLS_EXIT_CODES_H_
