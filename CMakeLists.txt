@@ -19,6 +19,14 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+if(HANDEYE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HANDEYE_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(HANDEYE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
@@ -50,6 +58,9 @@ if(HANDEYE_BUILD_TESTS)
 endif()
 if(HANDEYE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(HANDEYE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installed, exported package: find_package(handeye) in a downstream project.

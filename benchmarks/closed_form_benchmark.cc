@@ -5,6 +5,7 @@
 //   build/bin/closed_form_benchmark --benchmark_min_time=0.2
 #include <vector>
 
+#include <Eigen/Core>
 #include <benchmark/benchmark.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>

@@ -7,9 +7,14 @@ add_library(handeye_core
   camera.h
   target.h target.cc
   dataset.h dataset.cc
+  synthetic_axyb.h synthetic_axyb.cc
 )
 # [closed-form sources]
+target_sources(handeye_core PRIVATE
+  closed_form.h closed_form.cc
+  closed_form_internal.h closed_form_internal.cc)
 # [camera / target / scene sources]
+target_sources(handeye_core PRIVATE synthetic_scene.h synthetic_scene.cc)
 add_library(handeye::core ALIAS handeye_core)
 set_target_properties(handeye_core PROPERTIES EXPORT_NAME core)
 target_include_directories(handeye_core PUBLIC

@@ -1,6 +1,8 @@
 // Closed-form robot-world / hand-eye calibration, A_i X = Y B_i.
 //
-// Five solvers (../shared-independent spec, summarised):
+// Five solvers (seed paper: Liu, Wang & Song 2025, "Robot Kinematics
+// Hand-Eye Calibration Based on Dual Quaternion"; core/closed_form*.cc cite
+// its equations):
 //   kDqTwoStep   the dual-quaternion two-step method: rotation from the top
 //                singular pair of C_r = sum Q_R(q_Bi)^T Q_L(q_Ai), the dual
 //                parts from the 5x4 least-squares systems built with
@@ -15,9 +17,15 @@
 // Frames: for eye_in_hand A_i = base_from_flange, X = flange_from_camera,
 // Y = base_from_target, B_i = target_from_camera. Any consistent mapping
 // works; the caller (see formats.md) does it.
+//
+// Units: translations may be in any length unit (residuals come back in the
+// same unit). dq_two_step, quat_two_step and shah are unit-invariant; li and
+// dq_one_step are not, because they weight rotation and translation rows
+// implicitly.
 #ifndef HANDEYE_CORE_CLOSED_FORM_H_
 #define HANDEYE_CORE_CLOSED_FORM_H_
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -77,10 +85,10 @@ struct ClosedFormSummary {
   int num_poses = 0;
   // Singular values of C_r (descending) and the diagnostics built on them.
   Eigen::Vector4d singular_values = Eigen::Vector4d::Zero();
-  double gap = 0.0;                         // (s1 - s2) / n
-  double rho = 0.0;                         // (s1 - s2) / (n - s1)
-  double rotation_noise_rms = 0.0;          // phi_rms = sqrt(8 (n - s1) / n)
-  double predicted_rotation_error = 0.0;    // 0.6 phi_rms / sqrt(s1 - s2)
+  double gap = 0.0;                       // (s1 - s2) / n
+  double rho = 0.0;                       // (s1 - s2) / (n - s1)
+  double rotation_noise_rms = 0.0;        // phi_rms = sqrt(8 (n - s1) / n)
+  double predicted_rotation_error = 0.0;  // 0.6 phi_rms / sqrt(s1 - s2)
   // For degenerate motion: the rotation axis common to all relative motions,
   // in the frame of B's source (the camera for eye_in_hand); zero otherwise.
   Eigen::Vector3d undetermined_axis = Eigen::Vector3d::Zero();
@@ -102,8 +110,11 @@ struct ClosedFormSummary {
 // inconsistent (rotation residual far above the noise: an inverted pose, a
 // mismatched ordering, outliers), with a message that names the problem and
 // the motion that would fix it. a.size() must equal b.size().
-bool SolveAxyb(const std::vector<Rigid3d>& a, const std::vector<Rigid3d>& b,
-               const ClosedFormOptions& options, Rigid3d* x, Rigid3d* y,
+bool SolveAxyb(const std::vector<Rigid3d>& a,
+               const std::vector<Rigid3d>& b,
+               const ClosedFormOptions& options,
+               Rigid3d* x,
+               Rigid3d* y,
                ClosedFormSummary* summary);
 
 }  // namespace handeye

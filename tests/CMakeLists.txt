@@ -21,5 +21,58 @@ endfunction()
 handeye_add_test(core_rotation_test SOURCES core/rotation_test.cc)
 handeye_add_test(core_dual_quaternion_test SOURCES core/dual_quaternion_test.cc)
 # [kinematics tests]
+handeye_add_test(core_kinematics_test SOURCES core/kinematics_test.cc LIBS Ceres::ceres)
 # [closed-form tests]
+handeye_add_test(core_closed_form_test SOURCES core/closed_form_test.cc LIBS yaml-cpp)
 # [camera / target / scene tests]
+handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
+handeye_add_test(core_synthetic_scene_test SOURCES core/synthetic_scene_test.cc)
+# [refine tests]
+if(TARGET handeye_refine)
+  handeye_add_test(refine_rotation_manifold_test
+    SOURCES refine/rotation_manifold_test.cc LIBS handeye::refine)
+  handeye_add_test(refine_cost_functions_test
+    SOURCES refine/cost_functions_test.cc LIBS handeye::refine)
+  handeye_add_test(refine_identifiability_test
+    SOURCES refine/identifiability_test.cc LIBS handeye::refine)
+  handeye_add_test(refine_refinement_test
+    SOURCES refine/refinement_test.cc LIBS handeye::refine)
+  handeye_add_test(refine_covariance_test
+    SOURCES refine/covariance_test.cc LIBS handeye::refine)
+endif()
+
+# find_package(handeye) from a downstream project against the installed tree.
+add_test(NAME package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(package_consumer PROPERTIES TIMEOUT 300)
+
+# The handeye command, run as a user runs it.
+if(TARGET handeye)
+  handeye_add_test(tools_handeye_cli_test SOURCES tools/handeye_cli_test.cc)
+  target_compile_definitions(tools_handeye_cli_test PRIVATE
+    HANDEYE_BINARY="$<TARGET_FILE:handeye>")
+  add_dependencies(tools_handeye_cli_test handeye)
+endif()
+
+# [detection tests]
+if(TARGET handeye_io)
+  handeye_add_test(io_render_test SOURCES io/render_test.cc LIBS handeye::io)
+  handeye_add_test(io_detect_test SOURCES io/detect_test.cc LIBS handeye::io)
+  handeye_add_test(io_pnp_test SOURCES io/pnp_test.cc LIBS handeye::io)
+endif()
+
+# [importer tests]
+if(TARGET handeye_io)
+  handeye_add_test(io_importers_test SOURCES io/importers_test.cc LIBS handeye::io)
+endif()
+
+# [io tests]
+if(TARGET handeye_io)
+  handeye_add_test(io_dataset_io_test SOURCES io/dataset_io_test.cc LIBS handeye::io)
+  handeye_add_test(io_result_io_test SOURCES io/result_io_test.cc LIBS handeye::io)
+  handeye_add_test(io_atomic_file_test SOURCES io/atomic_file_test.cc LIBS handeye::io)
+  handeye_add_test(io_sha256_test SOURCES io/sha256_test.cc LIBS handeye::io)
+endif()

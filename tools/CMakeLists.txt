@@ -15,6 +15,7 @@ add_executable(handeye
   simulate_flags.h
   command_simulate.cc
   command_calibrate.cc
+  command_import.cc
 )
 target_link_libraries(handeye PRIVATE handeye_pipeline gflags glog::glog
                       handeye_opencv::imgcodecs)

@@ -17,6 +17,7 @@ struct Command {
 
 const Command& CalibrateCommand();
 const Command& SimulateCommand();
+const Command& ImportCommand();
 
 // One line "handeye <command>: <message>" on stderr.
 void PrintError(const std::string& command, const std::string& message);

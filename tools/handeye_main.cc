@@ -20,7 +20,7 @@ void PrintError(const std::string& command, const std::string& message) {
 namespace {
 
 std::vector<const Command*> AllCommands() {
-  return {&CalibrateCommand(), &SimulateCommand()};
+  return {&CalibrateCommand(), &SimulateCommand(), &ImportCommand()};
 }
 
 void PrintUsage(FILE* out) {

@@ -1,0 +1,270 @@
+#include "core/closed_form.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include <Eigen/SVD>
+#include <glog/logging.h>
+
+#include "core/closed_form_internal.h"
+
+namespace handeye {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string FormatDouble(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, value);
+  return buffer;
+}
+
+// "[0.00, 0.71, -0.71]": 2 decimals, no "-0.00".
+std::string FormatAxis(const Eigen::Vector3d& axis) {
+  std::string out = "[";
+  for (int k = 0; k < 3; ++k) {
+    const double c = std::abs(axis[k]) < 0.005 ? 0.0 : axis[k];
+    if (k > 0) out += ", ";
+    out += FormatDouble("%.2f", c);
+  }
+  return out + "]";
+}
+
+// The axis v with R_Bi v = u for every i: the top right singular vector of
+// sum R_Bi (closed_form.md §6.1), in B's source frame. Sign fixed so that the
+// largest component is positive.
+Eigen::Vector3d CommonAxis(const internal::AxybInput& problem) {
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (const Eigen::Matrix3d& r : problem.rotation_b) sum += r;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullV);
+  Eigen::Vector3d axis = svd.matrixV().col(0);
+  Eigen::Index largest = 0;
+  axis.cwiseAbs().maxCoeff(&largest);
+  if (axis[largest] < 0.0) axis = -axis;
+  return axis;
+}
+
+// A gap (s1 - s_k) judged like the degeneracy test of closed_form.md §6.4 items
+// 2-3.
+bool GapIsDegenerate(double gap,
+                     double noise,
+                     int n,
+                     const ClosedFormOptions& options) {
+  const double g = gap / n;
+  const double rho =
+      noise > 0.0 ? gap / noise : std::numeric_limits<double>::infinity();
+  return g < options.exact_degenerate_gap || rho < options.degenerate_rho;
+}
+
+}  // namespace
+
+const char* ClosedFormMethodName(ClosedFormMethod method) {
+  switch (method) {
+    case ClosedFormMethod::kDqTwoStep:
+      return "dq_two_step";
+    case ClosedFormMethod::kQuatTwoStep:
+      return "quat_two_step";
+    case ClosedFormMethod::kDqOneStep:
+      return "dq_one_step";
+    case ClosedFormMethod::kLi:
+      return "li";
+    case ClosedFormMethod::kShah:
+      return "shah";
+  }
+  return "unknown";
+}
+
+bool ParseClosedFormMethod(const std::string& name, ClosedFormMethod* method) {
+  CHECK(method != nullptr);
+  for (const ClosedFormMethod m : AllClosedFormMethods()) {
+    if (name == ClosedFormMethodName(m)) {
+      *method = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<ClosedFormMethod> AllClosedFormMethods() {
+  return {ClosedFormMethod::kDqTwoStep,
+          ClosedFormMethod::kQuatTwoStep,
+          ClosedFormMethod::kDqOneStep,
+          ClosedFormMethod::kLi,
+          ClosedFormMethod::kShah};
+}
+
+const char* ClosedFormStatusName(ClosedFormStatus status) {
+  switch (status) {
+    case ClosedFormStatus::kOk:
+      return "ok";
+    case ClosedFormStatus::kWeak:
+      return "weak";
+    case ClosedFormStatus::kDegenerate:
+      return "degenerate";
+    case ClosedFormStatus::kInconsistent:
+      return "inconsistent";
+  }
+  return "unknown";
+}
+
+bool ClosedFormOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  bool known_method = false;
+  for (const ClosedFormMethod m : AllClosedFormMethods()) {
+    if (m == method) known_method = true;
+  }
+  if (!known_method) return fail("unknown closed-form method");
+  if (dual_shift != DualShift::kSigma1Squared &&
+      dual_shift != DualShift::kNSquared) {
+    return fail("unknown dual_shift");
+  }
+  if (!std::isfinite(expected_rotation_noise) || expected_rotation_noise < 0) {
+    return fail("expected_rotation_noise must be finite and >= 0");
+  }
+  const struct {
+    const char* name;
+    double value;
+  } positive[] = {{"inconsistent_rotation_rms", inconsistent_rotation_rms},
+                  {"exact_degenerate_gap", exact_degenerate_gap},
+                  {"degenerate_rho", degenerate_rho},
+                  {"weak_rho", weak_rho},
+                  {"weak_gap", weak_gap}};
+  for (const auto& p : positive) {
+    if (!std::isfinite(p.value) || p.value <= 0.0) {
+      return fail(std::string(p.name) + " must be finite and > 0");
+    }
+  }
+  if (weak_rho < degenerate_rho) {
+    return fail("weak_rho must be >= degenerate_rho");
+  }
+  if (weak_gap < exact_degenerate_gap) {
+    return fail("weak_gap must be >= exact_degenerate_gap");
+  }
+  return true;
+}
+
+bool SolveAxyb(const std::vector<Rigid3d>& a,
+               const std::vector<Rigid3d>& b,
+               const ClosedFormOptions& options,
+               Rigid3d* x,
+               Rigid3d* y,
+               ClosedFormSummary* summary) {
+  CHECK_EQ(a.size(), b.size()) << "A_i and B_i must be paired";
+  CHECK(x != nullptr && y != nullptr && summary != nullptr);
+  std::string options_error;
+  CHECK(options.IsValid(&options_error)) << options_error;
+
+  *summary = ClosedFormSummary();
+  summary->method = options.method;
+  const int n = static_cast<int>(a.size());
+  summary->num_poses = n;
+
+  if (n < 3) {
+    summary->status = ClosedFormStatus::kDegenerate;
+    summary->message = "degenerate: only " + std::to_string(n) +
+                       " pose(s) given; at least 3 poses with non-parallel "
+                       "rotation axes are needed";
+    return false;
+  }
+
+  internal::AxybInput problem;
+  std::string error;
+  if (!internal::PrepareAxybInput(a, b, &problem, &error)) {
+    summary->status = ClosedFormStatus::kInconsistent;
+    summary->message = "inconsistent: " + error;
+    return false;
+  }
+  internal::AlignSigns(problem.dq_b, &problem.dq_a);
+  // Diagnostics of closed_form.md §6.2 for every method, so the Kronecker
+  // methods refuse degenerate motion as well.
+  internal::ComputeClosedFormDiagnostics(
+      internal::RealSum(problem), n, summary);
+  const Eigen::Vector4d& s = summary->singular_values;
+  const double noise = std::max(0.0, n - s[0]);
+
+  // 1. Consistency: an inverted A_i or B_i gives phi_rms ~ 25 degrees. Pure
+  // translation and parallel axes without noise have phi_rms ~ 0 and fall
+  // through to the degeneracy tests.
+  const double inconsistent_limit = std::max(
+      5.0 * options.expected_rotation_noise, options.inconsistent_rotation_rms);
+  if (!(summary->rotation_noise_rms <= inconsistent_limit)) {
+    summary->status = ClosedFormStatus::kInconsistent;
+    summary->message =
+        "inconsistent: is a pose inverted? The rotation residual phi_rms = " +
+        FormatDouble("%.2f", summary->rotation_noise_rms * kRadToDeg) +
+        " deg is far above the expected noise (limit " +
+        FormatDouble("%.2f", inconsistent_limit * kRadToDeg) +
+        " deg). Check that every A_i and B_i follows the documented "
+        "convention (e.g. B_i = target_from_camera, the inverse of the PnP "
+        "camera_from_target), that robot and camera poses are paired in the "
+        "same order, and that there are no outlier poses";
+    return false;
+  }
+
+  // 2-3. Exact degeneracy (g < 1e-9) or degenerate under noise (rho < 10).
+  if (GapIsDegenerate(s[0] - s[1], noise, n, options)) {
+    summary->status = ClosedFormStatus::kDegenerate;
+    // Pure translation: sv(C_r) = {n, n, n, n}, so s3 collapses onto s1 too.
+    if (GapIsDegenerate(s[0] - s[2], noise, n, options)) {
+      summary->message =
+          "degenerate: the rotation is undetermined: all poses have the same "
+          "orientation; add rotations about two different axes";
+    } else {
+      summary->undetermined_axis = CommonAxis(problem);
+      summary->message =
+          "degenerate: all relative rotations are about one common axis; "
+          "rotation about and translation along axis " +
+          FormatAxis(summary->undetermined_axis) +
+          " undetermined; add rotations about an axis perpendicular to it "
+          "(the axis is in the source frame of B_i: the camera for "
+          "eye_in_hand)";
+    }
+    return false;
+  }
+
+  Rigid3d x_solution, y_solution;
+  internal::SolveUnchecked(problem, options, &x_solution, &y_solution);
+  if (!x_solution.rotation.coeffs().allFinite() ||
+      !x_solution.translation.allFinite() ||
+      !y_solution.rotation.coeffs().allFinite() ||
+      !y_solution.translation.allFinite()) {
+    summary->status = ClosedFormStatus::kDegenerate;
+    summary->message =
+        "degenerate: the linear system of the " +
+        std::string(ClosedFormMethodName(options.method)) +
+        " solver is rank deficient; add rotations about different axes";
+    return false;
+  }
+  internal::PoseResiduals(problem,
+                          x_solution,
+                          y_solution,
+                          &summary->mean_rotation_residual,
+                          &summary->mean_translation_residual);
+
+  // 4. Weak excitation: solved, but the user should know.
+  if (summary->rho < options.weak_rho || summary->gap < options.weak_gap) {
+    summary->status = ClosedFormStatus::kWeak;
+    std::ostringstream out;
+    out << "weak: the rotations are weakly excited (gap g = "
+        << FormatDouble("%.3g", summary->gap)
+        << ", noise-relative gap rho = " << FormatDouble("%.3g", summary->rho)
+        << "); expected rotation error about "
+        << FormatDouble("%.2g", summary->predicted_rotation_error * kRadToDeg)
+        << " deg. Spread the poses over a wider range of orientations "
+           "(tens of degrees about at least two different axes)";
+    summary->message = out.str();
+  } else {
+    summary->status = ClosedFormStatus::kOk;
+  }
+  *x = x_solution;
+  *y = y_solution;
+  return true;
+}
+
+}  // namespace handeye

@@ -1,0 +1,450 @@
+// Cost functors of the robot-world hand-eye refinement (A_i X = Y B_i).
+//
+// Parameter blocks (see refine/rotation_manifold.h for the pose layout):
+//   robot_side   7  flange_from_camera (eye_in_hand) | flange_from_target
+//   world_side   7  base_from_target   (eye_in_hand) | base_from_camera
+//   base_from_flange 7  a measured robot pose (held constant unless the
+//                   robot-noise option frees it, with a PoseCorrectionPrior)
+//   intrinsics   4  [fx fy cx cy], pixels
+//   distortion   8  [k1 k2 p1 p2 k3 k4 k5 k6]
+//   dh_offsets   4N (da, dalpha, dd, dtheta) per joint, core/kinematics.h
+//   joint_correction N  per-view joint reading corrections, radians
+//
+// The chains (formats.md):
+//   eye_in_hand: camera_from_target = (flange_from_camera)^-1
+//                                     (base_from_flange_i)^-1 base_from_target
+//   eye_to_hand: camera_from_target = (base_from_camera)^-1 base_from_flange_i
+//                                     flange_from_target
+// Corner residuals are (projected - observed) / pixel_sigma (whitened, so the
+// covariance comes out in real units). A corner at or behind the camera makes
+// the functor return false, so Ceres rejects the step.
+#ifndef HANDEYE_REFINE_COST_FUNCTIONS_H_
+#define HANDEYE_REFINE_COST_FUNCTIONS_H_
+
+#include <array>
+#include <memory>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <ceres/autodiff_cost_function.h>
+#include <ceres/rotation.h>
+#include <glog/logging.h>
+
+#include "core/camera.h"
+#include "core/dataset.h"
+#include "core/kinematics.h"
+#include "core/rigid3.h"
+#include "refine/rotation_manifold.h"
+
+namespace handeye {
+
+inline constexpr int kIntrinsicsSize = 4;
+inline constexpr int kDistortionSize = 8;
+
+namespace internal {
+
+// Projects `corner_in_target` through the chain of `setup`, with the robot
+// pose given as base_from_flange = (r_bf, t_bf), and writes the whitened
+// residual. Returns false behind the camera.
+template <typename T>
+bool CornerResidual(Setup setup, const T* robot_side, const T* world_side,
+                    const Matrix3<T>& r_bf, const Vector3<T>& t_bf,
+                    const T* intrinsics, const T* distortion,
+                    const Eigen::Vector3d& corner_in_target,
+                    const Eigen::Vector2d& observed_uv, double inv_sigma,
+                    T* residuals) {
+  const Rigid3<T> robot = RigidFromParameters(robot_side);
+  const Rigid3<T> world = RigidFromParameters(world_side);
+  const Vector3<T> corner = corner_in_target.cast<T>();
+  Vector3<T> corner_in_camera;
+  if (setup == Setup::kEyeInHand) {
+    // robot = flange_from_camera, world = base_from_target.
+    const Vector3<T> in_base = world * corner;
+    const Vector3<T> in_flange = r_bf.transpose() * (in_base - t_bf);
+    corner_in_camera =
+        robot.rotation.conjugate() * (in_flange - robot.translation);
+  } else {
+    // robot = flange_from_target, world = base_from_camera.
+    const Vector3<T> in_base = r_bf * (robot * corner) + t_bf;
+    corner_in_camera =
+        world.rotation.conjugate() * (in_base - world.translation);
+  }
+  T uv[2];
+  if (!ProjectPoint(intrinsics, distortion, corner_in_camera, uv)) {
+    return false;
+  }
+  residuals[0] = (uv[0] - T(observed_uv.x())) * T(inv_sigma);
+  residuals[1] = (uv[1] - T(observed_uv.y())) * T(inv_sigma);
+  return true;
+}
+
+// Log of a unit quaternion as a rotation vector, differentiable at identity
+// (ceres::QuaternionToAngleAxis takes [w x y z]).
+template <typename T>
+Vector3<T> RotationLog(const Eigen::Quaternion<T>& q) {
+  const T wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
+  Vector3<T> w;
+  ceres::QuaternionToAngleAxis(wxyz, w.data());
+  return w;
+}
+
+}  // namespace internal
+
+// Variant (a): base_from_flange is a measured pose, passed as a parameter
+// block (constant unless the robot-noise nuisance frees it).
+// Blocks: robot_side 7, world_side 7, base_from_flange 7, intrinsics 4,
+// distortion 8. Residuals: 2.
+class PoseCornerCost {
+ public:
+  PoseCornerCost(Setup setup, const Eigen::Vector3d& corner_in_target,
+                 const Eigen::Vector2d& observed_uv, double pixel_sigma)
+      : setup_(setup),
+        corner_in_target_(corner_in_target),
+        observed_uv_(observed_uv),
+        inv_sigma_(1.0 / pixel_sigma) {}
+
+  static ceres::CostFunction* Create(Setup setup,
+                                     const Eigen::Vector3d& corner_in_target,
+                                     const Eigen::Vector2d& observed_uv,
+                                     double pixel_sigma) {
+    CHECK_GT(pixel_sigma, 0.0);
+    return new ceres::AutoDiffCostFunction<PoseCornerCost, 2,
+                                           kPoseParameterSize,
+                                           kPoseParameterSize,
+                                           kPoseParameterSize,
+                                           kIntrinsicsSize, kDistortionSize>(
+        new PoseCornerCost(setup, corner_in_target, observed_uv,
+                           pixel_sigma));
+  }
+
+  template <typename T>
+  bool operator()(const T* const robot_side, const T* const world_side,
+                  const T* const base_from_flange, const T* const intrinsics,
+                  const T* const distortion, T* residuals) const {
+    const Rigid3<T> bf = RigidFromParameters(base_from_flange);
+    return internal::CornerResidual(setup_, robot_side, world_side,
+                                    bf.RotationMatrix(), bf.translation,
+                                    intrinsics, distortion, corner_in_target_,
+                                    observed_uv_, inv_sigma_, residuals);
+  }
+
+ private:
+  Setup setup_;
+  Eigen::Vector3d corner_in_target_;
+  Eigen::Vector2d observed_uv_;
+  double inv_sigma_;
+};
+
+// Variant (a) with everything but the two unknowns held fixed: the
+// measured base_from_flange and the camera are stored in the functor, so the
+// autodiff carries 14 derivatives instead of 33 (the common case: robot
+// poses as measured, intrinsics known). Blocks: robot_side 7, world_side 7.
+class FixedCameraCornerCost {
+ public:
+  FixedCameraCornerCost(Setup setup, const Rigid3d& base_from_flange,
+                        const double* intrinsics, const double* distortion,
+                        const Eigen::Vector3d& corner_in_target,
+                        const Eigen::Vector2d& observed_uv, double pixel_sigma)
+      : setup_(setup),
+        r_bf_(base_from_flange.rotation.normalized().toRotationMatrix()),
+        t_bf_(base_from_flange.translation),
+        corner_in_target_(corner_in_target),
+        observed_uv_(observed_uv),
+        inv_sigma_(1.0 / pixel_sigma) {
+    for (int i = 0; i < kIntrinsicsSize; ++i) intrinsics_[i] = intrinsics[i];
+    for (int i = 0; i < kDistortionSize; ++i) distortion_[i] = distortion[i];
+  }
+
+  // `intrinsics` (4) and `distortion` (8) are copied.
+  static ceres::CostFunction* Create(Setup setup,
+                                     const Rigid3d& base_from_flange,
+                                     const double* intrinsics,
+                                     const double* distortion,
+                                     const Eigen::Vector3d& corner_in_target,
+                                     const Eigen::Vector2d& observed_uv,
+                                     double pixel_sigma) {
+    CHECK_GT(pixel_sigma, 0.0);
+    return new ceres::AutoDiffCostFunction<FixedCameraCornerCost, 2,
+                                           kPoseParameterSize,
+                                           kPoseParameterSize>(
+        new FixedCameraCornerCost(setup, base_from_flange, intrinsics,
+                                  distortion, corner_in_target, observed_uv,
+                                  pixel_sigma));
+  }
+
+  template <typename T>
+  bool operator()(const T* const robot_side, const T* const world_side,
+                  T* residuals) const {
+    T intrinsics[kIntrinsicsSize], distortion[kDistortionSize];
+    for (int i = 0; i < kIntrinsicsSize; ++i) intrinsics[i] = T(intrinsics_[i]);
+    for (int i = 0; i < kDistortionSize; ++i) distortion[i] = T(distortion_[i]);
+    return internal::CornerResidual<T>(
+        setup_, robot_side, world_side, r_bf_.cast<T>(), t_bf_.cast<T>(),
+        intrinsics, distortion, corner_in_target_, observed_uv_, inv_sigma_,
+        residuals);
+  }
+
+ private:
+  Setup setup_;
+  Eigen::Matrix3d r_bf_;
+  Eigen::Vector3d t_bf_;
+  double intrinsics_[kIntrinsicsSize];
+  double distortion_[kDistortionSize];
+  Eigen::Vector3d corner_in_target_;
+  Eigen::Vector2d observed_uv_;
+  double inv_sigma_;
+};
+
+// Variant (b): base_from_flange = FK(q_i; nominal DH + dh_offsets).
+// Blocks: robot_side 7, world_side 7, intrinsics 4, distortion 8,
+// dh_offsets 4N. Residuals: 2. `robot` is shared by all views and must have
+// kNumJoints joints.
+template <int kNumJoints>
+class JointsCornerCost {
+ public:
+  static constexpr int kDhSize = kDhParametersPerJoint * kNumJoints;
+
+  JointsCornerCost(Setup setup, std::shared_ptr<const RobotModel> robot,
+                   const std::array<double, kNumJoints>& joints,
+                   const Eigen::Vector3d& corner_in_target,
+                   const Eigen::Vector2d& observed_uv, double pixel_sigma)
+      : setup_(setup),
+        robot_(std::move(robot)),
+        joints_(joints),
+        corner_in_target_(corner_in_target),
+        observed_uv_(observed_uv),
+        inv_sigma_(1.0 / pixel_sigma) {
+    CHECK(robot_ != nullptr);
+    CHECK_EQ(robot_->NumJoints(), kNumJoints);
+  }
+
+  static ceres::CostFunction* Create(
+      Setup setup, std::shared_ptr<const RobotModel> robot,
+      const std::array<double, kNumJoints>& joints,
+      const Eigen::Vector3d& corner_in_target,
+      const Eigen::Vector2d& observed_uv, double pixel_sigma) {
+    CHECK_GT(pixel_sigma, 0.0);
+    return new ceres::AutoDiffCostFunction<JointsCornerCost, 2,
+                                           kPoseParameterSize,
+                                           kPoseParameterSize, kIntrinsicsSize,
+                                           kDistortionSize, kDhSize>(
+        new JointsCornerCost(setup, std::move(robot), joints,
+                             corner_in_target, observed_uv, pixel_sigma));
+  }
+
+  template <typename T>
+  bool operator()(const T* const robot_side, const T* const world_side,
+                  const T* const intrinsics, const T* const distortion,
+                  const T* const dh_offsets, T* residuals) const {
+    T q[kNumJoints];
+    for (int i = 0; i < kNumJoints; ++i) q[i] = T(joints_[i]);
+    const Matrix4<T> bf = ForwardKinematicsMatrix<T>(*robot_, q, dh_offsets);
+    return internal::CornerResidual<T>(
+        setup_, robot_side, world_side, bf.template block<3, 3>(0, 0),
+        bf.template block<3, 1>(0, 3), intrinsics, distortion,
+        corner_in_target_, observed_uv_, inv_sigma_, residuals);
+  }
+
+ private:
+  Setup setup_;
+  std::shared_ptr<const RobotModel> robot_;
+  std::array<double, kNumJoints> joints_;
+  Eigen::Vector3d corner_in_target_;
+  Eigen::Vector2d observed_uv_;
+  double inv_sigma_;
+};
+
+// Variant (c): base_from_flange = FK(q_i + dq_i; nominal DH + dh_offsets)
+// with a per-view joint correction dq_i (pair it with JointCorrectionPrior).
+// Blocks: robot_side 7, world_side 7, intrinsics 4, distortion 8,
+// dh_offsets 4N, joint_correction N. Residuals: 2.
+template <int kNumJoints>
+class CorrectedJointsCornerCost {
+ public:
+  static constexpr int kDhSize = kDhParametersPerJoint * kNumJoints;
+
+  CorrectedJointsCornerCost(Setup setup,
+                            std::shared_ptr<const RobotModel> robot,
+                            const std::array<double, kNumJoints>& joints,
+                            const Eigen::Vector3d& corner_in_target,
+                            const Eigen::Vector2d& observed_uv,
+                            double pixel_sigma)
+      : setup_(setup),
+        robot_(std::move(robot)),
+        joints_(joints),
+        corner_in_target_(corner_in_target),
+        observed_uv_(observed_uv),
+        inv_sigma_(1.0 / pixel_sigma) {
+    CHECK(robot_ != nullptr);
+    CHECK_EQ(robot_->NumJoints(), kNumJoints);
+  }
+
+  static ceres::CostFunction* Create(
+      Setup setup, std::shared_ptr<const RobotModel> robot,
+      const std::array<double, kNumJoints>& joints,
+      const Eigen::Vector3d& corner_in_target,
+      const Eigen::Vector2d& observed_uv, double pixel_sigma) {
+    CHECK_GT(pixel_sigma, 0.0);
+    return new ceres::AutoDiffCostFunction<
+        CorrectedJointsCornerCost, 2, kPoseParameterSize, kPoseParameterSize,
+        kIntrinsicsSize, kDistortionSize, kDhSize, kNumJoints>(
+        new CorrectedJointsCornerCost(setup, std::move(robot), joints,
+                                      corner_in_target, observed_uv,
+                                      pixel_sigma));
+  }
+
+  template <typename T>
+  bool operator()(const T* const robot_side, const T* const world_side,
+                  const T* const intrinsics, const T* const distortion,
+                  const T* const dh_offsets, const T* const joint_correction,
+                  T* residuals) const {
+    T q[kNumJoints];
+    for (int i = 0; i < kNumJoints; ++i) {
+      q[i] = T(joints_[i]) + joint_correction[i];
+    }
+    const Matrix4<T> bf = ForwardKinematicsMatrix<T>(*robot_, q, dh_offsets);
+    return internal::CornerResidual<T>(
+        setup_, robot_side, world_side, bf.template block<3, 3>(0, 0),
+        bf.template block<3, 1>(0, 3), intrinsics, distortion,
+        corner_in_target_, observed_uv_, inv_sigma_, residuals);
+  }
+
+ private:
+  Setup setup_;
+  std::shared_ptr<const RobotModel> robot_;
+  std::array<double, kNumJoints> joints_;
+  Eigen::Vector3d corner_in_target_;
+  Eigen::Vector2d observed_uv_;
+  double inv_sigma_;
+};
+
+// A measured camera_from_target (pose-only samples), 6 residuals:
+//   [Log(R_meas^T R_pred) / sigma_rot, (t_pred - t_meas) / sigma_trans]
+// in the right-perturbation tangent of formats.md (radians, metres).
+// Blocks: robot_side 7, world_side 7, base_from_flange 7.
+class PoseObservationCost {
+ public:
+  PoseObservationCost(Setup setup, const Rigid3d& camera_from_target,
+                      double sigma_rotation_rad, double sigma_translation_m)
+      : setup_(setup),
+        camera_from_target_(camera_from_target),
+        inv_sigma_rotation_(1.0 / sigma_rotation_rad),
+        inv_sigma_translation_(1.0 / sigma_translation_m) {
+    camera_from_target_.rotation.normalize();
+  }
+
+  static ceres::CostFunction* Create(Setup setup,
+                                     const Rigid3d& camera_from_target,
+                                     double sigma_rotation_rad,
+                                     double sigma_translation_m) {
+    CHECK_GT(sigma_rotation_rad, 0.0);
+    CHECK_GT(sigma_translation_m, 0.0);
+    return new ceres::AutoDiffCostFunction<PoseObservationCost, 6,
+                                           kPoseParameterSize,
+                                           kPoseParameterSize,
+                                           kPoseParameterSize>(
+        new PoseObservationCost(setup, camera_from_target, sigma_rotation_rad,
+                                sigma_translation_m));
+  }
+
+  template <typename T>
+  bool operator()(const T* const robot_side, const T* const world_side,
+                  const T* const base_from_flange, T* residuals) const {
+    const Rigid3<T> robot = RigidFromParameters(robot_side);
+    const Rigid3<T> world = RigidFromParameters(world_side);
+    const Rigid3<T> bf = RigidFromParameters(base_from_flange);
+    const Rigid3<T> predicted =
+        setup_ == Setup::kEyeInHand
+            ? robot.Inverse() * bf.Inverse() * world
+            : world.Inverse() * bf * robot;
+    const Rigid3<T> measured = camera_from_target_.Cast<T>();
+    const Vector3<T> w = internal::RotationLog<T>(
+        measured.rotation.conjugate() * predicted.rotation);
+    for (int i = 0; i < 3; ++i) {
+      residuals[i] = w[i] * T(inv_sigma_rotation_);
+      residuals[3 + i] = (predicted.translation[i] - measured.translation[i]) *
+                         T(inv_sigma_translation_);
+    }
+    return true;
+  }
+
+ private:
+  Setup setup_;
+  Rigid3d camera_from_target_;
+  double inv_sigma_rotation_;
+  double inv_sigma_translation_;
+};
+
+// Prior on a per-view joint correction: dq / sigma (radians), N residuals.
+template <int kNumJoints>
+class JointCorrectionPrior {
+ public:
+  explicit JointCorrectionPrior(double sigma_rad)
+      : inv_sigma_(1.0 / sigma_rad) {}
+
+  static ceres::CostFunction* Create(double sigma_rad) {
+    CHECK_GT(sigma_rad, 0.0);
+    return new ceres::AutoDiffCostFunction<JointCorrectionPrior, kNumJoints,
+                                           kNumJoints>(
+        new JointCorrectionPrior(sigma_rad));
+  }
+
+  template <typename T>
+  bool operator()(const T* const joint_correction, T* residuals) const {
+    for (int i = 0; i < kNumJoints; ++i) {
+      residuals[i] = joint_correction[i] * T(inv_sigma_);
+    }
+    return true;
+  }
+
+ private:
+  double inv_sigma_;
+};
+
+// Prior tying a freed base_from_flange block to the measured pose (the
+// robot-noise nuisance): [Log(R_meas^T R) / sigma_rot, (t - t_meas) /
+// sigma_trans], radians and metres. Block: base_from_flange 7.
+class PoseCorrectionPrior {
+ public:
+  PoseCorrectionPrior(const Rigid3d& measured_base_from_flange,
+                      double sigma_rotation_rad, double sigma_translation_m)
+      : measured_(measured_base_from_flange),
+        inv_sigma_rotation_(1.0 / sigma_rotation_rad),
+        inv_sigma_translation_(1.0 / sigma_translation_m) {
+    measured_.rotation.normalize();
+  }
+
+  static ceres::CostFunction* Create(const Rigid3d& measured_base_from_flange,
+                                     double sigma_rotation_rad,
+                                     double sigma_translation_m) {
+    CHECK_GT(sigma_rotation_rad, 0.0);
+    CHECK_GT(sigma_translation_m, 0.0);
+    return new ceres::AutoDiffCostFunction<PoseCorrectionPrior, 6,
+                                           kPoseParameterSize>(
+        new PoseCorrectionPrior(measured_base_from_flange, sigma_rotation_rad,
+                                sigma_translation_m));
+  }
+
+  template <typename T>
+  bool operator()(const T* const base_from_flange, T* residuals) const {
+    const Rigid3<T> bf = RigidFromParameters(base_from_flange);
+    const Rigid3<T> measured = measured_.Cast<T>();
+    const Vector3<T> w =
+        internal::RotationLog<T>(measured.rotation.conjugate() * bf.rotation);
+    for (int i = 0; i < 3; ++i) {
+      residuals[i] = w[i] * T(inv_sigma_rotation_);
+      residuals[3 + i] = (bf.translation[i] - measured.translation[i]) *
+                         T(inv_sigma_translation_);
+    }
+    return true;
+  }
+
+ private:
+  Rigid3d measured_;
+  double inv_sigma_rotation_;
+  double inv_sigma_translation_;
+};
+
+}  // namespace handeye
+
+#endif  // HANDEYE_REFINE_COST_FUNCTIONS_H_

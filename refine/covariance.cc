@@ -1,0 +1,206 @@
+#include "refine/covariance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <ceres/crs_matrix.h>
+#include <ceres/covariance.h>
+#include <glog/logging.h>
+
+namespace handeye {
+
+namespace {
+
+// Fails when (s_min / s_max)^2 of the Jacobian over every free parameter
+// block (those of interest first) is below `min_reciprocal_condition`: the
+// test ceres::Covariance's DENSE_SVD applies to J^T J.
+bool CheckRank(ceres::Problem* problem,
+               const std::vector<const double*>& of_interest,
+               const std::vector<std::string>& labels,
+               double min_reciprocal_condition, std::string* message) {
+  ceres::Problem::EvaluateOptions evaluate_options;
+  for (const double* b : of_interest) {
+    evaluate_options.parameter_blocks.push_back(const_cast<double*>(b));
+  }
+  std::vector<double*> all;
+  problem->GetParameterBlocks(&all);
+  for (double* b : all) {
+    if (problem->IsParameterBlockConstant(b) ||
+        std::find(of_interest.begin(), of_interest.end(), b) !=
+            of_interest.end()) {
+      continue;
+    }
+    evaluate_options.parameter_blocks.push_back(b);
+  }
+  ceres::CRSMatrix crs;
+  double cost = 0.0;
+  if (!problem->Evaluate(evaluate_options, &cost, nullptr, nullptr, &crs)) {
+    *message = "the Jacobian could not be evaluated";
+    return false;
+  }
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) {
+      j(r, crs.cols[k]) = crs.values[k];
+    }
+  }
+  if (j.rows() < j.cols()) {
+    *message = "the covariance is rank deficient: fewer residuals (" +
+               std::to_string(j.rows()) + ") than free parameters (" +
+               std::to_string(j.cols()) + ")";
+    return false;
+  }
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeThinV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  const double ratio = s[s.size() - 1] / s[0];
+  if (s[0] > 0.0 && ratio * ratio >= min_reciprocal_condition) return true;
+  // Name the labelled parameter that dominates the weakest direction.
+  const Eigen::VectorXd v = svd.matrixV().col(s.size() - 1);
+  int top = 0;
+  for (int i = 1; i < static_cast<int>(labels.size()); ++i) {
+    if (std::abs(v[i]) > std::abs(v[top])) top = i;
+  }
+  char buffer[96];
+  std::snprintf(buffer, sizeof(buffer),
+                " (reciprocal condition number %.3g)", ratio * ratio);
+  *message =
+      "the covariance is rank deficient: the data do not determine every "
+      "free parameter" + std::string(buffer) +
+      (labels.empty() ? std::string()
+                      : "; the weakest direction involves " + labels[top]);
+  return false;
+}
+
+}  // namespace
+
+bool ComputeCovariance(ceres::Problem* problem,
+                       const std::vector<LabeledBlock>& blocks,
+                       const CovarianceOptions& options,
+                       CovarianceReport* report) {
+  CHECK(problem != nullptr);
+  CHECK(report != nullptr);
+  *report = CovarianceReport();
+
+  std::vector<const double*> parameter_blocks;
+  std::vector<int> offsets;
+  std::vector<const LabeledBlock*> used;
+  int dimension = 0;
+  for (const LabeledBlock& block : blocks) {
+    if (block.NumFree() == 0 ||
+        !problem->HasParameterBlock(block.values_ptr) ||
+        problem->IsParameterBlockConstant(block.values_ptr)) {
+      continue;
+    }
+    parameter_blocks.push_back(block.values_ptr);
+    offsets.push_back(dimension);
+    used.push_back(&block);
+    dimension += problem->ParameterBlockTangentSize(block.values_ptr);
+    for (size_t c = 0; c < block.free.size(); ++c) {
+      if (!block.free[c]) continue;
+      report->labels.push_back(block.names[c]);
+      ParameterUncertainty p;
+      p.name = block.names[c];
+      p.value = block.values[c] * block.to_human[c];
+      p.unit = block.units[c];
+      report->parameters.push_back(p);
+    }
+  }
+  if (dimension == 0) {
+    report->status = "ok";
+    report->message = "no free parameters";
+    return true;
+  }
+
+  // Rank check first, on the Jacobian of every free block (ours first):
+  // ceres::Covariance would log an error for a rank-deficient problem, and
+  // here the weakest direction can be named.
+  if (!CheckRank(problem, parameter_blocks, report->labels,
+                 options.min_reciprocal_condition_number, &report->message)) {
+    report->status = "rank_deficient";
+    return false;
+  }
+
+  // Dense SVD: the problems are small (tens of parameters plus per-view
+  // nuisance blocks), and it reports rank deficiency through the condition
+  // number instead of failing inside a sparse factorisation.
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  covariance_options.min_reciprocal_condition_number =
+      options.min_reciprocal_condition_number;
+  covariance_options.null_space_rank = 0;
+  covariance_options.apply_loss_function = true;
+  ceres::Covariance covariance(covariance_options);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (size_t i = 0; i < parameter_blocks.size(); ++i) {
+    for (size_t j = i; j < parameter_blocks.size(); ++j) {
+      pairs.emplace_back(parameter_blocks[i], parameter_blocks[j]);
+    }
+  }
+  if (!covariance.Compute(pairs, problem)) {
+    report->status = "rank_deficient";
+    report->message =
+        "the covariance is rank deficient: the data do not determine every "
+        "free parameter (see the identifiability report)";
+    return false;
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(
+      dimension, dimension);
+  if (!covariance.GetCovarianceMatrixInTangentSpace(parameter_blocks,
+                                                    c.data())) {
+    report->status = "failed";
+    report->message = "the covariance matrix could not be extracted";
+    return false;
+  }
+  report->covariance = options.variance_scale * Eigen::MatrixXd(c);
+  report->correlation = Eigen::MatrixXd::Identity(dimension, dimension);
+  const Eigen::VectorXd variances = report->covariance.diagonal();
+  for (int i = 0; i < dimension; ++i) {
+    for (int j = 0; j < dimension; ++j) {
+      const double d = std::sqrt(variances[i] * variances[j]);
+      if (i != j && d > 0.0) {
+        report->correlation(i, j) = report->covariance(i, j) / d;
+      }
+    }
+  }
+  int k = 0;
+  for (const LabeledBlock* block : used) {
+    for (size_t ci = 0; ci < block->free.size(); ++ci) {
+      if (!block->free[ci]) continue;
+      report->parameters[k].std =
+          std::sqrt(std::max(0.0, variances[k])) * block->to_human[ci];
+      ++k;
+    }
+  }
+  for (int i = 0; i < dimension; ++i) {
+    for (int j = i + 1; j < dimension; ++j) {
+      if (std::abs(report->correlation(i, j)) > options.correlation_threshold) {
+        report->high_correlations.push_back(
+            {report->labels[i], report->labels[j], report->correlation(i, j)});
+      }
+    }
+  }
+  report->status = "ok";
+  return true;
+}
+
+Eigen::Vector3d ThreeSigmaSemiAxesMm(const Eigen::Matrix3d& covariance,
+                                     Eigen::Matrix3d* axes) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(
+      0.5 * (covariance + covariance.transpose()));
+  // Eigen sorts ascending; report descending.
+  Eigen::Vector3d semi_axes;
+  Eigen::Matrix3d directions;
+  for (int i = 0; i < 3; ++i) {
+    semi_axes[i] =
+        3.0 * std::sqrt(std::max(0.0, eigen.eigenvalues()[2 - i])) * 1e3;
+    directions.col(i) = eigen.eigenvectors().col(2 - i);
+  }
+  if (axes != nullptr) *axes = directions;
+  return semi_axes;
+}
+
+}  // namespace handeye

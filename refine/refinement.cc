@@ -1,0 +1,366 @@
+#include "refine/refinement.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include "core/rotation.h"
+#include "core/target.h"
+#include "refine/cost_functions.h"
+#include "refine/identifiability.h"
+#include "refine/refinement_problem.h"
+#include "refine/rotation_manifold.h"
+
+namespace handeye {
+
+namespace {
+
+using internal::RefinementProblem;
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  double m = v[mid];
+  if (v.size() % 2 == 0) {
+    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
+  }
+  return m;
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double position = q * static_cast<double>(v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(position));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (position - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+bool Fail(RefineStatus status, const std::string& message,
+          RefineSummary* summary) {
+  summary->status = status;
+  summary->message = message;
+  return false;
+}
+
+// Solves the problem as built; returns false on a solver failure.
+bool Solve(const RefineOptions& options, ceres::Problem* problem,
+           RefineSummary* summary, std::string* termination) {
+  ceres::Solver::Options solver_options;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.gradient_tolerance = options.gradient_tolerance;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  solver_options.num_threads = 1;
+  // Dense QR suits the size (tens of parameters plus small per-view
+  // nuisance blocks); large nuisance sets go sparse when Ceres can.
+  int tangent = 0;
+  std::vector<double*> blocks;
+  problem->GetParameterBlocks(&blocks);
+  for (double* b : blocks) {
+    if (!problem->IsParameterBlockConstant(b)) {
+      tangent += problem->ParameterBlockTangentSize(b);
+    }
+  }
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  if (tangent > 400 && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(
+                           ceres::SUITE_SPARSE)) {
+    solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  }
+  ceres::Solver::Summary solver_summary;
+  ceres::Solve(solver_options, problem, &solver_summary);
+  summary->iterations += static_cast<int>(solver_summary.iterations.size());
+  *termination = ceres::TerminationTypeToString(solver_summary.termination_type);
+  return solver_summary.termination_type == ceres::CONVERGENCE ||
+         solver_summary.termination_type == ceres::NO_CONVERGENCE;
+}
+
+// Corner outliers and view outliers after the robust solve (see header).
+void RejectOutliers(const RefineOptions& options, RefinementProblem* rp,
+                    RefineSummary* summary) {
+  const double k = options.outlier_k;
+  std::vector<double> all;
+  std::vector<std::vector<double>> per_view(rp->views().size());
+  for (size_t v = 0; v < rp->views().size(); ++v) {
+    const internal::View& view = rp->views()[v];
+    if (!view.kept || view.pose_only) continue;
+    for (const internal::CornerTerm& c : view.corners) {
+      if (!c.kept) continue;
+      const double r = rp->CornerResidualPx(view, c);
+      per_view[v].push_back(r);
+      all.push_back(r);
+    }
+  }
+  if (all.empty()) return;
+  // The median norm of a 2-D Gaussian residual is sigma sqrt(2 ln 2).
+  const double sigma = Median(all) / std::sqrt(2.0 * std::log(2.0));
+  const double corner_threshold =
+      std::max(k * std::sqrt(2.0) * sigma, options.min_rejection_px);
+
+  std::vector<double> view_medians;
+  for (const auto& r : per_view) {
+    if (!r.empty()) view_medians.push_back(Median(r));
+  }
+  const double m = Median(view_medians);
+  std::vector<double> deviations;
+  for (double x : view_medians) deviations.push_back(std::abs(x - m));
+  const double spread = std::max(
+      {1.4826 * Median(deviations), 0.1 * m, options.min_rejection_px});
+  const double view_threshold = m + k * spread;
+
+  for (size_t v = 0; v < rp->views().size(); ++v) {
+    internal::View& view = rp->mutable_views()[v];
+    if (!view.kept || view.pose_only || per_view[v].empty()) continue;
+    const double median = Median(per_view[v]);
+    if (median > view_threshold) {
+      view.kept = false;
+      char buffer[192];
+      std::snprintf(buffer, sizeof(buffer),
+                    "outlier view: median residual %.3g px > %.3g px "
+                    "(median %.3g + %.3g x %.3g over views)",
+                    median, view_threshold, m, k, spread);
+      view.reason = buffer;
+      summary->rejected_views.push_back({view.id, buffer});
+      continue;
+    }
+    int kept = 0;
+    size_t i = 0;
+    for (internal::CornerTerm& c : view.corners) {
+      if (!c.kept) continue;
+      const double r = per_view[v][i++];
+      if (r > corner_threshold) {
+        c.kept = false;
+        char buffer[96];
+        std::snprintf(buffer, sizeof(buffer),
+                      "residual %.3g px > %.3g px (k %.3g x sigma %.3g x "
+                      "sqrt 2)",
+                      r, corner_threshold, k, sigma);
+        summary->rejected_corners.push_back({view.id, c.id, r, buffer});
+      } else {
+        ++kept;
+      }
+    }
+    if (kept < options.min_corners_per_view) {
+      view.kept = false;
+      view.reason = "too few corners left after outlier rejection";
+      summary->rejected_views.push_back({view.id, view.reason});
+    }
+  }
+}
+
+}  // namespace
+
+const char* LossTypeName(LossType loss) {
+  switch (loss) {
+    case LossType::kNone: return "none";
+    case LossType::kHuber: return "huber";
+    case LossType::kCauchy: return "cauchy";
+    case LossType::kSoftL1: return "soft_l1";
+    case LossType::kTukey: return "tukey";
+  }
+  return "none";
+}
+
+bool ParseLossType(const std::string& name, LossType* loss) {
+  CHECK(loss != nullptr);
+  for (LossType l : {LossType::kNone, LossType::kHuber, LossType::kCauchy,
+                     LossType::kSoftL1, LossType::kTukey}) {
+    if (name == LossTypeName(l)) {
+      *loss = l;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* RefineStatusName(RefineStatus status) {
+  switch (status) {
+    case RefineStatus::kOk: return "ok";
+    case RefineStatus::kInvalidInput: return "invalid_input";
+    case RefineStatus::kDegenerate: return "degenerate";
+    case RefineStatus::kNoConvergence: return "no_convergence";
+    case RefineStatus::kFailed: return "failed";
+  }
+  return "failed";
+}
+
+bool RefineOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (!(pixel_sigma > 0.0)) return fail("pixel_sigma must be > 0");
+  if (!(pose_sigma_rotation_rad > 0.0) || !(pose_sigma_translation_m > 0.0)) {
+    return fail("pose_sigma_rotation_rad and pose_sigma_translation_m must "
+                "be > 0");
+  }
+  if (loss != LossType::kNone && !(loss_scale_px > 0.0)) {
+    return fail("loss_scale_px must be > 0 with a robust loss");
+  }
+  if (!(outlier_k >= 0.0)) return fail("outlier_k must be >= 0");
+  if (!(min_rejection_px >= 0.0)) return fail("min_rejection_px must be >= 0");
+  if (min_corners_per_view < 1) return fail("min_corners_per_view must be >= 1");
+  if (!(joint_correction_sigma_rad >= 0.0) ||
+      !(pose_correction_sigma_rad >= 0.0) ||
+      !(pose_correction_sigma_m >= 0.0)) {
+    return fail("correction sigmas must be >= 0");
+  }
+  if ((pose_correction_sigma_rad > 0.0) != (pose_correction_sigma_m > 0.0)) {
+    return fail("pose_correction_sigma_rad and pose_correction_sigma_m are "
+                "set together");
+  }
+  if (joint_correction_sigma_rad > 0.0 && pose_correction_sigma_rad > 0.0) {
+    return fail("joint corrections and pose corrections are exclusive");
+  }
+  if (refine_robot && pose_correction_sigma_rad > 0.0) {
+    return fail("pose corrections apply to measured robot poses, not to "
+                "refine_robot (use joint_correction_sigma_rad)");
+  }
+  if (!dh_mask.empty() && dh_mask.size() % kDhParametersPerJoint != 0) {
+    return fail("dh_mask needs 4 entries per joint");
+  }
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(identifiability_tolerance > 0.0)) {
+    return fail("identifiability_tolerance must be > 0");
+  }
+  if (!(known_pixel_sigma >= 0.0)) return fail("known_pixel_sigma must be >= 0");
+  return true;
+}
+
+bool Refine(const Dataset& dataset, const RefineInput& initial,
+            const RefineOptions& options, RefineResult* result,
+            RefineSummary* summary) {
+  CHECK(result != nullptr);
+  CHECK(summary != nullptr);
+  *summary = RefineSummary();
+  *result = RefineResult();
+  const auto start = std::chrono::steady_clock::now();
+  auto finish = [&](bool ok) {
+    summary->seconds = std::chrono::duration<double>(
+                           std::chrono::steady_clock::now() - start)
+                           .count();
+    return ok;
+  };
+
+  std::string error;
+  if (!options.IsValid(&error)) {
+    return finish(Fail(RefineStatus::kInvalidInput, error, summary));
+  }
+  RefinementProblem rp(dataset, options);
+  if (!rp.Initialize(initial, summary, &error)) {
+    return finish(Fail(RefineStatus::kInvalidInput, error, summary));
+  }
+  if (rp.NumKeptViews() < 3) {
+    return finish(Fail(RefineStatus::kDegenerate,
+                       "too few usable views (" +
+                           std::to_string(rp.NumKeptViews()) +
+                           "); at least 3 are needed",
+                       summary));
+  }
+
+  // Initial RMS over every corner, at the start.
+  summary->initial_rms_px = rp.CornerRms(nullptr);
+
+  // Identifiability at the start.
+  if (options.check_identifiability) {
+    ceres::Problem problem;
+    rp.Build(/*robust=*/false, &problem);
+    IdentifiabilityOptions identifiability;
+    identifiability.tolerance = options.identifiability_tolerance;
+    std::vector<UnidentifiableParameter> unidentifiable;
+    const std::vector<LabeledBlock> blocks = rp.Labels();
+    if (!FindUnidentifiableParameters(&problem, blocks, identifiability,
+                                      &unidentifiable, &error)) {
+      return finish(Fail(RefineStatus::kFailed, error, summary));
+    }
+    for (const UnidentifiableParameter& p : unidentifiable) {
+      if (blocks[p.block].kind == LabeledBlock::Kind::kPose) {
+        return finish(Fail(RefineStatus::kDegenerate,
+                           "the data do not determine " + p.name + ": " +
+                               p.reason + " (degenerate motion?)",
+                           summary));
+      }
+      rp.FixCoordinate(blocks[p.block], p.coordinate);
+      summary->fixed.push_back({p.name, p.reason});
+    }
+  }
+
+  // Robust solve, rejection, plain least-squares solve.
+  std::string termination;
+  const bool robust = options.loss != LossType::kNone;
+  const bool reject = options.outlier_k > 0.0;
+  {
+    ceres::Problem problem;
+    rp.Build(robust, &problem);
+    if (!Solve(options, &problem, summary, &termination)) {
+      return finish(Fail(RefineStatus::kFailed,
+                         "the solver failed: " + termination, summary));
+    }
+    if (reject) RejectOutliers(options, &rp, summary);
+  }
+  if (rp.NumKeptViews() < 3) {
+    return finish(Fail(RefineStatus::kDegenerate,
+                       "too few views left after outlier rejection",
+                       summary));
+  }
+  ceres::Problem problem;
+  rp.Build(/*robust=*/false, &problem);
+  if (robust || reject) {
+    if (!Solve(options, &problem, summary, &termination)) {
+      return finish(Fail(RefineStatus::kFailed,
+                         "the solver failed: " + termination, summary));
+    }
+  }
+  summary->termination = termination;
+
+  // Residual statistics and sigma_hat.
+  std::vector<double> kept_residuals;
+  summary->final_rms_px = rp.CornerRms(&kept_residuals);
+  summary->median_px = Quantile(kept_residuals, 0.5);
+  summary->p95_px = Quantile(kept_residuals, 0.95);
+  summary->samples = rp.SampleResiduals();
+  double cost = 0.0;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr,
+                   nullptr);
+  summary->num_residuals = problem.NumResiduals();
+  summary->num_parameters = rp.NumFreeParameters(problem);
+  const int dof = summary->num_residuals - summary->num_parameters;
+  summary->sigma_px =
+      dof > 0 ? options.pixel_sigma * std::sqrt(2.0 * cost / dof) : 0.0;
+  for (const FixedParameter& f : rp.OptionFixed()) summary->fixed.push_back(f);
+
+  rp.FillResult(result);
+  summary->status = termination == "NO_CONVERGENCE"
+                        ? RefineStatus::kNoConvergence
+                        : RefineStatus::kOk;
+  summary->message = summary->status == RefineStatus::kOk
+                         ? "converged"
+                         : "iteration limit reached";
+
+  if (options.compute_covariance) {
+    CovarianceOptions covariance_options;
+    const double sigma = options.known_pixel_sigma > 0.0
+                             ? options.known_pixel_sigma
+                             : summary->sigma_px;
+    covariance_options.variance_scale =
+        (sigma / options.pixel_sigma) * (sigma / options.pixel_sigma);
+    if (dof <= 0 && options.known_pixel_sigma <= 0.0) {
+      result->covariance.status = "failed";
+      result->covariance.message =
+          "no redundancy (residuals <= parameters): sigma_hat is undefined";
+    } else if (ComputeCovariance(&problem, rp.Labels(), covariance_options,
+                                 &result->covariance)) {
+      rp.PropagateTargetOrigin(&result->covariance);
+    }
+  }
+  return finish(true);
+}
+
+}  // namespace handeye

@@ -1,0 +1,191 @@
+// The refinement: a nonlinear least-squares polish of the closed-form
+// robot-world hand-eye estimate (A_i X = Y B_i) on the reprojection error of
+// the target corners, optionally with the robot's DH offsets, the camera
+// intrinsics, and per-view robot-noise nuisance parameters.
+//
+// Frames (formats.md): robot_side is flange_from_camera (eye_in_hand) or
+// flange_from_target (eye_to_hand); world_side is base_from_target
+// (eye_in_hand) or base_from_camera (eye_to_hand). SI units throughout
+// except where a name says _px.
+//
+// Sequence: identifiability check at the start (parameters the data cannot
+// separate are fixed and reported) -> solve with the robust loss -> reject
+// corners above k * sigma_hat and views whose median residual is an outlier
+// among views (median + k * 1.4826 MAD) -> solve again without the loss on
+// what is kept, so the covariance is that of plain least squares -> the
+// covariance in formats.md's tangent, scaled by sigma_hat^2.
+#ifndef HANDEYE_REFINE_REFINEMENT_H_
+#define HANDEYE_REFINE_REFINEMENT_H_
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/dataset.h"
+#include "core/kinematics.h"
+#include "core/rigid3.h"
+#include "refine/covariance.h"
+
+namespace handeye {
+
+enum class LossType { kNone, kHuber, kCauchy, kSoftL1, kTukey };
+
+// "none" | "huber" | "cauchy" | "soft_l1" | "tukey".
+const char* LossTypeName(LossType loss);
+bool ParseLossType(const std::string& name, LossType* loss);
+
+struct RefineOptions {
+  // Whitening sigma of a corner coordinate, pixels. The covariance is
+  // rescaled by the a-posteriori sigma_hat, so this only sets the relative
+  // weight of corners against pose samples and priors.
+  double pixel_sigma = 1.0;
+  // Weights of samples that carry only camera_from_target (radians, metres).
+  double pose_sigma_rotation_rad = 1e-3;
+  double pose_sigma_translation_m = 1e-3;
+
+  // Refine the DH offsets (da, dalpha, dd, dtheta) of the robot. Needs joint
+  // readings in every sample and a robot model with 6 joints. The four flags
+  // select the kinds; `dh_mask` (4 per joint, same order) overrides them
+  // when not empty. Parameters the data cannot separate are fixed anyway.
+  bool refine_robot = false;
+  bool refine_dh_a = true;
+  bool refine_dh_alpha = true;
+  bool refine_dh_d = true;
+  bool refine_dh_theta = true;
+  std::vector<bool> dh_mask;
+
+  // Refine the intrinsics [fx fy cx cy] (mask) and the distortion
+  // coefficients the camera model has (k1 k2 p1 p2 k3 k4 k5 k6; mask).
+  bool refine_intrinsics = false;
+  std::array<bool, 4> intrinsics_mask = {true, true, true, true};
+  std::array<bool, 8> distortion_mask = {true, true, true, true,
+                                         true, true, true, true};
+
+  // Robust loss of the first solve, on the corner residual norm in pixels.
+  LossType loss = LossType::kHuber;
+  double loss_scale_px = 1.0;
+
+  // Outlier rejection between the two solves: k (0 = no rejection), and a
+  // floor under the corner threshold (pixels) so that noise-free data lose
+  // no corner to round-off. Views left with fewer than
+  // `min_corners_per_view` corners are dropped.
+  double outlier_k = 3.0;
+  double min_rejection_px = 0.05;
+  int min_corners_per_view = 4;
+
+  // Robot-noise nuisance (0 = off). joint_correction_sigma_rad: a per-view
+  // joint correction with this prior (needs joints). pose_correction_sigma_*:
+  // a per-view correction of a measured base_from_flange with this prior
+  // (when the robot poses are used as measured). Not both.
+  double joint_correction_sigma_rad = 0.0;
+  double pose_correction_sigma_rad = 0.0;
+  double pose_correction_sigma_m = 0.0;
+
+  int max_iterations = 100;
+  double function_tolerance = 1e-12;
+  double parameter_tolerance = 1e-12;
+  double gradient_tolerance = 1e-14;
+
+  bool check_identifiability = true;
+  double identifiability_tolerance = 1e-6;
+
+  bool compute_covariance = true;
+  // > 0: scale the covariance by this known per-axis pixel sigma instead of
+  // the a-posteriori sigma_hat (e.g. the Cramer-Rao bound at the truth).
+  double known_pixel_sigma = 0.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+// The starting point: the closed-form estimate.
+struct RefineInput {
+  Rigid3d robot_side;  // flange_from_camera | flange_from_target
+  Rigid3d world_side;  // base_from_target | base_from_camera
+};
+
+enum class RefineStatus {
+  kOk,
+  kInvalidInput,   // unusable input or options (exit code 2)
+  kDegenerate,     // the data cannot determine the answer (exit code 3)
+  kNoConvergence,  // the iteration limit was reached; the result is usable
+  kFailed,         // the solver failed
+};
+const char* RefineStatusName(RefineStatus status);
+
+struct RejectedCorner {
+  std::string sample_id;
+  int corner_id = 0;
+  double residual_px = 0.0;
+  std::string reason;
+};
+
+struct RejectedView {
+  std::string sample_id;
+  std::string reason;
+};
+
+struct SampleResidual {
+  std::string sample_id;
+  double rms_px = 0.0;  // per-corner Euclidean RMS at the final estimate
+  int corners = 0;      // corners used
+  bool used = true;
+  std::string reason;  // why not used
+};
+
+struct FixedParameter {
+  std::string name;
+  std::string reason;
+};
+
+struct RefineSummary {
+  RefineStatus status = RefineStatus::kFailed;
+  std::string message;
+  std::string termination;  // Ceres' termination of the final solve
+  int iterations = 0;       // both solves
+  double seconds = 0.0;     // wall time of Refine
+  double initial_rms_px = 0.0;  // all corners, at the start
+  double final_rms_px = 0.0;    // kept corners, at the end
+  double median_px = 0.0;
+  double p95_px = 0.0;
+  // sqrt(2 cost / (m - n)) * pixel_sigma: the a-posteriori per-axis sigma.
+  double sigma_px = 0.0;
+  int num_residuals = 0;
+  int num_parameters = 0;
+  std::vector<RejectedCorner> rejected_corners;
+  std::vector<RejectedView> rejected_views;
+  std::vector<SampleResidual> samples;
+  std::vector<FixedParameter> fixed;
+};
+
+struct RefineResult {
+  Rigid3d robot_side;
+  Rigid3d world_side;
+  // When the robot was refined: the full refined model and the offsets
+  // (4 per joint: da, dalpha, dd, dtheta).
+  std::optional<RobotModel> robot;
+  std::vector<double> dh_offsets;
+  // When the intrinsics were refined.
+  std::optional<CameraModel> camera;
+  // Robot-noise nuisance, by sample id.
+  std::map<std::string, std::vector<double>> joint_corrections;
+  std::map<std::string, Rigid3d> corrected_base_from_flange;
+  CovarianceReport covariance;
+};
+
+// Refines `initial` on `dataset`. Samples with corners give reprojection
+// residuals (needs dataset.camera with intrinsics and dataset.target);
+// samples with only camera_from_target give 6-DoF pose residuals. Returns
+// false with summary->status and a message naming the sample or parameter
+// when the input is unusable (e.g. refine_robot on samples that give
+// base_from_flange instead of joints), the data are degenerate, or the
+// solver fails; `result` is then unspecified.
+bool Refine(const Dataset& dataset, const RefineInput& initial,
+            const RefineOptions& options, RefineResult* result,
+            RefineSummary* summary);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_REFINE_REFINEMENT_H_

@@ -1,0 +1,769 @@
+#include "core/closed_form.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <Eigen/SVD>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "core/closed_form_internal.h"
+#include "core/rotation.h"
+#include "tests/test_util.h"
+
+namespace handeye {
+namespace {
+
+using testing::Gaussian;
+using testing::GaussianVector;
+using ::testing::HasSubstr;
+using testing::RandomRotation;
+using testing::RandomRotationInBall;
+using testing::Rigid3Near;
+using testing::Rng;
+using ::testing::StartsWith;
+using testing::Uniform;
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct Problem {
+  Rigid3d x, y;  // truth
+  std::vector<Rigid3d> a, b;
+};
+
+// The setup of closed_form.md §7, in metres: A_i = base_from_flange with
+// rotations R0 Exp(w) (w in a ball of `spread` rad, or uniformly random when
+// spread <= 0), B_i = Y^-1 A_i X.
+Problem MakeProblem(int n, double spread) {
+  Problem p;
+  p.x =
+      Rigid3d::FromRotationTranslation(RandomRotation(), GaussianVector(0.08));
+  p.y = Rigid3d::FromRotationTranslation(
+      RandomRotation(), Eigen::Vector3d(0.7, 0.0, 0.0) + GaussianVector(0.15));
+  const Eigen::Matrix3d r0 = RandomRotation();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix3d r =
+        spread > 0.0 ? Eigen::Matrix3d(r0 * RandomRotationInBall(spread))
+                     : RandomRotation();
+    const Eigen::Vector3d t =
+        Eigen::Vector3d(0.5, 0.0, 0.4) + Eigen::Vector3d(Uniform(-0.2, 0.2),
+                                                         Uniform(-0.2, 0.2),
+                                                         Uniform(-0.2, 0.2));
+    p.a.push_back(Rigid3d::FromRotationTranslation(r, t));
+    p.b.push_back(p.y.Inverse() * p.a.back() * p.x);
+  }
+  return p;
+}
+
+Rigid3d Perturb(const Rigid3d& t,
+                double rotation_sigma,
+                double translation_sigma) {
+  return Rigid3d::FromRotationTranslation(
+      t.RotationMatrix() * ExpSO3(GaussianVector(rotation_sigma)),
+      t.translation + GaussianVector(translation_sigma));
+}
+
+void AddNoise(double rotation_sigma, double translation_sigma, Problem* p) {
+  for (size_t i = 0; i < p->a.size(); ++i) {
+    p->a[i] = Perturb(p->a[i], rotation_sigma, translation_sigma);
+    p->b[i] = Perturb(p->b[i], rotation_sigma, translation_sigma);
+  }
+}
+
+ClosedFormOptions Options(ClosedFormMethod method,
+                          ClosedFormOptions::DualShift shift =
+                              ClosedFormOptions::DualShift::kSigma1Squared) {
+  ClosedFormOptions options;
+  options.method = method;
+  options.dual_shift = shift;
+  return options;
+}
+
+// Every method, with both dual shifts of the DQ two-step.
+std::vector<ClosedFormOptions> AllOptions() {
+  std::vector<ClosedFormOptions> all;
+  for (const ClosedFormMethod m : AllClosedFormMethods()) {
+    all.push_back(Options(m));
+  }
+  all.push_back(Options(ClosedFormMethod::kDqTwoStep,
+                        ClosedFormOptions::DualShift::kNSquared));
+  return all;
+}
+
+std::string Describe(const ClosedFormOptions& options) {
+  std::string name = ClosedFormMethodName(options.method);
+  if (options.method == ClosedFormMethod::kDqTwoStep &&
+      options.dual_shift == ClosedFormOptions::DualShift::kNSquared) {
+    name += " (mu = n^2)";
+  }
+  return name;
+}
+
+Rigid3d Scaled(const Rigid3d& t, double scale) {
+  return Rigid3d(t.rotation, scale * t.translation);
+}
+
+// Translation error relative to the translation's size (>= 1 unit).
+double RelativeError(const Eigen::Vector3d& actual,
+                     const Eigen::Vector3d& expected) {
+  return (actual - expected).norm() / std::max(1.0, expected.norm());
+}
+
+// --- Names and options -----------------------------------------------------
+
+TEST(ClosedFormNames, RoundTrip) {
+  for (const ClosedFormMethod m : AllClosedFormMethods()) {
+    ClosedFormMethod parsed = ClosedFormMethod::kShah;
+    ASSERT_TRUE(ParseClosedFormMethod(ClosedFormMethodName(m), &parsed));
+    EXPECT_EQ(parsed, m);
+  }
+  ClosedFormMethod parsed;
+  EXPECT_FALSE(ParseClosedFormMethod("tsai", &parsed));
+  EXPECT_EQ(AllClosedFormMethods().size(), 5u);
+  EXPECT_STREQ(ClosedFormMethodName(ClosedFormMethod::kDqTwoStep),
+               "dq_two_step");
+  EXPECT_STREQ(ClosedFormStatusName(ClosedFormStatus::kOk), "ok");
+  EXPECT_STREQ(ClosedFormStatusName(ClosedFormStatus::kWeak), "weak");
+  EXPECT_STREQ(ClosedFormStatusName(ClosedFormStatus::kDegenerate),
+               "degenerate");
+  EXPECT_STREQ(ClosedFormStatusName(ClosedFormStatus::kInconsistent),
+               "inconsistent");
+}
+
+TEST(ClosedFormOptions, IsValidChecksThresholds) {
+  std::string error;
+  EXPECT_TRUE(ClosedFormOptions().IsValid(&error)) << error;
+
+  ClosedFormOptions options;
+  options.degenerate_rho = -1.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("degenerate_rho"));
+
+  options = ClosedFormOptions();
+  options.exact_degenerate_gap = std::nan("");
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("exact_degenerate_gap"));
+
+  options = ClosedFormOptions();
+  options.inconsistent_rotation_rms = 0.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("inconsistent_rotation_rms"));
+
+  options = ClosedFormOptions();
+  options.weak_gap = INFINITY;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("weak_gap"));
+
+  options = ClosedFormOptions();
+  options.expected_rotation_noise = -0.1;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("expected_rotation_noise"));
+
+  options = ClosedFormOptions();
+  options.weak_rho = 5.0;  // below degenerate_rho = 10
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_FALSE(options.IsValid(nullptr));
+}
+
+// --- Noise-free exactness --------------------------------------------------
+
+TEST(ClosedForm, NoiseFreeRecoveryIsExactForEveryMethod) {
+  const int sizes[] = {3, 4, 5, 8, 13, 30, 50};
+  for (const double spread : {40.0 * kDeg, 0.0}) {
+    for (const int n : sizes) {
+      for (int repeat = 0; repeat < 3; ++repeat) {
+        const Problem p = MakeProblem(n, spread);
+        for (const ClosedFormOptions& options : AllOptions()) {
+          SCOPED_TRACE(Describe(options) + ", n = " + std::to_string(n) +
+                       (spread > 0 ? ", 40 deg ball" : ", uniform") +
+                       ", repeat " + std::to_string(repeat));
+          Rigid3d x, y;
+          ClosedFormSummary summary;
+          ASSERT_TRUE(SolveAxyb(p.a, p.b, options, &x, &y, &summary))
+              << summary.message;
+          EXPECT_TRUE(summary.Usable());
+          EXPECT_EQ(summary.method, options.method);
+          EXPECT_EQ(summary.num_poses, n);
+          EXPECT_THAT(x, Rigid3Near(p.x, 1e-9, 1e-9));
+          EXPECT_THAT(y, Rigid3Near(p.y, 1e-9, 1e-9));
+          EXPECT_LT(summary.mean_rotation_residual, 1e-9);
+          EXPECT_LT(summary.mean_translation_residual, 1e-9);
+          EXPECT_LT(summary.rotation_noise_rms, 1e-6);
+        }
+      }
+    }
+  }
+}
+
+// closed_form.md §6.1: without noise sv(C_r) = {n} u sv(sum R_Bi).
+TEST(ClosedForm, SingularValuesAreNAndThoseOfTheSumOfRotations) {
+  for (const double spread : {40.0 * kDeg, 0.0}) {
+    const int n = 9;
+    const Problem p = MakeProblem(n, spread);
+    Rigid3d x, y;
+    ClosedFormSummary summary;
+    ASSERT_TRUE(SolveAxyb(p.a, p.b, ClosedFormOptions(), &x, &y, &summary));
+    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    for (const Rigid3d& b : p.b) sum += b.RotationMatrix();
+    const Eigen::Vector3d sv =
+        Eigen::JacobiSVD<Eigen::Matrix3d>(sum).singularValues();
+    EXPECT_NEAR(summary.singular_values[0], n, 1e-12);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(summary.singular_values[k + 1], sv[k], 1e-12);
+    }
+    EXPECT_NEAR(summary.gap, (n - sv[0]) / n, 1e-12);
+    EXPECT_GT(summary.rho, 1e6);
+  }
+}
+
+// Inputs are re-orthonormalised: non-unit quaternions (e.g. from rounded
+// matrices) describe the same rotations.
+TEST(ClosedForm, NonUnitInputQuaternionsAreNormalised) {
+  Problem p = MakeProblem(10, 40.0 * kDeg);
+  AddNoise(0.1 * kDeg, 0.0005, &p);
+  std::vector<Rigid3d> a = p.a, b = p.b;
+  for (size_t i = 0; i < a.size(); ++i) {
+    a[i].rotation.coeffs() *= 1.0 + 0.01 * static_cast<double>(i);
+    b[i].rotation.coeffs() *= -0.97;
+  }
+  for (const ClosedFormOptions& options : AllOptions()) {
+    SCOPED_TRACE(Describe(options));
+    Rigid3d x0, y0, x1, y1;
+    ClosedFormSummary s0, s1;
+    ASSERT_TRUE(SolveAxyb(p.a, p.b, options, &x0, &y0, &s0));
+    ASSERT_TRUE(SolveAxyb(a, b, options, &x1, &y1, &s1));
+    EXPECT_THAT(x1, Rigid3Near(x0, 1e-12, 1e-12));
+    EXPECT_THAT(y1, Rigid3Near(y0, 1e-12, 1e-12));
+  }
+}
+
+// --- Reference vectors -----------------------------------------------------
+
+Eigen::Matrix4d ReadMatrix4(const YAML::Node& node) {
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m(r, c) = node[r][c].as<double>();
+  }
+  return m;
+}
+
+std::vector<Rigid3d> ReadPoses(const YAML::Node& node) {
+  std::vector<Rigid3d> poses;
+  for (size_t i = 0; i < node.size(); ++i) {
+    poses.push_back(Rigid3d::FromMatrix(ReadMatrix4(node[i])));
+  }
+  return poses;
+}
+
+// Rotation entries to 1e-9 absolute, translation to 1e-9 relative.
+void ExpectMatchesReference(const Rigid3d& actual,
+                            const YAML::Node& expected,
+                            double tolerance) {
+  const Eigen::Matrix4d m = ReadMatrix4(expected);
+  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = m.topRightCorner<3, 1>();
+  EXPECT_LT((actual.RotationMatrix() - r).cwiseAbs().maxCoeff(), tolerance)
+      << "rotation\n"
+      << actual.RotationMatrix() << "\nexpected\n"
+      << r;
+  EXPECT_LT(RelativeError(actual.translation, t), tolerance)
+      << "translation " << actual.translation.transpose() << " expected "
+      << t.transpose();
+}
+
+struct ReferenceMethod {
+  const char* key;
+  ClosedFormOptions options;
+};
+
+// The json's rows mapped to our options: DQ-2s is the paper's mu = n^2,
+// DQ-2s-lam the recommended mu = sigma_1^2 (lambda = sigma_1).
+std::vector<ReferenceMethod> ReferenceMethods() {
+  return {{"DQ-2s",
+           Options(ClosedFormMethod::kDqTwoStep,
+                   ClosedFormOptions::DualShift::kNSquared)},
+          {"DQ-2s-lam",
+           Options(ClosedFormMethod::kDqTwoStep,
+                   ClosedFormOptions::DualShift::kSigma1Squared)},
+          {"Qua-2s", Options(ClosedFormMethod::kQuatTwoStep)},
+          {"DQ-st", Options(ClosedFormMethod::kDqOneStep)},
+          {"Li-Kron", Options(ClosedFormMethod::kLi)},
+          {"Shah", Options(ClosedFormMethod::kShah)}};
+}
+
+YAML::Node LoadReferenceCase(const std::string& name) {
+  const YAML::Node root = YAML::LoadFile(std::string(HANDEYE_TEST_DATA_DIR) +
+                                         "/closed_form_vectors.json");
+  for (const YAML::Node& c : root["cases"]) {
+    if (c["name"].as<std::string>() == name) return c;
+  }
+  ADD_FAILURE() << "no case " << name;
+  return YAML::Node();
+}
+
+class ReferenceVectors : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ReferenceVectors, EveryMethodReproducesTheReference) {
+  const YAML::Node c = LoadReferenceCase(GetParam());
+  ASSERT_TRUE(c.IsDefined());
+  const std::vector<Rigid3d> a = ReadPoses(c["A"]);
+  const std::vector<Rigid3d> b = ReadPoses(c["B"]);
+  ASSERT_EQ(a.size(), b.size());
+  for (const ReferenceMethod& m : ReferenceMethods()) {
+    SCOPED_TRACE(m.key);
+    Rigid3d x, y;
+    ClosedFormSummary summary;
+    ASSERT_TRUE(SolveAxyb(a, b, m.options, &x, &y, &summary))
+        << summary.message;
+    EXPECT_EQ(summary.status, ClosedFormStatus::kOk) << summary.message;
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(summary.singular_values[k],
+                  c["sv_Cr"][k].as<double>(),
+                  1e-9 * a.size());
+    }
+    ExpectMatchesReference(x, c["expected"][m.key]["X"], 1e-9);
+    ExpectMatchesReference(y, c["expected"][m.key]["Y"], 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ClosedForm,
+                         ReferenceVectors,
+                         ::testing::Values("noise_free_n5", "noisy_n12"));
+
+TEST(ClosedForm, ReferenceParallelAxesCaseIsRefused) {
+  const YAML::Node c = LoadReferenceCase("parallel_axes_n6");
+  ASSERT_TRUE(c.IsDefined());
+  const std::vector<Rigid3d> a = ReadPoses(c["A"]);
+  const std::vector<Rigid3d> b = ReadPoses(c["B"]);
+  for (const ReferenceMethod& m : ReferenceMethods()) {
+    SCOPED_TRACE(m.key);
+    Rigid3d x, y;
+    ClosedFormSummary summary;
+    EXPECT_FALSE(SolveAxyb(a, b, m.options, &x, &y, &summary));
+    EXPECT_EQ(summary.status, ClosedFormStatus::kDegenerate);
+    EXPECT_THAT(summary.message,
+                HasSubstr("add rotations about an axis perpendicular to it"));
+    EXPECT_NEAR(summary.undetermined_axis.norm(), 1.0, 1e-12);
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(summary.singular_values[k],
+                  c["sv_Cr"][k].as<double>(),
+                  1e-9 * a.size());
+    }
+  }
+}
+
+// Solved anyway (internal API): the one-step methods still determine the
+// rotation of parallel-axes data (closed_form.md §6.1), and Li's minimum-norm
+// least squares picks the reference's member of the translation family.
+TEST(ClosedForm, ReferenceParallelAxesOneStepRotationsSolvedAnyway) {
+  const YAML::Node c = LoadReferenceCase("parallel_axes_n6");
+  ASSERT_TRUE(c.IsDefined());
+  internal::AxybInput input;
+  ASSERT_TRUE(internal::PrepareAxybInput(
+      ReadPoses(c["A"]), ReadPoses(c["B"]), &input, nullptr));
+  internal::AlignSigns(input.dq_b, &input.dq_a);
+  for (const char* key : {"DQ-st", "Li-Kron"}) {
+    SCOPED_TRACE(key);
+    Rigid3d x, y;
+    if (std::string(key) == "Li-Kron") {
+      internal::SolveLi(input, &x, &y);
+      ExpectMatchesReference(x, c["expected"][key]["X"], 1e-9);
+      ExpectMatchesReference(y, c["expected"][key]["Y"], 1e-9);
+    } else {
+      internal::SolveDqOneStep(input, &x, &y);
+    }
+    for (const char* unknown : {"X", "Y"}) {
+      const Eigen::Matrix3d expected =
+          ReadMatrix4(c["expected"][key][unknown]).topLeftCorner<3, 3>();
+      const Rigid3d& actual = std::string(unknown) == "X" ? x : y;
+      EXPECT_LT((actual.RotationMatrix() - expected).cwiseAbs().maxCoeff(),
+                1e-9);
+    }
+  }
+}
+
+// --- Invariances -----------------------------------------------------------
+
+// Solves with the internal pipeline: prepare, align, solve.
+void SolveInternal(internal::AxybInput input,
+                   const ClosedFormOptions& options,
+                   Rigid3d* x,
+                   Rigid3d* y,
+                   Eigen::Vector4d* singular_values) {
+  internal::AlignSigns(input.dq_b, &input.dq_a);
+  ClosedFormSummary summary;
+  internal::ComputeClosedFormDiagnostics(
+      internal::RealSum(input), input.NumPoses(), &summary);
+  *singular_values = summary.singular_values;
+  internal::SolveUnchecked(input, options, x, y);
+}
+
+TEST(SignAlignment, SolutionIsInvariantToQuaternionSignScrambles) {
+  for (const double spread : {40.0 * kDeg, 0.0}) {
+    Problem p = MakeProblem(15, spread);
+    AddNoise(0.1 * kDeg, 0.0005, &p);
+    internal::AxybInput input;
+    std::string error;
+    ASSERT_TRUE(internal::PrepareAxybInput(p.a, p.b, &input, &error)) << error;
+    for (const ClosedFormOptions& options : AllOptions()) {
+      SCOPED_TRACE(Describe(options));
+      Rigid3d x0, y0;
+      Eigen::Vector4d sv0;
+      SolveInternal(input, options, &x0, &y0, &sv0);
+      EXPECT_THAT(x0, Rigid3Near(p.x, 0.01, 0.01));
+      for (int trial = 0; trial < 5; ++trial) {
+        internal::AxybInput scrambled = input;
+        for (int i = 0; i < scrambled.NumPoses(); ++i) {
+          if (Uniform(0, 1) < 0.5) scrambled.dq_a[i] = -scrambled.dq_a[i];
+          if (Uniform(0, 1) < 0.5) scrambled.dq_b[i] = -scrambled.dq_b[i];
+        }
+        Rigid3d x1, y1;
+        Eigen::Vector4d sv1;
+        SolveInternal(scrambled, options, &x1, &y1, &sv1);
+        EXPECT_LT((sv1 - sv0).norm(), 1e-12);
+        EXPECT_THAT(x1, Rigid3Near(x0, 1e-12, 1e-12));
+        EXPECT_THAT(y1, Rigid3Near(y0, 1e-12, 1e-12));
+      }
+    }
+  }
+}
+
+TEST(SignAlignment, AlignedPosesAgreeWithOneQuaternionPair) {
+  // Noise-free: after alignment q_Ai q_X = q_Y q_Bi with one sign for all i.
+  const Problem p = MakeProblem(20, 0.0);
+  internal::AxybInput input;
+  ASSERT_TRUE(internal::PrepareAxybInput(p.a, p.b, &input, nullptr));
+  for (int i = 0; i < input.NumPoses(); ++i) {
+    if (Uniform(0, 1) < 0.5) input.dq_a[i] = -input.dq_a[i];
+  }
+  const std::vector<int> signs = internal::AlignSigns(input.dq_b, &input.dq_a);
+  ASSERT_EQ(signs.size(), 20u);
+  const Eigen::Vector4d qx = QuaternionToWxyz(p.x.rotation);
+  const Eigen::Vector4d qy = QuaternionToWxyz(p.y.rotation);
+  const Eigen::Vector4d first =
+      internal::PoseRealMatrix(input.dq_a[0], input.dq_b[0]) * qx;
+  const double sign = first.dot(qy) > 0 ? 1.0 : -1.0;
+  for (int i = 0; i < input.NumPoses(); ++i) {
+    const Eigen::Vector4d mq =
+        internal::PoseRealMatrix(input.dq_a[i], input.dq_b[i]) * qx;
+    EXPECT_LT((mq - sign * qy).norm(), 1e-12) << "pose " << i;
+  }
+  Eigen::Vector4d sv =
+      Eigen::JacobiSVD<Eigen::Matrix4d>(internal::RealSum(input))
+          .singularValues();
+  EXPECT_NEAR(sv[0], 20.0, 1e-12);
+}
+
+TEST(ClosedForm, SolutionIsInvariantToPoseOrder) {
+  Problem p = MakeProblem(12, 40.0 * kDeg);
+  AddNoise(0.1 * kDeg, 0.0005, &p);
+  std::vector<int> order(p.a.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), Rng());
+  std::reverse(order.begin(), order.begin() + 4);
+  std::vector<Rigid3d> a, b;
+  for (const int i : order) {
+    a.push_back(p.a[i]);
+    b.push_back(p.b[i]);
+  }
+  for (const ClosedFormOptions& options : AllOptions()) {
+    SCOPED_TRACE(Describe(options));
+    Rigid3d x0, y0, x1, y1;
+    ClosedFormSummary s0, s1;
+    ASSERT_TRUE(SolveAxyb(p.a, p.b, options, &x0, &y0, &s0));
+    ASSERT_TRUE(SolveAxyb(a, b, options, &x1, &y1, &s1));
+    EXPECT_THAT(x1, Rigid3Near(x0, 1e-11, 1e-11));
+    EXPECT_THAT(y1, Rigid3Near(y0, 1e-11, 1e-11));
+    EXPECT_LT((s1.singular_values - s0.singular_values).norm(), 1e-11);
+    EXPECT_NEAR(
+        s1.mean_translation_residual, s0.mean_translation_residual, 1e-12);
+  }
+}
+
+TEST(ClosedForm, TwoStepMethodsAreInvariantToTheLengthUnit) {
+  Problem p = MakeProblem(15, 40.0 * kDeg);
+  AddNoise(0.1 * kDeg, 0.0005, &p);
+  std::vector<Rigid3d> a_mm, b_mm;
+  for (size_t i = 0; i < p.a.size(); ++i) {
+    a_mm.push_back(Scaled(p.a[i], 1000.0));
+    b_mm.push_back(Scaled(p.b[i], 1000.0));
+  }
+  for (const ClosedFormOptions& options :
+       {Options(ClosedFormMethod::kDqTwoStep),
+        Options(ClosedFormMethod::kDqTwoStep,
+                ClosedFormOptions::DualShift::kNSquared),
+        Options(ClosedFormMethod::kQuatTwoStep),
+        Options(ClosedFormMethod::kShah)}) {
+    SCOPED_TRACE(Describe(options));
+    Rigid3d x_m, y_m, x_mm, y_mm;
+    ClosedFormSummary s_m, s_mm;
+    ASSERT_TRUE(SolveAxyb(p.a, p.b, options, &x_m, &y_m, &s_m));
+    ASSERT_TRUE(SolveAxyb(a_mm, b_mm, options, &x_mm, &y_mm, &s_mm));
+    EXPECT_LT(RotationDistance(x_m.RotationMatrix(), x_mm.RotationMatrix()),
+              1e-12);
+    EXPECT_LT(RotationDistance(y_m.RotationMatrix(), y_mm.RotationMatrix()),
+              1e-12);
+    EXPECT_LT((x_mm.translation / 1000.0 - x_m.translation).norm() /
+                  x_m.translation.norm(),
+              1e-9);
+    EXPECT_LT((y_mm.translation / 1000.0 - y_m.translation).norm() /
+                  y_m.translation.norm(),
+              1e-9);
+    EXPECT_NEAR(s_mm.mean_translation_residual / 1000.0,
+                s_m.mean_translation_residual,
+                1e-12);
+    EXPECT_EQ(s_m.status, s_mm.status);
+  }
+}
+
+// closed_form.md §7: with exact rotations the dual part of DQ two-step is the
+// Dornaika-Horaud translation least squares.
+TEST(ClosedForm, DqTwoStepEqualsQuatTwoStepWithTranslationNoiseOnly) {
+  for (const double spread : {40.0 * kDeg, 0.0}) {
+    for (const int n : {4, 12, 30}) {
+      Problem p = MakeProblem(n, spread);
+      AddNoise(0.0, 0.001, &p);
+      Rigid3d xq, yq;
+      ClosedFormSummary sq;
+      ASSERT_TRUE(SolveAxyb(
+          p.a, p.b, Options(ClosedFormMethod::kQuatTwoStep), &xq, &yq, &sq));
+      EXPECT_GT(sq.mean_translation_residual, 1e-4);
+      for (const auto shift : {ClosedFormOptions::DualShift::kSigma1Squared,
+                               ClosedFormOptions::DualShift::kNSquared}) {
+        Rigid3d xd, yd;
+        ClosedFormSummary sd;
+        ASSERT_TRUE(SolveAxyb(p.a,
+                              p.b,
+                              Options(ClosedFormMethod::kDqTwoStep, shift),
+                              &xd,
+                              &yd,
+                              &sd));
+        EXPECT_LT(RotationDistance(xd.RotationMatrix(), xq.RotationMatrix()),
+                  1e-12);
+        EXPECT_LT(RelativeError(xd.translation, xq.translation), 1e-9);
+        EXPECT_LT(RelativeError(yd.translation, yq.translation), 1e-9);
+      }
+    }
+  }
+}
+
+TEST(ClosedForm, RotationOfDqTwoStepQuatTwoStepAndShahAgreeUnderNoise) {
+  Problem p = MakeProblem(20, 40.0 * kDeg);
+  AddNoise(0.1 * kDeg, 0.0005, &p);
+  Rigid3d x[3], y[3];
+  const ClosedFormMethod methods[] = {ClosedFormMethod::kDqTwoStep,
+                                      ClosedFormMethod::kQuatTwoStep,
+                                      ClosedFormMethod::kShah};
+  for (int k = 0; k < 3; ++k) {
+    ClosedFormSummary summary;
+    ASSERT_TRUE(
+        SolveAxyb(p.a, p.b, Options(methods[k]), &x[k], &y[k], &summary));
+    EXPECT_EQ(summary.status, ClosedFormStatus::kOk) << summary.message;
+    EXPECT_THAT(x[k], Rigid3Near(p.x, 0.5 * kDeg, 0.01));
+    EXPECT_THAT(y[k], Rigid3Near(p.y, 0.5 * kDeg, 0.01));
+    // phi_rms estimates the per-pose residual angle (0.1 deg per axis on A
+    // and B: about 0.24 deg rms).
+    EXPECT_GT(summary.rotation_noise_rms, 0.15 * kDeg);
+    EXPECT_LT(summary.rotation_noise_rms, 0.35 * kDeg);
+  }
+  EXPECT_LT(RotationDistance(x[0].RotationMatrix(), x[1].RotationMatrix()),
+            1e-12);
+  EXPECT_LT(RotationDistance(y[0].RotationMatrix(), y[1].RotationMatrix()),
+            1e-12);
+  // Shah ~ Qua to far below the noise (closed_form.md §4.5).
+  EXPECT_LT(RotationDistance(x[2].RotationMatrix(), x[1].RotationMatrix()),
+            1e-3 * kDeg);
+}
+
+// --- Refusals --------------------------------------------------------------
+
+// A_i rotations about one flange axis w = R_X v, so the common axis of the
+// relative B motions is v in the camera frame.
+Problem MakeParallelAxesProblem(int n, const Eigen::Vector3d& v) {
+  Problem p = MakeProblem(n, 40.0 * kDeg);
+  const Eigen::Matrix3d r0 = RandomRotation();
+  const Eigen::Vector3d w = p.x.RotationMatrix() * v;
+  for (int i = 0; i < n; ++i) {
+    // A_i = R0 Rot(w, theta_i): relative flange motions all about w.
+    p.a[i].rotation = Eigen::Quaterniond(
+        Eigen::Matrix3d(r0 * ExpSO3(w * Uniform(-1.5, 1.5))));
+    p.b[i] = p.y.Inverse() * p.a[i] * p.x;
+  }
+  return p;
+}
+
+TEST(ClosedFormRefusal, ParallelAxesAreDegenerateWithTheAxisNamed) {
+  const Eigen::Vector3d v(0.0, 0.0, 1.0);
+  for (const double noise : {0.0, 0.05 * kDeg}) {
+    Problem p = MakeParallelAxesProblem(8, v);
+    AddNoise(noise, noise > 0 ? 0.0005 : 0.0, &p);
+    for (const ClosedFormOptions& options : AllOptions()) {
+      SCOPED_TRACE(Describe(options) + ", noise " + std::to_string(noise));
+      Rigid3d x, y;
+      ClosedFormSummary summary;
+      EXPECT_FALSE(SolveAxyb(p.a, p.b, options, &x, &y, &summary));
+      EXPECT_EQ(summary.status, ClosedFormStatus::kDegenerate);
+      EXPECT_FALSE(summary.Usable());
+      EXPECT_THAT(summary.message,
+                  HasSubstr("rotation about and translation along axis "
+                            "[0.00, 0.00, 1.00] undetermined; add rotations "
+                            "about an axis perpendicular to it"));
+      EXPECT_LT((summary.undetermined_axis - v).norm(), 0.01);
+    }
+  }
+}
+
+TEST(ClosedFormRefusal, ParallelAxesNameAnObliqueAxis) {
+  const Eigen::Vector3d v = Eigen::Vector3d(1.0, -2.0, 2.0) / 3.0;
+  const Problem p = MakeParallelAxesProblem(6, v);
+  Rigid3d x, y;
+  ClosedFormSummary summary;
+  EXPECT_FALSE(SolveAxyb(p.a, p.b, ClosedFormOptions(), &x, &y, &summary));
+  EXPECT_EQ(summary.status, ClosedFormStatus::kDegenerate);
+  // Sign normalised: the largest component (here the first of two equal
+  // magnitudes, or the third) is positive; either way +-v.
+  EXPECT_LT(std::min((summary.undetermined_axis - v).norm(),
+                     (summary.undetermined_axis + v).norm()),
+            1e-9);
+  EXPECT_THAT(summary.message, HasSubstr("0.33"));
+  EXPECT_THAT(summary.message, HasSubstr("0.67"));
+}
+
+TEST(ClosedFormRefusal, PureTranslationIsDegenerate) {
+  for (const double noise : {0.0, 0.05 * kDeg}) {
+    Problem p = MakeProblem(10, 40.0 * kDeg);
+    const Eigen::Quaterniond r0(RandomRotation());
+    for (size_t i = 0; i < p.a.size(); ++i) {
+      p.a[i].rotation = r0;
+      p.b[i] = p.y.Inverse() * p.a[i] * p.x;
+    }
+    AddNoise(noise, noise > 0 ? 0.0005 : 0.0, &p);
+    for (const ClosedFormOptions& options : AllOptions()) {
+      SCOPED_TRACE(Describe(options) + ", noise " + std::to_string(noise));
+      Rigid3d x, y;
+      ClosedFormSummary summary;
+      EXPECT_FALSE(SolveAxyb(p.a, p.b, options, &x, &y, &summary));
+      EXPECT_EQ(summary.status, ClosedFormStatus::kDegenerate);
+      EXPECT_THAT(summary.message,
+                  HasSubstr("the rotation is undetermined: all poses have the "
+                            "same orientation; add rotations about two "
+                            "different axes"));
+      EXPECT_EQ(summary.undetermined_axis, Eigen::Vector3d::Zero());
+    }
+  }
+}
+
+TEST(ClosedFormRefusal, FewerThanThreePoses) {
+  const Problem p = MakeProblem(2, 40.0 * kDeg);
+  for (const ClosedFormOptions& options : AllOptions()) {
+    SCOPED_TRACE(Describe(options));
+    Rigid3d x, y;
+    ClosedFormSummary summary;
+    EXPECT_FALSE(SolveAxyb(p.a, p.b, options, &x, &y, &summary));
+    EXPECT_EQ(summary.status, ClosedFormStatus::kDegenerate);
+    EXPECT_EQ(summary.num_poses, 2);
+    EXPECT_THAT(summary.message, HasSubstr("only 2 pose"));
+    EXPECT_THAT(summary.message,
+                HasSubstr("at least 3 poses with non-parallel rotation axes"));
+    EXPECT_FALSE(SolveAxyb({}, {}, options, &x, &y, &summary));
+    EXPECT_THAT(summary.message, HasSubstr("only 0 pose"));
+  }
+}
+
+TEST(ClosedFormRefusal, InvertedPosesAreInconsistent) {
+  for (const bool invert_b : {true, false}) {
+    for (const double spread : {40.0 * kDeg, 0.0}) {
+      Problem p = MakeProblem(12, spread);
+      AddNoise(0.05 * kDeg, 0.0002, &p);
+      for (size_t i = 0; i < p.a.size(); ++i) {
+        if (invert_b) {
+          p.b[i] = p.b[i].Inverse();
+        } else {
+          p.a[i] = p.a[i].Inverse();
+        }
+      }
+      for (const ClosedFormOptions& options : AllOptions()) {
+        SCOPED_TRACE(Describe(options) + (invert_b ? ", B" : ", A") +
+                     " inverted, spread " + std::to_string(spread));
+        Rigid3d x, y;
+        ClosedFormSummary summary;
+        EXPECT_FALSE(SolveAxyb(p.a, p.b, options, &x, &y, &summary));
+        EXPECT_EQ(summary.status, ClosedFormStatus::kInconsistent);
+        EXPECT_THAT(summary.message,
+                    StartsWith("inconsistent: is a pose inverted?"));
+        EXPECT_THAT(summary.message, HasSubstr("phi_rms = "));
+        EXPECT_THAT(summary.message, HasSubstr("order"));
+        EXPECT_THAT(summary.message, HasSubstr("outlier"));
+        EXPECT_GT(summary.rotation_noise_rms, 2.0 * kDeg);
+      }
+    }
+  }
+}
+
+TEST(ClosedFormRefusal, ExpectedNoiseRaisesTheConsistencyLimit) {
+  Problem p = MakeProblem(15, 40.0 * kDeg);
+  AddNoise(1.5 * kDeg, 0.0005, &p);  // phi_rms ~ 3.7 deg
+  Rigid3d x, y;
+  ClosedFormSummary summary;
+  ClosedFormOptions options;
+  EXPECT_FALSE(SolveAxyb(p.a, p.b, options, &x, &y, &summary));
+  EXPECT_EQ(summary.status, ClosedFormStatus::kInconsistent);
+  options.expected_rotation_noise = 2.0 * kDeg;
+  EXPECT_TRUE(SolveAxyb(p.a, p.b, options, &x, &y, &summary))
+      << summary.message;
+  EXPECT_TRUE(summary.Usable());
+}
+
+TEST(ClosedFormRefusal, NonFiniteInputIsRejected) {
+  Problem p = MakeProblem(5, 40.0 * kDeg);
+  p.b[3].translation.x() = std::nan("");
+  Rigid3d x, y;
+  ClosedFormSummary summary;
+  EXPECT_FALSE(SolveAxyb(p.a, p.b, ClosedFormOptions(), &x, &y, &summary));
+  EXPECT_FALSE(summary.Usable());
+  EXPECT_THAT(summary.message, HasSubstr("pose 3"));
+}
+
+TEST(ClosedForm, WeakExcitationSolvesWithAWarning) {
+  Problem p = MakeProblem(15, 3.0 * kDeg);
+  AddNoise(0.1 * kDeg, 0.0005, &p);
+  for (const ClosedFormOptions& options : AllOptions()) {
+    SCOPED_TRACE(Describe(options));
+    Rigid3d x, y;
+    ClosedFormSummary summary;
+    ASSERT_TRUE(SolveAxyb(p.a, p.b, options, &x, &y, &summary))
+        << summary.message;
+    EXPECT_EQ(summary.status, ClosedFormStatus::kWeak);
+    EXPECT_TRUE(summary.Usable());
+    EXPECT_THAT(summary.message, StartsWith("weak:"));
+    EXPECT_THAT(summary.message, HasSubstr("wider range of orientations"));
+    EXPECT_LT(summary.gap, 5e-3);
+    EXPECT_GT(summary.predicted_rotation_error, 0.3 * kDeg);
+  }
+}
+
+TEST(ClosedForm, WellExcitedNoisyDataAreOk) {
+  Problem p = MakeProblem(20, 40.0 * kDeg);
+  AddNoise(0.1 * kDeg, 0.0005, &p);
+  for (const ClosedFormOptions& options : AllOptions()) {
+    SCOPED_TRACE(Describe(options));
+    Rigid3d x, y;
+    ClosedFormSummary summary;
+    ASSERT_TRUE(SolveAxyb(p.a, p.b, options, &x, &y, &summary));
+    EXPECT_EQ(summary.status, ClosedFormStatus::kOk) << summary.message;
+    EXPECT_TRUE(summary.message.empty());
+    EXPECT_THAT(x, Rigid3Near(p.x, 1.0 * kDeg, 0.01));
+    EXPECT_THAT(y, Rigid3Near(p.y, 1.0 * kDeg, 0.02));
+    EXPECT_GT(summary.mean_rotation_residual, 0.05 * kDeg);
+    EXPECT_LT(summary.mean_rotation_residual, 0.5 * kDeg);
+    EXPECT_GT(summary.mean_translation_residual, 1e-4);
+    EXPECT_LT(summary.mean_translation_residual, 0.01);
+  }
+}
+
+}  // namespace
+}  // namespace handeye

@@ -1,0 +1,266 @@
+#include "refine/cost_functions.h"
+
+#include <memory>
+#include <vector>
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include "core/camera.h"
+#include "core/rotation.h"
+#include "tests/test_util.h"
+
+namespace handeye {
+namespace {
+
+using testing::Gaussian;
+using testing::RandomRigid;
+using testing::RandomRotationInBall;
+using testing::Uniform;
+
+constexpr int kJoints = 6;
+
+// A consistent scene for one corner: the camera looks at the target 0.5 m
+// ahead; the unknowns follow from the chain of the setup.
+struct OneCorner {
+  Setup setup = Setup::kEyeInHand;
+  double robot_side[7], world_side[7], base_from_flange[7];
+  double intrinsics[4] = {1400.0, 1390.0, 799.5, 599.5};
+  double distortion[8] = {-0.12, 0.05, 4e-4, -3e-4, 0.01, 0.0, 0.0, 0.0};
+  double dh[4 * kJoints];
+  double joint_correction[kJoints];
+  std::array<double, kJoints> joints;
+  Eigen::Vector3d corner_in_target;
+  Eigen::Vector2d uv;
+  std::shared_ptr<const RobotModel> robot =
+      std::make_shared<const RobotModel>(PaperRobot());
+};
+
+OneCorner MakeCorner(Setup setup) {
+  OneCorner s;
+  s.setup = setup;
+  for (int i = 0; i < kJoints; ++i) {
+    s.joints[i] = Uniform(-1.0, 1.0);
+    s.joint_correction[i] = Gaussian(1e-3);
+  }
+  for (double& d : s.dh) d = Gaussian(1e-3);
+  double q[kJoints];
+  for (int i = 0; i < kJoints; ++i) q[i] = s.joints[i] + s.joint_correction[i];
+  const Rigid3d bf = Rigid3d::FromMatrix(
+      ForwardKinematicsMatrix<double>(*s.robot, q, s.dh));
+  Rigid3ToParameters(bf, s.base_from_flange);
+  const Rigid3d robot = RandomRigid(0.1);
+  const Rigid3d camera_from_target(
+      Eigen::Quaterniond(RandomRotationInBall(0.5)),
+      Eigen::Vector3d(Uniform(-0.1, 0.1), Uniform(-0.1, 0.1), 0.5));
+  const Rigid3d world = setup == Setup::kEyeInHand
+                            ? bf * robot * camera_from_target
+                            : bf * robot * camera_from_target.Inverse();
+  Rigid3ToParameters(robot, s.robot_side);
+  Rigid3ToParameters(world, s.world_side);
+  s.corner_in_target = Eigen::Vector3d(Uniform(-0.1, 0.1),
+                                       Uniform(-0.1, 0.1), 0.0);
+  CameraModel camera;
+  camera.model = CameraModelType::kOpenCv;
+  camera.fx = s.intrinsics[0];
+  camera.fy = s.intrinsics[1];
+  camera.cx = s.intrinsics[2];
+  camera.cy = s.intrinsics[3];
+  camera.distortion.assign(s.distortion, s.distortion + 8);
+  EXPECT_TRUE(Project(camera, camera_from_target * s.corner_in_target, &s.uv));
+  return s;
+}
+
+// Probes `cost` at `parameters` through `manifolds` and checks the residual
+// at the truth is zero.
+void CheckCost(const ceres::CostFunction& cost,
+               const std::vector<double*>& parameters,
+               const std::vector<const ceres::Manifold*>& manifolds,
+               double zero_tolerance) {
+  std::vector<double> residuals(cost.num_residuals());
+  ASSERT_TRUE(cost.Evaluate(parameters.data(), residuals.data(), nullptr));
+  for (double r : residuals) EXPECT_NEAR(r, 0.0, zero_tolerance);
+  // Away from the truth too: perturb every block a little.
+  std::vector<std::vector<double>> moved(parameters.size());
+  std::vector<double*> moved_ptrs;
+  for (size_t b = 0; b < parameters.size(); ++b) {
+    const int size = cost.parameter_block_sizes()[b];
+    moved[b].assign(parameters[b], parameters[b] + size);
+    if (manifolds[b] != nullptr) {
+      std::vector<double> delta(manifolds[b]->TangentSize());
+      for (double& d : delta) d = Gaussian(1e-2);
+      manifolds[b]->Plus(parameters[b], delta.data(), moved[b].data());
+    } else {
+      for (double& v : moved[b]) v += Gaussian(1e-4) * (1.0 + std::abs(v));
+    }
+    moved_ptrs.push_back(moved[b].data());
+  }
+  // GradientChecker differentiates by Ridders' method; its default initial
+  // step (1e-2 of the value) is too coarse for a perspective projection and
+  // leaves errors of 1e-4, while 1e-3 gives ~1e-11. Its own verdict is
+  // purely relative, so entries that are zero up to round-off fail it;
+  // compare its tangent-space Jacobians against the block's scale instead.
+  ceres::NumericDiffOptions numeric;
+  numeric.ridders_relative_initial_step_size = 1e-3;
+  ceres::GradientChecker checker(&cost, &manifolds, numeric);
+  const std::vector<double*>* points[] = {&parameters, &moved_ptrs};
+  for (const std::vector<double*>* at : points) {
+    ceres::GradientChecker::ProbeResults results;
+    checker.Probe(at->data(), 1e-6, &results);
+    ASSERT_TRUE(results.return_value);
+    ASSERT_EQ(results.local_jacobians.size(), parameters.size());
+    for (size_t b = 0; b < parameters.size(); ++b) {
+      const ceres::Matrix& analytic = results.local_jacobians[b];
+      const ceres::Matrix& numeric_j = results.local_numeric_jacobians[b];
+      const double scale = 1.0 + analytic.cwiseAbs().maxCoeff();
+      EXPECT_LT((analytic - numeric_j).cwiseAbs().maxCoeff(), 1e-7 * scale)
+          << "block " << b << "\n" << results.error_log;
+    }
+  }
+}
+
+class CornerCostTest : public ::testing::TestWithParam<Setup> {};
+
+TEST_P(CornerCostTest, PoseCornerCostZeroAtTruthAndGradientsMatch) {
+  OneCorner s = MakeCorner(GetParam());
+  std::unique_ptr<ceres::CostFunction> cost(PoseCornerCost::Create(
+      s.setup, s.corner_in_target, s.uv, 0.5));
+  const RigidRightManifold pose;
+  CheckCost(*cost,
+            {s.robot_side, s.world_side, s.base_from_flange, s.intrinsics,
+             s.distortion},
+            {&pose, &pose, &pose, nullptr, nullptr}, 1e-9);
+}
+
+TEST_P(CornerCostTest, FixedCameraCornerCostAgreesWithPoseCornerCost) {
+  OneCorner s = MakeCorner(GetParam());
+  std::unique_ptr<ceres::CostFunction> cost(FixedCameraCornerCost::Create(
+      s.setup, ParametersToRigid3(s.base_from_flange), s.intrinsics,
+      s.distortion, s.corner_in_target, s.uv, 0.5));
+  const RigidRightManifold pose;
+  CheckCost(*cost, {s.robot_side, s.world_side}, {&pose, &pose}, 1e-9);
+  // Same residual and Jacobians as variant (a) away from the truth.
+  std::unique_ptr<ceres::CostFunction> full(PoseCornerCost::Create(
+      s.setup, s.corner_in_target, s.uv + Eigen::Vector2d(3.0, -2.0), 0.5));
+  std::unique_ptr<ceres::CostFunction> fixed(FixedCameraCornerCost::Create(
+      s.setup, ParametersToRigid3(s.base_from_flange), s.intrinsics,
+      s.distortion, s.corner_in_target, s.uv + Eigen::Vector2d(3.0, -2.0),
+      0.5));
+  const double* p_full[] = {s.robot_side, s.world_side, s.base_from_flange,
+                            s.intrinsics, s.distortion};
+  double r_full[2], r_fixed[2], j_full[2][14], j_fixed[2][14];
+  double j_unused[3][2 * 8];
+  double* jac_full[] = {j_full[0], j_full[1], j_unused[0], j_unused[1],
+                        j_unused[2]};
+  double* jac_fixed[] = {j_fixed[0], j_fixed[1]};
+  ASSERT_TRUE(full->Evaluate(p_full, r_full, jac_full));
+  ASSERT_TRUE(fixed->Evaluate(p_full, r_fixed, jac_fixed));
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(r_full[i], r_fixed[i], 1e-9);
+  for (int b = 0; b < 2; ++b) {
+    for (int k = 0; k < 14; ++k) EXPECT_NEAR(j_full[b][k], j_fixed[b][k], 1e-6);
+  }
+}
+
+TEST_P(CornerCostTest, JointsCornerCostZeroAtTruthAndGradientsMatch) {
+  OneCorner s = MakeCorner(GetParam());
+  // Fold the joint correction into the readings for variant (b).
+  std::array<double, kJoints> q = s.joints;
+  for (int i = 0; i < kJoints; ++i) q[i] += s.joint_correction[i];
+  std::unique_ptr<ceres::CostFunction> cost(
+      JointsCornerCost<kJoints>::Create(s.setup, s.robot, q,
+                                        s.corner_in_target, s.uv, 0.5));
+  const RigidRightManifold pose;
+  CheckCost(*cost,
+            {s.robot_side, s.world_side, s.intrinsics, s.distortion, s.dh},
+            {&pose, &pose, nullptr, nullptr, nullptr}, 1e-8);
+}
+
+TEST_P(CornerCostTest, CorrectedJointsCornerCostZeroAtTruthAndGradientsMatch) {
+  OneCorner s = MakeCorner(GetParam());
+  std::unique_ptr<ceres::CostFunction> cost(
+      CorrectedJointsCornerCost<kJoints>::Create(
+          s.setup, s.robot, s.joints, s.corner_in_target, s.uv, 0.5));
+  const RigidRightManifold pose;
+  CheckCost(*cost,
+            {s.robot_side, s.world_side, s.intrinsics, s.distortion, s.dh,
+             s.joint_correction},
+            {&pose, &pose, nullptr, nullptr, nullptr, nullptr}, 1e-8);
+}
+
+TEST_P(CornerCostTest, PoseObservationCostZeroAtTruthAndGradientsMatch) {
+  OneCorner s = MakeCorner(GetParam());
+  const Rigid3d robot = ParametersToRigid3(s.robot_side);
+  const Rigid3d world = ParametersToRigid3(s.world_side);
+  const Rigid3d bf = ParametersToRigid3(s.base_from_flange);
+  const Rigid3d camera_from_target =
+      s.setup == Setup::kEyeInHand ? robot.Inverse() * bf.Inverse() * world
+                                   : world.Inverse() * bf * robot;
+  std::unique_ptr<ceres::CostFunction> cost(PoseObservationCost::Create(
+      s.setup, camera_from_target, 1e-3, 1e-3));
+  const RigidRightManifold pose;
+  CheckCost(*cost, {s.robot_side, s.world_side, s.base_from_flange},
+            {&pose, &pose, &pose}, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Setups, CornerCostTest,
+                         ::testing::Values(Setup::kEyeInHand,
+                                           Setup::kEyeToHand));
+
+TEST(CornerCostTest, BehindTheCameraReturnsFalse) {
+  OneCorner s = MakeCorner(Setup::kEyeInHand);
+  // Turn the camera around: rotate flange_from_camera by pi about x.
+  Rigid3d robot = ParametersToRigid3(s.robot_side);
+  robot.rotation = robot.rotation *
+                   Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  Rigid3ToParameters(robot, s.robot_side);
+  std::unique_ptr<ceres::CostFunction> cost(PoseCornerCost::Create(
+      s.setup, s.corner_in_target, s.uv, 1.0));
+  const double* parameters[] = {s.robot_side, s.world_side,
+                                s.base_from_flange, s.intrinsics,
+                                s.distortion};
+  double residuals[2];
+  EXPECT_FALSE(cost->Evaluate(parameters, residuals, nullptr));
+}
+
+TEST(PriorTest, JointCorrectionPriorWhitensAndGradientsMatch) {
+  double dq[kJoints] = {1e-3, -2e-3, 0.0, 5e-4, 1e-4, -1e-4};
+  std::unique_ptr<ceres::CostFunction> cost(
+      JointCorrectionPrior<kJoints>::Create(1e-3));
+  const double* parameters[] = {dq};
+  double residuals[kJoints];
+  ASSERT_TRUE(cost->Evaluate(parameters, residuals, nullptr));
+  for (int i = 0; i < kJoints; ++i) EXPECT_NEAR(residuals[i], dq[i] / 1e-3, 1e-12);
+  std::vector<const ceres::Manifold*> manifolds = {nullptr};
+  ceres::GradientChecker checker(cost.get(), &manifolds,
+                                 ceres::NumericDiffOptions());
+  ceres::GradientChecker::ProbeResults results;
+  checker.Probe(parameters, 1e-8, &results);
+  EXPECT_LT((results.local_jacobians[0] - results.local_numeric_jacobians[0])
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-6 * 1e3);
+}
+
+TEST(PriorTest, PoseCorrectionPriorZeroAtMeasuredAndGradientsMatch) {
+  const Rigid3d measured = RandomRigid(1.0);
+  std::unique_ptr<ceres::CostFunction> cost(PoseCorrectionPrior::Create(
+      measured, 1e-3, 2e-3));
+  double at[7];
+  Rigid3ToParameters(measured, at);
+  const RigidRightManifold pose;
+  CheckCost(*cost, {at}, {&pose}, 1e-9);
+  // A right perturbation d gives residual [w / sigma_r, dt / sigma_t].
+  const double delta[6] = {1e-3, -2e-3, 3e-3, 1e-3, 2e-3, -4e-3};
+  double moved[7];
+  pose.Plus(at, delta, moved);
+  const double* parameters[] = {moved};
+  double residuals[6];
+  ASSERT_TRUE(cost->Evaluate(parameters, residuals, nullptr));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(residuals[i], delta[i] / 1e-3, 1e-9);
+    EXPECT_NEAR(residuals[3 + i], delta[3 + i] / 2e-3, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace handeye
