@@ -1,5 +1,5 @@
 // Times every closed form and OpenCV's solvers on the same A_i X = Y B_i
-// data (closed_form.md §7 problems: 40° rotation ball, 0.1° / 0.5 mm noise
+// data (core/CLOSED_FORM.md §7 problems: 40° rotation ball, 0.1° / 0.5 mm noise
 // on every pose), n = 10, 20, 100, 1000.
 //
 //   build/bin/closed_form_benchmark --benchmark_min_time=0.2

@@ -8,6 +8,7 @@ add_library(handeye_core
   target.h target.cc
   dataset.h dataset.cc
   synthetic_axyb.h synthetic_axyb.cc
+  target_symmetry.h target_symmetry.cc
 )
 # [closed-form sources]
 target_sources(handeye_core PRIVATE

@@ -34,7 +34,7 @@ std::string FormatAxis(const Eigen::Vector3d& axis) {
 }
 
 // The axis v with R_Bi v = u for every i: the top right singular vector of
-// sum R_Bi (closed_form.md §6.1), in B's source frame. Sign fixed so that the
+// sum R_Bi (core/CLOSED_FORM.md §6.1), in B's source frame. Sign fixed so that the
 // largest component is positive.
 Eigen::Vector3d CommonAxis(const internal::AxybInput& problem) {
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
@@ -47,7 +47,7 @@ Eigen::Vector3d CommonAxis(const internal::AxybInput& problem) {
   return axis;
 }
 
-// A gap (s1 - s_k) judged like the degeneracy test of closed_form.md §6.4 items
+// A gap (s1 - s_k) judged like the degeneracy test of core/CLOSED_FORM.md §6.4 items
 // 2-3.
 bool GapIsDegenerate(double gap,
                      double noise,
@@ -181,7 +181,7 @@ bool SolveAxyb(const std::vector<Rigid3d>& a,
     return false;
   }
   internal::AlignSigns(problem.dq_b, &problem.dq_a);
-  // Diagnostics of closed_form.md §6.2 for every method, so the Kronecker
+  // Diagnostics of core/CLOSED_FORM.md §6.2 for every method, so the Kronecker
   // methods refuse degenerate motion as well.
   internal::ComputeClosedFormDiagnostics(
       internal::RealSum(problem), n, summary);

@@ -60,7 +60,7 @@ bool PrepareAxybInput(const std::vector<Rigid3d>& a,
         return false;
       }
       // Robot controllers print rotations to a few decimals: take the
-      // nearest exact rotation before converting (closed_form.md §10).
+      // nearest exact rotation before converting (core/CLOSED_FORM.md §10).
       const Eigen::Matrix3d rotation =
           Orthonormalize(pose.rotation.normalized().toRotationMatrix());
       const Eigen::Vector4d q =
@@ -165,7 +165,7 @@ void SolveDqTwoStep(const AxybInput& problem,
   const Eigen::Vector4d qy = svd.matrixU().col(0);
   const double s1 = svd.singularValues()[0];
   // mu = sigma_1^2 makes C_r C_r^T - mu I exactly rank 3 with null vector
-  // q_Y (the first-order dual SVD); the paper writes n^2 (closed_form.md §4.1,
+  // q_Y (the first-order dual SVD); the paper writes n^2 (core/CLOSED_FORM.md §4.1,
   // §9.2).
   const double mu = dual_shift == ClosedFormOptions::DualShift::kSigma1Squared
                         ? s1 * s1
@@ -180,7 +180,7 @@ void SolveDqTwoStep(const AxybInput& problem,
   rhs.head<4>() = -(cd * cr.transpose() + cr * cd.transpose()) * qy;
   rhs(4) = 0.0;
   Eigen::Vector4d dy = lhs.colPivHouseholderQr().solve(rhs);
-  // Reading (a) of closed_form.md §4.1 step 5: the same system with the roles
+  // Reading (a) of core/CLOSED_FORM.md §4.1 step 5: the same system with the roles
   // of X and Y transposed.
   lhs.topRows<4>() = cr.transpose() * cr - mu * identity;
   lhs.row(4) = qx.transpose();

@@ -33,7 +33,7 @@ struct AxybInput {
 
 // Re-orthonormalises every input rotation (nearest rotation by SVD), then
 // converts each pose to a dual quaternion with the branch-safe conversion
-// (closed_form.md §2). Does not align signs. Returns false, with `error` naming
+// (core/CLOSED_FORM.md §2). Does not align signs. Returns false, with `error` naming
 // the pose, when a pose has a non-finite entry or a zero quaternion. Units of
 // the translations are kept as given.
 bool PrepareAxybInput(const std::vector<Rigid3d>& a,
@@ -46,7 +46,7 @@ bool PrepareAxybInput(const std::vector<Rigid3d>& a,
 Eigen::Matrix4d PoseRealMatrix(const DualQuaternion& a,
                                const DualQuaternion& b);
 
-// closed_form.md §3: chooses s_i in {+1, -1} so that the sum of s_i M_i has the
+// core/CLOSED_FORM.md §3: chooses s_i in {+1, -1} so that the sum of s_i M_i has the
 // largest top singular value (greedy pass on tr(S^T M_i), then refinement on
 // sign(u1^T M_i v1) until nothing changes) and multiplies the whole dual
 // quaternion of A_i by s_i. Returns the signs applied (s_i, one per pose).
@@ -55,13 +55,13 @@ Eigen::Matrix4d PoseRealMatrix(const DualQuaternion& a,
 std::vector<int> AlignSigns(const std::vector<DualQuaternion>& dq_b,
                             std::vector<DualQuaternion>* dq_a);
 
-// C_r = sum_i Q_R(q_Bi)^T Q_L(q_Ai) (closed_form.md §4.1 step 2) and
+// C_r = sum_i Q_R(q_Bi)^T Q_L(q_Ai) (core/CLOSED_FORM.md §4.1 step 2) and
 // C_d = sum_i Q_R(q'_Bi)^T Q_L(q_Ai) + Q_R(q_Bi)^T Q_L(q'_Ai) (step 3).
 // Both assume aligned signs.
 Eigen::Matrix4d RealSum(const AxybInput& problem);
 Eigen::Matrix4d DualSum(const AxybInput& problem);
 
-// The solvers of closed_form.md §4.1-4.5 on a prepared problem whose signs are
+// The solvers of core/CLOSED_FORM.md §4.1-4.5 on a prepared problem whose signs are
 // aligned. No checks: on degenerate data they return some member of the
 // solution family (or non-finite values). `problem` needs n >= 1.
 void SolveDqTwoStep(const AxybInput& problem,
@@ -78,7 +78,7 @@ void SolveUnchecked(const AxybInput& problem,
                     Rigid3d* x,
                     Rigid3d* y);
 
-// The Dornaika-Horaud translation (closed_form.md §4.2): least squares of
+// The Dornaika-Horaud translation (core/CLOSED_FORM.md §4.2): least squares of
 // [R_Ai, -I] [t_X; t_Y] = R_Y t_Bi - t_Ai (3n x 6) for the given R_Y.
 void SolveTranslationsLeastSquares(const AxybInput& problem,
                                    const Eigen::Matrix3d& rotation_y,
@@ -86,10 +86,10 @@ void SolveTranslationsLeastSquares(const AxybInput& problem,
                                    Eigen::Vector3d* translation_y);
 
 // The nearest rotation to `m` after scaling by sign(det)/|det|^(1/3)
-// (closed_form.md §4.4): used for the Kronecker methods' 3x3 blocks.
+// (core/CLOSED_FORM.md §4.4): used for the Kronecker methods' 3x3 blocks.
 Eigen::Matrix3d ProjectToRotation(const Eigen::Matrix3d& m);
 
-// Means over poses of the per-pose residuals of closed_form.md §5:
+// Means over poses of the per-pose residuals of core/CLOSED_FORM.md §5:
 // angle((R_Y R_Bi)^T R_Ai R_X) [rad] and |R_Ai t_X + t_Ai - R_Y t_Bi - t_Y|.
 void PoseResiduals(const AxybInput& problem,
                    const Rigid3d& x,
@@ -99,7 +99,7 @@ void PoseResiduals(const AxybInput& problem,
 
 // Fills num_poses, singular_values, gap, rho, rotation_noise_rms and
 // predicted_rotation_error of `summary` from C_r of n aligned poses
-// (closed_form.md §6.2): g = (s1 - s2) / n, rho = (s1 - s2) / (n - s1),
+// (core/CLOSED_FORM.md §6.2): g = (s1 - s2) / n, rho = (s1 - s2) / (n - s1),
 // phi_rms = sqrt(8 (n - s1) / n), predicted error 0.6 phi_rms / sqrt(s1 - s2).
 void ComputeClosedFormDiagnostics(const Eigen::Matrix4d& real_sum,
                                   int n,

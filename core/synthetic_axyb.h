@@ -1,4 +1,4 @@
-// Synthetic A_i X = Y B_i problems at the pose level (closed_form.md §7):
+// Synthetic A_i X = Y B_i problems at the pose level (core/CLOSED_FORM.md §7):
 // X a random rotation with t ~ N(0, 80 mm); Y a random rotation with
 // t = (700, 0, 0) mm + N(0, 150 mm); A_i = R0 Exp(w), w uniform in a ball,
 // t = (500, 0, 400) mm + U(+-200 mm); B_i = Y^-1 A_i X; then independent

@@ -558,7 +558,7 @@ bool SynthesizeScene(const SceneOptions& options,
     if (options.use_joints) {
       sample.joints = view.reported_joints;
     } else {
-      // R <- R Exp(w), t <- t + dt: the tangent of formats.md.
+      // R <- R Exp(w), t <- t + dt: the tangent of io/FORMATS.md.
       Rigid3d pose = ForwardKinematics(options.robot, view.reported_joints);
       pose = Rigid3d::FromRotationTranslation(
           pose.RotationMatrix() * ExpSO3(rotation_noise),

@@ -1,4 +1,4 @@
-// Calibration targets and their corner ids (formats.md):
+// Calibration targets and their corner ids (io/FORMATS.md):
 //
 // | type               | id of corner (r, c) | point in the target frame  |
 // | chessboard         | r*cols + c          | (c*s, r*s, 0)              |
@@ -45,7 +45,7 @@ bool ParseTargetType(const std::string& name, TargetType* type);
 // Number of corner ids of the target (ids run from 0 to NumCorners - 1).
 int NumCorners(const TargetSpec& target);
 
-// corner_in_target for every id, indexed by id (formats.md's table).
+// corner_in_target for every id, indexed by id (io/FORMATS.md's table).
 std::vector<Eigen::Vector3d> CornersInTarget(const TargetSpec& target);
 
 }  // namespace handeye

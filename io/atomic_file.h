@@ -1,5 +1,5 @@
 // Atomic file replacement: a reader (or a crash) sees either the old file or
-// the complete new one, never a partial file (formats.md: "A failed run never
+// the complete new one, never a partial file (io/FORMATS.md: "A failed run never
 // leaves a partial result.yaml"). Every writer of io/ goes through here.
 #ifndef HANDEYE_IO_ATOMIC_FILE_H_
 #define HANDEYE_IO_ATOMIC_FILE_H_

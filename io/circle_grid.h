@@ -49,7 +49,7 @@ struct CircleGridOptions {
 // Finds the circles or asymmetric_circles grid of `target` in an 8-bit
 // grey image. On success *centres_by_index holds cols * rows pixel
 // positions (OpenCV convention) in findCirclesGrid's order, which follows
-// formats.md's layout up to the grid's symmetries (DetectTarget picks the
+// io/FORMATS.md's layout up to the grid's symmetries (DetectTarget picks the
 // orientation). Fails with a message when the grid is not found.
 bool FindCircleGrid(const cv::Mat& gray,
                     const TargetSpec& target,

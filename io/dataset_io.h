@@ -1,4 +1,4 @@
-// dataset.yaml in and out (formats.md, `handeye-dataset/1`).
+// dataset.yaml in and out (io/FORMATS.md, `handeye-dataset/1`).
 //
 // Reading accepts YAML and JSON, every pose encoding (matrix, t + q_wxyz,
 // t + q_xyzw, t + rotvec) and the file's `units` (m | mm, rad | deg; applied
@@ -10,7 +10,7 @@
 // Input errors are one line a user can act on:
 //   <file>:<line>: sample "003": key 'joints': expected 6 values (robot has
 //   6 joints), got 5
-// The table of every refusal is io/VALIDATION.md.
+// The table of every refusal is in README.md ("Bad input").
 #ifndef HANDEYE_IO_DATASET_IO_H_
 #define HANDEYE_IO_DATASET_IO_H_
 

@@ -1,5 +1,5 @@
 // Target detection in one grey image: chessboard corners and circle-grid
-// dot centres, returned as CornerObservations with formats.md's ids.
+// dot centres, returned as CornerObservations with io/FORMATS.md's ids.
 //
 // Corner ids and the 180-degree ambiguity. The detectors return the points
 // row by row, but a symmetric board looks the same after a half turn (and a

@@ -136,7 +136,7 @@ std::string FinderKind(std::string type) {
 }
 
 // Maps a target_finder block. `target` stays empty (with a note) for a
-// finder formats.md has no type for.
+// finder io/FORMATS.md has no type for.
 bool MapTargetFinder(const std::string& file,
                      const YAML::Node& finder,
                      std::optional<TargetSpec>* target,
@@ -182,7 +182,7 @@ bool MapTargetFinder(const std::string& file,
       << " m, marker " << t.marker << " m, dictionary " << dictionary << " = "
       << t.dictionary
       << "; RCT's own board frame (used by its guesses) may differ from "
-         "formats.md's charuco frame";
+         "io/FORMATS.md's charuco frame";
   } else if (kind == "ModifiedCircleGridTargetFinder") {
     if (!GetInt(file, finder, "rows", &t.rows, error) ||
         !GetInt(file, finder, "cols", &t.cols, error) ||
@@ -204,7 +204,7 @@ bool MapTargetFinder(const std::string& file,
   } else {
     notes->push_back("target: could not map target finder '" + type + "' of " +
                      file +
-                     " to a formats.md target type; set `target` by hand");
+                     " to a io/FORMATS.md target type; set `target` by hand");
     return true;
   }
   notes->push_back(s.str());

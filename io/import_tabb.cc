@@ -188,7 +188,7 @@ bool ReadCalibrationObject(const std::string& path,
   if (std::abs(height - width) > 1e-9 * std::max(height, width)) {
     *error = Where(path, lines[1]) +
              ": rectangular cells (chess_mm_height != chess_mm_width) have no "
-             "formats.md target type";
+             "io/FORMATS.md target type";
     return false;
   }
   for (int k : {2, 3}) {

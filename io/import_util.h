@@ -56,7 +56,7 @@ std::string Where(const std::string& file, int line);
 
 // ---- Rotations --------------------------------------------------------------
 
-// Checks and re-orthonormalises a rotation matrix with formats.md's
+// Checks and re-orthonormalises a rotation matrix with io/FORMATS.md's
 // tolerances: refused past 1e-3 (||R^T R - I||_max) or with det < 0, snapped
 // silently below 1e-9 and otherwise with `*deviation` > 1e-9 for the caller
 // to report. Returns false with `why` set when refused.

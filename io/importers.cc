@@ -94,7 +94,7 @@ bool ImportAndWrite(const std::string& kind,
   namespace fs = std::filesystem;
   const fs::path out = fs::path(internal::AbsolutePath(out_dir));
   const std::string out_file = (out / "dataset.yaml").string();
-  // Image paths relative to the output file, as formats.md wants them.
+  // Image paths relative to the output file, as io/FORMATS.md wants them.
   for (Sample& sample : dataset.samples) {
     if (sample.image.empty()) continue;
     const fs::path relative =

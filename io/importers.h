@@ -3,7 +3,7 @@
 //
 // Every importer converts its input to the project's conventions:
 // base_from_flange robot poses, camera_from_target measured target poses, SI
-// units (metres, radians), formats.md's target types. Image paths are stored
+// units (metres, radians), io/FORMATS.md's target types. Image paths are stored
 // as absolute paths (the writer makes them relative to the output
 // dataset.yaml) and every image named by the input must exist.
 //
@@ -71,7 +71,7 @@ std::vector<std::string> ImportKinds();
 // Imports `in_path` (a folder, or for industrial_calibration and csv also the
 // file itself) of the given kind. Returns false with `error` set for an
 // unknown kind, a missing or malformed file, a pose that is not a rotation
-// (see formats.md's tolerances), an image that does not exist, or input with
+// (see io/FORMATS.md's tolerances), an image that does not exist, or input with
 // no samples.
 bool ImportDataset(const std::string& kind,
                    const std::string& in_path,

@@ -19,7 +19,7 @@ using internal::YamlReader;
 using internal::YamlWriter;
 
 constexpr char kHeader[] =
-    "handeye-result/1: a hand-eye calibration result (formats.md).\n"
+    "handeye-result/1: a hand-eye calibration result (io/FORMATS.md).\n"
     "Frames: b_from_a maps a point in frame a into frame b, p_b = b_from_a * "
     "p_a.\n"
     "Units: SI (metres, radians) unless the key says otherwise: _px pixels, "

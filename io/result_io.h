@@ -1,4 +1,4 @@
-// result.yaml in and out (formats.md, `handeye-result/1`).
+// result.yaml in and out (io/FORMATS.md, `handeye-result/1`).
 //
 // The file states its conventions in its header comment:
 //  * frames: `b_from_a` maps points in a into b; units SI (metres, radians)

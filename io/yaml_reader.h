@@ -3,7 +3,7 @@
 //   <file>:<line>: [<context>]key '<path>': <what is wrong>
 // (lines 1-based), warns about unknown keys instead of ignoring them, applies
 // the file's `units`, and parses the shapes shared by both files (pose,
-// robot, camera, target; formats.md). Internal to io/ (not installed: it
+// robot, camera, target; io/FORMATS.md). Internal to io/ (not installed: it
 // exposes yaml-cpp, a private dependency).
 //
 // Failures are thrown as YamlInputError and caught at the io/ entry points
@@ -35,7 +35,7 @@ struct Units {
   double angle = 1.0;   // rad: 1, deg: pi / 180
 };
 
-// Rotation-matrix tolerances of formats.md: ||R^T R - I||_max above
+// Rotation-matrix tolerances of io/FORMATS.md: ||R^T R - I||_max above
 // kWarnDeviation is re-orthonormalised with a warning, above
 // kRefuseDeviation refused.
 inline constexpr double kRotationWarnDeviation = 1e-9;
@@ -105,7 +105,7 @@ class YamlReader {
 
   // `units: {length: m|mm, angle: rad|deg}`.
   Units ParseUnits(const YAML::Node& node, const std::string& key) const;
-  // A <pose> of formats.md. Dataset poses carry exactly one encoding; with
+  // A <pose> of io/FORMATS.md. Dataset poses carry exactly one encoding; with
   // `all_encodings` (result files) every encoding present is read and they
   // must agree.
   Rigid3d Pose(const YAML::Node& node,

@@ -60,7 +60,7 @@ std::string PoseFlow(const Rigid3d& pose);
 void WritePoseAllEncodings(const std::string& key,
                            const Rigid3d& pose,
                            YamlWriter* writer);
-// The dataset shapes of `robot`, `camera` and `target` (formats.md), SI.
+// The dataset shapes of `robot`, `camera` and `target` (io/FORMATS.md), SI.
 void WriteRobot(const std::string& key,
                 const RobotModel& robot,
                 YamlWriter* writer);

@@ -1,5 +1,5 @@
 // The mapping between a dataset's named frames and A_i X = Y B_i
-// (formats.md):
+// (io/FORMATS.md):
 //   eye_in_hand: A_i = base_from_flange_i, X = flange_from_camera,
 //                Y = base_from_target, B_i = target_from_camera_i.
 //   eye_to_hand: A_i = flange_from_base_i, X = base_from_camera,

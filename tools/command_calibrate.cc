@@ -40,6 +40,13 @@ DEFINE_double(joint_sigma_deg, 0.0,
               "> 0: estimate a per-view joint correction with this prior "
               "(robot measurement noise), degrees");
 
+DEFINE_double(pose_sigma_deg, 0.0,
+              "> 0 (with --pose_sigma_mm): estimate a per-view correction of "
+              "the measured base_from_flange with this rotation prior, "
+              "degrees (robot measurement noise)");
+DEFINE_double(pose_sigma_mm, 0.0,
+              "> 0: translation prior of the per-view pose correction, mm");
+
 namespace handeye {
 
 namespace {
@@ -106,6 +113,8 @@ bool RefineOptionsFromFlags(RefineOptions* options, std::string* error) {
   options->refine_robot = FLAGS_refine_robot;
   options->refine_intrinsics = FLAGS_refine_intrinsics;
   options->joint_correction_sigma_rad = FLAGS_joint_sigma_deg * M_PI / 180.0;
+  options->pose_correction_sigma_rad = FLAGS_pose_sigma_deg * M_PI / 180.0;
+  options->pose_correction_sigma_m = FLAGS_pose_sigma_mm * 1e-3;
   return options->IsValid(error);
 }
 
@@ -155,6 +164,7 @@ int RunCalibrate() {
     return kExitBadInput;
   }
   ComputeViewPoses(dataset, &records);
+  const int relabelled = UnifyTargetLabels(&dataset, &records);
   int used = 0;
   for (const ViewRecord& r : records) used += r.used ? 1 : 0;
   std::printf("handeye calibrate: %s\n  %s, %d of %zu views used\n",
@@ -162,6 +172,16 @@ int RunCalibrate() {
               dataset.samples.size());
   for (const ViewRecord& r : records) {
     if (!r.used) std::printf("  set aside \"%s\": %s\n", r.id.c_str(), r.reason.c_str());
+  }
+  if (relabelled > 0) {
+    std::printf("  %d views saw the symmetric board turned (relabelled to the "
+                "first view's corner order):", relabelled);
+    for (const ViewRecord& r : records) {
+      if (r.relabel_quarter_turns != 0) {
+        std::printf(" \"%s\" (%d deg)", r.id.c_str(), 90 * r.relabel_quarter_turns);
+      }
+    }
+    std::printf("\n");
   }
 
   const std::vector<ClosedFormRun> runs =
@@ -323,7 +343,7 @@ const Command& CalibrateCommand() {
       "flags)",
       {"dataset", "out", "method", "refine", "refine_robot",
        "refine_intrinsics", "loss", "loss_scale_px", "seed",
-       "joint_sigma_deg", "setup", "views", "pixel_noise", "joint_noise_deg",
+       "joint_sigma_deg", "pose_sigma_deg", "pose_sigma_mm", "setup", "views", "pixel_noise", "joint_noise_deg",
        "dh_noise", "distortion", "outliers", "outlier_px", "bad_views"},
       &RunCalibrate};
   return command;

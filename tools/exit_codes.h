@@ -1,4 +1,4 @@
-// Exit codes of the handeye command (formats.md).
+// Exit codes of the handeye command (io/FORMATS.md).
 #ifndef HANDEYE_TOOLS_EXIT_CODES_H_
 #define HANDEYE_TOOLS_EXIT_CODES_H_
 

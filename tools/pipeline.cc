@@ -12,6 +12,7 @@
 #include "core/rotation.h"
 #include "core/synthetic_scene.h"
 #include "core/target.h"
+#include "core/target_symmetry.h"
 #include "io/dataset_io.h"
 #include "io/detect.h"
 #include "io/pnp.h"
@@ -150,6 +151,42 @@ void ComputeViewPoses(const Dataset& dataset,
       }
     }
   }
+}
+
+int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records) {
+  if (!dataset->target.has_value()) return 0;
+  const std::vector<TargetSymmetry> symmetries =
+      TargetSymmetries(*dataset->target);
+  if (symmetries.size() < 2) return 0;
+  std::vector<size_t> views;
+  std::vector<Rigid3d> a, b;
+  for (size_t i = 0; i < records->size(); ++i) {
+    const ViewRecord& r = (*records)[i];
+    if (!r.used || dataset->samples[i].corners.empty()) continue;
+    views.push_back(i);
+    a.push_back(AxybA(dataset->setup, r.base_from_flange));
+    b.push_back(AxybB(r.camera_from_target));
+  }
+  const std::vector<int> choice = ChooseTargetSymmetries(a, b, symmetries);
+  int relabelled = 0;
+  for (size_t k = 0; k < views.size(); ++k) {
+    if (choice[k] == 0) continue;
+    const TargetSymmetry& sym = symmetries[choice[k]];
+    ViewRecord& record = (*records)[views[k]];
+    for (CornerObservation& corner : dataset->samples[views[k]].corners) {
+      corner.id = sym.id_map[corner.id];
+    }
+    std::sort(dataset->samples[views[k]].corners.begin(),
+              dataset->samples[views[k]].corners.end(),
+              [](const CornerObservation& x, const CornerObservation& y) {
+                return x.id < y.id;
+              });
+    record.camera_from_target =
+        record.camera_from_target * sym.new_from_old.Inverse();
+    record.relabel_quarter_turns = sym.quarter_turns;
+    ++relabelled;
+  }
+  return relabelled;
 }
 
 std::vector<ClosedFormRun> RunClosedForms(Setup setup,

@@ -24,6 +24,7 @@ struct ViewRecord {
   Rigid3d base_from_flange;
   Rigid3d camera_from_target;
   double pnp_rms_px = 0.0;  // 0 when the sample gave camera_from_target
+  int relabel_quarter_turns = 0;  // target labelling turned by this many 90°
 };
 
 // Fills in corners for samples that carry an image and no corners (target
@@ -41,6 +42,14 @@ bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
 // are set aside with the reason; a PnP residual far above the others (over
 // 5x the median and over 1 px) sets a view aside too.
 void ComputeViewPoses(const Dataset& dataset, std::vector<ViewRecord>* records);
+
+// For targets whose corner layout is symmetric (a chessboard or circle grid
+// seen half-turned from one view to the next), relabels the corners of the
+// views whose labelling disagrees with the robot motion
+// (core/target_symmetry.h), updating their corners in `dataset` and their
+// camera_from_target in `records`, and notes it in the record. Returns how
+// many views were relabelled.
+int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records);
 
 struct ClosedFormRun {
   ClosedFormMethod method = ClosedFormMethod::kDqTwoStep;

@@ -35,7 +35,7 @@ struct Problem {
   std::vector<Rigid3d> a, b;
 };
 
-// The setup of closed_form.md §7, in metres: A_i = base_from_flange with
+// The setup of core/CLOSED_FORM.md §7, in metres: A_i = base_from_flange with
 // rotations R0 Exp(w) (w in a ball of `spread` rad, or uniformly random when
 // spread <= 0), B_i = Y^-1 A_i X.
 Problem MakeProblem(int n, double spread) {
@@ -199,7 +199,7 @@ TEST(ClosedForm, NoiseFreeRecoveryIsExactForEveryMethod) {
   }
 }
 
-// closed_form.md §6.1: without noise sv(C_r) = {n} u sv(sum R_Bi).
+// core/CLOSED_FORM.md §6.1: without noise sv(C_r) = {n} u sv(sum R_Bi).
 TEST(ClosedForm, SingularValuesAreNAndThoseOfTheSumOfRotations) {
   for (const double spread : {40.0 * kDeg, 0.0}) {
     const int n = 9;
@@ -357,7 +357,7 @@ TEST(ClosedForm, ReferenceParallelAxesCaseIsRefused) {
 }
 
 // Solved anyway (internal API): the one-step methods still determine the
-// rotation of parallel-axes data (closed_form.md §6.1), and Li's minimum-norm
+// rotation of parallel-axes data (core/CLOSED_FORM.md §6.1), and Li's minimum-norm
 // least squares picks the reference's member of the translation family.
 TEST(ClosedForm, ReferenceParallelAxesOneStepRotationsSolvedAnyway) {
   const YAML::Node c = LoadReferenceCase("parallel_axes_n6");
@@ -520,7 +520,7 @@ TEST(ClosedForm, TwoStepMethodsAreInvariantToTheLengthUnit) {
   }
 }
 
-// closed_form.md §7: with exact rotations the dual part of DQ two-step is the
+// core/CLOSED_FORM.md §7: with exact rotations the dual part of DQ two-step is the
 // Dornaika-Horaud translation least squares.
 TEST(ClosedForm, DqTwoStepEqualsQuatTwoStepWithTranslationNoiseOnly) {
   for (const double spread : {40.0 * kDeg, 0.0}) {
@@ -574,7 +574,7 @@ TEST(ClosedForm, RotationOfDqTwoStepQuatTwoStepAndShahAgreeUnderNoise) {
             1e-12);
   EXPECT_LT(RotationDistance(y[0].RotationMatrix(), y[1].RotationMatrix()),
             1e-12);
-  // Shah ~ Qua to far below the noise (closed_form.md §4.5).
+  // Shah ~ Qua to far below the noise (core/CLOSED_FORM.md §4.5).
   EXPECT_LT(RotationDistance(x[2].RotationMatrix(), x[1].RotationMatrix()),
             1e-3 * kDeg);
 }

@@ -106,7 +106,7 @@ TEST_P(DetectTargetTest, RealisticNoiseWithinTwoTenthsOfAPixel) {
 }
 
 // A camera rolled by ~150 degrees: a symmetric grid comes back relabelled by
-// its half turn (the rule of detect.h), still in formats.md's layout; the
+// its half turn (the rule of detect.h), still in io/FORMATS.md's layout; the
 // 4 x 11 asymmetric grid has no symmetry that keeps its front side, so its
 // ids stay the physical ones.
 TEST_P(DetectTargetTest, RolledViewKeepsTheLayout) {

@@ -1,0 +1,91 @@
+#include "core/target_symmetry.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/rotation.h"
+
+namespace handeye {
+
+std::vector<TargetSymmetry> TargetSymmetries(const TargetSpec& target) {
+  std::vector<TargetSymmetry> out;
+  const int n = NumCorners(target);
+  TargetSymmetry identity;
+  identity.id_map.resize(n);
+  for (int k = 0; k < n; ++k) identity.id_map[k] = k;
+  out.push_back(identity);
+  if (target.type != TargetType::kChessboard &&
+      target.type != TargetType::kCircles) {
+    return out;
+  }
+  const int cols = target.cols, rows = target.rows;
+  const double s = target.square;
+  const std::vector<int> turns =
+      cols == rows ? std::vector<int>{2, 1, 3} : std::vector<int>{2};
+  for (int q : turns) {
+    TargetSymmetry sym;
+    sym.quarter_turns = q;
+    sym.id_map.resize(n);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        int nc = c, nr = r;
+        if (q == 2) {
+          nc = cols - 1 - c;
+          nr = rows - 1 - r;
+        } else if (q == 1) {  // (x, y) -> (S - y, x)
+          nc = cols - 1 - r;
+          nr = c;
+        } else {  // (x, y) -> (y, S - x)
+          nc = r;
+          nr = rows - 1 - c;
+        }
+        sym.id_map[r * cols + c] = nr * cols + nc;
+      }
+    }
+    const Eigen::Matrix3d rz =
+        Eigen::AngleAxisd(q * M_PI / 2.0, Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    if (q == 2) t = Eigen::Vector3d((cols - 1) * s, (rows - 1) * s, 0.0);
+    if (q == 1) t = Eigen::Vector3d((cols - 1) * s, 0.0, 0.0);
+    if (q == 3) t = Eigen::Vector3d(0.0, (rows - 1) * s, 0.0);
+    sym.new_from_old = Rigid3d::FromRotationTranslation(rz, t);
+    out.push_back(sym);
+  }
+  return out;
+}
+
+std::vector<int> ChooseTargetSymmetries(
+    const std::vector<Rigid3d>& a, const std::vector<Rigid3d>& b,
+    const std::vector<TargetSymmetry>& symmetries) {
+  const size_t n = a.size();
+  std::vector<int> choice(n, 0);
+  if (symmetries.size() < 2 || n < 2) return choice;
+  // B_j in the relabelled frame: new_from_old * target_from_camera.
+  std::vector<Rigid3d> fixed_b = {b[0]};
+  std::vector<size_t> fixed = {0};
+  for (size_t j = 1; j < n; ++j) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t g = 0; g < symmetries.size(); ++g) {
+      const Rigid3d bj = symmetries[g].new_from_old * b[j];
+      double cost = 0.0;
+      for (size_t k = 0; k < fixed.size(); ++k) {
+        const size_t i = fixed[k];
+        const double angle_a = RotationAngle(
+            Eigen::Matrix3d((a[i].Inverse() * a[j]).RotationMatrix()));
+        const double angle_b = RotationAngle(
+            Eigen::Matrix3d((fixed_b[k].Inverse() * bj).RotationMatrix()));
+        cost += std::abs(angle_a - angle_b);
+      }
+      if (cost < best) {
+        best = cost;
+        choice[j] = static_cast<int>(g);
+      }
+    }
+    fixed.push_back(j);
+    fixed_b.push_back(symmetries[choice[j]].new_from_old * b[j]);
+  }
+  return choice;
+}
+
+}  // namespace handeye
