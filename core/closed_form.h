@@ -62,9 +62,11 @@ struct ClosedFormOptions {
 
   // Expected rotation noise per pose (rad); 0 when unknown. The data are
   // "inconsistent" when phi_rms exceeds max(5 * expected, the absolute
-  // limit below).
+  // limit below). An inverted A or B gives phi_rms ~ 25 deg; real cells
+  // with a low-resolution camera and nominal intrinsics reach 2-3 deg (the
+  // ROS-Industrial 10x10 circle-grid set: 2.2-2.7 deg), hence 5 deg.
   double expected_rotation_noise = 0.0;
-  double inconsistent_rotation_rms = 2.0 * M_PI / 180.0;
+  double inconsistent_rotation_rms = 5.0 * M_PI / 180.0;
   // Degeneracy thresholds on the gap g = (s1 - s2) / n and the
   // noise-relative gap rho = (s1 - s2) / (n - s1).
   double exact_degenerate_gap = 1e-9;

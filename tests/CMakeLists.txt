@@ -23,6 +23,7 @@ handeye_add_test(core_dual_quaternion_test SOURCES core/dual_quaternion_test.cc)
 # [kinematics tests]
 handeye_add_test(core_kinematics_test SOURCES core/kinematics_test.cc LIBS Ceres::ceres)
 # [closed-form tests]
+handeye_add_test(core_target_symmetry_test SOURCES core/target_symmetry_test.cc)
 handeye_add_test(core_closed_form_test SOURCES core/closed_form_test.cc LIBS yaml-cpp)
 # [camera / target / scene tests]
 handeye_add_test(core_camera_test SOURCES core/camera_test.cc)

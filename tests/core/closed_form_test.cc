@@ -706,13 +706,13 @@ TEST(ClosedFormRefusal, InvertedPosesAreInconsistent) {
 
 TEST(ClosedFormRefusal, ExpectedNoiseRaisesTheConsistencyLimit) {
   Problem p = MakeProblem(15, 40.0 * kDeg);
-  AddNoise(1.5 * kDeg, 0.0005, &p);  // phi_rms ~ 3.7 deg
+  AddNoise(2.5 * kDeg, 0.0005, &p);  // phi_rms ~ 6 deg
   Rigid3d x, y;
   ClosedFormSummary summary;
   ClosedFormOptions options;
   EXPECT_FALSE(SolveAxyb(p.a, p.b, options, &x, &y, &summary));
   EXPECT_EQ(summary.status, ClosedFormStatus::kInconsistent);
-  options.expected_rotation_noise = 2.0 * kDeg;
+  options.expected_rotation_noise = 2.5 * kDeg;
   EXPECT_TRUE(SolveAxyb(p.a, p.b, options, &x, &y, &summary))
       << summary.message;
   EXPECT_TRUE(summary.Usable());
