@@ -28,6 +28,11 @@ if(HANDEYE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(HANDEYE_SANITIZE)
+  # Debian's static libceres.a is built with Eigen's plain-malloc setting,
+  # which Eigen 3.4 turns off under ASan; without this, memory allocated by
+  # one side is freed by the other ("free on address which was not
+  # malloc()-ed") in every problem with more than 16 parameters.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
