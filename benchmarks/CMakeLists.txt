@@ -12,4 +12,7 @@ endfunction()
 handeye_add_benchmark(closed_form_benchmark
   SOURCES closed_form_benchmark.cc
   LIBS handeye::core handeye_opencv::core handeye_opencv::calib3d)
+handeye_add_benchmark(refine_benchmark
+  SOURCES refine_benchmark.cc
+  LIBS handeye::refine)
 # [more benchmarks]

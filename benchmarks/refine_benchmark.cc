@@ -1,0 +1,82 @@
+// Times the refinement on simulated eye-in-hand scenes (the paper's arm,
+// 9 x 6 chessboard, 0.3 px): X and Y only, with DH offsets, with
+// intrinsics; with and without the covariance; 10 to 200 views.
+//
+//   build/bin/refine_benchmark
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "core/synthetic_scene.h"
+#include "refine/refinement.h"
+
+namespace handeye {
+namespace {
+
+struct Scene {
+  Dataset dataset;
+  SceneTruth truth;
+};
+
+Scene MakeScene(int views) {
+  SceneOptions options;
+  options.views = views;
+  options.pixel_noise = 0.3;
+  options.seed = 11;
+  Scene scene;
+  std::string error;
+  if (!SynthesizeScene(options, &scene.dataset, &scene.truth, &error)) {
+    scene.dataset.samples.clear();
+  }
+  return scene;
+}
+
+// A start a few millimetres and tenths of a degree off, as the closed form
+// gives on such data.
+RefineInput Start(const SceneTruth& truth) {
+  const Rigid3d nudge(Eigen::Quaterniond(Eigen::AngleAxisd(
+                          0.004, Eigen::Vector3d(1, 2, 3).normalized())),
+                      Eigen::Vector3d(0.002, -0.001, 0.0015));
+  return {truth.robot_side * nudge, truth.world_side * nudge};
+}
+
+enum class Variant { kXy, kXyDh, kXyIntrinsics };
+
+void BM_Refine(benchmark::State& state, Variant variant, bool covariance) {
+  const Scene scene = MakeScene(static_cast<int>(state.range(0)));
+  if (scene.dataset.samples.empty()) {
+    state.SkipWithError("no scene");
+    return;
+  }
+  RefineOptions options;
+  options.compute_covariance = covariance;
+  options.refine_robot = variant == Variant::kXyDh;
+  options.refine_intrinsics = variant == Variant::kXyIntrinsics;
+  const RefineInput input = Start(scene.truth);
+  RefineResult result;
+  RefineSummary summary;
+  for (auto _ : state) {
+    if (!Refine(scene.dataset, input, options, &result, &summary)) {
+      state.SkipWithError(summary.message.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(result.robot_side);
+  }
+  state.counters["iterations"] = summary.iterations;
+  state.counters["rms_px"] = summary.final_rms_px;
+}
+
+BENCHMARK_CAPTURE(BM_Refine, xy, Variant::kXy, false)
+    ->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Refine, xy_with_covariance, Variant::kXy, true)
+    ->Arg(20)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Refine, xy_dh, Variant::kXyDh, false)
+    ->Arg(20)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Refine, xy_intrinsics, Variant::kXyIntrinsics, false)
+    ->Arg(20)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace handeye
+
+BENCHMARK_MAIN();
