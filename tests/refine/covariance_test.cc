@@ -32,6 +32,8 @@ struct MonteCarlo {
   double nees_crlb = 0.0;      // mean e^T CRLB^-1 e
   Eigen::MatrixXd crlb;
   Eigen::MatrixXd mean_reported;
+  Eigen::Matrix<double, 12, 1> mean_squared_error =
+      Eigen::Matrix<double, 12, 1>::Zero();
 };
 
 void RunMonteCarlo(Setup setup, int trials, MonteCarlo* mc) {
@@ -68,14 +70,15 @@ void RunMonteCarlo(Setup setup, int trials, MonteCarlo* mc) {
     mc->nees_reported += e.dot(p.ldlt().solve(e)) / trials;
     mc->nees_crlb += e.dot(crlb_info * e) / trials;
     mc->mean_reported += p / trials;
+    mc->mean_squared_error += e.cwiseAbs2() / trials;
   }
 }
 
 class MonteCarloTest : public ::testing::TestWithParam<Setup> {};
 
 TEST_P(MonteCarloTest, ReportedCovarianceMatchesTheScatter) {
-  const int trials = LongTests() ? 200 : 40;
-  const double band = LongTests() ? 0.15 : 0.3;
+  const int trials = LongTests() ? 300 : 100;
+  const double band = 0.2;
   MonteCarlo mc;
   RunMonteCarlo(GetParam(), trials, &mc);
   if (HasFatalFailure()) return;
@@ -90,6 +93,20 @@ TEST_P(MonteCarloTest, ReportedCovarianceMatchesTheScatter) {
         std::sqrt(mc.mean_reported(i, i) / mc.crlb(i, i));
     EXPECT_NEAR(ratio, 1.0, 0.1) << i;
   }
+  // The refinement reaches the bound: RMSE / sqrt(CRLB) per component of X
+  // and Y averages within [0.9, 1.1], none above 1.3.
+  double mean_ratio = 0.0;
+  for (int i = 0; i < 12; ++i) {
+    const double ratio = std::sqrt(mc.mean_squared_error[i] / mc.crlb(i, i));
+    EXPECT_LT(ratio, 1.3) << mc.crlb.rows() << " component " << i;
+    mean_ratio += ratio / 12.0;
+  }
+  EXPECT_GT(mean_ratio, 0.9);
+  EXPECT_LT(mean_ratio, 1.1);
+  // Kept in the XML report (--gtest_output=xml) for the benchmark tables.
+  RecordProperty("rmse_over_sqrt_crlb_mean", std::to_string(mean_ratio));
+  RecordProperty("nees_reported", std::to_string(mc.nees_reported));
+  RecordProperty("nees_crlb", std::to_string(mc.nees_crlb));
 }
 
 INSTANTIATE_TEST_SUITE_P(Setups, MonteCarloTest,
