@@ -353,19 +353,9 @@ bool ParseDataset(const std::string& text,
                   std::vector<std::string>* warnings,
                   std::string* error) {
   *dataset = Dataset();
-  try {
-    const YAML::Node root = internal::LoadYaml(text, path);
-    DatasetParser(path, warnings).Parse(root, dataset);
-  } catch (const YamlInputError& e) {
-    if (error != nullptr) *error = e.message;
-    return false;
-  } catch (const YAML::Exception& e) {
-    // Not expected (the reader checks node types first); kept so that no
-    // parser exception leaves io/.
-    if (error != nullptr) *error = path + ": " + e.what();
-    return false;
-  }
-  return true;
+  return internal::CatchInputErrors(path, error, [&] {
+    DatasetParser(path, warnings).Parse(internal::LoadYaml(text, path), dataset);
+  });
 }
 
 bool ReadDataset(const std::string& path,
@@ -373,13 +363,9 @@ bool ReadDataset(const std::string& path,
                  std::vector<std::string>* warnings,
                  std::string* error) {
   std::string text;
-  try {
-    text = internal::ReadWholeFile(path);
-  } catch (const YamlInputError& e) {
-    if (error != nullptr) *error = e.message;
-    return false;
-  }
-  return ParseDataset(text, path, dataset, warnings, error);
+  return internal::CatchInputErrors(
+             path, error, [&] { text = internal::ReadWholeFile(path); }) &&
+         ParseDataset(text, path, dataset, warnings, error);
 }
 
 std::string DatasetToYaml(const Dataset& dataset) {

@@ -535,18 +535,9 @@ bool ParseResult(const std::string& text,
                  std::vector<std::string>* warnings,
                  std::string* error) {
   *result = CalibrationResult();
-  try {
-    const YAML::Node root = internal::LoadYaml(text, path);
-    ResultParser parser(path, warnings);
-    parser.Parse(root, result);
-  } catch (const YamlInputError& e) {
-    if (error != nullptr) *error = e.message;
-    return false;
-  } catch (const YAML::Exception& e) {
-    if (error != nullptr) *error = path + ": " + e.what();
-    return false;
-  }
-  return true;
+  return internal::CatchInputErrors(path, error, [&] {
+    ResultParser(path, warnings).Parse(internal::LoadYaml(text, path), result);
+  });
 }
 
 bool ReadResult(const std::string& path,
@@ -554,13 +545,9 @@ bool ReadResult(const std::string& path,
                 std::vector<std::string>* warnings,
                 std::string* error) {
   std::string text;
-  try {
-    text = internal::ReadWholeFile(path);
-  } catch (const YamlInputError& e) {
-    if (error != nullptr) *error = e.message;
-    return false;
-  }
-  return ParseResult(text, path, result, warnings, error);
+  return internal::CatchInputErrors(
+             path, error, [&] { text = internal::ReadWholeFile(path); }) &&
+         ParseResult(text, path, result, warnings, error);
 }
 
 }  // namespace handeye

@@ -47,6 +47,25 @@ YAML::Node LoadYaml(const std::string& text, const std::string& file);
 // Reads a whole file. Throws YamlInputError when it cannot.
 std::string ReadWholeFile(const std::string& path);
 
+// The io/ entry points' exception boundary: runs body(); false with *error
+// (may be null) set to the one-line message when it throws, so that no
+// reader or parser exception leaves io/.
+template <typename Body>
+bool CatchInputErrors(const std::string& path, std::string* error,
+                      Body body) {
+  try {
+    body();
+  } catch (const YamlInputError& e) {
+    if (error != nullptr) *error = e.message;
+    return false;
+  } catch (const YAML::Exception& e) {
+    // Not expected (the readers check node types first).
+    if (error != nullptr) *error = path + ": " + e.what();
+    return false;
+  }
+  return true;
+}
+
 // "a.b" (or "b" when `path` is empty).
 std::string JoinKey(const std::string& path, const std::string& key);
 

@@ -273,6 +273,12 @@ int RunCalibrate() {
       result.residuals.samples.push_back(
           {s.sample_id, s.rms_px, s.corners, s.used ? "used" : "rejected", s.reason});
     }
+    // Views set aside before the solvers are listed with their reasons too.
+    for (const ViewRecord& r : records) {
+      if (!r.used) {
+        result.residuals.samples.push_back({r.id, 0.0, r.corners, "set_aside", r.reason});
+      }
+    }
     result.solver = SolverInfo{summary.iterations, summary.termination, summary.seconds};
 
     std::printf("\n  sigma_hat %.3f px; %zu corners and %zu views rejected\n",
@@ -301,14 +307,6 @@ int RunCalibrate() {
       const ViewRecord& r = records[i];
       result.residuals.samples.push_back(
           {r.id, 0.0, r.corners, r.used ? "used" : "set_aside", r.reason});
-    }
-  }
-  // Set-aside views are listed with their reasons too.
-  if (FLAGS_refine) {
-    for (const ViewRecord& r : records) {
-      if (!r.used) {
-        result.residuals.samples.push_back({r.id, 0.0, r.corners, "set_aside", r.reason});
-      }
     }
   }
   result.exports = StandardExports(dataset.setup, result.RobotSide(), result.WorldSide());
