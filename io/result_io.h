@@ -27,6 +27,7 @@
 #include "core/dataset.h"
 #include "core/kinematics.h"
 #include "core/rigid3.h"
+#include "io/report_data.h"
 
 namespace handeye {
 
@@ -123,6 +124,8 @@ struct CalibrationResult {
   // Free-form snippets for other tools, keyed by name (`exports`), e.g.
   // StandardExports below.
   std::map<std::string, std::string> exports;
+  // What the QA report shows beyond the keys above (`report`).
+  std::optional<ReportData> report;
 
   // The answer: the refined transforms when present, else the closed form.
   const Rigid3d& RobotSide() const {
