@@ -46,7 +46,7 @@ find_package(yaml-cpp REQUIRED)
 # Only the OpenCV modules the project uses (Debian ships no CMake config
 # without the full libopencv-dev meta package).
 include(HandeyeOpenCV)
-handeye_find_opencv(core imgproc calib3d imgcodecs)
+handeye_find_opencv(core imgproc calib3d imgcodecs aruco)
 
 add_subdirectory(core)
 foreach(module refine io)

@@ -16,3 +16,6 @@ handeye_add_benchmark(refine_benchmark
   SOURCES refine_benchmark.cc
   LIBS handeye::refine)
 # [more benchmarks]
+handeye_add_benchmark(detect_benchmark
+  SOURCES detect_benchmark.cc
+  LIBS handeye::io)

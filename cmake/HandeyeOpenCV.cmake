@@ -16,8 +16,13 @@ function(handeye_find_opencv)
     find_library(HANDEYE_OPENCV_${module}_LIBRARY opencv_${module})
     if(NOT HANDEYE_OPENCV_${module}_LIBRARY OR
        NOT EXISTS "${HANDEYE_OPENCV_INCLUDE_DIR}/opencv2/${module}.hpp")
+      # The contrib modules (aruco) come in one Debian package.
+      set(package "libopencv-${module}-dev")
+      if(module STREQUAL "aruco")
+        set(package "libopencv-contrib-dev")
+      endif()
       message(FATAL_ERROR
-        "OpenCV module '${module}' not found (apt-get install libopencv-${module}-dev)")
+        "OpenCV module '${module}' not found (apt-get install ${package})")
     endif()
     add_library(handeye_opencv::${module} UNKNOWN IMPORTED GLOBAL)
     set_target_properties(handeye_opencv::${module} PROPERTIES

@@ -14,14 +14,48 @@ const char* TargetTypeName(TargetType type) {
       return "asymmetric_circles";
     case TargetType::kPoints:
       return "points";
+    case TargetType::kMarker:
+      return "marker";
   }
   return "unknown";
+}
+
+int ArucoDictionaryIndex(const std::string& name) {
+  static const char* const kNames[] = {
+      "DICT_4X4_50",        "DICT_4X4_100",        "DICT_4X4_250",
+      "DICT_4X4_1000",      "DICT_5X5_50",         "DICT_5X5_100",
+      "DICT_5X5_250",       "DICT_5X5_1000",       "DICT_6X6_50",
+      "DICT_6X6_100",       "DICT_6X6_250",        "DICT_6X6_1000",
+      "DICT_7X7_50",        "DICT_7X7_100",        "DICT_7X7_250",
+      "DICT_7X7_1000",      "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_16h5",
+      "DICT_APRILTAG_25h9", "DICT_APRILTAG_36h10", "DICT_APRILTAG_36h11"};
+  for (int i = 0; i < static_cast<int>(sizeof(kNames) / sizeof(kNames[0]));
+       ++i) {
+    if (name == kNames[i]) return i;
+  }
+  return -1;
+}
+
+const char* OriginMarkerName(OriginMarker marker) {
+  return marker == OriginMarker::kLargeDot ? "large_dot" : "none";
+}
+
+bool ParseOriginMarker(const std::string& name, OriginMarker* marker) {
+  if (name == "none") {
+    *marker = OriginMarker::kNone;
+  } else if (name == "large_dot") {
+    *marker = OriginMarker::kLargeDot;
+  } else {
+    return false;
+  }
+  return true;
 }
 
 bool ParseTargetType(const std::string& name, TargetType* type) {
   for (TargetType t :
        {TargetType::kChessboard, TargetType::kCharuco, TargetType::kCircles,
-        TargetType::kAsymmetricCircles, TargetType::kPoints}) {
+        TargetType::kAsymmetricCircles, TargetType::kPoints,
+        TargetType::kMarker}) {
     if (name == TargetTypeName(t)) {
       *type = t;
       return true;
@@ -38,6 +72,8 @@ int NumCorners(const TargetSpec& target) {
                  : 0;
     case TargetType::kPoints:
       return static_cast<int>(target.points.size());
+    case TargetType::kMarker:
+      return 4;
     default:
       return target.cols > 0 && target.rows > 0 ? target.cols * target.rows
                                                 : 0;
@@ -47,6 +83,12 @@ int NumCorners(const TargetSpec& target) {
 std::vector<Eigen::Vector3d> CornersInTarget(const TargetSpec& target) {
   if (target.type == TargetType::kPoints) return target.points;
   std::vector<Eigen::Vector3d> corners;
+  if (target.type == TargetType::kMarker) {
+    const double h = 0.5 * target.marker;
+    return {Eigen::Vector3d(-h, -h, 0.0), Eigen::Vector3d(h, -h, 0.0),
+            Eigen::Vector3d(h, h, 0.0), Eigen::Vector3d(-h, h, 0.0)};
+  }
+  const bool large_dot = HasLargeDotOrigin(target);
   corners.reserve(NumCorners(target));
   const double s = target.square;
   const int cols =
@@ -63,7 +105,8 @@ std::vector<Eigen::Vector3d> CornersInTarget(const TargetSpec& target) {
           corners.emplace_back((2 * c + r % 2) * s, r * s, 0.0);
           break;
         default:
-          corners.emplace_back(c * s, r * s, 0.0);
+          corners.emplace_back(c * s, (large_dot ? rows - 1 - r : r) * s,
+                               0.0);
       }
     }
   }

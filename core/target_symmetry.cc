@@ -14,8 +14,9 @@ std::vector<TargetSymmetry> TargetSymmetries(const TargetSpec& target) {
   identity.id_map.resize(n);
   for (int k = 0; k < n; ++k) identity.id_map[k] = k;
   out.push_back(identity);
-  if (target.type != TargetType::kChessboard &&
-      target.type != TargetType::kCircles) {
+  if ((target.type != TargetType::kChessboard &&
+       target.type != TargetType::kCircles) ||
+      HasLargeDotOrigin(target)) {  // the large dot fixes the labelling
     return out;
   }
   const int cols = target.cols, rows = target.rows;

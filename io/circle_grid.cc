@@ -205,7 +205,7 @@ void CorrectPerspective(const std::vector<Eigen::Vector2d>& layout,
   }
   std::vector<Eigen::Matrix3d> local(n);
   std::vector<bool> have(n, false);
-  std::vector<double> radii;
+  std::vector<double> radii, own(n, 0.0);
   for (size_t k = 0; k < n; ++k) {
     std::vector<cv::Point2d> from, to;
     for (size_t j = 0; j < n; ++j) {
@@ -237,7 +237,8 @@ void CorrectPerspective(const std::vector<Eigen::Vector2d>& layout,
     const double scale = std::abs(jac.determinant());
     if (!(scale > 0.0) || !(areas[k] > 0.0)) continue;
     have[k] = true;
-    radii.push_back(std::sqrt(areas[k] / (M_PI * scale)));
+    own[k] = std::sqrt(areas[k] / (M_PI * scale));
+    radii.push_back(own[k]);
   }
   if (radii.empty()) return;
   std::nth_element(
@@ -245,7 +246,11 @@ void CorrectPerspective(const std::vector<Eigen::Vector2d>& layout,
   const double rho = radii[radii.size() / 2];
   for (size_t k = 0; k < n; ++k) {
     if (!have[k]) continue;
-    const Eigen::Vector2d shift = PerspectiveShift(local[k], layout[k], rho);
+    // A dot far larger than the median (a modified grid's origin dot) is
+    // corrected with its own radius: the shift grows with the radius^2.
+    const double radius = own[k] > 1.25 * rho ? own[k] : rho;
+    const Eigen::Vector2d shift =
+        PerspectiveShift(local[k], layout[k], radius);
     if (shift.allFinite()) (*centres)[k] -= shift;
   }
 }
@@ -275,7 +280,8 @@ bool FindCircleGrid(const cv::Mat& gray,
                     const TargetSpec& target,
                     const CircleGridOptions& options,
                     std::vector<Eigen::Vector2d>* centres_by_index,
-                    std::string* error) {
+                    std::string* error,
+                    std::vector<double>* dot_areas) {
   const bool asymmetric = target.type == TargetType::kAsymmetricCircles;
   const char* name = asymmetric ? "asymmetric circle grid" : "circle grid";
   auto fail = [&](const std::string& why) {
@@ -361,6 +367,7 @@ bool FindCircleGrid(const cv::Mat& gray,
     CorrectPerspective(layout, areas, &refined);
   }
   *centres_by_index = refined;
+  if (dot_areas != nullptr) *dot_areas = areas;
   return true;
 }
 

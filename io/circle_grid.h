@@ -51,11 +51,15 @@ struct CircleGridOptions {
 // positions (OpenCV convention) in findCirclesGrid's order, which follows
 // io/FORMATS.md's layout up to the grid's symmetries (DetectTarget picks the
 // orientation). Fails with a message when the grid is not found.
+// *dot_areas (may be null) receives each dot's image area in pixels, in the
+// same order. A dot much larger than the others (a modified grid's origin
+// dot) gets its own radius in the perspective correction.
 bool FindCircleGrid(const cv::Mat& gray,
                     const TargetSpec& target,
                     const CircleGridOptions& options,
                     std::vector<Eigen::Vector2d>* centres_by_index,
-                    std::string* error);
+                    std::string* error,
+                    std::vector<double>* dot_areas = nullptr);
 
 }  // namespace handeye
 

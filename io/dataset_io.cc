@@ -24,6 +24,7 @@ std::string TargetDescription(const TargetSpec& target) {
     return "a points target of " + std::to_string(target.points.size()) +
            " points";
   }
+  if (target.type == TargetType::kMarker) return "a marker (4 corners)";
   return "a " + std::to_string(target.cols) + "x" +
          std::to_string(target.rows) + " " + TargetTypeName(target.type);
 }

@@ -145,7 +145,11 @@ bool DetectOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = "subpix_pre_blur_sigma must be in [0, 10]";
     return false;
   }
-  return circles.IsValid(error);
+  if (!(large_dot_min_area_ratio > 1.0)) {
+    if (error != nullptr) *error = "large_dot_min_area_ratio must be > 1";
+    return false;
+  }
+  return circles.IsValid(error) && aruco.IsValid(error);
 }
 
 namespace internal {
@@ -153,7 +157,8 @@ namespace internal {
 bool OrderIds(const TargetSpec& target,
               const std::vector<Eigen::Vector2d>& points,
               std::vector<int>* ids,
-              std::string* error) {
+              std::string* error,
+              int origin_point) {
   std::vector<Eigen::Vector2d> layout;
   for (const Eigen::Vector3d& p : CornersInTarget(target)) {
     layout.emplace_back(p.x() / target.square, p.y() / target.square);
@@ -199,6 +204,16 @@ bool OrderIds(const TargetSpec& target,
       spacing = std::min(spacing, (layout[i] - layout[j]).norm());
     }
   }
+  // The side of the print that faces the camera: a layout whose z axis
+  // points into the print keeps the image's handedness; a modified grid's
+  // (z out of the print) reverses it.
+  const double front = HasLargeDotOrigin(target) ? -1.0 : 1.0;
+  int origin_id = -1;
+  if (origin_point >= 0) {
+    for (size_t j = 0; j < n; ++j) {
+      if (layout[j].norm() < 1e-9) origin_id = static_cast<int>(j);
+    }
+  }
   int best = -1;
   double best_cos = -2.0;
   for (size_t s = 0; s < symmetries.size(); ++s) {
@@ -229,7 +244,11 @@ bool OrderIds(const TargetSpec& target,
         return false;
       }
     }
-    if (!(jac.determinant() > 0.0)) continue;
+    if (!(front * jac.determinant() > 0.0)) continue;
+    if (origin_point >= 0) {
+      if (symmetries[s][origin_point] == origin_id) best = static_cast<int>(s);
+      continue;
+    }
     const double cos_to_u = jac(0, 0) / jac.col(0).norm();
     if (cos_to_u > best_cos + 1e-9) {
       best_cos = cos_to_u;
@@ -238,14 +257,75 @@ bool OrderIds(const TargetSpec& target,
   }
   if (best < 0) {
     if (error != nullptr) {
-      *error =
-          "the detected points show the target mirrored (seen from the "
-          "back)";
+      *error = origin_point >= 0
+                   ? "the large dot is at a corner of the grid that no "
+                     "front view of the layout puts at the origin (are cols "
+                     "and rows swapped?)"
+                   : "the detected points show the target mirrored (seen "
+                     "from the back)";
     }
     return false;
   }
   *ids = symmetries[best];
   return true;
+}
+
+int FindLargeDot(const TargetSpec& target,
+                 const std::vector<Eigen::Vector2d>& points,
+                 const std::vector<double>& areas,
+                 double min_ratio,
+                 std::string* error) {
+  const int cols = target.cols, rows = target.rows;
+  if (cols < 2 || rows < 2 || points.size() != areas.size() ||
+      points.size() != static_cast<size_t>(cols * rows)) {
+    if (error != nullptr) *error = "no grid to find the large dot in";
+    return -1;
+  }
+  // Area relative to the dot's grid cell (the parallelogram of the vectors
+  // to its row and column neighbours), so that perspective cancels.
+  auto at = [&](int r, int c) { return points[r * cols + c]; };
+  std::vector<double> relative(points.size());
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const int cn = c + 1 < cols ? c + 1 : c - 1;
+      const int rn = r + 1 < rows ? r + 1 : r - 1;
+      const Eigen::Vector2d du = at(r, cn) - at(r, c);
+      const Eigen::Vector2d dv = at(rn, c) - at(r, c);
+      const double cell = std::abs(du.x() * dv.y() - du.y() * dv.x());
+      relative[r * cols + c] = cell > 0.0 ? areas[r * cols + c] / cell : 0.0;
+    }
+  }
+  std::vector<double> sorted = relative;
+  std::nth_element(
+      sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const int corner_ids[4] = {
+      0, cols - 1, (rows - 1) * cols, rows * cols - 1};
+  int best = -1;
+  double first = 0.0, second = 0.0;
+  for (int k : corner_ids) {
+    if (relative[k] > first) {
+      second = first;
+      first = relative[k];
+      best = k;
+    } else if (relative[k] > second) {
+      second = relative[k];
+    }
+  }
+  if (best < 0 || !(first >= min_ratio * median) ||
+      !(second * min_ratio <= first)) {
+    if (error != nullptr) {
+      std::ostringstream out;
+      out << "no corner dot of the modified circle grid is larger than the "
+             "others (largest corner dot "
+          << (median > 0.0 ? first / median : 0.0)
+          << "x the median dot's area, next " << (median > 0.0 ? second / median : 0.0)
+          << "x; need " << min_ratio << "x)";
+      *error = out.str();
+    }
+    return -1;
+  }
+  return best;
 }
 
 }  // namespace internal
@@ -264,7 +344,14 @@ bool DetectTarget(const cv::Mat& image,
     }
     return false;
   }
-  if (target.cols < 3 || target.rows < 3 || !(target.square > 0.0)) {
+  const bool aruco = target.type == TargetType::kCharuco ||
+                     target.type == TargetType::kMarker;
+  if (target.type == TargetType::kMarker && !(target.marker > 0.0)) {
+    if (error != nullptr) *error = "cannot detect a marker of side 0";
+    return false;
+  }
+  if (target.type != TargetType::kMarker &&
+      (target.cols < 3 || target.rows < 3 || !(target.square > 0.0))) {
     if (error != nullptr) {
       std::ostringstream out;
       out << "cannot detect a " << target.cols << " x " << target.rows
@@ -284,7 +371,26 @@ bool DetectTarget(const cv::Mat& image,
     return false;
   }
 
+  if (aruco) {
+    const bool ok =
+        target.type == TargetType::kCharuco
+            ? DetectCharuco(gray,
+                            target,
+                            options.aruco,
+                            options.subpix_pre_blur_sigma,
+                            corners,
+                            error)
+            : DetectMarker(gray, target, options.aruco, corners, error);
+    if (!ok && error != nullptr && target.type == TargetType::kCharuco) {
+      std::ostringstream out;
+      out << "charuco " << target.cols << "x" << target.rows << " ("
+          << target.dictionary << "): " << *error;
+      *error = out.str();
+    }
+    return ok;
+  }
   std::vector<Eigen::Vector2d> points;
+  std::vector<double> areas;
   switch (target.type) {
     case TargetType::kChessboard:
       if (!DetectChessboard(gray, target, options, &points, error)) {
@@ -294,7 +400,8 @@ bool DetectTarget(const cv::Mat& image,
     case TargetType::kCircles:
     case TargetType::kAsymmetricCircles:
       try {
-        if (!FindCircleGrid(gray, target, options.circles, &points, error)) {
+        if (!FindCircleGrid(
+                gray, target, options.circles, &points, error, &areas)) {
           return false;
         }
       } catch (const cv::Exception& e) {
@@ -313,8 +420,16 @@ bool DetectTarget(const cv::Mat& image,
       return false;
   }
 
+  int origin_point = -1;
+  if (HasLargeDotOrigin(target)) {
+    origin_point = internal::FindLargeDot(
+        target, points, areas, options.large_dot_min_area_ratio, error);
+    if (origin_point < 0) return false;
+  }
   std::vector<int> ids;
-  if (!internal::OrderIds(target, points, &ids, error)) return false;
+  if (!internal::OrderIds(target, points, &ids, error, origin_point)) {
+    return false;
+  }
   corners->assign(points.size(), CornerObservation());
   for (size_t k = 0; k < points.size(); ++k) {
     (*corners)[ids[k]].id = ids[k];

@@ -16,6 +16,15 @@
 // board) from the image's u axis. A camera rolled further between views
 // gets the rotated labelling; resolving that from the robot motion is the
 // job of a later stage, not of detection.
+//
+// Targets that carry their own labelling are not relabelled that way:
+// ChArUco corners and marker corners come with their ids (io/aruco.h), and
+// ROS-Industrial's modified circle grid (circles with origin_marker
+// large_dot) is labelled by its large dot: the dot with the largest area
+// (relative to its grid cell's, so that perspective does not decide) among
+// the four corners of the grid gets the origin's id (rows-1)*cols, and of
+// the relabellings that put it there the one that sees the print from the
+// front (its z axis, out of the print, towards the camera).
 #ifndef HANDEYE_IO_DETECT_H_
 #define HANDEYE_IO_DETECT_H_
 
@@ -27,6 +36,7 @@
 
 #include "core/dataset.h"
 #include "core/target.h"
+#include "io/aruco.h"
 #include "io/circle_grid.h"
 
 namespace handeye {
@@ -55,17 +65,25 @@ struct DetectOptions {
   double subpix_pre_blur_sigma = 1.0;
   // Circle grids.
   CircleGridOptions circles;
+  // A modified circle grid's origin dot must have at least this many times
+  // the median dot's area (relative to its grid cell), and the next largest
+  // corner dot at most 1 / this of it.
+  double large_dot_min_area_ratio = 1.3;
+  // ChArUco and single markers.
+  ArucoOptions aruco;
 
   bool IsValid(std::string* error) const;
 };
 
-// Detects `target` (chessboard, circles or asymmetric_circles) in an 8-bit
-// image (grey, or BGR / BGRA, converted). On success *corners holds one
-// observation per target corner, sorted by id, in pixels (OpenCV
-// convention: origin at the centre of the top-left pixel). Fails (false,
-// *error = one line naming the target and the reason) when the board is not
-// found completely, when the target type has no detector here (charuco and
-// points), or for an empty or unsupported image. Never throws.
+// Detects `target` (chessboard, circles, asymmetric_circles, charuco or
+// marker) in an 8-bit image (grey, or BGR / BGRA, converted). On success
+// *corners holds one observation per target corner seen, sorted by id, in
+// pixels (OpenCV convention: origin at the centre of the top-left pixel):
+// every corner for the grids and the marker, the corners seen for a
+// ChArUco board. Fails (false, *error = one line naming the target and the
+// reason) when the board is not found (completely, for the grids), when the
+// target type has no detector (points), or for an empty or unsupported
+// image. Never throws.
 bool DetectTarget(const cv::Mat& gray,
                   const TargetSpec& target,
                   const DetectOptions& options,
@@ -84,11 +102,25 @@ namespace internal {
 // image position of the detector's k-th point, labelled id k in the
 // detector's (layout-consistent) order. On success (*ids)[k] is the id
 // assigned to points[k]. Fails when no symmetry of the layout fits the
-// points (a detector order that is not the layout's).
+// points (a detector order that is not the layout's). With `origin_point`
+// >= 0 (the index in `points` of a modified grid's large dot) the
+// relabelling is the one that gives that point the id of the layout's
+// origin (the header's rule for large_dot grids).
 bool OrderIds(const TargetSpec& target,
               const std::vector<Eigen::Vector2d>& points,
               std::vector<int>* ids,
-              std::string* error);
+              std::string* error,
+              int origin_point = -1);
+
+// The index in `points` (a cols x rows grid in the detector's order) of the
+// large origin dot among the four corner dots, from the dots' image areas
+// (io/circle_grid.h); -1 with *error when no corner dot stands out by
+// `min_ratio`.
+int FindLargeDot(const TargetSpec& target,
+                 const std::vector<Eigen::Vector2d>& points,
+                 const std::vector<double>& areas,
+                 double min_ratio,
+                 std::string* error);
 
 }  // namespace internal
 }  // namespace handeye

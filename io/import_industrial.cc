@@ -195,12 +195,13 @@ bool MapTargetFinder(const std::string& file,
       return false;
     }
     t.type = TargetType::kCircles;
+    t.origin_marker = OriginMarker::kLargeDot;
     s << "target: " << type << " rows " << t.rows << ", cols " << t.cols
       << " -> circles " << t.cols << " x " << t.rows << " dots, spacing "
       << t.square
-      << " m between centres; the modified grid's large origin dot (which "
-         "fixes the 90-degree symmetry) is handled by detection; "
-         "circle_detector_params not mapped";
+      << " m between centres, origin_marker: large_dot (the large origin "
+         "dot fixes the labelling; x along its row, z out of the print: "
+         "RCT's target frame); circle_detector_params not mapped";
   } else {
     notes->push_back("target: could not map target finder '" + type + "' of " +
                      file +

@@ -9,6 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "io/aruco.h"
+
 namespace handeye {
 namespace {
 
@@ -59,16 +61,46 @@ bool BoardIsDrawable(const TargetSpec& target,
                      const RenderOptions& options,
                      std::string* error) {
   std::ostringstream out;
-  if (target.type != TargetType::kChessboard &&
-      target.type != TargetType::kCircles &&
-      target.type != TargetType::kAsymmetricCircles) {
-    out << "cannot render a target of type '" << TargetTypeName(target.type)
-        << "' (chessboard, circles and asymmetric_circles only)";
+  const bool marker = target.type == TargetType::kMarker;
+  if (target.type == TargetType::kPoints) {
+    out << "cannot render a target of type 'points' (no drawing of it)";
+  } else if (marker || target.type == TargetType::kCharuco) {
+    const int size = ArucoDictionarySize(target.dictionary);
+    if (size == 0) {
+      out << "cannot render: unknown ArUco dictionary '" << target.dictionary
+          << "'";
+    } else if (!(target.marker > 0.0) || !std::isfinite(target.marker) ||
+               (!marker && !(target.marker < target.square))) {
+      out << "cannot render a " << TargetTypeName(target.type)
+          << " target: the marker side must be positive"
+          << (marker ? "" : " and smaller than the square") << " (got "
+          << target.marker << ")";
+    } else if (marker && (target.marker_id < 0 || target.marker_id >= size)) {
+      out << "cannot render: marker id " << target.marker_id << " is not in "
+          << target.dictionary;
+    } else if (!marker && target.cols * target.rows / 2 > size) {
+      out << "cannot render: a " << target.cols << "x" << target.rows
+          << " ChArUco board needs more markers than " << target.dictionary
+          << " has";
+    }
+  }
+  if (!out.str().empty()) {
+    // reported below
+  } else if (marker) {
+    return options.IsValid(error);
   } else if (target.cols < 1 || target.rows < 1) {
     out << "target cols and rows must be positive (got " << target.cols << " x "
         << target.rows << ")";
   } else if (!(target.square > 0.0) || !std::isfinite(target.square)) {
     out << "target square must be positive (got " << target.square << ")";
+  } else if (target.origin_marker == OriginMarker::kLargeDot &&
+             !HasLargeDotOrigin(target)) {
+    out << "a large origin dot is drawn on a symmetric circles grid only";
+  } else if (HasLargeDotOrigin(target) &&
+             !(options.large_dot_diameter > options.dot_diameter &&
+               options.large_dot_diameter < 1.0)) {
+    out << "render large_dot_diameter must be in (dot_diameter, 1) (got "
+        << options.large_dot_diameter << ")";
   } else {
     return options.IsValid(error);
   }
@@ -80,14 +112,38 @@ bool BoardIsDrawable(const TargetSpec& target,
 // frame): 0 black, 1 white, -1 off the board.
 class Board {
  public:
-  Board(const TargetSpec& target, const RenderOptions& options)
+  // `markers`: the bits of each marker (io/aruco.h), charuco and marker.
+  Board(const TargetSpec& target,
+        const RenderOptions& options,
+        std::vector<cv::Mat> markers)
       : type_(target.type),
         cols_(target.cols),
         rows_(target.rows),
         s_(target.square),
-        radius_(0.5 * options.dot_diameter * target.square) {
+        radius_(0.5 * options.dot_diameter * target.square),
+        large_radius_(HasLargeDotOrigin(target)
+                          ? 0.5 * options.large_dot_diameter * target.square
+                          : radius_),
+        marker_(target.marker),
+        markers_(std::move(markers)) {
     const double m = options.margin * s_;
-    if (type_ == TargetType::kChessboard) {
+    if (type_ == TargetType::kMarker) {
+      const double h = 0.5 * marker_ * (1.0 + options.margin);
+      x_min_ = y_min_ = -h;
+      x_max_ = y_max_ = h;
+    } else if (type_ == TargetType::kCharuco) {
+      x_min_ = y_min_ = -m;
+      x_max_ = cols_ * s_ + m;
+      y_max_ = rows_ * s_ + m;
+      // Marker index of every white square, row-major.
+      int next = 0;
+      marker_of_.assign(static_cast<size_t>(cols_) * rows_, -1);
+      for (int j = 0; j < rows_; ++j) {
+        for (int i = 0; i < cols_; ++i) {
+          if (i % 2 != j % 2) marker_of_[j * cols_ + i] = next++;
+        }
+      }
+    } else if (type_ == TargetType::kChessboard) {
       x_min_ = -s_ - m;
       y_min_ = -s_ - m;
       x_max_ = cols_ * s_ + m;
@@ -106,6 +162,19 @@ class Board {
   double Albedo(double x, double y) const {
     if (!(x >= x_min_ && x <= x_max_ && y >= y_min_ && y <= y_max_)) {
       return -1.0;
+    }
+    if (type_ == TargetType::kMarker) {
+      return MarkerAlbedo(markers_[0], x + 0.5 * marker_, y + 0.5 * marker_);
+    }
+    if (type_ == TargetType::kCharuco) {
+      const int i = static_cast<int>(std::floor(x / s_));
+      const int j = static_cast<int>(std::floor(y / s_));
+      if (i < 0 || i >= cols_ || j < 0 || j >= rows_) return 1.0;
+      if (i % 2 == j % 2) return 0.0;
+      const double d = 0.5 * (s_ - marker_);
+      return MarkerAlbedo(markers_[marker_of_[j * cols_ + i]],
+                          x - i * s_ - d,
+                          y - j * s_ - d);
     }
     if (type_ == TargetType::kChessboard) {
       // Square (i, j), i in [0, cols], j in [0, rows]; (0, 0) is black.
@@ -129,13 +198,26 @@ class Board {
     }
     if (c < 0 || c >= cols_) return 1.0;
     const double dx = x - dot_x, dy = y - r * s_;
-    return dx * dx + dy * dy <= radius_ * radius_ ? 0.0 : 1.0;
+    const double radius = (r == 0 && c == 0) ? large_radius_ : radius_;
+    return dx * dx + dy * dy <= radius * radius ? 0.0 : 1.0;
   }
 
  private:
+  // The marker `bits` over [0, m)^2 (x along its rows); white outside.
+  double MarkerAlbedo(const cv::Mat& bits, double x, double y) const {
+    if (!(x >= 0.0 && x < marker_ && y >= 0.0 && y < marker_)) return 1.0;
+    const int col = std::min(bits.cols - 1,
+                             static_cast<int>(x / marker_ * bits.cols));
+    const int row = std::min(bits.rows - 1,
+                             static_cast<int>(y / marker_ * bits.rows));
+    return bits.at<unsigned char>(row, col) != 0 ? 1.0 : 0.0;
+  }
+
   TargetType type_;
   int cols_, rows_;
-  double s_, radius_;
+  double s_, radius_, large_radius_, marker_;
+  std::vector<cv::Mat> markers_;
+  std::vector<int> marker_of_;
   double x_min_, y_min_, x_max_, y_max_;
 };
 
@@ -306,7 +388,20 @@ bool RenderTarget(const CameraModel& camera,
     }
   }
 
-  const Board board(target, options);
+  std::vector<cv::Mat> markers;
+  if (target.type == TargetType::kMarker ||
+      target.type == TargetType::kCharuco) {
+    const int count = target.type == TargetType::kMarker
+                          ? 1
+                          : target.cols * target.rows / 2;
+    for (int k = 0; k < count; ++k) {
+      cv::Mat bits;
+      const int id = target.type == TargetType::kMarker ? target.marker_id : k;
+      if (!ArucoMarkerBits(target.dictionary, id, &bits, error)) return false;
+      markers.push_back(bits);
+    }
+  }
+  const Board board(target, options, std::move(markers));
   std::vector<signed char> vertex_albedo(board_x.size(), -1);
   for (size_t k = 0; k < board_x.size(); ++k) {
     if (valid[k]) {

@@ -56,11 +56,14 @@ struct RenderOptions {
   std::uint64_t seed = 0;
 
   // White paper around the pattern, in units of target.square: beyond the
-  // outer squares of a chessboard (OpenCV's sector-based detector wants
-  // about one square) and beyond the outer dot edges of a circle grid.
+  // outer squares of a chessboard or ChArUco board (OpenCV's sector-based
+  // detector wants about one square) and beyond the outer dot edges of a
+  // circle grid; for a single marker, in units of half its side.
   double margin = 1.0;
-  // Circle grids: dot diameter as a fraction of target.square (0 < d < 1).
+  // Circle grids: dot diameter as a fraction of target.square (0 < d < 1),
+  // and that of a modified grid's origin dot (dot_diameter < d < 1).
   double dot_diameter = 0.4;
+  double large_dot_diameter = 0.6;
 
   bool IsValid(std::string* error) const;
 };
@@ -72,11 +75,17 @@ struct RenderOptions {
 // extend one square beyond the outer inner corners, so the board has
 // (cols + 1) x (rows + 1) squares; the square in the corner at (-s, -s) is
 // black. Circle grids: black dots of diameter options.dot_diameter * s
-// centred on the target's points, white around them.
+// centred on the target's points, white around them; a modified grid's
+// origin dot with options.large_dot_diameter. ChArUco (cols x rows squares
+// from (0, 0) to (cols*s, rows*s)): OpenCV 4.6's board, the square at
+// (0, 0) black, marker k of the dictionary centred in the k-th white square
+// (row-major). Marker: the marker's bits (with its black border) over
+// [-m/2, m/2]^2, row 0 at y = -m/2, on white paper.
 //
 // Fails (false, *error set) for a camera without intrinsics or size, a
-// target type that cannot be drawn (charuco, points) or an invalid target
-// or options. A board behind the camera or outside the view is not an error:
+// target type that cannot be drawn (points) or an invalid target or
+// options (an unknown dictionary, a marker id outside it, a board with
+// more markers than the dictionary has). A board behind the camera or outside the view is not an error:
 // the image then shows only the background. Pixels whose ray the distortion
 // model cannot invert (outside the model's monotonic range) show the
 // background too.

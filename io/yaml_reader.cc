@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/rotation.h"
+#include "io/aruco.h"
 #include "io/yaml_writer.h"
 
 namespace handeye {
@@ -647,19 +648,22 @@ TargetSpec YamlReader::Target(const YAML::Node& node,
   ExpectMap(
       node,
       key,
-      {"type", "cols", "rows", "square", "marker", "dictionary", "points"});
+      {"type", "cols", "rows", "square", "marker", "dictionary", "points",
+       "marker_id", "origin_marker"});
   TargetSpec target;
   const YAML::Node type =
       Required(node,
                key,
                "type",
-               "chessboard, charuco, circles, asymmetric_circles or points");
+               "chessboard, charuco, circles, asymmetric_circles, points or "
+               "marker");
   const std::string type_name = String(type, JoinKey(key, "type"));
   if (!ParseTargetType(type_name, &target.type)) {
     Fail(type,
          JoinKey(key, "type"),
          "unknown target type '" + type_name +
-             "' (chessboard, charuco, circles, asymmetric_circles or points)");
+             "' (chessboard, charuco, circles, asymmetric_circles, points or "
+             "marker)");
   }
   const bool charuco = target.type == TargetType::kCharuco;
   const bool points = target.type == TargetType::kPoints;
@@ -673,6 +677,56 @@ TargetSpec YamlReader::Target(const YAML::Node& node,
     }
     return length;
   };
+  auto dictionary = [&]() {
+    if (!Has(node, "dictionary")) return;
+    target.dictionary = String(node["dictionary"], JoinKey(key, "dictionary"));
+    if (ArucoDictionaryIndex(target.dictionary) < 0) {
+      Fail(node["dictionary"],
+           JoinKey(key, "dictionary"),
+           "expected an OpenCV predefined dictionary name such as "
+           "DICT_6X6_250, got '" +
+               target.dictionary + "'");
+    }
+  };
+  const bool marker = target.type == TargetType::kMarker;
+  for (const char* only : {"marker_id", "origin_marker"}) {
+    const bool used = std::string(only) == "marker_id"
+                          ? marker
+                          : target.type == TargetType::kCircles;
+    if (Has(node, only) && !used) {
+      Warn(node[only],
+           JoinKey(key, only),
+           std::string("used only by a ") +
+               (std::string(only) == "marker_id" ? "marker" : "circles") +
+               " target (ignored)");
+    }
+  }
+  if (marker) {
+    // One ArUco / AprilTag marker: its side, dictionary and id.
+    Required(node, key, "marker", "the marker side");
+    target.marker = positive_length("marker");
+    dictionary();
+    if (Has(node, "marker_id")) {
+      target.marker_id =
+          Integer(node["marker_id"], JoinKey(key, "marker_id"));
+      const int count = ArucoDictionarySize(target.dictionary);
+      if (target.marker_id < 0 || target.marker_id >= count) {
+        Fail(node["marker_id"],
+             JoinKey(key, "marker_id"),
+             "marker id " + std::to_string(target.marker_id) + " is not in " +
+                 target.dictionary + " (ids 0.." + std::to_string(count - 1) +
+                 ")");
+      }
+    }
+    for (const char* unused : {"cols", "rows", "square", "points"}) {
+      if (Has(node, unused)) {
+        Warn(node[unused],
+             JoinKey(key, unused),
+             "not used by a marker target (ignored)");
+      }
+    }
+    return target;
+  }
   if (points) {
     const YAML::Node list = Required(node, key, "points", "[[x, y, z], ...]");
     if (!list.IsSequence() || list.size() == 0) {
@@ -727,17 +781,7 @@ TargetSpec YamlReader::Target(const YAML::Node& node,
            JoinKey(key, "marker"),
            "the marker must be smaller than the square");
     }
-    if (Has(node, "dictionary")) {
-      target.dictionary =
-          String(node["dictionary"], JoinKey(key, "dictionary"));
-      if (target.dictionary.rfind("DICT_", 0) != 0) {
-        Fail(node["dictionary"],
-             JoinKey(key, "dictionary"),
-             "expected an OpenCV predefined dictionary name such as "
-             "DICT_6X6_250, got '" +
-                 target.dictionary + "'");
-      }
-    }
+    dictionary();
   } else {
     for (const char* unused : {"marker", "dictionary"}) {
       if (Has(node, unused)) {
@@ -745,6 +789,17 @@ TargetSpec YamlReader::Target(const YAML::Node& node,
              JoinKey(key, unused),
              "used only by a charuco target (ignored)");
       }
+    }
+  }
+  if (target.type == TargetType::kCircles && Has(node, "origin_marker")) {
+    const std::string name =
+        String(node["origin_marker"], JoinKey(key, "origin_marker"));
+    if (!ParseOriginMarker(name, &target.origin_marker)) {
+      Fail(node["origin_marker"],
+           JoinKey(key, "origin_marker"),
+           "unknown origin marker '" + name +
+               "' (none, or large_dot: ROS-Industrial's modified circle "
+               "grid)");
     }
   }
   return target;

@@ -217,7 +217,11 @@ void WriteTarget(const std::string& key,
                  YamlWriter* writer) {
   writer->Open(key);
   writer->Field("type", TargetTypeName(target.type));
-  if (target.type == TargetType::kPoints) {
+  if (target.type == TargetType::kMarker) {
+    writer->Field("marker", FormatNumber(target.marker));
+    writer->Field("dictionary", QuoteString(target.dictionary));
+    writer->Field("marker_id", std::to_string(target.marker_id));
+  } else if (target.type == TargetType::kPoints) {
     if (target.square > 0.0)
       writer->Field("square", FormatNumber(target.square));
     writer->Open("points");
@@ -230,6 +234,9 @@ void WriteTarget(const std::string& key,
     if (target.type == TargetType::kCharuco) {
       writer->Field("marker", FormatNumber(target.marker));
       writer->Field("dictionary", QuoteString(target.dictionary));
+    }
+    if (HasLargeDotOrigin(target)) {
+      writer->Field("origin_marker", OriginMarkerName(target.origin_marker));
     }
   }
   writer->Close();

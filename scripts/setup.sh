@@ -15,6 +15,8 @@ PACKAGES=(
   # Only the OpenCV modules the project links.
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
   libopencv-imgcodecs-dev
+  # ChArUco and ArUco / AprilTag markers: the contrib `aruco` module.
+  libopencv-contrib-dev
 )
 
 if [ -z "${HANDEYE_NO_INSTALL:-}" ]; then

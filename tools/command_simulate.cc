@@ -114,7 +114,8 @@ bool SceneOptionsFromFlags(SceneOptions* options, std::string* error) {
 
   TargetSpec target;
   if (!ParseTargetType(FLAGS_board, &target.type) ||
-      target.type == TargetType::kPoints) {
+      target.type == TargetType::kPoints ||
+      target.type == TargetType::kMarker) {
     *error = "flag --board: unknown board '" + FLAGS_board +
              "' (chessboard | circles | asymmetric_circles | charuco)";
     return false;

@@ -15,6 +15,7 @@
 #include "core/target_symmetry.h"
 #include "io/dataset_io.h"
 #include "io/detect.h"
+#include "io/intrinsics.h"
 #include "io/pnp.h"
 #include "tools/axyb_mapping.h"
 
@@ -89,6 +90,38 @@ bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
     *error = first_error;
     return false;
   }
+  return true;
+}
+
+bool CalibrateIntrinsicsIfMissing(Dataset* dataset,
+                                  const std::vector<ViewRecord>& records,
+                                  IntrinsicsCalibration* out,
+                                  std::string* error) {
+  *out = IntrinsicsCalibration();
+  if (!dataset->camera.has_value() || dataset->camera->HasIntrinsics()) {
+    return true;
+  }
+  if (!dataset->target.has_value()) {
+    *error = "the camera has no intrinsics and the dataset no 'target' to "
+             "calibrate them from";
+    return false;
+  }
+  std::vector<std::vector<CornerObservation>> views;
+  for (size_t i = 0; i < dataset->samples.size(); ++i) {
+    const bool set_aside = i < records.size() && !records[i].reason.empty();
+    views.push_back(set_aside ? std::vector<CornerObservation>()
+                              : dataset->samples[i].corners);
+  }
+  CameraModel camera = *dataset->camera;
+  IntrinsicsSummary summary;
+  if (!CalibrateIntrinsics(*dataset->target, views, IntrinsicsOptions(),
+                           &camera, &summary, error)) {
+    return false;
+  }
+  dataset->camera = camera;
+  out->performed = true;
+  out->rms_px = summary.rms_px;
+  out->parameters = summary.parameters;
   return true;
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/closed_form.h"
 #include "core/dataset.h"
+#include "io/report_data.h"
 #include "io/result_io.h"
 #include "refine/refinement.h"
 
@@ -36,6 +37,25 @@ struct ViewRecord {
 bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
                    std::vector<ViewRecord>* records, bool show_progress,
                    std::string* error);
+
+// Intrinsics calibrated by this run from the dataset's own views (io/
+// intrinsics.h), for a dataset that gives none.
+struct IntrinsicsCalibration {
+  bool performed = false;
+  double rms_px = 0;
+  std::vector<IntrinsicUncertainty> parameters;
+};
+
+// When dataset->camera has no intrinsics, calibrates them from the corners
+// of the samples (those DetectCorners found, or the file's) and sets
+// dataset->camera; *out says what was done. Returns true without doing
+// anything when the camera has intrinsics. Fails (false, *error: the data
+// cannot determine the intrinsics, exit code 3) with too few views with
+// corners, a non-planar target or no image size.
+bool CalibrateIntrinsicsIfMissing(Dataset* dataset,
+                                  const std::vector<ViewRecord>& records,
+                                  IntrinsicsCalibration* out,
+                                  std::string* error);
 
 // The robot pose and the target pose of every sample (PnP on the corners
 // when the sample has no camera_from_target). Samples that cannot give both

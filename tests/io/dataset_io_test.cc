@@ -967,7 +967,8 @@ TEST_F(DatasetIoTest, TargetProblems) {
   ExpectError(Replace(base, "type: chessboard", "type: checkerboard"),
               "type:",
               "key 'target.type': unknown target type 'checkerboard' "
-              "(chessboard, charuco, circles, asymmetric_circles or points)");
+              "(chessboard, charuco, circles, asymmetric_circles, points or "
+              "marker)");
   ExpectError(Replace(base, "cols: 9", "cols: 1"),
               "cols:",
               "key 'target.cols': expected at least 2 inner corners, got 1");
