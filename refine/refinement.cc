@@ -49,8 +49,11 @@ bool Fail(RefineStatus status, const std::string& message,
 }
 
 // Solves the problem as built; returns false on a solver failure.
+// `nuisance`: the per-view blocks (joint corrections, freed robot poses),
+// eliminated by the Schur complement when any is free.
 bool Solve(const RefineOptions& options, ceres::Problem* problem,
-           RefineSummary* summary, std::string* termination) {
+           const std::vector<double*>& nuisance, RefineSummary* summary,
+           std::string* termination) {
   ceres::Solver::Options solver_options;
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.function_tolerance = options.function_tolerance;
@@ -59,8 +62,6 @@ bool Solve(const RefineOptions& options, ceres::Problem* problem,
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
   solver_options.num_threads = 1;
-  // Dense QR suits the size (tens of parameters plus small per-view
-  // nuisance blocks); large nuisance sets go sparse when Ceres can.
   int tangent = 0;
   std::vector<double*> blocks;
   problem->GetParameterBlocks(&blocks);
@@ -69,9 +70,29 @@ bool Solve(const RefineOptions& options, ceres::Problem* problem,
       tangent += problem->ParameterBlockTangentSize(b);
     }
   }
+  bool free_nuisance = false;
+  for (double* b : nuisance) {
+    free_nuisance |= problem->HasParameterBlock(b) &&
+                     !problem->IsParameterBlockConstant(b);
+  }
+  // Dense QR suits the size without nuisance blocks (tens of parameters).
+  // Every residual touches at most one nuisance block, so with them the
+  // Schur complement eliminates them view by view and leaves a dense system
+  // in the shared parameters only: the same steps as dense QR on the whole
+  // Jacobian, at a fraction of its cost (it was ~45% of a joint-correction
+  // refinement), and it stays small for hundreds of views.
   solver_options.linear_solver_type = ceres::DENSE_QR;
-  if (tangent > 400 && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(
-                           ceres::SUITE_SPARSE)) {
+  if (free_nuisance) {
+    solver_options.linear_solver_type = ceres::DENSE_SCHUR;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (double* b : blocks) ordering->AddElementToGroup(b, 1);
+    for (double* b : nuisance) {
+      if (problem->HasParameterBlock(b)) ordering->AddElementToGroup(b, 0);
+    }
+    solver_options.linear_solver_ordering = ordering;
+  } else if (tangent > 400 &&
+             ceres::IsSparseLinearAlgebraLibraryTypeAvailable(
+                 ceres::SUITE_SPARSE)) {
     solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   }
   ceres::Solver::Summary solver_summary;
@@ -155,6 +176,30 @@ void RejectOutliers(const RefineOptions& options, RefinementProblem* rp,
   }
 }
 
+// sigma_hat of a corner coordinate (pixels) at the current estimate, with
+// the corners whitened by rp.corner_sigma() in `problem`. The whitened cost
+// should equal the redundancy m - n; the terms of known sigma (priors, pose
+// observations) contribute their own share P, so the corners carry the rest:
+//   sigma_hat^2 = sum |r_corner|^2 / (m - n - P).
+// Without such terms this is corner_sigma * sqrt(2 cost / (m - n)). Returns
+// the current corner sigma when the redundancy left is not positive.
+double EstimateCornerSigma(const RefinementProblem& rp,
+                           ceres::Problem* problem) {
+  double cost = 0.0;
+  problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
+                    nullptr, nullptr);
+  std::vector<double> residuals;
+  rp.CornerRms(&residuals);
+  double sum_px2 = 0.0;
+  for (double r : residuals) sum_px2 += r * r;
+  const double s = rp.corner_sigma();
+  const double others = std::max(0.0, 2.0 * cost - sum_px2 / (s * s));
+  const double redundancy =
+      problem->NumResiduals() - rp.NumFreeParameters(*problem) - others;
+  if (!(redundancy > 0.0) || sum_px2 <= 0.0) return s;
+  return std::sqrt(sum_px2 / redundancy);
+}
+
 }  // namespace
 
 const char* LossTypeName(LossType loss) {
@@ -231,6 +276,7 @@ bool RefineOptions::IsValid(std::string* error) const {
     return fail("identifiability_tolerance must be > 0");
   }
   if (!(known_pixel_sigma >= 0.0)) return fail("known_pixel_sigma must be >= 0");
+  if (!(min_pixel_sigma > 0.0)) return fail("min_pixel_sigma must be > 0");
   return true;
 }
 
@@ -296,10 +342,21 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
   std::string termination;
   const bool robust = options.loss != LossType::kNone;
   const bool reject = options.outlier_k > 0.0;
+  // With prior terms the corners' whitening sigma sets their weight against
+  // the priors, so it must be their actual noise: the known one, or the
+  // estimate below.
+  const bool weigh_corners = rp.has_priors() && rp.has_corners();
+  const bool estimate_sigma = weigh_corners &&
+                              options.known_pixel_sigma <= 0.0 &&
+                              options.estimate_pixel_sigma;
+  if (weigh_corners && options.known_pixel_sigma > 0.0) {
+    rp.set_corner_sigma(options.known_pixel_sigma);
+  }
   {
     ceres::Problem problem;
     rp.Build(robust, &problem);
-    if (!Solve(options, &problem, summary, &termination)) {
+    if (!Solve(options, &problem, rp.NuisanceBlocks(), summary,
+               &termination)) {
       return finish(Fail(RefineStatus::kFailed,
                          "the solver failed: " + termination, summary));
     }
@@ -310,10 +367,32 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
                        "too few views left after outlier rejection",
                        summary));
   }
-  ceres::Problem problem;
-  rp.Build(/*robust=*/false, &problem);
-  if (robust || reject) {
-    if (!Solve(options, &problem, summary, &termination)) {
+  auto problem = std::make_unique<ceres::Problem>();
+  rp.Build(/*robust=*/false, problem.get());
+  bool solve = robust || reject;
+  if (estimate_sigma) {
+    // Variance-component estimation: re-whiten the corners by sigma_hat and
+    // solve again until sigma_hat settles (a 1% change moves the weights of
+    // the priors by 2%, which no longer moves the estimate).
+    constexpr int kMaxReweights = 5;
+    for (int pass = 0; pass < kMaxReweights; ++pass) {
+      const double sigma = std::max(EstimateCornerSigma(rp, problem.get()),
+                                    options.min_pixel_sigma);
+      if (std::abs(sigma / rp.corner_sigma() - 1.0) < 0.01) break;
+      rp.set_corner_sigma(sigma);
+      problem = std::make_unique<ceres::Problem>();
+      rp.Build(/*robust=*/false, problem.get());
+      if (!Solve(options, problem.get(), rp.NuisanceBlocks(), summary,
+                 &termination)) {
+        return finish(Fail(RefineStatus::kFailed,
+                           "the solver failed: " + termination, summary));
+      }
+      solve = false;
+    }
+  }
+  if (solve) {
+    if (!Solve(options, problem.get(), rp.NuisanceBlocks(), summary,
+                 &termination)) {
       return finish(Fail(RefineStatus::kFailed,
                          "the solver failed: " + termination, summary));
     }
@@ -327,13 +406,17 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
   summary->p95_px = Quantile(kept_residuals, 0.95);
   summary->samples = rp.SampleResiduals();
   double cost = 0.0;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr,
-                   nullptr);
-  summary->num_residuals = problem.NumResiduals();
-  summary->num_parameters = rp.NumFreeParameters(problem);
+  problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
+                    nullptr, nullptr);
+  summary->num_residuals = problem->NumResiduals();
+  summary->num_parameters = rp.NumFreeParameters(*problem);
   const int dof = summary->num_residuals - summary->num_parameters;
-  summary->sigma_px =
-      dof > 0 ? options.pixel_sigma * std::sqrt(2.0 * cost / dof) : 0.0;
+  if (weigh_corners) {
+    summary->sigma_px = EstimateCornerSigma(rp, problem.get());
+  } else {
+    summary->sigma_px =
+        dof > 0 ? rp.corner_sigma() * std::sqrt(2.0 * cost / dof) : 0.0;
+  }
   for (const FixedParameter& f : rp.OptionFixed()) summary->fixed.push_back(f);
 
   rp.FillResult(result);
@@ -350,12 +433,13 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
                              ? options.known_pixel_sigma
                              : summary->sigma_px;
     covariance_options.variance_scale =
-        (sigma / options.pixel_sigma) * (sigma / options.pixel_sigma);
+        (sigma / rp.corner_sigma()) * (sigma / rp.corner_sigma());
     if (dof <= 0 && options.known_pixel_sigma <= 0.0) {
       result->covariance.status = "failed";
       result->covariance.message =
           "no redundancy (residuals <= parameters): sigma_hat is undefined";
-    } else if (ComputeCovariance(&problem, rp.Labels(), covariance_options,
+    } else if (ComputeCovariance(problem.get(), rp.Labels(),
+                                 covariance_options,
                                  &result->covariance)) {
       rp.PropagateTargetOrigin(&result->covariance);
     }

@@ -12,8 +12,10 @@
 // separate are fixed and reported) -> solve with the robust loss -> reject
 // corners above k * sigma_hat and views whose median residual is an outlier
 // among views (median + k * 1.4826 MAD) -> solve again without the loss on
-// what is kept, so the covariance is that of plain least squares -> the
-// covariance in formats.md's tangent, scaled by sigma_hat^2.
+// what is kept, so the covariance is that of plain least squares (with
+// joint or pose corrections: re-whitened by sigma_hat until it settles, so
+// the priors weigh right) -> the covariance in formats.md's tangent, scaled
+// by sigma_hat^2.
 #ifndef HANDEYE_REFINE_REFINEMENT_H_
 #define HANDEYE_REFINE_REFINEMENT_H_
 
@@ -40,7 +42,8 @@ bool ParseLossType(const std::string& name, LossType* loss);
 struct RefineOptions {
   // Whitening sigma of a corner coordinate, pixels. The covariance is
   // rescaled by the a-posteriori sigma_hat, so this only sets the relative
-  // weight of corners against pose samples and priors.
+  // weight of corners against pose samples. With joint or pose corrections
+  // it is only the start: see estimate_pixel_sigma.
   double pixel_sigma = 1.0;
   // Weights of samples that carry only camera_from_target (radians, metres).
   double pose_sigma_rotation_rad = 1e-3;
@@ -97,6 +100,15 @@ struct RefineOptions {
   // the a-posteriori sigma_hat (e.g. the Cramer-Rao bound at the truth).
   double known_pixel_sigma = 0.0;
 
+  // With joint or pose corrections, the priors weigh right against the
+  // corners only when the corners are whitened by their actual noise: the
+  // final solve then re-whitens them by the estimated sigma_hat until it
+  // settles (variance-component estimation; known_pixel_sigma, when set, is
+  // used instead), and the covariance needs no rescaling. `min_pixel_sigma`
+  // (px) floors the estimate so that noise-free data stay well posed.
+  bool estimate_pixel_sigma = true;
+  double min_pixel_sigma = 0.01;
+
   bool IsValid(std::string* error) const;
 };
 
@@ -150,7 +162,8 @@ struct RefineSummary {
   double final_rms_px = 0.0;    // kept corners, at the end
   double median_px = 0.0;
   double p95_px = 0.0;
-  // sqrt(2 cost / (m - n)) * pixel_sigma: the a-posteriori per-axis sigma.
+  // sqrt(2 cost / (m - n)) * pixel_sigma: the a-posteriori per-axis sigma
+  // (with priors: sum |r|^2 / (m - n - the priors' share of the cost)).
   double sigma_px = 0.0;
   int num_residuals = 0;
   int num_parameters = 0;

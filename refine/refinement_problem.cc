@@ -8,6 +8,7 @@
 
 #include "core/rotation.h"
 #include "core/target.h"
+#include "refine/analytic_corner_cost.h"
 #include "refine/cost_functions.h"
 
 namespace handeye {
@@ -49,7 +50,16 @@ ceres::LossFunction* MakeLoss(LossType type, double scale) {
 
 RefinementProblem::RefinementProblem(const Dataset& dataset,
                                      const RefineOptions& options)
-    : dataset_(dataset), options_(options) {}
+    : dataset_(dataset),
+      options_(options),
+      corner_sigma_(options.pixel_sigma) {}
+
+bool RefinementProblem::has_corners() const {
+  for (const View& v : views_) {
+    if (v.kept && !v.pose_only) return true;
+  }
+  return false;
+}
 
 bool RefinementProblem::Initialize(const RefineInput& initial,
                                    RefineSummary* summary,
@@ -167,6 +177,8 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
       for (int i = 0; i < kRefineJoints; ++i) {
         view.joints[i] = (*sample.joints)[i];
       }
+      view.kinematics = std::make_shared<ViewKinematics<kRefineJoints>>(
+          robot_, view.joints);
     }
     if (!SampleBaseFromFlange(dataset_, sample,
                               &view.measured_base_from_flange)) {
@@ -221,21 +233,20 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
 ceres::CostFunction* RefinementProblem::MakeCornerCost(
     const View& view, const CornerTerm& c) const {
   const Setup setup = dataset_.setup;
-  const double sigma = options_.pixel_sigma;
+  const double sigma = corner_sigma_;
   if (fixed_camera_) {
-    return FixedCameraCornerCost::Create(setup, view.measured_base_from_flange,
-                                         intrinsics_, distortion_,
-                                         c.in_target, c.uv, sigma);
+    // FixedCameraCornerCost with hand-derived Jacobians.
+    return new AnalyticFixedCameraCornerCost(
+        setup, view.measured_base_from_flange, intrinsics_, distortion_,
+        c.in_target, c.uv, sigma);
   }
   if (!use_fk_) {
     return PoseCornerCost::Create(setup, c.in_target, c.uv, sigma);
   }
-  if (joint_corrections_) {
-    return CorrectedJointsCornerCost<kRefineJoints>::Create(
-        setup, robot_, view.joints, c.in_target, c.uv, sigma);
-  }
-  return JointsCornerCost<kRefineJoints>::Create(setup, robot_, view.joints,
-                                                 c.in_target, c.uv, sigma);
+  // JointsCornerCost / CorrectedJointsCornerCost with the view's kinematics
+  // computed once for all its corners.
+  return new KinematicCornerCost<kRefineJoints>(
+      setup, view.kinematics, joint_corrections_, c.in_target, c.uv, sigma);
 }
 
 std::vector<double*> RefinementProblem::CornerBlocks(View* view) {
@@ -265,8 +276,7 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
   if (use_fk_) AddEuclidean(problem, dh_.data(), dh_free_);
   // One loss shared by every corner (the problem owns it once).
   ceres::LossFunction* loss =
-      robust ? MakeLoss(options_.loss,
-                        options_.loss_scale_px / options_.pixel_sigma)
+      robust ? MakeLoss(options_.loss, options_.loss_scale_px / corner_sigma_)
              : nullptr;
   bool loss_used = false;
   for (View& view : views_) {
@@ -317,7 +327,7 @@ double RefinementProblem::CornerResidualPx(const View& view,
   if (!cost->Evaluate(blocks.data(), r, nullptr)) {
     return std::numeric_limits<double>::infinity();
   }
-  return std::hypot(r[0], r[1]) * options_.pixel_sigma;
+  return std::hypot(r[0], r[1]) * corner_sigma_;
 }
 
 double RefinementProblem::CornerRms(std::vector<double>* residuals) const {

@@ -15,6 +15,7 @@
 
 #include "core/dataset.h"
 #include "core/kinematics.h"
+#include "refine/kinematic_corner_cost.h"
 #include "refine/parameter_labels.h"
 #include "refine/refinement.h"
 #include "refine/rotation_manifold.h"
@@ -44,6 +45,8 @@ struct View {
   double base_from_flange[kPoseParameterSize] = {0, 0, 0, 1, 0, 0, 0};
   std::array<double, kRefineJoints> joints{};
   double joint_correction[kRefineJoints] = {0, 0, 0, 0, 0, 0};
+  // FK of the view, shared by its corner costs (when the joints are used).
+  std::shared_ptr<const ViewKinematics<kRefineJoints>> kinematics;
   std::vector<CornerTerm> corners;
 };
 
@@ -61,6 +64,16 @@ class RefinementProblem {
   // corners to `problem` (empty), with the robust loss when `robust`.
   void Build(bool robust, ceres::Problem* problem);
 
+  // The whitening sigma of a corner coordinate (pixels) in the costs built
+  // from now on; options.pixel_sigma until set.
+  double corner_sigma() const { return corner_sigma_; }
+  void set_corner_sigma(double sigma) { corner_sigma_ = sigma; }
+  bool has_corners() const;
+  // Problems with terms of known sigma besides the corners: the joint or
+  // pose correction priors, whose weight against the corners is only right
+  // when the corners are whitened by their actual noise.
+  bool has_priors() const { return joint_corrections_ || pose_corrections_; }
+
   // Euclidean reprojection error of one corner at the current parameters
   // (infinity behind the camera).
   double CornerResidualPx(const View& view, const CornerTerm& corner) const;
@@ -73,6 +86,11 @@ class RefinementProblem {
   const std::vector<FixedParameter>& OptionFixed() const {
     return option_fixed_;
   }
+
+  // The per-view nuisance blocks of the kept views: joint corrections, or
+  // the base_from_flange blocks (free only with pose corrections or for
+  // pose-only samples).
+  std::vector<double*> NuisanceBlocks();
 
   int NumKeptViews() const;
   int NumFreeParameters(const ceres::Problem& problem) const;
@@ -98,6 +116,7 @@ class RefinementProblem {
   // Measured poses and a known camera: the 14-derivative functor.
   bool fixed_camera_ = false;
   std::shared_ptr<const RobotModel> robot_;
+  double corner_sigma_;
 
   double robot_side_[kPoseParameterSize];
   double world_side_[kPoseParameterSize];

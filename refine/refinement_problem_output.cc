@@ -98,6 +98,19 @@ void RefinementProblem::FixCoordinate(const LabeledBlock& block,
   (*mask)[coordinate] = false;
 }
 
+std::vector<double*> RefinementProblem::NuisanceBlocks() {
+  std::vector<double*> blocks;
+  for (View& view : views_) {
+    if (!view.kept) continue;
+    if (joint_corrections_) {
+      blocks.push_back(view.joint_correction);
+    } else if (!use_fk_ && (view.pose_only || !fixed_camera_)) {
+      blocks.push_back(view.base_from_flange);
+    }
+  }
+  return blocks;
+}
+
 int RefinementProblem::NumKeptViews() const {
   int n = 0;
   for (const View& v : views_) n += v.kept ? 1 : 0;

@@ -8,6 +8,8 @@
 
 #include "core/camera.h"
 #include "core/rotation.h"
+#include "refine/analytic_corner_cost.h"
+#include "refine/kinematic_corner_cost.h"
 #include "tests/test_util.h"
 
 namespace handeye {
@@ -161,6 +163,63 @@ TEST_P(CornerCostTest, FixedCameraCornerCostAgreesWithPoseCornerCost) {
   }
 }
 
+TEST_P(CornerCostTest, AnalyticFixedCameraCornerCostAgreesWithAutodiff) {
+  OneCorner s = MakeCorner(GetParam());
+  const Rigid3d bf = ParametersToRigid3(s.base_from_flange);
+  const AnalyticFixedCameraCornerCost at_truth(
+      s.setup, bf, s.intrinsics, s.distortion, s.corner_in_target, s.uv, 0.5);
+  const RigidRightManifold pose;
+  CheckCost(at_truth, {s.robot_side, s.world_side}, {&pose, &pose}, 1e-9);
+  // Same residual and ambient Jacobians as the autodiff functor, at the
+  // truth and away from it (another observation, moved poses).
+  const Eigen::Vector2d uv = s.uv + Eigen::Vector2d(3.0, -2.0);
+  std::unique_ptr<ceres::CostFunction> autodiff(FixedCameraCornerCost::Create(
+      s.setup, bf, s.intrinsics, s.distortion, s.corner_in_target, uv, 0.5));
+  const AnalyticFixedCameraCornerCost analytic(
+      s.setup, bf, s.intrinsics, s.distortion, s.corner_in_target, uv, 0.5);
+  double moved_robot[7], moved_world[7];
+  const double delta_robot[6] = {1e-2, -2e-2, 5e-3, 3e-3, -1e-3, 2e-3};
+  const double delta_world[6] = {-1e-2, 1e-2, 2e-2, -2e-3, 1e-3, 4e-3};
+  pose.Plus(s.robot_side, delta_robot, moved_robot);
+  pose.Plus(s.world_side, delta_world, moved_world);
+  for (const bool moved : {false, true}) {
+    const double* p[] = {moved ? moved_robot : s.robot_side,
+                         moved ? moved_world : s.world_side};
+    double r_auto[2], r_analytic[2], j_auto[2][14], j_analytic[2][14];
+    double* jac_auto[] = {j_auto[0], j_auto[1]};
+    double* jac_analytic[] = {j_analytic[0], j_analytic[1]};
+    ASSERT_TRUE(autodiff->Evaluate(p, r_auto, jac_auto));
+    ASSERT_TRUE(analytic.Evaluate(p, r_analytic, jac_analytic));
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(r_analytic[i], r_auto[i], 1e-9);
+    for (int b = 0; b < 2; ++b) {
+      for (int k = 0; k < 14; ++k) {
+        EXPECT_NEAR(j_analytic[b][k], j_auto[b][k],
+                    1e-9 * (1.0 + std::abs(j_auto[b][k])))
+            << "block " << b << " entry " << k;
+      }
+    }
+    // One block's Jacobian only.
+    double* only_world[] = {nullptr, j_analytic[1]};
+    ASSERT_TRUE(analytic.Evaluate(p, r_analytic, only_world));
+    ASSERT_TRUE(analytic.Evaluate(p, r_analytic, nullptr));
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(r_analytic[i], r_auto[i], 1e-9);
+  }
+}
+
+TEST(CornerCostTest, AnalyticFixedCameraCornerCostBehindTheCameraIsFalse) {
+  OneCorner s = MakeCorner(Setup::kEyeInHand);
+  Rigid3d robot = ParametersToRigid3(s.robot_side);
+  robot.rotation = robot.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                        M_PI, Eigen::Vector3d::UnitX()));
+  Rigid3ToParameters(robot, s.robot_side);
+  const AnalyticFixedCameraCornerCost cost(
+      s.setup, ParametersToRigid3(s.base_from_flange), s.intrinsics,
+      s.distortion, s.corner_in_target, s.uv, 1.0);
+  const double* parameters[] = {s.robot_side, s.world_side};
+  double residuals[2];
+  EXPECT_FALSE(cost.Evaluate(parameters, residuals, nullptr));
+}
+
 TEST_P(CornerCostTest, JointsCornerCostZeroAtTruthAndGradientsMatch) {
   OneCorner s = MakeCorner(GetParam());
   // Fold the joint correction into the readings for variant (b).
@@ -185,6 +244,97 @@ TEST_P(CornerCostTest, CorrectedJointsCornerCostZeroAtTruthAndGradientsMatch) {
             {s.robot_side, s.world_side, s.intrinsics, s.distortion, s.dh,
              s.joint_correction},
             {&pose, &pose, nullptr, nullptr, nullptr, nullptr}, 1e-8);
+}
+
+TEST_P(CornerCostTest, KinematicCornerCostZeroAtTruthAndGradientsMatch) {
+  OneCorner s = MakeCorner(GetParam());
+  const auto view =
+      std::make_shared<const ViewKinematics<kJoints>>(s.robot, s.joints);
+  const KinematicCornerCost<kJoints> cost(s.setup, view, true,
+                                          s.corner_in_target, s.uv, 0.5);
+  const RigidRightManifold pose;
+  CheckCost(cost,
+            {s.robot_side, s.world_side, s.intrinsics, s.distortion, s.dh,
+             s.joint_correction},
+            {&pose, &pose, nullptr, nullptr, nullptr, nullptr}, 1e-8);
+}
+
+// The shared-kinematics functor against the reference functors, away from
+// the truth: same residuals, same Jacobians, with and without the joint
+// correction, and with the kinematics cached by a first evaluation at the
+// same point (a second corner of the view) or at another one.
+TEST_P(CornerCostTest, KinematicCornerCostAgreesWithTheReference) {
+  OneCorner s = MakeCorner(GetParam());
+  const Eigen::Vector2d uv = s.uv + Eigen::Vector2d(2.0, -3.0);
+  const auto view =
+      std::make_shared<const ViewKinematics<kJoints>>(s.robot, s.joints);
+  for (const bool corrected : {true, false}) {
+    std::unique_ptr<ceres::CostFunction> reference;
+    std::array<double, kJoints> q = s.joints;
+    if (corrected) {
+      reference.reset(CorrectedJointsCornerCost<kJoints>::Create(
+          s.setup, s.robot, s.joints, s.corner_in_target, uv, 0.5));
+    } else {
+      for (int i = 0; i < kJoints; ++i) q[i] += s.joint_correction[i];
+      reference.reset(JointsCornerCost<kJoints>::Create(
+          s.setup, s.robot, q, s.corner_in_target, uv, 0.5));
+    }
+    const auto uncorrected_view =
+        std::make_shared<const ViewKinematics<kJoints>>(s.robot, q);
+    const KinematicCornerCost<kJoints> cost(
+        s.setup, corrected ? view : uncorrected_view, corrected,
+        s.corner_in_target, uv, 0.5);
+    const int blocks = corrected ? 6 : 5;
+    const double* parameters[] = {s.robot_side, s.world_side, s.intrinsics,
+                                  s.distortion, s.dh, s.joint_correction};
+    std::vector<std::vector<double>> j_ref(blocks), j_new(blocks);
+    std::vector<double*> p_ref, p_new;
+    for (int b = 0; b < blocks; ++b) {
+      j_ref[b].assign(2 * cost.parameter_block_sizes()[b], 0.0);
+      j_new[b].assign(2 * cost.parameter_block_sizes()[b], 0.0);
+      p_ref.push_back(j_ref[b].data());
+      p_new.push_back(j_new[b].data());
+    }
+    double r_ref[2], r_new[2], r_cached[2];
+    ASSERT_TRUE(reference->Evaluate(parameters, r_ref, p_ref.data()));
+    ASSERT_TRUE(cost.Evaluate(parameters, r_cached, nullptr));  // no Jacobian
+    ASSERT_TRUE(cost.Evaluate(parameters, r_new, p_new.data()));
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(r_new[i], r_ref[i], 1e-9);
+      EXPECT_NEAR(r_cached[i], r_ref[i], 1e-9);
+    }
+    for (int b = 0; b < blocks; ++b) {
+      for (size_t k = 0; k < j_ref[b].size(); ++k) {
+        EXPECT_NEAR(j_new[b][k], j_ref[b][k],
+                    1e-9 * (1.0 + std::abs(j_ref[b][k])))
+            << "block " << b << " entry " << k;
+      }
+    }
+    // Without the camera's Jacobians (its blocks constant): the others are
+    // unchanged.
+    std::vector<double*> p_no_camera = p_new;
+    p_no_camera[2] = p_no_camera[3] = nullptr;
+    for (int b = 0; b < blocks; ++b) {
+      if (b != 2 && b != 3) j_new[b].assign(j_new[b].size(), 0.0);
+    }
+    ASSERT_TRUE(cost.Evaluate(parameters, r_new, p_no_camera.data()));
+    for (int b = 0; b < blocks; ++b) {
+      if (b == 2 || b == 3) continue;
+      for (size_t k = 0; k < j_ref[b].size(); ++k) {
+        EXPECT_NEAR(j_new[b][k], j_ref[b][k],
+                    1e-9 * (1.0 + std::abs(j_ref[b][k])))
+            << "block " << b << " entry " << k << " (camera constant)";
+      }
+    }
+    // Another DH point: the cache must not answer for it.
+    double dh[4 * kJoints];
+    for (int i = 0; i < 4 * kJoints; ++i) dh[i] = s.dh[i] + 1e-3;
+    const double* moved[] = {s.robot_side, s.world_side, s.intrinsics,
+                             s.distortion, dh, s.joint_correction};
+    ASSERT_TRUE(reference->Evaluate(moved, r_ref, nullptr));
+    ASSERT_TRUE(cost.Evaluate(moved, r_new, nullptr));
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(r_new[i], r_ref[i], 1e-9);
+  }
 }
 
 TEST_P(CornerCostTest, PoseObservationCostZeroAtTruthAndGradientsMatch) {

@@ -18,6 +18,22 @@
 namespace handeye {
 namespace testing {
 
+// True in an AddressSanitizer build (HANDEYE_SANITIZE=ON), which runs the
+// Monte-Carlo tests about six times slower: they scale their trials down.
+inline bool UnderSanitizer() {
+#if defined(__SANITIZE_ADDRESS__)
+  return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return true;
+#else
+  return false;
+#endif
+#else
+  return false;
+#endif
+}
+
 // A noise-free scene of `views` views (pose-only robot reports unless
 // `use_joints`).
 inline void MakeScene(Setup setup, int views, bool use_joints,
