@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "io/atomic_file.h"
+#include "io/report_data_io.h"
 #include "io/yaml_reader.h"
 #include "io/yaml_writer.h"
 
@@ -96,6 +97,20 @@ void AddExports(const std::string& name,
       "<origin xyz=\"" + FormatNumber(t.x()) + " " + FormatNumber(t.y()) + " " +
       FormatNumber(t.z()) + "\" rpy=\"" + FormatNumber(roll) + " " +
       FormatNumber(pitch) + " " + FormatNumber(yaw) + "\"/>";
+  // The 4x4 homogeneous matrix, row-major, as nested lists (numpy, YAML and
+  // JSON read it as is).
+  const Eigen::Matrix4d m = pose.Matrix();
+  std::string matrix = "[";
+  for (int row = 0; row < 4; ++row) {
+    const double values[4] = {m(row, 0), m(row, 1), m(row, 2), m(row, 3)};
+    matrix += (row > 0 ? ", " : "") + FormatNumbers(values, 4);
+  }
+  (*out)["matrix." + name] = matrix + "]";
+  // Position and orientation as geometry_msgs/Pose lists them (metres,
+  // quaternion x y z w).
+  (*out)["position_quaternion." + name] =
+      "{position: " + FormatNumbers(t.data(), 3) + ", orientation_xyzw: " +
+      FormatNumbers(std::vector<double>{q.x(), q.y(), q.z(), q.w()}) + "}";
 }
 
 // ---------------------------------------------------------------- reading
@@ -331,7 +346,8 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
                      "uncertainty",
                      "residuals",
                      "solver",
-                     "exports"});
+                     "exports",
+                     "report"});
   const YAML::Node setup = reader_.Required(root, "", "setup");
   const std::string setup_name = reader_.String(setup, "setup");
   if (!ParseSetup(setup_name, &result->setup)) {
@@ -418,6 +434,10 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
       result->exports[key] =
           reader_.String(it->second, JoinKey("exports", key));
     }
+  }
+  if (YamlReader::Has(root, "report")) {
+    result->report =
+        internal::ParseReportData(root["report"], "report", s, reader_);
   }
 }
 
@@ -519,6 +539,9 @@ std::string ResultToYaml(const CalibrationResult& result) {
       w.Field(QuoteString(key), QuoteString(value));
     }
     w.Close();
+  }
+  if (result.report.has_value()) {
+    internal::WriteReportData("report", setup, *result.report, &w);
   }
   return w.Text();
 }

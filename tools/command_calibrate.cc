@@ -1,6 +1,9 @@
 // handeye calibrate --dataset=D --out=DIR: detection (when needed), every
-// closed form, the refinement and its covariance; writes DIR/result.yaml.
+// closed form, the refinement and its covariance; writes DIR/result.yaml
+// with its `report:` section, the QA page DIR/report.html and, with
+// --overlays, DIR/overlays/<id>.png per view with an image.
 // Without --dataset it runs on a built-in simulated dataset.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,12 +16,16 @@
 #include "core/rotation.h"
 #include "core/synthetic_scene.h"
 #include "io/dataset_io.h"
+#include "io/overlay.h"
+#include "io/report_html.h"
 #include "io/result_io.h"
 #include "io/sha256.h"
 #include "refine/refinement.h"
+#include "tools/calibrate_outputs.h"
 #include "tools/commands.h"
 #include "tools/exit_codes.h"
 #include "tools/pipeline.h"
+#include "tools/report_builder.h"
 #include "tools/simulate_flags.h"
 
 DECLARE_string(out);
@@ -47,21 +54,32 @@ DEFINE_double(pose_sigma_deg, 0.0,
 DEFINE_double(pose_sigma_mm, 0.0,
               "> 0: translation prior of the per-view pose correction, mm");
 
+DEFINE_double(qa_max_rms_px, 1.0,
+              "QA: largest acceptable reprojection RMS of the final "
+              "estimate, pixels");
+DEFINE_double(qa_max_rotation_std_deg, 0.1,
+              "QA: largest acceptable rotation standard deviation of any "
+              "component of the two unknowns, degrees");
+DEFINE_double(qa_max_translation_std_mm, 1.0,
+              "QA: largest acceptable translation standard deviation of any "
+              "component of the two unknowns, mm");
+DEFINE_bool(qa_strict, false,
+            "exit with code 4 when the QA verdict fails (after writing "
+            "result.yaml and report.html)");
+DEFINE_bool(overlays, false,
+            "write DIR/overlays/<id>.png for every view with an image: "
+            "detected and reprojected corners, residuals magnified");
+DEFINE_bool(loo, true,
+            "leave-one-view-out: solve without each used view in turn and "
+            "report its reprojection RMS");
+
 namespace handeye {
 
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
-
-std::string FormatTransform(const Rigid3d& t) {
-  const Eigen::Vector3d rotvec = LogSO3(t.RotationMatrix()) * kRadToDeg;
-  char buffer[200];
-  std::snprintf(buffer, sizeof(buffer),
-                "t = [%.3f, %.3f, %.3f] mm, rotvec = [%.4f, %.4f, %.4f] deg",
-                1e3 * t.translation.x(), 1e3 * t.translation.y(),
-                1e3 * t.translation.z(), rotvec.x(), rotvec.y(), rotvec.z());
-  return buffer;
-}
+// The QA verdict failed under --qa_strict (io/FORMATS.md's exit codes).
+constexpr int kExitQaFailed = 4;
 
 // "rot_err deg / trans_err mm" of an estimate against the truth.
 std::string FormatError(const Rigid3d& estimate, const Rigid3d& truth) {
@@ -131,6 +149,26 @@ Uncertainty ToUncertainty(const RefineSummary& summary,
   return u;
 }
 
+bool QaLimitsFromFlags(QaLimits* limits, std::string* error) {
+  const struct {
+    const char* flag;
+    double value;
+  } flags[3] = {{"qa_max_rms_px", FLAGS_qa_max_rms_px},
+                {"qa_max_rotation_std_deg", FLAGS_qa_max_rotation_std_deg},
+                {"qa_max_translation_std_mm", FLAGS_qa_max_translation_std_mm}};
+  for (const auto& f : flags) {
+    if (!(f.value >= 0.0) || !std::isfinite(f.value)) {
+      *error = std::string("flag --") + f.flag +
+               ": must be a finite number >= 0, got " + std::to_string(f.value);
+      return false;
+    }
+  }
+  limits->max_rms_px = FLAGS_qa_max_rms_px;
+  limits->max_rotation_std_deg = FLAGS_qa_max_rotation_std_deg;
+  limits->max_translation_std_mm = FLAGS_qa_max_translation_std_mm;
+  return true;
+}
+
 int RunCalibrate() {
   if (FLAGS_out.empty()) {
     PrintError("calibrate", "flag --out is required (the output directory)");
@@ -149,6 +187,11 @@ int RunCalibrate() {
     PrintError("calibrate", error);
     return kExitBadInput;
   }
+  QaLimits qa_limits;
+  if (!QaLimitsFromFlags(&qa_limits, &error)) {
+    PrintError("calibrate", error);
+    return kExitBadInput;
+  }
 
   Dataset dataset;
   std::string source;
@@ -162,6 +205,15 @@ int RunCalibrate() {
   if (!DetectCorners(FLAGS_dataset, &dataset, &records, true, &error)) {
     PrintError("calibrate", error);
     return kExitBadInput;
+  }
+  IntrinsicsCalibration intrinsics;
+  if (!CalibrateIntrinsicsIfMissing(&dataset, records, &intrinsics, &error)) {
+    PrintError("calibrate", error);
+    return kExitUndetermined;
+  }
+  if (intrinsics.performed) {
+    std::printf("  intrinsics calibrated from the views: %.3f px RMS\n",
+                intrinsics.rms_px);
   }
   ComputeViewPoses(dataset, &records);
   const int relabelled = UnifyTargetLabels(&dataset, &records);
@@ -240,10 +292,10 @@ int RunCalibrate() {
       used_dataset, chosen.robot_side, chosen.world_side, &per_sample);
   result.residuals.rms_px = closed_rms;
 
+  RefineResult refined;
+  RefineSummary summary;
   if (FLAGS_refine) {
     RefineInput input{chosen.robot_side, chosen.world_side};
-    RefineResult refined;
-    RefineSummary summary;
     if (!Refine(used_dataset, input, refine_options, &refined, &summary)) {
       PrintError("calibrate", "refinement: " + summary.message);
       return summary.status == RefineStatus::kInvalidInput ? kExitBadInput
@@ -311,9 +363,54 @@ int RunCalibrate() {
   }
   result.exports = StandardExports(dataset.setup, result.RobotSide(), result.WorldSide());
 
+  ReportInputs inputs;
+  inputs.dataset_description =
+      FLAGS_dataset.empty()
+          ? source
+          : FLAGS_dataset + " (" + std::to_string(dataset.samples.size()) +
+                " views)";
+  inputs.dataset = &dataset;
+  inputs.records = &records;
+  inputs.runs = &runs;
+  if (FLAGS_refine) {
+    inputs.refined = &refined;
+    inputs.summary = &summary;
+  }
+  inputs.refine_options = &refine_options;
+  inputs.leave_one_out = FLAGS_loo;
+  inputs.qa = qa_limits;
+  if (dataset.camera.has_value()) inputs.camera.camera = *dataset.camera;
+  if (intrinsics.performed) {
+    inputs.camera.source = "calibrated";
+    inputs.camera.calibration_rms_px = intrinsics.rms_px;
+    inputs.camera.intrinsics = intrinsics.parameters;
+  }
+  if (FLAGS_refine && refined.camera.has_value()) {
+    inputs.camera.source = "refined";
+    inputs.camera.camera = *refined.camera;
+  }
+  const auto report_start = std::chrono::steady_clock::now();
+  result.report = BuildReportData(inputs, result);
+  const ReportData& report = *result.report;
+  if (FLAGS_loo && !report.leave_one_out.empty()) {
+    std::printf("\n  leave-one-view-out: %zu views held out in turn (%.1f s)\n",
+                report.leave_one_out.size(),
+                std::chrono::duration<double>(
+                    std::chrono::steady_clock::now() - report_start)
+                    .count());
+  }
+  if (!report.motion.advice.empty()) {
+    std::printf("  motion: %s\n", report.motion.advice.c_str());
+  }
+
+  std::printf("\n  summary\n  reprojection RMS: closed form (%s) %.3f px",
+              ClosedFormMethodName(chosen.method), closed_rms);
+  if (FLAGS_refine) std::printf(", refined %.3f px", summary.final_rms_px);
   std::printf("\n  %s: %s\n  %s: %s\n", robot_name,
-              FormatTransform(result.RobotSide()).c_str(), world_name,
-              FormatTransform(result.WorldSide()).c_str());
+              FormatWithStd(result, robot_name, result.RobotSide()).c_str(),
+              world_name,
+              FormatWithStd(result, world_name, result.WorldSide()).c_str());
+  std::printf("  QA %s\n", report.qa.summary.c_str());
 
   std::error_code ec;
   std::filesystem::create_directories(FLAGS_out, ec);
@@ -327,7 +424,18 @@ int RunCalibrate() {
     PrintError("calibrate", error);
     return kExitFailure;
   }
-  std::printf("\n  wrote %s\n", path.c_str());
+  const std::string html =
+      (std::filesystem::path(FLAGS_out) / "report.html").string();
+  if (!WriteReportHtml(result, html, &error)) {
+    PrintError("calibrate", error);
+    return kExitFailure;
+  }
+  std::printf("\n  wrote %s\n  wrote %s\n", path.c_str(), html.c_str());
+  if (FLAGS_overlays) WriteOverlays(dataset, FLAGS_dataset, report, FLAGS_out);
+  if (FLAGS_qa_strict && !report.qa.pass) {
+    PrintError("calibrate", "QA failed (--qa_strict): " + report.qa.summary);
+    return kExitQaFailed;
+  }
   return kExitOk;
 }
 
@@ -336,13 +444,16 @@ int RunCalibrate() {
 const Command& CalibrateCommand() {
   static const Command command = {
       "calibrate",
-      "closed form, refinement and covariance: DIR/result.yaml (without "
+      "closed form, refinement, covariance and the QA report: "
+      "DIR/result.yaml and DIR/report.html (without "
       "--dataset: a built-in simulated dataset, configured by the simulate "
       "flags)",
       {"dataset", "out", "method", "refine", "refine_robot",
        "refine_intrinsics", "loss", "loss_scale_px", "seed",
        "joint_sigma_deg", "pose_sigma_deg", "pose_sigma_mm", "setup", "views", "pixel_noise", "joint_noise_deg",
-       "dh_noise", "distortion", "outliers", "outlier_px", "bad_views"},
+       "dh_noise", "distortion", "outliers", "outlier_px", "bad_views",
+       "qa_max_rms_px", "qa_max_rotation_std_deg", "qa_max_translation_std_mm",
+       "qa_strict", "overlays", "loo"},
       &RunCalibrate};
   return command;
 }

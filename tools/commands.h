@@ -18,6 +18,9 @@ struct Command {
 const Command& CalibrateCommand();
 const Command& SimulateCommand();
 const Command& ImportCommand();
+const Command& DetectCommand();
+const Command& BenchCommand();
+const Command& ReportCommand();
 
 // One line "handeye <command>: <message>" on stderr.
 void PrintError(const std::string& command, const std::string& message);

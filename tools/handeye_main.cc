@@ -20,7 +20,8 @@ void PrintError(const std::string& command, const std::string& message) {
 namespace {
 
 std::vector<const Command*> AllCommands() {
-  return {&CalibrateCommand(), &SimulateCommand(), &ImportCommand()};
+  return {&CalibrateCommand(), &SimulateCommand(), &DetectCommand(), &ImportCommand(),
+          &ReportCommand(), &BenchCommand()};
 }
 
 void PrintUsage(FILE* out) {
