@@ -138,8 +138,11 @@ struct CalibrationResult {
 
 // Ready-to-paste forms of the two transforms, keyed
 // "ros_static_transform_publisher.<name>" ("x y z qx qy qz qw parent child",
-// tf2_ros argument order) and "urdf_origin.<name>" (<origin xyz rpy/>, URDF's
-// fixed-axis roll-pitch-yaw), where <name> is the frame name of the setup
+// tf2_ros argument order), "urdf_origin.<name>" (<origin xyz rpy/>, URDF's
+// fixed-axis roll-pitch-yaw), "matrix.<name>" (the 4x4 matrix as a
+// row-major nested list, metres) and "position_quaternion.<name>"
+// ({position: [x, y, z], orientation_xyzw: [...]}), where <name> is the
+// frame name of the setup
 // and parent/child come from it (flange_from_camera: parent flange, child
 // camera).
 std::map<std::string, std::string> StandardExports(Setup setup,

@@ -3,10 +3,12 @@
 // with its `report:` section, the QA page DIR/report.html and, with
 // --overlays, DIR/overlays/<id>.png per view with an image.
 // Without --dataset it runs on a built-in simulated dataset.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -78,8 +80,6 @@ namespace handeye {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
-// The QA verdict failed under --qa_strict (io/FORMATS.md's exit codes).
-constexpr int kExitQaFailed = 4;
 
 // "rot_err deg / trans_err mm" of an estimate against the truth.
 std::string FormatError(const Rigid3d& estimate, const Rigid3d& truth) {
@@ -169,6 +169,33 @@ bool QaLimitsFromFlags(QaLimits* limits, std::string* error) {
   return true;
 }
 
+// Without the refinement, the residual statistics of the result come from
+// the closed form's per-corner residuals (the report's corners).
+void FillClosedFormResiduals(const ReportData& report, Residuals* residuals) {
+  std::map<std::string, std::pair<double, int>> per_view;  // sum |r|^2, count
+  std::vector<double> norms;
+  for (const CornerResidual& c : report.corners) {
+    const double n2 = c.du * c.du + c.dv * c.dv;
+    per_view[c.sample_id].first += n2;
+    ++per_view[c.sample_id].second;
+    if (c.kept) norms.push_back(std::sqrt(n2));
+  }
+  for (ResultSampleResidual& s : residuals->samples) {
+    const auto it = per_view.find(s.id);
+    if (it != per_view.end() && it->second.second > 0) {
+      s.rms_px = std::sqrt(it->second.first / it->second.second);
+    }
+  }
+  if (norms.empty()) return;
+  std::sort(norms.begin(), norms.end());
+  const auto quantile = [&norms](double q) {
+    return norms[std::min(norms.size() - 1,
+                          static_cast<size_t>(q * (norms.size() - 1) + 0.5))];
+  };
+  residuals->median_px = quantile(0.5);
+  residuals->p95_px = quantile(0.95);
+}
+
 int RunCalibrate() {
   if (FLAGS_out.empty()) {
     PrintError("calibrate", "flag --out is required (the output directory)");
@@ -211,10 +238,6 @@ int RunCalibrate() {
     PrintError("calibrate", error);
     return kExitUndetermined;
   }
-  if (intrinsics.performed) {
-    std::printf("  intrinsics calibrated from the views: %.3f px RMS\n",
-                intrinsics.rms_px);
-  }
   ComputeViewPoses(dataset, &records);
   const int relabelled = UnifyTargetLabels(&dataset, &records);
   int used = 0;
@@ -222,6 +245,10 @@ int RunCalibrate() {
   std::printf("handeye calibrate: %s\n  %s, %d of %zu views used\n",
               source.c_str(), SetupName(dataset.setup), used,
               dataset.samples.size());
+  if (intrinsics.performed) {
+    std::printf("  intrinsics calibrated from the views: %.3f px RMS\n",
+                intrinsics.rms_px);
+  }
   for (const ViewRecord& r : records) {
     if (!r.used) std::printf("  set aside \"%s\": %s\n", r.id.c_str(), r.reason.c_str());
   }
@@ -392,6 +419,7 @@ int RunCalibrate() {
   const auto report_start = std::chrono::steady_clock::now();
   result.report = BuildReportData(inputs, result);
   const ReportData& report = *result.report;
+  if (!FLAGS_refine) FillClosedFormResiduals(report, &result.residuals);
   if (FLAGS_loo && !report.leave_one_out.empty()) {
     std::printf("\n  leave-one-view-out: %zu views held out in turn (%.1f s)\n",
                 report.leave_one_out.size(),

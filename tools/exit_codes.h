@@ -8,6 +8,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;       // anything else
 inline constexpr int kExitBadInput = 2;      // unusable input or flags
 inline constexpr int kExitUndetermined = 3;  // the data cannot determine it
+inline constexpr int kExitQaFailed = 4;      // --qa_strict and the verdict failed
 
 }  // namespace handeye
 
