@@ -478,8 +478,12 @@ const Command& CalibrateCommand() {
       "flags)",
       {"dataset", "out", "method", "refine", "refine_robot",
        "refine_intrinsics", "loss", "loss_scale_px", "seed",
-       "joint_sigma_deg", "pose_sigma_deg", "pose_sigma_mm", "setup", "views", "pixel_noise", "joint_noise_deg",
-       "dh_noise", "distortion", "outliers", "outlier_px", "bad_views",
+       "joint_sigma_deg", "pose_sigma_deg", "pose_sigma_mm",
+       // The built-in simulated dataset: the simulate flags but --render.
+       "setup", "views", "pixel_noise", "robot", "joint_noise_deg",
+       "dh_noise", "pose_noise_deg", "pose_noise_mm", "distortion",
+       "outliers", "outlier_px", "bad_views", "board", "board_cols",
+       "board_rows", "square_mm", "camera_width", "camera_height", "focal_px",
        "qa_max_rms_px", "qa_max_rotation_std_deg", "qa_max_translation_std_mm",
        "qa_strict", "overlays", "loo"},
       &RunCalibrate};
