@@ -2,10 +2,11 @@
 # identifiability, covariance. Never includes io/.
 add_library(handeye_refine
   rotation_manifold.h rotation_manifold.cc
-  cost_functions.h
+  cost_functions.h kinematic_corner_cost.h analytic_corner_cost.h
   parameter_labels.h
   identifiability.h identifiability.cc
   covariance.h covariance.cc
+  crlb.h crlb.cc
   refinement.h refinement.cc
   refinement_problem.h refinement_problem.cc refinement_problem_output.cc
 )

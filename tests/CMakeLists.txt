@@ -40,6 +40,14 @@ if(TARGET handeye_refine)
     SOURCES refine/refinement_test.cc LIBS handeye::refine)
   handeye_add_test(refine_covariance_test
     SOURCES refine/covariance_test.cc LIBS handeye::refine)
+  handeye_add_test(refine_crlb_test
+    SOURCES refine/crlb_test.cc LIBS handeye::refine)
+  handeye_add_test(refine_dh_refinement_test
+    SOURCES refine/dh_refinement_test.cc LIBS handeye::refine)
+  handeye_add_test(refine_joint_noise_test
+    SOURCES refine/joint_noise_test.cc LIBS handeye::refine)
+  handeye_add_test(refine_efficiency_test
+    SOURCES refine/efficiency_test.cc LIBS handeye::refine)
 endif()
 
 # find_package(handeye) from a downstream project against the installed tree.
@@ -58,11 +66,32 @@ if(TARGET handeye)
   add_dependencies(tools_handeye_cli_test handeye)
 endif()
 
+# handeye bench in tiny configurations.
+if(TARGET handeye)
+  handeye_add_test(tools_bench_cli_test SOURCES tools/bench_cli_test.cc
+                   LIBS yaml-cpp)
+  target_compile_definitions(tools_bench_cli_test PRIVATE
+    HANDEYE_BINARY="$<TARGET_FILE:handeye>")
+  add_dependencies(tools_bench_cli_test handeye)
+endif()
+
 # [detection tests]
 if(TARGET handeye_io)
   handeye_add_test(io_render_test SOURCES io/render_test.cc LIBS handeye::io)
   handeye_add_test(io_detect_test SOURCES io/detect_test.cc LIBS handeye::io)
   handeye_add_test(io_pnp_test SOURCES io/pnp_test.cc LIBS handeye::io)
+  handeye_add_test(io_charuco_test SOURCES io/charuco_test.cc LIBS handeye::io)
+  handeye_add_test(io_marker_test SOURCES io/marker_test.cc LIBS handeye::io)
+  handeye_add_test(io_modified_circle_grid_test
+    SOURCES io/modified_circle_grid_test.cc LIBS handeye::io)
+  handeye_add_test(io_intrinsics_test SOURCES io/intrinsics_test.cc LIBS handeye::io)
+endif()
+if(TARGET handeye)
+  handeye_add_test(tools_detect_cli_test SOURCES tools/detect_cli_test.cc
+    LIBS handeye::io)
+  target_compile_definitions(tools_detect_cli_test PRIVATE
+    HANDEYE_BINARY="$<TARGET_FILE:handeye>")
+  add_dependencies(tools_detect_cli_test handeye)
 endif()
 
 # [importer tests]
@@ -76,4 +105,27 @@ if(TARGET handeye_io)
   handeye_add_test(io_result_io_test SOURCES io/result_io_test.cc LIBS handeye::io)
   handeye_add_test(io_atomic_file_test SOURCES io/atomic_file_test.cc LIBS handeye::io)
   handeye_add_test(io_sha256_test SOURCES io/sha256_test.cc LIBS handeye::io)
+endif()
+
+# [report html tests]
+if(TARGET handeye_io)
+  handeye_add_test(io_report_html_test SOURCES io/report_html_test.cc LIBS handeye::io)
+  target_compile_definitions(io_report_html_test PRIVATE
+    HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+# [report data and QA report tests]
+if(TARGET handeye_io)
+  handeye_add_test(io_report_data_io_test SOURCES io/report_data_io_test.cc
+                   LIBS handeye::io)
+endif()
+if(TARGET handeye)
+  handeye_add_test(tools_calibrate_e2e_test SOURCES tools/calibrate_e2e_test.cc
+                   LIBS handeye::io)
+  handeye_add_test(tools_report_cli_test SOURCES tools/report_cli_test.cc)
+  foreach(test tools_calibrate_e2e_test tools_report_cli_test)
+    target_compile_definitions(${test} PRIVATE
+      HANDEYE_BINARY="$<TARGET_FILE:handeye>")
+    add_dependencies(${test} handeye)
+  endforeach()
 endif()

@@ -10,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "refine/crlb.h"
 #include "refine/refinement.h"
 #include "tests/refine/refine_test_util.h"
 
@@ -41,18 +42,16 @@ void RunMonteCarlo(Setup setup, int trials, MonteCarlo* mc) {
   SceneTruth truth;
   MakeScene(setup, 20, false, &truth_dataset, &truth);
 
-  // The Cramer-Rao bound: the covariance at the truth, on noise-free data,
-  // scaled by the known pixel sigma.
+  // The Cramer-Rao bound: the inverse information at the truth, for the
+  // known pixel sigma (refine/crlb.h).
   {
-    RefineInput at_truth{truth.robot_side, truth.world_side};
-    RefineOptions options;
-    options.known_pixel_sigma = kPixelNoise;
-    RefineResult result;
-    RefineSummary summary;
-    ASSERT_TRUE(Refine(truth_dataset, at_truth, options, &result, &summary));
-    ASSERT_TRUE(result.covariance.ok()) << result.covariance.message;
-    ASSERT_EQ(result.covariance.covariance.rows(), 12);
-    mc->crlb = result.covariance.covariance;
+    CrlbOptions options;
+    options.pixel_sigma = kPixelNoise;
+    Eigen::Matrix<double, 12, 12> bound;
+    std::string error;
+    ASSERT_TRUE(CramerRaoBound(truth_dataset, truth, options, &bound, &error))
+        << error;
+    mc->crlb = bound;
   }
   const Eigen::MatrixXd crlb_info = mc->crlb.inverse();
   mc->mean_reported = Eigen::MatrixXd::Zero(12, 12);

@@ -1,0 +1,259 @@
+#include "refine/crlb.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <array>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "core/camera.h"
+#include "core/kinematics.h"
+#include "core/target.h"
+#include "refine/cost_functions.h"
+#include "refine/rotation_manifold.h"
+
+namespace handeye {
+
+namespace {
+
+// The corner and prior functors are instantiated for the 6-joint arms the
+// refinement supports.
+constexpr int kJoints = 6;
+
+// Smallest eigenvalue of the column-normalised information, relative to its
+// largest, below which the parameters count as not separable (~ the
+// identifiability check's 1e-6 on the Jacobian, squared).
+constexpr double kMinRelativeEigenvalue = 1e-12;
+
+}  // namespace
+
+bool CrlbOptions::IsValid(std::string* error) const {
+  if (!(pixel_sigma > 0.0) || !std::isfinite(pixel_sigma)) {
+    *error = "the bound: pixel_sigma must be positive and finite";
+    return false;
+  }
+  if (!(joint_sigma_rad >= 0.0) || !std::isfinite(joint_sigma_rad)) {
+    *error = "the bound: joint_sigma_rad must be finite and not negative";
+    return false;
+  }
+  if (!dh_free.empty() &&
+      dh_free.size() != static_cast<size_t>(kDhParametersPerJoint * kJoints)) {
+    *error = "the bound: dh_free needs " +
+             std::to_string(kDhParametersPerJoint * kJoints) +
+             " entries (4 per joint), got " + std::to_string(dh_free.size());
+    return false;
+  }
+  return true;
+}
+
+bool CramerRaoBound(const Dataset& dataset,
+                    const SceneTruth& truth,
+                    const CrlbOptions& options,
+                    Eigen::Matrix<double, 12, 12>* bound,
+                    std::string* error) {
+  if (!options.IsValid(error)) return false;
+  if (!dataset.camera.has_value() || !dataset.target.has_value()) {
+    *error = "the bound: the dataset needs a camera and a target";
+    return false;
+  }
+  std::vector<int> free_dh;
+  for (size_t i = 0; i < options.dh_free.size(); ++i) {
+    if (options.dh_free[i]) free_dh.push_back(static_cast<int>(i));
+  }
+  std::map<std::string, const SceneView*> views;
+  for (const SceneView& v : truth.views) views[v.id] = &v;
+  // Samples with joint readings are modelled through the true arm and
+  // joints; samples with base_from_flange through the true pose.
+  bool use_joints = !dataset.samples.empty();
+  for (const Sample& s : dataset.samples) {
+    if (views.count(s.id) == 0) {
+      *error = "the bound: sample " + s.id + " has no view in the truth";
+      return false;
+    }
+    if (!s.joints.has_value()) use_joints = false;
+    if ((options.joint_sigma_rad > 0.0 || !free_dh.empty()) &&
+        !s.joints.has_value()) {
+      *error =
+          "the bound: joint noise and DH offsets need joint readings; "
+          "sample " +
+          s.id + " has none";
+      return false;
+    }
+  }
+  if (use_joints && truth.robot.NumJoints() != kJoints) {
+    *error = "the bound: joint noise and DH offsets need a " +
+             std::to_string(kJoints) + "-joint arm, the truth has " +
+             std::to_string(truth.robot.NumJoints());
+    return false;
+  }
+
+  double robot_side[kPoseParameterSize], world_side[kPoseParameterSize];
+  Rigid3ToParameters(truth.robot_side, robot_side);
+  Rigid3ToParameters(truth.world_side, world_side);
+  double intrinsics[kIntrinsicsSize] = {dataset.camera->fx,
+                                        dataset.camera->fy,
+                                        dataset.camera->cx,
+                                        dataset.camera->cy};
+  Eigen::Matrix<double, kDistortionSize, 1> distortion =
+      PaddedDistortion(*dataset.camera);
+  std::vector<double> dh(kDhParametersPerJoint * kJoints, 0.0);
+  std::vector<std::array<double, kJoints>> corrections(
+      dataset.samples.size(), std::array<double, kJoints>{});
+  const auto robot = std::make_shared<const RobotModel>(truth.robot);
+  const std::vector<Eigen::Vector3d> corners = CornersInTarget(*dataset.target);
+
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  problem.AddParameterBlock(
+      robot_side, kPoseParameterSize, new RigidRightManifold);
+  problem.AddParameterBlock(
+      world_side, kPoseParameterSize, new RigidRightManifold);
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.parameter_blocks = {robot_side, world_side};
+  if (use_joints) {
+    problem.AddParameterBlock(intrinsics, kIntrinsicsSize);
+    problem.AddParameterBlock(distortion.data(), kDistortionSize);
+    problem.AddParameterBlock(dh.data(), static_cast<int>(dh.size()));
+    problem.SetParameterBlockConstant(intrinsics);
+    problem.SetParameterBlockConstant(distortion.data());
+    if (free_dh.empty()) {
+      problem.SetParameterBlockConstant(dh.data());
+    } else {
+      std::vector<int> fixed;
+      for (int i = 0; i < static_cast<int>(dh.size()); ++i) {
+        if (!options.dh_free[i]) fixed.push_back(i);
+      }
+      if (!fixed.empty()) {
+        problem.SetManifold(
+            dh.data(),
+            new ceres::SubsetManifold(static_cast<int>(dh.size()), fixed));
+      }
+      evaluate.parameter_blocks.push_back(dh.data());
+    }
+  }
+  int num_corners = 0;
+  for (size_t v = 0; v < dataset.samples.size(); ++v) {
+    const Sample& sample = dataset.samples[v];
+    const SceneView& view = *views.at(sample.id);
+    std::array<double, kJoints> joints{};
+    double* correction = corrections[v].data();
+    if (use_joints) {
+      if (view.true_joints.size() != static_cast<size_t>(kJoints)) {
+        *error = "the bound: sample " + sample.id +
+                 " has no true joints in the truth";
+        return false;
+      }
+      for (int i = 0; i < kJoints; ++i) joints[i] = view.true_joints[i];
+      problem.AddParameterBlock(correction, kJoints);
+      if (options.joint_sigma_rad > 0.0) {
+        // The reported reading is the true joint plus N(0, sigma^2): a prior
+        // of that width on the correction at zero.
+        problem.AddResidualBlock(
+            JointCorrectionPrior<kJoints>::Create(options.joint_sigma_rad),
+            nullptr,
+            correction);
+        evaluate.parameter_blocks.push_back(correction);
+      } else {
+        problem.SetParameterBlockConstant(correction);
+      }
+    }
+    for (const CornerObservation& c : sample.corners) {
+      if (c.id < 0 || c.id >= static_cast<int>(corners.size())) {
+        *error = "the bound: sample " + sample.id + ": corner id " +
+                 std::to_string(c.id) + " is not on the target";
+        return false;
+      }
+      ++num_corners;
+      if (use_joints) {
+        problem.AddResidualBlock(
+            CorrectedJointsCornerCost<kJoints>::Create(dataset.setup,
+                                                       robot,
+                                                       joints,
+                                                       corners[c.id],
+                                                       c.uv,
+                                                       options.pixel_sigma),
+            nullptr,
+            {robot_side,
+             world_side,
+             intrinsics,
+             distortion.data(),
+             dh.data(),
+             correction});
+      } else {
+        problem.AddResidualBlock(
+            FixedCameraCornerCost::Create(dataset.setup,
+                                          view.base_from_flange,
+                                          intrinsics,
+                                          distortion.data(),
+                                          corners[c.id],
+                                          c.uv,
+                                          options.pixel_sigma),
+            nullptr,
+            robot_side,
+            world_side);
+      }
+    }
+  }
+  if (num_corners == 0) {
+    *error = "the bound: the dataset has no corners";
+    return false;
+  }
+
+  ceres::CRSMatrix crs;
+  double cost = 0.0;
+  if (!problem.Evaluate(evaluate, &cost, nullptr, nullptr, &crs)) {
+    *error =
+        "the bound: the Jacobian at the truth cannot be evaluated (a "
+        "corner behind the camera?)";
+    return false;
+  }
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) {
+      j(r, crs.cols[k]) = crs.values[k];
+    }
+  }
+  // The Fisher information of the whitened residuals, column-normalised so
+  // that the rank test does not depend on units (radians against metres
+  // against pixels).
+  const Eigen::MatrixXd information = j.transpose() * j;
+  const Eigen::VectorXd diagonal = information.diagonal();
+  for (int i = 0; i < diagonal.size(); ++i) {
+    if (!(diagonal[i] > 0.0)) {
+      *error = "the bound: parameter " + std::to_string(i) +
+               " does not affect the residuals";
+      return false;
+    }
+  }
+  const Eigen::VectorXd scale = diagonal.cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd normalised =
+      scale.asDiagonal() * information * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(normalised);
+  if (eigen.info() != Eigen::Success) {
+    *error = "the bound: eigen-decomposition of the information failed";
+    return false;
+  }
+  const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
+  if (!(values[0] > kMinRelativeEigenvalue * values[values.size() - 1])) {
+    *error =
+        "the bound: the information is rank deficient (smallest "
+        "relative eigenvalue " +
+        std::to_string(values[0] / values[values.size() - 1]) +
+        "): these views do not separate the parameters";
+    return false;
+  }
+  const Eigen::MatrixXd inverse_normalised =
+      eigen.eigenvectors() * values.cwiseInverse().asDiagonal() *
+      eigen.eigenvectors().transpose();
+  const Eigen::MatrixXd covariance =
+      scale.asDiagonal() * inverse_normalised * scale.asDiagonal();
+  *bound = covariance.topLeftCorner<12, 12>();
+  // Symmetric to round-off.
+  *bound = 0.5 * (*bound + bound->transpose()).eval();
+  return true;
+}
+
+}  // namespace handeye
