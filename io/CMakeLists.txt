@@ -5,7 +5,7 @@ add_library(handeye_io
   atomic_file.h atomic_file.cc
   sha256.h sha256.cc
   yaml_writer.h yaml_writer.cc
-  yaml_reader.h yaml_reader.cc
+  yaml_reader.h yaml_reader.cc yaml_reader_models.cc
   dataset_io.h dataset_io.cc
   result_io.h result_io.cc
 )
