@@ -1,21 +1,28 @@
 // Shared scene for the rendering, detection and PnP tests: a distorted
 // 640 x 480 camera, the three drawable targets and views of them at known
-// poses, with the true corner pixels from core/camera.h's projection.
+// poses, with the true corner pixels from core/camera.h's projection; a
+// realistic rendering of a view and its detection.
 #ifndef HANDEYE_TESTS_IO_BOARD_VIEWS_H_
 #define HANDEYE_TESTS_IO_BOARD_VIEWS_H_
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "core/camera.h"
 #include "core/dataset.h"
 #include "core/rigid3.h"
 #include "core/target.h"
+#include "io/detect.h"
+#include "io/render.h"
 
 namespace handeye {
 namespace testing {
@@ -114,6 +121,42 @@ inline std::vector<int> HalfTurnIds(const TargetSpec& target) {
   std::vector<int> ids = IdentityIds(target);
   std::reverse(ids.begin(), ids.end());
   return ids;
+}
+
+// Blur, sensor noise, a light gradient and vignetting, seeded by `seed`.
+inline RenderOptions Realistic(std::uint64_t seed) {
+  RenderOptions options;
+  options.blur_sigma_px = 0.8;
+  options.noise_sigma = 3.0;
+  options.light_gradient = 0.15;
+  options.light_gradient_angle = 0.7;
+  options.vignette = 0.2;
+  options.seed = seed;
+  return options;
+}
+
+// Renders `target` at `pose` as `camera` sees it and detects it in the
+// image. A failed render or detection is a test failure, returns false and
+// leaves *corners empty.
+inline bool RenderAndDetect(const CameraModel& camera,
+                            const TargetSpec& target,
+                            const Rigid3d& pose,
+                            const RenderOptions& render,
+                            const DetectOptions& detect,
+                            std::vector<CornerObservation>* corners) {
+  corners->clear();
+  cv::Mat image;
+  std::string error;
+  if (!RenderTarget(camera, target, pose, render, &image, &error)) {
+    ADD_FAILURE() << "rendering failed: " << error;
+    return false;
+  }
+  if (!DetectTarget(image, target, detect, corners, &error)) {
+    ADD_FAILURE() << "detection failed: " << error;
+    corners->clear();
+    return false;
+  }
+  return true;
 }
 
 }  // namespace testing

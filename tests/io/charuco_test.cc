@@ -17,6 +17,10 @@
 namespace handeye {
 namespace {
 
+using testing::IdentityIds;
+using testing::Realistic;
+using testing::RenderAndDetect;
+using testing::RmsError;
 using testing::TestCamera;
 using testing::TrueCorners;
 using testing::ViewPose;
@@ -32,39 +36,22 @@ TargetSpec Charuco() {
   return target;
 }
 
-RenderOptions Realistic(std::uint64_t seed) {
-  RenderOptions options;
-  options.blur_sigma_px = 0.8;
-  options.noise_sigma = 3.0;
-  options.light_gradient = 0.15;
-  options.light_gradient_angle = 0.7;
-  options.vignette = 0.2;
-  options.seed = seed;
-  return options;
-}
-
 // Detection error of every corner found, against the truth of its id; the
 // number found in *count.
 double Error(const TargetSpec& target, const Rigid3d& pose,
              const RenderOptions& render, int* count) {
   const CameraModel camera = TestCamera();
-  cv::Mat image;
-  std::string error;
-  EXPECT_TRUE(RenderTarget(camera, target, pose, render, &image, &error))
-      << error;
   std::vector<CornerObservation> corners;
-  if (!DetectTarget(image, target, DetectOptions(), &corners, &error)) {
-    ADD_FAILURE() << error;
+  if (!RenderAndDetect(camera, target, pose, render, DetectOptions(),
+                       &corners)) {
     return 1e9;
   }
-  const std::vector<Eigen::Vector2d> truth = TrueCorners(camera, target, pose);
-  double sum2 = 0.0;
-  for (size_t i = 0; i < corners.size(); ++i) {
-    if (i > 0) EXPECT_LT(corners[i - 1].id, corners[i].id) << "sorted by id";
-    sum2 += (corners[i].uv - truth[corners[i].id]).squaredNorm();
+  for (size_t i = 1; i < corners.size(); ++i) {
+    EXPECT_LT(corners[i - 1].id, corners[i].id) << "sorted by id";
   }
   *count = static_cast<int>(corners.size());
-  return corners.empty() ? 1e9 : std::sqrt(sum2 / corners.size());
+  return RmsError(corners, TrueCorners(camera, target, pose),
+                  IdentityIds(target));
 }
 
 // Fronto-parallel, one square = 40 pixels, the board's origin on the
@@ -160,13 +147,9 @@ TEST(Charuco, PartialViewHasCorrectIds) {
               uv.y() < camera.height;
   }
   ASSERT_LT(inside, NumCorners(target)) << "the view must cut the board";
-  cv::Mat image;
-  std::string error;
-  ASSERT_TRUE(
-      RenderTarget(camera, target, pose, Realistic(31), &image, &error));
   std::vector<CornerObservation> corners;
-  ASSERT_TRUE(DetectTarget(image, target, DetectOptions(), &corners, &error))
-      << error;
+  ASSERT_TRUE(RenderAndDetect(camera, target, pose, Realistic(31),
+                              DetectOptions(), &corners));
   EXPECT_GE(static_cast<int>(corners.size()), 6);
   EXPECT_LE(static_cast<int>(corners.size()), inside);
   for (const CornerObservation& c : corners) {
@@ -189,13 +172,9 @@ TEST(Charuco, SmallSquaresWithLargeMarkers) {
   std::uint64_t seed = 51;
   for (const double tilt : {0.2, 0.6}) {
     const Rigid3d pose = ViewPose(target, tilt, 0.3, 0.8);
-    cv::Mat image;
-    std::string error;
-    ASSERT_TRUE(RenderTarget(camera, target, pose, Realistic(seed++), &image,
-                             &error));
     std::vector<CornerObservation> corners;
-    ASSERT_TRUE(DetectTarget(image, target, DetectOptions(), &corners, &error))
-        << error;
+    ASSERT_TRUE(RenderAndDetect(camera, target, pose, Realistic(seed++),
+                                DetectOptions(), &corners));
     EXPECT_EQ(corners.size(), 24u);
     const std::vector<Eigen::Vector2d> truth =
         TrueCorners(camera, target, pose);

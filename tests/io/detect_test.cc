@@ -20,6 +20,8 @@ namespace {
 
 using testing::HalfTurnIds;
 using testing::IdentityIds;
+using testing::Realistic;
+using testing::RenderAndDetect;
 using testing::RmsError;
 using testing::TestCamera;
 using testing::TestTarget;
@@ -30,33 +32,17 @@ struct View {
   double tilt, roll;
 };
 
-RenderOptions Realistic(std::uint64_t seed) {
-  RenderOptions options;
-  options.blur_sigma_px = 0.8;
-  options.noise_sigma = 3.0;
-  options.light_gradient = 0.15;
-  options.light_gradient_angle = 0.7;
-  options.vignette = 0.2;
-  options.seed = seed;
-  return options;
-}
-
 // Renders `target` at `pose`, detects it and returns the RMS pixel error
 // against the truth in the orientation that matches best (identity or half
-// turn); *perm_used tells which.
+// turn); *half_turn tells which.
 double DetectionError(const TargetSpec& target,
                       const Rigid3d& pose,
                       const RenderOptions& render,
                       std::vector<CornerObservation>* corners,
                       bool* half_turn) {
   const CameraModel camera = TestCamera();
-  cv::Mat image;
-  std::string error;
-  EXPECT_TRUE(RenderTarget(camera, target, pose, render, &image, &error))
-      << error;
-  corners->clear();
-  if (!DetectTarget(image, target, DetectOptions(), corners, &error)) {
-    ADD_FAILURE() << "detection failed: " << error;
+  if (!RenderAndDetect(camera, target, pose, render, DetectOptions(),
+                       corners)) {
     return 1e9;
   }
   EXPECT_EQ(corners->size(), static_cast<size_t>(NumCorners(target)));

@@ -17,6 +17,8 @@ namespace handeye {
 namespace {
 
 using testing::IdentityIds;
+using testing::Realistic;
+using testing::RenderAndDetect;
 using testing::RmsError;
 using testing::TestCamera;
 using testing::TrueCorners;
@@ -31,27 +33,11 @@ TargetSpec Marker(const std::string& dictionary, int id) {
   return target;
 }
 
-RenderOptions Realistic(std::uint64_t seed) {
-  RenderOptions options;
-  options.blur_sigma_px = 0.8;
-  options.noise_sigma = 3.0;
-  options.light_gradient = 0.15;
-  options.light_gradient_angle = 0.7;
-  options.vignette = 0.2;
-  options.seed = seed;
-  return options;
-}
-
 double Error(const TargetSpec& target, const Rigid3d& pose,
              const RenderOptions& render, const DetectOptions& detect) {
   const CameraModel camera = TestCamera();
-  cv::Mat image;
-  std::string error;
-  EXPECT_TRUE(RenderTarget(camera, target, pose, render, &image, &error))
-      << error;
   std::vector<CornerObservation> corners;
-  if (!DetectTarget(image, target, detect, &corners, &error)) {
-    ADD_FAILURE() << error;
+  if (!RenderAndDetect(camera, target, pose, render, detect, &corners)) {
     return 1e9;
   }
   EXPECT_EQ(corners.size(), 4u);

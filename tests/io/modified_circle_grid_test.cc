@@ -20,6 +20,8 @@ namespace handeye {
 namespace {
 
 using testing::IdentityIds;
+using testing::Realistic;
+using testing::RenderAndDetect;
 using testing::RmsError;
 using testing::TestCamera;
 using testing::TrueCorners;
@@ -52,26 +54,6 @@ Rigid3d FrontPose(const TargetSpec& target, double tilt, double roll,
   return front;
 }
 
-RenderOptions Realistic(std::uint64_t seed) {
-  RenderOptions options;
-  options.blur_sigma_px = 0.8;
-  options.noise_sigma = 3.0;
-  options.light_gradient = 0.15;
-  options.light_gradient_angle = 0.7;
-  options.vignette = 0.2;
-  options.seed = seed;
-  return options;
-}
-
-bool Detect(const TargetSpec& target, const Rigid3d& pose,
-            const RenderOptions& render,
-            std::vector<CornerObservation>* corners, std::string* error) {
-  cv::Mat image;
-  EXPECT_TRUE(RenderTarget(TestCamera(), target, pose, render, &image, error))
-      << *error;
-  return DetectTarget(image, target, DetectOptions(), corners, error);
-}
-
 TEST(ModifiedCircleGrid, LayoutHasItsOriginAtTheLargeDot) {
   const TargetSpec target = ModifiedGrid(4, 3);
   const std::vector<Eigen::Vector3d> p = CornersInTarget(target);
@@ -86,9 +68,9 @@ TEST(ModifiedCircleGrid, CleanViewsWithinFiveHundredthsOfAPixel) {
   for (const double tilt : {0.1, 0.5, 0.8}) {
     const Rigid3d pose = FrontPose(target, tilt, 0.2);
     std::vector<CornerObservation> corners;
-    std::string error;
-    ASSERT_TRUE(Detect(target, pose, RenderOptions(), &corners, &error))
-        << error;
+    ASSERT_TRUE(RenderAndDetect(TestCamera(), target, pose, RenderOptions(),
+                                DetectOptions(), &corners))
+        << "tilt " << tilt;
     EXPECT_LE(RmsError(corners, TrueCorners(TestCamera(), target, pose),
                        IdentityIds(target)),
               0.05)
@@ -104,9 +86,9 @@ TEST(ModifiedCircleGrid, LargeDotOriginRecoveredUnderRotation) {
     for (const double roll : {0.0, 0.9, 1.7, 2.5, 3.1, -0.8, -1.6, -2.4}) {
       const Rigid3d pose = FrontPose(target, 0.45, roll);
       std::vector<CornerObservation> corners;
-      std::string error;
-      ASSERT_TRUE(Detect(target, pose, Realistic(seed++), &corners, &error))
-          << error << " roll " << roll;
+      ASSERT_TRUE(RenderAndDetect(TestCamera(), target, pose,
+                                  Realistic(seed++), DetectOptions(), &corners))
+          << "roll " << roll;
       EXPECT_LE(RmsError(corners, TrueCorners(TestCamera(), target, pose),
                          IdentityIds(target)),
                 0.2)
@@ -121,9 +103,10 @@ TEST(ModifiedCircleGrid, PoseIsRosIndustrialsFrame) {
   const TargetSpec target = ModifiedGrid();
   const Rigid3d pose = FrontPose(target, 0.5, 2.0);
   std::vector<CornerObservation> corners;
-  std::string error;
-  ASSERT_TRUE(Detect(target, pose, Realistic(77), &corners, &error)) << error;
+  ASSERT_TRUE(RenderAndDetect(TestCamera(), target, pose, Realistic(77),
+                              DetectOptions(), &corners));
   Rigid3d estimate;
+  std::string error;
   double rms = 0.0;
   ASSERT_TRUE(EstimateCameraFromTarget(TestCamera(), target, corners,
                                        &estimate, &rms, &error))

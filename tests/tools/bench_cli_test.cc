@@ -2,65 +2,33 @@
 // and their keys, noise-free exactness of every closed form and of OpenCV's
 // solvers in both setups (which checks the OpenCV pose conventions), and a
 // refinement whose error is of the size of the Cramer-Rao bound.
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "tests/tools/cli_test_util.h"
+
 namespace handeye {
 namespace {
 
 using ::testing::HasSubstr;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using handeye::testing::RunResult;
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class BenchCli : public ::testing::Test {
+// Runs `handeye bench ARGS` in the test's own directory.
+class BenchCli : public testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("handeye_bench_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+  BenchCli() : CliTest("bench") {}
+  RunResult Run(const std::string& args) const {
+    return CliTest::Run("bench " + args);
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  RunResult Run(const std::string& args) {
-    const std::string out = (dir_ / "stdout.txt").string();
-    const std::string err = (dir_ / "stderr.txt").string();
-    const std::string command = std::string(HANDEYE_BINARY) + " bench " +
-                                args + " >" + out + " 2>" + err;
-    const int status = std::system(command.c_str());
-    RunResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadAll(out);
-    r.err = ReadAll(err);
-    return r;
-  }
-
-  std::filesystem::path dir_;
 };
 
 const char* const kClosedForms[] = {"dq_two_step", "quat_two_step",
@@ -196,7 +164,7 @@ TEST_F(BenchCli, RobotErrorRowsAndTheirBounds) {
 }
 
 TEST_F(BenchCli, SpeedRowsAndAbsentRealDataIsANote) {
-  const std::string missing = (dir_ / "no_datasets_here").string();
+  const std::string missing = Path("no_datasets_here");
   const RunResult r = Run("--speed --json --sizes=10 --refine_views=10 "
                           "--repeats=2 --real_data=" + missing);
   ASSERT_EQ(r.exit_code, 0) << r.err;

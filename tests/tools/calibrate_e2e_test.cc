@@ -3,14 +3,11 @@
 // writes result.yaml (with its report section), report.html and the residual
 // overlays; the answer must match the simulated truth within what its own
 // covariance says.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,38 +17,16 @@
 #include "core/rotation.h"
 #include "io/dataset_io.h"
 #include "io/result_io.h"
+#include "tests/tools/cli_test_util.h"
 
 namespace handeye {
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-RunResult RunHandeye(const std::filesystem::path& dir, const std::string& args) {
-  const std::string out = (dir / "stdout.txt").string();
-  const std::string err = (dir / "stderr.txt").string();
-  const std::string command =
-      std::string(HANDEYE_BINARY) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadAll(out);
-  r.err = ReadAll(err);
-  return r;
-}
+using testing::ReadAll;
+using testing::RunHandeye;
+using testing::RunResult;
 
 // One rendered dataset and one calibration shared by the tests (rendering
 // and detection are the slow part).

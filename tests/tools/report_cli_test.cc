@@ -1,11 +1,8 @@
 // `handeye report` and the QA side of `handeye calibrate`, run as a user
 // runs them: the report rebuilt from result.yaml alone, --qa_strict's exit
 // code, and one-line refusals of a missing or corrupt result.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cstdlib>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,60 +14,24 @@
 
 #include "core/rigid3.h"
 #include "core/rotation.h"
+#include "tests/tools/cli_test_util.h"
 
 namespace handeye {
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
+using testing::ReadAll;
+using testing::RunResult;
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-class ReportCli : public ::testing::Test {
+class ReportCli : public testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("handeye_report_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  RunResult Run(const std::string& args) {
-    const std::string out = Path("stdout.txt");
-    const std::string err = Path("stderr.txt");
-    const std::string command =
-        std::string(HANDEYE_BINARY) + " " + args + " >" + out + " 2>" + err;
-    const int status = std::system(command.c_str());
-    RunResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadAll(out);
-    r.err = ReadAll(err);
-    return r;
-  }
+  ReportCli() : CliTest("report_cli") {}
 
   // The built-in simulated dataset, small.
   RunResult Calibrate(const std::string& out, const std::string& flags = "") {
     return Run("calibrate --views=8 --seed=2 --out=" + Path(out) + " " + flags);
   }
-
-  std::string Path(const std::string& name) const {
-    return (dir_ / name).string();
-  }
-
-  std::filesystem::path dir_;
 };
 
 int Lines(const std::string& text) {
