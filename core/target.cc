@@ -20,20 +20,32 @@ const char* TargetTypeName(TargetType type) {
   return "unknown";
 }
 
+namespace {
+// cv::aruco::PREDEFINED_DICTIONARY_NAME's order.
+constexpr const char* kArucoDictionaryNames[] = {
+    "DICT_4X4_50",        "DICT_4X4_100",        "DICT_4X4_250",
+    "DICT_4X4_1000",      "DICT_5X5_50",         "DICT_5X5_100",
+    "DICT_5X5_250",       "DICT_5X5_1000",       "DICT_6X6_50",
+    "DICT_6X6_100",       "DICT_6X6_250",        "DICT_6X6_1000",
+    "DICT_7X7_50",        "DICT_7X7_100",        "DICT_7X7_250",
+    "DICT_7X7_1000",      "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_16h5",
+    "DICT_APRILTAG_25h9", "DICT_APRILTAG_36h10", "DICT_APRILTAG_36h11"};
+constexpr int kNumArucoDictionaries =
+    static_cast<int>(sizeof(kArucoDictionaryNames) /
+                     sizeof(kArucoDictionaryNames[0]));
+}  // namespace
+
 int ArucoDictionaryIndex(const std::string& name) {
-  static const char* const kNames[] = {
-      "DICT_4X4_50",        "DICT_4X4_100",        "DICT_4X4_250",
-      "DICT_4X4_1000",      "DICT_5X5_50",         "DICT_5X5_100",
-      "DICT_5X5_250",       "DICT_5X5_1000",       "DICT_6X6_50",
-      "DICT_6X6_100",       "DICT_6X6_250",        "DICT_6X6_1000",
-      "DICT_7X7_50",        "DICT_7X7_100",        "DICT_7X7_250",
-      "DICT_7X7_1000",      "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_16h5",
-      "DICT_APRILTAG_25h9", "DICT_APRILTAG_36h10", "DICT_APRILTAG_36h11"};
-  for (int i = 0; i < static_cast<int>(sizeof(kNames) / sizeof(kNames[0]));
-       ++i) {
-    if (name == kNames[i]) return i;
+  for (int i = 0; i < kNumArucoDictionaries; ++i) {
+    if (name == kArucoDictionaryNames[i]) return i;
   }
   return -1;
+}
+
+std::string ArucoDictionaryName(int index) {
+  return index >= 0 && index < kNumArucoDictionaries
+             ? kArucoDictionaryNames[index]
+             : "";
 }
 
 const char* OriginMarkerName(OriginMarker marker) {

@@ -63,6 +63,8 @@ bool ParseTargetType(const std::string& name, TargetType* type);
 // cv::aruco::PREDEFINED_DICTIONARY_NAME (DICT_4X4_50 = 0 ...
 // DICT_APRILTAG_36h11 = 20). Returns the index, or -1 for another name.
 int ArucoDictionaryIndex(const std::string& name);
+// The name of dictionary `index` of that order, or "" when out of range.
+std::string ArucoDictionaryName(int index);
 
 // "origin_marker" names: "none" | "large_dot".
 const char* OriginMarkerName(OriginMarker marker);

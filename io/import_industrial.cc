@@ -27,6 +27,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/target.h"
 #include "io/import_util.h"
 #include "io/importers.h"
 
@@ -162,7 +163,7 @@ bool MapTargetFinder(const std::string& file,
     if (!GetNumber(file, finder, "dictionary", &dict, error)) return false;
     dictionary = int(dict);
     t.type = TargetType::kCharuco;
-    t.dictionary = internal::ArucoDictionaryName(dictionary);
+    t.dictionary = ArucoDictionaryName(dictionary);
     if (t.dictionary.empty() || dict != double(dictionary)) {
       *error = Where(file, LineOf(finder["dictionary"])) + ": dictionary " +
                finder["dictionary"].Scalar() +

@@ -372,19 +372,6 @@ void RotationTolerance::Report(const std::string& what,
   }
 }
 
-std::string ArucoDictionaryName(int id) {
-  static const char* const kNames[] = {
-      "DICT_4X4_50",        "DICT_4X4_100",        "DICT_4X4_250",
-      "DICT_4X4_1000",      "DICT_5X5_50",         "DICT_5X5_100",
-      "DICT_5X5_250",       "DICT_5X5_1000",       "DICT_6X6_50",
-      "DICT_6X6_100",       "DICT_6X6_250",        "DICT_6X6_1000",
-      "DICT_7X7_50",        "DICT_7X7_100",        "DICT_7X7_250",
-      "DICT_7X7_1000",      "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_16h5",
-      "DICT_APRILTAG_25h9", "DICT_APRILTAG_36h10", "DICT_APRILTAG_36h11"};
-  const int n = int(sizeof(kNames) / sizeof(kNames[0]));
-  return id >= 0 && id < n ? kNames[id] : "";
-}
-
 // ---- Minimal XML
 // --------------------------------------------------------------
 

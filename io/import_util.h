@@ -87,11 +87,6 @@ struct RotationTolerance {
   void Report(const std::string& what, std::vector<std::string>* notes) const;
 };
 
-// OpenCV's predefined ArUco dictionary name for cv::aruco's enum value
-// (0 = DICT_4X4_50 ... 10 = DICT_6X6_250 ... 20 = DICT_APRILTAG_36h11), or ""
-// when out of range.
-std::string ArucoDictionaryName(int id);
-
 // ---- Minimal XML
 // --------------------------------------------------------------
 
