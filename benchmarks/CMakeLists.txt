@@ -18,4 +18,4 @@ handeye_add_benchmark(refine_benchmark
 # [more benchmarks]
 handeye_add_benchmark(detect_benchmark
   SOURCES detect_benchmark.cc
-  LIBS handeye::io)
+  LIBS handeye::vision)

@@ -12,7 +12,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "core/closed_form.h"
-#include "core/synthetic_axyb.h"
+#include "core/sim/synthetic_axyb.h"
 
 namespace handeye {
 namespace {

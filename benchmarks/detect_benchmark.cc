@@ -16,8 +16,8 @@
 #include <Eigen/Geometry>
 #include <opencv2/core/utility.hpp>
 
-#include "io/detect.h"
-#include "io/render.h"
+#include "io/vision/detect.h"
+#include "io/vision/render.h"
 
 namespace handeye {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "core/synthetic_scene.h"
+#include "core/sim/synthetic_scene.h"
 #include "refine/refinement.h"
 
 namespace handeye {

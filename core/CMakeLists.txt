@@ -1,5 +1,7 @@
-# handeye::core — Eigen only (glog inside .cc files).
-add_library(handeye_core
+# handeye::core — Eigen only (glog inside .cc files): transforms, rotations,
+# dual quaternions, kinematics, the AX=YB frame mapping, statistics, closed
+# forms; sim/: synthetic scenes.
+handeye_add_library(core EXPORT core SOURCES
   rigid3.h
   rotation.h rotation.cc
   dual_quaternion.h dual_quaternion.cc
@@ -7,24 +9,12 @@ add_library(handeye_core
   camera.h
   target.h target.cc
   dataset.h dataset.cc
-  synthetic_axyb.h synthetic_axyb.cc
+  axyb_mapping.h
+  statistics.h statistics.cc
   target_symmetry.h target_symmetry.cc
-)
-# [closed-form sources]
-target_sources(handeye_core PRIVATE
   closed_form.h closed_form.cc
-  closed_form_internal.h closed_form_internal.cc)
-# [camera / target / scene sources]
-target_sources(handeye_core PRIVATE synthetic_scene.h synthetic_scene.cc)
-add_library(handeye::core ALIAS handeye_core)
-set_target_properties(handeye_core PROPERTIES EXPORT_NAME core)
-target_include_directories(handeye_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/handeye>)
+  internal/closed_form_internal.h internal/closed_form_internal.cc
+  sim/synthetic_axyb.h sim/synthetic_axyb.cc
+  sim/synthetic_scene.h sim/synthetic_scene.cc
+)
 target_link_libraries(handeye_core PUBLIC Eigen3::Eigen PRIVATE glog::glog)
-
-install(TARGETS handeye_core EXPORT handeyeTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY ./ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handeye/core
-        FILES_MATCHING PATTERN "*.h")

@@ -9,7 +9,7 @@
 #include <Eigen/SVD>
 #include <glog/logging.h>
 
-#include "core/closed_form_internal.h"
+#include "core/internal/closed_form_internal.h"
 
 namespace handeye {
 namespace {

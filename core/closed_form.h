@@ -16,7 +16,7 @@
 //
 // Frames: for eye_in_hand A_i = base_from_flange, X = flange_from_camera,
 // Y = base_from_target, B_i = target_from_camera. Any consistent mapping
-// works; the caller (see io/FORMATS.md) does it.
+// works; the caller (see io/formats/FORMATS.md) does it.
 //
 // Units: translations may be in any length unit (residuals come back in the
 // same unit). dq_two_step, quat_two_step and shah are unit-invariant; li and

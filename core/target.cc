@@ -21,31 +21,45 @@ const char* TargetTypeName(TargetType type) {
 }
 
 namespace {
-// cv::aruco::PREDEFINED_DICTIONARY_NAME's order.
-constexpr const char* kArucoDictionaryNames[] = {
-    "DICT_4X4_50",        "DICT_4X4_100",        "DICT_4X4_250",
-    "DICT_4X4_1000",      "DICT_5X5_50",         "DICT_5X5_100",
-    "DICT_5X5_250",       "DICT_5X5_1000",       "DICT_6X6_50",
-    "DICT_6X6_100",       "DICT_6X6_250",        "DICT_6X6_1000",
-    "DICT_7X7_50",        "DICT_7X7_100",        "DICT_7X7_250",
-    "DICT_7X7_1000",      "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_16h5",
-    "DICT_APRILTAG_25h9", "DICT_APRILTAG_36h10", "DICT_APRILTAG_36h11"};
+// cv::aruco::PREDEFINED_DICTIONARY_NAME's order, with each dictionary's
+// number of markers (OpenCV 4.6's predefined tables).
+struct ArucoDictionaryEntry {
+  const char* name;
+  int size;
+};
+constexpr ArucoDictionaryEntry kArucoDictionaries[] = {
+    {"DICT_4X4_50", 50},          {"DICT_4X4_100", 100},
+    {"DICT_4X4_250", 250},        {"DICT_4X4_1000", 1000},
+    {"DICT_5X5_50", 50},          {"DICT_5X5_100", 100},
+    {"DICT_5X5_250", 250},        {"DICT_5X5_1000", 1000},
+    {"DICT_6X6_50", 50},          {"DICT_6X6_100", 100},
+    {"DICT_6X6_250", 250},        {"DICT_6X6_1000", 1000},
+    {"DICT_7X7_50", 50},          {"DICT_7X7_100", 100},
+    {"DICT_7X7_250", 250},        {"DICT_7X7_1000", 1000},
+    {"DICT_ARUCO_ORIGINAL", 1024}, {"DICT_APRILTAG_16h5", 30},
+    {"DICT_APRILTAG_25h9", 35},   {"DICT_APRILTAG_36h10", 2320},
+    {"DICT_APRILTAG_36h11", 587}};
 constexpr int kNumArucoDictionaries =
-    static_cast<int>(sizeof(kArucoDictionaryNames) /
-                     sizeof(kArucoDictionaryNames[0]));
+    static_cast<int>(sizeof(kArucoDictionaries) /
+                     sizeof(kArucoDictionaries[0]));
 }  // namespace
 
 int ArucoDictionaryIndex(const std::string& name) {
   for (int i = 0; i < kNumArucoDictionaries; ++i) {
-    if (name == kArucoDictionaryNames[i]) return i;
+    if (name == kArucoDictionaries[i].name) return i;
   }
   return -1;
 }
 
 std::string ArucoDictionaryName(int index) {
   return index >= 0 && index < kNumArucoDictionaries
-             ? kArucoDictionaryNames[index]
+             ? kArucoDictionaries[index].name
              : "";
+}
+
+int ArucoDictionarySize(const std::string& name) {
+  const int index = ArucoDictionaryIndex(name);
+  return index < 0 ? 0 : kArucoDictionaries[index].size;
 }
 
 const char* OriginMarkerName(OriginMarker marker) {

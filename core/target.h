@@ -1,4 +1,4 @@
-// Calibration targets and their corner ids (io/FORMATS.md):
+// Calibration targets and their corner ids (io/formats/FORMATS.md):
 //
 // | type               | id of corner (r, c) | point in the target frame  |
 // | chessboard         | r*cols + c          | (c*s, r*s, 0)              |
@@ -65,6 +65,9 @@ bool ParseTargetType(const std::string& name, TargetType* type);
 int ArucoDictionaryIndex(const std::string& name);
 // The name of dictionary `index` of that order, or "" when out of range.
 std::string ArucoDictionaryName(int index);
+// Number of markers of a predefined dictionary (ids 0..size-1); 0 for an
+// unknown name. Checked against OpenCV's tables in tests/io/vision.
+int ArucoDictionarySize(const std::string& name);
 
 // "origin_marker" names: "none" | "large_dot".
 const char* OriginMarkerName(OriginMarker marker);
@@ -79,7 +82,7 @@ inline bool HasLargeDotOrigin(const TargetSpec& target) {
 // Number of corner ids of the target (ids run from 0 to NumCorners - 1).
 int NumCorners(const TargetSpec& target);
 
-// corner_in_target for every id, indexed by id (io/FORMATS.md's table).
+// corner_in_target for every id, indexed by id (io/formats/FORMATS.md's table).
 std::vector<Eigen::Vector3d> CornersInTarget(const TargetSpec& target);
 
 }  // namespace handeye

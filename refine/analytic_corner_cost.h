@@ -22,7 +22,7 @@
 #include "core/dataset.h"
 #include "core/rigid3.h"
 #include "refine/cost_functions.h"
-#include "refine/rotation_manifold.h"
+#include "refine/pose_manifold.h"
 
 namespace handeye {
 
@@ -66,7 +66,7 @@ inline Eigen::Matrix<double, 3, 4> ConjugateProductJacobian(
 
 }  // namespace internal
 
-// Blocks: robot_side 7, world_side 7 (layout of rotation_manifold.h).
+// Blocks: robot_side 7, world_side 7 (layout of pose_manifold.h).
 // Residuals: 2, whitened by pixel_sigma. Returns false behind the camera.
 class AnalyticFixedCameraCornerCost
     : public ceres::SizedCostFunction<2, kPoseParameterSize,

@@ -1,6 +1,6 @@
 // Cost functors of the robot-world hand-eye refinement (A_i X = Y B_i).
 //
-// Parameter blocks (see refine/rotation_manifold.h for the pose layout):
+// Parameter blocks (see refine/pose_manifold.h for the pose layout):
 //   robot_side   7  flange_from_camera (eye_in_hand) | flange_from_target
 //   world_side   7  base_from_target   (eye_in_hand) | base_from_camera
 //   base_from_flange 7  a measured robot pose (held constant unless the
@@ -34,7 +34,7 @@
 #include "core/dataset.h"
 #include "core/kinematics.h"
 #include "core/rigid3.h"
-#include "refine/rotation_manifold.h"
+#include "refine/pose_manifold.h"
 
 namespace handeye {
 

@@ -12,7 +12,7 @@
 #include "core/kinematics.h"
 #include "core/target.h"
 #include "refine/cost_functions.h"
-#include "refine/rotation_manifold.h"
+#include "refine/pose_manifold.h"
 
 namespace handeye {
 

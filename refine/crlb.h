@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "core/dataset.h"
-#include "core/synthetic_scene.h"
+#include "core/sim/synthetic_scene.h"
 
 namespace handeye {
 

@@ -35,7 +35,7 @@
 
 #include "core/kinematics.h"
 #include "refine/cost_functions.h"
-#include "refine/rotation_manifold.h"
+#include "refine/pose_manifold.h"
 
 namespace handeye {
 

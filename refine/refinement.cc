@@ -9,37 +9,18 @@
 #include <glog/logging.h>
 
 #include "core/rotation.h"
+#include "core/statistics.h"
 #include "core/target.h"
 #include "refine/cost_functions.h"
 #include "refine/identifiability.h"
-#include "refine/refinement_problem.h"
-#include "refine/rotation_manifold.h"
+#include "refine/internal/refinement_problem.h"
+#include "refine/pose_manifold.h"
 
 namespace handeye {
 
 namespace {
 
 using internal::RefinementProblem;
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  double m = v[mid];
-  if (v.size() % 2 == 0) {
-    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
-  }
-  return m;
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double position = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(position));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (position - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 bool Fail(RefineStatus status, const std::string& message,
           RefineSummary* summary) {

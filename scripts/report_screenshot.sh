@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Renders a QA report page (io/report_html.h) to a PNG with headless
+# Renders a QA report page (io/report/report_html.h) to a PNG with headless
 # Chromium, offline: a fresh throw-away profile, no network services.
 #
 #   scripts/report_screenshot.sh REPORT.html OUT.png [HEIGHT_PX]

@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include "core/closed_form_internal.h"
+#include "core/internal/closed_form_internal.h"
 #include "core/rotation.h"
 #include "tests/test_util.h"
 

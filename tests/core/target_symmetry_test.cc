@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/synthetic_scene.h"
+#include "core/sim/synthetic_scene.h"
 #include "tests/test_util.h"
 
 namespace handeye {

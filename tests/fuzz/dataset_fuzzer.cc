@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "io/dataset_io.h"
-#include "io/result_io.h"
+#include "io/formats/dataset_io.h"
+#include "io/formats/result_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

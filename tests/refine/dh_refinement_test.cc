@@ -13,7 +13,7 @@
 
 #include "core/camera.h"
 #include "core/kinematics.h"
-#include "core/synthetic_scene.h"
+#include "core/sim/synthetic_scene.h"
 #include "core/target.h"
 #include "refine/refinement.h"
 #include "tests/refine/refine_test_util.h"

@@ -1,4 +1,4 @@
-// Helpers of the refinement tests: scenes from core/synthetic_scene.h with
+// Helpers of the refinement tests: scenes from core/sim/synthetic_scene.h with
 // the pixel noise added here (so one noise-free scene serves many trials),
 // perturbed starts and outliers, all from the seeded test PRNG.
 #ifndef HANDEYE_TESTS_REFINE_REFINE_TEST_UTIL_H_
@@ -10,9 +10,9 @@
 
 #include "core/dataset.h"
 #include "core/rotation.h"
-#include "core/synthetic_scene.h"
+#include "core/sim/synthetic_scene.h"
+#include "refine/pose_manifold.h"
 #include "refine/refinement.h"
-#include "refine/rotation_manifold.h"
 #include "tests/test_util.h"
 
 namespace handeye {

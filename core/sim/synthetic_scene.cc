@@ -1,0 +1,644 @@
+#include "core/sim/synthetic_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include <glog/logging.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "core/rotation.h"
+
+namespace handeye {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// ---------------------------------------------------------------- random --
+
+Eigen::Matrix3d RotZ(double angle) {
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+// A rotation about an axis in the xy plane (azimuth `phi`) by `angle`.
+Eigen::Matrix3d InPlaneAxisRotation(double angle, double phi) {
+  return ExpSO3(angle * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0));
+}
+
+double WrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+// ----------------------------------------------------------- kinematics --
+
+// Damped least-squares inverse kinematics (Levenberg-style, geometric
+// Jacobian) of `robot` to `goal` (base_from_flange), from `start`. Converges
+// to 1e-10 m / rad in a few iterations near the start; returns false when it
+// does not within the iteration cap, or when the solution is within
+// `min_singular` of a kinematic singularity (smallest singular value of the
+// 6 x n Jacobian, whose columns mix m and rad: for an arm of ~0.5 m scale
+// the two are comparable).
+bool SolveIk(const RobotModel& robot,
+             const Rigid3d& goal,
+             const std::vector<double>& start,
+             std::vector<double>* joints) {
+  constexpr int kMaxIterations = 60;
+  constexpr int kMaxStagnation = 6;  // iterations without a 1% improvement
+  constexpr double kTolerance = 1e-10;
+  constexpr double kDamping = 1e-3;
+  constexpr double kMaxStep = 0.3;  // rad, per joint per iteration
+  constexpr double kMinSingular = 1e-2;
+  const int n = robot.NumJoints();
+  std::vector<double> q = start;
+  const Eigen::Matrix3d goal_rotation = goal.RotationMatrix();
+  const Eigen::Matrix4d last = robot.last_from_flange.Matrix();
+  Eigen::MatrixXd jacobian(6, n);
+  Eigen::VectorXd dq(n);
+  std::vector<Eigen::Vector3d> axes(n), origins(n);
+  double best_error = std::numeric_limits<double>::infinity();
+  int best_iteration = 0;
+  for (int iteration = 0; iteration <= kMaxIterations; ++iteration) {
+    // Forward pass recording each joint's axis (z) and a point on it.
+    Eigen::Matrix4d t = robot.base_from_link0.Matrix();
+    for (int i = 0; i < n; ++i) {
+      const DhJoint& j = robot.joints[i];
+      if (robot.convention == DhConvention::kStandard) {
+        // Joint i turns about z of frame i-1.
+        axes[i] = t.block<3, 1>(0, 2);
+        origins[i] = t.block<3, 1>(0, 3);
+      }
+      t = (t * internal::DhLink<double>(
+                   robot.convention, j.a, j.alpha, j.d, j.theta + q[i]))
+              .eval();
+      if (robot.convention == DhConvention::kModified) {
+        // Joint i turns about z of frame i (RotZ, TransZ keep the axis).
+        axes[i] = t.block<3, 1>(0, 2);
+        origins[i] = t.block<3, 1>(0, 3);
+      }
+    }
+    t = (t * last).eval();
+    const Eigen::Vector3d p = t.block<3, 1>(0, 3);
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = goal.translation - p;
+    e.tail<3>() = LogSO3(goal_rotation * t.block<3, 3>(0, 0).transpose());
+    for (int i = 0; i < n; ++i) {
+      jacobian.block<3, 1>(0, i) = axes[i].cross(p - origins[i]);
+      jacobian.block<3, 1>(3, i) = axes[i];
+    }
+    const Eigen::Matrix<double, 6, 6> jjt = jacobian * jacobian.transpose();
+    if (e.head<3>().norm() < kTolerance && e.tail<3>().norm() < kTolerance) {
+      // Smallest singular value of J = sqrt of the smallest eigenvalue of
+      // J J^T (6 x 6, cheaper than an SVD of J).
+      const double smallest =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(
+              jjt, Eigen::EigenvaluesOnly)
+              .eigenvalues()[0];
+      if (!(smallest >= kMinSingular * kMinSingular)) return false;
+      for (double& v : q) v = WrapAngle(v);
+      *joints = q;
+      return true;
+    }
+    // An unreachable goal plateaus: stop early instead of iterating on.
+    const double error = e.norm();
+    if (error < 0.99 * best_error) {
+      best_error = error;
+      best_iteration = iteration;
+    } else if (iteration - best_iteration > kMaxStagnation) {
+      return false;
+    }
+    if (iteration == kMaxIterations) break;
+    dq = jacobian.transpose() *
+         (jjt + kDamping * kDamping * Eigen::Matrix<double, 6, 6>::Identity())
+             .ldlt()
+             .solve(e);
+    const double largest = dq.cwiseAbs().maxCoeff();
+    if (largest > kMaxStep) dq *= kMaxStep / largest;
+    for (int i = 0; i < n; ++i) q[i] += dq[i];
+  }
+  return false;
+}
+
+// ----------------------------------------------------------------- views --
+
+// Why candidate views were rejected, counted for the error message.
+struct Rejections {
+  int ik = 0;
+  int behind = 0;
+  int distance = 0;
+  int angle = 0;
+  int outside = 0;
+
+  std::string Describe() const {
+    std::ostringstream out;
+    out << "inverse kinematics failed or singular " << ik
+        << ", board behind the camera " << behind << ", distance out of range "
+        << distance << ", viewing angle too large " << angle
+        << ", board not wholly in the image " << outside;
+    return out.str();
+  }
+};
+
+// A candidate camera_from_target (see the header): the line of sight tilted
+// by up to max_view_angle (uniform over the spherical cap, hence the sqrt),
+// the distance uniform, roll uniform, the board centre off-axis by up to
+// max_off_axis (uniform over the disc).
+Rigid3d SampleCameraFromTarget(const SceneOptions& o,
+                               const Eigen::Vector3d& centre,
+                               SceneRandom* rng) {
+  const double tilt = o.max_view_angle * std::sqrt(rng->Uniform());
+  const double tilt_azimuth = rng->Uniform(0.0, 2.0 * M_PI);
+  const double distance = rng->Uniform(o.min_distance, o.max_distance);
+  const double roll = rng->Uniform(-o.max_roll, o.max_roll);
+  const double off = o.max_off_axis * std::sqrt(rng->Uniform());
+  const double off_azimuth = rng->Uniform(0.0, 2.0 * M_PI);
+  const Eigen::Matrix3d r_tilt = InPlaneAxisRotation(tilt, tilt_azimuth);
+  const Eigen::Matrix3d target_r_camera =
+      r_tilt * RotZ(roll) * InPlaneAxisRotation(off, off_azimuth);
+  const Eigen::Vector3d camera_in_target = centre - distance * r_tilt.col(2);
+  return Rigid3d::FromRotationTranslation(target_r_camera, camera_in_target)
+      .Inverse();
+}
+
+// The home view: straight on, mid-range, no roll, centred.
+Rigid3d HomeCameraFromTarget(const SceneOptions& o,
+                             const Eigen::Vector3d& centre) {
+  const double distance = 0.5 * (o.min_distance + o.max_distance);
+  return Rigid3d(Eigen::Quaterniond::Identity(),
+                 -centre + Eigen::Vector3d(0.0, 0.0, distance));
+}
+
+// The visibility rules of an accepted view. Returns false and counts the
+// reason otherwise.
+bool ViewIsVisible(const SceneOptions& o,
+                   const CameraModel& camera,
+                   const std::vector<Eigen::Vector3d>& corners,
+                   const Eigen::Vector3d& centre,
+                   const Rigid3d& camera_from_target,
+                   Rejections* rejections) {
+  // The camera must be on the board's front (-z) side, within the cone.
+  const Eigen::Vector3d camera_in_target =
+      camera_from_target.Inverse().translation;
+  const Eigen::Vector3d line_of_sight = camera_in_target - centre;
+  if (!(line_of_sight.z() < 0.0)) {
+    ++rejections->behind;
+    return false;
+  }
+  const double distance = (camera_from_target * centre).norm();
+  if (distance < o.min_distance || distance > o.max_distance) {
+    ++rejections->distance;
+    return false;
+  }
+  const double angle =
+      std::atan2(line_of_sight.head<2>().norm(), -line_of_sight.z());
+  if (angle > o.max_view_angle) {
+    ++rejections->angle;
+    return false;
+  }
+  const double lo_u = o.image_margin, hi_u = camera.width - 1 - o.image_margin;
+  const double lo_v = o.image_margin, hi_v = camera.height - 1 - o.image_margin;
+  for (const Eigen::Vector3d& corner : corners) {
+    const Eigen::Vector3d p = camera_from_target * corner;
+    Eigen::Vector2d uv;
+    if (!(p.z() > 1e-3)) {
+      ++rejections->behind;
+      return false;
+    }
+    // Beyond |x|, |y| = z a distortion polynomial may fold back into the
+    // image; no sensible view needs that.
+    if (std::abs(p.x()) > p.z() || std::abs(p.y()) > p.z()) {
+      ++rejections->outside;
+      return false;
+    }
+    if (!Project(camera, p, &uv) || uv.x() < lo_u || uv.x() > hi_u ||
+        uv.y() < lo_v || uv.y() > hi_v) {
+      ++rejections->outside;
+      return false;
+    }
+  }
+  return true;
+}
+
+// k distinct indices out of [0, n), in the order drawn (partial
+// Fisher-Yates).
+std::vector<int> SampleWithoutReplacement(int n, int k, SceneRandom* rng) {
+  std::vector<int> all(n);
+  for (int i = 0; i < n; ++i) all[i] = i;
+  for (int i = 0; i < k; ++i) {
+    const int j = i + static_cast<int>(rng->UniformInt(n - i));
+    std::swap(all[i], all[j]);
+  }
+  all.resize(k);
+  return all;
+}
+
+std::string SampleId(int index) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof(buffer), "%03d", index + 1);
+  return buffer;
+}
+
+}  // namespace
+
+// --------------------------------------------------------- SceneRandom --
+
+double SceneRandom::Uniform() {
+  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+}
+
+uint64_t SceneRandom::UniformInt(uint64_t n) {
+  CHECK_GT(n, 0u);
+  // Largest multiple of n representable: reject above it.
+  const uint64_t limit = std::numeric_limits<uint64_t>::max() -
+                         std::numeric_limits<uint64_t>::max() % n;
+  uint64_t x;
+  do {
+    x = engine_();
+  } while (x >= limit);
+  return x % n;
+}
+
+double SceneRandom::Gaussian(double sigma) {
+  if (has_spare_) {
+    has_spare_ = false;
+    return sigma * spare_;
+  }
+  // Box-Muller on (0, 1] x [0, 1): 1 - Uniform() is never 0.
+  const double u1 = 1.0 - Uniform();
+  const double u2 = Uniform();
+  const double radius = std::sqrt(-2.0 * std::log(u1));
+  spare_ = radius * std::sin(2.0 * M_PI * u2);
+  has_spare_ = true;
+  return sigma * radius * std::cos(2.0 * M_PI * u2);
+}
+
+Eigen::Vector3d SceneRandom::GaussianVector(double sigma) {
+  const double x = Gaussian(sigma);
+  const double y = Gaussian(sigma);
+  const double z = Gaussian(sigma);
+  return Eigen::Vector3d(x, y, z);
+}
+
+// ------------------------------------------------------------ defaults --
+
+CameraModel DefaultSceneCamera(bool distortion) {
+  CameraModel camera;
+  camera.width = 1600;
+  camera.height = 1200;
+  camera.fx = camera.fy = 1400.0;
+  camera.cx = 799.5;
+  camera.cy = 599.5;
+  if (distortion) {
+    camera.model = CameraModelType::kOpenCv;
+    camera.distortion = DefaultSceneDistortion();
+  }
+  return camera;
+}
+
+std::vector<double> DefaultSceneDistortion() {
+  return {-0.12, 0.05, 4e-4, -3e-4, 0.0};
+}
+
+TargetSpec DefaultSceneTarget() {
+  TargetSpec target;
+  target.type = TargetType::kChessboard;
+  target.cols = 9;
+  target.rows = 6;
+  target.square = 0.025;
+  return target;
+}
+
+namespace {
+Eigen::Vector3d BoardCentre(const std::vector<Eigen::Vector3d>& corners) {
+  Eigen::Vector3d lo = corners.front(), hi = corners.front();
+  for (const Eigen::Vector3d& c : corners) {
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  return 0.5 * (lo + hi);
+}
+}  // namespace
+
+Rigid3d DefaultRobotSide(Setup setup, const TargetSpec& target) {
+  if (setup == Setup::kEyeInHand) {
+    // flange_from_camera: the camera looks roughly along the flange z axis,
+    // tilted by ~15 deg and turned by ~30 deg about it, 0.1 m off the flange
+    // centre.
+    return Rigid3d::FromRotationTranslation(
+        ExpSO3(Eigen::Vector3d(0.15, -0.20, 0.50)),
+        Eigen::Vector3d(0.06, -0.04, 0.07));
+  }
+  // flange_from_target: the board faces away from the flange (its z axis
+  // points back into the flange, as a camera facing the tool sees it), tilted
+  // and turned, its centre ~5 cm in front of the flange.
+  const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+      ExpSO3(Eigen::Vector3d(0.10, -0.15, 0.40));
+  const std::vector<Eigen::Vector3d> corners = CornersInTarget(target);
+  const Eigen::Vector3d centre =
+      corners.empty() ? Eigen::Vector3d::Zero() : BoardCentre(corners);
+  return Rigid3d::FromRotationTranslation(
+      r, Eigen::Vector3d(0.01, -0.02, 0.05) - r * centre);
+}
+
+std::vector<double> DefaultHomeJoints(Setup setup) {
+  if (setup == Setup::kEyeInHand) {
+    return {0.0, -57.0 * kDeg, 31.0 * kDeg, 0.0, 26.0 * kDeg, 0.0};
+  }
+  return {0.0, -55.0 * kDeg, 31.0 * kDeg, 0.0, -156.0 * kDeg, 0.0};
+}
+
+// -------------------------------------------------------------- options --
+
+bool SceneOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (views < 1) return fail("views must be at least 1");
+  if (!(pixel_noise >= 0.0)) return fail("pixel_noise must be >= 0");
+  if (!(joint_noise >= 0.0)) return fail("joint_noise must be >= 0");
+  if (!(dh_noise_length >= 0.0) || !(dh_noise_angle >= 0.0))
+    return fail("dh_noise_length and dh_noise_angle must be >= 0");
+  if (!(pose_noise_rotation >= 0.0) || !(pose_noise_translation >= 0.0))
+    return fail("pose_noise_rotation and pose_noise_translation must be >= 0");
+  if (robot.NumJoints() < 6)
+    return fail("robot '" + robot.name +
+                "' needs at least 6 joints to reach arbitrary views");
+  if (!home_joints.empty() &&
+      static_cast<int>(home_joints.size()) != robot.NumJoints())
+    return fail("home_joints must have one value per joint of the robot");
+  if (home_joints.empty() && robot.NumJoints() != 6)
+    return fail("home_joints must be given for a robot that is not 6-joint");
+  if (camera.width <= 0 || camera.height <= 0 || !camera.HasIntrinsics())
+    return fail("camera needs a positive size and fx, fy");
+  const size_t nd = camera.distortion.size();
+  if (nd != 0 && nd != 4 && nd != 5 && nd != 8)
+    return fail("camera distortion must have 0, 4, 5 or 8 values");
+  if (NumCorners(target) < 4) return fail("target needs at least 4 corners");
+  if (target.type != TargetType::kPoints && !(target.square > 0.0))
+    return fail("target square must be > 0");
+  if (!(outlier_fraction >= 0.0 && outlier_fraction < 1.0))
+    return fail("outlier_fraction must be in [0, 1)");
+  if (!(outlier_px >= 0.0)) return fail("outlier_px must be >= 0");
+  if (bad_views < 0 || bad_views > views)
+    return fail("bad_views must be in [0, views]");
+  if (!(min_distance > 0.0 && min_distance < max_distance))
+    return fail("need 0 < min_distance < max_distance");
+  if (!(max_view_angle > 0.0 && max_view_angle < 0.5 * M_PI))
+    return fail("max_view_angle must be in (0, pi/2)");
+  if (!(max_roll >= 0.0 && max_roll <= M_PI))
+    return fail("max_roll must be in [0, pi]");
+  if (!(max_off_axis >= 0.0 && max_off_axis < 0.5 * M_PI))
+    return fail("max_off_axis must be in [0, pi/2)");
+  if (!(image_margin >= 0.0) ||
+      2.0 * image_margin >= std::min(camera.width, camera.height))
+    return fail("image_margin must be >= 0 and leave part of the image");
+  if (max_attempts_per_view < 1)
+    return fail("max_attempts_per_view must be at least 1");
+  return true;
+}
+
+// ---------------------------------------------------------------- scene --
+
+Rigid3d SceneCameraFromTarget(Setup setup,
+                              const Rigid3d& robot_side,
+                              const Rigid3d& world_side,
+                              const Rigid3d& base_from_flange) {
+  if (setup == Setup::kEyeInHand) {
+    // camera_from_flange * flange_from_base * base_from_target.
+    return robot_side.Inverse() * base_from_flange.Inverse() * world_side;
+  }
+  // camera_from_base * base_from_flange * flange_from_target.
+  return world_side.Inverse() * base_from_flange * robot_side;
+}
+
+bool SynthesizeScene(const SceneOptions& options,
+                     Dataset* dataset,
+                     SceneTruth* truth,
+                     std::string* error) {
+  CHECK(dataset != nullptr);
+  std::string message;
+  if (!options.IsValid(&message)) {
+    if (error != nullptr) *error = "invalid scene options: " + message;
+    return false;
+  }
+  SceneRandom rng(options.seed);
+  const Setup setup = options.setup;
+  const int n = options.robot.NumJoints();
+
+  CameraModel camera = options.camera;
+  if (options.distortion && camera.distortion.empty()) {
+    camera.model = CameraModelType::kOpenCv;
+    camera.distortion = DefaultSceneDistortion();
+  }
+  const std::vector<Eigen::Vector3d> corners = CornersInTarget(options.target);
+  const Eigen::Vector3d centre = BoardCentre(corners);
+
+  // The true robot: every DH parameter perturbed (always drawn, so the rest
+  // of the stream does not depend on whether the noise is zero).
+  SceneTruth local;
+  SceneTruth& t = truth != nullptr ? *truth : local;
+  t = SceneTruth();
+  t.setup = setup;
+  t.camera = camera;
+  t.robot = options.robot;
+  t.dh_offsets.assign(kDhParametersPerJoint * n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    double* offset = t.dh_offsets.data() + kDhParametersPerJoint * i;
+    offset[0] = rng.Gaussian(options.dh_noise_length);
+    offset[1] = rng.Gaussian(options.dh_noise_angle);
+    offset[2] = rng.Gaussian(options.dh_noise_length);
+    offset[3] = rng.Gaussian(options.dh_noise_angle);
+    DhJoint& joint = t.robot.joints[i];
+    joint.a += offset[0];
+    joint.alpha += offset[1];
+    joint.d += offset[2];
+    joint.theta += offset[3];
+  }
+  const RobotModel& true_robot = t.robot;
+
+  // The two unknowns.
+  const std::vector<double> home = options.home_joints.empty()
+                                       ? DefaultHomeJoints(setup)
+                                       : options.home_joints;
+  t.robot_side = options.robot_side.has_value()
+                     ? *options.robot_side
+                     : DefaultRobotSide(setup, options.target);
+  const Rigid3d& x = t.robot_side;
+  const Rigid3d home_pose = ForwardKinematics(true_robot, home);
+  const Rigid3d home_view = HomeCameraFromTarget(options, centre);
+  t.world_side = setup == Setup::kEyeInHand
+                     ? home_pose * x * home_view
+                     : home_pose * x * home_view.Inverse();
+  const Rigid3d& y = t.world_side;
+
+  // Views: sample, solve IK on the true robot, keep the visible ones.
+  Rejections rejections;
+  const int max_attempts = options.views * options.max_attempts_per_view;
+  while (static_cast<int>(t.views.size()) < options.views &&
+         t.attempts < max_attempts) {
+    ++t.attempts;
+    const Rigid3d wanted = SampleCameraFromTarget(options, centre, &rng);
+    const Rigid3d goal = setup == Setup::kEyeInHand
+                             ? y * wanted.Inverse() * x.Inverse()
+                             : y * wanted * x.Inverse();
+    // A converged IK realises `wanted` to 1e-10, so an invisible candidate
+    // is refused before the (costlier) IK; the view is checked again below
+    // on the pose actually reached.
+    if (!ViewIsVisible(options, camera, corners, centre, wanted, &rejections)) {
+      continue;
+    }
+    std::vector<double> q;
+    if (!SolveIk(true_robot, goal, home, &q)) {
+      ++rejections.ik;
+      continue;
+    }
+    SceneView view;
+    view.true_joints = q;
+    view.base_from_flange = ForwardKinematics(true_robot, q);
+    view.camera_from_target =
+        SceneCameraFromTarget(setup, x, y, view.base_from_flange);
+    if (!ViewIsVisible(options,
+                       camera,
+                       corners,
+                       centre,
+                       view.camera_from_target,
+                       &rejections)) {
+      continue;
+    }
+    view.id = SampleId(static_cast<int>(t.views.size()));
+    t.views.push_back(std::move(view));
+  }
+  if (static_cast<int>(t.views.size()) < options.views) {
+    if (error != nullptr) {
+      std::ostringstream out;
+      out << "found only " << t.views.size() << " of " << options.views
+          << " views in " << t.attempts
+          << " attempts; rejected: " << rejections.Describe()
+          << ". Widen the distance range or the angles, or check that the "
+             "home configuration reaches the board";
+      *error = out.str();
+    }
+    return false;
+  }
+  const int num_views = options.views;
+
+  // Bad views: one joint off by 5-10 deg.
+  for (int index :
+       SampleWithoutReplacement(num_views, options.bad_views, &rng)) {
+    SceneView& view = t.views[index];
+    view.bad = true;
+    view.bad_joint = static_cast<int>(rng.UniformInt(n));
+    const double sign = rng.Uniform() < 0.5 ? -1.0 : 1.0;
+    view.bad_offset = sign * rng.Uniform(5.0 * kDeg, 10.0 * kDeg);
+  }
+
+  // What the robot reports.
+  dataset->setup = setup;
+  dataset->camera = camera;
+  dataset->target = options.target;
+  dataset->robot.reset();
+  if (options.use_joints) dataset->robot = options.robot;
+  dataset->samples.assign(num_views, Sample());
+  for (int v = 0; v < num_views; ++v) {
+    SceneView& view = t.views[v];
+    Sample& sample = dataset->samples[v];
+    sample.id = view.id;
+    view.reported_joints = view.true_joints;
+    for (int i = 0; i < n; ++i) {
+      view.reported_joints[i] += rng.Gaussian(options.joint_noise);
+    }
+    if (view.bad) view.reported_joints[view.bad_joint] += view.bad_offset;
+    const Eigen::Vector3d rotation_noise =
+        rng.GaussianVector(options.pose_noise_rotation);
+    const Eigen::Vector3d translation_noise =
+        rng.GaussianVector(options.pose_noise_translation);
+    if (options.use_joints) {
+      sample.joints = view.reported_joints;
+    } else {
+      // R <- R Exp(w), t <- t + dt: the tangent of io/formats/FORMATS.md.
+      Rigid3d pose = ForwardKinematics(options.robot, view.reported_joints);
+      pose = Rigid3d::FromRotationTranslation(
+          pose.RotationMatrix() * ExpSO3(rotation_noise),
+          pose.translation + translation_noise);
+      sample.base_from_flange = pose;
+    }
+  }
+
+  // Corners: true projection + noise.
+  for (int v = 0; v < num_views; ++v) {
+    const SceneView& view = t.views[v];
+    Sample& sample = dataset->samples[v];
+    sample.corners.resize(corners.size());
+    for (size_t k = 0; k < corners.size(); ++k) {
+      Eigen::Vector2d uv;
+      CHECK(Project(camera, view.camera_from_target * corners[k], &uv));
+      uv.x() += rng.Gaussian(options.pixel_noise);
+      uv.y() += rng.Gaussian(options.pixel_noise);
+      sample.corners[k].id = static_cast<int>(k);
+      sample.corners[k].uv = uv;
+    }
+  }
+
+  // Outliers: an exact share of all corners, each moved by outlier_px in a
+  // random direction (turned back inwards on an axis that would leave the
+  // image).
+  const int per_view = static_cast<int>(corners.size());
+  const int total = num_views * per_view;
+  const int num_outliers =
+      static_cast<int>(std::lround(options.outlier_fraction * total));
+  for (int flat : SampleWithoutReplacement(total, num_outliers, &rng)) {
+    const int v = flat / per_view, k = flat % per_view;
+    const double direction = rng.Uniform(0.0, 2.0 * M_PI);
+    Eigen::Vector2d shift =
+        options.outlier_px *
+        Eigen::Vector2d(std::cos(direction), std::sin(direction));
+    Eigen::Vector2d& uv = dataset->samples[v].corners[k].uv;
+    if (uv.x() + shift.x() < 0.0 || uv.x() + shift.x() > camera.width - 1)
+      shift.x() = -shift.x();
+    if (uv.y() + shift.y() < 0.0 || uv.y() + shift.y() > camera.height - 1)
+      shift.y() = -shift.y();
+    uv += shift;
+    t.views[v].outlier_ids.push_back(k);
+  }
+  for (SceneView& view : t.views) {
+    std::sort(view.outlier_ids.begin(), view.outlier_ids.end());
+  }
+
+  // A detector returns nothing outside the image: drop such corners (only
+  // possible with a tiny image_margin and large noise).
+  t.num_corners = 0;
+  t.num_outliers = 0;
+  for (int v = 0; v < num_views; ++v) {
+    std::vector<CornerObservation>& observed = dataset->samples[v].corners;
+    std::vector<int>& outliers = t.views[v].outlier_ids;
+    std::vector<CornerObservation> kept;
+    kept.reserve(observed.size());
+    for (const CornerObservation& c : observed) {
+      const bool inside = c.uv.x() >= -0.5 && c.uv.x() < camera.width - 0.5 &&
+                          c.uv.y() >= -0.5 && c.uv.y() < camera.height - 0.5;
+      if (inside) {
+        kept.push_back(c);
+      } else {
+        outliers.erase(std::remove(outliers.begin(), outliers.end(), c.id),
+                       outliers.end());
+      }
+    }
+    observed = std::move(kept);
+    t.num_corners += static_cast<int>(observed.size());
+    t.num_outliers += static_cast<int>(outliers.size());
+  }
+
+  GroundTruth ground_truth;
+  ground_truth.robot_side = x;
+  ground_truth.world_side = y;
+  if (options.use_joints) ground_truth.robot = true_robot;
+  ground_truth.camera = camera;
+  ground_truth.pixel_noise = options.pixel_noise;
+  dataset->ground_truth = ground_truth;
+  return true;
+}
+
+}  // namespace handeye

@@ -1,0 +1,184 @@
+// The synthetic scene: a robot, a camera and a target in a known cell,
+// observed in many views with controlled noise, outliers and kinematic
+// error. The core of `handeye simulate` and of every refinement test and
+// benchmark (COLMAP's SynthesizeDataset, RCT's pose generators).
+//
+// How a scene is made (all frames target_from_source, SI units):
+//  * The unknown on the robot X (flange_from_camera for eye_in_hand,
+//    flange_from_target for eye_to_hand) is a fixed, non-trivial transform
+//    (about 0.1 m, tens of degrees) unless given.
+//  * At the home configuration q0 of the nominal robot the camera sees the
+//    board centre straight on at the middle of the distance range; this fixes
+//    the unknown in the world: base_from_target = base_from_flange(q0) * X *
+//    camera_from_target0 (eye_in_hand), base_from_camera = base_from_flange(q0)
+//    * X * target_from_camera0 (eye_to_hand).
+//  * Each view samples a relative pose camera_from_target: the line of sight
+//    tilted from the board normal by up to max_view_angle (uniform over the
+//    cap), a distance in [min_distance, max_distance], a roll about the
+//    optical axis in +-max_roll and the board centre up to max_off_axis off
+//    the optical axis. The flange pose that realises it is solved by damped
+//    least-squares inverse kinematics on the TRUE robot, started from q0; the
+//    view is kept when IK converges and the whole board projects inside the
+//    image (with `image_margin`), in front of the camera, at a viewing angle
+//    <= max_view_angle and a distance in range. The truth is then recomputed
+//    from the joints the IK found, so it is exactly consistent.
+//  * The robot reports measured joints = true + N(0, joint_noise) (plus a
+//    5-10 deg error on one joint of each bad view). In pose-only mode
+//    (use_joints = false) it reports base_from_flange = FK_nominal(measured)
+//    * [Exp(N(0, pose_noise_rotation)), N(0, pose_noise_translation)]: what a
+//    controller with the nominal model prints.
+//  * Corners are the true projections + N(0, pixel_noise) per axis; a chosen
+//    subset (outlier_fraction of all corners of the dataset, exactly rounded)
+//    is displaced by outlier_px in a uniformly random direction.
+//
+// Determinism: everything is drawn from one std::mt19937_64 stream through
+// SceneRandom (own uniform and Box-Muller normal, no std:: distributions), so
+// a seed gives the same scene on every platform and compiler.
+#ifndef HANDEYE_CORE_SIM_SYNTHETIC_SCENE_H_
+#define HANDEYE_CORE_SIM_SYNTHETIC_SCENE_H_
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/camera.h"
+#include "core/dataset.h"
+#include "core/kinematics.h"
+#include "core/rigid3.h"
+#include "core/target.h"
+
+namespace handeye {
+
+// Portable random numbers: mt19937_64 is fully specified by the standard;
+// the std:: distributions are not, so we use our own.
+class SceneRandom {
+ public:
+  explicit SceneRandom(uint64_t seed) : engine_(seed) {}
+  // Uniform in [0, 1) with 53 random bits.
+  double Uniform();
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+  // Uniform integer in [0, n), n > 0 (rejection, no modulo bias).
+  uint64_t UniformInt(uint64_t n);
+  // N(0, sigma^2) by Box-Muller (both values of each pair are used).
+  double Gaussian(double sigma);
+  Eigen::Vector3d GaussianVector(double sigma);
+
+ private:
+  std::mt19937_64 engine_;
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
+
+// The simulator's default camera: 1600 x 1200, fx = fy = 1400, cx = 799.5,
+// cy = 599.5; pinhole, or OpenCV with the mild distortion below.
+CameraModel DefaultSceneCamera(bool distortion);
+// k1 k2 p1 p2 k3 of DefaultSceneCamera(true): -0.12, 0.05, 4e-4, -3e-4, 0.
+std::vector<double> DefaultSceneDistortion();
+// A 9 x 6 inner-corner chessboard, 25 mm squares.
+TargetSpec DefaultSceneTarget();
+// The default unknown on the robot for a setup (flange_from_camera or
+// flange_from_target): ~0.1 m offset, a rotation of tens of degrees.
+Rigid3d DefaultRobotSide(Setup setup, const TargetSpec& target);
+// The home configuration of the paper arm for a setup (radians), the flange
+// ~0.45 m out from the shoulder: eye_in_hand pointing down at a board below
+// the base, eye_to_hand pointing up at a camera above the arm.
+std::vector<double> DefaultHomeJoints(Setup setup);
+
+struct SceneOptions {
+  Setup setup = Setup::kEyeInHand;
+  int views = 20;
+  double pixel_noise = 0.3;  // px, standard deviation per image axis
+  double joint_noise = 0.0;  // rad, encoder noise on the reported joints
+  // The true robot = nominal + N(0, sigma^2) on every DH parameter: a and d
+  // (metres) with dh_noise_length, alpha and theta (radians) with
+  // dh_noise_angle.
+  double dh_noise_length = 0.0;
+  double dh_noise_angle = 0.0;
+  // false: samples carry base_from_flange only and the dataset no robot.
+  bool use_joints = true;
+  double pose_noise_rotation = 0.0;     // rad per axis (pose-only mode)
+  double pose_noise_translation = 0.0;  // m per axis (pose-only mode)
+
+  RobotModel robot = PaperRobot();  // the nominal model
+  // Home configuration (robot.NumJoints() values); empty: DefaultHomeJoints.
+  std::vector<double> home_joints;
+  // The camera. With `distortion` set and camera.distortion empty, the
+  // default mild distortion is added (and the model becomes OpenCV).
+  CameraModel camera = DefaultSceneCamera(false);
+  bool distortion = false;
+  TargetSpec target = DefaultSceneTarget();
+  // The unknown on the robot; unset: DefaultRobotSide(setup, target).
+  std::optional<Rigid3d> robot_side;
+
+  double outlier_fraction = 0.0;  // of all corners of the dataset, [0, 1)
+  double outlier_px = 20.0;       // displacement of an outlier, px
+  int bad_views = 0;              // views with a wrong robot report
+
+  double min_distance = 0.3;  // camera to board centre, m
+  double max_distance = 1.0;
+  double max_view_angle = 50.0 * M_PI / 180.0;  // line of sight vs normal
+  double max_roll = 60.0 * M_PI / 180.0;        // about the optical axis
+  double max_off_axis = 10.0 * M_PI / 180.0;    // board centre off the axis
+  double image_margin = 10.0;                   // px from the image border
+  int max_attempts_per_view = 200;
+  uint64_t seed = 1;
+
+  bool IsValid(std::string* error) const;
+};
+
+// The truth of one accepted view (same order as dataset.samples).
+struct SceneView {
+  std::string id;
+  std::vector<double> true_joints;      // radians
+  std::vector<double> reported_joints;  // what the sample carries (or the
+                                        // basis of its pose in pose-only mode)
+  Rigid3d base_from_flange;             // FK of the true robot
+  Rigid3d camera_from_target;
+  bool bad = false;    // the reported robot pose is wrong
+  int bad_joint = -1;  // which joint, and by how much (rad)
+  double bad_offset = 0.0;
+  std::vector<int> outlier_ids;  // corner ids displaced by outlier_px
+};
+
+struct SceneTruth {
+  Setup setup = Setup::kEyeInHand;
+  RobotModel robot;  // the true kinematics
+  // true - nominal DH parameters, kDhParametersPerJoint per joint (da,
+  // dalpha, dd, dtheta): the layout of ForwardKinematicsMatrix's offsets.
+  std::vector<double> dh_offsets;
+  CameraModel camera;
+  Rigid3d robot_side;  // flange_from_camera / flange_from_target
+  Rigid3d world_side;  // base_from_target / base_from_camera
+  std::vector<SceneView> views;
+  int attempts = 0;  // candidate views tried (accepted: views.size())
+  int num_corners = 0;
+  int num_outliers = 0;
+};
+
+// Fills `dataset` (setup, camera, target, nominal robot when use_joints,
+// samples "001", "002", ... with joints or base_from_flange and all corners
+// of the board, ground_truth) and `truth` (may be null). Returns false with
+// `error` set when the options are invalid or fewer than options.views
+// views could be found in views * max_attempts_per_view attempts (the
+// message counts the candidates each check rejected). `dataset` is left
+// untouched on failure.
+bool SynthesizeScene(const SceneOptions& options,
+                     Dataset* dataset,
+                     SceneTruth* truth,
+                     std::string* error);
+
+// camera_from_target of a view from the chain: eye_in_hand
+// X^-1 * base_from_flange^-1 * Y, eye_to_hand Y^-1 * base_from_flange * X.
+Rigid3d SceneCameraFromTarget(Setup setup,
+                              const Rigid3d& robot_side,
+                              const Rigid3d& world_side,
+                              const Rigid3d& base_from_flange);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_CORE_SIM_SYNTHETIC_SCENE_H_

@@ -1,0 +1,434 @@
+#include "io/formats/dataset_io.h"
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "io/formats/atomic_file.h"
+#include "io/formats/internal/yaml_reader.h"
+#include "io/formats/internal/yaml_writer.h"
+
+namespace handeye {
+namespace {
+
+using internal::JoinKey;
+using internal::YamlInputError;
+using internal::YamlReader;
+
+std::string Index(const std::string& key, size_t i) {
+  return key + "[" + std::to_string(i) + "]";
+}
+
+std::string TargetDescription(const TargetSpec& target) {
+  if (target.type == TargetType::kPoints) {
+    return "a points target of " + std::to_string(target.points.size()) +
+           " points";
+  }
+  if (target.type == TargetType::kMarker) return "a marker (4 corners)";
+  return "a " + std::to_string(target.cols) + "x" +
+         std::to_string(target.rows) + " " + TargetTypeName(target.type);
+}
+
+class DatasetParser {
+ public:
+  DatasetParser(const std::string& path, std::vector<std::string>* warnings)
+      : path_(path), reader_(path, warnings) {}
+
+  void Parse(const YAML::Node& root, Dataset* dataset);
+
+ private:
+  void ParseSamples(const YAML::Node& samples, Dataset* dataset);
+  Sample ParseSample(const YAML::Node& node,
+                     size_t index,
+                     const Dataset& dataset);
+  void ParseCorners(const YAML::Node& node,
+                    const Dataset& dataset,
+                    Sample* sample);
+  GroundTruth ParseGroundTruth(const YAML::Node& node, Setup setup);
+
+  std::string path_;
+  YamlReader reader_;
+  // id -> line of its first use.
+  std::map<std::string, int> ids_;
+};
+
+void DatasetParser::Parse(const YAML::Node& root, Dataset* dataset) {
+  if (!root.IsMap()) {
+    reader_.Fail(root,
+                 "",
+                 "not a handeye dataset: expected a mapping with 'format: " +
+                     std::string(kDatasetFormat) + "' at the top level");
+  }
+  const YAML::Node format = reader_.Required(
+      root,
+      "",
+      "format",
+      std::string("expected 'format: ") + kDatasetFormat + "'");
+  const std::string format_name = reader_.String(format, "format");
+  if (format_name != kDatasetFormat) {
+    reader_.Fail(format,
+                 "format",
+                 "expected '" + std::string(kDatasetFormat) + "', got '" +
+                     format_name + "'");
+  }
+  reader_.ExpectMap(root,
+                    "",
+                    {"format",
+                     "setup",
+                     "units",
+                     "camera",
+                     "target",
+                     "robot",
+                     "samples",
+                     "ground_truth"});
+  const YAML::Node setup =
+      reader_.Required(root, "", "setup", "eye_in_hand or eye_to_hand");
+  const std::string setup_name = reader_.String(setup, "setup");
+  if (!ParseSetup(setup_name, &dataset->setup)) {
+    reader_.Fail(setup,
+                 "setup",
+                 "unknown setup '" + setup_name +
+                     "' (eye_in_hand: camera on the flange, or eye_to_hand: "
+                     "camera fixed)");
+  }
+  if (YamlReader::Has(root, "units")) {
+    reader_.set_units(reader_.ParseUnits(root["units"], "units"));
+  }
+  if (YamlReader::Has(root, "camera")) {
+    dataset->camera = reader_.Camera(root["camera"], "camera");
+  }
+  if (YamlReader::Has(root, "target")) {
+    dataset->target = reader_.Target(root["target"], "target");
+  }
+  if (YamlReader::Has(root, "robot")) {
+    dataset->robot = reader_.Robot(root["robot"], "robot");
+  }
+  ParseSamples(reader_.Required(root, "", "samples", "the list of views"),
+               dataset);
+  if (YamlReader::Has(root, "ground_truth")) {
+    dataset->ground_truth =
+        ParseGroundTruth(root["ground_truth"], dataset->setup);
+  }
+}
+
+void DatasetParser::ParseSamples(const YAML::Node& samples, Dataset* dataset) {
+  if (!samples.IsSequence() || samples.size() == 0) {
+    reader_.Fail(samples,
+                 "samples",
+                 "expected a non-empty list of samples (- id: \"001\" ...)");
+  }
+  dataset->samples.clear();
+  for (size_t i = 0; i < samples.size(); ++i) {
+    dataset->samples.push_back(ParseSample(samples[i], i, *dataset));
+  }
+  reader_.set_context("");
+}
+
+Sample DatasetParser::ParseSample(const YAML::Node& node,
+                                  size_t index,
+                                  const Dataset& dataset) {
+  Sample sample;
+  reader_.set_context("sample #" + std::to_string(index + 1) + ": ");
+  if (!node.IsMap()) {
+    reader_.Fail(node,
+                 "",
+                 "expected a mapping (id: ..., base_from_flange or joints, "
+                 "...)");
+  }
+  const YAML::Node id = reader_.Required(
+      node, "", "id", "every sample needs a unique id, e.g. id: \"001\"");
+  sample.id = reader_.String(id, "id");
+  if (sample.id.empty()) reader_.Fail(id, "id", "empty id");
+  reader_.set_context("sample \"" + sample.id + "\": ");
+  reader_.ExpectMap(node,
+                    "",
+                    {"id",
+                     "image",
+                     "base_from_flange",
+                     "joints",
+                     "corners",
+                     "camera_from_target"});
+  const auto [first, inserted] = ids_.emplace(sample.id, YamlReader::Line(id));
+  if (!inserted) {
+    reader_.Fail(id,
+                 "id",
+                 "duplicate id (first used at line " +
+                     std::to_string(first->second) + ")");
+  }
+
+  if (YamlReader::Has(node, "base_from_flange")) {
+    sample.base_from_flange =
+        reader_.Pose(node["base_from_flange"], "base_from_flange");
+  }
+  if (YamlReader::Has(node, "joints")) {
+    const YAML::Node joints = node["joints"];
+    if (!dataset.robot.has_value()) {
+      reader_.Fail(joints,
+                   "joints",
+                   "joint readings need a 'robot' (the kinematic model) at "
+                   "the top level of the file; or give 'base_from_flange'");
+    }
+    std::vector<double> q = reader_.Numbers(joints, "joints");
+    const int expected = dataset.robot->NumJoints();
+    if (static_cast<int>(q.size()) != expected) {
+      reader_.Fail(joints,
+                   "joints",
+                   "expected " + std::to_string(expected) +
+                       " values (robot has " + std::to_string(expected) +
+                       " joints), got " + std::to_string(q.size()));
+    }
+    for (double& value : q) value *= reader_.units().angle;
+    sample.joints = q;
+  }
+  if (!sample.base_from_flange.has_value() && !sample.joints.has_value()) {
+    reader_.Fail(node,
+                 "",
+                 "no robot pose: give 'base_from_flange' (a pose) or "
+                 "'joints' (with a 'robot')");
+  }
+
+  bool image_found = false;
+  YAML::Node image_node;
+  if (YamlReader::Has(node, "image")) {
+    image_node = node["image"];
+    sample.image = reader_.String(image_node, "image");
+    if (!dataset.camera.has_value() || !dataset.target.has_value()) {
+      reader_.Fail(image_node,
+                   "image",
+                   "an image needs a 'camera' and a 'target' at the top "
+                   "level of the file");
+    }
+    std::error_code ec;
+    image_found = std::filesystem::is_regular_file(
+        ResolveDatasetPath(path_, sample.image), ec);
+  }
+  if (YamlReader::Has(node, "corners")) {
+    ParseCorners(node["corners"], dataset, &sample);
+  }
+  if (YamlReader::Has(node, "camera_from_target")) {
+    sample.camera_from_target =
+        reader_.Pose(node["camera_from_target"], "camera_from_target");
+  }
+  const bool has_other_observation =
+      YamlReader::Has(node, "corners") || sample.camera_from_target.has_value();
+  if (!sample.image.empty() && !image_found) {
+    const std::string what = "file '" + sample.image +
+                             "' not found (looked for '" +
+                             ResolveDatasetPath(path_, sample.image) +
+                             "'; image paths are relative to the dataset file)";
+    if (has_other_observation) {
+      reader_.Warn(image_node, "image", what);
+    } else {
+      reader_.Fail(image_node, "image", what);
+    }
+  }
+  if (sample.image.empty() && !has_other_observation) {
+    reader_.Fail(node,
+                 "",
+                 "no observation of the target: give 'image', 'corners' or "
+                 "'camera_from_target'");
+  }
+  return sample;
+}
+
+void DatasetParser::ParseCorners(const YAML::Node& node,
+                                 const Dataset& dataset,
+                                 Sample* sample) {
+  if (!dataset.camera.has_value() || !dataset.target.has_value()) {
+    reader_.Fail(node,
+                 "corners",
+                 std::string("corners need a ") +
+                     (dataset.camera.has_value() ? "'target'" : "'camera'") +
+                     " at the top level of the file (the ids and pixels "
+                     "refer to them)");
+  }
+  if (!node.IsSequence()) {
+    reader_.Fail(node, "corners", "expected a list of [id, u, v]");
+  }
+  const TargetSpec& target = *dataset.target;
+  const CameraModel& camera = *dataset.camera;
+  const int num_corners = NumCorners(target);
+  std::set<int> seen;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node& entry = node[i];
+    const std::string key = Index("corners", i);
+    if (!entry.IsSequence() || entry.size() != 3) {
+      reader_.Fail(
+          entry,
+          key,
+          "expected [id, u, v], got " +
+              (entry.IsSequence() ? std::to_string(entry.size()) + " values"
+                                  : std::string("no list")));
+    }
+    CornerObservation corner;
+    corner.id = reader_.Integer(entry[0], key + "[0]");
+    if (corner.id < 0 || corner.id >= num_corners) {
+      reader_.Fail(entry,
+                   key,
+                   "corner id " + std::to_string(corner.id) +
+                       " is outside the board (ids 0.." +
+                       std::to_string(num_corners - 1) + " for " +
+                       TargetDescription(target) + ")");
+    }
+    if (!seen.insert(corner.id).second) {
+      reader_.Fail(entry,
+                   key,
+                   "corner id " + std::to_string(corner.id) +
+                       " appears twice in this sample");
+    }
+    corner.uv = Eigen::Vector2d(reader_.Number(entry[1], key + "[1]"),
+                                reader_.Number(entry[2], key + "[2]"));
+    if (corner.uv.x() < -0.5 || corner.uv.y() < -0.5 ||
+        corner.uv.x() > camera.width - 0.5 ||
+        corner.uv.y() > camera.height - 0.5) {
+      reader_.Warn(entry,
+                   key,
+                   "corner " + std::to_string(corner.id) + " at (" +
+                       internal::FormatNumber(corner.uv.x()) + ", " +
+                       internal::FormatNumber(corner.uv.y()) +
+                       ") lies outside the " + std::to_string(camera.width) +
+                       "x" + std::to_string(camera.height) + " image");
+    }
+    sample->corners.push_back(corner);
+  }
+}
+
+GroundTruth DatasetParser::ParseGroundTruth(const YAML::Node& node,
+                                            Setup setup) {
+  const std::string robot_side = RobotSideName(setup);
+  const std::string world_side = WorldSideName(setup);
+  const Setup other =
+      setup == Setup::kEyeInHand ? Setup::kEyeToHand : Setup::kEyeInHand;
+  for (const char* wrong : {RobotSideName(other), WorldSideName(other)}) {
+    if (YamlReader::Has(node, wrong)) {
+      reader_.Fail(node[wrong],
+                   JoinKey("ground_truth", wrong),
+                   std::string("is the ") + SetupName(other) +
+                       " name of an unknown; for setup " + SetupName(setup) +
+                       " give '" + robot_side + "' and '" + world_side + "'");
+    }
+  }
+  reader_.ExpectMap(node,
+                    "ground_truth",
+                    {robot_side, world_side, "robot", "camera", "pixel_noise"});
+  GroundTruth truth;
+  truth.robot_side =
+      reader_.Pose(reader_.Required(node, "ground_truth", robot_side),
+                   JoinKey("ground_truth", robot_side));
+  truth.world_side =
+      reader_.Pose(reader_.Required(node, "ground_truth", world_side),
+                   JoinKey("ground_truth", world_side));
+  if (YamlReader::Has(node, "robot")) {
+    truth.robot = reader_.Robot(node["robot"], "ground_truth.robot");
+  }
+  if (YamlReader::Has(node, "camera")) {
+    truth.camera = reader_.Camera(node["camera"], "ground_truth.camera");
+  }
+  if (YamlReader::Has(node, "pixel_noise")) {
+    const double noise =
+        reader_.Number(node["pixel_noise"], "ground_truth.pixel_noise");
+    if (noise < 0.0) {
+      reader_.Fail(node["pixel_noise"],
+                   "ground_truth.pixel_noise",
+                   "must not be negative");
+    }
+    truth.pixel_noise = noise;
+  }
+  return truth;
+}
+
+}  // namespace
+
+std::string ResolveDatasetPath(const std::string& dataset_path,
+                               const std::string& relative) {
+  const std::filesystem::path p(relative);
+  if (p.is_absolute()) return relative;
+  const std::filesystem::path dir =
+      std::filesystem::path(dataset_path).parent_path();
+  return (dir / p).lexically_normal().string();
+}
+
+bool ParseDataset(const std::string& text,
+                  const std::string& path,
+                  Dataset* dataset,
+                  std::vector<std::string>* warnings,
+                  std::string* error) {
+  *dataset = Dataset();
+  return internal::CatchInputErrors(path, error, [&] {
+    DatasetParser(path, warnings).Parse(internal::LoadYaml(text, path), dataset);
+  });
+}
+
+bool ReadDataset(const std::string& path,
+                 Dataset* dataset,
+                 std::vector<std::string>* warnings,
+                 std::string* error) {
+  std::string text;
+  return internal::CatchInputErrors(
+             path, error, [&] { text = internal::ReadWholeFile(path); }) &&
+         ParseDataset(text, path, dataset, warnings, error);
+}
+
+std::string DatasetToYaml(const Dataset& dataset) {
+  using internal::FormatNumber;
+  using internal::FormatNumbers;
+  using internal::PoseFlow;
+  using internal::QuoteString;
+  internal::YamlWriter w;
+  w.Field("format", kDatasetFormat);
+  w.Field("setup", SetupName(dataset.setup));
+  w.Field("units", "{length: m, angle: rad}");
+  if (dataset.camera.has_value())
+    internal::WriteCamera("camera", *dataset.camera, &w);
+  if (dataset.target.has_value())
+    internal::WriteTarget("target", *dataset.target, &w);
+  if (dataset.robot.has_value())
+    internal::WriteRobot("robot", *dataset.robot, &w);
+  w.Open("samples");
+  for (const Sample& sample : dataset.samples) {
+    w.OpenItem();
+    w.Field("id", QuoteString(sample.id));
+    if (!sample.image.empty()) w.Field("image", QuoteString(sample.image));
+    if (sample.base_from_flange.has_value()) {
+      w.Field("base_from_flange", PoseFlow(*sample.base_from_flange));
+    }
+    if (sample.joints.has_value())
+      w.Field("joints", FormatNumbers(*sample.joints));
+    if (!sample.corners.empty()) {
+      w.Open("corners");
+      for (const CornerObservation& c : sample.corners) {
+        w.Item("[" + std::to_string(c.id) + ", " + FormatNumber(c.uv.x()) +
+               ", " + FormatNumber(c.uv.y()) + "]");
+      }
+      w.Close();
+    }
+    if (sample.camera_from_target.has_value()) {
+      w.Field("camera_from_target", PoseFlow(*sample.camera_from_target));
+    }
+    w.CloseItem();
+  }
+  w.Close();
+  if (dataset.ground_truth.has_value()) {
+    const GroundTruth& truth = *dataset.ground_truth;
+    w.Open("ground_truth");
+    w.Field(RobotSideName(dataset.setup), PoseFlow(truth.robot_side));
+    w.Field(WorldSideName(dataset.setup), PoseFlow(truth.world_side));
+    if (truth.robot.has_value())
+      internal::WriteRobot("robot", *truth.robot, &w);
+    if (truth.camera.has_value())
+      internal::WriteCamera("camera", *truth.camera, &w);
+    if (truth.pixel_noise.has_value()) {
+      w.Field("pixel_noise", FormatNumber(*truth.pixel_noise));
+    }
+    w.Close();
+  }
+  return w.Text();
+}
+
+bool WriteDataset(const Dataset& dataset,
+                  const std::string& path,
+                  std::string* error) {
+  return WriteFileAtomically(path, DatasetToYaml(dataset), error);
+}
+
+}  // namespace handeye

@@ -1,0 +1,154 @@
+// The checking side of dataset.yaml and result.yaml: typed access to a
+// yaml-cpp node tree that turns every problem into one actionable line,
+//   <file>:<line>: [<context>]key '<path>': <what is wrong>
+// (lines 1-based), warns about unknown keys instead of ignoring them, applies
+// the file's `units`, and parses the shapes shared by both files (pose,
+// robot, camera, target; io/formats/FORMATS.md). Internal to io/ (not installed: it
+// exposes yaml-cpp, a private dependency).
+//
+// Failures are thrown as YamlInputError and caught at the io/ entry points
+// (ReadDataset, ReadResult), which return them as bool + message: deep
+// schema code stays readable and no exception leaves io/.
+#ifndef HANDEYE_IO_FORMATS_INTERNAL_YAML_READER_H_
+#define HANDEYE_IO_FORMATS_INTERNAL_YAML_READER_H_
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/kinematics.h"
+#include "core/rigid3.h"
+#include "core/target.h"
+
+namespace handeye {
+namespace internal {
+
+struct YamlInputError {
+  std::string message;
+};
+
+// Scale factors from the file's units to SI.
+struct Units {
+  double length = 1.0;  // m: 1, mm: 1e-3
+  double angle = 1.0;   // rad: 1, deg: pi / 180
+};
+
+// Rotation-matrix tolerances of io/formats/FORMATS.md: ||R^T R - I||_max above
+// kWarnDeviation is re-orthonormalised with a warning, above
+// kRefuseDeviation refused.
+inline constexpr double kRotationWarnDeviation = 1e-9;
+inline constexpr double kRotationRefuseDeviation = 1e-3;
+
+// Loads `text` (YAML or JSON). Throws YamlInputError naming `file` and the
+// line of a syntax error, or an empty document.
+YAML::Node LoadYaml(const std::string& text, const std::string& file);
+// Reads a whole file. Throws YamlInputError when it cannot.
+std::string ReadWholeFile(const std::string& path);
+
+// The io/ entry points' exception boundary: runs body(); false with *error
+// (may be null) set to the one-line message when it throws, so that no
+// reader or parser exception leaves io/.
+template <typename Body>
+bool CatchInputErrors(const std::string& path, std::string* error,
+                      Body body) {
+  try {
+    body();
+  } catch (const YamlInputError& e) {
+    if (error != nullptr) *error = e.message;
+    return false;
+  } catch (const YAML::Exception& e) {
+    // Not expected (the readers check node types first).
+    if (error != nullptr) *error = path + ": " + e.what();
+    return false;
+  }
+  return true;
+}
+
+// "a.b" (or "b" when `path` is empty).
+std::string JoinKey(const std::string& path, const std::string& key);
+
+class YamlReader {
+ public:
+  // `warnings` may be null (warnings are then dropped).
+  YamlReader(std::string file, std::vector<std::string>* warnings)
+      : file_(std::move(file)), warnings_(warnings) {}
+
+  const std::string& file() const { return file_; }
+  void set_units(const Units& units) { units_ = units; }
+  const Units& units() const { return units_; }
+  // Result files may hold .nan / .inf (e.g. an undetermined std); datasets
+  // may not.
+  void set_allow_nonfinite(bool allow) { allow_nonfinite_ = allow; }
+  // Prefix of every message, e.g. `sample "003": `; "" for none.
+  void set_context(std::string context) { context_ = std::move(context); }
+
+  // 1-based line of `node`, or 0 when unknown.
+  static int Line(const YAML::Node& node);
+  std::string Message(const YAML::Node& at,
+                      const std::string& key,
+                      const std::string& what) const;
+  [[noreturn]] void Fail(const YAML::Node& at,
+                         const std::string& key,
+                         const std::string& what) const;
+  void Warn(const YAML::Node& at,
+            const std::string& key,
+            const std::string& what) const;
+
+  // Fails unless `node` is a mapping or has a duplicate key; warns (with the
+  // key's line and a did-you-mean) for every key not in `known`.
+  void ExpectMap(const YAML::Node& node,
+                 const std::string& path,
+                 const std::vector<std::string>& known) const;
+  // `map` (a mapping) has `key` with a non-null value.
+  static bool Has(const YAML::Node& map, const std::string& key);
+  // map[key]; fails with "missing" (and `hint`) when absent.
+  YAML::Node Required(const YAML::Node& map,
+                      const std::string& path,
+                      const std::string& key,
+                      const std::string& hint = "") const;
+
+  // Scalars. Numbers must be finite (unless allowed); integers integral.
+  double Number(const YAML::Node& node, const std::string& key) const;
+  int Integer(const YAML::Node& node, const std::string& key) const;
+  std::string String(const YAML::Node& node, const std::string& key) const;
+  bool Bool(const YAML::Node& node, const std::string& key) const;
+  // A flow or block list of numbers; `size` -1 for any length.
+  std::vector<double> Numbers(const YAML::Node& node,
+                              const std::string& key,
+                              int size = -1) const;
+  // Number() times the length / angle unit of the file.
+  double Length(const YAML::Node& node, const std::string& key) const;
+  double Angle(const YAML::Node& node, const std::string& key) const;
+
+  // `units: {length: m|mm, angle: rad|deg}`.
+  Units ParseUnits(const YAML::Node& node, const std::string& key) const;
+  // A <pose> of io/formats/FORMATS.md. Dataset poses carry exactly one encoding; with
+  // `all_encodings` (result files) every encoding present is read and they
+  // must agree.
+  Rigid3d Pose(const YAML::Node& node,
+               const std::string& key,
+               bool all_encodings = false) const;
+  // `robot`: a built-in name ("paper"), {model: paper}, or the DH table.
+  RobotModel Robot(const YAML::Node& node, const std::string& key) const;
+  CameraModel Camera(const YAML::Node& node, const std::string& key) const;
+  TargetSpec Target(const YAML::Node& node, const std::string& key) const;
+
+ private:
+  Eigen::Quaterniond Quaternion(const YAML::Node& node,
+                                const std::string& key,
+                                bool xyzw) const;
+  Rigid3d MatrixPose(const YAML::Node& node, const std::string& key) const;
+
+  std::string file_;
+  std::vector<std::string>* warnings_;
+  Units units_;
+  bool allow_nonfinite_ = false;
+  std::string context_;
+};
+
+}  // namespace internal
+}  // namespace handeye
+
+#endif  // HANDEYE_IO_FORMATS_INTERNAL_YAML_READER_H_

@@ -1,0 +1,323 @@
+// The robot, camera and target sections of dataset.yaml (io/formats/FORMATS.md),
+// read by YamlReader (io/formats/internal/yaml_reader.h); the pose and number readers they
+// build on are in io/formats/internal/yaml_reader.cc.
+#include <string>
+#include <vector>
+
+#include "io/formats/internal/yaml_reader.h"
+#include "io/formats/internal/yaml_writer.h"
+
+namespace handeye {
+namespace internal {
+
+RobotModel YamlReader::Robot(const YAML::Node& node,
+                             const std::string& key) const {
+  RobotModel model;
+  if (node.IsScalar()) {
+    const std::string name = node.Scalar();
+    if (!BuiltinRobot(name, &model)) {
+      Fail(node,
+           key,
+           "unknown built-in robot '" + name +
+               "' (known: paper); or give {convention, joints}");
+    }
+    return model;
+  }
+  ExpectMap(node,
+            key,
+            {"model",
+             "name",
+             "convention",
+             "joints",
+             "base_from_link0",
+             "last_from_flange"});
+  if (Has(node, "model")) {
+    if (Has(node, "joints") || Has(node, "convention")) {
+      Fail(node,
+           key,
+           "give either 'model' (a built-in robot) or 'convention' and "
+           "'joints', not both");
+    }
+    const std::string name = String(node["model"], JoinKey(key, "model"));
+    if (!BuiltinRobot(name, &model)) {
+      Fail(node["model"],
+           JoinKey(key, "model"),
+           "unknown built-in robot '" + name + "' (known: paper)");
+    }
+  } else {
+    const YAML::Node convention =
+        Required(node, key, "convention", "modified_dh or standard_dh");
+    const std::string name = String(convention, JoinKey(key, "convention"));
+    if (name == "modified_dh") {
+      model.convention = DhConvention::kModified;
+    } else if (name == "standard_dh") {
+      model.convention = DhConvention::kStandard;
+    } else {
+      Fail(convention,
+           JoinKey(key, "convention"),
+           "unknown convention '" + name + "' (modified_dh or standard_dh)");
+    }
+    const YAML::Node joints = Required(
+        node, key, "joints", "the DH rows {a, alpha, d, theta}, base outwards");
+    if (!joints.IsSequence() || joints.size() == 0) {
+      Fail(joints,
+           JoinKey(key, "joints"),
+           "expected a non-empty list of {a, alpha, d, theta}");
+    }
+    for (size_t i = 0; i < joints.size(); ++i) {
+      const std::string path =
+          JoinKey(key, "joints") + "[" + std::to_string(i) + "]";
+      const YAML::Node& row = joints[i];
+      ExpectMap(row, path, {"a", "alpha", "d", "theta"});
+      DhJoint joint;
+      if (Has(row, "a")) joint.a = Length(row["a"], JoinKey(path, "a"));
+      if (Has(row, "alpha"))
+        joint.alpha = Angle(row["alpha"], JoinKey(path, "alpha"));
+      if (Has(row, "d")) joint.d = Length(row["d"], JoinKey(path, "d"));
+      if (Has(row, "theta"))
+        joint.theta = Angle(row["theta"], JoinKey(path, "theta"));
+      model.joints.push_back(joint);
+    }
+  }
+  if (Has(node, "name"))
+    model.name = String(node["name"], JoinKey(key, "name"));
+  if (Has(node, "base_from_link0")) {
+    model.base_from_link0 =
+        Pose(node["base_from_link0"], JoinKey(key, "base_from_link0"));
+  }
+  if (Has(node, "last_from_flange")) {
+    model.last_from_flange =
+        Pose(node["last_from_flange"], JoinKey(key, "last_from_flange"));
+  }
+  return model;
+}
+
+CameraModel YamlReader::Camera(const YAML::Node& node,
+                               const std::string& key) const {
+  ExpectMap(
+      node, key, {"width", "height", "model", "intrinsics", "distortion"});
+  CameraModel camera;
+  for (const char* name : {"width", "height"}) {
+    const YAML::Node value = Required(node, key, name, "image size in pixels");
+    const int pixels = Integer(value, JoinKey(key, name));
+    if (pixels <= 0) {
+      Fail(value,
+           JoinKey(key, name),
+           "must be positive, got " + std::to_string(pixels));
+    }
+    (std::string(name) == "width" ? camera.width : camera.height) = pixels;
+  }
+  const bool has_distortion = Has(node, "distortion");
+  camera.model =
+      has_distortion ? CameraModelType::kOpenCv : CameraModelType::kPinhole;
+  if (Has(node, "model")) {
+    const std::string name = String(node["model"], JoinKey(key, "model"));
+    if (name == "pinhole") {
+      camera.model = CameraModelType::kPinhole;
+    } else if (name == "opencv") {
+      camera.model = CameraModelType::kOpenCv;
+    } else {
+      Fail(node["model"],
+           JoinKey(key, "model"),
+           "unknown camera model '" + name + "' (pinhole or opencv)");
+    }
+  }
+  if (Has(node, "intrinsics")) {
+    const std::string path = JoinKey(key, "intrinsics");
+    const std::vector<double> k = Numbers(node["intrinsics"], path, 4);
+    if (!(k[0] > 0.0 && k[1] > 0.0)) {
+      Fail(node["intrinsics"],
+           path,
+           "[fx, fy, cx, cy]: fx and fy must be positive, got " +
+               FormatNumber(k[0]) + " and " + FormatNumber(k[1]));
+    }
+    camera.fx = k[0];
+    camera.fy = k[1];
+    camera.cx = k[2];
+    camera.cy = k[3];
+  }
+  if (has_distortion) {
+    const std::string path = JoinKey(key, "distortion");
+    camera.distortion = Numbers(node["distortion"], path);
+    const size_t n = camera.distortion.size();
+    if (camera.model == CameraModelType::kPinhole && n > 0) {
+      Fail(node["distortion"],
+           path,
+           "model 'pinhole' has no distortion; use model 'opencv' for "
+           "k1 k2 p1 p2 [k3 [k4 k5 k6]]");
+    }
+    if (camera.model == CameraModelType::kOpenCv && n != 0 && n != 4 &&
+        n != 5 && n != 8) {
+      Fail(node["distortion"],
+           path,
+           "expected 4, 5 or 8 values (k1 k2 p1 p2 [k3 [k4 k5 k6]]), got " +
+               std::to_string(n));
+    }
+  }
+  return camera;
+}
+
+TargetSpec YamlReader::Target(const YAML::Node& node,
+                              const std::string& key) const {
+  ExpectMap(
+      node,
+      key,
+      {"type", "cols", "rows", "square", "marker", "dictionary", "points",
+       "marker_id", "origin_marker"});
+  TargetSpec target;
+  const YAML::Node type =
+      Required(node,
+               key,
+               "type",
+               "chessboard, charuco, circles, asymmetric_circles, points or "
+               "marker");
+  const std::string type_name = String(type, JoinKey(key, "type"));
+  if (!ParseTargetType(type_name, &target.type)) {
+    Fail(type,
+         JoinKey(key, "type"),
+         "unknown target type '" + type_name +
+             "' (chessboard, charuco, circles, asymmetric_circles, points or "
+             "marker)");
+  }
+  const bool charuco = target.type == TargetType::kCharuco;
+  const bool points = target.type == TargetType::kPoints;
+  auto positive_length = [&](const char* name) {
+    const YAML::Node value = node[name];
+    const double length = Length(value, JoinKey(key, name));
+    if (!(length > 0.0)) {
+      Fail(value,
+           JoinKey(key, name),
+           "must be positive, got " + FormatNumber(Number(value, name)));
+    }
+    return length;
+  };
+  auto dictionary = [&]() {
+    if (!Has(node, "dictionary")) return;
+    target.dictionary = String(node["dictionary"], JoinKey(key, "dictionary"));
+    if (ArucoDictionaryIndex(target.dictionary) < 0) {
+      Fail(node["dictionary"],
+           JoinKey(key, "dictionary"),
+           "expected an OpenCV predefined dictionary name such as "
+           "DICT_6X6_250, got '" +
+               target.dictionary + "'");
+    }
+  };
+  const bool marker = target.type == TargetType::kMarker;
+  for (const char* only : {"marker_id", "origin_marker"}) {
+    const bool used = std::string(only) == "marker_id"
+                          ? marker
+                          : target.type == TargetType::kCircles;
+    if (Has(node, only) && !used) {
+      Warn(node[only],
+           JoinKey(key, only),
+           std::string("used only by a ") +
+               (std::string(only) == "marker_id" ? "marker" : "circles") +
+               " target (ignored)");
+    }
+  }
+  if (marker) {
+    // One ArUco / AprilTag marker: its side, dictionary and id.
+    Required(node, key, "marker", "the marker side");
+    target.marker = positive_length("marker");
+    dictionary();
+    if (Has(node, "marker_id")) {
+      target.marker_id =
+          Integer(node["marker_id"], JoinKey(key, "marker_id"));
+      const int count = ArucoDictionarySize(target.dictionary);
+      if (target.marker_id < 0 || target.marker_id >= count) {
+        Fail(node["marker_id"],
+             JoinKey(key, "marker_id"),
+             "marker id " + std::to_string(target.marker_id) + " is not in " +
+                 target.dictionary + " (ids 0.." + std::to_string(count - 1) +
+                 ")");
+      }
+    }
+    for (const char* unused : {"cols", "rows", "square", "points"}) {
+      if (Has(node, unused)) {
+        Warn(node[unused],
+             JoinKey(key, unused),
+             "not used by a marker target (ignored)");
+      }
+    }
+    return target;
+  }
+  if (points) {
+    const YAML::Node list = Required(node, key, "points", "[[x, y, z], ...]");
+    if (!list.IsSequence() || list.size() == 0) {
+      Fail(list,
+           JoinKey(key, "points"),
+           "expected a non-empty list of [x, y, z]");
+    }
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::vector<double> p = Numbers(
+          list[i], JoinKey(key, "points") + "[" + std::to_string(i) + "]", 3);
+      target.points.push_back(Eigen::Vector3d(p[0], p[1], p[2]) *
+                              units_.length);
+    }
+    if (Has(node, "square")) target.square = positive_length("square");
+    for (const char* unused : {"cols", "rows", "marker", "dictionary"}) {
+      if (Has(node, unused)) {
+        Warn(node[unused],
+             JoinKey(key, unused),
+             "not used by a points target (ignored)");
+      }
+    }
+    return target;
+  }
+  if (Has(node, "points")) {
+    Warn(node["points"],
+         JoinKey(key, "points"),
+         "used only by a points target (ignored)");
+  }
+  const char* what =
+      charuco
+          ? "squares"
+          : (target.type == TargetType::kChessboard ? "inner corners" : "dots");
+  for (const char* name : {"cols", "rows"}) {
+    const YAML::Node value =
+        Required(node, key, name, std::string("number of ") + what);
+    const int count = Integer(value, JoinKey(key, name));
+    if (count < 2) {
+      Fail(value,
+           JoinKey(key, name),
+           std::string("expected at least 2 ") + what + ", got " +
+               std::to_string(count));
+    }
+    (std::string(name) == "cols" ? target.cols : target.rows) = count;
+  }
+  Required(node, key, "square", "the corner spacing");
+  target.square = positive_length("square");
+  if (charuco) {
+    Required(node, key, "marker", "the ArUco marker side");
+    target.marker = positive_length("marker");
+    if (!(target.marker < target.square)) {
+      Fail(node["marker"],
+           JoinKey(key, "marker"),
+           "the marker must be smaller than the square");
+    }
+    dictionary();
+  } else {
+    for (const char* unused : {"marker", "dictionary"}) {
+      if (Has(node, unused)) {
+        Warn(node[unused],
+             JoinKey(key, unused),
+             "used only by a charuco target (ignored)");
+      }
+    }
+  }
+  if (target.type == TargetType::kCircles && Has(node, "origin_marker")) {
+    const std::string name =
+        String(node["origin_marker"], JoinKey(key, "origin_marker"));
+    if (!ParseOriginMarker(name, &target.origin_marker)) {
+      Fail(node["origin_marker"],
+           JoinKey(key, "origin_marker"),
+           "unknown origin marker '" + name +
+               "' (none, or large_dot: ROS-Industrial's modified circle "
+               "grid)");
+    }
+  }
+  return target;
+}
+
+}  // namespace internal
+}  // namespace handeye

@@ -1,0 +1,263 @@
+// `handeye import --from=csv`: a plain table of robot poses.
+//
+//   # comment lines and blank lines are skipped
+//   id,x,y,z,qx,qy,qz,qw          (header optional)
+//   001,0.4,0.1,0.5,0,0,0,1
+//
+// Each row is base_from_flange: translation in metres (unless
+// ImportOptions::metres_per_unit says otherwise) and a Hamilton quaternion,
+// w last (normalised here). With a header the columns are found by name (so
+// `id,qw,qx,qy,qz,x,y,z` works too; tx/ty/tz are accepted for x/y/z); without
+// one the order above is assumed. If a folder images/ sits next to the file,
+// sample `id` takes images/<id>.<ext>.
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "io/import/importers.h"
+#include "io/import/internal/import_util.h"
+
+namespace handeye {
+namespace {
+
+using internal::JoinPath;
+using internal::Where;
+
+enum Column { kId, kX, kY, kZ, kQx, kQy, kQz, kQw, kNumColumns };
+
+bool ColumnOf(const std::string& header_name, int* column) {
+  static const std::map<std::string, int> kNames = {{"id", kId},
+                                                    {"x", kX},
+                                                    {"y", kY},
+                                                    {"z", kZ},
+                                                    {"tx", kX},
+                                                    {"ty", kY},
+                                                    {"tz", kZ},
+                                                    {"qx", kQx},
+                                                    {"qy", kQy},
+                                                    {"qz", kQz},
+                                                    {"qw", kQw}};
+  auto it = kNames.find(internal::ToLower(internal::Trim(header_name)));
+  if (it == kNames.end()) return false;
+  *column = it->second;
+  return true;
+}
+
+}  // namespace
+
+bool ImportCsv(const std::string& in_path,
+               const ImportOptions& options,
+               Dataset* dataset,
+               std::vector<std::string>* notes,
+               std::string* error) {
+  std::string file = in_path;
+  if (internal::IsDirectory(in_path)) {
+    std::vector<std::string> csvs;
+    for (const std::string& name : internal::ListFiles(in_path)) {
+      if (internal::Extension(name) == "csv") csvs.push_back(name);
+    }
+    if (csvs.size() != 1) {
+      *error = in_path + ": expected one .csv file in this folder, found " +
+               std::to_string(csvs.size()) + " (pass the file itself)";
+      return false;
+    }
+    file = JoinPath(in_path, csvs.front());
+  }
+  file = internal::AbsolutePath(file);
+  std::string text;
+  if (!internal::ReadTextFile(file, &text, error)) return false;
+  const double metres_per_unit = options.metres_per_unit.value_or(1.0);
+
+  // Column index of each field; -1 = absent.
+  int index_of[kNumColumns];
+  for (int c = 0; c < kNumColumns; ++c) index_of[c] = c;
+  size_t expected_fields = kNumColumns;
+  bool header_seen = false, first = true;
+  std::set<std::string> ids;
+  internal::RotationTolerance tolerance;
+  Dataset& d = *dataset;
+  std::vector<int> sample_lines;
+  const std::vector<std::string> lines = internal::SplitLines(text);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const int line = int(i) + 1;
+    std::string content = lines[i];
+    if (i == 0 && content.compare(0, 3, "\xEF\xBB\xBF") == 0) {
+      content.erase(0, 3);  // UTF-8 byte order mark
+    }
+    const std::string trimmed = internal::Trim(content);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    std::vector<std::string> fields = internal::Split(trimmed, ",", false);
+    for (std::string& f : fields) f = internal::Trim(f);
+    if (first) {
+      first = false;
+      int probe = 0;
+      if (fields.size() > 1 &&
+          (ColumnOf(fields[0], &probe) || ColumnOf(fields[1], &probe))) {
+        // A header: find the columns by name.
+        header_seen = true;
+        for (int c = 0; c < kNumColumns; ++c) index_of[c] = -1;
+        std::vector<std::string> ignored;
+        for (size_t k = 0; k < fields.size(); ++k) {
+          int column = 0;
+          if (!ColumnOf(fields[k], &column)) {
+            ignored.push_back(fields[k]);
+            continue;
+          }
+          if (index_of[column] != -1) {
+            *error = Where(file, line) + ": column '" + fields[k] +
+                     "' appears twice in the header";
+            return false;
+          }
+          index_of[column] = int(k);
+        }
+        static const char* const kRequired[kNumColumns] = {
+            "id", "x", "y", "z", "qx", "qy", "qz", "qw"};
+        for (int c = 0; c < kNumColumns; ++c) {
+          if (index_of[c] == -1) {
+            *error = Where(file, line) + ": header has no '" + kRequired[c] +
+                     "' column (expected id,x,y,z,qx,qy,qz,qw)";
+            return false;
+          }
+        }
+        expected_fields = fields.size();
+        if (!ignored.empty()) {
+          std::string list;
+          for (const std::string& s : ignored) list += " " + s;
+          notes->push_back("not mapped: extra columns" + list);
+        }
+        continue;
+      }
+    }
+    if (fields.size() != expected_fields) {
+      *error = Where(file, line) + ": expected " +
+               std::to_string(expected_fields) + " comma-separated fields (" +
+               (header_seen ? "as the header" : "id,x,y,z,qx,qy,qz,qw") +
+               "), got " + std::to_string(fields.size());
+      return false;
+    }
+    double v[kNumColumns] = {0};
+    static const char* const kNames[kNumColumns] = {
+        "id", "x", "y", "z", "qx", "qy", "qz", "qw"};
+    for (int c = 1; c < kNumColumns; ++c) {
+      if (!internal::ParseDouble(fields[index_of[c]], &v[c])) {
+        *error = Where(file, line) + ": " + kNames[c] + " '" +
+                 fields[index_of[c]] + "' is not a number";
+        return false;
+      }
+    }
+    Sample sample;
+    sample.id = fields[index_of[kId]];
+    if (sample.id.size() >= 2 && sample.id.front() == '"' &&
+        sample.id.back() == '"') {
+      sample.id = sample.id.substr(1, sample.id.size() - 2);
+    }
+    if (sample.id.empty()) {
+      *error = Where(file, line) + ": empty id";
+      return false;
+    }
+    if (!ids.insert(sample.id).second) {
+      *error = Where(file, line) + ": id '" + sample.id + "' repeats";
+      return false;
+    }
+    Eigen::Quaterniond q;
+    double norm = 0.0;
+    std::string why;
+    if (!internal::CheckedQuaternion(
+            v[kQx], v[kQy], v[kQz], v[kQw], &q, &norm, &why)) {
+      *error = Where(file, line) + ": " + why;
+      return false;
+    }
+    tolerance.AddQuaternion(norm);
+    sample.base_from_flange =
+        Rigid3d(q, Eigen::Vector3d(v[kX], v[kY], v[kZ]) * metres_per_unit);
+    d.samples.push_back(sample);
+    sample_lines.push_back(line);
+  }
+  if (d.samples.empty()) {
+    *error = file + ": no pose rows";
+    return false;
+  }
+  {
+    std::ostringstream s;
+    s << "robot poses: " << d.samples.size() << " rows "
+      << (header_seen ? "(columns by header name)"
+                      : "(no header: id,x,y,z,qx,qy,qz,qw)")
+      << " = base_from_flange, taken as is; quaternion Hamilton, w last; "
+         "translations "
+      << (options.metres_per_unit ? "scaled by given metres per unit "
+                                  : "in metres (assumed)");
+    if (options.metres_per_unit) s << *options.metres_per_unit;
+    notes->push_back(s.str());
+  }
+  tolerance.Report(file, notes);
+
+  d.setup = options.setup.value_or(Setup::kEyeInHand);
+  notes->push_back(std::string("setup: ") + SetupName(d.setup) +
+                   (options.setup ? " (given)"
+                                  : " (a CSV does not say; assumed, "
+                                    "override if wrong)"));
+
+  // Images by id.
+  const std::string image_dir = JoinPath(internal::ParentPath(file), "images");
+  if (internal::IsDirectory(image_dir)) {
+    std::map<std::string, std::vector<std::string>> by_stem;
+    for (const std::string& name : internal::ListFiles(image_dir)) {
+      if (internal::IsImageExtension(internal::Extension(name))) {
+        by_stem[internal::Stem(name)].push_back(name);
+      }
+    }
+    std::vector<std::string> missing;
+    int image_w = 0, image_h = 0;
+    for (size_t k = 0; k < d.samples.size(); ++k) {
+      Sample& sample = d.samples[k];
+      auto it = by_stem.find(sample.id);
+      if (it == by_stem.end()) {
+        missing.push_back(sample.id);
+        continue;
+      }
+      if (it->second.size() > 1) {
+        *error = Where(file, sample_lines[k]) + ": id '" + sample.id +
+                 "' matches several images in " + image_dir + " (" +
+                 it->second[0] + ", " + it->second[1] + ")";
+        return false;
+      }
+      sample.image = JoinPath(image_dir, it->second.front());
+      if (image_w == 0) {
+        internal::ReadImageSize(sample.image, &image_w, &image_h);
+      }
+      by_stem.erase(it);
+    }
+    notes->push_back("images: matched by id in " + image_dir + " (" +
+                     std::to_string(d.samples.size() - missing.size()) +
+                     " of " + std::to_string(d.samples.size()) + ")");
+    if (!missing.empty()) {
+      std::string list;
+      for (const std::string& id : missing) list += " " + id;
+      notes->push_back("samples without an image:" + list);
+    }
+    if (!by_stem.empty()) {
+      std::string list;
+      for (const auto& [stem, names] : by_stem) list += " " + names.front();
+      notes->push_back("images without a pose row (skipped):" + list);
+    }
+    if (image_w > 0) {
+      CameraModel camera;
+      camera.model = CameraModelType::kOpenCv;
+      camera.width = image_w;
+      camera.height = image_h;
+      d.camera = camera;
+      notes->push_back(
+          "camera: size from the images; no intrinsics "
+          "(to be calibrated)");
+    }
+  } else {
+    notes->push_back("images: no images/ folder next to " + file +
+                     "; pose-only samples");
+  }
+  notes->push_back(
+      "could not map: camera intrinsics and the target (a CSV "
+      "has neither); set them before calibrating");
+  return true;
+}
+
+}  // namespace handeye

@@ -1,0 +1,132 @@
+// Importers of public hand-eye data layouts into the in-memory Dataset
+// (core/dataset.h), behind `handeye import --from=KIND --in=PATH --out=DIR`.
+//
+// Every importer converts its input to the project's conventions:
+// base_from_flange robot poses, camera_from_target measured target poses, SI
+// units (metres, radians), io/formats/FORMATS.md's target types. Image paths are stored
+// as absolute paths (the writer makes them relative to the output
+// dataset.yaml) and every image named by the input must exist.
+//
+// `notes` receives one line per convention the importer applied: which
+// direction its input poses have and what it converted, the units it assumed,
+// and whatever it read but could not map into a Dataset (initial guesses,
+// extra cameras, ...). On failure `error` is one line naming the file (and the
+// line, where there is one) and what is wrong; the dataset is then left in an
+// unspecified state.
+//
+// Kinds:
+//  * "visp": ViSP's hand-eye apps (apps/calibration/hand-eye). A folder with
+//    [prefix]pose_rPe_N.yaml (or the older pose_fPe_N.yaml) robot poses,
+//    vpPoseVector [tx ty tz tux tuy tuz] in metres and theta-u radians, of
+//    rMe = base_from_flange (taken as is); [prefix]image-N.<ext> images; an
+//    optional [prefix]pose_cPo_N.yaml camera_from_target; a ViSP camera .xml
+//    (vpXmlParserCamera); a target description (chessboard-data.txt style
+//    "9 x 6 / square size: 0.0236 m", an AprilTag "36h11 ... size: 0.048 m",
+//    or visp-calibrate-camera's .cfg).
+//  * "industrial_calibration": ROS-Industrial industrial_calibration /
+//    robot_cal_tools: cal_data.yaml (or the folder holding it) with `data:`
+//    [{image, pose}], pose files {x, y, z, qx, qy, qz, qw} of base_from_flange
+//    (the robot's tool0 in its base; taken as is), `intrinsics`,
+//    `static_camera` and `target_finder` (ChArUco or modified circle grid).
+//    Separate camera_intr.yaml / target_finder.yaml / target.yaml are accepted
+//    too.
+//  * "tabb": Amy Tabb's RWHE-Calib layout: robot_cali.txt (a count, then
+//    4x4 row-major matrices as four rows of four, or one pose of 16 numbers
+//    per line) of flange_from_base in millimetres (inverted here),
+//    calibration_object.txt (chess_mm_height, chess_mm_width, chess_height,
+//    chess_width: inner corners, mm) and images/camera0/*.
+//  * "csv": `id,x,y,z,qx,qy,qz,qw` lines (header optional, '#' comments) of
+//    base_from_flange in metres (quaternion Hamilton, w last); images
+//    images/<id>.<ext> next to the file when that folder exists.
+#ifndef HANDEYE_IO_IMPORT_IMPORTERS_H_
+#define HANDEYE_IO_IMPORT_IMPORTERS_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/dataset.h"
+
+namespace handeye {
+
+struct ImportOptions {
+  // Overrides the setup the importer infers (ViSP: from the folder name or
+  // the target; industrial_calibration: static_camera; tabb, csv: eye_in_hand).
+  std::optional<Setup> setup;
+  // Overrides the length unit of the input poses and target sizes, metres per
+  // input unit (tabb: 0.001; csv: 1). Not used by visp and
+  // industrial_calibration, whose formats fix metres.
+  std::optional<double> metres_per_unit;
+  // Replace whatever the importer found (or did not find: a CSV has neither),
+  // SI units.
+  std::optional<TargetSpec> target;
+  std::optional<CameraModel> camera;
+
+  bool IsValid(std::string* error) const;
+};
+
+// The kinds ImportDataset accepts, in the order of the list above.
+std::vector<std::string> ImportKinds();
+
+// Imports `in_path` (a folder, or for industrial_calibration and csv also the
+// file itself) of the given kind. Returns false with `error` set for an
+// unknown kind, a missing or malformed file, a pose that is not a rotation
+// (see io/formats/FORMATS.md's tolerances), an image that does not exist, or input with
+// no samples.
+bool ImportDataset(const std::string& kind,
+                   const std::string& in_path,
+                   Dataset* dataset,
+                   std::vector<std::string>* notes,
+                   std::string* error);
+bool ImportDataset(const std::string& kind,
+                   const std::string& in_path,
+                   const ImportOptions& options,
+                   Dataset* dataset,
+                   std::vector<std::string>* notes,
+                   std::string* error);
+
+// Imports as above and writes `out_dir`/dataset.yaml (io/formats/dataset_io.h,
+// atomically; `out_dir` is created if needed), with image paths made relative
+// to `out_dir`. The converted dataset is validated by reading its text back
+// before anything is written; the reader's warnings are appended to `notes`.
+// Returns false, writing nothing, when the import fails, the result does not
+// validate (e.g. images but no target: give ImportOptions::target), or the
+// file cannot be written.
+bool ImportAndWrite(const std::string& kind,
+                    const std::string& in_path,
+                    const std::string& out_dir,
+                    std::vector<std::string>* notes,
+                    std::string* error);
+bool ImportAndWrite(const std::string& kind,
+                    const std::string& in_path,
+                    const ImportOptions& options,
+                    const std::string& out_dir,
+                    std::vector<std::string>* notes,
+                    std::string* error);
+
+// The individual importers (same contract as ImportDataset; they do not
+// apply ImportOptions::target / camera, ImportDataset does).
+bool ImportVisp(const std::string& in_path,
+                const ImportOptions& options,
+                Dataset* dataset,
+                std::vector<std::string>* notes,
+                std::string* error);
+bool ImportIndustrialCalibration(const std::string& in_path,
+                                 const ImportOptions& options,
+                                 Dataset* dataset,
+                                 std::vector<std::string>* notes,
+                                 std::string* error);
+bool ImportTabb(const std::string& in_path,
+                const ImportOptions& options,
+                Dataset* dataset,
+                std::vector<std::string>* notes,
+                std::string* error);
+bool ImportCsv(const std::string& in_path,
+               const ImportOptions& options,
+               Dataset* dataset,
+               std::vector<std::string>* notes,
+               std::string* error);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_IO_IMPORT_IMPORTERS_H_

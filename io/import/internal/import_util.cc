@@ -1,0 +1,575 @@
+#include "io/import/internal/import_util.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "core/rotation.h"
+
+namespace handeye {
+namespace internal {
+
+namespace fs = std::filesystem;
+
+// ---- Files ----------------------------------------------------------------
+
+bool ReadTextFile(const std::string& path,
+                  std::string* text,
+                  std::string* error) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    *error = path + ": is a folder, expected a file";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = path + ": cannot open (" + std::strerror(errno) + ")";
+    return false;
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) {
+    *error = path + ": read error";
+    return false;
+  }
+  *text = buffer.str();
+  return true;
+}
+
+bool IsRegularFile(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+bool IsDirectory(const std::string& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
+
+std::string AbsolutePath(const std::string& path) {
+  std::error_code ec;
+  fs::path p = fs::absolute(fs::path(path), ec);
+  if (ec) p = fs::path(path);
+  return p.lexically_normal().string();
+}
+
+std::string JoinPath(const std::string& dir, const std::string& name) {
+  const fs::path n(name);
+  if (n.is_absolute()) return n.lexically_normal().string();
+  return (fs::path(dir) / n).lexically_normal().string();
+}
+
+std::string ParentPath(const std::string& path) {
+  fs::path parent = fs::path(path).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+std::vector<std::string> ListFiles(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end;
+       it.increment(ec)) {
+    std::error_code type_ec;
+    if (it->is_regular_file(type_ec)) {
+      names.push_back(it->path().filename().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string Extension(const std::string& name) {
+  std::string ext = fs::path(name).extension().string();
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  return ToLower(ext);
+}
+
+std::string Stem(const std::string& name) {
+  return fs::path(name).stem().string();
+}
+
+bool IsImageExtension(const std::string& extension) {
+  static const char* const kImageExtensions[] = {
+      "png", "jpg", "jpeg", "bmp", "tif", "tiff", "pgm", "ppm", "pnm"};
+  const std::string ext = ToLower(extension);
+  for (const char* e : kImageExtensions) {
+    if (ext == e) return true;
+  }
+  return false;
+}
+
+namespace {
+
+uint32_t BigEndian32(const unsigned char* p) {
+  return (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) |
+         (uint32_t(p[2]) << 8) | uint32_t(p[3]);
+}
+uint32_t BigEndian16(const unsigned char* p) {
+  return (uint32_t(p[0]) << 8) | uint32_t(p[1]);
+}
+int32_t LittleEndian32(const unsigned char* p) {
+  return int32_t(uint32_t(p[0]) | (uint32_t(p[1]) << 8) |
+                 (uint32_t(p[2]) << 16) | (uint32_t(p[3]) << 24));
+}
+
+// JPEG: walk the marker segments up to the first start-of-frame.
+bool JpegSize(std::istream& in, int* width, int* height) {
+  in.seekg(2);
+  unsigned char marker[4];
+  while (in.read(reinterpret_cast<char*>(marker), 2)) {
+    if (marker[0] != 0xFF) return false;
+    while (marker[1] == 0xFF) {  // fill bytes
+      if (!in.read(reinterpret_cast<char*>(marker + 1), 1)) return false;
+    }
+    const unsigned char m = marker[1];
+    if (m == 0xD8 || (m >= 0xD0 && m <= 0xD7) || m == 0x01) continue;
+    if (!in.read(reinterpret_cast<char*>(marker + 2), 2)) return false;
+    const uint32_t length = BigEndian16(marker + 2);
+    if (length < 2) return false;
+    const bool sof =
+        m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC;
+    if (sof) {
+      unsigned char sof_data[5];
+      if (!in.read(reinterpret_cast<char*>(sof_data), 5)) return false;
+      *height = int(BigEndian16(sof_data + 1));
+      *width = int(BigEndian16(sof_data + 3));
+      return *width > 0 && *height > 0;
+    }
+    in.seekg(length - 2, std::ios::cur);
+  }
+  return false;
+}
+
+// Binary or ASCII PNM: "P5 <ws> width <ws> height", '#' comments allowed.
+bool PnmSize(std::istream& in, int* width, int* height) {
+  in.seekg(2);
+  int values[2];
+  for (int& v : values) {
+    int c = in.get();
+    while (c != EOF && (std::isspace(c) || c == '#')) {
+      if (c == '#') {
+        while (c != EOF && c != '\n') c = in.get();
+      }
+      c = in.get();
+    }
+    if (c == EOF || !std::isdigit(c)) return false;
+    long long n = 0;
+    while (c != EOF && std::isdigit(c)) {
+      n = n * 10 + (c - '0');
+      if (n > (1 << 30)) return false;
+      c = in.get();
+    }
+    v = int(n);
+  }
+  *width = values[0];
+  *height = values[1];
+  return *width > 0 && *height > 0;
+}
+
+}  // namespace
+
+bool ReadImageSize(const std::string& path, int* width, int* height) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  unsigned char header[26] = {0};
+  in.read(reinterpret_cast<char*>(header), sizeof(header));
+  const std::streamsize got = in.gcount();
+  in.clear();
+  static const unsigned char kPng[8] = {
+      0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (got >= 24 && std::memcmp(header, kPng, 8) == 0 &&
+      std::memcmp(header + 12, "IHDR", 4) == 0) {
+    *width = int(BigEndian32(header + 16));
+    *height = int(BigEndian32(header + 20));
+    return *width > 0 && *height > 0;
+  }
+  if (got >= 4 && header[0] == 0xFF && header[1] == 0xD8) {
+    return JpegSize(in, width, height);
+  }
+  if (got >= 26 && header[0] == 'B' && header[1] == 'M') {
+    *width = LittleEndian32(header + 18);
+    *height = std::abs(LittleEndian32(header + 22));  // negative: top-down
+    return *width > 0 && *height > 0;
+  }
+  if (got >= 3 && header[0] == 'P' && header[1] >= '1' && header[1] <= '6') {
+    return PnmSize(in, width, height);
+  }
+  return false;
+}
+
+// ---- Text -----------------------------------------------------------------
+
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string line;
+  for (char c : text) {
+    if (c == '\n') {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      lines.push_back(line);
+      line.clear();
+    } else {
+      line += c;
+    }
+  }
+  if (!line.empty()) {
+    if (line.back() == '\r') line.pop_back();
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+std::string Trim(const std::string& text) {
+  size_t begin = 0, end = text.size();
+  while (begin < end && std::isspace(static_cast<unsigned char>(text[begin])))
+    ++begin;
+  while (end > begin && std::isspace(static_cast<unsigned char>(text[end - 1])))
+    --end;
+  return text.substr(begin, end - begin);
+}
+
+std::string ToLower(std::string text) {
+  for (char& c : text) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+std::vector<std::string> Split(const std::string& text,
+                               const std::string& delimiters,
+                               bool skip_empty) {
+  std::vector<std::string> fields;
+  std::string field;
+  for (char c : text) {
+    if (delimiters.find(c) != std::string::npos) {
+      if (!skip_empty || !field.empty()) fields.push_back(field);
+      field.clear();
+    } else {
+      field += c;
+    }
+  }
+  if (!skip_empty || !field.empty()) fields.push_back(field);
+  return fields;
+}
+
+bool ParseDouble(const std::string& token, double* value) {
+  const std::string t = Trim(token);
+  if (t.empty()) return false;
+  // strtod accepts hex floats, "inf" and "nan"; only decimal numbers pass.
+  for (char c : t) {
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '+' || c == '-' ||
+          c == '.' || c == 'e' || c == 'E')) {
+      return false;
+    }
+  }
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) {
+    return false;
+  }
+  *value = v;
+  return true;
+}
+
+bool ParseInt(const std::string& token, int* value) {
+  const std::string t = Trim(token);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(t.c_str(), &end, 10);
+  if (end != t.c_str() + t.size() || errno == ERANGE || v < -(1L << 30) ||
+      v > (1L << 30)) {
+    return false;
+  }
+  *value = int(v);
+  return true;
+}
+
+std::string Where(const std::string& file, int line) {
+  return line > 0 ? file + ":" + std::to_string(line) : file;
+}
+
+// ---- Rotations --------------------------------------------------------------
+
+bool CheckedRotation(const Eigen::Matrix3d& m,
+                     Eigen::Matrix3d* rotation,
+                     double* deviation,
+                     std::string* why) {
+  if (!m.allFinite()) {
+    *why = "rotation has a non-finite entry";
+    return false;
+  }
+  bool det_negative = false;
+  const Eigen::Matrix3d r = Orthonormalize(m, deviation, &det_negative);
+  if (det_negative) {
+    *why = "rotation has a negative determinant (a reflection)";
+    return false;
+  }
+  if (*deviation > 1e-3) {
+    std::ostringstream s;
+    s << "rotation is not orthonormal (|R^T R - I|max = " << *deviation
+      << " > 1e-3)";
+    *why = s.str();
+    return false;
+  }
+  *rotation = r;
+  return true;
+}
+
+bool CheckedQuaternion(double x,
+                       double y,
+                       double z,
+                       double w,
+                       Eigen::Quaterniond* q,
+                       double* norm,
+                       std::string* why) {
+  const Eigen::Vector4d v(x, y, z, w);
+  if (!v.allFinite()) {
+    *why = "quaternion has a non-finite entry";
+    return false;
+  }
+  *norm = v.norm();
+  if (*norm < 1e-12) {
+    *why = "quaternion is zero";
+    return false;
+  }
+  *q = Eigen::Quaterniond(w / *norm, x / *norm, y / *norm, z / *norm);
+  return true;
+}
+
+void RotationTolerance::AddMatrix(double deviation) {
+  if (deviation > 1e-9) ++snapped;
+  max_deviation = std::max(max_deviation, deviation);
+}
+
+void RotationTolerance::AddQuaternion(double norm) {
+  const double e = std::abs(norm - 1.0);
+  if (e > 1e-9) ++renormalised;
+  max_norm_error = std::max(max_norm_error, e);
+}
+
+void RotationTolerance::Report(const std::string& what,
+                               std::vector<std::string>* notes) const {
+  if (snapped > 0) {
+    std::ostringstream s;
+    s << "warning: re-orthonormalised " << snapped << " rotation matri"
+      << (snapped == 1 ? "x" : "ces") << " of " << what
+      << " (largest |R^T R - I|max " << max_deviation << ")";
+    notes->push_back(s.str());
+  }
+  if (renormalised > 0) {
+    std::ostringstream s;
+    s << "normalised " << renormalised << " quaternion"
+      << (renormalised == 1 ? "" : "s") << " of " << what
+      << " (largest | |q| - 1 | " << max_norm_error << ")";
+    notes->push_back(s.str());
+  }
+}
+
+// ---- Minimal XML
+// --------------------------------------------------------------
+
+const XmlElement* XmlElement::Child(const std::string& child_name) const {
+  for (const XmlElement& c : children) {
+    if (c.name == child_name) return &c;
+  }
+  return nullptr;
+}
+
+std::vector<const XmlElement*> XmlElement::Children(
+    const std::string& child_name) const {
+  std::vector<const XmlElement*> out;
+  for (const XmlElement& c : children) {
+    if (c.name == child_name) out.push_back(&c);
+  }
+  return out;
+}
+
+namespace {
+
+class XmlParser {
+ public:
+  explicit XmlParser(const std::string& text) : text_(text) {}
+
+  bool Parse(XmlElement* root, std::string* error) {
+    SkipMisc();
+    if (!ParseElement(root, 0)) {
+      *error = "line " + std::to_string(LineAt(error_pos_)) + ": " + error_;
+      return false;
+    }
+    SkipMisc();
+    if (pos_ < text_.size()) {
+      *error = "line " + std::to_string(LineAt(pos_)) +
+               ": content after the root element";
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  int LineAt(size_t pos) const {
+    return 1 + int(std::count(text_.begin(),
+                              text_.begin() + std::min(pos, text_.size()),
+                              '\n'));
+  }
+  bool Fail(const std::string& message) {
+    error_ = message;
+    error_pos_ = pos_;
+    return false;
+  }
+  bool StartsWith(const char* s) const {
+    return text_.compare(pos_, std::strlen(s), s) == 0;
+  }
+  // Skips whitespace, comments, <?...?> and <!...> declarations.
+  void SkipMisc() {
+    for (;;) {
+      while (pos_ < text_.size() &&
+             std::isspace(static_cast<unsigned char>(text_[pos_])))
+        ++pos_;
+      if (StartsWith("<!--")) {
+        const size_t end = text_.find("-->", pos_ + 4);
+        pos_ = end == std::string::npos ? text_.size() : end + 3;
+      } else if (StartsWith("<?")) {
+        const size_t end = text_.find("?>", pos_ + 2);
+        pos_ = end == std::string::npos ? text_.size() : end + 2;
+      } else if (StartsWith("<!")) {
+        const size_t end = text_.find('>', pos_ + 2);
+        pos_ = end == std::string::npos ? text_.size() : end + 1;
+      } else {
+        return;
+      }
+    }
+  }
+  static bool IsNameChar(char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' ||
+           c == '-' || c == '.' || c == ':';
+  }
+  std::string Name() {
+    const size_t begin = pos_;
+    while (pos_ < text_.size() && IsNameChar(text_[pos_])) ++pos_;
+    return text_.substr(begin, pos_ - begin);
+  }
+  bool AppendText(size_t begin, size_t end, std::string* out) {
+    for (size_t i = begin; i < end; ++i) {
+      if (text_[i] != '&') {
+        *out += text_[i];
+        continue;
+      }
+      const size_t semi = text_.find(';', i);
+      if (semi == std::string::npos || semi > end) {
+        pos_ = i;
+        return Fail("unterminated entity");
+      }
+      const std::string entity = text_.substr(i + 1, semi - i - 1);
+      if (entity == "lt")
+        *out += '<';
+      else if (entity == "gt")
+        *out += '>';
+      else if (entity == "amp")
+        *out += '&';
+      else if (entity == "quot")
+        *out += '"';
+      else if (entity == "apos")
+        *out += '\'';
+      else {
+        pos_ = i;
+        return Fail("unknown entity &" + entity + ";");
+      }
+      i = semi;
+    }
+    return true;
+  }
+  bool ParseElement(XmlElement* element, int depth) {
+    if (depth > 64) return Fail("elements nested too deeply");
+    if (pos_ >= text_.size() || text_[pos_] != '<') {
+      return Fail("expected an element");
+    }
+    element->line = LineAt(pos_);
+    ++pos_;
+    element->name = Name();
+    if (element->name.empty()) return Fail("expected an element name");
+    // Attributes are skipped (ViSP's files have none that matter).
+    for (;;) {
+      if (pos_ >= text_.size())
+        return Fail("unterminated tag <" + element->name);
+      const char c = text_[pos_];
+      if (c == '"' || c == '\'') {
+        const size_t end = text_.find(c, pos_ + 1);
+        if (end == std::string::npos) return Fail("unterminated attribute");
+        pos_ = end + 1;
+      } else if (c == '/' && pos_ + 1 < text_.size() &&
+                 text_[pos_ + 1] == '>') {
+        pos_ += 2;
+        return true;
+      } else if (c == '>') {
+        ++pos_;
+        break;
+      } else {
+        ++pos_;
+      }
+    }
+    std::string text;
+    for (;;) {
+      const size_t lt = text_.find('<', pos_);
+      if (lt == std::string::npos) {
+        return Fail("element <" + element->name + "> is not closed");
+      }
+      if (!AppendText(pos_, lt, &text)) return false;
+      pos_ = lt;
+      if (StartsWith("<!--")) {
+        const size_t end = text_.find("-->", pos_ + 4);
+        if (end == std::string::npos) return Fail("unterminated comment");
+        pos_ = end + 3;
+      } else if (StartsWith("<![CDATA[")) {
+        const size_t end = text_.find("]]>", pos_ + 9);
+        if (end == std::string::npos) return Fail("unterminated CDATA");
+        text += text_.substr(pos_ + 9, end - pos_ - 9);
+        pos_ = end + 3;
+      } else if (StartsWith("<?")) {
+        const size_t end = text_.find("?>", pos_ + 2);
+        if (end == std::string::npos) return Fail("unterminated <?");
+        pos_ = end + 2;
+      } else if (StartsWith("</")) {
+        pos_ += 2;
+        const std::string closing = Name();
+        if (closing != element->name) {
+          return Fail("</" + closing + "> closes <" + element->name + ">");
+        }
+        while (pos_ < text_.size() &&
+               std::isspace(static_cast<unsigned char>(text_[pos_])))
+          ++pos_;
+        if (pos_ >= text_.size() || text_[pos_] != '>') {
+          return Fail("malformed closing tag </" + closing);
+        }
+        ++pos_;
+        element->text = Trim(text);
+        return true;
+      } else {
+        element->children.emplace_back();
+        if (!ParseElement(&element->children.back(), depth + 1)) return false;
+      }
+    }
+  }
+
+  const std::string& text_;
+  size_t pos_ = 0;
+  std::string error_;
+  size_t error_pos_ = 0;
+};
+
+}  // namespace
+
+bool ParseXml(const std::string& text, XmlElement* root, std::string* error) {
+  *root = XmlElement();
+  XmlParser parser(text);
+  return parser.Parse(root, error);
+}
+
+}  // namespace internal
+}  // namespace handeye

@@ -1,0 +1,49 @@
+// The sections of the QA report page (io/report/report_html.h), top to bottom.
+// Each returns one <section id="..."> element; a section whose data the
+// result does not carry says "not available: why" inside it. Internal to
+// io/report/report_html*.cc.
+#ifndef HANDEYE_IO_REPORT_INTERNAL_REPORT_HTML_SECTIONS_H_
+#define HANDEYE_IO_REPORT_INTERNAL_REPORT_HTML_SECTIONS_H_
+
+#include <string>
+
+#include "io/formats/result_io.h"
+
+namespace handeye {
+namespace report_html {
+
+// <section id="id"><h2>title</h2>body</section>; `title` is escaped.
+std::string Section(const std::string& id,
+                    const std::string& title,
+                    const std::string& body);
+
+// io/report/report_html.cc
+std::string VerdictSection(const CalibrationResult& result);
+std::string SetupSection(const CalibrationResult& result);
+std::string DataSection(const CalibrationResult& result);
+std::string CameraSection(const CalibrationResult& result);
+std::string TargetSection(const CalibrationResult& result);
+
+// io/report/report_html_answer.cc
+std::string AnswerSection(const CalibrationResult& result);
+std::string ExportsSection(const CalibrationResult& result);
+std::string MethodsSection(const CalibrationResult& result);
+
+// io/report/report_html_sections.cc
+std::string UncertaintySection(const CalibrationResult& result);
+std::string ResidualsSection(const CalibrationResult& result);
+std::string MotionSection(const CalibrationResult& result);
+std::string LeaveOneOutSection(const CalibrationResult& result);
+std::string CorrectionsSection(const CalibrationResult& result);
+
+// A value in the report's unit: metres become millimetres, radians
+// degrees; `unit` is updated. Other units are returned unchanged.
+double ToReportUnit(double value, std::string* unit);
+// A value formatted for its unit: mm 3 decimals, deg 4, px 3, else 6
+// significant digits.
+std::string FormatInUnit(double value, const std::string& unit);
+
+}  // namespace report_html
+}  // namespace handeye
+
+#endif  // HANDEYE_IO_REPORT_INTERNAL_REPORT_HTML_SECTIONS_H_

@@ -1,0 +1,287 @@
+// The analysis sections of the QA report: uncertainty, residuals, motion
+// diversity, leave-one-view-out and the per-view robot corrections.
+#include "io/report/internal/report_html_sections.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "io/report/internal/report_html_plots.h"
+#include "io/report/internal/report_html_util.h"
+
+namespace handeye {
+namespace report_html {
+namespace {
+
+// The closed form's gap and rho: 4 significant digits, no exponent for the
+// large rho of a well-conditioned motion.
+std::string Ratio(double v) {
+  return std::fabs(v) >= 1e4 ? Fixed(v, 0) : General(v, 4);
+}
+
+// Pairs above this |rho| are named in words under the heat map.
+constexpr double kHighCorrelation = 0.95;
+
+std::string HighCorrelations(const std::vector<std::string>& labels,
+                             const Eigen::MatrixXd& rho) {
+  std::string items;
+  int count = 0;
+  for (int i = 0; i < rho.rows(); ++i) {
+    for (int j = i + 1; j < rho.cols(); ++j) {
+      if (!(std::fabs(rho(i, j)) > kHighCorrelation)) continue;
+      ++count;
+      items += "<li><code>" + Escape(labels[i]) + "</code> and <code>" +
+               Escape(labels[j]) + "</code>: ρ = " + Signed(rho(i, j), 3) +
+               (rho(i, j) > 0 ? " (they move together"
+                              : " (they move "
+                                "against each other") +
+               "; the data determine them only in combination)</li>\n";
+    }
+  }
+  if (count == 0) {
+    return "<p>No pair of parameters is correlated beyond |ρ| = 0.95.</p>\n";
+  }
+  return "<p><b>" + std::to_string(count) + " pair" + (count == 1 ? "" : "s") +
+         " correlated beyond |ρ| = 0.95:</b></p>\n<ul>\n" + items + "</ul>\n";
+}
+
+std::string TargetOrigin(const CalibrationResult& result) {
+  if (!result.report.has_value() || !result.report->has_target_origin) {
+    return NotAvailable(
+        "the report carries no propagated target-origin "
+        "uncertainty");
+  }
+  const ReportData& r = *result.report;
+  std::vector<std::vector<std::string>> rows;
+  static const char* kNames[] = {"major", "middle", "minor"};
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d d = r.target_origin_axes.col(i);
+    rows.push_back({kNames[i],
+                    Mm(r.target_origin_semi_axes_mm[i]),
+                    "(" + Signed(d.x(), 3) + ", " + Signed(d.y(), 3) + ", " +
+                        Signed(d.z(), 3) + ")"});
+  }
+  return "<p>The target origin in the robot base frame, through the "
+         "calibrated chain: the 3σ ellipsoid of its position.</p>\n" +
+         Table({"semi-axis", "3σ (mm)", "direction in the base frame"}, rows);
+}
+
+}  // namespace
+
+std::string UncertaintySection(const CalibrationResult& result) {
+  if (!result.uncertainty.has_value()) {
+    return Section(
+        "uncertainty",
+        "Uncertainty",
+        NotAvailable(result.refined.has_value()
+                         ? "the result has no covariance (it could not be "
+                           "computed for this refinement)"
+                         : "the refinement was off, so there is no "
+                           "covariance"));
+  }
+  const Uncertainty& u = *result.uncertainty;
+  std::string body =
+      "<p>One standard deviation of each free parameter, from the "
+      "covariance of the final least-squares fit scaled by the measured "
+      "residual σ̂ = " +
+      Px(u.sigma_px) + " px per image axis.</p>\n";
+  if (u.parameters.empty()) {
+    body += NotAvailable("the result lists no free parameters");
+  } else {
+    std::vector<std::vector<std::string>> rows;
+    for (const ResultParameter& p : u.parameters) {
+      std::string unit = p.unit;
+      const double value = ToReportUnit(p.value, &unit);
+      std::string su = p.unit;
+      const double s = ToReportUnit(p.stddev, &su);
+      rows.push_back({"<code>" + Escape(p.name) + "</code>",
+                      FormatInUnit(value, unit),
+                      "±" + FormatInUnit(s, su),
+                      Escape(unit)});
+    }
+    body += Table({"parameter", "value", "σ", "unit"}, rows);
+  }
+  body += "<h3>Correlations</h3>\n";
+  const Eigen::MatrixXd rho = CorrelationFromCovariance(u.covariance);
+  if (rho.rows() == 0 ||
+      static_cast<int>(u.covariance_labels.size()) != rho.rows()) {
+    body += NotAvailable("the result has no covariance matrix");
+  } else {
+    body += CorrelationFigure(u.covariance_labels, rho);
+    body += HighCorrelations(u.covariance_labels, rho);
+  }
+  body += "<h3>Target origin</h3>\n" + TargetOrigin(result);
+  body += "<h3>Held fixed</h3>\n";
+  if (u.fixed.empty()) {
+    body +=
+        "<p>Nothing was held fixed: every parameter of the model was "
+        "free.</p>\n";
+  } else {
+    std::vector<std::vector<std::string>> rows;
+    for (const ResultFixedParameter& f : u.fixed) {
+      rows.push_back({"<code>" + Escape(f.name) + "</code>", Escape(f.reason)});
+    }
+    body += Table({"parameter", "why it was held fixed"}, rows);
+  }
+  return Section("uncertainty", "Uncertainty", body);
+}
+
+namespace {
+
+// result.residuals, with the RMS of a view the result left at zero
+// computed from the report's kept corners (sqrt of the mean squared
+// residual magnitude, as the per-view RMS is defined); *filled counts them.
+Residuals FillPerViewRms(const CalibrationResult& result, int* filled) {
+  Residuals residuals = result.residuals;
+  *filled = 0;
+  if (!result.report.has_value()) return residuals;
+  for (ResultSampleResidual& s : residuals.samples) {
+    if (s.rms_px > 0.0) continue;
+    double sum = 0.0;
+    int n = 0;
+    for (const CornerResidual& c : result.report->corners) {
+      if (c.sample_id != s.id || !c.kept) continue;
+      sum += c.du * c.du + c.dv * c.dv;
+      ++n;
+    }
+    if (n == 0) continue;
+    s.rms_px = std::sqrt(sum / n);
+    ++*filled;
+  }
+  return residuals;
+}
+
+}  // namespace
+
+std::string ResidualsSection(const CalibrationResult& result) {
+  int filled = 0;
+  const Residuals residuals = FillPerViewRms(result, &filled);
+  std::string body = "<h3>Per view</h3>\n";
+  if (filled > 0) {
+    body += "<p>The result gives no RMS for " + std::to_string(filled) +
+            " view" + (filled == 1 ? "" : "s") +
+            "; their bars are computed from the report's per-corner "
+            "residuals.</p>\n";
+  }
+  body += PerViewRmsFigure(residuals);
+  if (!result.report.has_value()) {
+    body += "<h3>Over the image and their distribution</h3>\n" +
+            NotAvailable(
+                "per-corner residuals: the result has no report "
+                "section");
+    return Section("residuals", "Residuals", body);
+  }
+  const ReportData& r = *result.report;
+  body +=
+      "<h3>Over the image</h3>\n" +
+      CoverageFigure(r.corners, r.camera.camera.width, r.camera.camera.height);
+  double sigma = 0.0;
+  std::string source;
+  if (result.uncertainty.has_value() && result.uncertainty->sigma_px > 0.0) {
+    sigma = result.uncertainty->sigma_px;
+    source = "σ̂ of the fit";
+  } else {
+    // Without a covariance: the per-axis RMS of the kept residuals.
+    double sum = 0.0;
+    int n = 0;
+    for (const CornerResidual& c : r.corners) {
+      if (!c.kept) continue;
+      sum += c.du * c.du + c.dv * c.dv;
+      ++n;
+    }
+    if (n > 0) sigma = std::sqrt(sum / (2.0 * n));
+    source = "estimated from the kept residuals; the result has no σ̂";
+  }
+  body += "<h3>Distribution</h3>\n" + HistogramFigure(r.corners, sigma, source);
+  return Section("residuals", "Residuals", body);
+}
+
+std::string MotionSection(const CalibrationResult& result) {
+  const ClosedFormDiagnostics& d = result.closed_form.diagnostics;
+  std::string body;
+  if (!result.report.has_value()) {
+    body += "<p>Closed form <code>" + Escape(result.closed_form.method) +
+            "</code>: status " + Escape(d.status) + ", gap " + Ratio(d.gap) +
+            ", ρ " + Ratio(d.rho) + ".</p>\n";
+    if (!d.message.empty()) body += "<p>" + Escape(d.message) + "</p>\n";
+    body += NotAvailable(
+        "the rotation axes of the motions: the result has "
+        "no report section");
+    return Section("motion", "Motion diversity", body);
+  }
+  const MotionDiversity& m = result.report->motion;
+  body += "<p>Closed form <code>" + Escape(result.closed_form.method) +
+          "</code>: status <b>" + Escape(d.status) + "</b>; gap " +
+          Ratio(m.gap) + " and ρ " + Ratio(m.rho) +
+          ". With s₁ ≥ s₂ the largest singular values of the rotation "
+          "system of n motions, gap = (s₁ − s₂)/n and ρ = (s₁ − s₂)/(n − s₁) "
+          "(the gap against the rotation noise): a gap near 0 or a small ρ "
+          "means the motions leave the rotation weakly determined.</p>\n";
+  const Eigen::Vector3d w = m.weakest_axis_camera.normalized();
+  body += "<p>Least-excited direction in the camera frame: (" +
+          Signed(w.x(), 3) + ", " + Signed(w.y(), 3) + ", " + Signed(w.z(), 3) +
+          "), with " + Fixed(100.0 * m.weakest_axis_share, 1) +
+          "% of the rotation energy.</p>\n";
+  if (m.advice.empty()) {
+    body +=
+        "<p><b>Advice:</b> none — the motion excites every "
+        "direction.</p>\n";
+  } else {
+    body += "<p><b>Advice:</b> " + Escape(m.advice) + "</p>\n";
+  }
+  body += MotionFigure(m, result.setup);
+  return Section("motion", "Motion diversity", body);
+}
+
+std::string LeaveOneOutSection(const CalibrationResult& result) {
+  if (!result.report.has_value()) {
+    return Section("leave-one-out",
+                   "Leave-one-view-out",
+                   NotAvailable("the result has no report section"));
+  }
+  const std::vector<LeaveOneOutRow>& rows = result.report->leave_one_out;
+  std::string body = LeaveOneOutFigure(rows);
+  if (!rows.empty()) {
+    std::vector<std::vector<std::string>> table;
+    for (const LeaveOneOutRow& r : rows) {
+      table.push_back({Escape(r.id),
+                       Px(r.closed_form_rms_px),
+                       r.refined_rms_px >= 0.0 ? Px(r.refined_rms_px) : "—"});
+    }
+    body +=
+        "<details><summary>the numbers</summary>\n" +
+        Table({"held-out view", "closed form (px)", "refined (px)"}, table) +
+        "</details>\n";
+  }
+  return Section("leave-one-out", "Leave-one-view-out", body);
+}
+
+std::string CorrectionsSection(const CalibrationResult& result) {
+  const char* kTitle = "Per-view robot corrections";
+  if (!result.report.has_value()) {
+    return Section("corrections",
+                   kTitle,
+                   NotAvailable("the result has no report section"));
+  }
+  const std::vector<ViewCorrection>& c = result.report->corrections;
+  if (c.empty()) {
+    return Section("corrections",
+                   kTitle,
+                   NotAvailable("the run estimated no per-view corrections "
+                                "of the robot measurement (see "
+                                "--joint_sigma_deg / --pose_sigma_deg)"));
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const ViewCorrection& v : c) {
+    rows.push_back({Escape(v.id), Deg(v.rotation_deg), Mm(v.translation_mm)});
+  }
+  std::string body = CorrectionsFigure(c);
+  body += "<details><summary>the numbers</summary>\n" +
+          Table({"view", "rotation (deg)", "translation (mm)"}, rows) +
+          "</details>\n";
+  return Section("corrections", kTitle, body);
+}
+
+}  // namespace report_html
+}  // namespace handeye

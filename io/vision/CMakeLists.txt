@@ -1,0 +1,17 @@
+# handeye::vision — + OpenCV: detection (chessboards, circle grids, ArUco /
+# ChArUco, markers), PnP, intrinsics, rendering, overlays. The only library
+# room that includes OpenCV.
+handeye_add_library(vision EXPORT vision SOURCES
+  render.h render.cc
+  circle_grid.h circle_grid.cc
+  detect.h detect.cc
+  pnp.h pnp.cc
+  aruco.h aruco.cc
+  marker_edges.h marker_edges.cc
+  intrinsics.h intrinsics.cc
+  overlay.h overlay.cc
+)
+target_link_libraries(handeye_vision PUBLIC handeye::core handeye::formats
+                      handeye_opencv::core handeye_opencv::imgproc
+                      handeye_opencv::calib3d handeye_opencv::imgcodecs
+                      PRIVATE handeye_opencv::aruco glog::glog)

@@ -1,0 +1,350 @@
+#include "refine/internal/refinement_problem.h"
+
+#include <cmath>
+#include <limits>
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include "core/rotation.h"
+#include "core/target.h"
+#include "refine/analytic_corner_cost.h"
+#include "refine/cost_functions.h"
+
+namespace handeye {
+namespace internal {
+
+namespace {
+
+const char* const kDhNames[kDhParametersPerJoint] = {"a", "alpha", "d",
+                                                     "theta"};
+const char* const kIntrinsicsNames[4] = {"fx", "fy", "cx", "cy"};
+
+void AddEuclidean(ceres::Problem* problem, double* values,
+                  const std::vector<bool>& free) {
+  const int n = static_cast<int>(free.size());
+  problem->AddParameterBlock(values, n);
+  std::vector<int> constant;
+  for (int i = 0; i < n; ++i) {
+    if (!free[i]) constant.push_back(i);
+  }
+  if (static_cast<int>(constant.size()) == n) {
+    problem->SetParameterBlockConstant(values);
+  } else if (!constant.empty()) {
+    problem->SetManifold(values, new ceres::SubsetManifold(n, constant));
+  }
+}
+
+ceres::LossFunction* MakeLoss(LossType type, double scale) {
+  switch (type) {
+    case LossType::kNone: return nullptr;
+    case LossType::kHuber: return new ceres::HuberLoss(scale);
+    case LossType::kCauchy: return new ceres::CauchyLoss(scale);
+    case LossType::kSoftL1: return new ceres::SoftLOneLoss(scale);
+    case LossType::kTukey: return new ceres::TukeyLoss(scale);
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+RefinementProblem::RefinementProblem(const Dataset& dataset,
+                                     const RefineOptions& options)
+    : dataset_(dataset),
+      options_(options),
+      corner_sigma_(options.pixel_sigma) {}
+
+bool RefinementProblem::has_corners() const {
+  for (const View& v : views_) {
+    if (v.kept && !v.pose_only) return true;
+  }
+  return false;
+}
+
+bool RefinementProblem::Initialize(const RefineInput& initial,
+                                   RefineSummary* summary,
+                                   std::string* error) {
+  use_fk_ = options_.refine_robot || options_.joint_correction_sigma_rad > 0;
+  joint_corrections_ = options_.joint_correction_sigma_rad > 0.0;
+  pose_corrections_ = options_.pose_correction_sigma_rad > 0.0;
+  fixed_camera_ =
+      !use_fk_ && !pose_corrections_ && !options_.refine_intrinsics;
+  const char* const why = options_.refine_robot ? "refine_robot"
+                                                : "joint corrections";
+  if (use_fk_) {
+    if (!dataset_.robot.has_value()) {
+      *error = std::string(why) + " needs the robot model (dataset.robot)";
+      return false;
+    }
+    if (dataset_.robot->NumJoints() != kRefineJoints) {
+      *error = std::string(why) + " supports 6-joint arms; the robot has " +
+               std::to_string(dataset_.robot->NumJoints()) + " joints";
+      return false;
+    }
+    robot_ = std::make_shared<const RobotModel>(*dataset_.robot);
+    const int n = kDhParametersPerJoint * kRefineJoints;
+    dh_.assign(n, 0.0);
+    dh_free_.assign(n, false);
+    if (options_.refine_robot) {
+      if (!options_.dh_mask.empty() &&
+          static_cast<int>(options_.dh_mask.size()) != n) {
+        *error = "dh_mask has " + std::to_string(options_.dh_mask.size()) +
+                 " entries; the robot needs " + std::to_string(n);
+        return false;
+      }
+      const bool kinds[4] = {options_.refine_dh_a, options_.refine_dh_alpha,
+                             options_.refine_dh_d, options_.refine_dh_theta};
+      for (int i = 0; i < n; ++i) {
+        dh_free_[i] = options_.dh_mask.empty() ? kinds[i % 4]
+                                               : options_.dh_mask[i];
+        if (!dh_free_[i]) {
+          option_fixed_.push_back(
+              {"robot.joint" + std::to_string(i / 4 + 1) + "." +
+                   kDhNames[i % 4],
+               "held fixed by the options"});
+        }
+      }
+    }
+  }
+
+  std::vector<Eigen::Vector3d> corners_in_target;
+  bool any_corners = false;
+  for (const Sample& s : dataset_.samples) any_corners |= !s.corners.empty();
+  if (any_corners) {
+    if (!dataset_.camera.has_value() || !dataset_.camera->HasIntrinsics()) {
+      *error = "samples carry corners but the camera has no intrinsics "
+               "(calibrate them first)";
+      return false;
+    }
+    if (!dataset_.target.has_value()) {
+      *error = "samples carry corners but the dataset has no target";
+      return false;
+    }
+    corners_in_target = CornersInTarget(*dataset_.target);
+    const CameraModel& camera = *dataset_.camera;
+    intrinsics_[0] = camera.fx;
+    intrinsics_[1] = camera.fy;
+    intrinsics_[2] = camera.cx;
+    intrinsics_[3] = camera.cy;
+    const Eigen::Matrix<double, 8, 1> d = PaddedDistortion(camera);
+    for (int i = 0; i < 8; ++i) distortion_[i] = d[i];
+    if (options_.refine_intrinsics) {
+      for (int i = 0; i < 4; ++i) {
+        intrinsics_free_[i] = options_.intrinsics_mask[i];
+        if (!intrinsics_free_[i]) {
+          option_fixed_.push_back({std::string("camera.") +
+                                       kIntrinsicsNames[i],
+                                   "held fixed by the options"});
+        }
+      }
+      const int n = camera.model == CameraModelType::kOpenCv
+                        ? static_cast<int>(camera.distortion.size())
+                        : 0;
+      for (int i = 0; i < n && i < 8; ++i) {
+        distortion_free_[i] = options_.distortion_mask[i];
+      }
+    }
+  }
+
+  for (const Sample& sample : dataset_.samples) {
+    View view;
+    view.id = sample.id;
+    auto drop = [&](const std::string& reason) {
+      view.usable = view.kept = false;
+      view.reason = reason;
+      summary->rejected_views.push_back({view.id, reason});
+    };
+    if (use_fk_) {
+      if (!sample.joints.has_value()) {
+        *error = std::string(why) + " needs joint readings: sample '" +
+                 sample.id + "' gives " +
+                 (sample.base_from_flange.has_value()
+                      ? "base_from_flange only"
+                      : "no robot pose");
+        return false;
+      }
+      if (static_cast<int>(sample.joints->size()) != kRefineJoints) {
+        *error = "sample '" + sample.id + "' has " +
+                 std::to_string(sample.joints->size()) +
+                 " joint readings; the robot has 6 joints";
+        return false;
+      }
+      if (sample.corners.empty()) {
+        *error = std::string(why) + " needs corner observations: sample '" +
+                 sample.id + "' has none";
+        return false;
+      }
+      for (int i = 0; i < kRefineJoints; ++i) {
+        view.joints[i] = (*sample.joints)[i];
+      }
+      view.kinematics = std::make_shared<ViewKinematics<kRefineJoints>>(
+          robot_, view.joints);
+    }
+    if (!SampleBaseFromFlange(dataset_, sample,
+                              &view.measured_base_from_flange)) {
+      drop("no robot pose (neither base_from_flange nor joints with a robot)");
+      views_.push_back(view);
+      continue;
+    }
+    Rigid3ToParameters(view.measured_base_from_flange, view.base_from_flange);
+    if (!sample.corners.empty()) {
+      for (const CornerObservation& c : sample.corners) {
+        if (c.id < 0 || c.id >= static_cast<int>(corners_in_target.size())) {
+          summary->rejected_corners.push_back(
+              {sample.id, c.id, 0.0, "corner id not on the target"});
+          continue;
+        }
+        CornerTerm term;
+        term.id = c.id;
+        term.in_target = corners_in_target[c.id];
+        term.uv = c.uv;
+        view.corners.push_back(term);
+      }
+      if (static_cast<int>(view.corners.size()) <
+          options_.min_corners_per_view) {
+        drop("too few corners (" + std::to_string(view.corners.size()) + ")");
+      }
+    } else if (sample.camera_from_target.has_value()) {
+      view.pose_only = true;
+      view.camera_from_target = *sample.camera_from_target;
+    } else {
+      drop("no corners and no camera_from_target");
+    }
+    views_.push_back(view);
+  }
+
+  Rigid3ToParameters(initial.robot_side, robot_side_);
+  Rigid3ToParameters(initial.world_side, world_side_);
+  // Views with a corner behind the camera at the start cannot be evaluated.
+  for (View& view : views_) {
+    if (!view.kept || view.pose_only) continue;
+    for (const CornerTerm& c : view.corners) {
+      if (!std::isfinite(CornerResidualPx(view, c))) {
+        view.usable = view.kept = false;
+        view.reason = "target behind the camera at the starting estimate";
+        summary->rejected_views.push_back({view.id, view.reason});
+        break;
+      }
+    }
+  }
+  return true;
+}
+
+ceres::CostFunction* RefinementProblem::MakeCornerCost(
+    const View& view, const CornerTerm& c) const {
+  const Setup setup = dataset_.setup;
+  const double sigma = corner_sigma_;
+  if (fixed_camera_) {
+    // FixedCameraCornerCost with hand-derived Jacobians.
+    return new AnalyticFixedCameraCornerCost(
+        setup, view.measured_base_from_flange, intrinsics_, distortion_,
+        c.in_target, c.uv, sigma);
+  }
+  if (!use_fk_) {
+    return PoseCornerCost::Create(setup, c.in_target, c.uv, sigma);
+  }
+  // JointsCornerCost / CorrectedJointsCornerCost with the view's kinematics
+  // computed once for all its corners.
+  return new KinematicCornerCost<kRefineJoints>(
+      setup, view.kinematics, joint_corrections_, c.in_target, c.uv, sigma);
+}
+
+std::vector<double*> RefinementProblem::CornerBlocks(View* view) {
+  if (fixed_camera_) return {robot_side_, world_side_};
+  if (!use_fk_) {
+    return {robot_side_, world_side_, view->base_from_flange, intrinsics_,
+            distortion_};
+  }
+  if (joint_corrections_) {
+    return {robot_side_, world_side_, intrinsics_, distortion_, dh_.data(),
+            view->joint_correction};
+  }
+  return {robot_side_, world_side_, intrinsics_, distortion_, dh_.data()};
+}
+
+void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
+  problem->AddParameterBlock(robot_side_, kPoseParameterSize,
+                             new RigidRightManifold);
+  problem->AddParameterBlock(world_side_, kPoseParameterSize,
+                             new RigidRightManifold);
+  bool any_corners = false;
+  for (const View& v : views_) any_corners |= v.kept && !v.pose_only;
+  if (any_corners && !fixed_camera_) {
+    AddEuclidean(problem, intrinsics_, intrinsics_free_);
+    AddEuclidean(problem, distortion_, distortion_free_);
+  }
+  if (use_fk_) AddEuclidean(problem, dh_.data(), dh_free_);
+  // One loss shared by every corner (the problem owns it once).
+  ceres::LossFunction* loss =
+      robust ? MakeLoss(options_.loss, options_.loss_scale_px / corner_sigma_)
+             : nullptr;
+  bool loss_used = false;
+  for (View& view : views_) {
+    if (!view.kept) continue;
+    if (!use_fk_ && (view.pose_only || !fixed_camera_)) {
+      problem->AddParameterBlock(view.base_from_flange, kPoseParameterSize,
+                                 new RigidRightManifold);
+      if (pose_corrections_) {
+        problem->AddResidualBlock(
+            PoseCorrectionPrior::Create(view.measured_base_from_flange,
+                                        options_.pose_correction_sigma_rad,
+                                        options_.pose_correction_sigma_m),
+            nullptr, view.base_from_flange);
+      } else {
+        problem->SetParameterBlockConstant(view.base_from_flange);
+      }
+    }
+    if (view.pose_only) {
+      problem->AddResidualBlock(
+          PoseObservationCost::Create(dataset_.setup, view.camera_from_target,
+                                      options_.pose_sigma_rotation_rad,
+                                      options_.pose_sigma_translation_m),
+          nullptr, robot_side_, world_side_, view.base_from_flange);
+      continue;
+    }
+    if (joint_corrections_) {
+      problem->AddResidualBlock(JointCorrectionPrior<kRefineJoints>::Create(
+                                    options_.joint_correction_sigma_rad),
+                                nullptr, view.joint_correction);
+    }
+    const std::vector<double*> blocks = CornerBlocks(&view);
+    for (const CornerTerm& c : view.corners) {
+      if (!c.kept) continue;
+      problem->AddResidualBlock(MakeCornerCost(view, c), loss, blocks);
+      loss_used = true;
+    }
+  }
+  if (loss != nullptr && !loss_used) delete loss;
+}
+
+double RefinementProblem::CornerResidualPx(const View& view,
+                                           const CornerTerm& c) const {
+  std::unique_ptr<ceres::CostFunction> cost(MakeCornerCost(view, c));
+  const std::vector<double*> blocks =
+      const_cast<RefinementProblem*>(this)->CornerBlocks(
+          const_cast<View*>(&view));
+  double r[2];
+  if (!cost->Evaluate(blocks.data(), r, nullptr)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return std::hypot(r[0], r[1]) * corner_sigma_;
+}
+
+double RefinementProblem::CornerRms(std::vector<double>* residuals) const {
+  double sum = 0.0;
+  int n = 0;
+  for (const View& view : views_) {
+    if (!view.kept || view.pose_only) continue;
+    for (const CornerTerm& c : view.corners) {
+      if (!c.kept) continue;
+      const double r = CornerResidualPx(view, c);
+      if (residuals != nullptr) residuals->push_back(r);
+      sum += r * r;
+      ++n;
+    }
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
+}  // namespace internal
+}  // namespace handeye

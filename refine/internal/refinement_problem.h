@@ -1,0 +1,136 @@
+// Internal to the refinement: the parameter storage, the views and their
+// corners, and the construction of the ceres::Problem (rebuilt for every
+// stage so each stage has exactly its residuals and loss). Public only so
+// that refinement.cc stays one concept; not part of the stable API.
+#ifndef HANDEYE_REFINE_INTERNAL_REFINEMENT_PROBLEM_H_
+#define HANDEYE_REFINE_INTERNAL_REFINEMENT_PROBLEM_H_
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/problem.h>
+
+#include "core/dataset.h"
+#include "core/kinematics.h"
+#include "refine/kinematic_corner_cost.h"
+#include "refine/parameter_labels.h"
+#include "refine/pose_manifold.h"
+#include "refine/refinement.h"
+
+namespace handeye {
+namespace internal {
+
+// The cost functors with joints are instantiated for this many joints only
+// (every arm the project ships; the autodiff instantiations are heavy).
+inline constexpr int kRefineJoints = 6;
+
+struct CornerTerm {
+  int id = 0;
+  Eigen::Vector3d in_target = Eigen::Vector3d::Zero();
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+  bool kept = true;
+};
+
+struct View {
+  std::string id;
+  bool usable = true;  // false: left out from the start (see reason)
+  bool kept = true;    // false: unusable or rejected as an outlier
+  std::string reason;
+  bool pose_only = false;
+  Rigid3d camera_from_target;
+  Rigid3d measured_base_from_flange;
+  double base_from_flange[kPoseParameterSize] = {0, 0, 0, 1, 0, 0, 0};
+  std::array<double, kRefineJoints> joints{};
+  double joint_correction[kRefineJoints] = {0, 0, 0, 0, 0, 0};
+  // FK of the view, shared by its corner costs (when the joints are used).
+  std::shared_ptr<const ViewKinematics<kRefineJoints>> kinematics;
+  std::vector<CornerTerm> corners;
+};
+
+class RefinementProblem {
+ public:
+  RefinementProblem(const Dataset& dataset, const RefineOptions& options);
+
+  // Checks the input against the options, builds the views and the starting
+  // parameters. Unusable samples are recorded in summary->rejected_views;
+  // returns false (with `error`) when the input cannot be refined as asked.
+  bool Initialize(const RefineInput& initial, RefineSummary* summary,
+                  std::string* error);
+
+  // Adds every parameter block and the residuals of the kept views and
+  // corners to `problem` (empty), with the robust loss when `robust`.
+  void Build(bool robust, ceres::Problem* problem);
+
+  // The whitening sigma of a corner coordinate (pixels) in the costs built
+  // from now on; options.pixel_sigma until set.
+  double corner_sigma() const { return corner_sigma_; }
+  void set_corner_sigma(double sigma) { corner_sigma_ = sigma; }
+  bool has_corners() const;
+  // Problems with terms of known sigma besides the corners: the joint or
+  // pose correction priors, whose weight against the corners is only right
+  // when the corners are whitened by their actual noise.
+  bool has_priors() const { return joint_corrections_ || pose_corrections_; }
+
+  // Euclidean reprojection error of one corner at the current parameters
+  // (infinity behind the camera).
+  double CornerResidualPx(const View& view, const CornerTerm& corner) const;
+  // Per-corner RMS over kept corners of kept views; the norms when asked.
+  double CornerRms(std::vector<double>* residuals) const;
+
+  // Poses, then the robot's DH offsets, then the camera (formats.md order).
+  std::vector<LabeledBlock> Labels();
+  void FixCoordinate(const LabeledBlock& block, int coordinate);
+  const std::vector<FixedParameter>& OptionFixed() const {
+    return option_fixed_;
+  }
+
+  // The per-view nuisance blocks of the kept views: joint corrections, or
+  // the base_from_flange blocks (free only with pose corrections or for
+  // pose-only samples).
+  std::vector<double*> NuisanceBlocks();
+
+  int NumKeptViews() const;
+  int NumFreeParameters(const ceres::Problem& problem) const;
+  const std::vector<View>& views() const { return views_; }
+  std::vector<View>& mutable_views() { return views_; }
+  std::vector<SampleResidual> SampleResiduals() const;
+
+  void FillResult(RefineResult* result) const;
+  // Fills the 3-sigma semi-axes of the target origin in the base frame.
+  void PropagateTargetOrigin(CovarianceReport* report) const;
+
+ private:
+  ceres::CostFunction* MakeCornerCost(const View& view,
+                                      const CornerTerm& corner) const;
+  std::vector<double*> CornerBlocks(View* view);
+  Rigid3d CurrentBaseFromFlange(const View& view) const;
+
+  const Dataset& dataset_;
+  const RefineOptions& options_;
+  bool use_fk_ = false;             // base_from_flange = FK(joints)
+  bool joint_corrections_ = false;  // with per-view joint corrections
+  bool pose_corrections_ = false;   // measured poses freed with a prior
+  // Measured poses and a known camera: the 14-derivative functor.
+  bool fixed_camera_ = false;
+  std::shared_ptr<const RobotModel> robot_;
+  double corner_sigma_;
+
+  double robot_side_[kPoseParameterSize];
+  double world_side_[kPoseParameterSize];
+  double intrinsics_[4] = {0, 0, 0, 0};
+  double distortion_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::vector<double> dh_;
+  std::vector<bool> intrinsics_free_ = std::vector<bool>(4, false);
+  std::vector<bool> distortion_free_ = std::vector<bool>(8, false);
+  std::vector<bool> dh_free_;
+  std::vector<FixedParameter> option_fixed_;
+  std::vector<View> views_;
+};
+
+}  // namespace internal
+}  // namespace handeye
+
+#endif  // HANDEYE_REFINE_INTERNAL_REFINEMENT_PROBLEM_H_

@@ -1,0 +1,236 @@
+// The read-out half of RefinementProblem: labels for the analyses, the
+// per-sample residuals, the result and the target-origin propagation.
+#include <cmath>
+
+#include <glog/logging.h>
+
+#include "core/rotation.h"
+#include "refine/covariance.h"
+#include "refine/internal/refinement_problem.h"
+
+namespace handeye {
+namespace internal {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kMToMm = 1e3;
+const char* const kDhNames[kDhParametersPerJoint] = {"a", "alpha", "d",
+                                                     "theta"};
+const char* const kIntrinsicsNames[4] = {"fx", "fy", "cx", "cy"};
+const char* const kDistortionNames[8] = {"k1", "k2", "p1", "p2",
+                                         "k3", "k4", "k5", "k6"};
+
+LabeledBlock PoseLabels(const std::string& name, double* values) {
+  LabeledBlock block;
+  block.values_ptr = values;
+  block.kind = LabeledBlock::Kind::kPose;
+  block.block_name = name;
+  const Rigid3d pose = ParametersToRigid3(values);
+  const Eigen::Vector3d rotvec = LogSO3(pose.RotationMatrix());
+  const char* const tangent[6] = {"rx", "ry", "rz", "tx", "ty", "tz"};
+  for (int i = 0; i < 6; ++i) {
+    block.names.push_back(name + "." + tangent[i]);
+    block.units.push_back(i < 3 ? "deg" : "mm");
+    block.to_human.push_back(i < 3 ? kRadToDeg : kMToMm);
+    block.values.push_back(i < 3 ? rotvec[i] : pose.translation[i - 3]);
+    block.free.push_back(true);
+  }
+  return block;
+}
+
+}  // namespace
+
+std::vector<LabeledBlock> RefinementProblem::Labels() {
+  std::vector<LabeledBlock> blocks;
+  blocks.push_back(PoseLabels(RobotSideName(dataset_.setup), robot_side_));
+  blocks.push_back(PoseLabels(WorldSideName(dataset_.setup), world_side_));
+  if (use_fk_) {
+    LabeledBlock robot;
+    robot.values_ptr = dh_.data();
+    robot.block_name = "robot";
+    for (size_t i = 0; i < dh_.size(); ++i) {
+      const int joint = static_cast<int>(i) / kDhParametersPerJoint;
+      const int kind = static_cast<int>(i) % kDhParametersPerJoint;
+      const DhJoint& nominal = robot_->joints[joint];
+      const double base[4] = {nominal.a, nominal.alpha, nominal.d,
+                              nominal.theta};
+      const bool angle = kind == 1 || kind == 3;
+      robot.names.push_back("robot.joint" + std::to_string(joint + 1) + "." +
+                            kDhNames[kind]);
+      robot.units.push_back(angle ? "deg" : "mm");
+      robot.to_human.push_back(angle ? kRadToDeg : kMToMm);
+      robot.values.push_back(base[kind] + dh_[i]);
+      robot.free.push_back(dh_free_[i]);
+    }
+    blocks.push_back(robot);
+  }
+  LabeledBlock intrinsics, distortion;
+  intrinsics.values_ptr = intrinsics_;
+  distortion.values_ptr = distortion_;
+  intrinsics.block_name = distortion.block_name = "camera";
+  for (int i = 0; i < 4; ++i) {
+    intrinsics.names.push_back(std::string("camera.") + kIntrinsicsNames[i]);
+    intrinsics.units.push_back("px");
+    intrinsics.to_human.push_back(1.0);
+    intrinsics.values.push_back(intrinsics_[i]);
+    intrinsics.free.push_back(intrinsics_free_[i]);
+  }
+  for (int i = 0; i < 8; ++i) {
+    distortion.names.push_back(std::string("camera.") + kDistortionNames[i]);
+    distortion.units.push_back("");
+    distortion.to_human.push_back(1.0);
+    distortion.values.push_back(distortion_[i]);
+    distortion.free.push_back(distortion_free_[i]);
+  }
+  blocks.push_back(intrinsics);
+  blocks.push_back(distortion);
+  return blocks;
+}
+
+void RefinementProblem::FixCoordinate(const LabeledBlock& block,
+                                      int coordinate) {
+  std::vector<bool>* mask = nullptr;
+  if (block.values_ptr == intrinsics_) mask = &intrinsics_free_;
+  if (block.values_ptr == distortion_) mask = &distortion_free_;
+  if (block.values_ptr == dh_.data()) mask = &dh_free_;
+  CHECK(mask != nullptr) << "only Euclidean blocks can be fixed";
+  (*mask)[coordinate] = false;
+}
+
+std::vector<double*> RefinementProblem::NuisanceBlocks() {
+  std::vector<double*> blocks;
+  for (View& view : views_) {
+    if (!view.kept) continue;
+    if (joint_corrections_) {
+      blocks.push_back(view.joint_correction);
+    } else if (!use_fk_ && (view.pose_only || !fixed_camera_)) {
+      blocks.push_back(view.base_from_flange);
+    }
+  }
+  return blocks;
+}
+
+int RefinementProblem::NumKeptViews() const {
+  int n = 0;
+  for (const View& v : views_) n += v.kept ? 1 : 0;
+  return n;
+}
+
+int RefinementProblem::NumFreeParameters(const ceres::Problem& problem) const {
+  std::vector<double*> blocks;
+  problem.GetParameterBlocks(&blocks);
+  int n = 0;
+  for (double* b : blocks) {
+    if (!problem.IsParameterBlockConstant(b)) {
+      n += problem.ParameterBlockTangentSize(b);
+    }
+  }
+  return n;
+}
+
+std::vector<SampleResidual> RefinementProblem::SampleResiduals() const {
+  std::vector<SampleResidual> out;
+  for (const View& view : views_) {
+    SampleResidual s;
+    s.sample_id = view.id;
+    s.used = view.kept;
+    s.reason = view.reason;
+    if (view.usable && !view.pose_only) {
+      double sum = 0.0;
+      int n = 0;
+      for (const CornerTerm& c : view.corners) {
+        if (view.kept && !c.kept) continue;
+        const double r = CornerResidualPx(view, c);
+        sum += r * r;
+        ++n;
+      }
+      s.rms_px = n > 0 ? std::sqrt(sum / n) : 0.0;
+      s.corners = view.kept ? n : 0;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+Rigid3d RefinementProblem::CurrentBaseFromFlange(const View& view) const {
+  if (!use_fk_) return ParametersToRigid3(view.base_from_flange);
+  double q[kRefineJoints];
+  for (int i = 0; i < kRefineJoints; ++i) {
+    q[i] = view.joints[i] + view.joint_correction[i];
+  }
+  return Rigid3d::FromMatrix(
+      ForwardKinematicsMatrix<double>(*robot_, q, dh_.data()));
+}
+
+void RefinementProblem::FillResult(RefineResult* result) const {
+  result->robot_side = ParametersToRigid3(robot_side_);
+  result->world_side = ParametersToRigid3(world_side_);
+  if (options_.refine_robot) {
+    RobotModel robot = *robot_;
+    for (int j = 0; j < robot.NumJoints(); ++j) {
+      const double* o = dh_.data() + kDhParametersPerJoint * j;
+      robot.joints[j].a += o[0];
+      robot.joints[j].alpha += o[1];
+      robot.joints[j].d += o[2];
+      robot.joints[j].theta += o[3];
+    }
+    result->robot = robot;
+    result->dh_offsets = dh_;
+  }
+  if (options_.refine_intrinsics && dataset_.camera.has_value()) {
+    CameraModel camera = *dataset_.camera;
+    camera.fx = intrinsics_[0];
+    camera.fy = intrinsics_[1];
+    camera.cx = intrinsics_[2];
+    camera.cy = intrinsics_[3];
+    for (size_t i = 0; i < camera.distortion.size() && i < 8; ++i) {
+      camera.distortion[i] = distortion_[i];
+    }
+    result->camera = camera;
+  }
+  for (const View& view : views_) {
+    if (!view.kept) continue;
+    if (joint_corrections_) {
+      result->joint_corrections[view.id] = std::vector<double>(
+          view.joint_correction, view.joint_correction + kRefineJoints);
+    }
+    if (pose_corrections_) {
+      result->corrected_base_from_flange[view.id] =
+          ParametersToRigid3(view.base_from_flange);
+    }
+  }
+}
+
+void RefinementProblem::PropagateTargetOrigin(
+    CovarianceReport* report) const {
+  // eye_in_hand: the origin is base_from_target's translation, whose
+  // tangent is t <- t + dt, so its covariance is that block directly.
+  // eye_to_hand: the origin is base_from_flange * t(flange_from_target) at
+  // the first kept view; the rotation of flange_from_target does not move
+  // it, and the robot's own error is left out.
+  const bool in_hand = dataset_.setup == Setup::kEyeInHand;
+  const std::string prefix = std::string(in_hand
+                                             ? WorldSideName(dataset_.setup)
+                                             : RobotSideName(dataset_.setup)) +
+                             ".t";
+  int first = -1;
+  for (size_t i = 0; i < report->labels.size(); ++i) {
+    if (report->labels[i] == prefix + "x") first = static_cast<int>(i);
+  }
+  if (first < 0) return;
+  Eigen::Matrix3d covariance = report->covariance.block<3, 3>(first, first);
+  if (!in_hand) {
+    for (const View& view : views_) {
+      if (!view.kept) continue;
+      const Eigen::Matrix3d r = CurrentBaseFromFlange(view).RotationMatrix();
+      covariance = r * covariance * r.transpose();
+      break;
+    }
+  }
+  report->target_origin_semi_axes_mm =
+      ThreeSigmaSemiAxesMm(covariance, &report->target_origin_axes);
+}
+
+}  // namespace internal
+}  // namespace handeye

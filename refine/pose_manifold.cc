@@ -1,0 +1,107 @@
+#include "refine/pose_manifold.h"
+
+#include <cmath>
+
+namespace handeye {
+
+namespace {
+
+using RowMajor76 = Eigen::Matrix<double, 7, 6, Eigen::RowMajor>;
+using RowMajor67 = Eigen::Matrix<double, 6, 7, Eigen::RowMajor>;
+
+Eigen::Quaterniond QuaternionOf(const double* x) {
+  return Eigen::Quaterniond(x[3], x[0], x[1], x[2]);
+}
+
+}  // namespace
+
+Eigen::Quaterniond QuaternionExp(const Eigen::Vector3d& rotvec) {
+  const double theta = rotvec.norm();
+  // sin(theta/2)/theta, by its Taylor series below 1e-4 rad where the
+  // truncation error (theta^4/3840) is far below machine precision.
+  const double half_sinc = theta < 1e-4
+                               ? 0.5 - theta * theta / 48.0
+                               : std::sin(0.5 * theta) / theta;
+  const Eigen::Vector3d v = half_sinc * rotvec;
+  return Eigen::Quaterniond(std::cos(0.5 * theta), v.x(), v.y(), v.z());
+}
+
+Eigen::Vector3d QuaternionLog(const Eigen::Quaterniond& q_in) {
+  Eigen::Quaterniond q = q_in.normalized();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // the shorter rotation
+  const Eigen::Vector3d v = q.vec();
+  const double s = v.norm();
+  // theta = 2 atan2(s, w); theta / s -> 2 / w as s -> 0 (w ~ 1 there, and
+  // the relative error of the limit is s^2 / 3).
+  const double scale = s < 1e-10 ? 2.0 / q.w() : 2.0 * std::atan2(s, q.w()) / s;
+  return scale * v;
+}
+
+bool RigidRightManifold::Plus(const double* x, const double* delta,
+                              double* x_plus_delta) const {
+  const Eigen::Quaterniond q =
+      (QuaternionOf(x) *
+       QuaternionExp(Eigen::Vector3d(delta[0], delta[1], delta[2])))
+          .normalized();
+  x_plus_delta[0] = q.x();
+  x_plus_delta[1] = q.y();
+  x_plus_delta[2] = q.z();
+  x_plus_delta[3] = q.w();
+  for (int i = 0; i < 3; ++i) x_plus_delta[4 + i] = x[4 + i] + delta[3 + i];
+  return true;
+}
+
+bool RigidRightManifold::PlusJacobian(const double* x,
+                                      double* jacobian) const {
+  // d/dw of q * [1, w/2] at w = 0: the vector part is
+  // 0.5 (q_w I + [q_v]x) w, the scalar part -0.5 q_v . w.
+  Eigen::Map<RowMajor76> j(jacobian);
+  j.setZero();
+  const Eigen::Vector3d v(x[0], x[1], x[2]);
+  const double w = x[3];
+  Eigen::Matrix3d hat;
+  hat << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  j.block<3, 3>(0, 0) = 0.5 * (w * Eigen::Matrix3d::Identity() + hat);
+  j.block<1, 3>(3, 0) = -0.5 * v.transpose();
+  j.block<3, 3>(4, 3).setIdentity();
+  return true;
+}
+
+bool RigidRightManifold::Minus(const double* y, const double* x,
+                               double* y_minus_x) const {
+  const Eigen::Vector3d w =
+      QuaternionLog(QuaternionOf(x).conjugate() * QuaternionOf(y));
+  for (int i = 0; i < 3; ++i) {
+    y_minus_x[i] = w[i];
+    y_minus_x[3 + i] = y[4 + i] - x[4 + i];
+  }
+  return true;
+}
+
+bool RigidRightManifold::MinusJacobian(const double* x,
+                                       double* jacobian) const {
+  // d/dy of 2 vec(q_x^-1 * q_y) at y = x: the vector part of conj(q) * p is
+  // (q_w I - [q_v]x) p_v - p_w q_v.
+  Eigen::Map<RowMajor67> j(jacobian);
+  j.setZero();
+  const Eigen::Vector3d v(x[0], x[1], x[2]);
+  const double w = x[3];
+  Eigen::Matrix3d hat;
+  hat << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  j.block<3, 3>(0, 0) = 2.0 * (w * Eigen::Matrix3d::Identity() - hat);
+  j.block<3, 1>(0, 3) = -2.0 * v;
+  j.block<3, 3>(3, 4).setIdentity();
+  return true;
+}
+
+Eigen::Matrix<double, 6, 1> PoseTangentError(const Rigid3d& estimate,
+                                             const Rigid3d& reference) {
+  double y[kPoseParameterSize], x[kPoseParameterSize];
+  Rigid3ToParameters(estimate, y);
+  Rigid3ToParameters(reference, x);
+  Eigen::Matrix<double, 6, 1> d;
+  RigidRightManifold().Minus(y, x, d.data());
+  return d;
+}
+
+}  // namespace handeye

@@ -1,0 +1,192 @@
+// End to end, as a user runs it: `handeye simulate --render` writes PNG
+// images of the board, `handeye calibrate` detects the corners, solves and
+// writes result.yaml (with its report section), report.html and the residual
+// overlays; the answer must match the simulated truth within what its own
+// covariance says.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/rotation.h"
+#include "io/formats/dataset_io.h"
+#include "io/formats/result_io.h"
+#include "tests/tools/cli/cli_test_util.h"
+
+namespace handeye {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+using testing::ReadAll;
+using testing::RunHandeye;
+using testing::RunResult;
+
+// One rendered dataset and one calibration shared by the tests (rendering
+// and detection are the slow part).
+class CalibrateEndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::filesystem::path(
+        std::filesystem::temp_directory_path() /
+        ("handeye_e2e_" + std::to_string(::getpid())));
+    std::filesystem::remove_all(*dir_);
+    std::filesystem::create_directories(*dir_);
+    simulate_ = new RunResult(
+        RunHandeye(*dir_,
+            "simulate --out=" + Path("sim") +
+                " --render --views=8 --seed=5 --camera_width=640"
+                " --camera_height=480 --focal_px=560"));
+    if (simulate_->exit_code != 0) return;
+    calibrate_ = new RunResult(RunHandeye(*dir_,
+                                   "calibrate --dataset=" +
+                                       Path("sim/dataset.yaml") + " --out=" +
+                                       Path("cal") + " --overlays"));
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(*dir_);
+    delete dir_;
+    delete simulate_;
+    delete calibrate_;
+  }
+  void SetUp() override {
+    ASSERT_EQ(simulate_->exit_code, 0) << simulate_->err;
+    ASSERT_NE(calibrate_, nullptr);
+    ASSERT_EQ(calibrate_->exit_code, 0) << calibrate_->out << calibrate_->err;
+  }
+
+  static std::string Path(const std::string& name) {
+    return (*dir_ / name).string();
+  }
+
+  static std::filesystem::path* dir_;
+  static RunResult* simulate_;
+  static RunResult* calibrate_;
+};
+
+std::filesystem::path* CalibrateEndToEnd::dir_ = nullptr;
+RunResult* CalibrateEndToEnd::simulate_ = nullptr;
+RunResult* CalibrateEndToEnd::calibrate_ = nullptr;
+
+// The std of uncertainty row `name`; fails the test when it is missing.
+double StdOf(const CalibrationResult& result, const std::string& name) {
+  for (const ResultParameter& p : result.uncertainty->parameters) {
+    if (p.name == name) return p.stddev;
+  }
+  ADD_FAILURE() << "no uncertainty row " << name;
+  return 0.0;
+}
+
+// Each component of the error (right-perturbation rotation vector in deg,
+// translation in mm) within 5 of its reported standard deviations.
+void ExpectWithinReportedStd(const CalibrationResult& result,
+                             const std::string& name,
+                             const Rigid3d& estimate,
+                             const Rigid3d& truth) {
+  SCOPED_TRACE(name);
+  const Eigen::Vector3d rotation_error_deg =
+      LogSO3(estimate.RotationMatrix().transpose() * truth.RotationMatrix()) *
+      180.0 / M_PI;
+  const Eigen::Vector3d translation_error_mm =
+      1e3 * (truth.translation - estimate.translation);
+  const char* const axes[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    const double rotation_std = StdOf(result, name + ".r" + axes[i]);
+    const double translation_std = StdOf(result, name + ".t" + axes[i]);
+    EXPECT_GT(rotation_std, 0.0);
+    EXPECT_GT(translation_std, 0.0);
+    EXPECT_LE(std::abs(rotation_error_deg[i]), 5.0 * rotation_std)
+        << "r" << axes[i] << " error " << rotation_error_deg[i] << " deg";
+    EXPECT_LE(std::abs(translation_error_mm[i]), 5.0 * translation_std)
+        << "t" << axes[i] << " error " << translation_error_mm[i] << " mm";
+  }
+}
+
+TEST_F(CalibrateEndToEnd, RecoversTheSimulatedTruthWithinItsCovariance) {
+  Dataset dataset;
+  std::string error;
+  ASSERT_TRUE(ReadDataset(Path("sim/dataset.yaml"), &dataset, nullptr, &error))
+      << error;
+  ASSERT_TRUE(dataset.ground_truth.has_value());
+  // The samples carry images, not corners: calibrate had to detect them.
+  for (const Sample& s : dataset.samples) {
+    EXPECT_FALSE(s.image.empty());
+    EXPECT_TRUE(s.corners.empty());
+  }
+  CalibrationResult result;
+  ASSERT_TRUE(ReadResult(Path("cal/result.yaml"), &result, nullptr, &error))
+      << error;
+  ASSERT_TRUE(result.refined.has_value());
+  ASSERT_TRUE(result.uncertainty.has_value());
+  // Detection on rendered images is good to a few tenths of a pixel.
+  EXPECT_LT(result.residuals.rms_px, 0.5);
+  ExpectWithinReportedStd(result, "flange_from_camera", result.RobotSide(),
+                          dataset.ground_truth->robot_side);
+  ExpectWithinReportedStd(result, "base_from_target", result.WorldSide(),
+                          dataset.ground_truth->world_side);
+}
+
+TEST_F(CalibrateEndToEnd, ResultCarriesTheReportSection) {
+  CalibrationResult result;
+  std::string error;
+  ASSERT_TRUE(ReadResult(Path("cal/result.yaml"), &result, nullptr, &error))
+      << error;
+  ASSERT_TRUE(result.report.has_value());
+  const ReportData& report = *result.report;
+  EXPECT_EQ(report.views_total, 8);
+  EXPECT_EQ(report.target_description, "chessboard 9x6, 25 mm");
+  EXPECT_EQ(report.camera.source, "dataset");
+  // Five closed forms and the refinement, each with truth errors and a
+  // leave-one-out RMS.
+  ASSERT_EQ(report.methods.size(), 6u);
+  EXPECT_EQ(report.methods.back().method, "refined");
+  for (const MethodComparison& m : report.methods) {
+    SCOPED_TRACE(m.method);
+    if (!m.ok) continue;
+    EXPECT_TRUE(m.has_truth_error);
+    EXPECT_GT(m.rms_px, 0.0);
+    EXPECT_GT(m.loo_rms_px, 0.0);
+  }
+  // Every detected corner has a residual; their RMS over the kept ones is
+  // the refinement's.
+  int kept = 0;
+  double sum = 0.0;
+  for (const CornerResidual& c : report.corners) {
+    if (!c.kept) continue;
+    ++kept;
+    sum += c.du * c.du + c.dv * c.dv;
+  }
+  ASSERT_GT(kept, 8 * 40);
+  EXPECT_NEAR(std::sqrt(sum / kept), result.residuals.rms_px, 1e-3);
+  EXPECT_EQ(report.leave_one_out.size(), 8u);
+  EXPECT_EQ(report.motion.rotations.size(), 7u);
+  EXPECT_TRUE(report.has_target_origin);
+  ASSERT_EQ(report.qa.checks.size(), 3u);
+  EXPECT_THAT(calibrate_->out, HasSubstr("QA " + report.qa.summary));
+}
+
+TEST_F(CalibrateEndToEnd, ReportIsSelfContainedAndOverlaysAreWritten) {
+  const std::string html = ReadAll(Path("cal/report.html"));
+  ASSERT_FALSE(html.empty());
+  EXPECT_THAT(html, Not(HasSubstr("http://")));
+  EXPECT_THAT(html, Not(HasSubstr("https://")));
+  EXPECT_THAT(html, Not(HasSubstr("<script src")));
+  for (int i = 1; i <= 8; ++i) {
+    char id[8];
+    std::snprintf(id, sizeof(id), "%03d", i);
+    const std::string png = Path(std::string("cal/overlays/") + id + ".png");
+    ASSERT_TRUE(std::filesystem::exists(png)) << png;
+    const std::string bytes = ReadAll(png);
+    ASSERT_GT(bytes.size(), 8u);
+    EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  }
+}
+
+}  // namespace
+}  // namespace handeye

@@ -1,0 +1,336 @@
+#include "tools/bench/bench_accuracy.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <thread>
+
+#include <Eigen/Dense>
+
+#include "core/closed_form.h"
+#include "core/rotation.h"
+#include "refine/crlb.h"
+#include "refine/pose_manifold.h"
+#include "tools/bench/bench_trial.h"
+
+namespace handeye {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// chi-square quantile, 12 degrees of freedom, 0.95.
+constexpr double kChi2Dof12Q95 = 21.026;
+
+// SplitMix64: decorrelated per-trial seeds.
+uint64_t MixSeed(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+ErrorComponents BoundComponents(const Eigen::Matrix<double, 12, 12>& c) {
+  ErrorComponents e;
+  e.x_rot_deg = std::sqrt(c.block<3, 3>(0, 0).trace()) * kRadToDeg;
+  e.x_trans_mm = std::sqrt(c.block<3, 3>(3, 3).trace()) * 1e3;
+  e.y_rot_deg = std::sqrt(c.block<3, 3>(6, 6).trace()) * kRadToDeg;
+  e.y_trans_mm = std::sqrt(c.block<3, 3>(9, 9).trace()) * 1e3;
+  return e;
+}
+
+ErrorComponents Ratio(const ErrorComponents& a, const ErrorComponents& b) {
+  return {a.x_rot_deg / b.x_rot_deg, a.x_trans_mm / b.x_trans_mm,
+          a.y_rot_deg / b.y_rot_deg, a.y_trans_mm / b.y_trans_mm};
+}
+
+AccuracyRow Summarise(const std::string& name,
+                      const std::vector<const BenchOutcome*>& outcomes) {
+  AccuracyRow row;
+  row.name = name;
+  double s[4] = {0, 0, 0, 0};
+  double si[4] = {0, 0, 0, 0};
+  double nees = 0.0, residual_rot = 0.0, residual_trans = 0.0;
+  int nees_count = 0, covered = 0;
+  double nees_i = 0.0;
+  int nees_i_count = 0, covered_i = 0;
+  for (const BenchOutcome* o : outcomes) {
+    if (!o->ok) {
+      ++row.failures;
+      continue;
+    }
+    ++row.trials;
+    s[0] += o->error.segment<3>(0).squaredNorm();
+    s[1] += o->error.segment<3>(3).squaredNorm();
+    s[2] += o->error.segment<3>(6).squaredNorm();
+    s[3] += o->error.segment<3>(9).squaredNorm();
+    for (int k = 0; k < 4; ++k) {
+      si[k] += o->error_identifiable.segment<3>(3 * k).squaredNorm();
+    }
+    residual_rot += o->residual_rot;
+    residual_trans += o->residual_trans;
+    if (std::isfinite(o->nees)) {
+      nees += o->nees;
+      ++nees_count;
+      covered += o->nees < kChi2Dof12Q95 ? 1 : 0;
+    }
+    if (std::isfinite(o->nees_identifiable)) {
+      nees_i += o->nees_identifiable;
+      ++nees_i_count;
+      covered_i += o->nees_identifiable < kChi2Dof12Q95 ? 1 : 0;
+    }
+  }
+  const double n = row.trials > 0 ? row.trials : kNaN;
+  row.rmse = {std::sqrt(s[0] / n) * kRadToDeg, std::sqrt(s[1] / n) * 1e3,
+              std::sqrt(s[2] / n) * kRadToDeg, std::sqrt(s[3] / n) * 1e3};
+  row.rmse_vs_identifiable = {
+      std::sqrt(si[0] / n) * kRadToDeg, std::sqrt(si[1] / n) * 1e3,
+      std::sqrt(si[2] / n) * kRadToDeg, std::sqrt(si[3] / n) * 1e3};
+  row.nees_mean = nees_count > 0 ? nees / nees_count : kNaN;
+  row.coverage95 =
+      nees_count > 0 ? static_cast<double>(covered) / nees_count : kNaN;
+  row.nees_vs_identifiable = nees_i_count > 0 ? nees_i / nees_i_count : kNaN;
+  row.coverage95_vs_identifiable =
+      nees_i_count > 0 ? static_cast<double>(covered_i) / nees_i_count : kNaN;
+  row.residual_rot_deg = residual_rot / n * kRadToDeg;
+  row.residual_trans_mm = residual_trans / n * 1e3;
+  return row;
+}
+
+}  // namespace
+
+bool AccuracyOptions::IsValid(std::string* error) const {
+  if (trials < 1 || robot_error_trials < 1) {
+    *error = "trials must be at least 1";
+    return false;
+  }
+  if (setups.empty() || views.empty() || pixel_noise.empty() ||
+      robot_error.empty()) {
+    *error = "empty list of setups, view counts, noise levels or robot error";
+    return false;
+  }
+  for (int v : views) {
+    if (v < 3) {
+      *error = "view counts must be at least 3, got " + std::to_string(v);
+      return false;
+    }
+  }
+  for (double s : pixel_noise) {
+    if (!(s >= 0.0) || !std::isfinite(s)) {
+      *error = "pixel noise must be finite and not negative";
+      return false;
+    }
+  }
+  if (!(joint_noise >= 0.0) || !(dh_noise_length >= 0.0) ||
+      !(dh_noise_angle >= 0.0)) {
+    *error = "robot error magnitudes must not be negative";
+    return false;
+  }
+  return true;
+}
+
+bool RunAccuracy(const AccuracyOptions& options, std::vector<AccuracyRow>* rows,
+                 std::string* error) {
+  if (!options.IsValid(error)) return false;
+  const unsigned threads =
+      options.threads > 0
+          ? static_cast<unsigned>(options.threads)
+          : std::max(1u, std::thread::hardware_concurrency());
+  rows->clear();
+  int config = 0;
+  for (Setup setup : options.setups) {
+    for (bool robot_error : options.robot_error) {
+      for (int views : options.views) {
+        BenchScene scene;
+        SceneOptions scene_options;
+        scene_options.setup = setup;
+        scene_options.views = views;
+        scene_options.pixel_noise = 0.0;
+        scene_options.seed = MixSeed(options.seed * 1000 + views * 10 +
+                                     (robot_error ? 1 : 0) +
+                                     (setup == Setup::kEyeToHand ? 5 : 0));
+        if (robot_error) {
+          scene_options.dh_noise_length = options.dh_noise_length;
+          scene_options.dh_noise_angle = options.dh_noise_angle;
+        }
+        if (!SynthesizeScene(scene_options, &scene.dataset, &scene.truth,
+                             error)) {
+          return false;
+        }
+        // The bound against the truth per noise level: zero without pixel
+        // noise (exact corners determine X, Y and, with robot error, every
+        // view's joints).
+        const double joint_sigma = robot_error ? options.joint_noise : 0.0;
+        for (double noise : options.pixel_noise) {
+          Eigen::Matrix<double, 12, 12> bound =
+              Eigen::Matrix<double, 12, 12>::Zero();
+          if (noise > 0.0) {
+            CrlbOptions crlb;
+            crlb.pixel_sigma = noise;
+            crlb.joint_sigma_rad = joint_sigma;
+            if (!CramerRaoBound(scene.dataset, scene.truth, crlb, &bound,
+                                error)) {
+              return false;
+            }
+          }
+          scene.crlb_noise.push_back(noise);
+          scene.crlb.push_back(bound);
+        }
+        ErrorComponents identifiable_offset = {kNaN, kNaN, kNaN, kNaN};
+        // The DH model's bound at its identifiable truth, per noise level.
+        std::map<double, ErrorComponents> crlb_dh;
+        if (robot_error) {
+          RefineOptions dh;
+          dh.refine_robot = true;
+          dh.compute_covariance = false;
+          RefineResult result;
+          RefineSummary summary;
+          if (!Refine(scene.dataset,
+                      {scene.truth.robot_side, scene.truth.world_side}, dh,
+                      &result, &summary)) {
+            *error = "DH refinement on the noise-free scene: " + summary.message;
+            return false;
+          }
+          scene.has_identifiable = true;
+          scene.identifiable_robot_side = result.robot_side;
+          scene.identifiable_world_side = result.world_side;
+          BenchOutcome offset;
+          FillBenchOutcome(setup, scene.truth, {}, {}, result.robot_side,
+               result.world_side, &offset);
+          identifiable_offset = Summarise("", {&offset}).rmse;
+
+          // The offsets the refinement keeps free: all but those its
+          // identifiability check fixed ("robot.joint<k>.<a|alpha|d|theta>").
+          const int joints = scene.truth.robot.NumJoints();
+          std::vector<bool> dh_free(kDhParametersPerJoint * joints, true);
+          const char* const kinds[kDhParametersPerJoint] = {"a", "alpha", "d",
+                                                            "theta"};
+          for (const FixedParameter& f : summary.fixed) {
+            for (int i = 0; i < static_cast<int>(dh_free.size()); ++i) {
+              if (f.name == "robot.joint" +
+                                std::to_string(i / kDhParametersPerJoint + 1) +
+                                "." + kinds[i % kDhParametersPerJoint]) {
+                dh_free[i] = false;
+              }
+            }
+          }
+          SceneTruth identifiable = scene.truth;
+          identifiable.robot_side = result.robot_side;
+          identifiable.world_side = result.world_side;
+          if (result.robot.has_value()) identifiable.robot = *result.robot;
+          for (double noise : options.pixel_noise) {
+            if (noise <= 0.0) continue;
+            CrlbOptions crlb;
+            crlb.pixel_sigma = noise;
+            // The data's joint noise, whether or not refined_dh models it.
+            crlb.joint_sigma_rad = joint_sigma;
+            crlb.dh_free = dh_free;
+            Eigen::Matrix<double, 12, 12> bound;
+            std::string crlb_error;
+            if (CramerRaoBound(scene.dataset, identifiable, crlb, &bound,
+                               &crlb_error)) {
+              crlb_dh[noise] = BoundComponents(bound);
+            } else {
+              std::fprintf(stderr, "accuracy: %s, %d views: crlb_dh: %s\n",
+                           SetupName(setup), views, crlb_error.c_str());
+            }
+          }
+        }
+        for (double noise : options.pixel_noise) {
+          const auto start = std::chrono::steady_clock::now();
+          const int trials =
+              robot_error ? options.robot_error_trials : options.trials;
+          std::vector<std::array<BenchOutcome, kBenchNumEstimators>> outcomes(trials);
+          std::atomic<int> next{0};
+          const uint64_t config_seed = MixSeed(options.seed + 7919 * ++config);
+          auto worker = [&]() {
+            for (int t = next++; t < trials; t = next++) {
+              RunBenchTrial(scene, noise, robot_error, options,
+                       MixSeed(config_seed + t), &outcomes[t]);
+            }
+          };
+          std::vector<std::thread> pool;
+          for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+          for (std::thread& t : pool) t.join();
+
+          const size_t level = static_cast<size_t>(
+              std::find(scene.crlb_noise.begin(), scene.crlb_noise.end(),
+                        noise) -
+              scene.crlb_noise.begin());
+          const ErrorComponents bound = BoundComponents(scene.crlb[level]);
+          const ErrorComponents kNone = {kNaN, kNaN, kNaN, kNaN};
+          const auto dh_bound = crlb_dh.find(noise);
+          const size_t first = rows->size();
+          for (int k = 0; k < kBenchNumEstimators; ++k) {
+            if (!outcomes.front()[k].ran) continue;
+            std::vector<const BenchOutcome*> column;
+            for (const auto& trial : outcomes) column.push_back(&trial[k]);
+            AccuracyRow row = Summarise(BenchEstimatorName(k), column);
+            row.rmse_vs_identifiable =
+                k == kBenchRefinedDh ? row.rmse_vs_identifiable
+                                : ErrorComponents{kNaN, kNaN, kNaN, kNaN};
+            row.identifiable_offset =
+                k == kBenchRefinedDh ? identifiable_offset
+                                : ErrorComponents{kNaN, kNaN, kNaN, kNaN};
+            row.identifiable_crlb_ratio =
+                k == kBenchRefinedDh && dh_bound != crlb_dh.end()
+                    ? Ratio(row.rmse_vs_identifiable, dh_bound->second)
+                    : kNone;
+            row.crlb_ratio = noise > 0.0 ? Ratio(row.rmse, bound)
+                                         : ErrorComponents{kNaN, kNaN, kNaN,
+                                                           kNaN};
+            rows->push_back(row);
+          }
+          AccuracyRow crlb;
+          crlb.name = "crlb";
+          crlb.trials = trials;
+          crlb.rmse = bound;
+          crlb.crlb_ratio = noise > 0.0 ? ErrorComponents{1.0, 1.0, 1.0, 1.0}
+                                        : ErrorComponents{kNaN, kNaN, kNaN,
+                                                          kNaN};
+          crlb.rmse_vs_identifiable = {kNaN, kNaN, kNaN, kNaN};
+          crlb.identifiable_offset = {kNaN, kNaN, kNaN, kNaN};
+          crlb.nees_mean = kNaN;
+          crlb.coverage95 = kNaN;
+          crlb.nees_vs_identifiable = kNaN;
+          crlb.coverage95_vs_identifiable = kNaN;
+          crlb.residual_rot_deg = kNaN;
+          crlb.residual_trans_mm = kNaN;
+          crlb.identifiable_crlb_ratio = kNone;
+          rows->push_back(crlb);
+          if (robot_error) {
+            AccuracyRow row = crlb;
+            row.name = "crlb_dh";
+            row.rmse = dh_bound != crlb_dh.end() ? dh_bound->second : kNone;
+            row.crlb_ratio =
+                noise > 0.0 ? Ratio(row.rmse, bound) : kNone;
+            rows->push_back(row);
+          }
+          for (size_t i = first; i < rows->size(); ++i) {
+            AccuracyRow& r = (*rows)[i];
+            r.setup = setup;
+            r.views = views;
+            r.pixel_noise = noise;
+            r.robot_error = robot_error;
+          }
+          if (options.progress) {
+            std::fprintf(
+                stderr, "accuracy: %s, %d views, %.2g px, robot error %s: %.1f s\n",
+                SetupName(setup), views, noise, robot_error ? "on" : "off",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                              start)
+                    .count());
+          }
+        }
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace handeye

@@ -1,0 +1,229 @@
+#include "tools/bench/bench_real.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <system_error>
+
+#include "core/axyb_mapping.h"
+#include "core/closed_form.h"
+#include "io/import/importers.h"
+#include "refine/refinement.h"
+#include "tools/bench/bench_opencv.h"
+#include "tools/bench/bench_trial.h"
+#include "tools/calib/pipeline.h"
+
+namespace handeye {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Found {
+  std::string kind;
+  std::string path;
+};
+
+std::vector<Found> FindDatasets(const std::string& dir, std::string* error) {
+  std::vector<Found> found;
+  std::error_code ec;
+  fs::recursive_directory_iterator it(dir, ec), end;
+  if (ec) {
+    *error = dir + ": cannot list: " + ec.message();
+    return found;
+  }
+  std::vector<std::string> visp_dirs;
+  for (; it != end; it.increment(ec)) {
+    if (ec) break;
+    if (it.depth() > 3) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    if (!it->is_regular_file()) continue;
+    const std::string name = it->path().filename().string();
+    const std::string parent = it->path().parent_path().string();
+    if (name == "cal_data.yaml") {
+      found.push_back({"industrial_calibration", it->path().string()});
+    } else if ((name.find("pose_rPe_") != std::string::npos ||
+                name.find("pose_fPe_") != std::string::npos) &&
+               std::find(visp_dirs.begin(), visp_dirs.end(), parent) ==
+                   visp_dirs.end()) {
+      visp_dirs.push_back(parent);
+      found.push_back({"visp", parent});
+    }
+  }
+  std::sort(found.begin(), found.end(),
+            [](const Found& a, const Found& b) { return a.path < b.path; });
+  return found;
+}
+
+// The estimators of tools/bench/bench_trial.h but refined_dh (no ground truth
+// to compare the robot model with).
+constexpr int kNumClosedForms = kBenchNumClosedForms;
+constexpr int kNumOpenCv = kBenchNumOpenCv;
+constexpr int kRefined = kBenchRefined;
+constexpr int kNumEstimators = kBenchRefined + 1;
+
+struct Estimate {
+  Rigid3d robot_side;
+  Rigid3d world_side;
+};
+
+// Every estimator on the views `records` marks used. cv_camera_from_target
+// holds OpenCV's PnP per sample (empty where it failed).
+std::vector<std::optional<Estimate>> SolveAll(
+    const Dataset& dataset, const std::vector<ViewRecord>& records,
+    const std::vector<std::optional<Rigid3d>>& cv_camera_from_target) {
+  std::vector<std::optional<Estimate>> out(kNumEstimators);
+  const std::vector<ClosedFormRun> runs =
+      RunClosedForms(dataset.setup, records, ClosedFormMethod::kDqTwoStep);
+  const std::vector<ClosedFormMethod> methods = AllClosedFormMethods();
+  for (const ClosedFormRun& run : runs) {
+    if (!run.ok) continue;
+    const int index = static_cast<int>(
+        std::find(methods.begin(), methods.end(), run.method) - methods.begin());
+    out[index] = Estimate{run.robot_side, run.world_side};
+  }
+  std::vector<Rigid3d> a, b;
+  bool cv_ok = true;
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (!records[i].used) continue;
+    cv_ok = cv_ok && cv_camera_from_target[i].has_value();
+    if (!cv_ok) break;
+    a.push_back(AxybA(dataset.setup, records[i].base_from_flange));
+    b.push_back(AxybB(*cv_camera_from_target[i]));
+  }
+  if (cv_ok) {
+    const OpenCvAxybInput input = ToOpenCv(a, b);
+    for (int k = 0; k < kNumOpenCv; ++k) {
+      Rigid3d x, y;
+      std::string error;
+      if (!SolveAxybOpenCv(input, AllOpenCvMethods()[k], &x, &y, &error)) {
+        continue;
+      }
+      Estimate e;
+      AxybToNamed(dataset.setup, x, y, &e.robot_side, &e.world_side);
+      out[kNumClosedForms + k] = e;
+    }
+  }
+  if (out[0].has_value()) {
+    RefineResult result;
+    RefineSummary summary;
+    RefineOptions options;
+    options.compute_covariance = false;
+    if (Refine(UsedSamples(dataset, records),
+               {out[0]->robot_side, out[0]->world_side}, options, &result,
+               &summary)) {
+      out[kRefined] = Estimate{result.robot_side, result.world_side};
+    }
+  }
+  return out;
+}
+
+void RunOne(const Found& found, const std::string& label,
+            std::vector<RealRow>* rows, std::vector<std::string>* notes) {
+  Dataset dataset;
+  std::vector<std::string> import_notes;
+  std::string error;
+  if (!ImportDataset(found.kind, found.path, &dataset, &import_notes,
+                     &error)) {
+    notes->push_back(label + ": skipped: import failed: " + error);
+    return;
+  }
+  std::vector<ViewRecord> records;
+  if (!DetectCorners("", &dataset, &records, false, &error)) {
+    notes->push_back(label + ": skipped: " + error);
+    return;
+  }
+  ComputeViewPoses(dataset, &records);
+  UnifyTargetLabels(&dataset, &records);
+  std::vector<size_t> used;
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (records[i].used && !dataset.samples[i].corners.empty()) {
+      used.push_back(i);
+    }
+  }
+  if (used.size() < 4) {
+    std::string reason = records.empty() ? "no samples" : records[0].reason;
+    for (const ViewRecord& r : records) {
+      if (!r.reason.empty()) reason = r.reason;
+    }
+    notes->push_back(label + ": skipped: " + std::to_string(used.size()) +
+                     " usable views with corners (" + reason + ")");
+    return;
+  }
+  std::vector<std::optional<Rigid3d>> cv_pose(dataset.samples.size());
+  for (size_t i : used) {
+    Rigid3d pose;
+    if (OpenCvCameraFromTarget(*dataset.camera, *dataset.target,
+                               dataset.samples[i].corners, &pose)) {
+      cv_pose[i] = pose;
+    }
+  }
+  const Dataset all = UsedSamples(dataset, records);
+  const auto fit = SolveAll(dataset, records, cv_pose);
+  std::vector<double> sum_sq(kNumEstimators, 0.0);
+  std::vector<int> count(kNumEstimators, 0), folds(kNumEstimators, 0);
+  for (size_t k : used) {
+    std::vector<ViewRecord> fold = records;
+    fold[k].used = false;
+    const auto estimates = SolveAll(dataset, fold, cv_pose);
+    Dataset left_out = dataset;
+    left_out.samples = {dataset.samples[k]};
+    const int corners = static_cast<int>(dataset.samples[k].corners.size());
+    for (int e = 0; e < kNumEstimators; ++e) {
+      if (!estimates[e].has_value()) continue;
+      const double rms = ChainReprojectionRms(
+          left_out, estimates[e]->robot_side, estimates[e]->world_side,
+          nullptr);
+      sum_sq[e] += rms * rms * corners;
+      count[e] += corners;
+      ++folds[e];
+    }
+  }
+  for (int e = 0; e < kNumEstimators; ++e) {
+    RealRow row;
+    row.dataset = label;
+    row.name = BenchEstimatorName(e);
+    row.setup = SetupName(dataset.setup);
+    row.views = static_cast<int>(used.size());
+    row.folds = folds[e];
+    row.loo_rms_px = count[e] > 0
+                         ? std::sqrt(sum_sq[e] / count[e])
+                         : std::numeric_limits<double>::quiet_NaN();
+    row.fit_rms_px = fit[e].has_value()
+                         ? ChainReprojectionRms(all, fit[e]->robot_side,
+                                                fit[e]->world_side, nullptr)
+                         : std::numeric_limits<double>::quiet_NaN();
+    rows->push_back(row);
+  }
+  notes->push_back(label + ": " + found.kind + ", " +
+                   std::to_string(used.size()) + " of " +
+                   std::to_string(dataset.samples.size()) +
+                   " views usable, camera and target as imported");
+}
+
+}  // namespace
+
+bool RunRealData(const std::string& dir, std::vector<RealRow>* rows,
+                 std::vector<std::string>* notes, std::string* error) {
+  rows->clear();
+  const std::vector<Found> found = FindDatasets(dir, error);
+  if (!error->empty()) return false;
+  if (found.empty()) {
+    notes->push_back(dir + ": no visp or industrial_calibration dataset found");
+  }
+  for (const Found& f : found) {
+    std::string label =
+        fs::path(f.path).lexically_relative(fs::path(dir)).string();
+    if (f.kind == "industrial_calibration") {
+      label = fs::path(label).parent_path().string();
+    }
+    RunOne(f, label, rows, notes);
+  }
+  return true;
+}
+
+}  // namespace handeye

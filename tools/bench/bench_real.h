@@ -1,0 +1,42 @@
+// `handeye bench --real_data=DIR`: the closed forms, OpenCV's solvers and
+// the refinement on recorded datasets, which have no ground truth. Each is
+// scored by leave-one-view-out reprojection: solve on all views but one,
+// predict the left-out view's corners through the chain robot pose ->
+// (robot side, world side) -> camera, and take the RMS over every corner of
+// every left-out view (pixels). The in-sample RMS on all views is given too.
+//
+// DIR is searched (three levels deep) for layouts io/import/importers.h reads:
+// ViSP hand-eye folders (*pose_rPe_*.yaml) and ROS-Industrial
+// cal_data.yaml files, imported in memory with ImportDataset. A dataset
+// whose target cannot be detected here (ChArUco, AprilTag) or that has too
+// few usable views is skipped with a note.
+#ifndef HANDEYE_TOOLS_BENCH_BENCH_REAL_H_
+#define HANDEYE_TOOLS_BENCH_BENCH_REAL_H_
+
+#include <string>
+#include <vector>
+
+namespace handeye {
+
+struct RealRow {
+  std::string dataset;  // the folder, relative to DIR
+  std::string name;     // closed_form/<method>, opencv/<method>, refined
+  std::string setup;
+  int views = 0;        // usable views
+  int folds = 0;        // left-out views that gave an answer
+  double loo_rms_px = 0.0;
+  double fit_rms_px = 0.0;  // all views, in-sample
+};
+
+// Fills rows for every dataset found under `dir`; `notes` says what was
+// found, skipped and why. Returns false with *error only when `dir` cannot
+// be listed.
+bool RunRealData(const std::string& dir, std::vector<RealRow>* rows,
+                 std::vector<std::string>* notes, std::string* error);
+
+std::string RealTable(const std::vector<RealRow>& rows);
+std::vector<std::string> RealJson(const std::vector<RealRow>& rows);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_TOOLS_BENCH_BENCH_REAL_H_

@@ -1,0 +1,13 @@
+# handeye::calib — the pipeline behind `handeye calibrate` as a library that
+# joins io/ and refine/: detection and PnP, closed forms, refinement,
+# leave-one-view-out, motion diversity, the QA verdict, the report data. No
+# printing, no gflags.
+handeye_add_library(calib EXPORT calib SOURCES
+  pipeline.h pipeline.cc
+  report_builder.h report_builder.cc report_motion.cc report_loo.cc
+  report_assemble.cc
+  calibrate_outputs.h calibrate_outputs.cc
+)
+target_link_libraries(handeye_calib PUBLIC handeye::core handeye::refine
+                      handeye::formats handeye::vision handeye::report
+                      handeye::import PRIVATE glog::glog)

@@ -1,0 +1,104 @@
+#include "tools/calib/calibrate_outputs.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "core/rotation.h"
+#include "io/formats/dataset_io.h"
+#include "io/vision/overlay.h"
+
+namespace handeye {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// The std of uncertainty row `name`, or NaN when there is none.
+double StdOf(const CalibrationResult& result, const std::string& name) {
+  if (result.uncertainty.has_value()) {
+    for (const ResultParameter& p : result.uncertainty->parameters) {
+      if (p.name == name) return p.stddev;
+    }
+  }
+  return std::nan("");
+}
+
+}  // namespace
+
+std::string FormatWithStd(const CalibrationResult& result,
+                          const std::string& name,
+                          const Rigid3d& transform) {
+  const Eigen::Vector3d mm = 1e3 * transform.translation;
+  const Eigen::Vector3d deg = LogSO3(transform.RotationMatrix()) * kRadToDeg;
+  std::string text = "t = [";
+  const char* const axes[3] = {"x", "y", "z"};
+  char buffer[64];
+  for (int i = 0; i < 3; ++i) {
+    const double s = StdOf(result, name + ".t" + axes[i]);
+    std::snprintf(buffer, sizeof(buffer), std::isnan(s) ? "%s%.3f" : "%s%.3f ± %.3f",
+                  i > 0 ? ", " : "", mm[i], s);
+    text += buffer;
+  }
+  text += "] mm, rotvec = [";
+  for (int i = 0; i < 3; ++i) {
+    const double s = StdOf(result, name + ".r" + axes[i]);
+    std::snprintf(buffer, sizeof(buffer), std::isnan(s) ? "%s%.4f" : "%s%.4f ± %.4f",
+                  i > 0 ? ", " : "", deg[i], s);
+    text += buffer;
+  }
+  return text + "] deg";
+}
+
+std::string OverlayFileName(const std::string& id) {
+  std::string name = id.empty() ? std::string("_") : id;
+  for (char& c : name) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '.' ||
+                    c == '-' || c == '_';
+    if (!ok) c = '_';
+  }
+  if (name == "." || name == "..") name = "_" + name;
+  return name;
+}
+
+int WriteOverlays(const Dataset& dataset,
+                  const std::string& dataset_path,
+                  const ReportData& report,
+                  const std::string& out_dir) {
+  const std::filesystem::path dir = std::filesystem::path(out_dir) / "overlays";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "warning: cannot create %s: %s\n",
+                 dir.string().c_str(), ec.message().c_str());
+    return 0;
+  }
+  int written = 0;
+  double factor = 0.0;
+  for (const Sample& sample : dataset.samples) {
+    if (sample.image.empty()) continue;
+    std::vector<CornerResidual> corners;
+    for (const CornerResidual& c : report.corners) {
+      if (c.sample_id == sample.id) corners.push_back(c);
+    }
+    if (corners.empty()) continue;
+    std::string error;
+    if (!WriteResidualOverlay(ResolveDatasetPath(dataset_path, sample.image),
+                              sample.id, corners, OverlayOptions(),
+                              (dir / (OverlayFileName(sample.id) + ".png")).string(),
+                              &factor, &error)) {
+      std::fprintf(stderr, "warning: overlay of sample \"%s\": %s\n",
+                   sample.id.c_str(), error.c_str());
+      continue;
+    }
+    ++written;
+  }
+  if (written > 0) {
+    std::printf("  wrote %d overlays in %s (residuals magnified, the factor "
+                "is printed in each image)\n", written, dir.string().c_str());
+  }
+  return written;
+}
+
+}  // namespace handeye

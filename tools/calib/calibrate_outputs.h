@@ -1,0 +1,39 @@
+// What `handeye calibrate` prints and writes beside result.yaml: the
+// summary lines of the answer with its standard deviations, and the
+// residual overlays (io/vision/overlay.h) of the views that have images.
+#ifndef HANDEYE_TOOLS_CALIB_CALIBRATE_OUTPUTS_H_
+#define HANDEYE_TOOLS_CALIB_CALIBRATE_OUTPUTS_H_
+
+#include <string>
+
+#include "core/dataset.h"
+#include "core/rigid3.h"
+#include "io/formats/report_data.h"
+#include "io/formats/result_io.h"
+
+namespace handeye {
+
+// "t = [x ± s, y ± s, z ± s] mm, rotvec = [a ± s, b ± s, c ± s] deg" of
+// `transform`, the std from `result`'s uncertainty rows <name>.tx .. .rz
+// (the rotation std is that of the covariance tangent, a right
+// perturbation, per axis); without them the values alone.
+std::string FormatWithStd(const CalibrationResult& result,
+                          const std::string& name,
+                          const Rigid3d& transform);
+
+// A sample id as a file name: anything but letters, digits, '.', '-' and
+// '_' becomes '_' ("." and ".." get a leading '_').
+std::string OverlayFileName(const std::string& id);
+
+// OUT_DIR/overlays/<id>.png for every sample with an image (relative to
+// `dataset_path`) and rows in report.corners. Problems (an image that
+// cannot be read, a PNG that cannot be written) are warnings on stderr;
+// returns how many overlays were written.
+int WriteOverlays(const Dataset& dataset,
+                  const std::string& dataset_path,
+                  const ReportData& report,
+                  const std::string& out_dir);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_TOOLS_CALIB_CALIBRATE_OUTPUTS_H_

@@ -1,0 +1,103 @@
+// The calibration pipeline that joins io/ and refine/: observations from
+// the dataset (detection and PnP where needed), every closed form, the
+// refinement and its covariance, and the result file's contents.
+#ifndef HANDEYE_TOOLS_CALIB_PIPELINE_H_
+#define HANDEYE_TOOLS_CALIB_PIPELINE_H_
+
+#include <string>
+#include <vector>
+
+#include "core/closed_form.h"
+#include "core/dataset.h"
+#include "io/formats/report_data.h"
+#include "io/formats/result_io.h"
+#include "refine/refinement.h"
+
+namespace handeye {
+
+// What happened to one sample before the solvers saw it.
+struct ViewRecord {
+  std::string id;
+  bool used = false;
+  std::string reason;  // why it was set aside
+  int corners = 0;
+  bool detected = false;  // corners found in the image by this run
+  Rigid3d base_from_flange;
+  Rigid3d camera_from_target;
+  double pnp_rms_px = 0.0;  // 0 when the sample gave camera_from_target
+  int relabel_quarter_turns = 0;  // target labelling turned by this many 90°
+};
+
+// Fills in corners for samples that carry an image and no corners (target
+// detection, in parallel on all cores). `dataset_path` anchors relative
+// image paths. A sample whose image has no board keeps no corners and is
+// reported in *records (used = false). Returns false with *error for an
+// unreadable or corrupt image file (naming its path) or a dataset whose
+// images cannot be used (no target).
+bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
+                   std::vector<ViewRecord>* records, bool show_progress,
+                   std::string* error);
+
+// Intrinsics calibrated by this run from the dataset's own views (io/
+// intrinsics.h), for a dataset that gives none.
+struct IntrinsicsCalibration {
+  bool performed = false;
+  double rms_px = 0;
+  std::vector<IntrinsicUncertainty> parameters;
+};
+
+// When dataset->camera has no intrinsics, calibrates them from the corners
+// of the samples (those DetectCorners found, or the file's) and sets
+// dataset->camera; *out says what was done. Returns true without doing
+// anything when the camera has intrinsics. Fails (false, *error: the data
+// cannot determine the intrinsics, exit code 3) with too few views with
+// corners, a non-planar target or no image size.
+bool CalibrateIntrinsicsIfMissing(Dataset* dataset,
+                                  const std::vector<ViewRecord>& records,
+                                  IntrinsicsCalibration* out,
+                                  std::string* error);
+
+// The robot pose and the target pose of every sample (PnP on the corners
+// when the sample has no camera_from_target). Samples that cannot give both
+// are set aside with the reason; a PnP residual far above the others (over
+// 5x the median and over 1 px) sets a view aside too.
+void ComputeViewPoses(const Dataset& dataset, std::vector<ViewRecord>* records);
+
+// For targets whose corner layout is symmetric (a chessboard or circle grid
+// seen half-turned from one view to the next), relabels the corners of the
+// views whose labelling disagrees with the robot motion
+// (core/target_symmetry.h), updating their corners in `dataset` and their
+// camera_from_target in `records`, and notes it in the record. Returns how
+// many views were relabelled.
+int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records);
+
+struct ClosedFormRun {
+  ClosedFormMethod method = ClosedFormMethod::kDqTwoStep;
+  bool ok = false;
+  Rigid3d robot_side;
+  Rigid3d world_side;
+  ClosedFormSummary summary;
+};
+
+// Every closed form on the used views. The first entry is `chosen`.
+std::vector<ClosedFormRun> RunClosedForms(Setup setup,
+                                          const std::vector<ViewRecord>& records,
+                                          ClosedFormMethod chosen);
+
+// Per-corner Euclidean reprojection RMS (pixels) of the samples' corners
+// through the chain robot pose -> (robot_side, world_side) -> camera, and
+// per sample (indexed as dataset.samples; 0 for samples without corners).
+double ChainReprojectionRms(const Dataset& dataset, const Rigid3d& robot_side,
+                            const Rigid3d& world_side,
+                            std::vector<double>* per_sample);
+
+// The dataset restricted to the used views.
+Dataset UsedSamples(const Dataset& dataset,
+                    const std::vector<ViewRecord>& records);
+
+// Converts a closed-form run for the result file.
+ClosedFormSolution ToSolution(const ClosedFormRun& run);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_TOOLS_CALIB_PIPELINE_H_

@@ -1,0 +1,329 @@
+#include "tools/calib/report_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+
+#include "core/camera.h"
+#include "core/rotation.h"
+#include "core/sim/synthetic_scene.h"
+#include "core/target.h"
+
+namespace handeye {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+double Round4(double value) { return std::round(value * 1e4) / 1e4; }
+
+std::string CornerKey(const std::string& sample_id, int corner_id) {
+  return sample_id + "/" + std::to_string(corner_id);
+}
+
+// The largest std among `name`.<suffix> rows of the uncertainty.
+double LargestStd(const Uncertainty& u,
+                  const std::vector<std::string>& frames,
+                  const char* const (&suffixes)[3],
+                  bool* found) {
+  double largest = 0.0;
+  *found = false;
+  for (const ResultParameter& p : u.parameters) {
+    for (const std::string& frame : frames) {
+      for (const char* suffix : suffixes) {
+        if (p.name == frame + "." + suffix) {
+          largest = std::max(largest, p.stddev);
+          *found = true;
+        }
+      }
+    }
+  }
+  return largest;
+}
+
+std::string FormatLimit(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3g", value);
+  return buffer;
+}
+
+}  // namespace
+
+ChainEstimate EstimateOf(const RefineResult& refined) {
+  ChainEstimate e;
+  e.robot_side = refined.robot_side;
+  e.world_side = refined.world_side;
+  e.robot = refined.robot;
+  e.camera = refined.camera;
+  e.joint_corrections = refined.joint_corrections;
+  e.corrected_base_from_flange = refined.corrected_base_from_flange;
+  return e;
+}
+
+ChainEstimate EstimateOf(const Rigid3d& robot_side, const Rigid3d& world_side) {
+  ChainEstimate e;
+  e.robot_side = robot_side;
+  e.world_side = world_side;
+  return e;
+}
+
+bool EstimatedBaseFromFlange(const Dataset& dataset,
+                             const Sample& sample,
+                             const ChainEstimate& estimate,
+                             Rigid3d* base_from_flange) {
+  const auto corrected = estimate.corrected_base_from_flange.find(sample.id);
+  if (corrected != estimate.corrected_base_from_flange.end()) {
+    *base_from_flange = corrected->second;
+    return true;
+  }
+  // As the refinement does: through the kinematics when it refined them or
+  // corrected the joints, else the measured pose first (SampleBaseFromFlange).
+  const bool through_kinematics =
+      estimate.robot.has_value() || !estimate.joint_corrections.empty();
+  if (!through_kinematics || !sample.joints.has_value()) {
+    return SampleBaseFromFlange(dataset, sample, base_from_flange);
+  }
+  const RobotModel* robot = estimate.robot.has_value() ? &*estimate.robot
+                            : dataset.robot.has_value() ? &*dataset.robot
+                                                        : nullptr;
+  if (robot == nullptr ||
+      static_cast<int>(sample.joints->size()) != robot->NumJoints()) {
+    return SampleBaseFromFlange(dataset, sample, base_from_flange);
+  }
+  std::vector<double> q = *sample.joints;
+  const auto correction = estimate.joint_corrections.find(sample.id);
+  if (correction != estimate.joint_corrections.end() &&
+      correction->second.size() == q.size()) {
+    for (size_t j = 0; j < q.size(); ++j) q[j] += correction->second[j];
+  }
+  *base_from_flange = ForwardKinematics(*robot, q);
+  return true;
+}
+
+std::vector<std::string> RejectedKeys(const RefineSummary& summary) {
+  std::vector<std::string> keys;
+  for (const RejectedCorner& c : summary.rejected_corners) {
+    keys.push_back(CornerKey(c.sample_id, c.corner_id));
+  }
+  for (const SampleResidual& s : summary.samples) {
+    if (!s.used) keys.push_back(s.sample_id);
+  }
+  return keys;
+}
+
+std::vector<CornerResidual> ComputeCornerResiduals(
+    const Dataset& dataset,
+    const ChainEstimate& estimate,
+    const std::vector<std::string>& rejected) {
+  std::vector<CornerResidual> out;
+  if (!dataset.target.has_value()) return out;
+  const CameraModel* camera = estimate.camera.has_value() ? &*estimate.camera
+                              : dataset.camera.has_value() ? &*dataset.camera
+                                                           : nullptr;
+  if (camera == nullptr || !camera->HasIntrinsics()) return out;
+  const std::set<std::string> rejected_set(rejected.begin(), rejected.end());
+  const std::vector<Eigen::Vector3d> points = CornersInTarget(*dataset.target);
+  for (const Sample& sample : dataset.samples) {
+    Rigid3d base_from_flange;
+    if (sample.corners.empty() ||
+        !EstimatedBaseFromFlange(dataset, sample, estimate,
+                                 &base_from_flange)) {
+      continue;
+    }
+    const Rigid3d camera_from_target =
+        SceneCameraFromTarget(dataset.setup, estimate.robot_side,
+                              estimate.world_side, base_from_flange);
+    const bool view_rejected = rejected_set.count(sample.id) > 0;
+    for (const CornerObservation& corner : sample.corners) {
+      if (corner.id < 0 || corner.id >= static_cast<int>(points.size())) {
+        continue;
+      }
+      Eigen::Vector2d uv;
+      if (!Project(*camera, camera_from_target * points[corner.id], &uv)) {
+        continue;
+      }
+      CornerResidual r;
+      r.sample_id = sample.id;
+      r.corner_id = corner.id;
+      r.u = Round4(corner.uv.x());
+      r.v = Round4(corner.uv.y());
+      r.du = Round4(corner.uv.x() - uv.x());
+      r.dv = Round4(corner.uv.y() - uv.y());
+      r.kept = !view_rejected &&
+               rejected_set.count(CornerKey(sample.id, corner.id)) == 0;
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+double ResidualRms(const std::vector<CornerResidual>& residuals,
+                   bool kept_only) {
+  double sum = 0.0;
+  int n = 0;
+  for (const CornerResidual& r : residuals) {
+    if (kept_only && !r.kept) continue;
+    sum += r.du * r.du + r.dv * r.dv;
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
+std::vector<ViewCorrection> ComputeViewCorrections(
+    const Dataset& dataset, const ChainEstimate& estimate) {
+  std::vector<ViewCorrection> out;
+  if (estimate.joint_corrections.empty() &&
+      estimate.corrected_base_from_flange.empty()) {
+    return out;
+  }
+  // The same chain with zero corrections (the joint map is kept, zeroed, so
+  // that poses still go through the kinematics).
+  ChainEstimate uncorrected = estimate;
+  for (auto& [id, correction] : uncorrected.joint_corrections) {
+    std::fill(correction.begin(), correction.end(), 0.0);
+  }
+  uncorrected.corrected_base_from_flange.clear();
+  for (const Sample& sample : dataset.samples) {
+    if (estimate.joint_corrections.count(sample.id) == 0 &&
+        estimate.corrected_base_from_flange.count(sample.id) == 0) {
+      continue;
+    }
+    Rigid3d measured, corrected;
+    if (!EstimatedBaseFromFlange(dataset, sample, uncorrected, &measured) ||
+        !EstimatedBaseFromFlange(dataset, sample, estimate, &corrected)) {
+      continue;
+    }
+    const Rigid3d delta = measured.Inverse() * corrected;
+    ViewCorrection c;
+    c.id = sample.id;
+    c.rotation_deg = RotationAngle(delta.RotationMatrix()) * kRadToDeg;
+    c.translation_mm = 1e3 * delta.translation.norm();
+    out.push_back(c);
+  }
+  return out;
+}
+
+QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
+  QaVerdict qa;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  QaCheck rms{"reprojection RMS", result.residuals.rms_px, limits.max_rms_px,
+              "px", result.residuals.rms_px <= limits.max_rms_px, ""};
+  int corners = 0;
+  for (const ResultSampleResidual& s : result.residuals.samples) {
+    corners += s.corners;
+  }
+  if (corners == 0) {
+    rms.value = nan;
+    rms.pass = false;
+    rms.note = "no corners: the samples give target poses only";
+  }
+  qa.checks.push_back(rms);
+  const std::vector<std::string> frames = {RobotSideName(result.setup),
+                                           WorldSideName(result.setup)};
+  const char* const rotations[3] = {"rx", "ry", "rz"};
+  const char* const translations[3] = {"tx", "ty", "tz"};
+  const struct {
+    const char* name;
+    const char* const (&suffixes)[3];
+    double limit;
+    const char* unit;
+  } std_checks[2] = {
+      {"largest rotation std", rotations, limits.max_rotation_std_deg, "deg"},
+      {"largest translation std", translations, limits.max_translation_std_mm,
+       "mm"}};
+  for (const auto& spec : std_checks) {
+    QaCheck check{spec.name, nan, spec.limit, spec.unit, false, ""};
+    bool found = false;
+    if (result.uncertainty.has_value()) {
+      check.value =
+          LargestStd(*result.uncertainty, frames, spec.suffixes, &found);
+    }
+    if (!found) {
+      check.value = nan;
+      check.note = !result.refined.has_value()
+                       ? "no covariance: refinement off"
+                       : "no covariance: the refinement could not compute it";
+    } else {
+      check.pass = check.value <= spec.limit;
+    }
+    qa.checks.push_back(check);
+  }
+  int passed = 0;
+  std::string failures;
+  for (const QaCheck& c : qa.checks) {
+    if (c.pass) {
+      ++passed;
+      continue;
+    }
+    char buffer[160];
+    if (!c.note.empty()) {
+      std::snprintf(buffer, sizeof(buffer), "%s not available (%s)",
+                    c.name.c_str(), c.note.c_str());
+    } else {
+      std::snprintf(buffer, sizeof(buffer), "%s %.3g %s > %s %s",
+                    c.name.c_str(), c.value, c.unit.c_str(),
+                    FormatLimit(c.limit).c_str(), c.unit.c_str());
+    }
+    failures += (failures.empty() ? "" : "; ") + std::string(buffer);
+  }
+  qa.pass = passed == static_cast<int>(qa.checks.size());
+  qa.summary = (qa.pass ? "PASS: " : "FAIL: ") + std::to_string(passed) +
+               " of " + std::to_string(qa.checks.size()) + " checks pass" +
+               (failures.empty() ? "" : " (" + failures + ")");
+  return qa;
+}
+
+std::string DescribeTarget(const TargetSpec& target) {
+  char buffer[160];
+  if (target.type == TargetType::kPoints) {
+    std::snprintf(buffer, sizeof(buffer), "points (%zu)", target.points.size());
+  } else if (target.type == TargetType::kCharuco) {
+    std::snprintf(buffer, sizeof(buffer),
+                  "charuco %dx%d squares, %g mm (markers %g mm, %s)",
+                  target.cols, target.rows, 1e3 * target.square,
+                  1e3 * target.marker, target.dictionary.c_str());
+  } else {
+    std::snprintf(buffer, sizeof(buffer), "%s %dx%d, %g mm",
+                  TargetTypeName(target.type), target.cols, target.rows,
+                  1e3 * target.square);
+  }
+  return buffer;
+}
+
+void FillTruthError(const Rigid3d& robot_side,
+                    const Rigid3d& world_side,
+                    const std::optional<GroundTruth>& truth,
+                    MethodComparison* row) {
+  row->has_truth_error = truth.has_value();
+  if (!truth.has_value()) return;
+  row->robot_side_rotation_error_deg =
+      RotationDistance(robot_side.RotationMatrix(),
+                       truth->robot_side.RotationMatrix()) *
+      kRadToDeg;
+  row->robot_side_translation_error_mm =
+      1e3 * (robot_side.translation - truth->robot_side.translation).norm();
+  row->world_side_rotation_error_deg =
+      RotationDistance(world_side.RotationMatrix(),
+                       truth->world_side.RotationMatrix()) *
+      kRadToDeg;
+  row->world_side_translation_error_mm =
+      1e3 * (world_side.translation - truth->world_side.translation).norm();
+}
+
+MethodComparison ClosedFormRow(const Dataset& used,
+                               const ClosedFormRun& run,
+                               const std::optional<GroundTruth>& truth) {
+  MethodComparison row;
+  row.method = ClosedFormMethodName(run.method);
+  row.status = ClosedFormStatusName(run.summary.status);
+  row.ok = run.ok;
+  row.message = run.summary.message;
+  if (!run.ok) return row;
+  row.rms_px =
+      ChainReprojectionRms(used, run.robot_side, run.world_side, nullptr);
+  FillTruthError(run.robot_side, run.world_side, truth, &row);
+  return row;
+}
+
+}  // namespace handeye

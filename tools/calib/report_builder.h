@@ -1,0 +1,154 @@
+// The QA report's data (io/formats/report_data.h) from what the calibration
+// pipeline computed: per-corner residuals through the calibrated chain, the
+// closed forms against the refinement, the motion diversity, leave-one-view-
+// out, the per-view robot corrections and the QA verdict. Pixels, degrees
+// and millimetres as ReportData's fields say; frames named
+// target_from_source.
+#ifndef HANDEYE_TOOLS_CALIB_REPORT_BUILDER_H_
+#define HANDEYE_TOOLS_CALIB_REPORT_BUILDER_H_
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/closed_form.h"
+#include "core/dataset.h"
+#include "io/formats/report_data.h"
+#include "io/formats/result_io.h"
+#include "refine/refinement.h"
+#include "tools/calib/pipeline.h"
+
+namespace handeye {
+
+// A calibrated chain: the two unknowns, and what the refinement changed
+// beyond them (all optional: a closed form has none of these).
+struct ChainEstimate {
+  Rigid3d robot_side;  // flange_from_camera | flange_from_target
+  Rigid3d world_side;  // base_from_target | base_from_camera
+  std::optional<RobotModel> robot;    // refined kinematics
+  std::optional<CameraModel> camera;  // refined intrinsics
+  // Per-view robot corrections by sample id (RefineResult's).
+  std::map<std::string, std::vector<double>> joint_corrections;
+  std::map<std::string, Rigid3d> corrected_base_from_flange;
+};
+ChainEstimate EstimateOf(const RefineResult& refined);
+ChainEstimate EstimateOf(const Rigid3d& robot_side, const Rigid3d& world_side);
+
+// base_from_flange of a sample under `estimate`: the corrected pose, else
+// the forward kinematics of (joints + correction) through the refined (else
+// the dataset's) robot, else the measured pose. False when the sample has
+// no robot pose.
+bool EstimatedBaseFromFlange(const Dataset& dataset,
+                             const Sample& sample,
+                             const ChainEstimate& estimate,
+                             Rigid3d* base_from_flange);
+
+// Observed minus predicted pixel of every corner of every sample with
+// corners, through robot pose -> estimate -> camera (the refined camera when
+// there is one). `rejected` holds "sample_id/corner_id" keys and whole
+// sample ids of what the refinement rejected (kept = false). Values are
+// rounded to 1e-4 px (the file stays short; far below any noise). Corners
+// that project behind the camera are left out.
+std::vector<CornerResidual> ComputeCornerResiduals(
+    const Dataset& dataset,
+    const ChainEstimate& estimate,
+    const std::vector<std::string>& rejected);
+// The `rejected` keys of a refinement's summary.
+std::vector<std::string> RejectedKeys(const RefineSummary& summary);
+// Per-corner Euclidean RMS of `residuals` (kept ones only when `kept_only`).
+double ResidualRms(const std::vector<CornerResidual>& residuals,
+                   bool kept_only);
+
+// Motion diversity of the used views. `rotations`: the relative robot
+// rotation between consecutive used views (A_next^-1 A_prev of AX = YB: in
+// the flange frame for eye_in_hand, the base frame for eye_to_hand). The
+// weakest direction: the eigenvector of least eigenvalue of
+// sum over all pairs of w w^T, w the rotation vector of the relative camera
+// motion camera_j_from_camera_i (the camera frame), its share the
+// eigenvalue over the trace (1/3 for an even spread). Advice names the
+// camera axis (x right, y down, z the optical axis) and the motion to add
+// when the share is below 5%, the largest rotation under 15 deg, or the
+// closed form is weak.
+MotionDiversity ComputeMotionDiversity(Setup setup,
+                                       const std::vector<ViewRecord>& records,
+                                       const ClosedFormSummary& chosen);
+
+// Per-view corrections of the robot measurement (joint or pose
+// corrections) as measured^-1 * corrected: rotation angle and translation.
+std::vector<ViewCorrection> ComputeViewCorrections(
+    const Dataset& dataset, const ChainEstimate& estimate);
+
+// Leave-one-view-out: each view in `held_out` (sample ids with corners)
+// removed in turn, every closed form solved on the remaining used views
+// and, when `refine_options` is given, the refinement seeded by the
+// `chosen` closed form (covariance off, Huber loss); the held-out view's
+// reprojection RMS through each chain with its measured robot pose.
+struct LeaveOneOutResult {
+  std::vector<LeaveOneOutRow> rows;
+  // Mean over held-out views of the RMS, by method name ("refined" too);
+  // a method that failed on some subset is left out.
+  std::map<std::string, double> mean_rms_px;
+};
+LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
+                                 const std::vector<ViewRecord>& records,
+                                 const std::vector<std::string>& held_out,
+                                 ClosedFormMethod chosen,
+                                 const RefineOptions* refine_options);
+
+// Thresholds of the QA verdict (`--qa_max_*`).
+struct QaLimits {
+  double max_rms_px = 1.0;
+  double max_rotation_std_deg = 0.1;
+  double max_translation_std_mm = 1.0;
+};
+
+// Checks the final reprojection RMS, and the largest rotation (deg) and
+// translation (mm) standard deviation over the components of both
+// unknowns. Without a covariance the std checks fail with a note.
+QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits);
+
+// "chessboard 9x6, 25 mm" and the like.
+std::string DescribeTarget(const TargetSpec& target);
+
+// Rotation (deg) and translation (mm) errors of the two unknowns against
+// `truth` into `row` (has_truth_error = false without a truth).
+void FillTruthError(const Rigid3d& robot_side,
+                    const Rigid3d& world_side,
+                    const std::optional<GroundTruth>& truth,
+                    MethodComparison* row);
+
+// The comparison row of a closed-form run: RMS over `used` (the used
+// views), errors against `truth` when given.
+MethodComparison ClosedFormRow(const Dataset& used,
+                               const ClosedFormRun& run,
+                               const std::optional<GroundTruth>& truth);
+
+// Everything the report is built from (pointers owned by the caller).
+struct ReportInputs {
+  std::string dataset_description;  // e.g. "data/cell.yaml (20 views)"
+  // All samples after detection and relabelling, and what happened to them.
+  const Dataset* dataset = nullptr;
+  const std::vector<ViewRecord>* records = nullptr;
+  const std::vector<ClosedFormRun>* runs = nullptr;  // the chosen one first
+  // The refinement (null when off) and its options (for leave-one-out).
+  const RefineResult* refined = nullptr;
+  const RefineSummary* summary = nullptr;
+  const RefineOptions* refine_options = nullptr;
+  bool leave_one_out = true;
+  ReportCamera camera;  // filled by the caller (it knows the source)
+  QaLimits qa;
+};
+
+// The whole ReportData: methods (closed forms in `runs` order, then
+// "refined"), per-corner residuals at the final estimate (views set aside
+// before the solvers and corners or views the refinement rejected have
+// kept = false), motion diversity, leave-one-view-out over the views the
+// final estimate kept, per-view corrections, the target-origin semi-axes
+// and the QA verdict of `result` (its residuals and uncertainty).
+ReportData BuildReportData(const ReportInputs& in,
+                           const CalibrationResult& result);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_TOOLS_CALIB_REPORT_BUILDER_H_

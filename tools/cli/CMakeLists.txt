@@ -1,0 +1,21 @@
+# The handeye executable: flag parsing (gflags only here), printing, exit
+# codes. Thin: the work is in handeye::calib and handeye::bench.
+add_executable(handeye
+  handeye_main.cc
+  commands.h
+  command_flags.h command_flags.cc
+  common_flags.cc
+  exit_codes.h
+  simulate_flags.h
+  command_simulate.cc
+  command_calibrate.cc
+  command_import.cc
+  command_detect.cc
+  command_bench.cc
+  command_report.cc
+)
+target_link_libraries(handeye PRIVATE handeye::calib handeye::bench gflags
+                      glog::glog handeye_opencv::imgcodecs)
+set_target_properties(handeye PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS handeye RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,140 @@
+// handeye detect --dataset=D --out=DIR: target corners from the images of
+// D (in parallel on all cores) into DIR/dataset.yaml, with the intrinsics
+// calibrated from the views when D has none.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gflags/gflags.h>
+
+#include "io/formats/dataset_io.h"
+#include "tools/calib/pipeline.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/exit_codes.h"
+
+DECLARE_string(out);
+DECLARE_string(dataset);
+
+namespace handeye {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The image path of a sample, rewritten to be valid next to `out_file`:
+// relative to its directory when both are on one tree, else absolute.
+std::string RebaseImagePath(const std::string& dataset_path,
+                            const std::string& image,
+                            const fs::path& out_dir) {
+  if (image.empty()) return image;
+  std::error_code ec;
+  const fs::path source =
+      fs::absolute(ResolveDatasetPath(dataset_path, image), ec)
+          .lexically_normal();
+  if (ec) return image;
+  const fs::path relative = source.lexically_relative(out_dir);
+  if (relative.empty()) return source.string();
+  return relative.generic_string();
+}
+
+int RunDetect() {
+  if (FLAGS_dataset.empty() || FLAGS_out.empty()) {
+    PrintError("detect", "flags --dataset and --out are required");
+    return kExitBadInput;
+  }
+  Dataset dataset;
+  std::vector<std::string> warnings;
+  std::string error;
+  if (!ReadDataset(FLAGS_dataset, &dataset, &warnings, &error)) {
+    PrintError("detect", error);
+    return kExitBadInput;
+  }
+  for (const std::string& w : warnings) {
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
+  }
+  std::vector<ViewRecord> records;
+  if (!DetectCorners(FLAGS_dataset, &dataset, &records, true, &error)) {
+    PrintError("detect", error);
+    return kExitBadInput;
+  }
+  int detected = 0, corners = 0, images = 0;
+  for (size_t i = 0; i < records.size(); ++i) {
+    const Sample& sample = dataset.samples[i];
+    if (!sample.image.empty()) ++images;
+    if (records[i].detected) {
+      ++detected;
+      corners += static_cast<int>(sample.corners.size());
+    }
+  }
+  std::printf("handeye detect: %s\n  target found in %d of %d images, %d "
+              "corners\n",
+              FLAGS_dataset.c_str(), detected, images, corners);
+  for (const ViewRecord& r : records) {
+    if (!r.reason.empty()) {
+      std::printf("  no target in \"%s\": %s\n", r.id.c_str(),
+                  r.reason.c_str());
+    }
+  }
+
+  IntrinsicsCalibration intrinsics;
+  if (!CalibrateIntrinsicsIfMissing(&dataset, records, &intrinsics, &error)) {
+    std::printf("  intrinsics not calibrated (written without them): %s\n",
+                error.c_str());
+  } else if (intrinsics.performed) {
+    std::printf("  intrinsics calibrated from the views: %.3f px RMS\n",
+                intrinsics.rms_px);
+    for (const IntrinsicUncertainty& p : intrinsics.parameters) {
+      std::printf("    %-3s %14.6g  std %.3g\n", p.name.c_str(), p.value,
+                  p.stddev);
+    }
+  }
+  if (dataset.camera.has_value() && dataset.camera->HasIntrinsics()) {
+    std::vector<ViewRecord> poses = records;
+    ComputeViewPoses(dataset, &poses);
+    for (size_t i = 0; i < poses.size(); ++i) {
+      if (dataset.samples[i].corners.empty()) continue;
+      if (poses[i].pnp_rms_px > 0.0 || poses[i].used) {
+        std::printf("  view \"%s\": %zu corners, PnP RMS %.3f px\n",
+                    poses[i].id.c_str(), dataset.samples[i].corners.size(),
+                    poses[i].pnp_rms_px);
+      } else {
+        std::printf("  view \"%s\": %zu corners, %s\n", poses[i].id.c_str(),
+                    dataset.samples[i].corners.size(),
+                    poses[i].reason.c_str());
+      }
+    }
+  }
+
+  std::error_code ec;
+  fs::create_directories(FLAGS_out, ec);
+  if (ec) {
+    PrintError("detect", "cannot create " + FLAGS_out + ": " + ec.message());
+    return kExitFailure;
+  }
+  const fs::path out_dir = fs::absolute(FLAGS_out, ec).lexically_normal();
+  for (Sample& sample : dataset.samples) {
+    sample.image = RebaseImagePath(FLAGS_dataset, sample.image, out_dir);
+  }
+  const std::string path = (fs::path(FLAGS_out) / "dataset.yaml").string();
+  if (!WriteDataset(dataset, path, &error)) {
+    PrintError("detect", error);
+    return kExitFailure;
+  }
+  std::printf("wrote %s\n", path.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+const Command& DetectCommand() {
+  static const Command command = {
+      "detect",
+      "target corners from the images into DIR/dataset.yaml (and the "
+      "intrinsics, when the dataset has none)",
+      {"dataset", "out"},
+      &RunDetect};
+  return command;
+}
+
+}  // namespace handeye

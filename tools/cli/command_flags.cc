@@ -1,0 +1,90 @@
+#include "tools/cli/command_flags.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include <gflags/gflags.h>
+
+namespace handeye {
+
+namespace {
+bool IsAllowed(const std::vector<std::string>& allowed,
+               const std::string& name) {
+  return std::find(allowed.begin(), allowed.end(), name) != allowed.end();
+}
+}  // namespace
+
+bool ParseCommandFlags(int argc, char** argv, int first,
+                       const std::vector<std::string>& allowed, bool* help,
+                       std::string* error) {
+  *help = false;
+  for (int i = first; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h" || arg == "--helpfull") {
+      *help = true;
+      continue;
+    }
+    if (arg.rfind("--", 0) != 0 || arg.size() == 2) {
+      *error = "unexpected argument '" + arg + "' (flags are --name=value)";
+      return false;
+    }
+    arg = arg.substr(2);
+    std::string name = arg, value;
+    bool has_value = false;
+    const size_t eq = arg.find('=');
+    if (eq != std::string::npos) {
+      name = arg.substr(0, eq);
+      value = arg.substr(eq + 1);
+      has_value = true;
+    }
+    gflags::CommandLineFlagInfo info;
+    bool known = IsAllowed(allowed, name) &&
+                 gflags::GetCommandLineFlagInfo(name.c_str(), &info);
+    if (!known && !has_value && name.rfind("no", 0) == 0) {
+      // --noflag for a bool flag.
+      const std::string base = name.substr(2);
+      if (IsAllowed(allowed, base) &&
+          gflags::GetCommandLineFlagInfo(base.c_str(), &info) &&
+          info.type == "bool") {
+        name = base;
+        value = "false";
+        has_value = true;
+        known = true;
+      }
+    }
+    if (!known) {
+      *error = "unknown flag --" + name;
+      return false;
+    }
+    if (!has_value) {
+      if (info.type == "bool") {
+        value = "true";
+      } else if (i + 1 < argc) {
+        value = argv[++i];
+      } else {
+        *error = "flag --" + name + " needs a value";
+        return false;
+      }
+    }
+    if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
+      *error = "invalid value '" + value + "' for flag --" + name + " (" +
+               info.type + " expected)";
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string DescribeFlags(const std::vector<std::string>& allowed) {
+  std::ostringstream out;
+  for (const std::string& name : allowed) {
+    gflags::CommandLineFlagInfo info;
+    if (!gflags::GetCommandLineFlagInfo(name.c_str(), &info)) continue;
+    out << "  --" << name << " (default: "
+        << (info.default_value.empty() ? "\"\"" : info.default_value)
+        << ")\n      " << info.description << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace handeye

@@ -1,0 +1,30 @@
+// The handeye subcommands. Each returns an exit code (tools/cli/exit_codes.h)
+// and prints user errors as one line on stderr.
+#ifndef HANDEYE_TOOLS_CLI_COMMANDS_H_
+#define HANDEYE_TOOLS_CLI_COMMANDS_H_
+
+#include <string>
+#include <vector>
+
+namespace handeye {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  std::vector<std::string> flags;  // the flags it accepts
+  int (*run)();
+};
+
+const Command& CalibrateCommand();
+const Command& SimulateCommand();
+const Command& ImportCommand();
+const Command& DetectCommand();
+const Command& BenchCommand();
+const Command& ReportCommand();
+
+// One line "handeye <command>: <message>" on stderr.
+void PrintError(const std::string& command, const std::string& message);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_TOOLS_CLI_COMMANDS_H_
