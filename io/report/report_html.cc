@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/statistics.h"
 #include "io/formats/atomic_file.h"
 #include "io/report/internal/report_html_sections.h"
 #include "io/report/internal/report_html_util.h"
@@ -199,9 +200,8 @@ std::string DataSection(const CalibrationResult& result) {
       if (c.kept) m.push_back(std::hypot(c.du, c.dv));
     }
     if (!m.empty()) {
-      std::sort(m.begin(), m.end());
-      median = m[m.size() / 2];
-      p95 = m[std::min(m.size() - 1, static_cast<size_t>(0.95 * m.size()))];
+      median = Median(m);
+      p95 = Quantile(m, 0.95);
       derived = " (median and percentile from the report's kept corners)";
     }
   }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/statistics.h"
 #include "io/report/internal/report_html_plots.h"
 #include "io/report/internal/report_html_util.h"
 
@@ -138,15 +139,13 @@ Residuals FillPerViewRms(const CalibrationResult& result, int* filled) {
   if (!result.report.has_value()) return residuals;
   for (ResultSampleResidual& s : residuals.samples) {
     if (s.rms_px > 0.0) continue;
-    double sum = 0.0;
-    int n = 0;
+    std::vector<double> magnitudes;
     for (const CornerResidual& c : result.report->corners) {
       if (c.sample_id != s.id || !c.kept) continue;
-      sum += c.du * c.du + c.dv * c.dv;
-      ++n;
+      magnitudes.push_back(std::hypot(c.du, c.dv));
     }
-    if (n == 0) continue;
-    s.rms_px = std::sqrt(sum / n);
+    if (magnitudes.empty()) continue;
+    s.rms_px = Rms(magnitudes);
     ++*filled;
   }
   return residuals;
@@ -183,14 +182,11 @@ std::string ResidualsSection(const CalibrationResult& result) {
     source = "σ̂ of the fit";
   } else {
     // Without a covariance: the per-axis RMS of the kept residuals.
-    double sum = 0.0;
-    int n = 0;
+    std::vector<double> magnitudes;
     for (const CornerResidual& c : r.corners) {
-      if (!c.kept) continue;
-      sum += c.du * c.du + c.dv * c.dv;
-      ++n;
+      if (c.kept) magnitudes.push_back(std::hypot(c.du, c.dv));
     }
-    if (n > 0) sigma = std::sqrt(sum / (2.0 * n));
+    sigma = Rms(magnitudes) / std::sqrt(2.0);
     source = "estimated from the kept residuals; the result has no σ̂";
   }
   body += "<h3>Distribution</h3>\n" + HistogramFigure(r.corners, sigma, source);

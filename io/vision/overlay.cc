@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/statistics.h"
 #include "io/formats/atomic_file.h"
 #include "io/vision/detect.h"
 
@@ -29,13 +30,6 @@ cv::Point Fixed(double u, double v) {
   v = std::clamp(v, -kFar, kFar);
   return cv::Point(static_cast<int>(std::lround(u * (1 << kShift))),
                    static_cast<int>(std::lround(v * (1 << kShift))));
-}
-
-double Percentile95(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const size_t k = static_cast<size_t>(0.95 * (values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + k, values.end());
-  return values[k];
 }
 
 void Caption(cv::Mat* image, const std::string& text, int line) {
@@ -132,7 +126,7 @@ bool WriteResidualOverlay(const std::string& image_path,
       if (c.kept) norms.push_back(std::hypot(c.du, c.dv));
     }
     const double diagonal = std::hypot(gray.cols, gray.rows);
-    magnification = AutoMagnification(Percentile95(norms), 0.025 * diagonal);
+    magnification = AutoMagnification(Quantile(norms, 0.95), 0.025 * diagonal);
   }
   if (magnification_used != nullptr) *magnification_used = magnification;
   const cv::Mat overlay =

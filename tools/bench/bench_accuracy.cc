@@ -9,11 +9,13 @@
 #include <limits>
 #include <map>
 #include <thread>
+#include <vector>
 
 #include <Eigen/Dense>
 
 #include "core/closed_form.h"
 #include "core/rotation.h"
+#include "core/statistics.h"
 #include "refine/crlb.h"
 #include "refine/pose_manifold.h"
 #include "tools/bench/bench_trial.h"
@@ -53,8 +55,8 @@ AccuracyRow Summarise(const std::string& name,
                       const std::vector<const BenchOutcome*>& outcomes) {
   AccuracyRow row;
   row.name = name;
-  double s[4] = {0, 0, 0, 0};
-  double si[4] = {0, 0, 0, 0};
+  // Per component, each trial's error norm (rotation rad, translation m).
+  std::vector<double> e[4], ei[4];
   double nees = 0.0, residual_rot = 0.0, residual_trans = 0.0;
   int nees_count = 0, covered = 0;
   double nees_i = 0.0;
@@ -65,12 +67,9 @@ AccuracyRow Summarise(const std::string& name,
       continue;
     }
     ++row.trials;
-    s[0] += o->error.segment<3>(0).squaredNorm();
-    s[1] += o->error.segment<3>(3).squaredNorm();
-    s[2] += o->error.segment<3>(6).squaredNorm();
-    s[3] += o->error.segment<3>(9).squaredNorm();
     for (int k = 0; k < 4; ++k) {
-      si[k] += o->error_identifiable.segment<3>(3 * k).squaredNorm();
+      e[k].push_back(o->error.segment<3>(3 * k).norm());
+      ei[k].push_back(o->error_identifiable.segment<3>(3 * k).norm());
     }
     residual_rot += o->residual_rot;
     residual_trans += o->residual_trans;
@@ -86,11 +85,14 @@ AccuracyRow Summarise(const std::string& name,
     }
   }
   const double n = row.trials > 0 ? row.trials : kNaN;
-  row.rmse = {std::sqrt(s[0] / n) * kRadToDeg, std::sqrt(s[1] / n) * 1e3,
-              std::sqrt(s[2] / n) * kRadToDeg, std::sqrt(s[3] / n) * 1e3};
-  row.rmse_vs_identifiable = {
-      std::sqrt(si[0] / n) * kRadToDeg, std::sqrt(si[1] / n) * 1e3,
-      std::sqrt(si[2] / n) * kRadToDeg, std::sqrt(si[3] / n) * 1e3};
+  // Rms of the per-trial norms; NaN without a successful trial.
+  auto rms = [&](const std::vector<double>& v, double scale) {
+    return row.trials > 0 ? Rms(v) * scale : kNaN;
+  };
+  row.rmse = {rms(e[0], kRadToDeg), rms(e[1], 1e3), rms(e[2], kRadToDeg),
+              rms(e[3], 1e3)};
+  row.rmse_vs_identifiable = {rms(ei[0], kRadToDeg), rms(ei[1], 1e3),
+                              rms(ei[2], kRadToDeg), rms(ei[3], 1e3)};
   row.nees_mean = nees_count > 0 ? nees / nees_count : kNaN;
   row.coverage95 =
       nees_count > 0 ? static_cast<double>(covered) / nees_count : kNaN;

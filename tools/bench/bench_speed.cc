@@ -12,6 +12,7 @@
 #include "core/rotation.h"
 #include "core/sim/synthetic_axyb.h"
 #include "core/sim/synthetic_scene.h"
+#include "core/statistics.h"
 #include "io/vision/detect.h"
 #include "io/vision/render.h"
 #include "refine/refinement.h"
@@ -44,16 +45,14 @@ bool Measure(const SpeedOptions& options, const std::string& name,
     if (k == 0 && total > options.max_seconds) break;
     if (k >= 2 && total > options.max_seconds) break;
   }
-  std::sort(us.begin(), us.end());
   SpeedRow row;
   row.name = name;
   row.size_key = size_key;
   row.size = size;
   row.repeats = static_cast<int>(us.size());
-  const size_t n = us.size();
-  row.median_us = n % 2 == 1 ? us[n / 2] : 0.5 * (us[n / 2 - 1] + us[n / 2]);
-  row.min_us = us.front();
-  row.max_us = us.back();
+  row.median_us = Median(us);
+  row.min_us = *std::min_element(us.begin(), us.end());
+  row.max_us = *std::max_element(us.begin(), us.end());
   row.speedup_vs_opencv_shah = kNaN;
   rows->push_back(row);
   return true;

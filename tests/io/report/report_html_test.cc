@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -414,6 +415,33 @@ TEST(ReportHtmlTest, PerViewRmsFromCornersWhenTheResultHasNone) {
   EXPECT_THAT(SectionText(page, "data"),
               HasSubstr("from the report's kept corners"));
   EXPECT_THAT(SectionText(page, "data"), Not(HasSubstr("median 0.000")));
+}
+
+// Without median and p95 in the result, the page derives them from the kept
+// corners with the project's one definition: the median, and the 0.95
+// quantile interpolated between order statistics at 0.95 (n - 1).
+TEST(ReportHtmlTest, MedianAndP95FromCornersUseTheInterpolatedQuantile) {
+  CalibrationResult r = MakeFullResult();
+  r.residuals.median_px = r.residuals.p95_px = 0.0;
+  std::vector<double> m;
+  for (const CornerResidual& c : r.report->corners) {
+    if (c.kept) m.push_back(std::hypot(c.du, c.dv));
+  }
+  ASSERT_GT(m.size(), 20u);
+  std::sort(m.begin(), m.end());
+  const size_t n = m.size();
+  const double median = n % 2 == 1 ? m[n / 2] : 0.5 * (m[n / 2 - 1] + m[n / 2]);
+  const double h = 0.95 * static_cast<double>(n - 1);
+  const size_t lo = static_cast<size_t>(h);
+  const double p95 =
+      m[lo] + (h - static_cast<double>(lo)) * (m[lo + 1] - m[lo]);
+  char expected[96];
+  std::snprintf(expected,
+                sizeof(expected),
+                "median %.3f px, 95th percentile %.3f px",
+                median,
+                p95);
+  EXPECT_THAT(SectionText(RenderReportHtml(r), "data"), HasSubstr(expected));
 }
 
 TEST(ReportHtmlTest, CorrelationFromCovariance) {
