@@ -80,12 +80,18 @@ Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& rotvec) {
 
 Eigen::Vector3d LogSO3(const Eigen::Matrix3d& r) {
   // Through the quaternion: stable for all angles including pi.
-  Eigen::Quaterniond q = QuaternionFromMatrix(r);
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  const double vnorm = q.vec().norm();
-  if (vnorm < 1e-300) return Eigen::Vector3d::Zero();
-  const double angle = 2.0 * std::atan2(vnorm, q.w());
-  return q.vec() * (angle / vnorm);
+  return QuaternionLog(QuaternionFromMatrix(r));
+}
+
+Eigen::Quaterniond QuaternionExp(const Eigen::Vector3d& rotvec) {
+  const double theta = rotvec.norm();
+  // sin(theta/2)/theta, by its Taylor series below 1e-4 rad where the
+  // truncation error (theta^4/3840) is far below machine precision.
+  const double half_sinc = theta < 1e-4
+                               ? 0.5 - theta * theta / 48.0
+                               : std::sin(0.5 * theta) / theta;
+  const Eigen::Vector3d v = half_sinc * rotvec;
+  return Eigen::Quaterniond(std::cos(0.5 * theta), v.x(), v.y(), v.z());
 }
 
 Eigen::Matrix3d Orthonormalize(const Eigen::Matrix3d& m, double* deviation,

@@ -21,6 +21,7 @@
 #include "core/camera.h"
 #include "core/dataset.h"
 #include "core/rigid3.h"
+#include "core/rotation.h"
 #include "refine/cost_functions.h"
 #include "refine/pose_manifold.h"
 
@@ -28,18 +29,10 @@ namespace handeye {
 
 namespace internal {
 
-inline Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d m;
-  m << 0.0, -a.z(), a.y(),  //
-      a.z(), 0.0, -a.x(),   //
-      -a.y(), a.x(), 0.0;
-  return m;
-}
-
 // The linear map v -> q * v of Eigen's formula, q = [u, w].
 inline Eigen::Matrix3d QuaternionProductMatrix(const Eigen::Vector3d& u,
                                                double w) {
-  const Eigen::Matrix3d h = Skew(u);
+  const Eigen::Matrix3d h = Hat(u);
   return Eigen::Matrix3d::Identity() + 2.0 * w * h + 2.0 * h * h;
 }
 
@@ -48,7 +41,7 @@ inline Eigen::Matrix<double, 3, 4> QuaternionProductJacobian(
     const Eigen::Vector3d& u, double w, const Eigen::Vector3d& v) {
   Eigen::Matrix<double, 3, 4> j;
   // u x (u x v) = u (u.v) - v (u.u).
-  j.leftCols<3>() = -2.0 * w * Skew(v) +
+  j.leftCols<3>() = -2.0 * w * Hat(v) +
                     2.0 * (u * v.transpose() +
                            u.dot(v) * Eigen::Matrix3d::Identity() -
                            2.0 * v * u.transpose());
@@ -79,15 +72,9 @@ class AnalyticFixedCameraCornerCost
                                 const Eigen::Vector3d& corner_in_target,
                                 const Eigen::Vector2d& observed_uv,
                                 double pixel_sigma)
-      : setup_(setup),
-        r_bf_(base_from_flange.rotation.normalized().toRotationMatrix()),
-        t_bf_(base_from_flange.translation),
-        corner_in_target_(corner_in_target),
-        observed_uv_(observed_uv),
-        inv_sigma_(1.0 / pixel_sigma) {
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma),
+        fixed_(base_from_flange, intrinsics, distortion) {
     CHECK_GT(pixel_sigma, 0.0);
-    for (int i = 0; i < kIntrinsicsSize; ++i) intrinsics_[i] = intrinsics[i];
-    for (int i = 0; i < kDistortionSize; ++i) distortion_[i] = distortion[i];
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -99,7 +86,7 @@ class AnalyticFixedCameraCornerCost
     const Eigen::Vector3d u_w(world[0], world[1], world[2]);
     const Eigen::Vector3d t_w(world[4], world[5], world[6]);
     const double w_r = robot[3], w_w = world[3];
-    const Eigen::Vector3d& p = corner_in_target_;
+    const Eigen::Vector3d& p = corner_.corner_in_target;
 
     // Corner in the camera, and its derivatives: d/dq (3 x 4), d/dt (3 x 3)
     // for the robot side (r) and the world side (w).
@@ -107,64 +94,66 @@ class AnalyticFixedCameraCornerCost
     Eigen::Matrix<double, 3, 4> dq_r, dq_w;
     Eigen::Matrix3d dt_r, dt_w;
     const bool derivatives = jacobians != nullptr;
-    if (setup_ == Setup::kEyeInHand) {
+    if (corner_.setup == Setup::kEyeInHand) {
       // robot = flange_from_camera, world = base_from_target:
       // camera = conj(q_r) * (R_bf^T (q_w * p + t_w - t_bf) - t_r).
       const Eigen::Vector3d in_flange =
-          r_bf_.transpose() *
-          (internal::QuaternionProductMatrix(u_w, w_w) * p + t_w - t_bf_);
+          fixed_.r_bf.transpose() *
+          (internal::QuaternionProductMatrix(u_w, w_w) * p + t_w - fixed_.t_bf);
       const Eigen::Vector3d v = in_flange - t_r;
       const Eigen::Matrix3d m_r = internal::QuaternionProductMatrix(-u_r, w_r);
       in_camera = m_r * v;
       if (derivatives) {
         dq_r = internal::ConjugateProductJacobian(u_r, w_r, v);
         dt_r = -m_r;
-        dt_w = m_r * r_bf_.transpose();
+        dt_w = m_r * fixed_.r_bf.transpose();
         dq_w = dt_w * internal::QuaternionProductJacobian(u_w, w_w, p);
       }
     } else {
       // robot = flange_from_target, world = base_from_camera:
       // camera = conj(q_w) * (R_bf (q_r * p + t_r) + t_bf - t_w).
       const Eigen::Vector3d in_base =
-          r_bf_ * (internal::QuaternionProductMatrix(u_r, w_r) * p + t_r) +
-          t_bf_;
+          fixed_.r_bf *
+              (internal::QuaternionProductMatrix(u_r, w_r) * p + t_r) +
+          fixed_.t_bf;
       const Eigen::Vector3d v = in_base - t_w;
       const Eigen::Matrix3d m_w = internal::QuaternionProductMatrix(-u_w, w_w);
       in_camera = m_w * v;
       if (derivatives) {
         dq_w = internal::ConjugateProductJacobian(u_w, w_w, v);
         dt_w = -m_w;
-        dt_r = m_w * r_bf_;
+        dt_r = m_w * fixed_.r_bf;
         dq_r = dt_r * internal::QuaternionProductJacobian(u_r, w_r, p);
       }
     }
 
     if (!derivatives) {
       double uv[2];
-      if (!ProjectPoint<double>(intrinsics_, distortion_, in_camera, uv)) {
+      if (!ProjectPoint<double>(fixed_.intrinsics, fixed_.distortion, in_camera,
+                                uv)) {
         return false;
       }
-      residuals[0] = (uv[0] - observed_uv_.x()) * inv_sigma_;
-      residuals[1] = (uv[1] - observed_uv_.y()) * inv_sigma_;
+      residuals[0] = (uv[0] - corner_.observed_uv.x()) * corner_.inv_sigma;
+      residuals[1] = (uv[1] - corner_.observed_uv.y()) * corner_.inv_sigma;
       return true;
     }
     using Jet = ceres::Jet<double, 3>;
     Jet intrinsics[kIntrinsicsSize], distortion[kDistortionSize];
     for (int i = 0; i < kIntrinsicsSize; ++i) {
-      intrinsics[i] = Jet(intrinsics_[i]);
+      intrinsics[i] = Jet(fixed_.intrinsics[i]);
     }
     for (int i = 0; i < kDistortionSize; ++i) {
-      distortion[i] = Jet(distortion_[i]);
+      distortion[i] = Jet(fixed_.distortion[i]);
     }
     const Vector3<Jet> point(Jet(in_camera.x(), 0), Jet(in_camera.y(), 1),
                              Jet(in_camera.z(), 2));
     Jet uv[2];
     if (!ProjectPoint<Jet>(intrinsics, distortion, point, uv)) return false;
-    residuals[0] = (uv[0].a - observed_uv_.x()) * inv_sigma_;
-    residuals[1] = (uv[1].a - observed_uv_.y()) * inv_sigma_;
+    residuals[0] = (uv[0].a - corner_.observed_uv.x()) * corner_.inv_sigma;
+    residuals[1] = (uv[1].a - corner_.observed_uv.y()) * corner_.inv_sigma;
     Eigen::Matrix<double, 2, 3> d_uv;
-    d_uv.row(0) = uv[0].v.transpose() * inv_sigma_;
-    d_uv.row(1) = uv[1].v.transpose() * inv_sigma_;
+    d_uv.row(0) = uv[0].v.transpose() * corner_.inv_sigma;
+    d_uv.row(1) = uv[1].v.transpose() * corner_.inv_sigma;
     const auto write = [&](double* out, const Eigen::Matrix<double, 3, 4>& dq,
                            const Eigen::Matrix3d& dt) {
       if (out == nullptr) return;
@@ -179,14 +168,8 @@ class AnalyticFixedCameraCornerCost
   }
 
  private:
-  Setup setup_;
-  Eigen::Matrix3d r_bf_;
-  Eigen::Vector3d t_bf_;
-  double intrinsics_[kIntrinsicsSize];
-  double distortion_[kDistortionSize];
-  Eigen::Vector3d corner_in_target_;
-  Eigen::Vector2d observed_uv_;
-  double inv_sigma_;
+  internal::ObservedCorner corner_;
+  internal::FixedRobotAndCamera fixed_;
 };
 
 }  // namespace handeye

@@ -27,13 +27,13 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <ceres/autodiff_cost_function.h>
-#include <ceres/rotation.h>
 #include <glog/logging.h>
 
 #include "core/camera.h"
 #include "core/dataset.h"
 #include "core/kinematics.h"
 #include "core/rigid3.h"
+#include "core/rotation.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {
@@ -47,11 +47,16 @@ namespace internal {
 // pose given as base_from_flange = (r_bf, t_bf), and writes the whitened
 // residual. Returns false behind the camera.
 template <typename T>
-bool CornerResidual(Setup setup, const T* robot_side, const T* world_side,
-                    const Matrix3<T>& r_bf, const Vector3<T>& t_bf,
-                    const T* intrinsics, const T* distortion,
+bool CornerResidual(Setup setup,
+                    const T* robot_side,
+                    const T* world_side,
+                    const Matrix3<T>& r_bf,
+                    const Vector3<T>& t_bf,
+                    const T* intrinsics,
+                    const T* distortion,
                     const Eigen::Vector3d& corner_in_target,
-                    const Eigen::Vector2d& observed_uv, double inv_sigma,
+                    const Eigen::Vector2d& observed_uv,
+                    double inv_sigma,
                     T* residuals) {
   const Rigid3<T> robot = RigidFromParameters(robot_side);
   const Rigid3<T> world = RigidFromParameters(world_side);
@@ -78,14 +83,128 @@ bool CornerResidual(Setup setup, const T* robot_side, const T* world_side,
   return true;
 }
 
-// Log of a unit quaternion as a rotation vector, differentiable at identity
-// (ceres::QuaternionToAngleAxis takes [w x y z]).
+// The observation every corner functor holds: the setup, the corner on the
+// target, its observed pixel and 1 / pixel_sigma; Residual() is
+// CornerResidual with them.
+struct ObservedCorner {
+  ObservedCorner(Setup setup,
+             const Eigen::Vector3d& corner_in_target,
+             const Eigen::Vector2d& observed_uv,
+             double pixel_sigma)
+      : setup(setup),
+        corner_in_target(corner_in_target),
+        observed_uv(observed_uv),
+        inv_sigma(1.0 / pixel_sigma) {}
+
+  template <typename T>
+  bool Residual(const T* robot_side,
+                const T* world_side,
+                const Matrix3<T>& r_bf,
+                const Vector3<T>& t_bf,
+                const T* intrinsics,
+                const T* distortion,
+                T* residuals) const {
+    return CornerResidual<T>(setup,
+                             robot_side,
+                             world_side,
+                             r_bf,
+                             t_bf,
+                             intrinsics,
+                             distortion,
+                             corner_in_target,
+                             observed_uv,
+                             inv_sigma,
+                             residuals);
+  }
+
+  Setup setup;
+  Eigen::Vector3d corner_in_target;
+  Eigen::Vector2d observed_uv;
+  double inv_sigma;
+};
+
+// A measured base_from_flange and a known camera, stored in the functor
+// (FixedCameraCornerCost and AnalyticFixedCameraCornerCost).
+struct FixedRobotAndCamera {
+  // `intrinsics` (4) and `distortion` (8) are copied.
+  FixedRobotAndCamera(const Rigid3d& base_from_flange,
+                      const double* k,
+                      const double* d)
+      : r_bf(base_from_flange.rotation.normalized().toRotationMatrix()),
+        t_bf(base_from_flange.translation) {
+    for (int i = 0; i < kIntrinsicsSize; ++i) intrinsics[i] = k[i];
+    for (int i = 0; i < kDistortionSize; ++i) distortion[i] = d[i];
+  }
+
+  Eigen::Matrix3d r_bf;
+  Eigen::Vector3d t_bf;
+  double intrinsics[kIntrinsicsSize];
+  double distortion[kDistortionSize];
+};
+
+// The robot of variants (b) and (c): base_from_flange = FK(q + dq; nominal DH
+// + dh_offsets) for one view's joint readings q. `robot` is shared by all
+// views and must have kNumJoints joints.
+template <int kNumJoints>
+class JointsChain {
+ public:
+  static constexpr int kDhSize = kDhParametersPerJoint * kNumJoints;
+
+  JointsChain(std::shared_ptr<const RobotModel> robot,
+              const std::array<double, kNumJoints>& joints)
+      : robot_(std::move(robot)), joints_(joints) {
+    CHECK(robot_ != nullptr);
+    CHECK_EQ(robot_->NumJoints(), kNumJoints);
+  }
+
+  // The corner residual with base_from_flange from the chain;
+  // `joint_correction` (dq) may be null (zero).
+  template <typename T>
+  bool Residual(const ObservedCorner& corner,
+                const T* robot_side,
+                const T* world_side,
+                const T* intrinsics,
+                const T* distortion,
+                const T* dh_offsets,
+                const T* joint_correction,
+                T* residuals) const {
+    T q[kNumJoints];
+    for (int i = 0; i < kNumJoints; ++i) {
+      q[i] = T(joints_[i]);
+      if (joint_correction != nullptr) q[i] += joint_correction[i];
+    }
+    const Matrix4<T> bf = ForwardKinematicsMatrix<T>(*robot_, q, dh_offsets);
+    return corner.Residual<T>(robot_side,
+                              world_side,
+                              bf.template block<3, 3>(0, 0),
+                              bf.template block<3, 1>(0, 3),
+                              intrinsics,
+                              distortion,
+                              residuals);
+  }
+
+ private:
+  std::shared_ptr<const RobotModel> robot_;
+  std::array<double, kNumJoints> joints_;
+};
+
+// The 6 residuals of a pose against a measured one in the right-perturbation
+// tangent: [Log(R_meas^T R) * inv_sigma_rotation,
+// (t - t_meas) * inv_sigma_translation] (radians, metres).
 template <typename T>
-Vector3<T> RotationLog(const Eigen::Quaternion<T>& q) {
-  const T wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
-  Vector3<T> w;
-  ceres::QuaternionToAngleAxis(wxyz, w.data());
-  return w;
+void PoseResidual(const Rigid3d& measured_pose,
+                  const Rigid3<T>& pose,
+                  double inv_sigma_rotation,
+                  double inv_sigma_translation,
+                  T* residuals) {
+  const Rigid3<T> measured = measured_pose.Cast<T>();
+  const Vector3<T> w =
+      QuaternionLog<T>(measured.rotation.conjugate() * pose.rotation);
+  for (int i = 0; i < 3; ++i) {
+    residuals[i] = w[i] * T(inv_sigma_rotation);
+    residuals[3 + i] = (pose.translation[i] - measured.translation[i]) *
+                       T(inv_sigma_translation);
+  }
 }
 
 }  // namespace internal
@@ -96,25 +215,25 @@ Vector3<T> RotationLog(const Eigen::Quaternion<T>& q) {
 // distortion 8. Residuals: 2.
 class PoseCornerCost {
  public:
-  PoseCornerCost(Setup setup, const Eigen::Vector3d& corner_in_target,
-                 const Eigen::Vector2d& observed_uv, double pixel_sigma)
-      : setup_(setup),
-        corner_in_target_(corner_in_target),
-        observed_uv_(observed_uv),
-        inv_sigma_(1.0 / pixel_sigma) {}
+  PoseCornerCost(Setup setup,
+                 const Eigen::Vector3d& corner_in_target,
+                 const Eigen::Vector2d& observed_uv,
+                 double pixel_sigma)
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma) {}
 
   static ceres::CostFunction* Create(Setup setup,
                                      const Eigen::Vector3d& corner_in_target,
                                      const Eigen::Vector2d& observed_uv,
                                      double pixel_sigma) {
     CHECK_GT(pixel_sigma, 0.0);
-    return new ceres::AutoDiffCostFunction<PoseCornerCost, 2,
+    return new ceres::AutoDiffCostFunction<PoseCornerCost,
+                                           2,
                                            kPoseParameterSize,
                                            kPoseParameterSize,
                                            kPoseParameterSize,
-                                           kIntrinsicsSize, kDistortionSize>(
-        new PoseCornerCost(setup, corner_in_target, observed_uv,
-                           pixel_sigma));
+                                           kIntrinsicsSize,
+                                           kDistortionSize>(
+        new PoseCornerCost(setup, corner_in_target, observed_uv, pixel_sigma));
   }
 
   template <typename T>
@@ -122,17 +241,13 @@ class PoseCornerCost {
                   const T* const base_from_flange, const T* const intrinsics,
                   const T* const distortion, T* residuals) const {
     const Rigid3<T> bf = RigidFromParameters(base_from_flange);
-    return internal::CornerResidual(setup_, robot_side, world_side,
-                                    bf.RotationMatrix(), bf.translation,
-                                    intrinsics, distortion, corner_in_target_,
-                                    observed_uv_, inv_sigma_, residuals);
+    return corner_.Residual<T>(robot_side, world_side, bf.RotationMatrix(),
+                               bf.translation, intrinsics, distortion,
+                               residuals);
   }
 
  private:
-  Setup setup_;
-  Eigen::Vector3d corner_in_target_;
-  Eigen::Vector2d observed_uv_;
-  double inv_sigma_;
+  internal::ObservedCorner corner_;
 };
 
 // Variant (a) with everything but the two unknowns held fixed: the
@@ -145,15 +260,8 @@ class FixedCameraCornerCost {
                         const double* intrinsics, const double* distortion,
                         const Eigen::Vector3d& corner_in_target,
                         const Eigen::Vector2d& observed_uv, double pixel_sigma)
-      : setup_(setup),
-        r_bf_(base_from_flange.rotation.normalized().toRotationMatrix()),
-        t_bf_(base_from_flange.translation),
-        corner_in_target_(corner_in_target),
-        observed_uv_(observed_uv),
-        inv_sigma_(1.0 / pixel_sigma) {
-    for (int i = 0; i < kIntrinsicsSize; ++i) intrinsics_[i] = intrinsics[i];
-    for (int i = 0; i < kDistortionSize; ++i) distortion_[i] = distortion[i];
-  }
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma),
+        fixed_(base_from_flange, intrinsics, distortion) {}
 
   // `intrinsics` (4) and `distortion` (8) are copied.
   static ceres::CostFunction* Create(Setup setup,
@@ -176,23 +284,20 @@ class FixedCameraCornerCost {
   bool operator()(const T* const robot_side, const T* const world_side,
                   T* residuals) const {
     T intrinsics[kIntrinsicsSize], distortion[kDistortionSize];
-    for (int i = 0; i < kIntrinsicsSize; ++i) intrinsics[i] = T(intrinsics_[i]);
-    for (int i = 0; i < kDistortionSize; ++i) distortion[i] = T(distortion_[i]);
-    return internal::CornerResidual<T>(
-        setup_, robot_side, world_side, r_bf_.cast<T>(), t_bf_.cast<T>(),
-        intrinsics, distortion, corner_in_target_, observed_uv_, inv_sigma_,
-        residuals);
+    for (int i = 0; i < kIntrinsicsSize; ++i) {
+      intrinsics[i] = T(fixed_.intrinsics[i]);
+    }
+    for (int i = 0; i < kDistortionSize; ++i) {
+      distortion[i] = T(fixed_.distortion[i]);
+    }
+    return corner_.Residual<T>(robot_side, world_side, fixed_.r_bf.cast<T>(),
+                               fixed_.t_bf.cast<T>(), intrinsics, distortion,
+                               residuals);
   }
 
  private:
-  Setup setup_;
-  Eigen::Matrix3d r_bf_;
-  Eigen::Vector3d t_bf_;
-  double intrinsics_[kIntrinsicsSize];
-  double distortion_[kDistortionSize];
-  Eigen::Vector3d corner_in_target_;
-  Eigen::Vector2d observed_uv_;
-  double inv_sigma_;
+  internal::ObservedCorner corner_;
+  internal::FixedRobotAndCamera fixed_;
 };
 
 // Variant (b): base_from_flange = FK(q_i; nominal DH + dh_offsets).
@@ -202,21 +307,14 @@ class FixedCameraCornerCost {
 template <int kNumJoints>
 class JointsCornerCost {
  public:
-  static constexpr int kDhSize = kDhParametersPerJoint * kNumJoints;
+  static constexpr int kDhSize = internal::JointsChain<kNumJoints>::kDhSize;
 
   JointsCornerCost(Setup setup, std::shared_ptr<const RobotModel> robot,
                    const std::array<double, kNumJoints>& joints,
                    const Eigen::Vector3d& corner_in_target,
                    const Eigen::Vector2d& observed_uv, double pixel_sigma)
-      : setup_(setup),
-        robot_(std::move(robot)),
-        joints_(joints),
-        corner_in_target_(corner_in_target),
-        observed_uv_(observed_uv),
-        inv_sigma_(1.0 / pixel_sigma) {
-    CHECK(robot_ != nullptr);
-    CHECK_EQ(robot_->NumJoints(), kNumJoints);
-  }
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma),
+        chain_(std::move(robot), joints) {}
 
   static ceres::CostFunction* Create(
       Setup setup, std::shared_ptr<const RobotModel> robot,
@@ -236,22 +334,14 @@ class JointsCornerCost {
   bool operator()(const T* const robot_side, const T* const world_side,
                   const T* const intrinsics, const T* const distortion,
                   const T* const dh_offsets, T* residuals) const {
-    T q[kNumJoints];
-    for (int i = 0; i < kNumJoints; ++i) q[i] = T(joints_[i]);
-    const Matrix4<T> bf = ForwardKinematicsMatrix<T>(*robot_, q, dh_offsets);
-    return internal::CornerResidual<T>(
-        setup_, robot_side, world_side, bf.template block<3, 3>(0, 0),
-        bf.template block<3, 1>(0, 3), intrinsics, distortion,
-        corner_in_target_, observed_uv_, inv_sigma_, residuals);
+    return chain_.template Residual<T>(corner_, robot_side, world_side,
+                                       intrinsics, distortion, dh_offsets,
+                                       nullptr, residuals);
   }
 
  private:
-  Setup setup_;
-  std::shared_ptr<const RobotModel> robot_;
-  std::array<double, kNumJoints> joints_;
-  Eigen::Vector3d corner_in_target_;
-  Eigen::Vector2d observed_uv_;
-  double inv_sigma_;
+  internal::ObservedCorner corner_;
+  internal::JointsChain<kNumJoints> chain_;
 };
 
 // Variant (c): base_from_flange = FK(q_i + dq_i; nominal DH + dh_offsets)
@@ -261,7 +351,7 @@ class JointsCornerCost {
 template <int kNumJoints>
 class CorrectedJointsCornerCost {
  public:
-  static constexpr int kDhSize = kDhParametersPerJoint * kNumJoints;
+  static constexpr int kDhSize = internal::JointsChain<kNumJoints>::kDhSize;
 
   CorrectedJointsCornerCost(Setup setup,
                             std::shared_ptr<const RobotModel> robot,
@@ -269,15 +359,8 @@ class CorrectedJointsCornerCost {
                             const Eigen::Vector3d& corner_in_target,
                             const Eigen::Vector2d& observed_uv,
                             double pixel_sigma)
-      : setup_(setup),
-        robot_(std::move(robot)),
-        joints_(joints),
-        corner_in_target_(corner_in_target),
-        observed_uv_(observed_uv),
-        inv_sigma_(1.0 / pixel_sigma) {
-    CHECK(robot_ != nullptr);
-    CHECK_EQ(robot_->NumJoints(), kNumJoints);
-  }
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma),
+        chain_(std::move(robot), joints) {}
 
   static ceres::CostFunction* Create(
       Setup setup, std::shared_ptr<const RobotModel> robot,
@@ -298,24 +381,14 @@ class CorrectedJointsCornerCost {
                   const T* const intrinsics, const T* const distortion,
                   const T* const dh_offsets, const T* const joint_correction,
                   T* residuals) const {
-    T q[kNumJoints];
-    for (int i = 0; i < kNumJoints; ++i) {
-      q[i] = T(joints_[i]) + joint_correction[i];
-    }
-    const Matrix4<T> bf = ForwardKinematicsMatrix<T>(*robot_, q, dh_offsets);
-    return internal::CornerResidual<T>(
-        setup_, robot_side, world_side, bf.template block<3, 3>(0, 0),
-        bf.template block<3, 1>(0, 3), intrinsics, distortion,
-        corner_in_target_, observed_uv_, inv_sigma_, residuals);
+    return chain_.template Residual<T>(corner_, robot_side, world_side,
+                                       intrinsics, distortion, dh_offsets,
+                                       joint_correction, residuals);
   }
 
  private:
-  Setup setup_;
-  std::shared_ptr<const RobotModel> robot_;
-  std::array<double, kNumJoints> joints_;
-  Eigen::Vector3d corner_in_target_;
-  Eigen::Vector2d observed_uv_;
-  double inv_sigma_;
+  internal::ObservedCorner corner_;
+  internal::JointsChain<kNumJoints> chain_;
 };
 
 // A measured camera_from_target (pose-only samples), 6 residuals:
@@ -357,14 +430,9 @@ class PoseObservationCost {
         setup_ == Setup::kEyeInHand
             ? robot.Inverse() * bf.Inverse() * world
             : world.Inverse() * bf * robot;
-    const Rigid3<T> measured = camera_from_target_.Cast<T>();
-    const Vector3<T> w = internal::RotationLog<T>(
-        measured.rotation.conjugate() * predicted.rotation);
-    for (int i = 0; i < 3; ++i) {
-      residuals[i] = w[i] * T(inv_sigma_rotation_);
-      residuals[3 + i] = (predicted.translation[i] - measured.translation[i]) *
-                         T(inv_sigma_translation_);
-    }
+    internal::PoseResidual<T>(camera_from_target_, predicted,
+                              inv_sigma_rotation_, inv_sigma_translation_,
+                              residuals);
     return true;
   }
 
@@ -428,14 +496,8 @@ class PoseCorrectionPrior {
   template <typename T>
   bool operator()(const T* const base_from_flange, T* residuals) const {
     const Rigid3<T> bf = RigidFromParameters(base_from_flange);
-    const Rigid3<T> measured = measured_.Cast<T>();
-    const Vector3<T> w =
-        internal::RotationLog<T>(measured.rotation.conjugate() * bf.rotation);
-    for (int i = 0; i < 3; ++i) {
-      residuals[i] = w[i] * T(inv_sigma_rotation_);
-      residuals[3 + i] = (bf.translation[i] - measured.translation[i]) *
-                         T(inv_sigma_translation_);
-    }
+    internal::PoseResidual<T>(measured_, bf, inv_sigma_rotation_,
+                              inv_sigma_translation_, residuals);
     return true;
   }
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/rotation.h"
+
 namespace handeye {
 
 namespace {
@@ -14,28 +16,6 @@ Eigen::Quaterniond QuaternionOf(const double* x) {
 }
 
 }  // namespace
-
-Eigen::Quaterniond QuaternionExp(const Eigen::Vector3d& rotvec) {
-  const double theta = rotvec.norm();
-  // sin(theta/2)/theta, by its Taylor series below 1e-4 rad where the
-  // truncation error (theta^4/3840) is far below machine precision.
-  const double half_sinc = theta < 1e-4
-                               ? 0.5 - theta * theta / 48.0
-                               : std::sin(0.5 * theta) / theta;
-  const Eigen::Vector3d v = half_sinc * rotvec;
-  return Eigen::Quaterniond(std::cos(0.5 * theta), v.x(), v.y(), v.z());
-}
-
-Eigen::Vector3d QuaternionLog(const Eigen::Quaterniond& q_in) {
-  Eigen::Quaterniond q = q_in.normalized();
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // the shorter rotation
-  const Eigen::Vector3d v = q.vec();
-  const double s = v.norm();
-  // theta = 2 atan2(s, w); theta / s -> 2 / w as s -> 0 (w ~ 1 there, and
-  // the relative error of the limit is s^2 / 3).
-  const double scale = s < 1e-10 ? 2.0 / q.w() : 2.0 * std::atan2(s, q.w()) / s;
-  return scale * v;
-}
 
 bool RigidRightManifold::Plus(const double* x, const double* delta,
                               double* x_plus_delta) const {

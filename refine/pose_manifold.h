@@ -21,6 +21,7 @@
 #include <ceres/manifold.h>
 
 #include "core/rigid3.h"
+#include "core/rotation.h"
 
 namespace handeye {
 
@@ -54,12 +55,7 @@ inline Rigid3d ParametersToRigid3(const double* parameters) {
   return pose;
 }
 
-// Exact quaternion exponential and logarithm for the right perturbation:
-// Exp(w) = [cos(|w|/2), sin(|w|/2) w/|w|] (so it rotates by |w|), and Log
-// its inverse choosing the shorter of q and -q (angle in [0, pi]).
-Eigen::Quaterniond QuaternionExp(const Eigen::Vector3d& rotvec);
-Eigen::Vector3d QuaternionLog(const Eigen::Quaterniond& q);
-
+// With Exp = QuaternionExp and Log = QuaternionLog of core/rotation.h:
 // Plus(x, d)  = [q * Exp(d.head<3>()), t + d.tail<3>()]
 // Minus(y, x) = [Log(q_x^-1 * q_y), t_y - t_x]
 // PlusJacobian and MinusJacobian are evaluated at d = 0 / y = x, where
