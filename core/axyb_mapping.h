@@ -35,6 +35,20 @@ inline void AxybToNamed(Setup setup, const Rigid3d& x, const Rigid3d& y,
   }
 }
 
+// camera_from_target of a view from the chain (robot_side, world_side as
+// AxybToNamed gives them): eye_in_hand X^-1 * base_from_flange^-1 * Y, i.e.
+// camera_from_flange * flange_from_base * base_from_target; eye_to_hand
+// Y^-1 * base_from_flange * X, i.e. camera_from_base * base_from_flange *
+// flange_from_target.
+inline Rigid3d SceneCameraFromTarget(Setup setup, const Rigid3d& robot_side,
+                                     const Rigid3d& world_side,
+                                     const Rigid3d& base_from_flange) {
+  if (setup == Setup::kEyeInHand) {
+    return robot_side.Inverse() * base_from_flange.Inverse() * world_side;
+  }
+  return world_side.Inverse() * base_from_flange * robot_side;
+}
+
 }  // namespace handeye
 
 #endif  // HANDEYE_CORE_AXYB_MAPPING_H_

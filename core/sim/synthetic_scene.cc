@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "core/axyb_mapping.h"
 #include "core/rotation.h"
 
 namespace handeye {
@@ -401,18 +402,6 @@ bool SceneOptions::IsValid(std::string* error) const {
 }
 
 // ---------------------------------------------------------------- scene --
-
-Rigid3d SceneCameraFromTarget(Setup setup,
-                              const Rigid3d& robot_side,
-                              const Rigid3d& world_side,
-                              const Rigid3d& base_from_flange) {
-  if (setup == Setup::kEyeInHand) {
-    // camera_from_flange * flange_from_base * base_from_target.
-    return robot_side.Inverse() * base_from_flange.Inverse() * world_side;
-  }
-  // camera_from_base * base_from_flange * flange_from_target.
-  return world_side.Inverse() * base_from_flange * robot_side;
-}
 
 bool SynthesizeScene(const SceneOptions& options,
                      Dataset* dataset,

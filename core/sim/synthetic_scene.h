@@ -46,6 +46,7 @@
 
 #include <Eigen/Core>
 
+#include "core/axyb_mapping.h"  // SceneCameraFromTarget
 #include "core/camera.h"
 #include "core/dataset.h"
 #include "core/kinematics.h"
@@ -171,13 +172,6 @@ bool SynthesizeScene(const SceneOptions& options,
                      Dataset* dataset,
                      SceneTruth* truth,
                      std::string* error);
-
-// camera_from_target of a view from the chain: eye_in_hand
-// X^-1 * base_from_flange^-1 * Y, eye_to_hand Y^-1 * base_from_flange * X.
-Rigid3d SceneCameraFromTarget(Setup setup,
-                              const Rigid3d& robot_side,
-                              const Rigid3d& world_side,
-                              const Rigid3d& base_from_flange);
 
 }  // namespace handeye
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
+#include "core/axyb_mapping.h"
 #include "core/dataset.h"
 #include "core/kinematics.h"
 #include "core/rotation.h"
