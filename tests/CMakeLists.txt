@@ -19,7 +19,7 @@ function(handeye_add_test name)
 endfunction()
 
 # core/
-handeye_add_test(core_rotation_test SOURCES core/rotation_test.cc)
+handeye_add_test(core_rotation_test SOURCES core/rotation_test.cc LIBS Ceres::ceres)
 handeye_add_test(core_dual_quaternion_test SOURCES core/dual_quaternion_test.cc)
 handeye_add_test(core_kinematics_test SOURCES core/kinematics_test.cc LIBS Ceres::ceres)
 handeye_add_test(core_target_symmetry_test SOURCES core/target_symmetry_test.cc)
@@ -27,6 +27,7 @@ handeye_add_test(core_closed_form_test SOURCES core/closed_form_test.cc LIBS yam
 handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
 handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
+handeye_add_test(core_axyb_mapping_test SOURCES core/axyb_mapping_test.cc)
 
 # refine/
 foreach(test pose_manifold cost_functions identifiability refinement
@@ -40,6 +41,8 @@ foreach(test dataset_io result_io atomic_file sha256 report_data_io)
   handeye_add_test(io_formats_${test}_test SOURCES io/formats/${test}_test.cc
                    LIBS handeye::formats)
 endforeach()
+handeye_add_test(io_formats_json_writer_test SOURCES io/formats/json_writer_test.cc
+                 LIBS handeye::formats yaml-cpp)
 
 # io/import/
 handeye_add_test(io_import_importers_test SOURCES io/import/importers_test.cc

@@ -3,6 +3,7 @@
 handeye_add_library(formats EXPORT formats SOURCES
   atomic_file.h atomic_file.cc
   sha256.h sha256.cc
+  json_writer.h json_writer.cc
   internal/yaml_writer.h internal/yaml_writer.cc
   internal/yaml_reader.h internal/yaml_reader.cc
   internal/yaml_reader_models.cc

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "io/formats/json_writer.h"
 #include "tools/bench/bench_accuracy.h"
-#include "tools/bench/bench_json.h"
 #include "tools/bench/bench_real.h"
 #include "tools/bench/bench_speed.h"
 

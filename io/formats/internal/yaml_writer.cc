@@ -35,39 +35,6 @@ std::string FormatNumbers(const std::vector<double>& values) {
   return FormatNumbers(values.data(), static_cast<int>(values.size()));
 }
 
-std::string QuoteString(const std::string& text) {
-  std::string out = "\"";
-  for (const char ch : text) {
-    const unsigned char c = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          char escaped[8];
-          std::snprintf(escaped, sizeof(escaped), "\\x%02x", c);
-          out += escaped;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + "\"";
-}
-
 void YamlWriter::Line(const std::string& content) {
   if (pending_dash_) {
     text_ += std::string(indent_ - 2, ' ') + "- " + content + "\n";

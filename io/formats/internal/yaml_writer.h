@@ -12,6 +12,7 @@
 #include "core/kinematics.h"
 #include "core/rigid3.h"
 #include "core/target.h"
+#include "io/formats/json_writer.h"
 
 namespace handeye {
 namespace internal {
@@ -22,8 +23,11 @@ std::string FormatNumber(double value);
 // "[a, b, c]" with FormatNumber.
 std::string FormatNumbers(const std::vector<double>& values);
 std::string FormatNumbers(const double* values, int size);
-// A double-quoted YAML (and JSON) string with \" \\ and control escapes.
-std::string QuoteString(const std::string& text);
+// A double-quoted YAML string: JsonQuote (io/formats/json_writer.h), since a
+// JSON string is a valid YAML double-quoted scalar.
+inline std::string QuoteString(const std::string& text) {
+  return JsonQuote(text);
+}
 
 // Writes block-style YAML line by line, two spaces per level.
 class YamlWriter {
