@@ -9,9 +9,14 @@ function(handeye_add_benchmark name)
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endfunction()
 
-handeye_add_benchmark(closed_form_benchmark
-  SOURCES closed_form_benchmark.cc
-  LIBS handeye::core handeye_opencv::core handeye_opencv::calib3d)
+# The OpenCV comparators come from tools/bench (HANDEYE_BUILD_TOOLS).
+if(TARGET handeye::bench)
+  handeye_add_benchmark(closed_form_benchmark
+    SOURCES closed_form_benchmark.cc
+    LIBS handeye::core handeye::bench)
+else()
+  message(STATUS "HANDEYE_BUILD_TOOLS=OFF: closed_form_benchmark is not built")
+endif()
 handeye_add_benchmark(refine_benchmark
   SOURCES refine_benchmark.cc
   LIBS handeye::refine)

@@ -5,6 +5,7 @@ handeye_add_library(vision EXPORT vision SOURCES
   render.h render.cc
   circle_grid.h circle_grid.cc
   detect.h detect.cc
+  cv_pose.h cv_pose.cc
   pnp.h pnp.cc
   aruco.h aruco.cc
   marker_edges.h marker_edges.cc

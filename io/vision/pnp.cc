@@ -5,6 +5,8 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "io/vision/cv_pose.h"
+
 namespace handeye {
 namespace {
 
@@ -88,18 +90,10 @@ bool EstimateCameraFromTarget(const CameraModel& camera,
   } catch (const cv::Exception& e) {
     return Fail(std::string("PnP failed in OpenCV: ") + e.what(), error);
   }
-  cv::Mat r;
-  cv::Rodrigues(rvec, r);
-  Eigen::Matrix3d rotation;
-  Eigen::Vector3d translation;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) rotation(i, j) = r.at<double>(i, j);
-    translation[i] = tvec.at<double>(i);
-  }
-  if (!rotation.allFinite() || !translation.allFinite()) {
+  Rigid3d pose;
+  if (!PoseFromCv(rvec, tvec, &pose)) {
     return Fail("PnP returned a non-finite pose", error);
   }
-  const Rigid3d pose = Rigid3d::FromRotationTranslation(rotation, translation);
 
   double sum2 = 0.0;
   for (const CornerObservation& c : corners) {

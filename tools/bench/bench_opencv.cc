@@ -4,7 +4,8 @@
 
 #include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
+
+#include "io/vision/cv_pose.h"
 
 namespace handeye {
 
@@ -31,31 +32,9 @@ namespace {
 
 void Push(const Rigid3d& pose, std::vector<cv::Mat>* r,
           std::vector<cv::Mat>* t) {
-  cv::Mat rm, tm;
-  cv::eigen2cv(Eigen::Matrix3d(pose.RotationMatrix()), rm);
-  cv::eigen2cv(Eigen::Vector3d(pose.translation), tm);
-  r->push_back(rm);
-  t->push_back(tm);
-}
-
-// A rotation matrix and translation from OpenCV, checked.
-bool FromCv(const cv::Mat& r, const cv::Mat& t, Rigid3d* pose) {
-  if (r.rows != 3 || r.cols != 3 || t.total() != 3) return false;
-  Eigen::Matrix3d rotation;
-  Eigen::Vector3d translation;
-  cv::Mat r64, t64;
-  r.convertTo(r64, CV_64F);
-  t.reshape(1, 3).convertTo(t64, CV_64F);
-  cv::cv2eigen(r64, rotation);
-  cv::cv2eigen(t64, translation);
-  if (!rotation.allFinite() || !translation.allFinite()) return false;
-  if ((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).norm() >
-          1e-6 ||
-      rotation.determinant() < 0.0) {
-    return false;
-  }
-  *pose = Rigid3d::FromRotationTranslation(rotation, translation);
-  return true;
+  r->emplace_back();
+  t->emplace_back();
+  PoseToCv(pose, &r->back(), &t->back());
 }
 
 }  // namespace
@@ -101,7 +80,8 @@ bool SolveAxybOpenCv(const OpenCvAxybInput& in, OpenCvMethod method,
           method == OpenCvMethod::kShah ? cv::CALIB_ROBOT_WORLD_HAND_EYE_SHAH
                                         : cv::CALIB_ROBOT_WORLD_HAND_EYE_LI);
       Rigid3d base2world, gripper2cam;
-      if (!FromCv(r1, t1, &base2world) || !FromCv(r2, t2, &gripper2cam)) {
+      if (!PoseFromCv(r1, t1, &base2world) ||
+          !PoseFromCv(r2, t2, &gripper2cam)) {
         *error = "OpenCV returned no rotation";
         return false;
       }
@@ -122,7 +102,7 @@ bool SolveAxybOpenCv(const OpenCvAxybInput& in, OpenCvMethod method,
     *error = std::string("OpenCV: ") + e.what();
     return false;
   }
-  if (!FromCv(r1, t1, x)) {
+  if (!PoseFromCv(r1, t1, x)) {
     *error = "OpenCV returned no rotation";
     return false;
   }
@@ -155,9 +135,7 @@ bool OpenCvCameraFromTarget(const CameraModel& camera,
   cv::Mat rvec, tvec;
   try {
     if (!cv::solvePnP(object, image, k, distortion, rvec, tvec)) return false;
-    cv::Mat r;
-    cv::Rodrigues(rvec, r);
-    return FromCv(r, tvec, camera_from_target);
+    return PoseFromCv(rvec, tvec, camera_from_target);
   } catch (const cv::Exception&) {
     return false;
   }
