@@ -108,6 +108,38 @@ double RotatedLabelRoom(const std::vector<std::string>& labels,
   return 16.0 + 6.3 * static_cast<double>(longest) * 0.87;
 }
 
+void ViewIdLabel(SvgPlot* plot, double x, const std::string& id) {
+  const double y = plot->bottom() + 10;
+  plot->Text(x,
+             y,
+             Shorten(id, 14),
+             "text-anchor=\"end\" class=\"tick\" transform=\"rotate(-60 " +
+                 Coord(x) + " " + Coord(y) + ")\"");
+}
+
+SvgPlot PerViewPlot(const std::vector<std::string>& ids,
+                    double y_max,
+                    const std::string& y_title,
+                    double* label_room) {
+  *label_room = RotatedLabelRoom(ids, 14);
+  SvgPlot plot(1000, 300 + *label_room, 80, 20, 40, *label_room + 30);
+  plot.SetXRange(0, static_cast<double>(ids.size()));
+  plot.SetYRange(0, y_max);
+  plot.YAxis(y_title, NiceTicks(0, y_max, 6));
+  return plot;
+}
+
+int PerViewLabelEvery(int views) {
+  return std::max(1, static_cast<int>(std::ceil(views / 50.0)));
+}
+
+void ViewAxisTitle(SvgPlot* plot, double label_room, const std::string& title) {
+  plot->Text(0.5 * (plot->left() + plot->right()),
+             plot->bottom() + label_room + 18,
+             title,
+             "text-anchor=\"middle\" class=\"axis-title\"");
+}
+
 std::string Shorten(const std::string& text, size_t max_chars) {
   if (CodePoints(text) <= max_chars) return text;
   std::string out;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/statistics.h"
 #include "io/report/internal/report_html_plots.h"
 #include "io/report/internal/report_html_util.h"
 #include "io/report/internal/report_svg.h"
@@ -39,17 +40,6 @@ std::string DashedSwatch(const std::string& colour) {
          "\" stroke-width=\"2\" stroke-dasharray=\"4 2\"/>";
 }
 
-// The p-quantile (0..1) of `values` (nearest rank); 0 when empty.
-double Quantile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t i = std::min(
-      values.size() - 1,
-      static_cast<size_t>(std::ceil(p * static_cast<double>(values.size())) -
-                          (p > 0 ? 1 : 0)));
-  return values[i];
-}
-
 double Magnitude(const CornerResidual& c) { return std::hypot(c.du, c.dv); }
 
 }  // namespace
@@ -70,13 +60,10 @@ std::string PerViewRmsFigure(const Residuals& residuals) {
   int cut = 0;
   std::vector<std::string> ids;
   for (const ResultSampleResidual& s : samples) ids.push_back(s.id);
-  const double label_room = RotatedLabelRoom(ids, 14);
-  SvgPlot plot(1000, 300 + label_room, 80, 20, 40, label_room + 30);
-  plot.SetXRange(0, n);
-  plot.SetYRange(0, y_max);
-  plot.YAxis("reprojection RMS (px)", NiceTicks(0, y_max, 6));
+  double label_room = 0.0;
+  SvgPlot plot = PerViewPlot(ids, y_max, "reprojection RMS (px)", &label_room);
   const double slot = (plot.right() - plot.left()) / n;
-  const int label_every = std::max(1, static_cast<int>(std::ceil(n / 50.0)));
+  const int label_every = PerViewLabelEvery(n);
   int used = 0, rejected = 0, aside = 0;
   for (int i = 0; i < n; ++i) {
     const ResultSampleResidual& s = samples[i];
@@ -107,20 +94,9 @@ std::string PerViewRmsFigure(const Residuals& residuals) {
                 "n/a",
                 "text-anchor=\"middle\" class=\"tick\"");
     }
-    if (i % label_every == 0) {
-      const double lx = x0 + 0.5 * w;
-      const double ly = plot.bottom() + 10;
-      plot.Text(lx,
-                ly,
-                Shorten(s.id, 14),
-                "text-anchor=\"end\" class=\"tick\" transform=\"rotate(-60 " +
-                    Coord(lx) + " " + Coord(ly) + ")\"");
-    }
+    if (i % label_every == 0) ViewIdLabel(&plot, x0 + 0.5 * w, s.id);
   }
-  plot.Text(0.5 * (plot.left() + plot.right()),
-            plot.bottom() + label_room + 18,
-            "view id",
-            "text-anchor=\"middle\" class=\"axis-title\"");
+  ViewAxisTitle(&plot, label_room, "view id");
   const double y_line = plot.Y(std::min(residuals.rms_px, y_max));
   plot.Add("<line x1=\"" + Coord(plot.left()) + "\" y1=\"" + Coord(y_line) +
            "\" x2=\"" + Coord(plot.right()) + "\" y2=\"" + Coord(y_line) +

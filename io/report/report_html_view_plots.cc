@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/statistics.h"
 #include "io/report/internal/report_html_plots.h"
 #include "io/report/internal/report_html_util.h"
 #include "io/report/internal/report_svg.h"
@@ -21,13 +22,6 @@ constexpr char kCorrectionColour[] = "#5e8c31";
 std::string Swatch(const std::string& fill) {
   return "<rect x=\"0\" y=\"-10\" width=\"14\" height=\"10\" fill=\"" + fill +
          "\"/>";
-}
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::nth_element(
-      values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
 }
 
 // One bar per view, a dashed line at the median, bars far above it cut.
@@ -68,14 +62,7 @@ std::string ViewBars(const std::vector<std::string>& ids,
       plot.CutBarLabel(x0 + 0.5 * w, w, Fixed(v, decimals));
       ++*cut;
     }
-    if (i % label_every == 0) {
-      const double lx = x0 + 0.5 * w, ly = plot.bottom() + 10;
-      plot.Text(lx,
-                ly,
-                Shorten(ids[i], 14),
-                "text-anchor=\"end\" class=\"tick\" transform=\"rotate(-60 " +
-                    Coord(lx) + " " + Coord(ly) + ")\"");
-    }
+    if (i % label_every == 0) ViewIdLabel(&plot, x0 + 0.5 * w, ids[i]);
   }
   const double y_line = plot.Y(std::min(median, y_max));
   plot.Add("<line x1=\"" + Coord(plot.left()) + "\" y1=\"" + Coord(y_line) +
@@ -86,10 +73,7 @@ std::string ViewBars(const std::vector<std::string>& ids,
             y_line - 5,
             "median " + Fixed(median, decimals) + " " + unit,
             "text-anchor=\"end\" class=\"legend halo\"");
-  plot.Text(0.5 * (plot.left() + plot.right()),
-            plot.bottom() + label_room + 18,
-            "view id",
-            "text-anchor=\"middle\" class=\"axis-title\"");
+  ViewAxisTitle(&plot, label_room, "view id");
   plot.Frame();
   return plot.Svg(y_title + " per view");
 }
@@ -121,23 +105,15 @@ std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows) {
   }
   // A view held out that the others predict very badly must not flatten
   // every other bar: the axis follows twice the median, larger bars are cut.
-  double median = 0.0;
-  if (!values.empty()) {
-    std::nth_element(
-        values.begin(), values.begin() + values.size() / 2, values.end());
-    median = values[values.size() / 2];
-  }
+  const double median = Median(values);
   const double y_max = BarAxisMax(y_top, 2.0 * median);
   int cut = 0;
   std::vector<std::string> ids;
   for (const LeaveOneOutRow& r : rows) ids.push_back(r.id);
-  const double label_room = RotatedLabelRoom(ids, 14);
-  SvgPlot plot(1000, 300 + label_room, 80, 20, 40, label_room + 30);
-  plot.SetXRange(0, n);
-  plot.SetYRange(0, y_max);
-  plot.YAxis("held-out RMS (px)", NiceTicks(0, y_max, 6));
+  double label_room = 0.0;
+  SvgPlot plot = PerViewPlot(ids, y_max, "held-out RMS (px)", &label_room);
   const double slot = (plot.right() - plot.left()) / n;
-  const int label_every = std::max(1, static_cast<int>(std::ceil(n / 50.0)));
+  const int label_every = PerViewLabelEvery(n);
   auto bar = [&](double x,
                  double w,
                  double v,
@@ -169,19 +145,9 @@ std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows) {
           kRefinedColour,
           r.id + ", refined: " + Px(r.refined_rms_px) + " px");
     }
-    if (i % label_every == 0) {
-      const double lx = plot.X(i + 0.5), ly = plot.bottom() + 10;
-      plot.Text(lx,
-                ly,
-                Shorten(r.id, 14),
-                "text-anchor=\"end\" class=\"tick\" transform=\"rotate(-60 " +
-                    Coord(lx) + " " + Coord(ly) + ")\"");
-    }
+    if (i % label_every == 0) ViewIdLabel(&plot, plot.X(i + 0.5), r.id);
   }
-  plot.Text(0.5 * (plot.left() + plot.right()),
-            plot.bottom() + label_room + 18,
-            "held-out view id",
-            "text-anchor=\"middle\" class=\"axis-title\"");
+  ViewAxisTitle(&plot, label_room, "held-out view id");
   plot.Frame();
   plot.LegendEntry(plot.left() + 10,
                    24,

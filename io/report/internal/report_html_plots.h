@@ -13,6 +13,7 @@
 #include "core/dataset.h"
 #include "io/formats/report_data.h"
 #include "io/formats/result_io.h"
+#include "io/report/internal/report_svg.h"
 
 namespace handeye {
 namespace report_html {
@@ -57,6 +58,20 @@ std::string MotionFigure(const MotionDiversity& motion, Setup setup);
 // axis, for the longest of `labels` shortened to `max_chars`.
 double RotatedLabelRoom(const std::vector<std::string>& labels,
                         size_t max_chars);
+
+// Below a per-view bar plot: one view's id centred at x, shortened to 14
+// characters and rotated by 60 degrees; and the axis title under the ids
+// (`label_room` from RotatedLabelRoom).
+void ViewIdLabel(SvgPlot* plot, double x, const std::string& id);
+// The 1000 px wide frame of a per-view bar plot: one slot per id on x, y in
+// [0, y_max] titled `y_title`; *label_room receives RotatedLabelRoom(ids).
+SvgPlot PerViewPlot(const std::vector<std::string>& ids,
+                    double y_max,
+                    const std::string& y_title,
+                    double* label_room);
+// Every how many views an id label is drawn (at most 50 labels).
+int PerViewLabelEvery(int views);
+void ViewAxisTitle(SvgPlot* plot, double label_room, const std::string& title);
 
 // io/report/report_html_view_plots.cc
 
