@@ -108,6 +108,11 @@ double RotatedLabelRoom(const std::vector<std::string>& labels,
   return 16.0 + 6.3 * static_cast<double>(longest) * 0.87;
 }
 
+std::string Swatch(const std::string& fill) {
+  return "<rect x=\"0\" y=\"-10\" width=\"14\" height=\"10\" fill=\"" + fill +
+         "\"/>";
+}
+
 void ViewIdLabel(SvgPlot* plot, double x, const std::string& id) {
   const double y = plot->bottom() + 10;
   plot->Text(x,

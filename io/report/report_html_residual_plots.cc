@@ -31,10 +31,6 @@ std::string Rect(double x,
          "\" fill=\"" + fill + "\"" + (extra.empty() ? "" : " " + extra) + "/>";
 }
 
-std::string Swatch(const std::string& fill) {
-  return Rect(0, -10, 14, 10, fill);
-}
-
 std::string DashedSwatch(const std::string& colour) {
   return "<line x1=\"0\" y1=\"-5\" x2=\"14\" y2=\"-5\" stroke=\"" + colour +
          "\" stroke-width=\"2\" stroke-dasharray=\"4 2\"/>";

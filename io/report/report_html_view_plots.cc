@@ -19,11 +19,6 @@ constexpr char kClosedFormColour[] = "#e08214";
 constexpr char kRefinedColour[] = "#3b6fb6";
 constexpr char kCorrectionColour[] = "#5e8c31";
 
-std::string Swatch(const std::string& fill) {
-  return "<rect x=\"0\" y=\"-10\" width=\"14\" height=\"10\" fill=\"" + fill +
-         "\"/>";
-}
-
 // One bar per view, a dashed line at the median, bars far above it cut.
 // Returns the <svg>; *cut counts the cut bars.
 std::string ViewBars(const std::vector<std::string>& ids,

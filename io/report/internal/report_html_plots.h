@@ -59,6 +59,9 @@ std::string MotionFigure(const MotionDiversity& motion, Setup setup);
 double RotatedLabelRoom(const std::vector<std::string>& labels,
                         size_t max_chars);
 
+// A legend's filled square, for SvgPlot::LegendEntry.
+std::string Swatch(const std::string& fill);
+
 // Below a per-view bar plot: one view's id centred at x, shortened to 14
 // characters and rotated by 60 degrees; and the axis title under the ids
 // (`label_room` from RotatedLabelRoom).
