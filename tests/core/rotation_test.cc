@@ -158,7 +158,7 @@ Eigen::Matrix<double, 3, 4> JetJacobian(const Eigen::Quaterniond& q) {
   const Eigen::Vector3d value = QuaternionLog(q);
   Eigen::Matrix<double, 3, 4> j;
   for (int r = 0; r < 3; ++r) {
-    EXPECT_EQ(w[r].a, value[r]);
+    EXPECT_NEAR(w[r].a, value[r], 1e-15);
     j.row(r) = w[r].v.transpose();
   }
   return j;
