@@ -3,7 +3,8 @@
 # io/.
 handeye_add_library(refine EXPORT refine SOURCES
   pose_manifold.h pose_manifold.cc
-  cost_functions.h kinematic_corner_cost.h analytic_corner_cost.h
+  cost_functions.h pose_costs.h kinematic_corner_cost.h
+  analytic_corner_cost.h
   parameter_labels.h
   identifiability.h identifiability.cc
   covariance.h covariance.cc
