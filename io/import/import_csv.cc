@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "io/import/importers.h"
+#include "io/import/internal/import_rotation.h"
 #include "io/import/internal/import_util.h"
 
 namespace handeye {

@@ -29,6 +29,7 @@
 
 #include "core/target.h"
 #include "io/import/importers.h"
+#include "io/import/internal/import_rotation.h"
 #include "io/import/internal/import_util.h"
 
 namespace handeye {

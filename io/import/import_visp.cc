@@ -22,32 +22,29 @@
 //    corners, as visp-compute-chessboard-poses passes it to
 //    cv::findChessboardCorners; its object points are (c*s, r*s, 0), as ours.
 //  * An AprilTag spec ("36h11 ... size: 0.048 m", the black square's edge)
-//    becomes a `points` target: ids 0..3 are the tag corners in OpenCV ArUco
-//    order (top-left, top-right, bottom-right, bottom-left of the printed
-//    tag), placed in ViSP's tag frame, which is OpenCV's ArUco marker frame
-//    turned 180 degrees about z, so that cPo files and ViSP's published eMo
-//    stay comparable.
+//    becomes a `marker` target: OpenCV's DICT_APRILTAG_<family>, side = the
+//    size, id from --marker_id or the file (ViSP's files do not record it).
+//    ViSP's tag frame is our marker frame turned 180 degrees about y
+//    (internal::VispTagFromMarker), so pose_cPo files are converted:
+//    camera_from_target = cMo * visp_tag_from_marker.
 #include <yaml-cpp/yaml.h>
 
 #include <map>
 #include <regex>
-#include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/rotation.h"
 #include "io/import/importers.h"
 #include "io/import/internal/import_util.h"
+#include "io/import/internal/visp_readers.h"
 
 namespace handeye {
-namespace {
+namespace internal {
 
-using internal::JoinPath;
-using internal::Where;
-
-// vpPoseVector::saveYAML: "rows: 6\ncols: 1\ndata:\n  - [tx]\n  ...". A flat
-// `data: [tx, ..., tuz]` or a bare sequence of six numbers is accepted too.
 bool ReadVispPose(const std::string& path, Rigid3d* pose, std::string* error) {
   std::string text;
-  if (!internal::ReadTextFile(path, &text, error)) return false;
+  if (!ReadTextFile(path, &text, error)) return false;
   try {
     const YAML::Node root = YAML::Load(text);
     YAML::Node data = root;
@@ -76,7 +73,7 @@ bool ReadVispPose(const std::string& path, Rigid3d* pose, std::string* error) {
         value = item[0];
       }
       double v = 0.0;
-      if (!value.IsScalar() || !internal::ParseDouble(value.Scalar(), &v)) {
+      if (!value.IsScalar() || !ParseDouble(value.Scalar(), &v)) {
         *error = Where(path, item.Mark().line + 1) + ": '" +
                  (value.IsScalar() ? value.Scalar() : std::string("?")) +
                  "' is not a number";
@@ -107,287 +104,11 @@ bool ReadVispPose(const std::string& path, Rigid3d* pose, std::string* error) {
   }
 }
 
-// Converts a number with an optional unit ("0.0236 m", "23.6mm") to metres.
-bool LengthInMetres(const std::string& number,
-                    const std::string& unit,
-                    double* metres) {
-  double v = 0.0;
-  if (!internal::ParseDouble(number, &v) || v <= 0.0) return false;
-  const std::string u = internal::ToLower(unit);
-  double scale = 1.0;
-  if (u == "mm")
-    scale = 1e-3;
-  else if (u == "cm")
-    scale = 1e-2;
-  else if (u.empty() || u == "m")
-    scale = 1.0;
-  else
-    return false;
-  *metres = v * scale;
-  return true;
-}
+}  // namespace internal
 
-// The free-text target files of ViSP's data folders and visp-calibrate-
-// camera's .cfg. Returns false with `error` for a file that names a target
-// but cannot be read; `found` tells whether the file described a target.
-bool ParseVispTarget(const std::string& path,
-                     TargetSpec* target,
-                     bool* is_apriltag,
-                     std::vector<std::string>* notes,
-                     bool* found,
-                     std::string* error) {
-  *found = false;
-  *is_apriltag = false;
-  std::string text;
-  if (!internal::ReadTextFile(path, &text, error)) return false;
-  const std::string lower = internal::ToLower(text);
+namespace {
 
-  // visp-calibrate-camera .cfg.
-  std::smatch m;
-  if (std::regex_search(
-          lower, m, std::regex(R"(boardsize_width\s*:\s*([0-9]+))"))) {
-    std::smatch h, s, p;
-    if (!std::regex_search(
-            lower, h, std::regex(R"(boardsize_height\s*:\s*([0-9]+))")) ||
-        !std::regex_search(
-            lower, s, std::regex(R"(square_size\s*:\s*([0-9.eE+-]+))"))) {
-      *error = path + ": BoardSize_Width without BoardSize_Height/Square_Size";
-      return false;
-    }
-    target->type = TargetType::kChessboard;
-    if (std::regex_search(
-            lower, p, std::regex(R"(calibrate_pattern\s*:\s*(\w+))")) &&
-        p[1].str() == "circles_grid") {
-      target->type = TargetType::kCircles;
-    }
-    target->cols = std::stoi(m[1].str());
-    target->rows = std::stoi(h[1].str());
-    if (!LengthInMetres(s[1].str(), "m", &target->square)) {
-      *error = path + ": Square_Size '" + s[1].str() + "' is not a length";
-      return false;
-    }
-    notes->push_back("target: " + path + " (visp-calibrate-camera .cfg): " +
-                     std::string(TargetTypeName(target->type)) + " " +
-                     m[1].str() + " x " + h[1].str() +
-                     " inner corners / dots, Square_Size in metres");
-    *found = true;
-    return true;
-  }
-
-  // AprilTag: "36h11 Apriltag\nsize: 0.048 m".
-  std::smatch family;
-  if (lower.find("tag") != std::string::npos &&
-      std::regex_search(lower, family, std::regex(R"(\b(\d+h\d+)\b)"))) {
-    std::smatch size;
-    if (!std::regex_search(
-            lower,
-            size,
-            std::regex(
-                R"(size\s*[:=]?\s*([0-9]*\.?[0-9]+(?:e[-+]?[0-9]+)?)\s*(mm|cm|m)?\b)"))) {
-      *error = path + ": AprilTag description without 'size: <length> m'";
-      return false;
-    }
-    double side = 0.0;
-    if (!LengthInMetres(size[1].str(), size[2].str(), &side)) {
-      *error = path + ": tag size '" + size[0].str() + "' is not a length";
-      return false;
-    }
-    const std::string fam = family[1].str();
-    target->type = TargetType::kPoints;
-    target->dictionary = "DICT_APRILTAG_" + fam;
-    const double h = side / 2.0;
-    // OpenCV ArUco corner order (TL, TR, BR, BL); OpenCV's marker frame has
-    // them at (-h, h), (h, h), (h, -h), (-h, -h); ViSP's tag frame is that
-    // frame turned by 180 degrees about z (x and y negated).
-    target->points = {Eigen::Vector3d(h, -h, 0),
-                      Eigen::Vector3d(-h, -h, 0),
-                      Eigen::Vector3d(-h, h, 0),
-                      Eigen::Vector3d(h, h, 0)};
-    target->cols = 0;
-    target->rows = 0;
-    target->square = side;
-    std::ostringstream s;
-    s << "target: " << path << ": AprilTag " << fam << ", side " << side
-      << " m, as a 4-point `points` target: ids 0..3 = the tag corners in "
-         "OpenCV ArUco order (top-left, top-right, bottom-right, bottom-left),"
-         " in ViSP's tag frame (OpenCV's ArUco marker frame turned 180 deg "
-         "about z); could not map: the tag family/id (detect it with "
-      << target->dictionary << "; the pattern has no marker id)";
-    notes->push_back(s.str());
-    *is_apriltag = true;
-    *found = true;
-    return true;
-  }
-
-  // Chessboard: "Chessboard\n9 x 6\nsquare size: 0.0236 m".
-  std::smatch grid;
-  if (std::regex_search(
-          lower, grid, std::regex(R"(\b(\d+)\s*[x*]\s*(\d+)\b)"))) {
-    std::smatch sq;
-    if (!std::regex_search(
-            lower,
-            sq,
-            std::regex(
-                R"(square[ _-]?size\s*[:=]?\s*([0-9]*\.?[0-9]+(?:e[-+]?[0-9]+)?)\s*(mm|cm|m)?\b)"))) {
-      *error = path + ": chessboard description '" + grid[0].str() +
-               "' without 'square size: <length> m'";
-      return false;
-    }
-    target->type = lower.find("circle") != std::string::npos
-                       ? TargetType::kCircles
-                       : TargetType::kChessboard;
-    target->cols = std::stoi(grid[1].str());
-    target->rows = std::stoi(grid[2].str());
-    if (!LengthInMetres(sq[1].str(), sq[2].str(), &target->square)) {
-      *error = path + ": square size '" + sq[0].str() + "' is not a length";
-      return false;
-    }
-    std::ostringstream s;
-    s << "target: " << path << ": " << TargetTypeName(target->type) << " "
-      << target->cols << " x " << target->rows
-      << " read as OpenCV patternSize (cols x rows inner corners, as "
-         "visp-compute-chessboard-poses uses it), square "
-      << target->square << " m"
-      << (sq[2].str().empty() ? " (no unit given: metres assumed)" : "");
-    notes->push_back(s.str());
-    *found = true;
-    return true;
-  }
-  return true;  // not a target description
-}
-
-// Reads the ViSP camera file into `camera`.
-bool ParseVispCamera(const std::string& path,
-                     CameraModel* camera,
-                     std::vector<std::string>* notes,
-                     std::string* error) {
-  std::string text;
-  if (!internal::ReadTextFile(path, &text, error)) return false;
-  internal::XmlElement root;
-  std::string xml_error;
-  if (!internal::ParseXml(text, &root, &xml_error)) {
-    *error = path + ": " + xml_error;
-    return false;
-  }
-  const std::vector<const internal::XmlElement*> cameras =
-      root.Children("camera");
-  if (cameras.empty()) {
-    *error = path + ": no <camera> element (expected a vpXmlParserCamera file)";
-    return false;
-  }
-  const internal::XmlElement* cam = cameras.front();
-  for (const internal::XmlElement* c : cameras) {
-    const internal::XmlElement* name = c->Child("name");
-    if (name != nullptr && name->text == "Camera") {
-      cam = c;
-      break;
-    }
-  }
-  if (cameras.size() > 1) {
-    const internal::XmlElement* name = cam->Child("name");
-    notes->push_back("camera: " + path + " has " +
-                     std::to_string(cameras.size()) +
-                     " <camera> entries; used '" +
-                     (name ? name->text : std::string("(unnamed)")) +
-                     "' (ViSP's default name 'Camera', else the first)");
-  }
-  auto read_number = [&](const internal::XmlElement* parent,
-                         const char* key,
-                         bool required,
-                         double* value) {
-    const internal::XmlElement* e = parent->Child(key);
-    if (e == nullptr) {
-      if (required) {
-        *error = Where(path, parent->line) + ": <" + parent->name +
-                 "> has no <" + key + ">";
-      }
-      return !required;
-    }
-    if (!internal::ParseDouble(e->text, value)) {
-      *error = Where(path, e->line) + ": <" + key + "> '" + e->text +
-               "' is not a number";
-      return false;
-    }
-    return true;
-  };
-  double width = 0.0, height = 0.0;
-  if (!read_number(cam, "image_width", false, &width) ||
-      !read_number(cam, "image_height", false, &height)) {
-    return false;
-  }
-  camera->width = int(width);
-  camera->height = int(height);
-
-  const internal::XmlElement* without = nullptr;
-  const internal::XmlElement* with = nullptr;
-  std::vector<std::string> unsupported;
-  for (const internal::XmlElement* model : cam->Children("model")) {
-    const internal::XmlElement* type = model->Child("type");
-    const std::string t = type ? type->text : "";
-    if (t == "perspectiveProjWithoutDistortion") {
-      without = model;
-    } else if (t == "perspectiveProjWithDistortion") {
-      with = model;
-    } else {
-      unsupported.push_back(t.empty() ? "(no type)" : t);
-    }
-  }
-  for (const std::string& t : unsupported) {
-    notes->push_back("camera: could not map ViSP projection model '" + t +
-                     "' of " + path + " (ignored)");
-  }
-  const internal::XmlElement* model = with ? with : without;
-  if (model == nullptr) {
-    *error = Where(path, cam->line) +
-             ": no perspectiveProjWithoutDistortion or "
-             "perspectiveProjWithDistortion <model>";
-    return false;
-  }
-  if (!read_number(model, "px", true, &camera->fx) ||
-      !read_number(model, "py", true, &camera->fy) ||
-      !read_number(model, "u0", true, &camera->cx) ||
-      !read_number(model, "v0", true, &camera->cy)) {
-    return false;
-  }
-  if (!(camera->fx > 0.0 && camera->fy > 0.0)) {
-    *error = Where(path, model->line) + ": px and py must be positive";
-    return false;
-  }
-  std::ostringstream s;
-  s << "camera: " << path << ": ";
-  if (with != nullptr) {
-    double kud = 0.0, kdu = 0.0;
-    if (!read_number(with, "kud", true, &kud) ||
-        !read_number(with, "kdu", false, &kdu)) {
-      return false;
-    }
-    if (kud == 0.0) {
-      camera->model = CameraModelType::kPinhole;
-      camera->distortion.clear();
-      s << "perspectiveProjWithDistortion with kud = 0 -> pinhole "
-           "fx=px fy=py cx=u0 cy=v0 (no distortion)";
-    } else {
-      camera->model = CameraModelType::kOpenCv;
-      camera->distortion = {kud, 0.0, 0.0, 0.0};
-      s << "perspectiveProjWithDistortion -> opencv with k1 = kud = " << kud
-        << ", k2 = p1 = p2 = 0 (ViSP's u = u0 + px x (1 + kud r^2) is "
-           "OpenCV's radial term exactly)";
-    }
-    s << "; kdu = " << kdu
-      << " (ViSP's approximate pixel->metre inverse) dropped";
-    if (without != nullptr) {
-      s << "; the perspectiveProjWithoutDistortion parameters (a different "
-           "px py u0 v0 fit) are not used";
-    }
-  } else {
-    camera->model = CameraModelType::kPinhole;
-    camera->distortion.clear();
-    s << "perspectiveProjWithoutDistortion -> pinhole fx=px fy=py cx=u0 "
-         "cy=v0";
-  }
-  notes->push_back(s.str());
-  return true;
-}
+using internal::JoinPath;
 
 struct VispFiles {
   std::map<long, std::string> poses;  // index -> file name
@@ -485,7 +206,8 @@ bool ImportVisp(const std::string& in_path,
       notes->push_back("camera: several .xml files, used " + xml);
     }
     CameraModel camera;
-    if (!ParseVispCamera(JoinPath(dir, xml), &camera, notes, error)) {
+    if (!internal::ParseVispCamera(JoinPath(dir, xml), &camera, notes,
+                                   error)) {
       return false;
     }
     d.camera = camera;
@@ -496,16 +218,11 @@ bool ImportVisp(const std::string& in_path,
   }
 
   // Target.
-  bool is_apriltag = false;
   for (const std::string& name : target_files) {
     TargetSpec target;
-    bool found_target = false, apriltag = false;
-    if (!ParseVispTarget(JoinPath(dir, name),
-                         &target,
-                         &apriltag,
-                         notes,
-                         &found_target,
-                         error)) {
+    bool found_target = false;
+    if (!internal::ParseVispTarget(JoinPath(dir, name), options.marker_id,
+                                   &target, notes, &found_target, error)) {
       return false;
     }
     if (found_target) {
@@ -515,9 +232,10 @@ bool ImportVisp(const std::string& in_path,
         continue;
       }
       d.target = target;
-      is_apriltag = apriltag;
     }
   }
+  const bool is_apriltag =
+      d.target.has_value() && d.target->type == TargetType::kMarker;
   if (!d.target.has_value()) {
     notes->push_back(
         "target: no target description (chessboard-data.txt, "
@@ -553,7 +271,8 @@ bool ImportVisp(const std::string& in_path,
     Sample sample;
     sample.id = std::to_string(index);
     Rigid3d base_from_flange;
-    if (!ReadVispPose(JoinPath(dir, name), &base_from_flange, error)) {
+    if (!internal::ReadVispPose(JoinPath(dir, name), &base_from_flange,
+                                error)) {
       return false;
     }
     sample.base_from_flange = base_from_flange;
@@ -567,9 +286,12 @@ bool ImportVisp(const std::string& in_path,
     auto cpo = found.camera_poses.find(index);
     if (cpo != found.camera_poses.end()) {
       Rigid3d camera_from_target;
-      if (!ReadVispPose(
-              JoinPath(dir, cpo->second), &camera_from_target, error)) {
+      if (!internal::ReadVispPose(JoinPath(dir, cpo->second),
+                                  &camera_from_target, error)) {
         return false;
+      }
+      if (is_apriltag) {
+        camera_from_target = camera_from_target * internal::VispTagFromMarker();
       }
       sample.camera_from_target = camera_from_target;
     }
@@ -582,7 +304,10 @@ bool ImportVisp(const std::string& in_path,
     notes->push_back(
         "target poses: " + std::to_string(found.camera_poses.size()) +
         " pose_cPo files = cMo, the target in the camera: "
-        "camera_from_target, taken as is");
+        "camera_from_target" +
+        std::string(is_apriltag ? ", turned from ViSP's tag frame into the "
+                                  "marker frame"
+                                : ", taken as is"));
   }
   std::vector<std::string> orphans;
   for (const auto& [index, name] : found.images) {

@@ -15,6 +15,10 @@ bool ImportOptions::IsValid(std::string* error) const {
     *error = "import: metres_per_unit must be a positive number";
     return false;
   }
+  if (marker_id.has_value() && *marker_id < 0) {
+    *error = "import: marker_id must be 0 or more";
+    return false;
+  }
   return true;
 }
 

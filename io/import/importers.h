@@ -21,8 +21,9 @@
 //    rMe = base_from_flange (taken as is); [prefix]image-N.<ext> images; an
 //    optional [prefix]pose_cPo_N.yaml camera_from_target; a ViSP camera .xml
 //    (vpXmlParserCamera); a target description (chessboard-data.txt style
-//    "9 x 6 / square size: 0.0236 m", an AprilTag "36h11 ... size: 0.048 m",
-//    or visp-calibrate-camera's .cfg).
+//    "9 x 6 / square size: 0.0236 m", an AprilTag "36h11 ... size: 0.048 m"
+//    that becomes a `marker` target of DICT_APRILTAG_36h11, or
+//    visp-calibrate-camera's .cfg).
 //  * "industrial_calibration": ROS-Industrial industrial_calibration /
 //    robot_cal_tools: cal_data.yaml (or the folder holding it) with `data:`
 //    [{image, pose}], pose files {x, y, z, qx, qy, qz, qw} of base_from_flange
@@ -57,6 +58,10 @@ struct ImportOptions {
   // input unit (tabb: 0.001; csv: 1). Not used by visp and
   // industrial_calibration, whose formats fix metres.
   std::optional<double> metres_per_unit;
+  // visp, AprilTag target: the tag's id in its dictionary. ViSP's files do
+  // not record it (its apps use the first tag they detect); without it the
+  // importer takes an "id: N" line of the tag description, else 0.
+  std::optional<int> marker_id;
   // Replace whatever the importer found (or did not find: a CSV has neither),
   // SI units.
   std::optional<TargetSpec> target;

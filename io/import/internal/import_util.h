@@ -1,15 +1,11 @@
-// Helpers shared by the importers (io/import/importers.h): files and folders, strict
-// number parsing, validated rotations, image headers, a minimal XML reader.
-// Internal to io/.
+// Helpers shared by the importers (io/import/importers.h): files and
+// folders, image headers, text and strict number parsing. Rotations are in
+// import_rotation.h, XML in import_xml.h. Internal to io/import.
 #ifndef HANDEYE_IO_IMPORT_INTERNAL_IMPORT_UTIL_H_
 #define HANDEYE_IO_IMPORT_INTERNAL_IMPORT_UTIL_H_
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <string>
 #include <vector>
-
-#include "core/rigid3.h"
 
 namespace handeye {
 namespace internal {
@@ -53,58 +49,6 @@ bool ParseDouble(const std::string& token, double* value);
 bool ParseInt(const std::string& token, int* value);
 // "file:line: message" (line >= 1), or "file: message" for line 0.
 std::string Where(const std::string& file, int line);
-
-// ---- Rotations --------------------------------------------------------------
-
-// Checks and re-orthonormalises a rotation matrix with io/formats/FORMATS.md's
-// tolerances: refused past 1e-3 (||R^T R - I||_max) or with det < 0, snapped
-// silently below 1e-9 and otherwise with `*deviation` > 1e-9 for the caller
-// to report. Returns false with `why` set when refused.
-bool CheckedRotation(const Eigen::Matrix3d& m,
-                     Eigen::Matrix3d* rotation,
-                     double* deviation,
-                     std::string* why);
-// A unit quaternion from (x, y, z, w) Hamilton coefficients; refuses a zero or
-// non-finite quaternion. `norm` receives the input's norm.
-bool CheckedQuaternion(double x,
-                       double y,
-                       double z,
-                       double w,
-                       Eigen::Quaterniond* q,
-                       double* norm,
-                       std::string* why);
-
-// Summarises and records the largest deviations seen while importing, for
-// one note at the end ("re-orthonormalised 3 rotations, max deviation ...").
-struct RotationTolerance {
-  int snapped = 0;
-  double max_deviation = 0.0;
-  int renormalised = 0;
-  double max_norm_error = 0.0;
-  void AddMatrix(double deviation);
-  void AddQuaternion(double norm);
-  // Appends the notes, if anything was adjusted, naming `what`.
-  void Report(const std::string& what, std::vector<std::string>* notes) const;
-};
-
-// ---- Minimal XML
-// --------------------------------------------------------------
-
-// Enough XML for ViSP's camera files: elements, text, comments, the XML
-// declaration, attributes (skipped) and the five predefined entities. No
-// DTDs, CDATA or namespaces.
-struct XmlElement {
-  std::string name;
-  std::string text;  // concatenated character data, trimmed
-  int line = 0;
-  std::vector<XmlElement> children;
-
-  // First child with the name, or nullptr.
-  const XmlElement* Child(const std::string& child_name) const;
-  std::vector<const XmlElement*> Children(const std::string& child_name) const;
-};
-// Parses `text` into its root element. On failure `error` gives the line.
-bool ParseXml(const std::string& text, XmlElement* root, std::string* error);
 
 }  // namespace internal
 }  // namespace handeye
