@@ -43,6 +43,10 @@ find_package(glog REQUIRED)
 find_package(gflags REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# SHA-256 of dataset files (io/formats) and XML of ViSP's camera files
+# (io/import): Debian libssl-dev and libtinyxml2-dev.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(tinyxml2 REQUIRED)
 # Only the OpenCV modules the project uses (Debian ships no CMake config
 # without the full libopencv-dev meta package).
 include(HandeyeOpenCV)

@@ -12,6 +12,8 @@ PACKAGES=(
   cmake g++ make
   libeigen3-dev libceres-dev libgflags-dev libgoogle-glog-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # SHA-256 (libcrypto) and XML (ViSP camera files).
+  libssl-dev libtinyxml2-dev
   # Only the OpenCV modules the project links.
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
   libopencv-imgcodecs-dev

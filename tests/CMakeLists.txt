@@ -36,14 +36,17 @@ foreach(test pose_manifold cost_functions identifiability refinement
 endforeach()
 
 # io/formats/
-foreach(test dataset_io result_io atomic_file sha256 report_data_io)
+foreach(test dataset_io dataset_poses dataset_samples dataset_models result_io
+             atomic_file sha256 report_data_io)
   handeye_add_test(io_formats_${test}_test SOURCES io/formats/${test}_test.cc
                    LIBS handeye::formats)
 endforeach()
 
 # io/import/
-handeye_add_test(io_import_importers_test SOURCES io/import/importers_test.cc
-                 LIBS handeye::import)
+foreach(test importers visp industrial tabb csv)
+  handeye_add_test(io_import_${test}_test SOURCES io/import/${test}_test.cc
+                   LIBS handeye::import)
+endforeach()
 
 # io/vision/
 foreach(test render detect pnp charuco marker modified_circle_grid intrinsics)
@@ -77,10 +80,13 @@ if(NOT HANDEYE_BUILD_TOOLS)
 endif()
 
 # tools/cli/: the handeye command, run as a user runs it.
-foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli)
+foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
+             import_chain)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE
     HANDEYE_BINARY="$<TARGET_FILE:handeye>")
   add_dependencies(tools_cli_${test}_test handeye)
 endforeach()
+target_link_libraries(tools_cli_import_chain_test PRIVATE
+                      handeye_opencv::imgcodecs)

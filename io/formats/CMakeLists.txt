@@ -1,5 +1,6 @@
-# handeye::formats — + yaml-cpp (private), no OpenCV: dataset, result and
-# report-data files, YAML/JSON reading and writing, atomic writes, SHA-256.
+# handeye::formats — + yaml-cpp and OpenSSL libcrypto (private), no OpenCV:
+# dataset, result and report-data files, YAML/JSON reading and writing,
+# atomic writes, SHA-256.
 handeye_add_library(formats EXPORT formats SOURCES
   atomic_file.h atomic_file.cc
   sha256.h sha256.cc
@@ -7,8 +8,8 @@ handeye_add_library(formats EXPORT formats SOURCES
   internal/yaml_reader.h internal/yaml_reader.cc
   internal/yaml_reader_models.cc
   dataset_io.h dataset_io.cc
-  result_io.h result_io.cc
+  result_io.h result_writer.cc result_reader.cc
   report_data.h report_data_io.h report_data_io.cc
 )
 target_link_libraries(handeye_formats PUBLIC handeye::core
-                      PRIVATE yaml-cpp glog::glog)
+                      PRIVATE yaml-cpp OpenSSL::Crypto glog::glog)

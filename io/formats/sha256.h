@@ -1,12 +1,14 @@
 // SHA-256 (FIPS 180-4), for the dataset fingerprint in result.yaml
 // (`dataset: {path, sha256}`): a result can be traced to the exact bytes of
-// the dataset file it was computed from.
+// the dataset file it was computed from. Computed by OpenSSL's libcrypto
+// (linked privately; this header does not include OpenSSL).
 #ifndef HANDEYE_IO_FORMATS_SHA256_H_
 #define HANDEYE_IO_FORMATS_SHA256_H_
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace handeye {
@@ -15,18 +17,18 @@ namespace handeye {
 class Sha256 {
  public:
   Sha256();
+  ~Sha256();
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
+
   void Update(const void* data, size_t size);
   void Update(const std::string& data) { Update(data.data(), data.size()); }
   // The 32-byte digest. The object must not be updated afterwards.
   std::array<uint8_t, 32> Finish();
 
  private:
-  void ProcessBlock(const uint8_t* block);
-
-  std::array<uint32_t, 8> state_;
-  std::array<uint8_t, 64> buffer_;
-  size_t buffer_size_ = 0;
-  uint64_t total_bytes_ = 0;
+  struct Context;  // OpenSSL's digest context.
+  std::unique_ptr<Context> context_;
 };
 
 // Lower-case hexadecimal digest of `data` (64 characters).

@@ -19,6 +19,9 @@ DEFINE_string(in, "", "input folder (or file, for industrial_calibration and csv
 DEFINE_double(metres_per_unit, 0.0,
               "> 0: override the length unit of the input (tabb: 0.001, "
               "csv: 1)");
+DEFINE_int32(marker_id, -1,
+             ">= 0: visp with an AprilTag: the tag's id (ViSP's files do not "
+             "record it)");
 
 namespace handeye {
 
@@ -40,6 +43,7 @@ int RunImport() {
     options.setup = setup;
   }
   if (FLAGS_metres_per_unit > 0.0) options.metres_per_unit = FLAGS_metres_per_unit;
+  if (FLAGS_marker_id >= 0) options.marker_id = FLAGS_marker_id;
   std::string error;
   if (!options.IsValid(&error)) {
     PrintError("import", error);
@@ -74,7 +78,7 @@ const Command& ImportCommand() {
       "import",
       "convert a public layout (visp, industrial_calibration, tabb, csv) to "
       "DIR/dataset.yaml",
-      {"from", "in", "out", "setup", "metres_per_unit"},
+      {"from", "in", "out", "setup", "metres_per_unit", "marker_id"},
       &RunImport};
   return command;
 }

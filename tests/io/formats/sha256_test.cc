@@ -9,7 +9,8 @@
 namespace handeye {
 namespace {
 
-// FIPS 180-2 / NIST CSRC example vectors.
+// FIPS 180-2 appendix B and NIST CSRC example vectors (one block, two
+// blocks, 896 bits, one million "a").
 TEST(Sha256, KnownVectors) {
   EXPECT_EQ(Sha256Hex(""),
             "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
@@ -26,23 +27,19 @@ TEST(Sha256, KnownVectors) {
             "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
-// Messages whose padding straddles a block boundary (55, 56, 63, 64 bytes).
-TEST(Sha256, PaddingBoundaries) {
-  EXPECT_EQ(Sha256Hex(std::string(55, 'a')),
-            "9f4390f8d30c2dd92ec9f095b65e2b9ae9b0a925a5258e241c9f1e910f734318");
-  EXPECT_EQ(Sha256Hex(std::string(56, 'a')),
-            "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
-  EXPECT_EQ(Sha256Hex(std::string(64, 'a')),
-            "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
-}
-
-TEST(Sha256, IncrementalEqualsOneShot) {
-  std::string data;
-  for (int i = 0; i < 1000; ++i) data.push_back(static_cast<char>(i * 7 + 3));
-  for (size_t chunk : {1u, 3u, 63u, 64u, 65u, 999u}) {
+// The FIPS 180 two-block message fed in chunks that split it at every kind of
+// place (inside a word, at and around the 64-byte block boundary): the digest
+// must still be the standard's.
+TEST(Sha256, IncrementalMatchesStandard) {
+  const std::string message =
+      "abcdefghbcdefghicdefghijdefghijkefghijklfghijklmghijklmn"
+      "hijklmnoijklmnopjklmnopqklmnopqrlmnopqrsmnopqrstnopqrstu";
+  const std::string expected =
+      "cf5b16a778af8380036ce59e7b0492370b249b11e8f07a51afac45037afee9d1";
+  for (size_t chunk : {1u, 3u, 55u, 56u, 63u, 64u, 65u, 111u}) {
     Sha256 sha;
-    for (size_t at = 0; at < data.size(); at += chunk) {
-      sha.Update(data.substr(at, chunk));
+    for (size_t at = 0; at < message.size(); at += chunk) {
+      sha.Update(message.substr(at, chunk));
     }
     const auto digest = sha.Finish();
     std::string hex;
@@ -51,7 +48,7 @@ TEST(Sha256, IncrementalEqualsOneShot) {
       hex += kDigits[b >> 4];
       hex += kDigits[b & 0xf];
     }
-    EXPECT_EQ(hex, Sha256Hex(data)) << "chunk " << chunk;
+    EXPECT_EQ(hex, expected) << "chunk " << chunk;
   }
 }
 
@@ -60,7 +57,8 @@ TEST(Sha256, File) {
   const std::string path = dir.Write("data.bin", "abc");
   std::string hex, error;
   ASSERT_TRUE(Sha256OfFile(path, &hex, &error)) << error;
-  EXPECT_EQ(hex, Sha256Hex("abc"));
+  EXPECT_EQ(hex,
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 
   EXPECT_FALSE(Sha256OfFile(dir.File("missing.bin"), &hex, &error));
   EXPECT_EQ(
