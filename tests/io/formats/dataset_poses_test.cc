@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "io/formats/internal/yaml_writer.h"
 #include "tests/io/formats/dataset_io_test_util.h"
 #include "tests/test_util.h"
 

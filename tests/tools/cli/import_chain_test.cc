@@ -267,10 +267,12 @@ void ExpectScene(const CalibrationResult& result, const Scene& s,
   ASSERT_TRUE(result.uncertainty.has_value());
   EXPECT_EQ(result.setup, s.setup);
   int used = 0;
+  std::string set_aside;
   for (const ResultSampleResidual& r : result.residuals.samples) {
     used += r.status == "used";
+    if (r.status != "used") set_aside += r.id + ": " + r.reason + "; ";
   }
-  EXPECT_EQ(used, static_cast<int>(s.base_from_flange.size()));
+  EXPECT_EQ(used, static_cast<int>(s.base_from_flange.size())) << set_aside;
   EXPECT_LT(result.residuals.rms_px, 0.5);
   const bool in_hand = s.setup == Setup::kEyeInHand;
   ExpectTruth(result, in_hand ? "flange_from_camera" : "flange_from_target",
@@ -303,7 +305,7 @@ TEST_F(ImportChainTest, VispEyeToHandAprilTag) {
   tag.dictionary = "DICT_APRILTAG_36h11";
   tag.marker = 0.08;
   tag.marker_id = 10;
-  const Scene s = MakeScene(Setup::kEyeToHand, tag, 12, 0.6);
+  const Scene s = MakeScene(Setup::kEyeToHand, tag, 12, 0.5);
   const std::string in = Path("data-eye-to-hand");
   WriteVisp(s, in, "36h11 Apriltag\nsize: 0.08 m\n");
   ExpectScene(Chain("--from=visp --marker_id=10 --in=" + in), s, 0.02, 0.2);
