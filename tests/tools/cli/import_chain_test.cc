@@ -196,6 +196,38 @@ void WriteTabb(const Scene& s, const std::string& dir) {
                 "\nchess_width " + std::to_string(s.target.cols) + "\n");
 }
 
+// ROS-Industrial industrial_calibration: cal_data.yaml lists {pose, image};
+// each pose file is {x, y, z, qx, qy, qz, qw} of base_from_flange (tool0 in
+// the base); the intrinsics and a ChArUco target_finder (dictionary 10 is
+// DICT_6X6_250) in the same file; static_camera for eye-to-hand.
+void WriteIndustrial(const Scene& s, const std::string& dir) {
+  std::string cal = "data:\n";
+  for (size_t i = 0; i < s.base_from_flange.size(); ++i) {
+    const std::string n = std::to_string(i);
+    const Rigid3d& p = s.base_from_flange[i];
+    const Eigen::Quaterniond q(p.RotationMatrix());
+    WriteText(dir + "/poses/" + n + ".yaml",
+              "x: " + Number(p.translation.x()) + "\ny: " +
+                  Number(p.translation.y()) + "\nz: " +
+                  Number(p.translation.z()) + "\nqx: " + Number(q.x()) +
+                  "\nqy: " + Number(q.y()) + "\nqz: " + Number(q.z()) +
+                  "\nqw: " + Number(q.w()) + "\n");
+    WriteImage(s, static_cast<int>(i), dir + "/images/" + n + ".png");
+    cal += "  - pose: poses/" + n + ".yaml\n    image: images/" + n + ".png\n";
+  }
+  cal += "target_finder:\n  type: CharucoGridTargetFinder\n  rows: " +
+         std::to_string(s.target.rows) + "\n  cols: " +
+         std::to_string(s.target.cols) + "\n  chessboard_dim: " +
+         Number(s.target.square) + "\n  aruco_marker_dim: " +
+         Number(s.target.marker) + "\n  dictionary: 10\n";
+  cal += "intrinsics:\n  fx: " + Number(s.camera.fx) + "\n  fy: " +
+         Number(s.camera.fy) + "\n  cx: " + Number(s.camera.cx) +
+         "\n  cy: " + Number(s.camera.cy) + "\n";
+  cal += std::string("static_camera: ") +
+         (s.setup == Setup::kEyeToHand ? "true" : "false") + "\n";
+  WriteText(dir + "/cal_data.yaml", cal);
+}
+
 // ---- The chain -----------------------------------------------------------
 
 class ImportChainTest : public testing::CliTest {
@@ -316,6 +348,21 @@ TEST_F(ImportChainTest, TabbChessboardWithoutIntrinsics) {
   const std::string in = Path("tabb");
   WriteTabb(s, in);
   ExpectScene(Chain("--from=tabb --in=" + in), s, 0.01, 0.1);
+}
+
+TEST_F(ImportChainTest, IndustrialCalibrationCharucoStaticCamera) {
+  TargetSpec charuco;
+  charuco.type = TargetType::kCharuco;
+  charuco.cols = 5;
+  charuco.rows = 7;
+  charuco.square = 0.03;
+  charuco.marker = 0.022;
+  charuco.dictionary = "DICT_6X6_250";
+  const Scene s = MakeScene(Setup::kEyeToHand, charuco, 10, 0.5);
+  const std::string in = Path("rct");
+  WriteIndustrial(s, in);
+  ExpectScene(Chain("--from=industrial_calibration --in=" + in), s, 0.01,
+              0.1);
 }
 
 }  // namespace
