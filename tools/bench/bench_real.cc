@@ -13,6 +13,7 @@
 #include "refine/refinement.h"
 #include "tools/bench/bench_opencv.h"
 #include "tools/bench/bench_trial.h"
+#include "tools/calib/leave_one_out.h"
 #include "tools/calib/pipeline.h"
 
 namespace handeye {
@@ -71,14 +72,15 @@ struct Estimate {
   Rigid3d world_side;
 };
 
-// Every estimator on the views `records` marks used. cv_camera_from_target
-// holds OpenCV's PnP per sample (empty where it failed).
+// Every estimator on the views `records` marks used (`used`: those
+// samples). cv_camera_from_target holds OpenCV's PnP per sample (empty where
+// it failed).
 std::vector<std::optional<Estimate>> SolveAll(
-    const Dataset& dataset, const std::vector<ViewRecord>& records,
+    Setup setup, const Dataset& used, const std::vector<ViewRecord>& records,
     const std::vector<std::optional<Rigid3d>>& cv_camera_from_target) {
   std::vector<std::optional<Estimate>> out(kNumEstimators);
   const std::vector<ClosedFormRun> runs =
-      RunClosedForms(dataset.setup, records, ClosedFormMethod::kDqTwoStep);
+      RunClosedForms(setup, records, ClosedFormMethod::kDqTwoStep);
   const std::vector<ClosedFormMethod> methods = AllClosedFormMethods();
   for (const ClosedFormRun& run : runs) {
     if (!run.ok) continue;
@@ -92,7 +94,7 @@ std::vector<std::optional<Estimate>> SolveAll(
     if (!records[i].used) continue;
     cv_ok = cv_ok && cv_camera_from_target[i].has_value();
     if (!cv_ok) break;
-    a.push_back(AxybA(dataset.setup, records[i].base_from_flange));
+    a.push_back(AxybA(setup, records[i].base_from_flange));
     b.push_back(AxybB(*cv_camera_from_target[i]));
   }
   if (cv_ok) {
@@ -104,7 +106,7 @@ std::vector<std::optional<Estimate>> SolveAll(
         continue;
       }
       Estimate e;
-      AxybToNamed(dataset.setup, x, y, &e.robot_side, &e.world_side);
+      AxybToNamed(setup, x, y, &e.robot_side, &e.world_side);
       out[kNumClosedForms + k] = e;
     }
   }
@@ -113,8 +115,7 @@ std::vector<std::optional<Estimate>> SolveAll(
     RefineSummary summary;
     RefineOptions options;
     options.compute_covariance = false;
-    if (Refine(UsedSamples(dataset, records),
-               {out[0]->robot_side, out[0]->world_side}, options, &result,
+    if (Refine(used, {out[0]->robot_side, out[0]->world_side}, options, &result,
                &summary)) {
       out[kRefined] = Estimate{result.robot_side, result.world_side};
     }
@@ -163,35 +164,40 @@ void RunOne(const Found& found, const std::string& label,
     }
   }
   const Dataset all = UsedSamples(dataset, records);
-  const auto fit = SolveAll(dataset, records, cv_pose);
-  std::vector<double> sum_sq(kNumEstimators, 0.0);
-  std::vector<int> count(kNumEstimators, 0), folds(kNumEstimators, 0);
-  for (size_t k : used) {
-    std::vector<ViewRecord> fold = records;
-    fold[k].used = false;
-    const auto estimates = SolveAll(dataset, fold, cv_pose);
-    Dataset left_out = dataset;
-    left_out.samples = {dataset.samples[k]};
-    const int corners = static_cast<int>(dataset.samples[k].corners.size());
+  const auto fit = SolveAll(dataset.setup, all, records, cv_pose);
+  // Leave-one-view-out (tools/calib/leave_one_out.h): the RMS pooled over
+  // the corners of the held-out views.
+  std::vector<std::string> held_out;
+  for (size_t k : used) held_out.push_back(dataset.samples[k].id);
+  const FoldSolver solve = [&](const Dataset& fold_used,
+                               const std::vector<ViewRecord>& fold) {
+    const auto estimates = SolveAll(dataset.setup, fold_used, fold, cv_pose);
+    std::vector<FoldEstimate> out;
     for (int e = 0; e < kNumEstimators; ++e) {
-      if (!estimates[e].has_value()) continue;
-      const double rms = ChainReprojectionRms(
-          left_out, estimates[e]->robot_side, estimates[e]->world_side,
-          nullptr);
-      sum_sq[e] += rms * rms * corners;
-      count[e] += corners;
-      ++folds[e];
+      FoldEstimate f;
+      f.method = BenchEstimatorName(e);
+      f.ok = estimates[e].has_value();
+      if (f.ok) {
+        f.estimate = EstimateOf(estimates[e]->robot_side,
+                                estimates[e]->world_side);
+      }
+      out.push_back(f);
     }
-  }
+    return out;
+  };
+  const LeaveOneOutFigures loo =
+      LeaveOneViewOut(dataset, records, held_out, solve);
   for (int e = 0; e < kNumEstimators; ++e) {
     RealRow row;
     row.dataset = label;
     row.name = BenchEstimatorName(e);
     row.setup = SetupName(dataset.setup);
     row.views = static_cast<int>(used.size());
-    row.folds = folds[e];
-    row.loo_rms_px = count[e] > 0
-                         ? std::sqrt(sum_sq[e] / count[e])
+    const auto answered = loo.answered_folds.find(row.name);
+    row.folds = answered != loo.answered_folds.end() ? answered->second : 0;
+    const auto pooled = loo.pooled_rms_px.find(row.name);
+    row.loo_rms_px = pooled != loo.pooled_rms_px.end()
+                         ? pooled->second
                          : std::numeric_limits<double>::quiet_NaN();
     row.fit_rms_px = fit[e].has_value()
                          ? ChainReprojectionRms(all, fit[e]->robot_side,

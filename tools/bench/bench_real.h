@@ -3,7 +3,8 @@
 // scored by leave-one-view-out reprojection: solve on all views but one,
 // predict the left-out view's corners through the chain robot pose ->
 // (robot side, world side) -> camera, and take the RMS over every corner of
-// every left-out view (pixels). The in-sample RMS on all views is given too.
+// every left-out view (pixels; tools/calib/leave_one_out.h, the figure the
+// QA report gives too). The in-sample RMS on all views is given too.
 //
 // DIR is searched (three levels deep) for layouts io/import/importers.h reads:
 // ViSP hand-eye folders (*pose_rPe_*.yaml) and ROS-Industrial

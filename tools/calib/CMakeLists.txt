@@ -4,9 +4,13 @@
 # printing, no gflags.
 handeye_add_library(calib EXPORT calib SOURCES
   pipeline.h pipeline.cc
-  report_builder.h report_builder.cc report_motion.cc report_loo.cc
-  report_assemble.cc
+  calibrate.h calibrate.cc
+  leave_one_out.h leave_one_out.cc
+  motion_diversity.h motion_diversity.cc
+  qa_verdict.h qa_verdict.cc
+  report_builder.h report_builder.cc report_loo.cc report_assemble.cc
   calibrate_outputs.h calibrate_outputs.cc
+  result_files.h result_files.cc
 )
 target_link_libraries(handeye_calib PUBLIC handeye::core handeye::refine
                       handeye::formats handeye::vision handeye::report

@@ -65,13 +65,16 @@ std::string OverlayFileName(const std::string& id) {
 int WriteOverlays(const Dataset& dataset,
                   const std::string& dataset_path,
                   const ReportData& report,
-                  const std::string& out_dir) {
+                  const std::string& out_dir,
+                  std::vector<std::string>* warnings,
+                  std::string* dir_path) {
   const std::filesystem::path dir = std::filesystem::path(out_dir) / "overlays";
+  if (dir_path != nullptr) *dir_path = dir.string();
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) {
-    std::fprintf(stderr, "warning: cannot create %s: %s\n",
-                 dir.string().c_str(), ec.message().c_str());
+    warnings->push_back("cannot create " + dir.string() + ": " +
+                        ec.message());
     return 0;
   }
   int written = 0;
@@ -88,15 +91,10 @@ int WriteOverlays(const Dataset& dataset,
                               sample.id, corners, OverlayOptions(),
                               (dir / (OverlayFileName(sample.id) + ".png")).string(),
                               &factor, &error)) {
-      std::fprintf(stderr, "warning: overlay of sample \"%s\": %s\n",
-                   sample.id.c_str(), error.c_str());
+      warnings->push_back("overlay of sample \"" + sample.id + "\": " + error);
       continue;
     }
     ++written;
-  }
-  if (written > 0) {
-    std::printf("  wrote %d overlays in %s (residuals magnified, the factor "
-                "is printed in each image)\n", written, dir.string().c_str());
   }
   return written;
 }

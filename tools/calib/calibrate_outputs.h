@@ -1,10 +1,12 @@
 // What `handeye calibrate` prints and writes beside result.yaml: the
 // summary lines of the answer with its standard deviations, and the
 // residual overlays (io/vision/overlay.h) of the views that have images.
+// Nothing here prints.
 #ifndef HANDEYE_TOOLS_CALIB_CALIBRATE_OUTPUTS_H_
 #define HANDEYE_TOOLS_CALIB_CALIBRATE_OUTPUTS_H_
 
 #include <string>
+#include <vector>
 
 #include "core/dataset.h"
 #include "core/rigid3.h"
@@ -27,12 +29,15 @@ std::string OverlayFileName(const std::string& id);
 
 // OUT_DIR/overlays/<id>.png for every sample with an image (relative to
 // `dataset_path`) and rows in report.corners. Problems (an image that
-// cannot be read, a PNG that cannot be written) are warnings on stderr;
-// returns how many overlays were written.
+// cannot be read, a PNG that cannot be written) go to *warnings, one line
+// each; returns how many overlays were written, and *dir (optional) the
+// folder.
 int WriteOverlays(const Dataset& dataset,
                   const std::string& dataset_path,
                   const ReportData& report,
-                  const std::string& out_dir);
+                  const std::string& out_dir,
+                  std::vector<std::string>* warnings,
+                  std::string* dir = nullptr);
 
 }  // namespace handeye
 

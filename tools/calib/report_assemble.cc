@@ -62,11 +62,12 @@ ReportData BuildReportData(const ReportInputs& in,
     }
     const LeaveOneOutResult loo =
         RunLeaveOneOut(dataset, records, held_out, chosen.method,
-                       refined ? in.refine_options : nullptr);
+                       refined ? in.refine_options : nullptr,
+                       in.leave_one_out_progress);
     report.leave_one_out = loo.rows;
     for (MethodComparison& row : report.methods) {
-      const auto mean = loo.mean_rms_px.find(row.method);
-      if (mean != loo.mean_rms_px.end()) row.loo_rms_px = mean->second;
+      const auto pooled = loo.pooled_rms_px.find(row.method);
+      if (pooled != loo.pooled_rms_px.end()) row.loo_rms_px = pooled->second;
     }
   }
 

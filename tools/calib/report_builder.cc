@@ -22,32 +22,6 @@ std::string CornerKey(const std::string& sample_id, int corner_id) {
   return sample_id + "/" + std::to_string(corner_id);
 }
 
-// The largest std among `name`.<suffix> rows of the uncertainty.
-double LargestStd(const Uncertainty& u,
-                  const std::vector<std::string>& frames,
-                  const char* const (&suffixes)[3],
-                  bool* found) {
-  double largest = 0.0;
-  *found = false;
-  for (const ResultParameter& p : u.parameters) {
-    for (const std::string& frame : frames) {
-      for (const char* suffix : suffixes) {
-        if (p.name == frame + "." + suffix) {
-          largest = std::max(largest, p.stddev);
-          *found = true;
-        }
-      }
-    }
-  }
-  return largest;
-}
-
-std::string FormatLimit(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3g", value);
-  return buffer;
-}
-
 }  // namespace
 
 ChainEstimate EstimateOf(const RefineResult& refined) {
@@ -202,76 +176,6 @@ std::vector<ViewCorrection> ComputeViewCorrections(
     out.push_back(c);
   }
   return out;
-}
-
-QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
-  QaVerdict qa;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  QaCheck rms{"reprojection RMS", result.residuals.rms_px, limits.max_rms_px,
-              "px", result.residuals.rms_px <= limits.max_rms_px, ""};
-  int corners = 0;
-  for (const ResultSampleResidual& s : result.residuals.samples) {
-    corners += s.corners;
-  }
-  if (corners == 0) {
-    rms.value = nan;
-    rms.pass = false;
-    rms.note = "no corners: the samples give target poses only";
-  }
-  qa.checks.push_back(rms);
-  const std::vector<std::string> frames = {RobotSideName(result.setup),
-                                           WorldSideName(result.setup)};
-  const char* const rotations[3] = {"rx", "ry", "rz"};
-  const char* const translations[3] = {"tx", "ty", "tz"};
-  const struct {
-    const char* name;
-    const char* const (&suffixes)[3];
-    double limit;
-    const char* unit;
-  } std_checks[2] = {
-      {"largest rotation std", rotations, limits.max_rotation_std_deg, "deg"},
-      {"largest translation std", translations, limits.max_translation_std_mm,
-       "mm"}};
-  for (const auto& spec : std_checks) {
-    QaCheck check{spec.name, nan, spec.limit, spec.unit, false, ""};
-    bool found = false;
-    if (result.uncertainty.has_value()) {
-      check.value =
-          LargestStd(*result.uncertainty, frames, spec.suffixes, &found);
-    }
-    if (!found) {
-      check.value = nan;
-      check.note = !result.refined.has_value()
-                       ? "no covariance: refinement off"
-                       : "no covariance: the refinement could not compute it";
-    } else {
-      check.pass = check.value <= spec.limit;
-    }
-    qa.checks.push_back(check);
-  }
-  int passed = 0;
-  std::string failures;
-  for (const QaCheck& c : qa.checks) {
-    if (c.pass) {
-      ++passed;
-      continue;
-    }
-    char buffer[160];
-    if (!c.note.empty()) {
-      std::snprintf(buffer, sizeof(buffer), "%s not available (%s)",
-                    c.name.c_str(), c.note.c_str());
-    } else {
-      std::snprintf(buffer, sizeof(buffer), "%s %.3g %s > %s %s",
-                    c.name.c_str(), c.value, c.unit.c_str(),
-                    FormatLimit(c.limit).c_str(), c.unit.c_str());
-    }
-    failures += (failures.empty() ? "" : "; ") + std::string(buffer);
-  }
-  qa.pass = passed == static_cast<int>(qa.checks.size());
-  qa.summary = (qa.pass ? "PASS: " : "FAIL: ") + std::to_string(passed) +
-               " of " + std::to_string(qa.checks.size()) + " checks pass" +
-               (failures.empty() ? "" : " (" + failures + ")");
-  return qa;
 }
 
 std::string DescribeTarget(const TargetSpec& target) {

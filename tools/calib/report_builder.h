@@ -7,6 +7,7 @@
 #ifndef HANDEYE_TOOLS_CALIB_REPORT_BUILDER_H_
 #define HANDEYE_TOOLS_CALIB_REPORT_BUILDER_H_
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -17,7 +18,9 @@
 #include "io/formats/report_data.h"
 #include "io/formats/result_io.h"
 #include "refine/refinement.h"
+#include "tools/calib/motion_diversity.h"
 #include "tools/calib/pipeline.h"
+#include "tools/calib/qa_verdict.h"
 
 namespace handeye {
 
@@ -60,53 +63,34 @@ std::vector<std::string> RejectedKeys(const RefineSummary& summary);
 double ResidualRms(const std::vector<CornerResidual>& residuals,
                    bool kept_only);
 
-// Motion diversity of the used views. `rotations`: the relative robot
-// rotation between consecutive used views (A_next^-1 A_prev of AX = YB: in
-// the flange frame for eye_in_hand, the base frame for eye_to_hand). The
-// weakest direction: the eigenvector of least eigenvalue of
-// sum over all pairs of w w^T, w the rotation vector of the relative camera
-// motion camera_j_from_camera_i (the camera frame), its share the
-// eigenvalue over the trace (1/3 for an even spread). Advice names the
-// camera axis (x right, y down, z the optical axis) and the motion to add
-// when the share is below 5%, the largest rotation under 15 deg, or the
-// closed form is weak.
-MotionDiversity ComputeMotionDiversity(Setup setup,
-                                       const std::vector<ViewRecord>& records,
-                                       const ClosedFormSummary& chosen);
-
 // Per-view corrections of the robot measurement (joint or pose
 // corrections) as measured^-1 * corrected: rotation angle and translation.
 std::vector<ViewCorrection> ComputeViewCorrections(
     const Dataset& dataset, const ChainEstimate& estimate);
 
-// Leave-one-view-out: each view in `held_out` (sample ids with corners)
-// removed in turn, every closed form solved on the remaining used views
-// and, when `refine_options` is given, the refinement seeded by the
-// `chosen` closed form (covariance off, Huber loss); the held-out view's
-// reprojection RMS through each chain with its measured robot pose.
+// Called after every leave-one-out fold: folds done, folds in all, seconds
+// since the start (tools/calib/leave_one_out.h).
+using LeaveOneOutProgress =
+    std::function<void(int done, int total, double elapsed_s)>;
+
+// The report's leave-one-view-out (tools/calib/leave_one_out.h, the one
+// definition): each view in `held_out` (sample ids with corners) removed in
+// turn, every closed form solved on the remaining used views and, when
+// `refine_options` is given, the refinement seeded by the `chosen` closed
+// form (covariance off, Huber loss); the held-out view's reprojection RMS
+// through each chain with its measured robot pose.
 struct LeaveOneOutResult {
   std::vector<LeaveOneOutRow> rows;
-  // Mean over held-out views of the RMS, by method name ("refined" too);
-  // a method that failed on some subset is left out.
-  std::map<std::string, double> mean_rms_px;
+  // By method name ("refined" too): the RMS pooled over the corners of all
+  // held-out views; a method that failed on some fold is left out.
+  std::map<std::string, double> pooled_rms_px;
 };
 LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
                                  const std::vector<ViewRecord>& records,
                                  const std::vector<std::string>& held_out,
                                  ClosedFormMethod chosen,
-                                 const RefineOptions* refine_options);
-
-// Thresholds of the QA verdict (`--qa_max_*`).
-struct QaLimits {
-  double max_rms_px = 1.0;
-  double max_rotation_std_deg = 0.1;
-  double max_translation_std_mm = 1.0;
-};
-
-// Checks the final reprojection RMS, and the largest rotation (deg) and
-// translation (mm) standard deviation over the components of both
-// unknowns. Without a covariance the std checks fail with a note.
-QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits);
+                                 const RefineOptions* refine_options,
+                                 const LeaveOneOutProgress& progress = {});
 
 // "chessboard 9x6, 25 mm" and the like.
 std::string DescribeTarget(const TargetSpec& target);
@@ -136,6 +120,7 @@ struct ReportInputs {
   const RefineSummary* summary = nullptr;
   const RefineOptions* refine_options = nullptr;
   bool leave_one_out = true;
+  LeaveOneOutProgress leave_one_out_progress;  // may be empty
   ReportCamera camera;  // filled by the caller (it knows the source)
   QaLimits qa;
 };

@@ -1,4 +1,5 @@
-// Motion diversity for the QA report (tools/calib/report_builder.h).
+#include "tools/calib/motion_diversity.h"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -8,7 +9,6 @@
 
 #include "core/axyb_mapping.h"
 #include "core/rotation.h"
-#include "tools/calib/report_builder.h"
 
 namespace handeye {
 namespace {

@@ -1,0 +1,413 @@
+#include "tools/calib/calibrate.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <utility>
+
+#include "core/rotation.h"
+#include "core/statistics.h"
+#include "io/formats/sha256.h"
+#include "tools/calib/calibrate_outputs.h"
+
+namespace handeye {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// The console text, printf-style; split into lines at the end.
+class Console {
+ public:
+  void Printf(const char* format, ...) __attribute__((format(printf, 2, 3))) {
+    va_list args;
+    va_start(args, format);
+    va_list copy;
+    va_copy(copy, args);
+    const int n = std::vsnprintf(nullptr, 0, format, copy);
+    va_end(copy);
+    if (n > 0) {
+      std::string chunk(static_cast<size_t>(n) + 1, '\0');
+      std::vsnprintf(chunk.data(), chunk.size(), format, args);
+      chunk.resize(static_cast<size_t>(n));
+      text_ += chunk;
+    }
+    va_end(args);
+  }
+  std::vector<std::string> Lines() const {
+    std::vector<std::string> lines;
+    size_t start = 0;
+    while (start < text_.size()) {
+      size_t end = text_.find('\n', start);
+      if (end == std::string::npos) end = text_.size();
+      lines.push_back(text_.substr(start, end - start));
+      start = end + 1;
+    }
+    return lines;
+  }
+
+ private:
+  std::string text_;
+};
+
+// "rot_err deg / trans_err mm" of an estimate against the truth.
+std::string FormatError(const Rigid3d& estimate, const Rigid3d& truth) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%8.4f deg %8.3f mm",
+                RotationDistance(estimate.RotationMatrix(),
+                                 truth.RotationMatrix()) *
+                    kRadToDeg,
+                1e3 * (estimate.translation - truth.translation).norm());
+  return buffer;
+}
+
+Uncertainty ToUncertainty(const RefineSummary& summary,
+                          const CovarianceReport& report) {
+  Uncertainty u;
+  u.sigma_px = summary.sigma_px;
+  for (const auto& p : report.parameters) {
+    u.parameters.push_back({p.name, p.value, p.std, p.unit});
+  }
+  u.covariance_labels = report.labels;
+  u.covariance = report.covariance;
+  for (const auto& f : summary.fixed) u.fixed.push_back({f.name, f.reason});
+  return u;
+}
+
+// Without the refinement, the residual statistics of the result come from
+// the closed form's per-corner residuals (the report's corners); median and
+// p95 are core/statistics.h's.
+void FillClosedFormResiduals(const ReportData& report, Residuals* residuals) {
+  std::map<std::string, std::pair<double, int>> per_view;  // sum |r|^2, count
+  std::vector<double> norms;
+  for (const CornerResidual& c : report.corners) {
+    const double n2 = c.du * c.du + c.dv * c.dv;
+    per_view[c.sample_id].first += n2;
+    ++per_view[c.sample_id].second;
+    if (c.kept) norms.push_back(std::sqrt(n2));
+  }
+  for (ResultSampleResidual& s : residuals->samples) {
+    const auto it = per_view.find(s.id);
+    if (it != per_view.end() && it->second.second > 0) {
+      s.rms_px = std::sqrt(it->second.first / it->second.second);
+    }
+  }
+  if (norms.empty()) return;
+  residuals->median_px = Median(norms);
+  residuals->p95_px = Quantile(norms, 0.95);
+}
+
+CalibrateStatus FromClosedForm(ClosedFormStatus status) {
+  return status == ClosedFormStatus::kInconsistent
+             ? CalibrateStatus::kBadInput
+             : CalibrateStatus::kUndetermined;
+}
+
+CalibrateStatus FromRefine(RefineStatus status) {
+  return status == RefineStatus::kInvalidInput ? CalibrateStatus::kBadInput
+         : status == RefineStatus::kDegenerate ? CalibrateStatus::kUndetermined
+                                               : CalibrateStatus::kFailed;
+}
+
+// The refinement's part of the result and of the console.
+void AddRefinement(const std::vector<ViewRecord>& records,
+                   const RefineResult& refined, const RefineSummary& summary,
+                   CalibrationResult* result, Console* console) {
+  RefinedSolution solution;
+  solution.robot_side = refined.robot_side;
+  solution.world_side = refined.world_side;
+  solution.robot = refined.robot;
+  solution.camera = refined.camera;
+  result->refined = solution;
+  if (refined.covariance.ok()) {
+    result->uncertainty = ToUncertainty(summary, refined.covariance);
+  }
+  result->residuals.rms_px = summary.final_rms_px;
+  result->residuals.median_px = summary.median_px;
+  result->residuals.p95_px = summary.p95_px;
+  for (const auto& s : summary.samples) {
+    result->residuals.samples.push_back({s.sample_id, s.rms_px, s.corners,
+                                         s.used ? "used" : "rejected",
+                                         s.reason});
+  }
+  // Views set aside before the solvers are listed with their reasons too.
+  for (const ViewRecord& r : records) {
+    if (!r.used) {
+      result->residuals.samples.push_back(
+          {r.id, 0.0, r.corners, "set_aside", r.reason});
+    }
+  }
+  result->solver =
+      SolverInfo{summary.iterations, summary.termination, summary.seconds};
+
+  console->Printf("\n  sigma_hat %.3f px; %zu corners and %zu views rejected\n",
+                  summary.sigma_px, summary.rejected_corners.size(),
+                  summary.rejected_views.size());
+  for (const auto& v : summary.rejected_views) {
+    console->Printf("  rejected view \"%s\": %s\n", v.sample_id.c_str(),
+                    v.reason.c_str());
+  }
+  for (const auto& f : summary.fixed) {
+    console->Printf("  held fixed %s: %s\n", f.name.c_str(), f.reason.c_str());
+  }
+  if (refined.covariance.ok()) {
+    console->Printf("\n  %-28s %14s %12s\n", "parameter", "value", "std");
+    for (const auto& p : refined.covariance.parameters) {
+      console->Printf("  %-28s %14.4f %12.4f %s\n", p.name.c_str(), p.value,
+                      p.std, p.unit.c_str());
+    }
+    const Eigen::Vector3d& axes = refined.covariance.target_origin_semi_axes_mm;
+    console->Printf("  target origin in the base frame, 3-sigma semi-axes: "
+                    "%.3f, %.3f, %.3f mm\n", axes.x(), axes.y(), axes.z());
+  } else {
+    console->Printf("  covariance: %s\n", refined.covariance.message.c_str());
+  }
+}
+
+// Observations: detection, intrinsics, poses, relabelling; prints the
+// header. False with out->status and *error.
+bool PrepareViews(const CalibrateOptions& options, CalibrateOutput* out,
+                  Console* console, std::string* error) {
+  Dataset& dataset = out->dataset;
+  std::vector<ViewRecord>& records = out->records;
+  if (!DetectCorners(options.dataset_path, &dataset, &records,
+                     options.show_detection_progress, error)) {
+    out->status = CalibrateStatus::kBadInput;
+    return false;
+  }
+  if (!CalibrateIntrinsicsIfMissing(&dataset, records, &out->intrinsics,
+                                    error)) {
+    out->status = CalibrateStatus::kUndetermined;
+    return false;
+  }
+  ComputeViewPoses(dataset, &records);
+  const int relabelled = UnifyTargetLabels(&dataset, &records);
+  int used = 0;
+  for (const ViewRecord& r : records) used += r.used ? 1 : 0;
+  const std::string& source = options.dataset_path.empty()
+                                  ? options.source_description
+                                  : options.dataset_path;
+  console->Printf("handeye calibrate: %s\n  %s, %d of %zu views used\n",
+                  source.c_str(), SetupName(dataset.setup), used,
+                  dataset.samples.size());
+  if (out->intrinsics.performed) {
+    console->Printf("  intrinsics calibrated from the views: %.3f px RMS\n",
+                    out->intrinsics.rms_px);
+  }
+  for (const ViewRecord& r : records) {
+    if (!r.used) {
+      console->Printf("  set aside \"%s\": %s\n", r.id.c_str(),
+                      r.reason.c_str());
+    }
+  }
+  if (relabelled > 0) {
+    console->Printf("  %d views saw the symmetric board turned (relabelled "
+                    "to the first view's corner order):", relabelled);
+    for (const ViewRecord& r : records) {
+      if (r.relabel_quarter_turns != 0) {
+        console->Printf(" \"%s\" (%d deg)", r.id.c_str(),
+                        90 * r.relabel_quarter_turns);
+      }
+    }
+    console->Printf("\n");
+  }
+  return true;
+}
+
+// The report's inputs from what the pipeline computed.
+ReportInputs MakeReportInputs(const CalibrateOptions& options,
+                              const CalibrateOutput& out) {
+  const Dataset& dataset = out.dataset;
+  ReportInputs inputs;
+  inputs.dataset_description =
+      options.dataset_path.empty()
+          ? options.source_description
+          : options.dataset_path + " (" +
+                std::to_string(dataset.samples.size()) + " views)";
+  inputs.dataset = &dataset;
+  inputs.records = &out.records;
+  inputs.runs = &out.runs;
+  if (out.refined) {
+    inputs.refined = &out.refine_result;
+    inputs.summary = &out.refine_summary;
+  }
+  inputs.refine_options = &options.refine_options;
+  inputs.leave_one_out = options.leave_one_out;
+  inputs.leave_one_out_progress = options.leave_one_out_progress;
+  inputs.qa = options.qa;
+  if (dataset.camera.has_value()) inputs.camera.camera = *dataset.camera;
+  if (out.intrinsics.performed) {
+    inputs.camera.source = "calibrated";
+    inputs.camera.calibration_rms_px = out.intrinsics.rms_px;
+    inputs.camera.intrinsics = out.intrinsics.parameters;
+  }
+  if (out.refined && out.refine_result.camera.has_value()) {
+    inputs.camera.source = "refined";
+    inputs.camera.camera = *out.refine_result.camera;
+  }
+  return inputs;
+}
+
+bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
+                   Console* console, std::string* error) {
+  if (!options.IsValid(error)) {
+    out->status = CalibrateStatus::kBadInput;
+    return false;
+  }
+  if (!PrepareViews(options, out, console, error)) return false;
+  const Dataset& dataset = out->dataset;
+  const std::vector<ViewRecord>& records = out->records;
+
+  out->runs = RunClosedForms(dataset.setup, records, options.method);
+  const std::vector<ClosedFormRun>& runs = out->runs;
+  const ClosedFormRun& chosen = runs.front();
+  if (!chosen.ok) {
+    *error = std::string(ClosedFormMethodName(options.method)) + ": " +
+             chosen.summary.message;
+    out->status = FromClosedForm(chosen.summary.status);
+    return false;
+  }
+  if (chosen.summary.status == ClosedFormStatus::kWeak) {
+    console->Printf("  warning: %s\n", chosen.summary.message.c_str());
+  }
+
+  const Dataset used_dataset = UsedSamples(dataset, records);
+  const std::optional<GroundTruth>& truth = dataset.ground_truth;
+  const char* robot_name = RobotSideName(dataset.setup);
+  const char* world_name = WorldSideName(dataset.setup);
+
+  console->Printf("\n  %-14s %-6s %9s", "method", "status", "reproj px");
+  if (truth) {
+    console->Printf("   %-23s   %-23s",
+                    (std::string(robot_name) + " error").c_str(),
+                    (std::string(world_name) + " error").c_str());
+  }
+  console->Printf("\n");
+  for (const ClosedFormRun& run : runs) {
+    console->Printf("  %-14s %-6s", ClosedFormMethodName(run.method),
+                    ClosedFormStatusName(run.summary.status));
+    if (!run.ok) {
+      console->Printf(" %9s\n", "-");
+      continue;
+    }
+    console->Printf(" %9.3f", ChainReprojectionRms(used_dataset,
+                                                   run.robot_side,
+                                                   run.world_side, nullptr));
+    if (truth) {
+      console->Printf("   %s   %s",
+                      FormatError(run.robot_side, truth->robot_side).c_str(),
+                      FormatError(run.world_side, truth->world_side).c_str());
+    }
+    console->Printf("\n");
+  }
+
+  CalibrationResult& result = out->result;
+  result.setup = dataset.setup;
+  result.dataset_path = options.dataset_path.empty() ? "builtin:simulated"
+                                                     : options.dataset_path;
+  if (!options.dataset_path.empty()) {
+    std::string sha, sha_error;
+    if (Sha256OfFile(options.dataset_path, &sha, &sha_error)) {
+      result.dataset_sha256 = sha;
+    }
+  }
+  result.closed_form = ToSolution(chosen);
+  for (size_t i = 1; i < runs.size(); ++i) {
+    result.alternatives.push_back(ToSolution(runs[i]));
+  }
+  const double closed_rms = ChainReprojectionRms(
+      used_dataset, chosen.robot_side, chosen.world_side, nullptr);
+  result.residuals.rms_px = closed_rms;
+
+  if (options.refine) {
+    RefineResult& refined = out->refine_result;
+    RefineSummary& summary = out->refine_summary;
+    if (!Refine(used_dataset, RefineInput{chosen.robot_side, chosen.world_side},
+                options.refine_options, &refined, &summary)) {
+      *error = "refinement: " + summary.message;
+      out->status = FromRefine(summary.status);
+      return false;
+    }
+    out->refined = true;
+    console->Printf("  %-14s %-6s %9.3f", "refined",
+                    RefineStatusName(summary.status), summary.final_rms_px);
+    if (truth) {
+      console->Printf(
+          "   %s   %s",
+          FormatError(refined.robot_side, truth->robot_side).c_str(),
+          FormatError(refined.world_side, truth->world_side).c_str());
+    }
+    console->Printf("\n");
+    AddRefinement(records, refined, summary, &result, console);
+  } else {
+    for (const ViewRecord& r : records) {
+      result.residuals.samples.push_back(
+          {r.id, 0.0, r.corners, r.used ? "used" : "set_aside", r.reason});
+    }
+  }
+  result.exports =
+      StandardExports(dataset.setup, result.RobotSide(), result.WorldSide());
+
+  const auto report_start = std::chrono::steady_clock::now();
+  result.report = BuildReportData(MakeReportInputs(options, *out), result);
+  const ReportData& report = *result.report;
+  if (!options.refine) FillClosedFormResiduals(report, &result.residuals);
+  if (options.leave_one_out && !report.leave_one_out.empty()) {
+    console->Printf(
+        "\n  leave-one-view-out: %zu views held out in turn (%.1f s)\n",
+        report.leave_one_out.size(),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                      report_start)
+            .count());
+  }
+  if (!report.motion.advice.empty()) {
+    console->Printf("  motion: %s\n", report.motion.advice.c_str());
+  }
+
+  console->Printf("\n  summary\n  reprojection RMS: closed form (%s) %.3f px",
+                  ClosedFormMethodName(chosen.method), closed_rms);
+  if (options.refine) {
+    console->Printf(", refined %.3f px", out->refine_summary.final_rms_px);
+  }
+  console->Printf(
+      "\n  %s: %s\n  %s: %s\n", robot_name,
+      FormatWithStd(result, robot_name, result.RobotSide()).c_str(),
+      world_name,
+      FormatWithStd(result, world_name, result.WorldSide()).c_str());
+  console->Printf("  QA %s\n", report.qa.summary.c_str());
+  out->status = CalibrateStatus::kOk;
+  return true;
+}
+
+}  // namespace
+
+bool CalibrateOptions::IsValid(std::string* error) const {
+  const struct {
+    const char* name;
+    double value;
+  } limits[3] = {{"qa_max_rms_px", qa.max_rms_px},
+                 {"qa_max_rotation_std_deg", qa.max_rotation_std_deg},
+                 {"qa_max_translation_std_mm", qa.max_translation_std_mm}};
+  for (const auto& l : limits) {
+    if (!(l.value >= 0.0) || !std::isfinite(l.value)) {
+      *error = std::string("QA limit ") + l.name +
+               ": must be a finite number >= 0, got " + std::to_string(l.value);
+      return false;
+    }
+  }
+  return refine_options.IsValid(error);
+}
+
+bool Calibrate(const CalibrateOptions& options, const Dataset& dataset,
+               CalibrateOutput* out, std::string* error) {
+  *out = CalibrateOutput();
+  out->dataset = dataset;
+  Console console;
+  const bool ok = CalibrateImpl(options, out, &console, error);
+  out->lines = console.Lines();
+  return ok;
+}
+
+}  // namespace handeye

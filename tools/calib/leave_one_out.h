@@ -1,0 +1,79 @@
+// Leave-one-view-out, written once for the QA report and the bench: each
+// held-out view is removed from the used views in turn, the estimators are
+// solved on the rest, and the held-out view's corners are predicted through
+// each estimate with the view's measured robot pose (a held-out view has no
+// correction) and the estimate's camera (the dataset's when not refined).
+//
+// The figures: per fold, the RMS over the held-out view's corners; per
+// estimator, the RMS pooled over every corner of every held-out view,
+// sqrt(sum of squared residuals / number of corners). Pooling weighs every
+// corner once, as the in-sample reprojection RMS does, so the two are
+// comparable and a view that shows few corners does not weigh as much as a
+// full one.
+#ifndef HANDEYE_TOOLS_CALIB_LEAVE_ONE_OUT_H_
+#define HANDEYE_TOOLS_CALIB_LEAVE_ONE_OUT_H_
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/dataset.h"
+#include "tools/calib/pipeline.h"
+#include "tools/calib/report_builder.h"
+
+namespace handeye {
+
+// One estimator's answer on one fold.
+struct FoldEstimate {
+  std::string method;  // e.g. "dq_two_step", "refined"
+  bool ok = false;     // false: the estimator failed on this fold
+  ChainEstimate estimate;
+};
+
+// Solves every estimator on one fold. `used` holds the fold's used samples
+// (the held-out one removed, dataset order kept); `records` (indexed as the
+// whole dataset's samples) marks the held-out view used = false. Both are
+// valid only during the call.
+using FoldSolver = std::function<std::vector<FoldEstimate>(
+    const Dataset& used, const std::vector<ViewRecord>& records)>;
+
+// Called after every fold: folds done, folds in all, seconds since the
+// start. The library prints nothing; a caller may show progress.
+using LeaveOneOutProgress =
+    std::function<void(int done, int total, double elapsed_s)>;
+
+struct LeaveOneOutFold {
+  std::string id;   // the held-out sample
+  int corners = 0;  // its corners
+  // Held-out RMS by method, pixels; -1 where the estimator failed.
+  std::map<std::string, double> rms_px;
+};
+
+struct LeaveOneOutFigures {
+  std::vector<LeaveOneOutFold> folds;
+  // By method: the RMS pooled over the corners of the held-out views of
+  // the folds it answered (absent when it answered none).
+  std::map<std::string, double> pooled_rms_px;
+  // By method: how many folds gave an answer (of folds.size()).
+  std::map<std::string, int> answered_folds;
+};
+
+// The held-out views are the sample ids of `held_out` that `records` marks
+// used and that have corners (others are skipped).
+LeaveOneOutFigures LeaveOneViewOut(const Dataset& dataset,
+                                   const std::vector<ViewRecord>& records,
+                                   const std::vector<std::string>& held_out,
+                                   const FoldSolver& solve,
+                                   const LeaveOneOutProgress& progress = {});
+
+// The RMS over the corners of `one_view` (a dataset holding the held-out
+// sample only) through `estimate`, from ComputeCornerResiduals' residuals;
+// adds the pooled terms to *sum_squares and *corners. < 0 when no corner
+// projects.
+double HeldOutRms(const Dataset& one_view, const ChainEstimate& estimate,
+                  double* sum_squares, int* corners);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_TOOLS_CALIB_LEAVE_ONE_OUT_H_
