@@ -84,3 +84,11 @@ foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli)
     HANDEYE_BINARY="$<TARGET_FILE:handeye>")
   add_dependencies(tools_cli_${test}_test handeye)
 endforeach()
+
+# tools/calib/: the pipeline as a library, without the command.
+foreach(test calibrate leave_one_out qa_verdict motion_diversity result_files)
+  handeye_add_test(tools_calib_${test}_test
+                   SOURCES tools/calib/${test}_test.cc
+                           tools/calib/calib_test_util.h
+                   LIBS handeye::calib)
+endforeach()

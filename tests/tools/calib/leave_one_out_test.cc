@@ -1,0 +1,159 @@
+// The one leave-one-view-out (tools/calib/leave_one_out.h): a fold
+// recomputed by hand (drop the view, solve, score the held-out view), the
+// pooled figure against one computed from the hand-made folds, and the fold
+// mechanics with a solver that records what it was given.
+#include "tools/calib/leave_one_out.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/tools/calib/calib_test_util.h"
+#include "tools/calib/calibrate.h"
+
+namespace handeye {
+namespace {
+
+using testing::HandSumSquares;
+using testing::SimulatedDataset;
+
+// Fold k by hand: the dataset without sample k, the dq_two_step closed form
+// on the rest, the refinement seeded by it (covariance off, Huber loss, as
+// the report's folds), and the held-out view's corners through it.
+struct HandFold {
+  double closed_sum = 0.0;
+  double refined_sum = 0.0;
+  int corners = 0;
+};
+HandFold FoldByHand(const Dataset& dataset,
+                    const std::vector<ViewRecord>& records, size_t k) {
+  std::vector<ViewRecord> rest = records;
+  rest[k].used = false;
+  Dataset without = dataset;
+  without.samples.erase(without.samples.begin() + k);
+  const std::vector<ClosedFormRun> runs = RunClosedForms(
+      dataset.setup, rest, ClosedFormMethod::kDqTwoStep);
+  HandFold fold;
+  EXPECT_TRUE(runs.front().ok);
+  fold.closed_sum =
+      HandSumSquares(dataset, dataset.samples[k], runs.front().robot_side,
+                     runs.front().world_side, &fold.corners);
+  RefineOptions options;
+  options.compute_covariance = false;
+  options.loss = LossType::kHuber;
+  RefineResult refined;
+  RefineSummary summary;
+  EXPECT_TRUE(Refine(without,
+                     RefineInput{runs.front().robot_side,
+                                 runs.front().world_side},
+                     options, &refined, &summary))
+      << summary.message;
+  int n = 0;
+  fold.refined_sum = HandSumSquares(dataset, dataset.samples[k],
+                                    refined.robot_side, refined.world_side, &n);
+  return fold;
+}
+
+TEST(LeaveOneOut, ReportFoldsAndPooledFigureMatchFoldsDoneByHand) {
+  const Dataset dataset = SimulatedDataset(8, 0.4, 21);
+  CalibrateOptions options;
+  CalibrateOutput out;
+  std::string error;
+  ASSERT_TRUE(Calibrate(options, dataset, &out, &error)) << error;
+  const ReportData& report = *out.result.report;
+  ASSERT_EQ(report.leave_one_out.size(), dataset.samples.size());
+  double closed_sum = 0.0, refined_sum = 0.0;
+  int corners = 0;
+  for (size_t k = 0; k < dataset.samples.size(); ++k) {
+    const HandFold fold = FoldByHand(out.dataset, out.records, k);
+    const LeaveOneOutRow& row = report.leave_one_out[k];
+    EXPECT_EQ(row.id, dataset.samples[k].id);
+    // Residuals are rounded to 1e-4 px per axis before the RMS.
+    EXPECT_NEAR(row.closed_form_rms_px,
+                std::sqrt(fold.closed_sum / fold.corners), 1e-3);
+    EXPECT_NEAR(row.refined_rms_px,
+                std::sqrt(fold.refined_sum / fold.corners), 1e-3);
+    closed_sum += fold.closed_sum;
+    refined_sum += fold.refined_sum;
+    corners += fold.corners;
+  }
+  // The held-out figure of each method: pooled over every held-out corner.
+  for (const MethodComparison& m : report.methods) {
+    if (m.method == "dq_two_step") {
+      EXPECT_NEAR(m.loo_rms_px, std::sqrt(closed_sum / corners), 1e-3);
+    }
+    if (m.method == "refined") {
+      EXPECT_NEAR(m.loo_rms_px, std::sqrt(refined_sum / corners), 1e-3);
+      // Out of sample the error is larger than in sample.
+      EXPECT_GT(m.loo_rms_px, m.rms_px);
+    }
+  }
+}
+
+// Views with 54 and with 6 corners: the pooled RMS weighs each corner once,
+// so it differs from the mean of the per-view RMS.
+TEST(LeaveOneOut, FoldsHoldOutOneViewAndPoolOverCorners) {
+  Dataset dataset = SimulatedDataset(6, 0.5, 22);
+  dataset.samples[1].corners.resize(6);
+  std::vector<ViewRecord> records(dataset.samples.size());
+  for (size_t i = 0; i < records.size(); ++i) {
+    records[i].id = dataset.samples[i].id;
+    records[i].used = true;
+  }
+  records[4].used = false;  // set aside: neither held out nor solved on
+  const GroundTruth truth = *dataset.ground_truth;
+  int calls = 0;
+  const FoldSolver solve = [&](const Dataset& used,
+                               const std::vector<ViewRecord>& fold) {
+    ++calls;
+    // The fold's samples: the used ones but the held-out one, in order.
+    std::vector<std::string> ids;
+    for (const Sample& s : used.samples) ids.push_back(s.id);
+    std::vector<std::string> expected;
+    for (size_t i = 0; i < fold.size(); ++i) {
+      if (fold[i].used) expected.push_back(dataset.samples[i].id);
+    }
+    EXPECT_EQ(ids, expected);
+    EXPECT_EQ(ids.size(), 4u);
+    FoldEstimate good{"truth", true, EstimateOf(truth.robot_side,
+                                                truth.world_side)};
+    // Fails on the fold that holds out the third view.
+    FoldEstimate flaky{"flaky", fold[2].used, good.estimate};
+    return std::vector<FoldEstimate>{good, flaky};
+  };
+  std::vector<int> progress;
+  const std::vector<std::string> held_out = {"001", "002", "003", "004",
+                                             "005", "006"};
+  const LeaveOneOutFigures figures = LeaveOneViewOut(
+      dataset, records, held_out, solve,
+      [&](int done, int total, double) {
+        EXPECT_EQ(total, 5);
+        progress.push_back(done);
+      });
+  EXPECT_EQ(calls, 5);
+  EXPECT_EQ(progress, (std::vector<int>{1, 2, 3, 4, 5}));
+  ASSERT_EQ(figures.folds.size(), 5u);
+  double sum = 0.0, mean = 0.0;
+  int corners = 0;
+  for (size_t i = 0; i < dataset.samples.size(); ++i) {
+    if (i == 4) continue;
+    int n = 0;
+    const double s = HandSumSquares(dataset, dataset.samples[i],
+                                    truth.robot_side, truth.world_side, &n);
+    sum += s;
+    corners += n;
+    mean += std::sqrt(s / n) / 5.0;
+  }
+  ASSERT_EQ(figures.pooled_rms_px.count("truth"), 1u);
+  EXPECT_NEAR(figures.pooled_rms_px.at("truth"), std::sqrt(sum / corners),
+              1e-3);
+  EXPECT_GT(std::abs(figures.pooled_rms_px.at("truth") - mean), 1e-3);
+  EXPECT_EQ(figures.answered_folds.at("truth"), 5);
+  EXPECT_EQ(figures.answered_folds.at("flaky"), 4);
+  EXPECT_EQ(figures.folds[2].rms_px.at("flaky"), -1.0);
+}
+
+}  // namespace
+}  // namespace handeye
