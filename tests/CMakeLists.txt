@@ -18,6 +18,9 @@ function(handeye_add_test name)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+# tests/: the helpers' own arithmetic.
+handeye_add_test(stat_windows_test SOURCES stat_windows_test.cc)
+
 # core/
 handeye_add_test(core_rotation_test SOURCES core/rotation_test.cc)
 handeye_add_test(core_dual_quaternion_test SOURCES core/dual_quaternion_test.cc)
@@ -27,6 +30,8 @@ handeye_add_test(core_closed_form_test SOURCES core/closed_form_test.cc LIBS yam
 handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
 handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
+handeye_add_test(core_closed_form_accuracy_test
+                 SOURCES core/closed_form_accuracy_test.cc)
 
 # refine/
 foreach(test pose_manifold cost_functions identifiability refinement
@@ -40,6 +45,8 @@ foreach(test dataset_io result_io atomic_file sha256 report_data_io)
   handeye_add_test(io_formats_${test}_test SOURCES io/formats/${test}_test.cc
                    LIBS handeye::formats)
 endforeach()
+handeye_add_test(io_formats_exports_test SOURCES io/formats/exports_test.cc
+                 LIBS handeye::formats)
 
 # io/import/
 handeye_add_test(io_import_importers_test SOURCES io/import/importers_test.cc
