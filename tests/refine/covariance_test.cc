@@ -13,6 +13,7 @@
 #include "refine/crlb.h"
 #include "refine/refinement.h"
 #include "tests/refine/refine_test_util.h"
+#include "tests/stat_windows.h"
 
 namespace handeye {
 namespace {
@@ -22,11 +23,11 @@ using testing::AddPixelNoise;
 using testing::MakeScene;
 using testing::PerturbedStart;
 using testing::PoseError;
+using testing::UnderSanitizer;
+using testing::Window;
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kPixelNoise = 0.3;
-
-bool LongTests() { return std::getenv("HANDEYE_LONG_TESTS") != nullptr; }
 
 struct MonteCarlo {
   double nees_reported = 0.0;  // mean e^T P_reported^-1 e
@@ -37,10 +38,10 @@ struct MonteCarlo {
       Eigen::Matrix<double, 12, 1>::Zero();
 };
 
-void RunMonteCarlo(Setup setup, int trials, MonteCarlo* mc) {
+void RunMonteCarlo(Setup setup, uint64_t seed, int trials, MonteCarlo* mc) {
   Dataset truth_dataset;
   SceneTruth truth;
-  MakeScene(setup, 20, false, &truth_dataset, &truth);
+  MakeScene(setup, 20, false, &truth_dataset, &truth, seed);
 
   // The Cramer-Rao bound: the inverse information at the truth, for the
   // known pixel sigma (refine/crlb.h).
@@ -75,37 +76,51 @@ void RunMonteCarlo(Setup setup, int trials, MonteCarlo* mc) {
 
 class MonteCarloTest : public ::testing::TestWithParam<Setup> {};
 
+// The windows are those of refine-is-efficient-and-Gaussian at
+// testing::kFalseAlarmRate (tests/stat_windows.h), sized to the trials run:
+// the mean NEES of the 12-vector, against the reported covariance and
+// against the bound, in [chi2(a/2; 12 N), chi2(1 - a/2; 12 N)] / N, and
+// each component's RMSE / sqrt(CRLB) in the square root of the chi2(N) / N
+// window at a / 12. Both sides: an inflated covariance fails as a shrunken
+// one does.
 TEST_P(MonteCarloTest, ReportedCovarianceMatchesTheScatter) {
-  const int trials = LongTests() ? 300 : 100;
-  const double band = 0.2;
-  MonteCarlo mc;
-  RunMonteCarlo(GetParam(), trials, &mc);
-  if (HasFatalFailure()) return;
-  EXPECT_GT(mc.nees_reported, (1.0 - band) * 12.0);
-  EXPECT_LT(mc.nees_reported, (1.0 + band) * 12.0);
-  EXPECT_GT(mc.nees_crlb, (1.0 - band) * 12.0);
-  EXPECT_LT(mc.nees_crlb, (1.0 + band) * 12.0);
-  // The reported standard deviations are those of the bound (sigma_hat is
-  // estimated from ~2000 residuals, so within a few percent).
-  for (int i = 0; i < 12; ++i) {
-    const double ratio =
-        std::sqrt(mc.mean_reported(i, i) / mc.crlb(i, i));
-    EXPECT_NEAR(ratio, 1.0, 0.1) << i;
+  const int trials = UnderSanitizer() ? 25 : testing::LongTests() ? 300 : 100;
+  const Window nees_window = testing::MeanChiSquareWindow(12, trials);
+  const Window ratio_window =
+      testing::RmseRatioWindow(trials, testing::kFalseAlarmRate / 12.0);
+  for (uint64_t seed : testing::MonteCarloSeeds(7)) {
+    SCOPED_TRACE("scene seed " + std::to_string(seed));
+    MonteCarlo mc;
+    RunMonteCarlo(GetParam(), seed, trials, &mc);
+    if (HasFatalFailure()) return;
+    EXPECT_TRUE(nees_window.Contains(mc.nees_reported))
+        << mc.nees_reported << " outside " << nees_window;
+    EXPECT_TRUE(nees_window.Contains(mc.nees_crlb))
+        << mc.nees_crlb << " outside " << nees_window;
+    // The reported standard deviations are those of the bound (sigma_hat
+    // is estimated from ~2000 residuals, so within a few percent).
+    for (int i = 0; i < 12; ++i) {
+      const double ratio =
+          std::sqrt(mc.mean_reported(i, i) / mc.crlb(i, i));
+      EXPECT_NEAR(ratio, 1.0, 0.1) << i;
+    }
+    // The refinement reaches the bound, component by component.
+    double mean_ratio = 0.0;
+    for (int i = 0; i < 12; ++i) {
+      const double ratio =
+          std::sqrt(mc.mean_squared_error[i] / mc.crlb(i, i));
+      EXPECT_TRUE(ratio_window.Contains(ratio))
+          << "component " << i << ": " << ratio << " outside "
+          << ratio_window;
+      mean_ratio += ratio / 12.0;
+    }
+    // Kept in the XML report (--gtest_output=xml) for the benchmark tables.
+    const std::string suffix = seed == 7 ? "" : "_seed" + std::to_string(seed);
+    RecordProperty("rmse_over_sqrt_crlb_mean" + suffix,
+                   std::to_string(mean_ratio));
+    RecordProperty("nees_reported" + suffix, std::to_string(mc.nees_reported));
+    RecordProperty("nees_crlb" + suffix, std::to_string(mc.nees_crlb));
   }
-  // The refinement reaches the bound: RMSE / sqrt(CRLB) per component of X
-  // and Y averages within [0.9, 1.1], none above 1.3.
-  double mean_ratio = 0.0;
-  for (int i = 0; i < 12; ++i) {
-    const double ratio = std::sqrt(mc.mean_squared_error[i] / mc.crlb(i, i));
-    EXPECT_LT(ratio, 1.3) << mc.crlb.rows() << " component " << i;
-    mean_ratio += ratio / 12.0;
-  }
-  EXPECT_GT(mean_ratio, 0.9);
-  EXPECT_LT(mean_ratio, 1.1);
-  // Kept in the XML report (--gtest_output=xml) for the benchmark tables.
-  RecordProperty("rmse_over_sqrt_crlb_mean", std::to_string(mean_ratio));
-  RecordProperty("nees_reported", std::to_string(mc.nees_reported));
-  RecordProperty("nees_crlb", std::to_string(mc.nees_crlb));
 }
 
 INSTANTIATE_TEST_SUITE_P(Setups, MonteCarloTest,
@@ -138,12 +153,19 @@ TEST(CovarianceReportTest, LabelsUnitsAndTargetOrigin) {
   EXPECT_NEAR(c.parameters[9].value, truth.world_side.translation.x() * 1e3,
               5.0);
   for (int i = 0; i < 12; ++i) EXPECT_NEAR(c.correlation(i, i), 1.0, 1e-12);
-  // The target origin's 3-sigma ellipsoid is the tx..tz block.
-  const Eigen::Vector3d expected =
-      ThreeSigmaSemiAxesMm(c.covariance.block<3, 3>(9, 9));
-  EXPECT_NEAR(c.target_origin_semi_axes_mm[0], expected[0], 1e-9);
-  EXPECT_GT(c.target_origin_semi_axes_mm[0], 0.0);
-  EXPECT_GE(c.target_origin_semi_axes_mm[0], c.target_origin_semi_axes_mm[2]);
+  // The target origin's 3-sigma ellipsoid is the tx..tz block: its
+  // semi-axes are 3 sqrt(eigenvalue) in mm, descending (derived here from
+  // the eigenvalues, not through ThreeSigmaSemiAxesMm, which the report
+  // itself uses).
+  const Eigen::Matrix3d block = c.covariance.block<3, 3>(9, 9);
+  const Eigen::Vector3d eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(block).eigenvalues();
+  for (int k = 0; k < 3; ++k) {
+    const double expected = 3.0 * std::sqrt(eigenvalues[2 - k]) * 1e3;
+    EXPECT_NEAR(c.target_origin_semi_axes_mm[k], expected, 1e-9 * expected)
+        << k;
+  }
+  EXPECT_GT(c.target_origin_semi_axes_mm[2], 0.0);
   EXPECT_NEAR(summary.sigma_px, kPixelNoise, 0.03);
 }
 
