@@ -17,6 +17,7 @@
 #include "refine/crlb.h"
 #include "refine/refinement.h"
 #include "tests/refine/refine_test_util.h"
+#include "tests/stat_windows.h"
 
 namespace handeye {
 namespace {
@@ -26,6 +27,7 @@ using testing::Gaussian;
 using testing::PerturbedStart;
 using testing::PoseError;
 using testing::UnderSanitizer;
+using testing::Window;
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kPixelNoise = 0.3;
@@ -60,6 +62,10 @@ struct Scatter {
     if (reported != nullptr) nees_reported += e.dot(reported->ldlt().solve(e));
     ++trials;
   }
+  // RMSE / sqrt(bound) of component i.
+  double ComponentRatio(const Eigen::MatrixXd& bound, int i) const {
+    return std::sqrt(squared_error[i] / trials / bound(i, i));
+  }
   // Mean over the 12 components of RMSE / sqrt(bound).
   double RmseOverBound(const Eigen::MatrixXd& bound) const {
     double mean = 0.0;
@@ -77,16 +83,32 @@ struct EncoderNoise {
   double min_exact_ratio;
 };
 
-class JointNoiseTest : public ::testing::TestWithParam<EncoderNoise> {};
+class JointNoiseTest : public ::testing::TestWithParam<EncoderNoise> {
+ protected:
+  void RunTrials(double joint_noise, uint64_t seed, int trials);
+};
 
 TEST_P(JointNoiseTest, JointCorrectionsReachTheBoundThatCountsTheNoise) {
   const double joint_noise = GetParam().joint_noise;
-  const int trials = UnderSanitizer() ? 12 : 60;
+  const int trials = UnderSanitizer() ? 12 : testing::LongTests() ? 200 : 60;
+  for (uint64_t seed : testing::MonteCarloSeeds(17)) {
+    SCOPED_TRACE("scene seed " + std::to_string(seed));
+    RunTrials(joint_noise, seed, trials);
+    if (HasFatalFailure()) return;
+  }
+}
+
+// The windows (tests/stat_windows.h, at testing::kFalseAlarmRate for the
+// trials run): the mean NEES against the reported covariance in the
+// chi2(12 N) / N window, each component's RMSE / sqrt(bound) in the
+// sqrt(chi2(N) / N) window at alpha / 12.
+void JointNoiseTest::RunTrials(double joint_noise, uint64_t seed,
+                               int trials) {
   SceneOptions scene;
   scene.views = 20;
   scene.pixel_noise = 0.0;  // both noises are added per trial
   scene.use_joints = true;
-  scene.seed = 17;
+  scene.seed = seed;
   Dataset truth_dataset;
   SceneTruth truth;
   std::string error;
@@ -146,13 +168,19 @@ TEST_P(JointNoiseTest, JointCorrectionsReachTheBoundThatCountsTheNoise) {
                  std::to_string(bound_over_pixel_only));
 
   EXPECT_GT(exact_ratio, GetParam().min_exact_ratio);
-  EXPECT_GT(corrected_ratio, 0.8);
-  EXPECT_LT(corrected_ratio, 1.25);
+  const Window ratio_window =
+      testing::RmseRatioWindow(trials, testing::kFalseAlarmRate / 12.0);
+  for (int i = 0; i < 12; ++i) {
+    const double ratio = corrected_scatter.ComponentRatio(bound, i);
+    EXPECT_TRUE(ratio_window.Contains(ratio))
+        << "component " << i << ": " << ratio << " outside " << ratio_window;
+  }
   // The corners are weighed by their estimated noise, which is the true one.
   RecordProperty("corrected_sigma_px", std::to_string(mean_sigma));
   EXPECT_NEAR(mean_sigma, kPixelNoise, 0.03);
-  EXPECT_GT(nees, 0.75 * 12.0);
-  EXPECT_LT(nees, 1.3 * 12.0);
+  const Window nees_window = testing::MeanChiSquareWindow(12, trials);
+  EXPECT_TRUE(nees_window.Contains(nees))
+      << nees << " outside " << nees_window;
 }
 
 INSTANTIATE_TEST_SUITE_P(Encoders, JointNoiseTest,
