@@ -39,6 +39,8 @@ foreach(test pose_manifold cost_functions identifiability refinement
   handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
                    LIBS handeye::refine)
 endforeach()
+handeye_add_test(refine_crlb_independent_test
+                 SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 
 # io/formats/
 foreach(test dataset_io result_io atomic_file sha256 report_data_io)
