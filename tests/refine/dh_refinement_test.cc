@@ -17,6 +17,7 @@
 #include "core/target.h"
 #include "refine/refinement.h"
 #include "tests/refine/refine_test_util.h"
+#include "tests/stat_windows.h"
 
 namespace handeye {
 namespace {
@@ -135,6 +136,9 @@ TEST_P(DhRefinementTest, RecoversTheOffsetsAndPredictsHeldOutViews) {
   // The z of correlated offsets are correlated: the joint test is the NEES
   // e^T P^-1 e of the DH block, chi-square with one degree per offset.
   double nees = 0.0;
+  // The whitened errors L^-1 e (P = L L^T) are independent N(0, 1) when P
+  // is the scatter: how many lie within 1 is binomial.
+  int whitened = 0, whitened_within_1 = 0;
   Dataset noisy;
   RefineResult dh;
   RefineSummary dh_summary;
@@ -190,6 +194,11 @@ TEST_P(DhRefinementTest, RecoversTheOffsetsAndPredictsHeldOutViews) {
       }
     }
     nees += e.dot(p_dh.ldlt().solve(e)) / (draws * n);
+    const Eigen::LLT<Eigen::MatrixXd> llt(p_dh);
+    ASSERT_EQ(llt.info(), Eigen::Success);
+    const Eigen::VectorXd w = llt.matrixL().solve(e);
+    for (int a = 0; a < n; ++a) whitened_within_1 += std::abs(w[a]) < 1.0;
+    whitened += n;
   }
   ASSERT_GT(offsets, 0);
   const double rms_z = std::sqrt(sum_z2 / offsets);
@@ -205,12 +214,20 @@ TEST_P(DhRefinementTest, RecoversTheOffsetsAndPredictsHeldOutViews) {
   // The reported covariance is the scatter, and the offsets are
   // recovered to a fraction of the perturbation they undo.
   RecordProperty("nees_per_offset", std::to_string(nees));
-  EXPECT_GT(nees, 0.7);
-  EXPECT_LT(nees, 1.4);
+  // Windows at testing::kFalseAlarmRate for the draws run
+  // (tests/stat_windows.h): the NEES per offset in chi2(N n) / (N n), the
+  // whitened coverage of 1 sigma in the binomial (N n, 0.6827) window.
+  // (The per-offset z are correlated, so their counts get no window.)
+  const testing::Window chi2 = testing::MeanChiSquareWindow(whitened, 1);
+  const testing::Window nees_window = {chi2.lo / whitened, chi2.hi / whitened};
+  EXPECT_TRUE(nees_window.Contains(nees))
+      << nees << " outside " << nees_window;
+  const testing::Window coverage = testing::BinomialCountWindow(
+      whitened, 2.0 * testing::NormalCdf(1.0) - 1.0);
+  EXPECT_TRUE(coverage.Contains(whitened_within_1))
+      << whitened_within_1 << " of " << whitened << " outside " << coverage;
   EXPECT_GT(rms_z, 0.6);
   EXPECT_LT(rms_z, 1.5);
-  EXPECT_GE(within_3_sigma, 0.95 * offsets);
-  EXPECT_GE(within_4_sigma, offsets - 1);
   EXPECT_LT(rms_err, 0.2);
   EXPECT_GT(rms_truth, 0.5);
   const Dataset training = Head(noisy, kTrainingViews);
@@ -236,7 +253,16 @@ TEST_P(DhRefinementTest, RecoversTheOffsetsAndPredictsHeldOutViews) {
   EXPECT_GT(held_out_nominal, 3.0 * held_out_dh);
   EXPECT_LT(held_out_dh, 1.1 * held_out_truth);
   EXPECT_NEAR(held_out_truth, std::sqrt(2.0) * kPixelNoise, 0.03);
-  EXPECT_LT(dh_summary.final_rms_px, nominal_summary.final_rms_px);
+  // On the training views the nominal arm cannot fit the DH error (X and Y
+  // do not absorb it), while the refined arm fits as well as the true
+  // chain does. (The DH model nests the nominal one, so "the RMS goes down"
+  // alone could not fail.)
+  const double training_truth =
+      ChainRms(training, 0, kTrainingViews, truth.robot, truth.robot_side,
+               truth.world_side);
+  EXPECT_GT(nominal_summary.final_rms_px, 1.5 * training_truth);
+  EXPECT_LT(dh_summary.final_rms_px, 1.01 * training_truth);
+  RecordProperty("training_rms_truth_px", std::to_string(training_truth));
   RecordProperty("held_out_rms_nominal_px", std::to_string(held_out_nominal));
   RecordProperty("held_out_rms_dh_px", std::to_string(held_out_dh));
   RecordProperty("held_out_rms_truth_px", std::to_string(held_out_truth));

@@ -9,6 +9,7 @@
 
 #include "refine/refinement.h"
 #include "tests/refine/refine_test_util.h"
+#include "tests/stat_windows.h"
 
 namespace handeye {
 namespace {
@@ -88,9 +89,12 @@ TEST_P(EfficiencyTest, DefaultSequenceCostsUnderFivePercentOnCleanData) {
     worst_component = std::max(worst_component, sq_default[i] / sq_plain[i]);
   }
   EXPECT_LE(worst_component, 1.10);
-  // Plain least squares itself is at the bound (12 = the dimension).
-  EXPECT_GT(mse_plain, 0.8 * 12.0);
-  EXPECT_LT(mse_plain, 1.2 * 12.0);
+  // Plain least squares itself is at the bound: its mean NEES against the
+  // bound in the chi2(12 N) / N window at testing::kFalseAlarmRate
+  // (tests/stat_windows.h).
+  const testing::Window nees_window = testing::MeanChiSquareWindow(12, trials);
+  EXPECT_TRUE(nees_window.Contains(mse_plain))
+      << mse_plain << " outside " << nees_window;
   RecordProperty("mse_ratio", std::to_string(ratio));
   RecordProperty("worst_component_ratio", std::to_string(worst_component));
   RecordProperty("mse_plain_over_bound", std::to_string(mse_plain / 12.0));
