@@ -9,6 +9,7 @@
 
 #include "core/rotation.h"
 #include "tests/refine/refine_test_util.h"
+#include "tests/stat_windows.h"
 #include "tests/test_util.h"
 
 namespace handeye {
@@ -223,7 +224,39 @@ TEST(RefineTest, JointCorrectionsAbsorbEncoderNoise) {
                      &corrected_summary))
       << corrected_summary.message;
   EXPECT_EQ(corrected_result.joint_corrections.size(), 20u);
-  EXPECT_LT(corrected_summary.final_rms_px, plain_summary.final_rms_px);
+  // The corrected readings (reported + correction) are the true joints,
+  // which the reported ones are not. (The corrected model nests the plain
+  // one, so "its RMS is lower" alone could not fail.)
+  double reported_sq = 0.0, corrected_sq = 0.0;
+  int joints = 0;
+  for (const SceneView& view : truth.views) {
+    const auto it = corrected_result.joint_corrections.find(view.id);
+    ASSERT_NE(it, corrected_result.joint_corrections.end()) << view.id;
+    ASSERT_EQ(it->second.size(), view.true_joints.size());
+    for (size_t j = 0; j < view.true_joints.size(); ++j) {
+      const double reported = view.reported_joints[j] - view.true_joints[j];
+      const double corrected = reported + it->second[j];
+      reported_sq += reported * reported;
+      corrected_sq += corrected * corrected;
+      ++joints;
+    }
+  }
+  ASSERT_GT(joints, 0);
+  // To first order the corrected readings differ from the true ones by the
+  // projection of the noise onto the 12 directions X and Y can take up
+  // (the rest is seen by the corners), so their prior-whitened energy is
+  // chi2(12), against chi2(joints) for the reported readings: each within
+  // its window at testing::kFalseAlarmRate (one-sided for the corrected).
+  const double sigma = 0.2e-3;
+  const testing::Window reported_window =
+      testing::MeanChiSquareWindow(joints, 1);
+  EXPECT_TRUE(reported_window.Contains(reported_sq / (sigma * sigma)))
+      << reported_sq / (sigma * sigma) << " outside " << reported_window;
+  EXPECT_LT(corrected_sq / (sigma * sigma),
+            testing::ChiSquareQuantile(1.0 - testing::kFalseAlarmRate, 12));
+  EXPECT_GT(plain_summary.final_rms_px, 3.0 * corrected_summary.final_rms_px);
+  RecordProperty("corrected_energy",
+                 std::to_string(corrected_sq / (sigma * sigma)));
 }
 
 TEST(RefineTest, RefineIntrinsicsRecoversTheCamera) {
@@ -283,7 +316,48 @@ TEST(RefineTest, PoseCorrectionsAbsorbRobotPoseNoise) {
                      &corrected_summary))
       << corrected_summary.message;
   EXPECT_EQ(corrected_result.corrected_base_from_flange.size(), 15u);
-  EXPECT_LT(corrected_summary.final_rms_px, plain_summary.final_rms_px);
+  // The corrected robot poses are nearer the true ones than the reported
+  // poses (the corrected model nests the plain one, so a lower RMS alone
+  // could not fail).
+  double reported_rot = 0.0, corrected_rot = 0.0;
+  double reported_trans = 0.0, corrected_trans = 0.0;
+  for (size_t i = 0; i < dataset.samples.size(); ++i) {
+    const Sample& sample = dataset.samples[i];
+    const SceneView* view = nullptr;
+    for (const SceneView& v : truth.views) {
+      if (v.id == sample.id) view = &v;
+    }
+    ASSERT_NE(view, nullptr) << sample.id;
+    ASSERT_TRUE(sample.base_from_flange.has_value());
+    const auto it = corrected_result.corrected_base_from_flange.find(sample.id);
+    ASSERT_NE(it, corrected_result.corrected_base_from_flange.end());
+    const Rigid3d& true_pose = view->base_from_flange;
+    reported_rot += std::pow(RotationDistance(
+        sample.base_from_flange->RotationMatrix(), true_pose.RotationMatrix()),
+        2);
+    corrected_rot += std::pow(RotationDistance(
+        it->second.RotationMatrix(), true_pose.RotationMatrix()), 2);
+    reported_trans +=
+        (sample.base_from_flange->translation - true_pose.translation)
+            .squaredNorm();
+    corrected_trans +=
+        (it->second.translation - true_pose.translation).squaredNorm();
+  }
+  // As for the joints: the prior-whitened energy of the corrected poses'
+  // error is chi2(12) to first order, that of the reported ones chi2(6 n).
+  const double sigma_r = 0.02 * kDeg, sigma_t = 0.1e-3;
+  const double reported_energy = reported_rot / (sigma_r * sigma_r) +
+                                 reported_trans / (sigma_t * sigma_t);
+  const double corrected_energy = corrected_rot / (sigma_r * sigma_r) +
+                                  corrected_trans / (sigma_t * sigma_t);
+  const int n = static_cast<int>(dataset.samples.size());
+  const testing::Window reported_window =
+      testing::MeanChiSquareWindow(6 * n, 1);
+  EXPECT_TRUE(reported_window.Contains(reported_energy))
+      << reported_energy << " outside " << reported_window;
+  EXPECT_LT(corrected_energy,
+            testing::ChiSquareQuantile(1.0 - testing::kFalseAlarmRate, 12));
+  RecordProperty("corrected_energy", std::to_string(corrected_energy));
   EXPECT_TRUE(corrected_result.covariance.ok())
       << corrected_result.covariance.message;
 }
