@@ -6,6 +6,7 @@
 // of variation of ~0.45), well inside the window, while a method that lost
 // a fifth of its accuracy would fall outside it.
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,9 @@ struct TableRow {
   // Mean errors at n = 20: rotation of X and Y (deg), translation (mm).
   double er_x, er_y, et_x, et_y;
 };
+
+// The row's name in test names and messages (not its bytes).
+void PrintTo(const TableRow& row, std::ostream* os) { *os << row.name; }
 
 class ClosedFormAccuracyTest : public ::testing::TestWithParam<TableRow> {};
 
