@@ -18,6 +18,9 @@ function(handeye_add_test name)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+# tests/: the helpers' own arithmetic.
+handeye_add_test(stat_windows_test SOURCES stat_windows_test.cc)
+
 # core/
 handeye_add_test(core_rotation_test SOURCES core/rotation_test.cc LIBS Ceres::ceres)
 handeye_add_test(core_dual_quaternion_test SOURCES core/dual_quaternion_test.cc)
@@ -28,6 +31,8 @@ handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
 handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
 handeye_add_test(core_axyb_mapping_test SOURCES core/axyb_mapping_test.cc)
+handeye_add_test(core_closed_form_accuracy_test
+                 SOURCES core/closed_form_accuracy_test.cc)
 
 # refine/
 foreach(test pose_manifold cost_functions identifiability refinement
@@ -35,6 +40,8 @@ foreach(test pose_manifold cost_functions identifiability refinement
   handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
                    LIBS handeye::refine)
 endforeach()
+handeye_add_test(refine_crlb_independent_test
+                 SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 
 # io/formats/
 foreach(test dataset_io dataset_poses dataset_samples dataset_models result_io
@@ -44,6 +51,8 @@ foreach(test dataset_io dataset_poses dataset_samples dataset_models result_io
 endforeach()
 handeye_add_test(io_formats_json_writer_test SOURCES io/formats/json_writer_test.cc
                  LIBS handeye::formats yaml-cpp)
+handeye_add_test(io_formats_exports_test SOURCES io/formats/exports_test.cc
+                 LIBS handeye::formats)
 
 # io/import/
 foreach(test importers visp industrial tabb csv)
