@@ -83,9 +83,17 @@ void AddExports(const std::string& name,
       TransformChild(name);
   // URDF: R = Rz(yaw) Ry(pitch) Rx(roll).
   const Eigen::Matrix3d r = q.toRotationMatrix();
-  const double pitch = std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0)));
-  const double roll = std::atan2(r(2, 1), r(2, 2));
-  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  const double cos_pitch = std::hypot(r(0, 0), r(1, 0));
+  const double pitch = std::atan2(-r(2, 0), cos_pitch);
+  double roll = std::atan2(r(2, 1), r(2, 2));
+  double yaw = std::atan2(r(1, 0), r(0, 0));
+  if (cos_pitch < 1e-9) {
+    // Pitch at +-90 deg: only yaw -+ roll is determined, and the entries
+    // above are rounding noise. Put it all in yaw (roll = 0), from
+    // R = Rz(yaw) Ry(+-90): r01 = -sin(yaw), r11 = cos(yaw).
+    roll = 0.0;
+    yaw = std::atan2(-r(0, 1), r(1, 1));
+  }
   (*out)["urdf_origin." + name] =
       "<origin xyz=\"" + FormatNumber(t.x()) + " " + FormatNumber(t.y()) + " " +
       FormatNumber(t.z()) + "\" rpy=\"" + FormatNumber(roll) + " " +

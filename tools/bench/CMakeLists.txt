@@ -2,7 +2,7 @@
 # Cramer-Rao bound and OpenCV, speed, real data) and the OpenCV solver
 # adapters; benchmarks/ reuses them.
 handeye_add_library(bench EXPORT bench SOURCES
-  bench_json.h bench_opencv.h bench_opencv.cc
+  bench_opencv.h bench_opencv.cc
   bench_accuracy.h bench_accuracy.cc bench_trial.h bench_trial.cc
   bench_speed.h bench_speed.cc
   bench_real.h bench_real.cc bench_tables.cc

@@ -14,7 +14,7 @@
 #include <gflags/gflags.h>
 
 #include "tools/bench/bench_accuracy.h"
-#include "tools/bench/bench_json.h"
+#include "io/formats/json_writer.h"
 #include "tools/bench/bench_real.h"
 #include "tools/bench/bench_speed.h"
 #include "tools/cli/commands.h"

@@ -161,13 +161,6 @@ TEST(ExportsTest, PitchNinetyDegreesRebuildsFromQuaternionAndMatrix) {
 }
 
 TEST(ExportsTest, PitchNinetyDegreesRebuildsFromUrdfRpy) {
-  GTEST_SKIP() << "defect in io/formats/result_io.cc AddExports: at pitch = "
-                  "+-90 deg roll = atan2(r21, r22) and yaw = atan2(r10, r00) "
-                  "are taken from entries that are rounding noise, so the "
-                  "URDF rpy rebuilds a rotation up to ~60 deg away (e.g. "
-                  "rpy 0 90 0 for roll 0, yaw -1.1 rad); fix: when "
-                  "hypot(r00, r10) is at rounding level, set roll = 0 and "
-                  "yaw = atan2(-r01, r11)";
   for (const Rigid3d& pose : GimbalLockPoses()) {
     const auto exports = StandardExports(Setup::kEyeInHand, pose, pose);
     ExpectExportsRebuild(exports, "flange_from_camera", pose);
