@@ -1,8 +1,13 @@
 // Times the refinement on simulated eye-in-hand scenes (the paper's arm,
 // 9 x 6 chessboard, 0.3 px): X and Y only, with DH offsets, with
-// intrinsics; with and without the covariance; 10 to 200 views.
+// intrinsics; with and without the covariance; 10 to 200 views. The default
+// options (robot_noise auto) on exact joints test for a robot component and
+// keep the pixel-only model (xy); xy_none skips the test; xy_noise has
+// 0.02 deg of unannounced encoder noise, so auto estimates the joint
+// component with the pixel one (the noise-model cost).
 //
 //   build/bin/refine_benchmark
+#include <cmath>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -18,10 +23,11 @@ struct Scene {
   SceneTruth truth;
 };
 
-Scene MakeScene(int views) {
+Scene MakeScene(int views, double joint_noise = 0.0) {
   SceneOptions options;
   options.views = views;
   options.pixel_noise = 0.3;
+  options.joint_noise = joint_noise;
   options.seed = 11;
   Scene scene;
   std::string error;
@@ -40,10 +46,12 @@ RefineInput Start(const SceneTruth& truth) {
   return {truth.robot_side * nudge, truth.world_side * nudge};
 }
 
-enum class Variant { kXy, kXyDh, kXyIntrinsics };
+enum class Variant { kXy, kXyNone, kXyNoise, kXyDh, kXyIntrinsics };
 
 void BM_Refine(benchmark::State& state, Variant variant, bool covariance) {
-  const Scene scene = MakeScene(static_cast<int>(state.range(0)));
+  const Scene scene =
+      MakeScene(static_cast<int>(state.range(0)),
+                variant == Variant::kXyNoise ? 0.02 * M_PI / 180.0 : 0.0);
   if (scene.dataset.samples.empty()) {
     state.SkipWithError("no scene");
     return;
@@ -52,6 +60,7 @@ void BM_Refine(benchmark::State& state, Variant variant, bool covariance) {
   options.compute_covariance = covariance;
   options.refine_robot = variant == Variant::kXyDh;
   options.refine_intrinsics = variant == Variant::kXyIntrinsics;
+  if (variant == Variant::kXyNone) options.robot_noise = RobotNoise::kNone;
   const RefineInput input = Start(scene.truth);
   RefineResult result;
   RefineSummary summary;
@@ -69,6 +78,10 @@ void BM_Refine(benchmark::State& state, Variant variant, bool covariance) {
 BENCHMARK_CAPTURE(BM_Refine, xy, Variant::kXy, false)
     ->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Refine, xy_none, Variant::kXyNone, false)
+    ->Arg(20)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Refine, xy_noise, Variant::kXyNoise, false)
+    ->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Refine, xy_with_covariance, Variant::kXy, true)
     ->Arg(20)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Refine, xy_dh, Variant::kXyDh, false)

@@ -11,6 +11,9 @@ handeye_add_library(refine EXPORT refine SOURCES
   refinement.h refinement.cc
   internal/refinement_problem.h internal/refinement_problem.cc
   internal/refinement_problem_output.cc
+  internal/noise_estimation.h internal/noise_estimation.cc
+  internal/refinement_pipeline.h internal/refinement_pipeline.cc
+  noise_model.h
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres
                       PRIVATE glog::glog)

@@ -13,175 +13,11 @@
 #include "core/target.h"
 #include "refine/cost_functions.h"
 #include "refine/identifiability.h"
+#include "refine/internal/refinement_pipeline.h"
 #include "refine/internal/refinement_problem.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {
-
-namespace {
-
-using internal::RefinementProblem;
-
-bool Fail(RefineStatus status, const std::string& message,
-          RefineSummary* summary) {
-  summary->status = status;
-  summary->message = message;
-  return false;
-}
-
-// Solves the problem as built; returns false on a solver failure.
-// `nuisance`: the per-view blocks (joint corrections, freed robot poses),
-// eliminated by the Schur complement when any is free.
-bool Solve(const RefineOptions& options, ceres::Problem* problem,
-           const std::vector<double*>& nuisance, RefineSummary* summary,
-           std::string* termination) {
-  ceres::Solver::Options solver_options;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.parameter_tolerance = options.parameter_tolerance;
-  solver_options.gradient_tolerance = options.gradient_tolerance;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  solver_options.num_threads = 1;
-  int tangent = 0;
-  std::vector<double*> blocks;
-  problem->GetParameterBlocks(&blocks);
-  for (double* b : blocks) {
-    if (!problem->IsParameterBlockConstant(b)) {
-      tangent += problem->ParameterBlockTangentSize(b);
-    }
-  }
-  bool free_nuisance = false;
-  for (double* b : nuisance) {
-    free_nuisance |= problem->HasParameterBlock(b) &&
-                     !problem->IsParameterBlockConstant(b);
-  }
-  // Dense QR suits the size without nuisance blocks (tens of parameters).
-  // Every residual touches at most one nuisance block, so with them the
-  // Schur complement eliminates them view by view and leaves a dense system
-  // in the shared parameters only: the same steps as dense QR on the whole
-  // Jacobian, at a fraction of its cost (it was ~45% of a joint-correction
-  // refinement), and it stays small for hundreds of views.
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  if (free_nuisance) {
-    solver_options.linear_solver_type = ceres::DENSE_SCHUR;
-    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (double* b : blocks) ordering->AddElementToGroup(b, 1);
-    for (double* b : nuisance) {
-      if (problem->HasParameterBlock(b)) ordering->AddElementToGroup(b, 0);
-    }
-    solver_options.linear_solver_ordering = ordering;
-  } else if (tangent > 400 &&
-             ceres::IsSparseLinearAlgebraLibraryTypeAvailable(
-                 ceres::SUITE_SPARSE)) {
-    solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  }
-  ceres::Solver::Summary solver_summary;
-  ceres::Solve(solver_options, problem, &solver_summary);
-  summary->iterations += static_cast<int>(solver_summary.iterations.size());
-  *termination = ceres::TerminationTypeToString(solver_summary.termination_type);
-  return solver_summary.termination_type == ceres::CONVERGENCE ||
-         solver_summary.termination_type == ceres::NO_CONVERGENCE;
-}
-
-// Corner outliers and view outliers after the robust solve (see header).
-void RejectOutliers(const RefineOptions& options, RefinementProblem* rp,
-                    RefineSummary* summary) {
-  const double k = options.outlier_k;
-  std::vector<double> all;
-  std::vector<std::vector<double>> per_view(rp->views().size());
-  for (size_t v = 0; v < rp->views().size(); ++v) {
-    const internal::View& view = rp->views()[v];
-    if (!view.kept || view.pose_only) continue;
-    for (const internal::CornerTerm& c : view.corners) {
-      if (!c.kept) continue;
-      const double r = rp->CornerResidualPx(view, c);
-      per_view[v].push_back(r);
-      all.push_back(r);
-    }
-  }
-  if (all.empty()) return;
-  // The median norm of a 2-D Gaussian residual is sigma sqrt(2 ln 2).
-  const double sigma = Median(all) / std::sqrt(2.0 * std::log(2.0));
-  const double corner_threshold =
-      std::max(k * std::sqrt(2.0) * sigma, options.min_rejection_px);
-
-  std::vector<double> view_medians;
-  for (const auto& r : per_view) {
-    if (!r.empty()) view_medians.push_back(Median(r));
-  }
-  const double m = Median(view_medians);
-  std::vector<double> deviations;
-  for (double x : view_medians) deviations.push_back(std::abs(x - m));
-  const double spread = std::max(
-      {1.4826 * Median(deviations), 0.1 * m, options.min_rejection_px});
-  const double view_threshold = m + k * spread;
-
-  for (size_t v = 0; v < rp->views().size(); ++v) {
-    internal::View& view = rp->mutable_views()[v];
-    if (!view.kept || view.pose_only || per_view[v].empty()) continue;
-    const double median = Median(per_view[v]);
-    if (median > view_threshold) {
-      view.kept = false;
-      char buffer[192];
-      std::snprintf(buffer, sizeof(buffer),
-                    "outlier view: median residual %.3g px > %.3g px "
-                    "(median %.3g + %.3g x %.3g over views)",
-                    median, view_threshold, m, k, spread);
-      view.reason = buffer;
-      summary->rejected_views.push_back({view.id, buffer});
-      continue;
-    }
-    int kept = 0;
-    size_t i = 0;
-    for (internal::CornerTerm& c : view.corners) {
-      if (!c.kept) continue;
-      const double r = per_view[v][i++];
-      if (r > corner_threshold) {
-        c.kept = false;
-        char buffer[96];
-        std::snprintf(buffer, sizeof(buffer),
-                      "residual %.3g px > %.3g px (k %.3g x sigma %.3g x "
-                      "sqrt 2)",
-                      r, corner_threshold, k, sigma);
-        summary->rejected_corners.push_back({view.id, c.id, r, buffer});
-      } else {
-        ++kept;
-      }
-    }
-    if (kept < options.min_corners_per_view) {
-      view.kept = false;
-      view.reason = "too few corners left after outlier rejection";
-      summary->rejected_views.push_back({view.id, view.reason});
-    }
-  }
-}
-
-// sigma_hat of a corner coordinate (pixels) at the current estimate, with
-// the corners whitened by rp.corner_sigma() in `problem`. The whitened cost
-// should equal the redundancy m - n; the terms of known sigma (priors, pose
-// observations) contribute their own share P, so the corners carry the rest:
-//   sigma_hat^2 = sum |r_corner|^2 / (m - n - P).
-// Without such terms this is corner_sigma * sqrt(2 cost / (m - n)). Returns
-// the current corner sigma when the redundancy left is not positive.
-double EstimateCornerSigma(const RefinementProblem& rp,
-                           ceres::Problem* problem) {
-  double cost = 0.0;
-  problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
-                    nullptr, nullptr);
-  std::vector<double> residuals;
-  rp.CornerRms(&residuals);
-  double sum_px2 = 0.0;
-  for (double r : residuals) sum_px2 += r * r;
-  const double s = rp.corner_sigma();
-  const double others = std::max(0.0, 2.0 * cost - sum_px2 / (s * s));
-  const double redundancy =
-      problem->NumResiduals() - rp.NumFreeParameters(*problem) - others;
-  if (!(redundancy > 0.0) || sum_px2 <= 0.0) return s;
-  return std::sqrt(sum_px2 / redundancy);
-}
-
-}  // namespace
 
 const char* LossTypeName(LossType loss) {
   switch (loss) {
@@ -249,6 +85,24 @@ bool RefineOptions::IsValid(std::string* error) const {
     return fail("pose corrections apply to measured robot poses, not to "
                 "refine_robot (use joint_correction_sigma_rad)");
   }
+  if (refine_robot && robot_noise == RobotNoise::kPose) {
+    return fail("robot_noise pose applies to measured robot poses, not to "
+                "refine_robot (use joints)");
+  }
+  if (!(pose_loss_scale_deg > 0.0) || !(pose_loss_scale_mm > 0.0)) {
+    return fail("pose_loss_scale_deg and pose_loss_scale_mm must be > 0");
+  }
+  if (!(min_rejection_deg >= 0.0) || !(min_rejection_mm >= 0.0)) {
+    return fail("min_rejection_deg and min_rejection_mm must be >= 0");
+  }
+  if (!(robot_joint_sigma_start_rad > 0.0) ||
+      !(robot_rotation_sigma_start_rad > 0.0) ||
+      !(robot_translation_sigma_start_m > 0.0)) {
+    return fail("the robot sigma starts must be > 0");
+  }
+  if (max_variance_iterations < 0) {
+    return fail("max_variance_iterations must be >= 0");
+  }
   if (!dh_mask.empty() && dh_mask.size() % kDhParametersPerJoint != 0) {
     return fail("dh_mask needs 4 entries per joint");
   }
@@ -259,6 +113,66 @@ bool RefineOptions::IsValid(std::string* error) const {
   if (!(known_pixel_sigma >= 0.0)) return fail("known_pixel_sigma must be >= 0");
   if (!(min_pixel_sigma > 0.0)) return fail("min_pixel_sigma must be > 0");
   return true;
+}
+
+namespace {
+
+using internal::RunConfig;
+using internal::RunPipeline;
+
+bool Fail(RefineStatus status, const std::string& message,
+          RefineSummary* summary) {
+  summary->status = status;
+  summary->message = message;
+  return false;
+}
+
+// The robot model kAuto tries, and why (or kNone and why not).
+RobotNoise CandidateRobotModel(const Dataset& dataset,
+                               const RefineOptions& options,
+                               std::string* why_not) {
+  bool joints = dataset.robot.has_value() &&
+                dataset.robot->NumJoints() == internal::kRefineJoints;
+  bool corners = false, pose_only = false;
+  for (const Sample& s : dataset.samples) {
+    joints &= s.joints.has_value() &&
+              static_cast<int>(s.joints->size()) == internal::kRefineJoints &&
+              !s.corners.empty();
+    corners |= !s.corners.empty();
+    pose_only |= s.corners.empty() && s.camera_from_target.has_value();
+  }
+  if (joints) return RobotNoise::kJoints;
+  if (corners && !options.refine_robot) return RobotNoise::kPose;
+  *why_not = pose_only && !corners
+                 ? "pose-only samples: the robot's error cannot be told from "
+                   "the camera_from_target error, which the pose_rotation / "
+                   "pose_translation components absorb"
+                 : "refine_robot needs joint readings for a robot component";
+  return RobotNoise::kNone;
+}
+
+}  // namespace
+
+const char* RobotNoiseName(RobotNoise noise) {
+  switch (noise) {
+    case RobotNoise::kAuto: return "auto";
+    case RobotNoise::kNone: return "none";
+    case RobotNoise::kJoints: return "joints";
+    case RobotNoise::kPose: return "pose";
+  }
+  return "auto";
+}
+
+bool ParseRobotNoise(const std::string& name, RobotNoise* noise) {
+  CHECK(noise != nullptr);
+  for (RobotNoise n : {RobotNoise::kAuto, RobotNoise::kNone,
+                       RobotNoise::kJoints, RobotNoise::kPose}) {
+    if (name == RobotNoiseName(n)) {
+      *noise = n;
+      return true;
+    }
+  }
+  return false;
 }
 
 bool Refine(const Dataset& dataset, const RefineInput& initial,
@@ -280,152 +194,83 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
   if (!options.IsValid(&error)) {
     return finish(Fail(RefineStatus::kInvalidInput, error, summary));
   }
-  RefinementProblem rp(dataset, options);
-  if (!rp.Initialize(initial, summary, &error)) {
-    return finish(Fail(RefineStatus::kInvalidInput, error, summary));
+  RunConfig config;
+  config.joint = options.joint_correction_sigma_rad;
+  config.rotation = options.pose_correction_sigma_rad;
+  config.translation = options.pose_correction_sigma_m;
+  if (config.joint > 0.0 || config.rotation > 0.0) {
+    const bool ok = RunPipeline(dataset, initial, options, config, result,
+                                summary);
+    summary->noise_model =
+        config.joint > 0.0 ? RobotNoise::kJoints : RobotNoise::kPose;
+    summary->noise_reason = "robot component fixed by the options";
+    return finish(ok);
   }
-  if (rp.NumKeptViews() < 3) {
-    return finish(Fail(RefineStatus::kDegenerate,
-                       "too few usable views (" +
-                           std::to_string(rp.NumKeptViews()) +
-                           "); at least 3 are needed",
-                       summary));
-  }
-
-  // Initial RMS over every corner, at the start.
-  summary->initial_rms_px = rp.CornerRms(nullptr);
-
-  // Identifiability at the start.
-  if (options.check_identifiability) {
-    ceres::Problem problem;
-    rp.Build(/*robust=*/false, &problem);
-    IdentifiabilityOptions identifiability;
-    identifiability.tolerance = options.identifiability_tolerance;
-    std::vector<UnidentifiableParameter> unidentifiable;
-    const std::vector<LabeledBlock> blocks = rp.Labels();
-    if (!FindUnidentifiableParameters(&problem, blocks, identifiability,
-                                      &unidentifiable, &error)) {
-      return finish(Fail(RefineStatus::kFailed, error, summary));
+  RobotNoise model = options.robot_noise;
+  std::string why_not;
+  if (model == RobotNoise::kAuto) {
+    model = CandidateRobotModel(dataset, options, &why_not);
+    if (model == RobotNoise::kNone) {
+      const bool ok = RunPipeline(dataset, initial, options, config, result,
+                                  summary);
+      summary->noise_model = RobotNoise::kNone;
+      summary->noise_reason = "no robot component: " + why_not;
+      return finish(ok);
     }
-    for (const UnidentifiableParameter& p : unidentifiable) {
-      if (blocks[p.block].kind == LabeledBlock::Kind::kPose) {
-        return finish(Fail(RefineStatus::kDegenerate,
-                           "the data do not determine " + p.name + ": " +
-                               p.reason + " (degenerate motion?)",
-                           summary));
-      }
-      rp.FixCoordinate(blocks[p.block], p.coordinate);
-      summary->fixed.push_back({p.name, p.reason});
-    }
+    config.likelihood_ratio = true;
   }
-
-  // Robust solve, rejection, plain least-squares solve.
-  std::string termination;
-  const bool robust = options.loss != LossType::kNone;
-  const bool reject = options.outlier_k > 0.0;
-  // With prior terms the corners' whitening sigma sets their weight against
-  // the priors, so it must be their actual noise: the known one, or the
-  // estimate below.
-  const bool weigh_corners = rp.has_priors() && rp.has_corners();
-  const bool estimate_sigma = weigh_corners &&
-                              options.known_pixel_sigma <= 0.0 &&
-                              options.estimate_pixel_sigma;
-  if (weigh_corners && options.known_pixel_sigma > 0.0) {
-    rp.set_corner_sigma(options.known_pixel_sigma);
+  if (model == RobotNoise::kNone) {
+    const bool ok = RunPipeline(dataset, initial, options, config, result,
+                                summary);
+    summary->noise_model = RobotNoise::kNone;
+    summary->noise_reason = "robot poses taken as exact (robot_noise none)";
+    return finish(ok);
   }
-  {
-    ceres::Problem problem;
-    rp.Build(robust, &problem);
-    if (!Solve(options, &problem, rp.NuisanceBlocks(), summary,
-               &termination)) {
-      return finish(Fail(RefineStatus::kFailed,
-                         "the solver failed: " + termination, summary));
-    }
-    if (reject) RejectOutliers(options, &rp, summary);
-  }
-  if (rp.NumKeptViews() < 3) {
-    return finish(Fail(RefineStatus::kDegenerate,
-                       "too few views left after outlier rejection",
-                       summary));
-  }
-  auto problem = std::make_unique<ceres::Problem>();
-  rp.Build(/*robust=*/false, problem.get());
-  bool solve = robust || reject;
-  if (estimate_sigma) {
-    // Variance-component estimation: re-whiten the corners by sigma_hat and
-    // solve again until sigma_hat settles (a 1% change moves the weights of
-    // the priors by 2%, which no longer moves the estimate).
-    constexpr int kMaxReweights = 5;
-    for (int pass = 0; pass < kMaxReweights; ++pass) {
-      const double sigma = std::max(EstimateCornerSigma(rp, problem.get()),
-                                    options.min_pixel_sigma);
-      if (std::abs(sigma / rp.corner_sigma() - 1.0) < 0.01) break;
-      rp.set_corner_sigma(sigma);
-      problem = std::make_unique<ceres::Problem>();
-      rp.Build(/*robust=*/false, problem.get());
-      if (!Solve(options, problem.get(), rp.NuisanceBlocks(), summary,
-                 &termination)) {
-        return finish(Fail(RefineStatus::kFailed,
-                           "the solver failed: " + termination, summary));
-      }
-      solve = false;
-    }
-  }
-  if (solve) {
-    if (!Solve(options, problem.get(), rp.NuisanceBlocks(), summary,
-                 &termination)) {
-      return finish(Fail(RefineStatus::kFailed,
-                         "the solver failed: " + termination, summary));
-    }
-  }
-  summary->termination = termination;
-
-  // Residual statistics and sigma_hat.
-  std::vector<double> kept_residuals;
-  summary->final_rms_px = rp.CornerRms(&kept_residuals);
-  summary->median_px = Quantile(kept_residuals, 0.5);
-  summary->p95_px = Quantile(kept_residuals, 0.95);
-  summary->samples = rp.SampleResiduals();
-  double cost = 0.0;
-  problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
-                    nullptr, nullptr);
-  summary->num_residuals = problem->NumResiduals();
-  summary->num_parameters = rp.NumFreeParameters(*problem);
-  const int dof = summary->num_residuals - summary->num_parameters;
-  if (weigh_corners) {
-    summary->sigma_px = EstimateCornerSigma(rp, problem.get());
+  config.estimate_robot = true;
+  if (model == RobotNoise::kJoints) {
+    config.joint = options.robot_joint_sigma_start_rad;
   } else {
-    summary->sigma_px =
-        dof > 0 ? rp.corner_sigma() * std::sqrt(2.0 * cost / dof) : 0.0;
+    config.rotation = options.robot_rotation_sigma_start_rad;
+    config.translation = options.robot_translation_sigma_start_m;
   }
-  for (const FixedParameter& f : rp.OptionFixed()) summary->fixed.push_back(f);
-
-  rp.FillResult(result);
-  summary->status = termination == "NO_CONVERGENCE"
-                        ? RefineStatus::kNoConvergence
-                        : RefineStatus::kOk;
-  summary->message = summary->status == RefineStatus::kOk
-                         ? "converged"
-                         : "iteration limit reached";
-
-  if (options.compute_covariance) {
-    CovarianceOptions covariance_options;
-    const double sigma = options.known_pixel_sigma > 0.0
-                             ? options.known_pixel_sigma
-                             : summary->sigma_px;
-    covariance_options.variance_scale =
-        (sigma / rp.corner_sigma()) * (sigma / rp.corner_sigma());
-    if (dof <= 0 && options.known_pixel_sigma <= 0.0) {
-      result->covariance.status = "failed";
-      result->covariance.message =
-          "no redundancy (residuals <= parameters): sigma_hat is undefined";
-    } else if (ComputeCovariance(problem.get(), rp.Labels(),
-                                 covariance_options,
-                                 &result->covariance)) {
-      rp.PropagateTargetOrigin(&result->covariance);
-    }
+  const bool ok = RunPipeline(dataset, initial, options, config, result,
+                              summary);
+  summary->noise_model = model;
+  if (!config.likelihood_ratio) {
+    summary->noise_reason = std::string("robot component '") +
+                            RobotNoiseName(model) +
+                            "' estimated as asked (robot_noise)";
+    return finish(ok);
   }
-  return finish(true);
+  const double lr = ok ? summary->robot_noise_lr : 0.0;
+  char buffer[256];
+  if (ok && lr > kRobotNoiseLrThreshold) {
+    std::snprintf(buffer, sizeof(buffer),
+                  "robot noise detected: -2 log(L_none / L_%s) = %.3g > "
+                  "%.3g (false alarm 1e-3)",
+                  RobotNoiseName(model), lr, kRobotNoiseLrThreshold);
+    summary->noise_reason = buffer;
+    return finish(true);
+  }
+  if (ok) {
+    std::snprintf(buffer, sizeof(buffer),
+                  "no robot noise detected: -2 log(L_none / L_%s) = %.3g <= "
+                  "%.3g, the robot poses are taken as exact",
+                  RobotNoiseName(model), lr, kRobotNoiseLrThreshold);
+  } else {
+    std::snprintf(buffer, sizeof(buffer),
+                  "the %s model could not be fitted (%s); the robot poses "
+                  "are taken as exact",
+                  RobotNoiseName(model), summary->message.c_str());
+  }
+  const std::string reason = buffer;
+  config = RunConfig();
+  const bool none_ok = RunPipeline(dataset, initial, options, config, result,
+                                   summary);
+  summary->noise_model = RobotNoise::kNone;
+  summary->noise_reason = reason;
+  summary->robot_noise_lr = lr;
+  return finish(none_ok);
 }
 
 }  // namespace handeye

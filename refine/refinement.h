@@ -16,10 +16,20 @@
 // joint or pose corrections: re-whitened by sigma_hat until it settles, so
 // the priors weigh right) -> the covariance in formats.md's tangent, scaled
 // by sigma_hat^2.
+//
+// The noise model (refine/noise_model.h): with robot_noise kAuto (the
+// default) the sequence runs with per-view robot corrections whose sigma is
+// estimated with the pixel sigma (iterated variance-component estimation),
+// compares it with the pixel-only model by a likelihood-ratio test, and
+// keeps the winner; the pixel-only model is then exactly robot_noise kNone.
+// Pose-only samples have their own estimated components. With estimated
+// components every residual is whitened by its group's estimate, so the
+// covariance needs no further scale.
 #ifndef HANDEYE_REFINE_REFINEMENT_H_
 #define HANDEYE_REFINE_REFINEMENT_H_
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -30,6 +40,7 @@
 #include "core/kinematics.h"
 #include "core/rigid3.h"
 #include "refine/covariance.h"
+#include "refine/noise_model.h"
 
 namespace handeye {
 
@@ -45,9 +56,21 @@ struct RefineOptions {
   // weight of corners against pose samples. With joint or pose corrections
   // it is only the start: see estimate_pixel_sigma.
   double pixel_sigma = 1.0;
-  // Weights of samples that carry only camera_from_target (radians, metres).
+  // Weights of samples that carry only camera_from_target (radians, metres):
+  // the start of their variance components ("pose_rotation",
+  // "pose_translation"), estimated from the data unless
+  // estimate_pose_sigma is false (then fixed at these values).
   double pose_sigma_rotation_rad = 1e-3;
   double pose_sigma_translation_m = 1e-3;
+  bool estimate_pose_sigma = true;
+  // Robust loss of the first solve on a pose-only sample: its rotation
+  // (degrees) and translation (millimetres) residual are divided by these
+  // scales and the loss acts at 1 on the combined norm.
+  double pose_loss_scale_deg = 1.0;
+  double pose_loss_scale_mm = 5.0;
+  // Floors of the pose-pair rejection thresholds (see outlier_k).
+  double min_rejection_deg = 0.01;
+  double min_rejection_mm = 0.1;
 
   // Refine the DH offsets (da, dalpha, dd, dtheta) of the robot. Needs joint
   // readings in every sample and a robot model with 6 joints. The four flags
@@ -74,7 +97,10 @@ struct RefineOptions {
   // Outlier rejection between the two solves: k (0 = no rejection), and a
   // floor under the corner threshold (pixels) so that noise-free data lose
   // no corner to round-off. Views left with fewer than
-  // `min_corners_per_view` corners are dropped.
+  // `min_corners_per_view` corners are dropped. Pose-only samples whose
+  // rotation or translation residual norm is above k sqrt(3) sigma (sigma
+  // per axis from the median norm over pose-only samples, floored by
+  // min_rejection_deg / _mm) are rejected as outlier pairs.
   double outlier_k = 3.0;
   double min_rejection_px = 0.05;
   int min_corners_per_view = 4;
@@ -82,10 +108,27 @@ struct RefineOptions {
   // Robot-noise nuisance (0 = off). joint_correction_sigma_rad: a per-view
   // joint correction with this prior (needs joints). pose_correction_sigma_*:
   // a per-view correction of a measured base_from_flange with this prior
-  // (when the robot poses are used as measured). Not both.
+  // (when the robot poses are used as measured). Not both. Set, they fix
+  // the robot component (robot_noise is then ignored).
   double joint_correction_sigma_rad = 0.0;
   double pose_correction_sigma_rad = 0.0;
   double pose_correction_sigma_m = 0.0;
+
+  // The robot component when no sigma above is set (refine/noise_model.h):
+  // kAuto chooses between kNone and the robot model the data support
+  // (kJoints when every sample has joints, a 6-joint robot and corners;
+  // else kPose when there are corners) by the likelihood-ratio test;
+  // kJoints / kPose estimate that component; kNone takes the robot poses
+  // as exact. Pose-only data get no robot component: their pose_rotation /
+  // pose_translation components absorb the robot's error.
+  RobotNoise robot_noise = RobotNoise::kAuto;
+  // Starting sigmas of an estimated robot component.
+  double robot_joint_sigma_start_rad = 0.05 * M_PI / 180.0;
+  double robot_rotation_sigma_start_rad = 0.1 * M_PI / 180.0;
+  double robot_translation_sigma_start_m = 1e-3;
+  // Solves of the variance-component iteration (each re-whitens and
+  // solves again).
+  int max_variance_iterations = 10;
 
   int max_iterations = 100;
   double function_tolerance = 1e-12;
@@ -141,8 +184,13 @@ struct RejectedView {
 
 struct SampleResidual {
   std::string sample_id;
+  bool pose = false;    // a pose-only sample (rot_deg, trans_mm apply)
   double rms_px = 0.0;  // per-corner Euclidean RMS at the final estimate
   int corners = 0;      // corners used
+  // Pose-only samples: the norm of the rotation (degrees) and translation
+  // (millimetres) residual of camera_from_target at the final estimate.
+  double rot_deg = 0.0;
+  double trans_mm = 0.0;
   bool used = true;
   std::string reason;  // why not used
 };
@@ -171,6 +219,16 @@ struct RefineSummary {
   std::vector<RejectedView> rejected_views;
   std::vector<SampleResidual> samples;
   std::vector<FixedParameter> fixed;
+
+  // The noise model used: the robot component, why (one sentence), the
+  // likelihood-ratio statistic -2 log(L_none / L_robot) when kAuto compared
+  // the two (0 otherwise), and every component with its sigma in its own
+  // unit (estimated or fixed by the options).
+  RobotNoise noise_model = RobotNoise::kNone;
+  std::string noise_reason;
+  double robot_noise_lr = 0.0;
+  int variance_iterations = 0;
+  std::vector<NoiseComponent> noise;
 };
 
 struct RefineResult {

@@ -34,6 +34,8 @@ foreach(test pose_manifold cost_functions identifiability refinement
   handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
                    LIBS handeye::refine)
 endforeach()
+handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
+handeye_add_test(refine_pose_samples_test SOURCES refine/pose_samples_test.cc LIBS handeye::refine)
 
 # io/formats/
 foreach(test dataset_io result_io atomic_file sha256 report_data_io)

@@ -51,8 +51,32 @@ ceres::LossFunction* MakeLoss(LossType type, double scale) {
 RefinementProblem::RefinementProblem(const Dataset& dataset,
                                      const RefineOptions& options)
     : dataset_(dataset),
-      options_(options),
-      corner_sigma_(options.pixel_sigma) {}
+      options_(options) {
+  sigma_[kPixelGroup] = options.pixel_sigma;
+  sigma_[kRobotJointGroup] = options.joint_correction_sigma_rad;
+  sigma_[kRobotRotationGroup] = options.pose_correction_sigma_rad;
+  sigma_[kRobotTranslationGroup] = options.pose_correction_sigma_m;
+  sigma_[kPoseRotationGroup] = options.pose_sigma_rotation_rad;
+  sigma_[kPoseTranslationGroup] = options.pose_sigma_translation_m;
+}
+
+bool RefinementProblem::has_pose_only() const {
+  for (const View& v : views_) {
+    if (v.kept && v.pose_only) return true;
+  }
+  return false;
+}
+
+void RefinementProblem::PoseResidual(const View& view, double* rotation_rad,
+                                     double* translation_m) const {
+  std::unique_ptr<ceres::CostFunction> cost(PoseObservationCost::Create(
+      dataset_.setup, view.camera_from_target, 1.0, 1.0));
+  const double* blocks[3] = {robot_side_, world_side_, view.base_from_flange};
+  double r[6];
+  cost->Evaluate(blocks, r, nullptr);
+  *rotation_rad = Eigen::Vector3d(r[0], r[1], r[2]).norm();
+  *translation_m = Eigen::Vector3d(r[3], r[4], r[5]).norm();
+}
 
 bool RefinementProblem::has_corners() const {
   for (const View& v : views_) {
@@ -64,9 +88,9 @@ bool RefinementProblem::has_corners() const {
 bool RefinementProblem::Initialize(const RefineInput& initial,
                                    RefineSummary* summary,
                                    std::string* error) {
-  use_fk_ = options_.refine_robot || options_.joint_correction_sigma_rad > 0;
-  joint_corrections_ = options_.joint_correction_sigma_rad > 0.0;
-  pose_corrections_ = options_.pose_correction_sigma_rad > 0.0;
+  joint_corrections_ = sigma_[kRobotJointGroup] > 0.0;
+  pose_corrections_ = sigma_[kRobotRotationGroup] > 0.0;
+  use_fk_ = options_.refine_robot || joint_corrections_;
   fixed_camera_ =
       !use_fk_ && !pose_corrections_ && !options_.refine_intrinsics;
   const char* const why = options_.refine_robot ? "refine_robot"
@@ -233,7 +257,7 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
 ceres::CostFunction* RefinementProblem::MakeCornerCost(
     const View& view, const CornerTerm& c) const {
   const Setup setup = dataset_.setup;
-  const double sigma = corner_sigma_;
+  const double sigma = sigma_[kPixelGroup];
   if (fixed_camera_) {
     // FixedCameraCornerCost with hand-derived Jacobians.
     return new AnalyticFixedCameraCornerCost(
@@ -274,47 +298,73 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
     AddEuclidean(problem, distortion_, distortion_free_);
   }
   if (use_fk_) AddEuclidean(problem, dh_.data(), dh_free_);
+  block_tags_.clear();
   // One loss shared by every corner (the problem owns it once).
   ceres::LossFunction* loss =
-      robust ? MakeLoss(options_.loss, options_.loss_scale_px / corner_sigma_)
+      robust ? MakeLoss(options_.loss,
+                        options_.loss_scale_px / sigma_[kPixelGroup])
              : nullptr;
   bool loss_used = false;
+  // Pose observations in the robust solve: whitened by the loss scales (deg,
+  // mm), so the loss acts at 1 on their combined norm.
+  const bool robust_poses = robust && options_.loss != LossType::kNone;
+  ceres::LossFunction* pose_loss =
+      robust_poses ? MakeLoss(options_.loss, 1.0) : nullptr;
+  bool pose_loss_used = false;
   for (View& view : views_) {
     if (!view.kept) continue;
     if (!use_fk_ && (view.pose_only || !fixed_camera_)) {
       problem->AddParameterBlock(view.base_from_flange, kPoseParameterSize,
                                  new RigidRightManifold);
       if (pose_corrections_) {
-        problem->AddResidualBlock(
-            PoseCorrectionPrior::Create(view.measured_base_from_flange,
-                                        options_.pose_correction_sigma_rad,
-                                        options_.pose_correction_sigma_m),
-            nullptr, view.base_from_flange);
+        block_tags_.push_back(
+            {problem->AddResidualBlock(
+                 PoseCorrectionPrior::Create(
+                     view.measured_base_from_flange,
+                     sigma_[kRobotRotationGroup],
+                     sigma_[kRobotTranslationGroup]),
+                 nullptr, view.base_from_flange),
+             kPosePriorBlock});
       } else {
         problem->SetParameterBlockConstant(view.base_from_flange);
       }
     }
     if (view.pose_only) {
-      problem->AddResidualBlock(
-          PoseObservationCost::Create(dataset_.setup, view.camera_from_target,
-                                      options_.pose_sigma_rotation_rad,
-                                      options_.pose_sigma_translation_m),
-          nullptr, robot_side_, world_side_, view.base_from_flange);
+      const double rotation =
+          robust_poses ? options_.pose_loss_scale_deg * M_PI / 180.0
+                       : sigma_[kPoseRotationGroup];
+      const double translation = robust_poses
+                                     ? options_.pose_loss_scale_mm * 1e-3
+                                     : sigma_[kPoseTranslationGroup];
+      block_tags_.push_back(
+          {problem->AddResidualBlock(
+               PoseObservationCost::Create(dataset_.setup,
+                                           view.camera_from_target, rotation,
+                                           translation),
+               pose_loss, robot_side_, world_side_, view.base_from_flange),
+           kPoseObservationBlock});
+      pose_loss_used |= pose_loss != nullptr;
       continue;
     }
     if (joint_corrections_) {
-      problem->AddResidualBlock(JointCorrectionPrior<kRefineJoints>::Create(
-                                    options_.joint_correction_sigma_rad),
-                                nullptr, view.joint_correction);
+      block_tags_.push_back(
+          {problem->AddResidualBlock(
+               JointCorrectionPrior<kRefineJoints>::Create(
+                   sigma_[kRobotJointGroup]),
+               nullptr, view.joint_correction),
+           kJointPriorBlock});
     }
     const std::vector<double*> blocks = CornerBlocks(&view);
     for (const CornerTerm& c : view.corners) {
       if (!c.kept) continue;
-      problem->AddResidualBlock(MakeCornerCost(view, c), loss, blocks);
+      block_tags_.push_back(
+          {problem->AddResidualBlock(MakeCornerCost(view, c), loss, blocks),
+           kCornerBlock});
       loss_used = true;
     }
   }
   if (loss != nullptr && !loss_used) delete loss;
+  if (pose_loss != nullptr && !pose_loss_used) delete pose_loss;
 }
 
 double RefinementProblem::CornerResidualPx(const View& view,
@@ -327,7 +377,7 @@ double RefinementProblem::CornerResidualPx(const View& view,
   if (!cost->Evaluate(blocks.data(), r, nullptr)) {
     return std::numeric_limits<double>::infinity();
   }
-  return std::hypot(r[0], r[1]) * corner_sigma_;
+  return std::hypot(r[0], r[1]) * sigma_[kPixelGroup];
 }
 
 double RefinementProblem::CornerRms(std::vector<double>* residuals) const {

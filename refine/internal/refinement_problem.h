@@ -27,6 +27,32 @@ namespace internal {
 // (every arm the project ships; the autodiff instantiations are heavy).
 inline constexpr int kRefineJoints = 6;
 
+// The variance-component groups (refine/noise_model.h), in the order of
+// RefinementProblem::sigma().
+enum Group {
+  kPixelGroup,             // corner coordinate, px
+  kRobotJointGroup,        // joint correction prior, rad
+  kRobotRotationGroup,     // base_from_flange correction prior, rad
+  kRobotTranslationGroup,  // base_from_flange correction prior, m
+  kPoseRotationGroup,      // camera_from_target observation, rad
+  kPoseTranslationGroup,   // camera_from_target observation, m
+  kNumGroups
+};
+
+// A residual block of the last Build and what it whitens: kCornerBlock (2
+// rows, pixel), kJointPriorBlock (6 rows), kPosePriorBlock and
+// kPoseObservationBlock (3 rotation rows, then 3 translation rows).
+enum BlockKind {
+  kCornerBlock,
+  kJointPriorBlock,
+  kPosePriorBlock,
+  kPoseObservationBlock
+};
+struct BlockTag {
+  ceres::ResidualBlockId id = nullptr;
+  BlockKind kind = kCornerBlock;
+};
+
 struct CornerTerm {
   int id = 0;
   Eigen::Vector3d in_target = Eigen::Vector3d::Zero();
@@ -66,8 +92,23 @@ class RefinementProblem {
 
   // The whitening sigma of a corner coordinate (pixels) in the costs built
   // from now on; options.pixel_sigma until set.
-  double corner_sigma() const { return corner_sigma_; }
-  void set_corner_sigma(double sigma) { corner_sigma_ = sigma; }
+  double corner_sigma() const { return sigma_[kPixelGroup]; }
+  void set_corner_sigma(double sigma) { sigma_[kPixelGroup] = sigma; }
+  // The whitening sigma of every group (SI, px for the corners). Before
+  // Initialize: a robot group set > 0 turns its per-view corrections on
+  // (the options' joint_correction_sigma_rad / pose_correction_sigma_*
+  // are the defaults).
+  double sigma(Group group) const { return sigma_[group]; }
+  void set_sigma(Group group, double sigma) { sigma_[group] = sigma; }
+  bool joint_corrections() const { return joint_corrections_; }
+  bool pose_corrections() const { return pose_corrections_; }
+  bool has_pose_only() const;
+  // The residual blocks of the last Build, in the order they were added.
+  const std::vector<BlockTag>& block_tags() const { return block_tags_; }
+  // The rotation (rad) and translation (m) residual of a pose-only view at
+  // the current parameters.
+  void PoseResidual(const View& view, double* rotation_rad,
+                    double* translation_m) const;
   bool has_corners() const;
   // Problems with terms of known sigma besides the corners: the joint or
   // pose correction priors, whose weight against the corners is only right
@@ -116,7 +157,8 @@ class RefinementProblem {
   // Measured poses and a known camera: the 14-derivative functor.
   bool fixed_camera_ = false;
   std::shared_ptr<const RobotModel> robot_;
-  double corner_sigma_;
+  double sigma_[kNumGroups];
+  std::vector<BlockTag> block_tags_;
 
   double robot_side_[kPoseParameterSize];
   double world_side_[kPoseParameterSize];

@@ -148,6 +148,13 @@ std::vector<SampleResidual> RefinementProblem::SampleResiduals() const {
       s.rms_px = n > 0 ? std::sqrt(sum / n) : 0.0;
       s.corners = view.kept ? n : 0;
     }
+    if (view.usable && view.pose_only) {
+      s.pose = true;
+      double rotation = 0.0, translation = 0.0;
+      PoseResidual(view, &rotation, &translation);
+      s.rot_deg = rotation * kRadToDeg;
+      s.trans_mm = translation * kMToMm;
+    }
     out.push_back(s);
   }
   return out;

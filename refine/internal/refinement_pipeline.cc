@@ -1,0 +1,454 @@
+// The sequence of one refinement run for one noise model (see
+// refinement.h): identifiability, robust solve, rejection, the final solve
+// with the variance components, the statistics and the covariance.
+#include "refine/internal/refinement_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include "core/statistics.h"
+#include "refine/identifiability.h"
+#include "refine/internal/noise_estimation.h"
+
+namespace handeye {
+namespace internal {
+
+namespace {
+
+bool Fail(RefineStatus status, const std::string& message,
+          RefineSummary* summary) {
+  summary->status = status;
+  summary->message = message;
+  return false;
+}
+
+// Solves the problem as built; returns false on a solver failure.
+// `nuisance`: the per-view blocks (joint corrections, freed robot poses),
+// eliminated by the Schur complement when any is free.
+bool Solve(const RefineOptions& options, ceres::Problem* problem,
+           const std::vector<double*>& nuisance, RefineSummary* summary,
+           std::string* termination) {
+  ceres::Solver::Options solver_options;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.gradient_tolerance = options.gradient_tolerance;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  solver_options.num_threads = 1;
+  int tangent = 0;
+  std::vector<double*> blocks;
+  problem->GetParameterBlocks(&blocks);
+  for (double* b : blocks) {
+    if (!problem->IsParameterBlockConstant(b)) {
+      tangent += problem->ParameterBlockTangentSize(b);
+    }
+  }
+  bool free_nuisance = false;
+  for (double* b : nuisance) {
+    free_nuisance |= problem->HasParameterBlock(b) &&
+                     !problem->IsParameterBlockConstant(b);
+  }
+  // Dense QR suits the size without nuisance blocks (tens of parameters).
+  // Every residual touches at most one nuisance block, so with them the
+  // Schur complement eliminates them view by view and leaves a dense system
+  // in the shared parameters only: the same steps as dense QR on the whole
+  // Jacobian, at a fraction of its cost (it was ~45% of a joint-correction
+  // refinement), and it stays small for hundreds of views.
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  if (free_nuisance) {
+    solver_options.linear_solver_type = ceres::DENSE_SCHUR;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (double* b : blocks) ordering->AddElementToGroup(b, 1);
+    for (double* b : nuisance) {
+      if (problem->HasParameterBlock(b)) ordering->AddElementToGroup(b, 0);
+    }
+    solver_options.linear_solver_ordering = ordering;
+  } else if (tangent > 400 &&
+             ceres::IsSparseLinearAlgebraLibraryTypeAvailable(
+                 ceres::SUITE_SPARSE)) {
+    solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  }
+  ceres::Solver::Summary solver_summary;
+  ceres::Solve(solver_options, problem, &solver_summary);
+  summary->iterations += static_cast<int>(solver_summary.iterations.size());
+  *termination = ceres::TerminationTypeToString(solver_summary.termination_type);
+  return solver_summary.termination_type == ceres::CONVERGENCE ||
+         solver_summary.termination_type == ceres::NO_CONVERGENCE;
+}
+
+// Corner outliers and view outliers after the robust solve (see header).
+void RejectOutliers(const RefineOptions& options, RefinementProblem* rp,
+                    RefineSummary* summary) {
+  const double k = options.outlier_k;
+  std::vector<double> all;
+  std::vector<std::vector<double>> per_view(rp->views().size());
+  for (size_t v = 0; v < rp->views().size(); ++v) {
+    const View& view = rp->views()[v];
+    if (!view.kept || view.pose_only) continue;
+    for (const CornerTerm& c : view.corners) {
+      if (!c.kept) continue;
+      const double r = rp->CornerResidualPx(view, c);
+      per_view[v].push_back(r);
+      all.push_back(r);
+    }
+  }
+  if (all.empty()) return;
+  // The median norm of a 2-D Gaussian residual is sigma sqrt(2 ln 2).
+  const double sigma = Median(all) / std::sqrt(2.0 * std::log(2.0));
+  const double corner_threshold =
+      std::max(k * std::sqrt(2.0) * sigma, options.min_rejection_px);
+
+  std::vector<double> view_medians;
+  for (const auto& r : per_view) {
+    if (!r.empty()) view_medians.push_back(Median(r));
+  }
+  const double m = Median(view_medians);
+  std::vector<double> deviations;
+  for (double x : view_medians) deviations.push_back(std::abs(x - m));
+  const double spread = std::max(
+      {1.4826 * Median(deviations), 0.1 * m, options.min_rejection_px});
+  const double view_threshold = m + k * spread;
+
+  for (size_t v = 0; v < rp->views().size(); ++v) {
+    View& view = rp->mutable_views()[v];
+    if (!view.kept || view.pose_only || per_view[v].empty()) continue;
+    const double median = Median(per_view[v]);
+    if (median > view_threshold) {
+      view.kept = false;
+      char buffer[192];
+      std::snprintf(buffer, sizeof(buffer),
+                    "outlier view: median residual %.3g px > %.3g px "
+                    "(median %.3g + %.3g x %.3g over views)",
+                    median, view_threshold, m, k, spread);
+      view.reason = buffer;
+      summary->rejected_views.push_back({view.id, buffer});
+      continue;
+    }
+    int kept = 0;
+    size_t i = 0;
+    for (CornerTerm& c : view.corners) {
+      if (!c.kept) continue;
+      const double r = per_view[v][i++];
+      if (r > corner_threshold) {
+        c.kept = false;
+        char buffer[96];
+        std::snprintf(buffer, sizeof(buffer),
+                      "residual %.3g px > %.3g px (k %.3g x sigma %.3g x "
+                      "sqrt 2)",
+                      r, corner_threshold, k, sigma);
+        summary->rejected_corners.push_back({view.id, c.id, r, buffer});
+      } else {
+        ++kept;
+      }
+    }
+    if (kept < options.min_corners_per_view) {
+      view.kept = false;
+      view.reason = "too few corners left after outlier rejection";
+      summary->rejected_views.push_back({view.id, view.reason});
+    }
+  }
+}
+
+// sigma_hat of a corner coordinate (pixels) at the current estimate, with
+// the corners whitened by rp.corner_sigma() in `problem`. The whitened cost
+// should equal the redundancy m - n; the terms of known sigma (priors, pose
+// observations) contribute their own share P, so the corners carry the rest:
+//   sigma_hat^2 = sum |r_corner|^2 / (m - n - P).
+// Without such terms this is corner_sigma * sqrt(2 cost / (m - n)). Returns
+// the current corner sigma when the redundancy left is not positive.
+double EstimateCornerSigma(const RefinementProblem& rp,
+                           ceres::Problem* problem) {
+  double cost = 0.0;
+  problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
+                    nullptr, nullptr);
+  std::vector<double> residuals;
+  rp.CornerRms(&residuals);
+  double sum_px2 = 0.0;
+  for (double r : residuals) sum_px2 += r * r;
+  const double s = rp.corner_sigma();
+  const double others = std::max(0.0, 2.0 * cost - sum_px2 / (s * s));
+  const double redundancy =
+      problem->NumResiduals() - rp.NumFreeParameters(*problem) - others;
+  if (!(redundancy > 0.0) || sum_px2 <= 0.0) return s;
+  return std::sqrt(sum_px2 / redundancy);
+}
+
+// The robot groups' sigma that stands for "no robot noise" in the null
+// model of the likelihood-ratio test (rad, m): far below any encoder.
+constexpr double kNullRobotSigma = 1e-7;
+
+// -2 log L of the null (pixel-only) model, solved: every estimated group at
+// its maximum-likelihood sigma (whitened sum of squares = rows), X and Y
+// profiled out. The robot model's value is GroupStatistics::
+// MinusTwoLogLikelihood at its estimated sigmas, which are not exactly its
+// maximiser: the statistic can only come out smaller (conservative).
+double NullLikelihood(const RefinementProblem& rp, const NoiseConfig& noise,
+                      const GroupStatistics& s) {
+  double value = s.log_det_nuisance;
+  for (int k = 0; k < kNumGroups; ++k) {
+    if (s.rows[k] == 0) continue;
+    const double sigma = rp.sigma(static_cast<Group>(k));
+    if (noise.estimate[k] && s.ss[k] > 0.0) {
+      value += s.rows[k] * std::log(sigma * sigma * s.ss[k] / s.rows[k]) +
+               s.rows[k];
+    } else {
+      value += s.rows[k] * std::log(sigma * sigma) + s.ss[k];
+    }
+  }
+  return value;
+}
+
+}  // namespace
+
+bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
+                 const RefineOptions& options, const RunConfig& config,
+                 RefineResult* result, RefineSummary* summary) {
+  *summary = RefineSummary();
+  *result = RefineResult();
+  std::string error;
+  RefinementProblem rp(dataset, options);
+  rp.set_sigma(kRobotJointGroup, config.joint);
+  rp.set_sigma(kRobotRotationGroup, config.rotation);
+  rp.set_sigma(kRobotTranslationGroup, config.translation);
+  if (!rp.Initialize(initial, summary, &error)) {
+    return Fail(RefineStatus::kInvalidInput, error, summary);
+  }
+  if (rp.NumKeptViews() < 3) {
+    return Fail(RefineStatus::kDegenerate,
+                "too few usable views (" + std::to_string(rp.NumKeptViews()) +
+                    "); at least 3 are needed",
+                summary);
+  }
+
+  // Initial RMS over every corner, at the start.
+  summary->initial_rms_px = rp.CornerRms(nullptr);
+
+  // Identifiability at the start.
+  if (options.check_identifiability) {
+    ceres::Problem problem;
+    rp.Build(/*robust=*/false, &problem);
+    IdentifiabilityOptions identifiability;
+    identifiability.tolerance = options.identifiability_tolerance;
+    std::vector<UnidentifiableParameter> unidentifiable;
+    const std::vector<LabeledBlock> blocks = rp.Labels();
+    if (!FindUnidentifiableParameters(&problem, blocks, identifiability,
+                                      &unidentifiable, &error)) {
+      return Fail(RefineStatus::kFailed, error, summary);
+    }
+    for (const UnidentifiableParameter& p : unidentifiable) {
+      if (blocks[p.block].kind == LabeledBlock::Kind::kPose) {
+        return Fail(RefineStatus::kDegenerate,
+                    "the data do not determine " + p.name + ": " + p.reason +
+                        " (degenerate motion?)",
+                    summary);
+      }
+      rp.FixCoordinate(blocks[p.block], p.coordinate);
+      summary->fixed.push_back({p.name, p.reason});
+    }
+  }
+
+  // The estimated groups: the robot's when asked, the pose-only samples'
+  // unless fixed by the options, and the corners' along with them.
+  NoiseConfig noise;
+  if (config.estimate_robot) {
+    noise.estimate[kRobotJointGroup] = rp.joint_corrections();
+    noise.estimate[kRobotRotationGroup] = rp.pose_corrections();
+    noise.estimate[kRobotTranslationGroup] = rp.pose_corrections();
+  }
+  if (options.estimate_pose_sigma && rp.has_pose_only()) {
+    noise.estimate[kPoseRotationGroup] = true;
+    noise.estimate[kPoseTranslationGroup] = true;
+  }
+  const bool vce = noise.any();
+  noise.estimate[kPixelGroup] =
+      vce && options.known_pixel_sigma <= 0.0 && options.estimate_pixel_sigma;
+
+  // Robust solve, rejection, plain least-squares solve.
+  std::string termination;
+  auto solve = [&](ceres::Problem* problem) {
+    return Solve(options, problem, rp.NuisanceBlocks(), summary,
+                 &termination);
+  };
+  const bool robust = options.loss != LossType::kNone;
+  const bool reject = options.outlier_k > 0.0;
+  // With prior terms the corners' whitening sigma sets their weight against
+  // the priors, so it must be their actual noise: the known one, or the
+  // estimate below.
+  const bool weigh_corners = (rp.has_priors() || vce) && rp.has_corners();
+  const bool estimate_sigma = weigh_corners &&
+                              options.known_pixel_sigma <= 0.0 &&
+                              options.estimate_pixel_sigma;
+  if (weigh_corners && options.known_pixel_sigma > 0.0) {
+    rp.set_corner_sigma(options.known_pixel_sigma);
+  }
+  {
+    ceres::Problem problem;
+    rp.Build(robust, &problem);
+    if (!solve(&problem)) {
+      return Fail(RefineStatus::kFailed, "the solver failed: " + termination,
+                  summary);
+    }
+    if (reject) {
+      RejectOutliers(options, &rp, summary);
+      RejectPoseOutliers(options, &rp, summary);
+    }
+  }
+  if (rp.NumKeptViews() < 3) {
+    return Fail(RefineStatus::kDegenerate,
+                "too few views left after outlier rejection", summary);
+  }
+  auto problem = std::make_unique<ceres::Problem>();
+  rp.Build(/*robust=*/false, problem.get());
+  bool solve_again = robust || reject;
+  GroupStatistics statistics;
+  if (vce) {
+    if (!solve(problem.get())) {
+      return Fail(RefineStatus::kFailed, "the solver failed: " + termination,
+                  summary);
+    }
+    solve_again = false;
+    double null_likelihood = 0.0;
+    if (config.likelihood_ratio) {
+      // The pixel-only model on the same observations: the robot groups at
+      // a negligible sigma.
+      RefinementProblem null_model = rp;
+      null_model.set_sigma(kRobotJointGroup,
+                           rp.joint_corrections() ? kNullRobotSigma : 0.0);
+      null_model.set_sigma(kRobotRotationGroup,
+                           rp.pose_corrections() ? kNullRobotSigma : 0.0);
+      null_model.set_sigma(kRobotTranslationGroup,
+                           rp.pose_corrections() ? kNullRobotSigma : 0.0);
+      NoiseConfig null_noise = noise;
+      null_noise.estimate[kRobotJointGroup] = false;
+      null_noise.estimate[kRobotRotationGroup] = false;
+      null_noise.estimate[kRobotTranslationGroup] = false;
+      ceres::Problem null_problem;
+      null_model.Build(/*robust=*/false, &null_problem);
+      GroupStatistics null_statistics;
+      if (!Solve(options, &null_problem, null_model.NuisanceBlocks(),
+                 summary, &termination) ||
+          !ComputeGroupStatistics(&null_model, &null_problem,
+                                            &null_statistics)) {
+        return Fail(RefineStatus::kFailed,
+                    "the solver failed on the pixel-only model", summary);
+      }
+      null_likelihood =
+          NullLikelihood(null_model, null_noise, null_statistics);
+    }
+    if (!EstimateVarianceComponents(
+            options, noise, solve, &rp, &problem, &statistics,
+            &summary->variance_iterations)) {
+      return Fail(RefineStatus::kFailed,
+                  "the variance-component estimation failed: " + termination,
+                  summary);
+    }
+    if (config.likelihood_ratio) {
+      double sigma[kNumGroups];
+      for (int k = 0; k < kNumGroups; ++k) {
+        sigma[k] = rp.sigma(static_cast<Group>(k));
+      }
+      summary->robot_noise_lr =
+          null_likelihood - statistics.MinusTwoLogLikelihood(sigma);
+    }
+  } else if (estimate_sigma) {
+    // Variance-component estimation of the corners only (the priors are
+    // fixed): re-whiten the corners by sigma_hat and solve again until it
+    // settles (a 1% change moves the weights of the priors by 2%, which no
+    // longer moves the estimate).
+    constexpr int kMaxReweights = 5;
+    for (int pass = 0; pass < kMaxReweights; ++pass) {
+      const double sigma = std::max(EstimateCornerSigma(rp, problem.get()),
+                                    options.min_pixel_sigma);
+      if (std::abs(sigma / rp.corner_sigma() - 1.0) < 0.01) break;
+      rp.set_corner_sigma(sigma);
+      problem = std::make_unique<ceres::Problem>();
+      rp.Build(/*robust=*/false, problem.get());
+      if (!solve(problem.get())) {
+        return Fail(RefineStatus::kFailed,
+                    "the solver failed: " + termination, summary);
+      }
+      solve_again = false;
+    }
+  }
+  if (solve_again && !solve(problem.get())) {
+    return Fail(RefineStatus::kFailed, "the solver failed: " + termination,
+                summary);
+  }
+  summary->termination = termination;
+
+  // Residual statistics and sigma_hat.
+  std::vector<double> kept_residuals;
+  summary->final_rms_px = rp.CornerRms(&kept_residuals);
+  summary->median_px = Quantile(kept_residuals, 0.5);
+  summary->p95_px = Quantile(kept_residuals, 0.95);
+  summary->samples = rp.SampleResiduals();
+  double cost = 0.0;
+  problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
+                    nullptr, nullptr);
+  summary->num_residuals = problem->NumResiduals();
+  summary->num_parameters = rp.NumFreeParameters(*problem);
+  const int dof = summary->num_residuals - summary->num_parameters;
+  if (vce) {
+    // Every group is whitened by its estimate (or its fixed sigma).
+    summary->sigma_px = rp.has_corners() ? rp.corner_sigma() : 0.0;
+    summary->noise = Components(rp, noise, statistics);
+  } else {
+    if (weigh_corners) {
+      summary->sigma_px = EstimateCornerSigma(rp, problem.get());
+    } else {
+      summary->sigma_px =
+          dof > 0 ? rp.corner_sigma() * std::sqrt(2.0 * cost / dof) : 0.0;
+    }
+    if (ComputeGroupStatistics(&rp, problem.get(), &statistics)) {
+      summary->noise = Components(rp, noise, statistics);
+      for (NoiseComponent& c : summary->noise) {
+        if (c.name != "pixel" || !rp.has_corners()) continue;
+        c.sigma = summary->sigma_px;
+        c.estimated = options.known_pixel_sigma <= 0.0;
+        if (c.estimated && c.redundancy > 0.0) {
+          c.std = c.sigma / std::sqrt(2.0 * c.redundancy);
+        }
+      }
+    }
+  }
+  for (const FixedParameter& f : rp.OptionFixed()) summary->fixed.push_back(f);
+
+  rp.FillResult(result);
+  summary->status = termination == "NO_CONVERGENCE"
+                        ? RefineStatus::kNoConvergence
+                        : RefineStatus::kOk;
+  summary->message = summary->status == RefineStatus::kOk
+                         ? "converged"
+                         : "iteration limit reached";
+
+  if (options.compute_covariance) {
+    CovarianceOptions covariance_options;
+    if (vce) {
+      covariance_options.variance_scale = 1.0;
+    } else {
+      const double sigma = options.known_pixel_sigma > 0.0
+                               ? options.known_pixel_sigma
+                               : summary->sigma_px;
+      covariance_options.variance_scale =
+          (sigma / rp.corner_sigma()) * (sigma / rp.corner_sigma());
+    }
+    if (dof <= 0 && options.known_pixel_sigma <= 0.0) {
+      result->covariance.status = "failed";
+      result->covariance.message =
+          "no redundancy (residuals <= parameters): sigma_hat is undefined";
+    } else if (ComputeCovariance(problem.get(), rp.Labels(),
+                                 covariance_options, &result->covariance)) {
+      rp.PropagateTargetOrigin(&result->covariance);
+    }
+  }
+  return true;
+}
+
+}  // namespace internal
+}  // namespace handeye

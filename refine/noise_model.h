@@ -1,0 +1,69 @@
+// The noise model of the refinement: which error sources the observations
+// carry and how large each is (variance components).
+//
+// Groups ("components"), each with its own unknown standard deviation:
+//   * "pixel": a corner coordinate, px per image axis;
+//   * the robot, as per-view nuisance corrections with a Gaussian prior:
+//     "robot_joint" (every joint of a joint dataset, one sigma, rad), or
+//     "robot_rotation" / "robot_translation" (base_from_flange of a pose
+//     dataset, rad per tangent axis / m per axis);
+//   * samples with camera_from_target only: "pose_rotation" /
+//     "pose_translation" (rad per tangent axis / m per axis).
+//
+// Estimation (Forstner's iterated variance-component estimation): every
+// residual is whitened by the current sigma of its group; after a solve,
+//   sigma_k^2 <- sigma_k^2 * (v_k^T P_k v_k) / r_k,
+//   r_k = n_k - tr(N^-1 N_k),
+// with N = J^T J the whitened normal matrix of every free parameter (X, Y,
+// the per-view corrections, ...), N_k the share of the rows of group k and
+// r_k its redundancy number, from the Jacobian of
+// ceres::Problem::Evaluate. Solve and update alternate until every sigma
+// moves by less than 1%. The standard deviation of an estimate is
+// sigma_k / sqrt(2 r_k).
+//
+// Model choice (RobotNoise::kAuto): the likelihood-ratio test between the
+// pixel-only model (the robot component at a negligible sigma) and the
+// model with the estimated robot component, on the same kept observations,
+// with the corrections integrated out by the Laplace approximation and X,
+// Y (and the other shared parameters) profiled out:
+//   -2 log L = sum_k n_k log sigma_k^2 + |whitened residuals|^2
+//              + log det N_cc,
+// N_cc the per-view blocks of N in the corrections. The null model is at
+// its maximum-likelihood sigmas; the robot model at the estimates above,
+// which can only make the statistic smaller. The robot component is kept
+// when -2 log(L0 / L1) exceeds the 1e-3 false-alarm point of the boundary
+// null distribution (1/2 chi2_0 + 1/2 chi2_1): 9.55.
+#ifndef HANDEYE_REFINE_NOISE_MODEL_H_
+#define HANDEYE_REFINE_NOISE_MODEL_H_
+
+#include <string>
+
+namespace handeye {
+
+enum class RobotNoise {
+  kAuto,    // decide from the data (see above)
+  kNone,    // the robot poses are exact (pixel noise only)
+  kJoints,  // per-view joint corrections, one sigma for all joints
+  kPose,    // per-view base_from_flange corrections, rotation + translation
+};
+
+// "auto" | "none" | "joints" | "pose".
+const char* RobotNoiseName(RobotNoise noise);
+bool ParseRobotNoise(const std::string& name, RobotNoise* noise);
+
+// The likelihood-ratio threshold of the model choice (false alarm 1e-3).
+inline constexpr double kRobotNoiseLrThreshold = 9.55;
+
+struct NoiseComponent {
+  std::string name;   // "pixel", "robot_joint", "robot_rotation", ...
+  double sigma = 0.0;  // in `unit`
+  double std = 0.0;    // standard deviation of sigma (0 when not estimated)
+  std::string unit;    // "px", "deg", "mm"
+  bool estimated = false;  // false: fixed by the options
+  double redundancy = 0.0;  // r_k (estimated components)
+  int observations = 0;     // n_k
+};
+
+}  // namespace handeye
+
+#endif  // HANDEYE_REFINE_NOISE_MODEL_H_
