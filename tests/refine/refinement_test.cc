@@ -214,6 +214,7 @@ TEST(RefineTest, JointCorrectionsAbsorbEncoderNoise) {
   std::string error;
   ASSERT_TRUE(SynthesizeScene(scene, &dataset, &truth, &error)) << error;
   RefineOptions plain, corrected;
+  plain.robot_noise = RobotNoise::kNone;  // the joints taken as exact
   corrected.joint_correction_sigma_rad = 0.2e-3;
   RefineResult plain_result, corrected_result;
   RefineSummary plain_summary, corrected_summary;
@@ -273,6 +274,7 @@ TEST(RefineTest, PoseCorrectionsAbsorbRobotPoseNoise) {
   std::string error;
   ASSERT_TRUE(SynthesizeScene(scene, &dataset, &truth, &error)) << error;
   RefineOptions plain, corrected;
+  plain.robot_noise = RobotNoise::kNone;  // the poses taken as exact
   corrected.pose_correction_sigma_rad = 0.02 * kDeg;
   corrected.pose_correction_sigma_m = 0.1e-3;
   RefineResult plain_result, corrected_result;
