@@ -42,6 +42,8 @@ foreach(test pose_manifold cost_functions identifiability refinement
 endforeach()
 handeye_add_test(refine_crlb_independent_test
                  SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
+handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
+handeye_add_test(refine_pose_samples_test SOURCES refine/pose_samples_test.cc LIBS handeye::refine)
 
 # io/formats/
 foreach(test dataset_io dataset_poses dataset_samples dataset_models result_io
