@@ -3,9 +3,12 @@
 // intrinsics; with and without the covariance; 10 to 200 views.
 //
 //   build/bin/refine_benchmark
+#include <cmath>
 #include <string>
 
 #include <benchmark/benchmark.h>
+
+#include "core/kinematics.h"
 
 #include "core/sim/synthetic_scene.h"
 #include "refine/refinement.h"
@@ -75,6 +78,44 @@ BENCHMARK_CAPTURE(BM_Refine, xy_dh, Variant::kXyDh, false)
     ->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Refine, xy_intrinsics, Variant::kXyIntrinsics, false)
     ->Arg(20)->Unit(benchmark::kMillisecond);
+
+// refine_robot on a six-joint arm (the paper's) against a seven-joint one
+// (the Franka Panda), both with DH perturbed by 0.5 mm / 0.05 deg, 0.3 px,
+// at 30 views (`robot_dh/paper/30` vs `robot_dh/panda/30`).
+void BM_RefineRobot(benchmark::State& state, const std::string& robot) {
+  SceneOptions scene_options;
+  scene_options.views = static_cast<int>(state.range(0));
+  scene_options.pixel_noise = 0.3;
+  scene_options.dh_noise_length = 0.5e-3;
+  scene_options.dh_noise_angle = 0.05 * M_PI / 180.0;
+  scene_options.seed = 11;
+  BuiltinRobot(robot, &scene_options.robot);
+  Scene scene;
+  std::string error;
+  if (!SynthesizeScene(scene_options, &scene.dataset, &scene.truth, &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  RefineOptions options;
+  options.refine_robot = true;
+  const RefineInput input = Start(scene.truth);
+  RefineResult result;
+  RefineSummary summary;
+  for (auto _ : state) {
+    if (!Refine(scene.dataset, input, options, &result, &summary)) {
+      state.SkipWithError(summary.message.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(result.robot_side);
+  }
+  state.counters["iterations"] = summary.iterations;
+  state.counters["rms_px"] = summary.final_rms_px;
+}
+
+BENCHMARK_CAPTURE(BM_RefineRobot, paper, std::string("paper"))
+    ->Arg(30)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RefineRobot, panda, std::string("panda"))
+    ->Arg(30)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace handeye

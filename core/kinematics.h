@@ -1,6 +1,7 @@
-// Forward kinematics of serial revolute chains in modified DH (Craig; the
-// paper's Table 4) and standard DH, templated on the scalar type so that
-// refine/ can differentiate through it with ceres::Jet.
+// Forward kinematics of serial chains of any length, revolute and prismatic
+// joints, in modified DH (Craig; the paper's Table 4) and standard DH,
+// templated on the scalar type so that refine/ can differentiate through it
+// with ceres::Jet, plus its analytic Jacobian for chains of any length.
 //
 // Modified DH (Craig), joint i with row (a_{i-1}, alpha_{i-1}, d_i, theta_i):
 //   link_{i-1}_from_link_i = RotX(alpha) TransX(a) RotZ(theta + q_i) TransZ(d)
@@ -8,6 +9,7 @@
 //   link_{i-1}_from_link_i = RotZ(theta + q_i) TransZ(d) TransX(a) RotX(alpha)
 // base_from_flange = base_from_link0 * prod_i link_{i-1}_from_link_i
 //                    * last_from_flange.
+// A prismatic joint adds its reading q_i to d instead of theta.
 // Units: metres and radians.
 #ifndef HANDEYE_CORE_KINEMATICS_H_
 #define HANDEYE_CORE_KINEMATICS_H_
@@ -24,15 +26,32 @@ namespace handeye {
 
 enum class DhConvention { kModified, kStandard };
 
-// One revolute joint. In modified DH, `a` and `alpha` are a_{i-1} and
-// alpha_{i-1} (the row of the joint as in Craig's table); `theta` is the
-// joint's zero offset, added to the joint reading.
+enum class JointType { kRevolute, kPrismatic };
+
+// One joint. In modified DH, `a` and `alpha` are a_{i-1} and alpha_{i-1}
+// (the row of the joint as in Craig's table); `theta` is the joint's zero
+// offset, added to a revolute joint's reading; a prismatic joint's reading
+// (metres) is added to `d`. `lower`/`upper` are the joint limits (radians or
+// metres) when `has_limits`.
 struct DhJoint {
   double a = 0.0;
   double alpha = 0.0;
   double d = 0.0;
   double theta = 0.0;
+  JointType type = JointType::kRevolute;
+  bool has_limits = false;
+  double lower = 0.0;
+  double upper = 0.0;
 };
+
+// The range a joint reading must lie in: the joint limits when the model
+// has them, else |q| <= kMaxRevoluteReading for a revolute joint (any finite
+// value for a prismatic one). Readings outside are refused on reading.
+inline constexpr double kMaxRevoluteReading = 4.0 * M_PI;
+bool JointReadingInRange(const DhJoint& joint, double q);
+// "[-2.8973, 2.8973] rad" / "|q| <= 12.566 rad" / "finite", for messages
+// (SI units).
+std::string JointRangeText(const DhJoint& joint);
 
 struct RobotModel {
   std::string name;
@@ -53,7 +72,19 @@ inline constexpr int kDhParametersPerJoint = 4;
 //   0,0,0 / -90,155,0 / 0,360,0 / -90,100,365 / 90,0,0 / -90,0,116.
 RobotModel PaperRobot();
 
-// A robot model by name ("paper"). Returns false for an unknown name.
+// The Franka Emika Panda as published by Franka (modified DH, metres):
+//   a_{i-1}: 0, 0, 0, 0.0825, -0.0825, 0, 0.088; d_i: 0.333, 0, 0.316, 0,
+//   0.384, 0, 0; alpha_{i-1}: 0, -90, 90, 90, -90, 90, 90 deg; the flange
+//   0.107 m along z of the last link; with the published joint limits.
+RobotModel PandaRobot();
+
+// A two-axis part positioner (tilt, then rotate; modified DH): the tilt
+// axis horizontal at 0.6 m height, the rotary table 0.25 m above it; both
+// revolute with limits [-135, 135] and [-360, 360] deg.
+RobotModel PositionerRobot();
+
+// A robot model by name ("paper", "panda", "positioner"). Returns false for
+// an unknown name.
 bool BuiltinRobot(const std::string& name, RobotModel* model);
 
 namespace internal {
@@ -102,8 +133,12 @@ Matrix4<T> ForwardKinematicsMatrix(const RobotModel& model, const T* joints,
       d += offset[2];
       theta += offset[3];
     }
-    m = (m * internal::DhLink<T>(model.convention, a, alpha, d,
-                                 theta + joints[i]))
+    if (joint.type == JointType::kPrismatic) {
+      d += joints[i];
+    } else {
+      theta += joints[i];
+    }
+    m = (m * internal::DhLink<T>(model.convention, a, alpha, d, theta))
             .eval();
   }
   return m * model.last_from_flange.Matrix().template cast<T>();
@@ -114,6 +149,17 @@ Matrix4<T> ForwardKinematicsMatrix(const RobotModel& model, const T* joints,
 Rigid3d ForwardKinematics(const RobotModel& model,
                           const std::vector<double>& joints,
                           const std::vector<double>* dh_offsets = nullptr);
+
+// base_from_flange (4 x 4) and its derivatives with respect to the DH
+// offsets (da, dalpha, dd, dtheta per joint, as in ForwardKinematicsMatrix)
+// and to the joint readings, analytically for any chain length: `d_dh` gets
+// 4N matrices, `d_joints` N (either may be null). `dh_offsets` may be null.
+void ForwardKinematicsWithJacobian(const RobotModel& model,
+                                   const double* joints,
+                                   const double* dh_offsets,
+                                   Eigen::Matrix4d* base_from_flange,
+                                   std::vector<Eigen::Matrix4d>* d_dh,
+                                   std::vector<Eigen::Matrix4d>* d_joints);
 
 }  // namespace handeye
 

@@ -12,15 +12,12 @@
 #include "core/kinematics.h"
 #include "core/target.h"
 #include "refine/cost_functions.h"
+#include "refine/kinematic_corner_cost.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {
 
 namespace {
-
-// The corner and prior functors are instantiated for the 6-joint arms the
-// refinement supports.
-constexpr int kJoints = 6;
 
 // Smallest eigenvalue of the column-normalised information, relative to its
 // largest, below which the parameters count as not separable (~ the
@@ -38,11 +35,9 @@ bool CrlbOptions::IsValid(std::string* error) const {
     *error = "the bound: joint_sigma_rad must be finite and not negative";
     return false;
   }
-  if (!dh_free.empty() &&
-      dh_free.size() != static_cast<size_t>(kDhParametersPerJoint * kJoints)) {
-    *error = "the bound: dh_free needs " +
-             std::to_string(kDhParametersPerJoint * kJoints) +
-             " entries (4 per joint), got " + std::to_string(dh_free.size());
+  if (dh_free.size() % kDhParametersPerJoint != 0) {
+    *error = "the bound: dh_free needs 4 entries per joint, got " +
+             std::to_string(dh_free.size());
     return false;
   }
   return true;
@@ -82,10 +77,17 @@ bool CramerRaoBound(const Dataset& dataset,
       return false;
     }
   }
-  if (use_joints && truth.robot.NumJoints() != kJoints) {
-    *error = "the bound: joint noise and DH offsets need a " +
-             std::to_string(kJoints) + "-joint arm, the truth has " +
-             std::to_string(truth.robot.NumJoints());
+  const int num_joints = truth.robot.NumJoints();
+  if (!options.dh_free.empty() &&
+      options.dh_free.size() !=
+          static_cast<size_t>(kDhParametersPerJoint * num_joints)) {
+    *error = "the bound: dh_free has " +
+             std::to_string(options.dh_free.size()) + " entries; the robot needs " +
+             std::to_string(kDhParametersPerJoint * num_joints);
+    return false;
+  }
+  if (use_joints && num_joints < 1) {
+    *error = "the bound: joint readings need a robot with joints";
     return false;
   }
 
@@ -98,9 +100,9 @@ bool CramerRaoBound(const Dataset& dataset,
                                         dataset.camera->cy};
   Eigen::Matrix<double, kDistortionSize, 1> distortion =
       PaddedDistortion(*dataset.camera);
-  std::vector<double> dh(kDhParametersPerJoint * kJoints, 0.0);
-  std::vector<std::array<double, kJoints>> corrections(
-      dataset.samples.size(), std::array<double, kJoints>{});
+  std::vector<double> dh(kDhParametersPerJoint * num_joints, 0.0);
+  std::vector<std::vector<double>> corrections(
+      dataset.samples.size(), std::vector<double>(num_joints, 0.0));
   const auto robot = std::make_shared<const RobotModel>(truth.robot);
   const std::vector<Eigen::Vector3d> corners = CornersInTarget(*dataset.target);
 
@@ -138,21 +140,23 @@ bool CramerRaoBound(const Dataset& dataset,
   for (size_t v = 0; v < dataset.samples.size(); ++v) {
     const Sample& sample = dataset.samples[v];
     const SceneView& view = *views.at(sample.id);
-    std::array<double, kJoints> joints{};
+    std::shared_ptr<const ViewKinematics> kinematics;
     double* correction = corrections[v].data();
     if (use_joints) {
-      if (view.true_joints.size() != static_cast<size_t>(kJoints)) {
+      if (view.true_joints.size() != static_cast<size_t>(num_joints)) {
         *error = "the bound: sample " + sample.id +
                  " has no true joints in the truth";
         return false;
       }
-      for (int i = 0; i < kJoints; ++i) joints[i] = view.true_joints[i];
-      problem.AddParameterBlock(correction, kJoints);
+      kinematics = std::make_shared<const ViewKinematics>(robot,
+                                                          view.true_joints);
+      problem.AddParameterBlock(correction, num_joints);
       if (options.joint_sigma_rad > 0.0) {
         // The reported reading is the true joint plus N(0, sigma^2): a prior
         // of that width on the correction at zero.
         problem.AddResidualBlock(
-            JointCorrectionPrior<kJoints>::Create(options.joint_sigma_rad),
+            new JointCorrectionPriorN(
+                std::vector<double>(num_joints, options.joint_sigma_rad)),
             nullptr,
             correction);
         evaluate.parameter_blocks.push_back(correction);
@@ -169,12 +173,8 @@ bool CramerRaoBound(const Dataset& dataset,
       ++num_corners;
       if (use_joints) {
         problem.AddResidualBlock(
-            CorrectedJointsCornerCost<kJoints>::Create(dataset.setup,
-                                                       robot,
-                                                       joints,
-                                                       corners[c.id],
-                                                       c.uv,
-                                                       options.pixel_sigma),
+            new KinematicCornerCost(dataset.setup, kinematics, true,
+                                    corners[c.id], c.uv, options.pixel_sigma),
             nullptr,
             {robot_side,
              world_side,

@@ -8,7 +8,8 @@
 // every corner of a view. Here the chain rule is split at base_from_flange:
 //   * ViewKinematics computes base_from_flange of one view and its 12 x
 //     (4N + N) Jacobian with respect to the DH offsets and the view's joint
-//     correction, and keeps the last result keyed on the parameter values
+//     correction (analytically, any N), and keeps the last result keyed on
+//     the parameter values
 //     (so every corner of the view at the same parameter point shares it;
 //     a new point, e.g. a trial step, recomputes it).
 //   * KinematicCornerCost differentiates the projection with respect to
@@ -42,30 +43,38 @@ namespace handeye {
 // base_from_flange = FK(joints + joint_correction; nominal + dh_offsets) of
 // one view, as the 12 entries of its top 3 x 4 block in column-major order
 // (rotation columns, then translation), with its Jacobian: columns 0..4N-1
-// with respect to the DH offsets, 4N..5N-1 to the joint correction.
-// Thread-safe; the cache holds the last parameter point evaluated.
-template <int kNumJoints>
+// with respect to the DH offsets, 4N..5N-1 to the joint correction. Any
+// chain length, revolute and prismatic joints (the analytic Jacobian of
+// ForwardKinematicsWithJacobian). Thread-safe; the cache holds the last
+// parameter point evaluated.
 class ViewKinematics {
  public:
-  static constexpr int kDhSize = kDhParametersPerJoint * kNumJoints;
-  static constexpr int kDerivatives = kDhSize + kNumJoints;
   using Pose = Eigen::Matrix<double, 12, 1>;
-  using Jacobian = Eigen::Matrix<double, 12, kDerivatives>;
+  using Jacobian = Eigen::Matrix<double, 12, Eigen::Dynamic>;
 
   ViewKinematics(std::shared_ptr<const RobotModel> robot,
-                 const std::array<double, kNumJoints>& joints)
-      : robot_(std::move(robot)), joints_(joints) {
+                 std::vector<double> joints)
+      : robot_(std::move(robot)), joints_(std::move(joints)) {
     CHECK(robot_ != nullptr);
-    CHECK_EQ(robot_->NumJoints(), kNumJoints);
+    CHECK_EQ(robot_->NumJoints(), static_cast<int>(joints_.size()));
+    num_joints_ = robot_->NumJoints();
+    dh_size_ = kDhParametersPerJoint * num_joints_;
+    key_.assign(dh_size_ + num_joints_, 0.0);
+    jacobian_ = Jacobian::Zero(12, dh_size_ + num_joints_);
   }
+
+  int num_joints() const { return num_joints_; }
+  int dh_size() const { return dh_size_; }
+  int num_derivatives() const { return dh_size_ + num_joints_; }
 
   // `joint_correction` may be null (zero). `jacobian` may be null.
   void Evaluate(const double* dh_offsets, const double* joint_correction,
                 Pose* pose, Jacobian* jacobian) const {
-    std::array<double, kDerivatives> key;
-    std::copy(dh_offsets, dh_offsets + kDhSize, key.begin());
-    for (int i = 0; i < kNumJoints; ++i) {
-      key[kDhSize + i] = joint_correction != nullptr ? joint_correction[i] : 0;
+    std::vector<double> key(dh_offsets, dh_offsets + dh_size_);
+    key.resize(dh_size_ + num_joints_, 0.0);
+    if (joint_correction != nullptr) {
+      std::copy(joint_correction, joint_correction + num_joints_,
+                key.begin() + dh_size_);
     }
     std::lock_guard<std::mutex> lock(mutex_);
     const bool hit = valid_ && key == key_;
@@ -77,29 +86,24 @@ class ViewKinematics {
   }
 
  private:
-  void Compute(const std::array<double, kDerivatives>& key,
-               bool with_jacobian) const {
+  void Compute(const std::vector<double>& key, bool with_jacobian) const {
+    std::vector<double> q(num_joints_);
+    for (int i = 0; i < num_joints_; ++i) q[i] = joints_[i] + key[dh_size_ + i];
+    Eigen::Matrix4d m;
+    std::vector<Eigen::Matrix4d> d_dh, d_q;
+    ForwardKinematicsWithJacobian(*robot_, q.data(), key.data(), &m,
+                                  with_jacobian ? &d_dh : nullptr,
+                                  with_jacobian ? &d_q : nullptr);
+    for (int c = 0; c < 4; ++c) {
+      for (int r = 0; r < 3; ++r) pose_[3 * c + r] = m(r, c);
+    }
     if (with_jacobian) {
-      using Jet = ceres::Jet<double, kDerivatives>;
-      Jet dh[kDhSize], q[kNumJoints];
-      for (int i = 0; i < kDhSize; ++i) dh[i] = Jet(key[i], i);
-      for (int i = 0; i < kNumJoints; ++i) {
-        q[i] = Jet(joints_[i] + key[kDhSize + i], kDhSize + i);
-      }
-      const Matrix4<Jet> m = ForwardKinematicsMatrix<Jet>(*robot_, q, dh);
-      for (int c = 0; c < 4; ++c) {
-        for (int r = 0; r < 3; ++r) {
-          pose_[3 * c + r] = m(r, c).a;
-          jacobian_.row(3 * c + r) = m(r, c).v.transpose();
+      for (int j = 0; j < dh_size_ + num_joints_; ++j) {
+        const Eigen::Matrix4d& d =
+            j < dh_size_ ? d_dh[j] : d_q[j - dh_size_];
+        for (int c = 0; c < 4; ++c) {
+          for (int r = 0; r < 3; ++r) jacobian_(3 * c + r, j) = d(r, c);
         }
-      }
-    } else {
-      double q[kNumJoints];
-      for (int i = 0; i < kNumJoints; ++i) q[i] = joints_[i] + key[kDhSize + i];
-      const Matrix4<double> m =
-          ForwardKinematicsMatrix<double>(*robot_, q, key.data());
-      for (int c = 0; c < 4; ++c) {
-        for (int r = 0; r < 3; ++r) pose_[3 * c + r] = m(r, c);
       }
     }
     key_ = key;
@@ -108,13 +112,44 @@ class ViewKinematics {
   }
 
   std::shared_ptr<const RobotModel> robot_;
-  std::array<double, kNumJoints> joints_;
+  std::vector<double> joints_;
+  int num_joints_ = 0;
+  int dh_size_ = 0;
   mutable std::mutex mutex_;
   mutable bool valid_ = false;
   mutable bool has_jacobian_ = false;
-  mutable std::array<double, kDerivatives> key_{};
+  mutable std::vector<double> key_;
   mutable Pose pose_ = Pose::Zero();
-  mutable Jacobian jacobian_ = Jacobian::Zero();
+  mutable Jacobian jacobian_;
+};
+
+// Prior on a per-view joint correction of any length: dq_i / sigma_i, one
+// residual per joint (sigma in radians, or metres for prismatic joints).
+class JointCorrectionPriorN : public ceres::CostFunction {
+ public:
+  explicit JointCorrectionPriorN(std::vector<double> sigmas) {
+    for (double s : sigmas) {
+      CHECK_GT(s, 0.0);
+      inv_sigma_.push_back(1.0 / s);
+    }
+    set_num_residuals(static_cast<int>(inv_sigma_.size()));
+    mutable_parameter_block_sizes()->push_back(
+        static_cast<int32_t>(inv_sigma_.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const int n = static_cast<int>(inv_sigma_.size());
+    for (int i = 0; i < n; ++i) residuals[i] = parameters[0][i] * inv_sigma_[i];
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      std::fill(jacobians[0], jacobians[0] + n * n, 0.0);
+      for (int i = 0; i < n; ++i) jacobians[0][i * n + i] = inv_sigma_[i];
+    }
+    return true;
+  }
+
+ private:
+  std::vector<double> inv_sigma_;
 };
 
 namespace internal {
@@ -181,11 +216,9 @@ bool DifferentiateFlangePoseCorner(
 // robot_side 7, world_side 7, intrinsics 4, distortion 8, dh_offsets 4N) or
 // CorrectedJointsCornerCost (with_correction true; + joint_correction N),
 // sharing the view's kinematics. Residuals: 2, whitened by pixel_sigma.
-template <int kNumJoints>
 class KinematicCornerCost : public ceres::CostFunction {
  public:
-  using Kinematics = ViewKinematics<kNumJoints>;
-  static constexpr int kDhSize = Kinematics::kDhSize;
+  using Kinematics = ViewKinematics;
 
   KinematicCornerCost(Setup setup, std::shared_ptr<const Kinematics> view,
                       bool with_correction,
@@ -202,8 +235,8 @@ class KinematicCornerCost : public ceres::CostFunction {
     set_num_residuals(2);
     std::vector<int32_t>* sizes = mutable_parameter_block_sizes();
     *sizes = {kPoseParameterSize, kPoseParameterSize, kIntrinsicsSize,
-              kDistortionSize, kDhSize};
-    if (with_correction_) sizes->push_back(kNumJoints);
+              kDistortionSize, view_->dh_size()};
+    if (with_correction_) sizes->push_back(view_->num_joints());
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -213,8 +246,8 @@ class KinematicCornerCost : public ceres::CostFunction {
         jacobians != nullptr &&
         (jacobians[4] != nullptr ||
          (with_correction_ && jacobians[5] != nullptr));
-    typename Kinematics::Pose pose;
-    typename Kinematics::Jacobian kinematics;
+    Kinematics::Pose pose;
+    Kinematics::Jacobian kinematics;
     view_->Evaluate(parameters[4], correction, &pose,
                     kinematic_jacobian ? &kinematics : nullptr);
     if (jacobians == nullptr) {
@@ -245,17 +278,15 @@ class KinematicCornerCost : public ceres::CostFunction {
                   nullptr, d_pose_ptr);
     if (!ok) return false;
     if (!kinematic_jacobian) return true;
-    const Eigen::Matrix<double, 2, Kinematics::kDerivatives> chain =
-        d_pose * kinematics;
+    const int dh_size = view_->dh_size();
+    const int n = view_->num_joints();
+    const Eigen::Matrix<double, 2, Eigen::Dynamic> chain = d_pose * kinematics;
+    using RowMajor = Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>;
     if (jacobians[4] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, 2, kDhSize, Eigen::RowMajor>> d_dh(
-          jacobians[4]);
-      d_dh = chain.template leftCols<kDhSize>();
+      Eigen::Map<RowMajor>(jacobians[4], 2, dh_size) = chain.leftCols(dh_size);
     }
     if (with_correction_ && jacobians[5] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, 2, kNumJoints, Eigen::RowMajor>>
-          d_correction(jacobians[5]);
-      d_correction = chain.template rightCols<kNumJoints>();
+      Eigen::Map<RowMajor>(jacobians[5], 2, n) = chain.rightCols(n);
     }
     return true;
   }
@@ -267,6 +298,91 @@ class KinematicCornerCost : public ceres::CostFunction {
   Eigen::Vector3d corner_in_target_;
   Eigen::Vector2d observed_uv_;
   double inv_sigma_;
+};
+
+// PoseObservationCost (a measured camera_from_target, 6 residuals) with
+// base_from_flange through the view's kinematics, for pose-only samples
+// with joints (e.g. a positioner carrying the target past a fixed camera).
+// Blocks: robot_side 7, world_side 7, dh_offsets 4N (+ joint_correction N
+// when with_correction).
+class KinematicPoseCost : public ceres::CostFunction {
+ public:
+  KinematicPoseCost(Setup setup, std::shared_ptr<const ViewKinematics> view,
+                    bool with_correction, const Rigid3d& camera_from_target,
+                    double sigma_rotation_rad, double sigma_translation_m)
+      : view_(std::move(view)),
+        with_correction_(with_correction),
+        observation_(setup, camera_from_target, sigma_rotation_rad,
+                     sigma_translation_m) {
+    CHECK(view_ != nullptr);
+    set_num_residuals(6);
+    std::vector<int32_t>* sizes = mutable_parameter_block_sizes();
+    *sizes = {kPoseParameterSize, kPoseParameterSize, view_->dh_size()};
+    if (with_correction_) sizes->push_back(view_->num_joints());
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    constexpr int kSize = 2 * kPoseParameterSize + 12;
+    using Jet = ceres::Jet<double, kSize>;
+    const double* correction = with_correction_ ? parameters[3] : nullptr;
+    const bool kinematic_jacobian =
+        jacobians != nullptr &&
+        (jacobians[2] != nullptr ||
+         (with_correction_ && jacobians[3] != nullptr));
+    ViewKinematics::Pose pose;
+    ViewKinematics::Jacobian kinematics;
+    view_->Evaluate(parameters[2], correction, &pose,
+                    kinematic_jacobian ? &kinematics : nullptr);
+    Jet robot[kPoseParameterSize], world[kPoseParameterSize], m[12];
+    for (int i = 0; i < kPoseParameterSize; ++i) {
+      robot[i] = Jet(parameters[0][i], i);
+      world[i] = Jet(parameters[1][i], kPoseParameterSize + i);
+    }
+    for (int i = 0; i < 12; ++i) {
+      m[i] = Jet(pose[i], 2 * kPoseParameterSize + i);
+    }
+    const Eigen::Map<const Eigen::Matrix<Jet, 3, 4>> bf(m);
+    const Eigen::Quaternion<Jet> q(Eigen::Matrix<Jet, 3, 3>(bf.leftCols(3)));
+    const Jet packed[kPoseParameterSize] = {q.x(), q.y(), q.z(), q.w(),
+                                            bf(0, 3), bf(1, 3), bf(2, 3)};
+    Jet r[6];
+    if (!observation_(robot, world, packed, r)) return false;
+    for (int k = 0; k < 6; ++k) residuals[k] = r[k].a;
+    if (jacobians == nullptr) return true;
+    Eigen::Matrix<double, 6, 12, Eigen::RowMajor> d_pose;
+    for (int k = 0; k < 6; ++k) {
+      for (int i = 0; i < kPoseParameterSize; ++i) {
+        if (jacobians[0] != nullptr) {
+          jacobians[0][k * kPoseParameterSize + i] = r[k].v[i];
+        }
+        if (jacobians[1] != nullptr) {
+          jacobians[1][k * kPoseParameterSize + i] =
+              r[k].v[kPoseParameterSize + i];
+        }
+      }
+      for (int i = 0; i < 12; ++i) {
+        d_pose(k, i) = r[k].v[2 * kPoseParameterSize + i];
+      }
+    }
+    if (!kinematic_jacobian) return true;
+    const int dh_size = view_->dh_size();
+    const int n = view_->num_joints();
+    const Eigen::Matrix<double, 6, Eigen::Dynamic> chain = d_pose * kinematics;
+    using RowMajor = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>;
+    if (jacobians[2] != nullptr) {
+      Eigen::Map<RowMajor>(jacobians[2], 6, dh_size) = chain.leftCols(dh_size);
+    }
+    if (with_correction_ && jacobians[3] != nullptr) {
+      Eigen::Map<RowMajor>(jacobians[3], 6, n) = chain.rightCols(n);
+    }
+    return true;
+  }
+
+ private:
+  std::shared_ptr<const ViewKinematics> view_;
+  bool with_correction_;
+  PoseObservationCost observation_;
 };
 
 }  // namespace handeye

@@ -50,7 +50,8 @@ struct RefineOptions {
   double pose_sigma_translation_m = 1e-3;
 
   // Refine the DH offsets (da, dalpha, dd, dtheta) of the robot. Needs joint
-  // readings in every sample and a robot model with 6 joints. The four flags
+  // readings in every sample and a robot model (any number of joints, revolute
+  // or prismatic; pose-only samples need joints too). The four flags
   // select the kinds; `dh_mask` (4 per joint, same order) overrides them
   // when not empty. Parameters the data cannot separate are fixed anyway.
   bool refine_robot = false;

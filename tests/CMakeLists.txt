@@ -22,6 +22,7 @@ endfunction()
 handeye_add_test(core_rotation_test SOURCES core/rotation_test.cc)
 handeye_add_test(core_dual_quaternion_test SOURCES core/dual_quaternion_test.cc)
 handeye_add_test(core_kinematics_test SOURCES core/kinematics_test.cc LIBS Ceres::ceres)
+handeye_add_test(core_kinematic_chain_test SOURCES core/kinematic_chain_test.cc)
 handeye_add_test(core_target_symmetry_test SOURCES core/target_symmetry_test.cc)
 handeye_add_test(core_closed_form_test SOURCES core/closed_form_test.cc LIBS yaml-cpp)
 handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
@@ -34,12 +35,18 @@ foreach(test pose_manifold cost_functions identifiability refinement
   handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
                    LIBS handeye::refine)
 endforeach()
+handeye_add_test(refine_kinematic_chain_refine_test
+                 SOURCES refine/kinematic_chain_refine_test.cc
+                 LIBS handeye::refine)
 
 # io/formats/
 foreach(test dataset_io result_io atomic_file sha256 report_data_io)
   handeye_add_test(io_formats_${test}_test SOURCES io/formats/${test}_test.cc
                    LIBS handeye::formats)
 endforeach()
+handeye_add_test(io_formats_robot_model_io_test
+                 SOURCES io/formats/robot_model_io_test.cc
+                 LIBS handeye::formats)
 
 # io/import/
 handeye_add_test(io_import_importers_test SOURCES io/import/importers_test.cc

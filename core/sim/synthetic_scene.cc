@@ -69,8 +69,10 @@ bool SolveIk(const RobotModel& robot,
         axes[i] = t.block<3, 1>(0, 2);
         origins[i] = t.block<3, 1>(0, 3);
       }
-      t = (t * internal::DhLink<double>(
-                   robot.convention, j.a, j.alpha, j.d, j.theta + q[i]))
+      const bool prismatic = j.type == JointType::kPrismatic;
+      t = (t * internal::DhLink<double>(robot.convention, j.a, j.alpha,
+                                        j.d + (prismatic ? q[i] : 0.0),
+                                        j.theta + (prismatic ? 0.0 : q[i])))
               .eval();
       if (robot.convention == DhConvention::kModified) {
         // Joint i turns about z of frame i (RotZ, TransZ keep the axis).
@@ -84,8 +86,13 @@ bool SolveIk(const RobotModel& robot,
     e.head<3>() = goal.translation - p;
     e.tail<3>() = LogSO3(goal_rotation * t.block<3, 3>(0, 0).transpose());
     for (int i = 0; i < n; ++i) {
-      jacobian.block<3, 1>(0, i) = axes[i].cross(p - origins[i]);
-      jacobian.block<3, 1>(3, i) = axes[i];
+      if (robot.joints[i].type == JointType::kPrismatic) {
+        jacobian.block<3, 1>(0, i) = axes[i];
+        jacobian.block<3, 1>(3, i).setZero();
+      } else {
+        jacobian.block<3, 1>(0, i) = axes[i].cross(p - origins[i]);
+        jacobian.block<3, 1>(3, i) = axes[i];
+      }
     }
     const Eigen::Matrix<double, 6, 6> jjt = jacobian * jacobian.transpose();
     if (e.head<3>().norm() < kTolerance && e.tail<3>().norm() < kTolerance) {
@@ -96,7 +103,9 @@ bool SolveIk(const RobotModel& robot,
               jjt, Eigen::EigenvaluesOnly)
               .eigenvalues()[0];
       if (!(smallest >= kMinSingular * kMinSingular)) return false;
-      for (double& v : q) v = WrapAngle(v);
+      for (int i = 0; i < n; ++i) {
+        if (robot.joints[i].type == JointType::kRevolute) q[i] = WrapAngle(q[i]);
+      }
       *joints = q;
       return true;
     }
@@ -132,7 +141,8 @@ struct Rejections {
 
   std::string Describe() const {
     std::ostringstream out;
-    out << "inverse kinematics failed or singular " << ik
+    out << "inverse kinematics failed, singular or beyond the joint limits "
+        << ik
         << ", board behind the camera " << behind << ", distance out of range "
         << distance << ", viewing angle too large " << angle
         << ", board not wholly in the image " << outside;
@@ -342,6 +352,15 @@ Rigid3d DefaultRobotSide(Setup setup, const TargetSpec& target) {
       r, Eigen::Vector3d(0.01, -0.02, 0.05) - r * centre);
 }
 
+std::vector<double> DefaultHomeJoints(Setup setup, const RobotModel& robot) {
+  if (robot.name == "panda") {
+    // Franka's "ready" pose: the flange pointing down, mid-range joints.
+    return {0.0, -M_PI / 4, 0.0, -3.0 * M_PI / 4, 0.0, M_PI / 2, M_PI / 4};
+  }
+  if (robot.NumJoints() < 6) return std::vector<double>(robot.NumJoints(), 0.0);
+  return DefaultHomeJoints(setup);
+}
+
 std::vector<double> DefaultHomeJoints(Setup setup) {
   if (setup == Setup::kEyeInHand) {
     return {0.0, -57.0 * kDeg, 31.0 * kDeg, 0.0, 26.0 * kDeg, 0.0};
@@ -363,13 +382,13 @@ bool SceneOptions::IsValid(std::string* error) const {
     return fail("dh_noise_length and dh_noise_angle must be >= 0");
   if (!(pose_noise_rotation >= 0.0) || !(pose_noise_translation >= 0.0))
     return fail("pose_noise_rotation and pose_noise_translation must be >= 0");
-  if (robot.NumJoints() < 6)
-    return fail("robot '" + robot.name +
-                "' needs at least 6 joints to reach arbitrary views");
+  if (robot.NumJoints() < 1)
+    return fail("robot '" + robot.name + "' has no joints");
   if (!home_joints.empty() &&
       static_cast<int>(home_joints.size()) != robot.NumJoints())
     return fail("home_joints must have one value per joint of the robot");
-  if (home_joints.empty() && robot.NumJoints() != 6)
+  if (home_joints.empty() && robot.NumJoints() != 6 &&
+      robot.name != "panda" && robot.name != "positioner")
     return fail("home_joints must be given for a robot that is not 6-joint");
   if (camera.width <= 0 || camera.height <= 0 || !camera.HasIntrinsics())
     return fail("camera needs a positive size and fx, fy");
@@ -460,9 +479,13 @@ bool SynthesizeScene(const SceneOptions& options,
   const RobotModel& true_robot = t.robot;
 
   // The two unknowns.
-  const std::vector<double> home = options.home_joints.empty()
-                                       ? DefaultHomeJoints(setup)
-                                       : options.home_joints;
+  const std::vector<double> home =
+      options.home_joints.empty() ? DefaultHomeJoints(setup, options.robot)
+                                  : options.home_joints;
+  // Fewer than six joints cannot realise a sampled view: such a robot (a
+  // positioner) samples its joints instead, uniformly within its limits
+  // (else home +- pi), and keeps the visible views.
+  const bool joint_space = n < 6;
   t.robot_side = options.robot_side.has_value()
                      ? *options.robot_side
                      : DefaultRobotSide(setup, options.target);
@@ -480,6 +503,30 @@ bool SynthesizeScene(const SceneOptions& options,
   while (static_cast<int>(t.views.size()) < options.views &&
          t.attempts < max_attempts) {
     ++t.attempts;
+    if (joint_space) {
+      std::vector<double> q(n);
+      for (int i = 0; i < n; ++i) {
+        const DhJoint& joint = options.robot.joints[i];
+        double lo = home[i] - M_PI, hi = home[i] + M_PI;
+        if (joint.has_limits) {
+          lo = std::max(lo, joint.lower);
+          hi = std::min(hi, joint.upper);
+        }
+        q[i] = rng.Uniform(lo, hi);
+      }
+      SceneView view;
+      view.true_joints = q;
+      view.base_from_flange = ForwardKinematics(true_robot, q);
+      view.camera_from_target =
+          SceneCameraFromTarget(setup, x, y, view.base_from_flange);
+      if (!ViewIsVisible(options, camera, corners, centre,
+                         view.camera_from_target, &rejections)) {
+        continue;
+      }
+      view.id = SampleId(static_cast<int>(t.views.size()));
+      t.views.push_back(std::move(view));
+      continue;
+    }
     const Rigid3d wanted = SampleCameraFromTarget(options, centre, &rng);
     const Rigid3d goal = setup == Setup::kEyeInHand
                              ? y * wanted.Inverse() * x.Inverse()
@@ -492,6 +539,20 @@ bool SynthesizeScene(const SceneOptions& options,
     }
     std::vector<double> q;
     if (!SolveIk(true_robot, goal, home, &q)) {
+      ++rejections.ik;
+      continue;
+    }
+    bool within_limits = true;
+    for (int i = 0; i < n; ++i) {
+      // A margin for the encoder noise added to the reported joints.
+      const DhJoint& joint = options.robot.joints[i];
+      const double margin = 4.0 * options.joint_noise;
+      within_limits &= JointReadingInRange(joint, q[i]) &&
+                       (!joint.has_limits ||
+                        (q[i] - margin >= joint.lower &&
+                         q[i] + margin <= joint.upper));
+    }
+    if (!within_limits) {
       ++rejections.ik;
       continue;
     }

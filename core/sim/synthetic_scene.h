@@ -21,7 +21,10 @@
 //    view is kept when IK converges and the whole board projects inside the
 //    image (with `image_margin`), in front of the camera, at a viewing angle
 //    <= max_view_angle and a distance in range. The truth is then recomputed
-//    from the joints the IK found, so it is exactly consistent.
+//    from the joints the IK found, so it is exactly consistent. IK
+//    solutions outside the joint limits are refused. A chain of fewer than
+//    six joints (a positioner) draws its joints uniformly within the limits
+//    instead and keeps the visible views.
 //  * The robot reports measured joints = true + N(0, joint_noise) (plus a
 //    5-10 deg error on one joint of each bad view). In pose-only mode
 //    (use_joints = false) it reports base_from_flange = FK_nominal(measured)
@@ -88,6 +91,11 @@ Rigid3d DefaultRobotSide(Setup setup, const TargetSpec& target);
 // ~0.45 m out from the shoulder: eye_in_hand pointing down at a board below
 // the base, eye_to_hand pointing up at a camera above the arm.
 std::vector<double> DefaultHomeJoints(Setup setup);
+// The home configuration of a robot: DefaultHomeJoints(setup) for a
+// six-joint arm, Franka's ready pose for "panda" (0, -45, 0, -135, 0, 90,
+// 45 deg), zeros for a chain of fewer than six joints (a positioner, whose
+// views are drawn in joint space instead of by inverse kinematics).
+std::vector<double> DefaultHomeJoints(Setup setup, const RobotModel& robot);
 
 struct SceneOptions {
   Setup setup = Setup::kEyeInHand;

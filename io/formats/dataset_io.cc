@@ -168,16 +168,8 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
                    "joint readings need a 'robot' (the kinematic model) at "
                    "the top level of the file; or give 'base_from_flange'");
     }
-    std::vector<double> q = reader_.Numbers(joints, "joints");
-    const int expected = dataset.robot->NumJoints();
-    if (static_cast<int>(q.size()) != expected) {
-      reader_.Fail(joints,
-                   "joints",
-                   "expected " + std::to_string(expected) +
-                       " values (robot has " + std::to_string(expected) +
-                       " joints), got " + std::to_string(q.size()));
-    }
-    for (double& value : q) value *= reader_.units().angle;
+    std::vector<double> q =
+        reader_.JointReadings(joints, "joints", *dataset.robot);
     sample.joints = q;
   }
   if (!sample.base_from_flange.has_value() && !sample.joints.has_value()) {

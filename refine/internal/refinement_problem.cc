@@ -76,13 +76,12 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
       *error = std::string(why) + " needs the robot model (dataset.robot)";
       return false;
     }
-    if (dataset_.robot->NumJoints() != kRefineJoints) {
-      *error = std::string(why) + " supports 6-joint arms; the robot has " +
-               std::to_string(dataset_.robot->NumJoints()) + " joints";
+    if (dataset_.robot->NumJoints() < 1) {
+      *error = std::string(why) + " needs a robot with joints";
       return false;
     }
     robot_ = std::make_shared<const RobotModel>(*dataset_.robot);
-    const int n = kDhParametersPerJoint * kRefineJoints;
+    const int n = kDhParametersPerJoint * robot_->NumJoints();
     dh_.assign(n, 0.0);
     dh_free_.assign(n, false);
     if (options_.refine_robot) {
@@ -163,22 +162,24 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
                       : "no robot pose");
         return false;
       }
-      if (static_cast<int>(sample.joints->size()) != kRefineJoints) {
+      const int joints = robot_->NumJoints();
+      if (static_cast<int>(sample.joints->size()) != joints) {
         *error = "sample '" + sample.id + "' has " +
                  std::to_string(sample.joints->size()) +
-                 " joint readings; the robot has 6 joints";
+                 " joint readings; the robot has " + std::to_string(joints) +
+                 " joints";
         return false;
       }
-      if (sample.corners.empty()) {
-        *error = std::string(why) + " needs corner observations: sample '" +
-                 sample.id + "' has none";
+      if (sample.corners.empty() && !sample.camera_from_target.has_value()) {
+        *error = std::string(why) +
+                 " needs corner observations or camera_from_target: sample '" +
+                 sample.id + "' has neither";
         return false;
       }
-      for (int i = 0; i < kRefineJoints; ++i) {
-        view.joints[i] = (*sample.joints)[i];
-      }
-      view.kinematics = std::make_shared<ViewKinematics<kRefineJoints>>(
-          robot_, view.joints);
+      view.joints = *sample.joints;
+      view.joint_correction.assign(joints, 0.0);
+      view.kinematics =
+          std::make_shared<ViewKinematics>(robot_, view.joints);
     }
     if (!SampleBaseFromFlange(dataset_, sample,
                               &view.measured_base_from_flange)) {
@@ -245,7 +246,7 @@ ceres::CostFunction* RefinementProblem::MakeCornerCost(
   }
   // JointsCornerCost / CorrectedJointsCornerCost with the view's kinematics
   // computed once for all its corners.
-  return new KinematicCornerCost<kRefineJoints>(
+  return new KinematicCornerCost(
       setup, view.kinematics, joint_corrections_, c.in_target, c.uv, sigma);
 }
 
@@ -257,7 +258,7 @@ std::vector<double*> RefinementProblem::CornerBlocks(View* view) {
   }
   if (joint_corrections_) {
     return {robot_side_, world_side_, intrinsics_, distortion_, dh_.data(),
-            view->joint_correction};
+            view->joint_correction.data()};
   }
   return {robot_side_, world_side_, intrinsics_, distortion_, dh_.data()};
 }
@@ -294,6 +295,24 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
         problem->SetParameterBlockConstant(view.base_from_flange);
       }
     }
+    if (view.pose_only && use_fk_) {
+      // The measured target pose through the kinematics (positioners).
+      std::vector<double*> blocks = {robot_side_, world_side_, dh_.data()};
+      if (joint_corrections_) {
+        problem->AddResidualBlock(
+            new JointCorrectionPriorN(std::vector<double>(
+                view.joints.size(), options_.joint_correction_sigma_rad)),
+            nullptr, view.joint_correction.data());
+        blocks.push_back(view.joint_correction.data());
+      }
+      problem->AddResidualBlock(
+          new KinematicPoseCost(dataset_.setup, view.kinematics,
+                                joint_corrections_, view.camera_from_target,
+                                options_.pose_sigma_rotation_rad,
+                                options_.pose_sigma_translation_m),
+          nullptr, blocks);
+      continue;
+    }
     if (view.pose_only) {
       problem->AddResidualBlock(
           PoseObservationCost::Create(dataset_.setup, view.camera_from_target,
@@ -303,9 +322,10 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
       continue;
     }
     if (joint_corrections_) {
-      problem->AddResidualBlock(JointCorrectionPrior<kRefineJoints>::Create(
-                                    options_.joint_correction_sigma_rad),
-                                nullptr, view.joint_correction);
+      problem->AddResidualBlock(
+          new JointCorrectionPriorN(std::vector<double>(
+              view.joints.size(), options_.joint_correction_sigma_rad)),
+          nullptr, view.joint_correction.data());
     }
     const std::vector<double*> blocks = CornerBlocks(&view);
     for (const CornerTerm& c : view.corners) {

@@ -23,10 +23,6 @@
 namespace handeye {
 namespace internal {
 
-// The cost functors with joints are instantiated for this many joints only
-// (every arm the project ships; the autodiff instantiations are heavy).
-inline constexpr int kRefineJoints = 6;
-
 struct CornerTerm {
   int id = 0;
   Eigen::Vector3d in_target = Eigen::Vector3d::Zero();
@@ -43,10 +39,10 @@ struct View {
   Rigid3d camera_from_target;
   Rigid3d measured_base_from_flange;
   double base_from_flange[kPoseParameterSize] = {0, 0, 0, 1, 0, 0, 0};
-  std::array<double, kRefineJoints> joints{};
-  double joint_correction[kRefineJoints] = {0, 0, 0, 0, 0, 0};
+  std::vector<double> joints;            // one per robot joint
+  std::vector<double> joint_correction;  // same size (when the joints used)
   // FK of the view, shared by its corner costs (when the joints are used).
-  std::shared_ptr<const ViewKinematics<kRefineJoints>> kinematics;
+  std::shared_ptr<const ViewKinematics> kinematics;
   std::vector<CornerTerm> corners;
 };
 

@@ -103,7 +103,7 @@ std::vector<double*> RefinementProblem::NuisanceBlocks() {
   for (View& view : views_) {
     if (!view.kept) continue;
     if (joint_corrections_) {
-      blocks.push_back(view.joint_correction);
+      blocks.push_back(view.joint_correction.data());
     } else if (!use_fk_ && (view.pose_only || !fixed_camera_)) {
       blocks.push_back(view.base_from_flange);
     }
@@ -155,12 +155,12 @@ std::vector<SampleResidual> RefinementProblem::SampleResiduals() const {
 
 Rigid3d RefinementProblem::CurrentBaseFromFlange(const View& view) const {
   if (!use_fk_) return ParametersToRigid3(view.base_from_flange);
-  double q[kRefineJoints];
-  for (int i = 0; i < kRefineJoints; ++i) {
+  std::vector<double> q(view.joints.size());
+  for (size_t i = 0; i < q.size(); ++i) {
     q[i] = view.joints[i] + view.joint_correction[i];
   }
   return Rigid3d::FromMatrix(
-      ForwardKinematicsMatrix<double>(*robot_, q, dh_.data()));
+      ForwardKinematicsMatrix<double>(*robot_, q.data(), dh_.data()));
 }
 
 void RefinementProblem::FillResult(RefineResult* result) const {
@@ -192,8 +192,7 @@ void RefinementProblem::FillResult(RefineResult* result) const {
   for (const View& view : views_) {
     if (!view.kept) continue;
     if (joint_corrections_) {
-      result->joint_corrections[view.id] = std::vector<double>(
-          view.joint_correction, view.joint_correction + kRefineJoints);
+      result->joint_corrections[view.id] = view.joint_correction;
     }
     if (pose_corrections_) {
       result->corrected_base_from_flange[view.id] =

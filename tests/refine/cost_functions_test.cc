@@ -249,8 +249,9 @@ TEST_P(CornerCostTest, CorrectedJointsCornerCostZeroAtTruthAndGradientsMatch) {
 TEST_P(CornerCostTest, KinematicCornerCostZeroAtTruthAndGradientsMatch) {
   OneCorner s = MakeCorner(GetParam());
   const auto view =
-      std::make_shared<const ViewKinematics<kJoints>>(s.robot, s.joints);
-  const KinematicCornerCost<kJoints> cost(s.setup, view, true,
+      std::make_shared<const ViewKinematics>(
+          s.robot, std::vector<double>(s.joints.begin(), s.joints.end()));
+  const KinematicCornerCost cost(s.setup, view, true,
                                           s.corner_in_target, s.uv, 0.5);
   const RigidRightManifold pose;
   CheckCost(cost,
@@ -267,7 +268,8 @@ TEST_P(CornerCostTest, KinematicCornerCostAgreesWithTheReference) {
   OneCorner s = MakeCorner(GetParam());
   const Eigen::Vector2d uv = s.uv + Eigen::Vector2d(2.0, -3.0);
   const auto view =
-      std::make_shared<const ViewKinematics<kJoints>>(s.robot, s.joints);
+      std::make_shared<const ViewKinematics>(
+          s.robot, std::vector<double>(s.joints.begin(), s.joints.end()));
   for (const bool corrected : {true, false}) {
     std::unique_ptr<ceres::CostFunction> reference;
     std::array<double, kJoints> q = s.joints;
@@ -280,8 +282,9 @@ TEST_P(CornerCostTest, KinematicCornerCostAgreesWithTheReference) {
           s.setup, s.robot, q, s.corner_in_target, uv, 0.5));
     }
     const auto uncorrected_view =
-        std::make_shared<const ViewKinematics<kJoints>>(s.robot, q);
-    const KinematicCornerCost<kJoints> cost(
+        std::make_shared<const ViewKinematics>(
+            s.robot, std::vector<double>(q.begin(), q.end()));
+    const KinematicCornerCost cost(
         s.setup, corrected ? view : uncorrected_view, corrected,
         s.corner_in_target, uv, 0.5);
     const int blocks = corrected ? 6 : 5;

@@ -28,7 +28,10 @@ DEFINE_bool(render, false,
             "then carry images instead of corners");
 DEFINE_string(robot, "paper",
               "nominal robot model: 'paper' (the six-joint arm of the paper's "
-              "Table 4), or 'none' for samples that carry base_from_flange "
+              "Table 4), 'panda' (the Franka Panda's seven-joint modified-DH "
+              "table, with joint limits), 'positioner' (a two-axis part "
+              "positioner; use with --setup=eye_to_hand: the target on its "
+              "table), or 'none' for samples that carry base_from_flange "
               "poses only");
 DEFINE_double(joint_noise_deg, 0.0, "encoder noise on the reported joints, deg");
 DEFINE_string(dh_noise, "0",
@@ -99,7 +102,7 @@ bool SceneOptionsFromFlags(SceneOptions* options, std::string* error) {
     options->pose_noise_translation = FLAGS_pose_noise_mm * 1e-3;
   } else if (!BuiltinRobot(FLAGS_robot, &options->robot)) {
     *error = "flag --robot: unknown robot model '" + FLAGS_robot +
-             "' (paper | none)";
+             "' (paper | panda | positioner | none)";
     return false;
   }
   options->joint_noise = FLAGS_joint_noise_deg * M_PI / 180.0;

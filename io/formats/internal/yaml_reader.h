@@ -131,6 +131,14 @@ class YamlReader {
                const std::string& key,
                bool all_encodings = false) const;
   // `robot`: a built-in name ("paper"), {model: paper}, or the DH table.
+  // One DH row {a, alpha, d, theta, type?, limits?}; every DH key required.
+  DhJoint Joint(const YAML::Node& row, const std::string& path) const;
+  // A sample's joint readings in SI (radians, metres for prismatic joints),
+  // refused when the count differs from the robot's or a reading is outside
+  // its joint's range (JointReadingInRange).
+  std::vector<double> JointReadings(const YAML::Node& node,
+                                    const std::string& key,
+                                    const RobotModel& robot) const;
   RobotModel Robot(const YAML::Node& node, const std::string& key) const;
   CameraModel Camera(const YAML::Node& node, const std::string& key) const;
   TargetSpec Target(const YAML::Node& node, const std::string& key) const;

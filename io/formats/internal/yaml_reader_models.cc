@@ -1,6 +1,8 @@
 // The robot, camera and target sections of dataset.yaml (io/formats/FORMATS.md),
 // read by YamlReader (io/formats/internal/yaml_reader.h); the pose and number readers they
 // build on are in io/formats/internal/yaml_reader.cc.
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -19,7 +21,8 @@ RobotModel YamlReader::Robot(const YAML::Node& node,
       Fail(node,
            key,
            "unknown built-in robot '" + name +
-               "' (known: paper); or give {convention, joints}");
+               "' (known: paper, panda, positioner); or give {convention, "
+               "joints}");
     }
     return model;
   }
@@ -42,7 +45,8 @@ RobotModel YamlReader::Robot(const YAML::Node& node,
     if (!BuiltinRobot(name, &model)) {
       Fail(node["model"],
            JoinKey(key, "model"),
-           "unknown built-in robot '" + name + "' (known: paper)");
+           "unknown built-in robot '" + name +
+               "' (known: paper, panda, positioner)");
     }
   } else {
     const YAML::Node convention =
@@ -67,16 +71,7 @@ RobotModel YamlReader::Robot(const YAML::Node& node,
     for (size_t i = 0; i < joints.size(); ++i) {
       const std::string path =
           JoinKey(key, "joints") + "[" + std::to_string(i) + "]";
-      const YAML::Node& row = joints[i];
-      ExpectMap(row, path, {"a", "alpha", "d", "theta"});
-      DhJoint joint;
-      if (Has(row, "a")) joint.a = Length(row["a"], JoinKey(path, "a"));
-      if (Has(row, "alpha"))
-        joint.alpha = Angle(row["alpha"], JoinKey(path, "alpha"));
-      if (Has(row, "d")) joint.d = Length(row["d"], JoinKey(path, "d"));
-      if (Has(row, "theta"))
-        joint.theta = Angle(row["theta"], JoinKey(path, "theta"));
-      model.joints.push_back(joint);
+      model.joints.push_back(Joint(joints[i], path));
     }
   }
   if (Has(node, "name"))
@@ -90,6 +85,80 @@ RobotModel YamlReader::Robot(const YAML::Node& node,
         Pose(node["last_from_flange"], JoinKey(key, "last_from_flange"));
   }
   return model;
+}
+
+DhJoint YamlReader::Joint(const YAML::Node& row,
+                          const std::string& path) const {
+  ExpectMap(row, path, {"a", "alpha", "d", "theta", "type", "limits"});
+  DhJoint joint;
+  if (Has(row, "type")) {
+    const std::string type = String(row["type"], JoinKey(path, "type"));
+    if (type == "prismatic") {
+      joint.type = JointType::kPrismatic;
+    } else if (type != "revolute") {
+      Fail(row["type"], JoinKey(path, "type"),
+           "unknown joint type '" + type + "' (revolute or prismatic)");
+    }
+  }
+  // Every DH key must be given: a missing one is not taken as 0.
+  for (const char* name : {"a", "alpha", "d", "theta"}) {
+    if (!Has(row, name)) {
+      Fail(row, JoinKey(path, name),
+           "missing DH key (every joint gives a, alpha, d and theta)");
+    }
+  }
+  joint.a = Length(row["a"], JoinKey(path, "a"));
+  joint.alpha = Angle(row["alpha"], JoinKey(path, "alpha"));
+  joint.d = Length(row["d"], JoinKey(path, "d"));
+  joint.theta = Angle(row["theta"], JoinKey(path, "theta"));
+  if (Has(row, "limits")) {
+    const std::string limits_key = JoinKey(path, "limits");
+    const std::vector<double> limits = Numbers(row["limits"], limits_key, 2);
+    if (!(limits[0] < limits[1])) {
+      Fail(row["limits"], limits_key, "expected [lower, upper], lower < upper");
+    }
+    const double unit = joint.type == JointType::kPrismatic ? units().length
+                                                            : units().angle;
+    joint.has_limits = true;
+    joint.lower = limits[0] * unit;
+    joint.upper = limits[1] * unit;
+  }
+  return joint;
+}
+
+std::vector<double> YamlReader::JointReadings(const YAML::Node& node,
+                                              const std::string& key,
+                                              const RobotModel& robot) const {
+  std::vector<double> q = Numbers(node, key);
+  const int expected = robot.NumJoints();
+  if (static_cast<int>(q.size()) != expected) {
+    Fail(node, key,
+         "expected " + std::to_string(expected) + " values (robot has " +
+             std::to_string(expected) + " joints), got " +
+             std::to_string(q.size()));
+  }
+  for (int i = 0; i < expected; ++i) {
+    const DhJoint& joint = robot.joints[i];
+    const bool prismatic = joint.type == JointType::kPrismatic;
+    const double unit = prismatic ? units().length : units().angle;
+    const double value = q[i] * unit;
+    if (!JointReadingInRange(joint, value)) {
+      char what[256];
+      if (joint.has_limits) {
+        std::snprintf(what, sizeof(what),
+                      "joint %d reading %g is outside its limits [%g, %g]",
+                      i + 1, q[i], joint.lower / unit, joint.upper / unit);
+      } else {
+        std::snprintf(what, sizeof(what),
+                      "joint %d reading %g is outside |q| <= 4 pi (%g) for a "
+                      "revolute joint without limits",
+                      i + 1, q[i], kMaxRevoluteReading / unit);
+      }
+      Fail(node, key, what);
+    }
+    q[i] = value;
+  }
+  return q;
 }
 
 CameraModel YamlReader::Camera(const YAML::Node& node,

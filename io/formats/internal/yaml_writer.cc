@@ -184,9 +184,16 @@ void WriteRobot(const std::string& key,
                                                             : "standard_dh");
   writer->Open("joints");
   for (const DhJoint& joint : robot.joints) {
-    writer->Item("{a: " + FormatNumber(joint.a) + ", alpha: " +
-                 FormatNumber(joint.alpha) + ", d: " + FormatNumber(joint.d) +
-                 ", theta: " + FormatNumber(joint.theta) + "}");
+    std::string row = "{a: " + FormatNumber(joint.a) + ", alpha: " +
+                      FormatNumber(joint.alpha) + ", d: " +
+                      FormatNumber(joint.d) + ", theta: " +
+                      FormatNumber(joint.theta);
+    if (joint.type == JointType::kPrismatic) row += ", type: prismatic";
+    if (joint.has_limits) {
+      const double limits[2] = {joint.lower, joint.upper};
+      row += ", limits: " + FormatNumbers(limits, 2);
+    }
+    writer->Item(row + "}");
   }
   writer->Close();
   writer->Field("base_from_link0", PoseFlow(robot.base_from_link0));

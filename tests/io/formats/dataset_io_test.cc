@@ -505,8 +505,8 @@ TEST_F(DatasetIoTest, BuiltinRobotForms) {
   EXPECT_NEAR(dataset_.robot->last_from_flange.translation.z(), 0.1, kTol);
   ExpectError(head + "robot: ur5\n" + samples,
               "robot: ur5",
-              "key 'robot': unknown built-in robot 'ur5' (known: paper); or "
-              "give {convention, joints}");
+              "key 'robot': unknown built-in robot 'ur5' (known: paper, panda, "
+              "positioner); or give {convention, joints}");
   ExpectError(
       head + "robot: {model: paper, convention: modified_dh}\n" + samples,
       "robot:",
