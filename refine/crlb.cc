@@ -82,7 +82,8 @@ bool CramerRaoBound(const Dataset& dataset,
       options.dh_free.size() !=
           static_cast<size_t>(kDhParametersPerJoint * num_joints)) {
     *error = "the bound: dh_free has " +
-             std::to_string(options.dh_free.size()) + " entries; the robot needs " +
+             std::to_string(options.dh_free.size()) +
+             " entries; the robot needs " +
              std::to_string(kDhParametersPerJoint * num_joints);
     return false;
   }

@@ -104,7 +104,9 @@ bool SolveIk(const RobotModel& robot,
               .eigenvalues()[0];
       if (!(smallest >= kMinSingular * kMinSingular)) return false;
       for (int i = 0; i < n; ++i) {
-        if (robot.joints[i].type == JointType::kRevolute) q[i] = WrapAngle(q[i]);
+        if (robot.joints[i].type == JointType::kRevolute) {
+          q[i] = WrapAngle(q[i]);
+        }
       }
       *joints = q;
       return true;

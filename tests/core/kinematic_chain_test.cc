@@ -132,12 +132,14 @@ TEST(PrismaticFk, ReadingMovesTheFlangeAlongTheJointAxis) {
   for (DhConvention c : {DhConvention::kModified, DhConvention::kStandard}) {
     const RobotModel robot = Gantry(c);
     const std::vector<double> q0 = {0.1, -0.2, 0.3, 0.4};
-    const Eigen::Matrix4d m0 = ForwardKinematicsMatrix<double>(robot, q0.data());
+    const Eigen::Matrix4d m0 =
+        ForwardKinematicsMatrix<double>(robot, q0.data());
     EXPECT_LT((m0 - ElementaryFk(robot, q0)).norm(), 1e-12);
     for (int i = 0; i < 3; ++i) {
       std::vector<double> q = q0;
       q[i] += 0.25;
-      const Eigen::Matrix4d m = ForwardKinematicsMatrix<double>(robot, q.data());
+      const Eigen::Matrix4d m =
+          ForwardKinematicsMatrix<double>(robot, q.data());
       // The joint's z axis in the base: of frame i (modified) or i-1
       // (standard), which a prismatic reading does not turn.
       Eigen::Matrix4d frame = robot.base_from_link0.Matrix();

@@ -215,7 +215,8 @@ TEST(PandaRefineRobot, IdentifiabilityAndMonteCarloAgainstTheBound) {
     ASSERT_EQ(FixedNames(summary), fixed);
     const Eigen::Matrix<double, 12, 1> e = PoseError(result, identifiable);
     sum_e2 += e.squaredNorm();
-    const Eigen::MatrixXd p = result.covariance.covariance.topLeftCorner(12, 12);
+    const Eigen::MatrixXd p =
+        result.covariance.covariance.topLeftCorner(12, 12);
     nees += e.dot(p.ldlt().solve(e)) / 12.0;
   }
   const double rmse = std::sqrt(sum_e2 / trials);
