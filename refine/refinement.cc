@@ -131,12 +131,11 @@ bool Fail(RefineStatus status, const std::string& message,
 RobotNoise CandidateRobotModel(const Dataset& dataset,
                                const RefineOptions& options,
                                std::string* why_not) {
-  bool joints = dataset.robot.has_value() &&
-                dataset.robot->NumJoints() == internal::kRefineJoints;
+  bool joints = dataset.robot.has_value() && dataset.robot->NumJoints() > 0;
   bool corners = false, pose_only = false;
   for (const Sample& s : dataset.samples) {
     joints &= s.joints.has_value() &&
-              static_cast<int>(s.joints->size()) == internal::kRefineJoints &&
+              static_cast<int>(s.joints->size()) == dataset.robot->NumJoints() &&
               !s.corners.empty();
     corners |= !s.corners.empty();
     pose_only |= s.corners.empty() && s.camera_from_target.has_value();

@@ -73,7 +73,8 @@ struct RefineOptions {
   double min_rejection_mm = 0.1;
 
   // Refine the DH offsets (da, dalpha, dd, dtheta) of the robot. Needs joint
-  // readings in every sample and a robot model with 6 joints. The four flags
+  // readings in every sample and a robot model (any number of joints, revolute
+  // or prismatic; pose-only samples need joints too). The four flags
   // select the kinds; `dh_mask` (4 per joint, same order) overrides them
   // when not empty. Parameters the data cannot separate are fixed anyway.
   bool refine_robot = false;

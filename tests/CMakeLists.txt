@@ -25,6 +25,7 @@ handeye_add_test(stat_windows_test SOURCES stat_windows_test.cc)
 handeye_add_test(core_rotation_test SOURCES core/rotation_test.cc LIBS Ceres::ceres)
 handeye_add_test(core_dual_quaternion_test SOURCES core/dual_quaternion_test.cc)
 handeye_add_test(core_kinematics_test SOURCES core/kinematics_test.cc LIBS Ceres::ceres)
+handeye_add_test(core_kinematic_chain_test SOURCES core/kinematic_chain_test.cc)
 handeye_add_test(core_target_symmetry_test SOURCES core/target_symmetry_test.cc)
 handeye_add_test(core_closed_form_test SOURCES core/closed_form_test.cc LIBS yaml-cpp)
 handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
@@ -44,6 +45,9 @@ handeye_add_test(refine_crlb_independent_test
                  SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
 handeye_add_test(refine_pose_samples_test SOURCES refine/pose_samples_test.cc LIBS handeye::refine)
+handeye_add_test(refine_kinematic_chain_refine_test
+                 SOURCES refine/kinematic_chain_refine_test.cc
+                 LIBS handeye::refine)
 
 # io/formats/
 foreach(test dataset_io dataset_poses dataset_samples dataset_models result_io
@@ -54,6 +58,9 @@ endforeach()
 handeye_add_test(io_formats_json_writer_test SOURCES io/formats/json_writer_test.cc
                  LIBS handeye::formats yaml-cpp)
 handeye_add_test(io_formats_exports_test SOURCES io/formats/exports_test.cc
+                 LIBS handeye::formats)
+handeye_add_test(io_formats_robot_model_io_test
+                 SOURCES io/formats/robot_model_io_test.cc
                  LIBS handeye::formats)
 
 # io/import/

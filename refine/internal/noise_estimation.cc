@@ -69,7 +69,10 @@ bool ComputeGroupStatistics(RefinementProblem* rp, ceres::Problem* problem,
         row_group.insert(row_group.end(), 2, kPixelGroup);
         break;
       case kJointPriorBlock:
-        row_group.insert(row_group.end(), kRefineJoints, kRobotJointGroup);
+        row_group.insert(
+            row_group.end(),
+            problem->GetCostFunctionForResidualBlock(tag.id)->num_residuals(),
+            kRobotJointGroup);
         break;
       case kPosePriorBlock:
         row_group.insert(row_group.end(), 3, kRobotRotationGroup);

@@ -100,13 +100,12 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
       *error = std::string(why) + " needs the robot model (dataset.robot)";
       return false;
     }
-    if (dataset_.robot->NumJoints() != kRefineJoints) {
-      *error = std::string(why) + " supports 6-joint arms; the robot has " +
-               std::to_string(dataset_.robot->NumJoints()) + " joints";
+    if (dataset_.robot->NumJoints() < 1) {
+      *error = std::string(why) + " needs a robot with joints";
       return false;
     }
     robot_ = std::make_shared<const RobotModel>(*dataset_.robot);
-    const int n = kDhParametersPerJoint * kRefineJoints;
+    const int n = kDhParametersPerJoint * robot_->NumJoints();
     dh_.assign(n, 0.0);
     dh_free_.assign(n, false);
     if (options_.refine_robot) {
@@ -187,22 +186,24 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
                       : "no robot pose");
         return false;
       }
-      if (static_cast<int>(sample.joints->size()) != kRefineJoints) {
+      const int joints = robot_->NumJoints();
+      if (static_cast<int>(sample.joints->size()) != joints) {
         *error = "sample '" + sample.id + "' has " +
                  std::to_string(sample.joints->size()) +
-                 " joint readings; the robot has 6 joints";
+                 " joint readings; the robot has " + std::to_string(joints) +
+                 " joints";
         return false;
       }
-      if (sample.corners.empty()) {
-        *error = std::string(why) + " needs corner observations: sample '" +
-                 sample.id + "' has none";
+      if (sample.corners.empty() && !sample.camera_from_target.has_value()) {
+        *error = std::string(why) +
+                 " needs corner observations or camera_from_target: sample '" +
+                 sample.id + "' has neither";
         return false;
       }
-      for (int i = 0; i < kRefineJoints; ++i) {
-        view.joints[i] = (*sample.joints)[i];
-      }
-      view.kinematics = std::make_shared<ViewKinematics<kRefineJoints>>(
-          robot_, view.joints);
+      view.joints = *sample.joints;
+      view.joint_correction.assign(joints, 0.0);
+      view.kinematics =
+          std::make_shared<ViewKinematics>(robot_, view.joints);
     }
     if (!SampleBaseFromFlange(dataset_, sample,
                               &view.measured_base_from_flange)) {
@@ -269,7 +270,7 @@ ceres::CostFunction* RefinementProblem::MakeCornerCost(
   }
   // JointsCornerCost / CorrectedJointsCornerCost with the view's kinematics
   // computed once for all its corners.
-  return new KinematicCornerCost<kRefineJoints>(
+  return new KinematicCornerCost(
       setup, view.kinematics, joint_corrections_, c.in_target, c.uv, sigma);
 }
 
@@ -281,7 +282,7 @@ std::vector<double*> RefinementProblem::CornerBlocks(View* view) {
   }
   if (joint_corrections_) {
     return {robot_side_, world_side_, intrinsics_, distortion_, dh_.data(),
-            view->joint_correction};
+            view->joint_correction.data()};
   }
   return {robot_side_, world_side_, intrinsics_, distortion_, dh_.data()};
 }
@@ -329,6 +330,24 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
         problem->SetParameterBlockConstant(view.base_from_flange);
       }
     }
+    if (view.pose_only && use_fk_) {
+      // The measured target pose through the kinematics (positioners).
+      std::vector<double*> blocks = {robot_side_, world_side_, dh_.data()};
+      if (joint_corrections_) {
+        problem->AddResidualBlock(
+            new JointCorrectionPriorN(std::vector<double>(
+                view.joints.size(), options_.joint_correction_sigma_rad)),
+            nullptr, view.joint_correction.data());
+        blocks.push_back(view.joint_correction.data());
+      }
+      problem->AddResidualBlock(
+          new KinematicPoseCost(dataset_.setup, view.kinematics,
+                                joint_corrections_, view.camera_from_target,
+                                options_.pose_sigma_rotation_rad,
+                                options_.pose_sigma_translation_m),
+          nullptr, blocks);
+      continue;
+    }
     if (view.pose_only) {
       const double rotation =
           robust_poses ? options_.pose_loss_scale_deg * M_PI / 180.0
@@ -349,9 +368,9 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
     if (joint_corrections_) {
       block_tags_.push_back(
           {problem->AddResidualBlock(
-               JointCorrectionPrior<kRefineJoints>::Create(
-                   sigma_[kRobotJointGroup]),
-               nullptr, view.joint_correction),
+               new JointCorrectionPriorN(std::vector<double>(
+                   view.joints.size(), sigma_[kRobotJointGroup])),
+               nullptr, view.joint_correction.data()),
            kJointPriorBlock});
     }
     const std::vector<double*> blocks = CornerBlocks(&view);
