@@ -1,5 +1,6 @@
 #include "io/formats/dataset_io.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -278,16 +279,26 @@ void DatasetParser::ParseCorners(const YAML::Node& node,
     }
     corner.uv = Eigen::Vector2d(reader_.Number(entry[1], key + "[1]"),
                                 reader_.Number(entry[2], key + "[2]"));
-    if (corner.uv.x() < -0.5 || corner.uv.y() < -0.5 ||
-        corner.uv.x() > camera.width - 0.5 ||
-        corner.uv.y() > camera.height - 0.5) {
-      reader_.Warn(entry,
-                   key,
-                   "corner " + std::to_string(corner.id) + " at (" +
-                       internal::FormatNumber(corner.uv.x()) + ", " +
-                       internal::FormatNumber(corner.uv.y()) +
-                       ") lies outside the " + std::to_string(camera.width) +
-                       "x" + std::to_string(camera.height) + " image");
+    // The image spans [-0.5, size - 0.5] in pixel-centre coordinates; a
+    // corner up to kCornerMarginPx beyond it (noise at the border) is a
+    // warning, anything further cannot be an observation of this camera.
+    const double beyond = std::max(
+        std::max(-0.5 - corner.uv.x(), corner.uv.x() - (camera.width - 0.5)),
+        std::max(-0.5 - corner.uv.y(), corner.uv.y() - (camera.height - 0.5)));
+    if (beyond > 0.0) {
+      const std::string where =
+          "corner " + std::to_string(corner.id) + " at (" +
+          internal::FormatNumber(corner.uv.x()) + ", " +
+          internal::FormatNumber(corner.uv.y()) + ") lies outside the " +
+          std::to_string(camera.width) + "x" + std::to_string(camera.height) +
+          " image";
+      if (beyond > kCornerMarginPx) {
+        reader_.Fail(entry, key,
+                     where + " by more than the " +
+                         internal::FormatNumber(kCornerMarginPx) +
+                         " px margin");
+      }
+      reader_.Warn(entry, key, where);
     }
     sample->corners.push_back(corner);
   }

@@ -23,6 +23,10 @@ namespace handeye {
 
 inline constexpr char kDatasetFormat[] = "handeye-dataset/1";
 
+// How far (pixels) a corner may lie outside the image [-0.5, size - 0.5]
+// and still be read, with a warning; further out it is refused.
+inline constexpr double kCornerMarginPx = 2.0;
+
 // Reads and validates `path`. Returns false with *error set (one line,
 // naming the file, the line, the sample id and the key) at the first fatal
 // problem: an unreadable file, a YAML syntax error, a missing or unsupported
@@ -30,11 +34,13 @@ inline constexpr char kDatasetFormat[] = "handeye-dataset/1";
 // is not a rigid transform, a duplicate or missing sample id, joints of the
 // wrong length or without a robot, a sample without a robot pose, a missing
 // image (relative to the directory of `path`) when it is the sample's only
-// observation, a corner id outside the board, corners without a camera and
-// target, a non-finite number. *dataset is then unspecified.
+// observation, a corner id outside the board, a corner more than
+// kCornerMarginPx outside the image, corners without a camera and target, a
+// non-finite number. *dataset is then unspecified.
 // Non-fatal findings (unknown keys, re-orthonormalised rotations, a
-// non-unit quaternion, a missing image next to corners, corners outside the
-// image) are appended to *warnings (may be null), each naming file:line.
+// non-unit quaternion, a missing image next to corners, a corner outside the
+// image by at most kCornerMarginPx) are appended to *warnings (may be null),
+// each naming file:line.
 bool ReadDataset(const std::string& path,
                  Dataset* dataset,
                  std::vector<std::string>* warnings,

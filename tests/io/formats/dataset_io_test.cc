@@ -885,11 +885,11 @@ TEST_F(DatasetIoTest, CornerIdTwiceOrNotAnInteger) {
 TEST_F(DatasetIoTest, CornerOutsideTheImageIsAWarning) {
   ASSERT_TRUE(Read(std::string(kHeader) +
                    "  - id: \"003\"\n    joints: [0, 0, 0, 0, 0, 0]\n"
-                   "    corners: [[1, 700, 2]]\n"))
+                   "    corners: [[1, 641, 2]]\n"))
       << error_;
   EXPECT_THAT(warnings_,
               ElementsAre(At("corners:") +
-                          "sample \"003\": key 'corners[0]': corner 1 at (700, "
+                          "sample \"003\": key 'corners[0]': corner 1 at (641, "
                           "2) lies outside the 640x480 image"));
 }
 
