@@ -36,10 +36,17 @@ foreach(test pose_manifold cost_functions identifiability refinement
 endforeach()
 
 # io/formats/
-foreach(test dataset_io result_io atomic_file sha256 report_data_io)
+foreach(test dataset_io result_io atomic_file sha256 report_data_io
+             dataset_refusals)
   handeye_add_test(io_formats_${test}_test SOURCES io/formats/${test}_test.cc
                    LIBS handeye::formats)
 endforeach()
+
+# The fuzzers' seeds, replayed through the readers and importers.
+handeye_add_test(io_formats_fuzz_seeds_test SOURCES io/formats/fuzz_seeds_test.cc
+                 LIBS handeye::formats handeye::import)
+target_compile_definitions(io_formats_fuzz_seeds_test PRIVATE
+  HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # io/import/
 handeye_add_test(io_import_importers_test SOURCES io/import/importers_test.cc
