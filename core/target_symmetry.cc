@@ -1,9 +1,11 @@
 #include "core/target_symmetry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/rotation.h"
+#include "core/statistics.h"
 
 namespace handeye {
 
@@ -87,6 +89,94 @@ std::vector<int> ChooseTargetSymmetries(
     fixed_b.push_back(symmetries[choice[j]].new_from_old * b[j]);
   }
   return choice;
+}
+
+std::vector<double> MotionAngleResiduals(const std::vector<Rigid3d>& a,
+                                         const std::vector<Rigid3d>& b) {
+  const size_t n = a.size();
+  std::vector<double> out(n, 0.0);
+  if (n < 2) return out;
+  std::vector<double> diffs;
+  for (size_t j = 0; j < n; ++j) {
+    diffs.clear();
+    for (size_t i = 0; i < n; ++i) {
+      if (i == j) continue;
+      const double angle_a = RotationAngle(
+          Eigen::Matrix3d((a[i].Inverse() * a[j]).RotationMatrix()));
+      const double angle_b = RotationAngle(
+          Eigen::Matrix3d((b[i].Inverse() * b[j]).RotationMatrix()));
+      diffs.push_back(std::abs(angle_a - angle_b));
+    }
+    out[j] = Median(diffs);
+  }
+  return out;
+}
+
+namespace {
+
+// The index of the symmetry equal to symmetries[g]^-1 * symmetries[h] (the
+// layout symmetries form a group), or 0 when none matches.
+int Compose(const std::vector<TargetSymmetry>& symmetries, int g, int h) {
+  const Rigid3d wanted =
+      symmetries[g].new_from_old.Inverse() * symmetries[h].new_from_old;
+  for (size_t k = 0; k < symmetries.size(); ++k) {
+    const Rigid3d d = symmetries[k].new_from_old.Inverse() * wanted;
+    if (RotationAngle(Eigen::Matrix3d(d.RotationMatrix())) < 1e-6 &&
+        d.translation.norm() < 1e-9) {
+      return static_cast<int>(k);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+TargetLabelDecision DecideTargetLabels(
+    const std::vector<Rigid3d>& a, const std::vector<Rigid3d>& b,
+    const std::vector<TargetSymmetry>& symmetries) {
+  const size_t n = a.size();
+  TargetLabelDecision out;
+  out.choice.assign(n, 0);
+  out.residual_before = MotionAngleResiduals(a, b);
+  out.residual_after = out.residual_before;
+  if (symmetries.size() < 2 || n < 2) return out;
+  std::vector<int> choice = ChooseTargetSymmetries(a, b, symmetries);
+  // Re-reference to the labelling most views share.
+  std::vector<int> count(symmetries.size(), 0);
+  for (int c : choice) ++count[c];
+  const int majority = static_cast<int>(
+      std::max_element(count.begin(), count.end()) - count.begin());
+  if (majority != 0) {
+    for (int& c : choice) c = Compose(symmetries, majority, c);
+  }
+  std::vector<Rigid3d> relabelled_b(n);
+  for (size_t j = 0; j < n; ++j) {
+    relabelled_b[j] = symmetries[choice[j]].new_from_old * b[j];
+    if (choice[j] != 0) ++out.proposed;
+  }
+  if (out.proposed == 0) return out;
+  if (3 * out.proposed > static_cast<int>(n)) {
+    out.implausible = true;
+    return out;
+  }
+  // The residual test, against the kept views and the other turned views
+  // in their relabelled frames.
+  const std::vector<double> after = MotionAngleResiduals(a, relabelled_b);
+  for (size_t j = 0; j < n; ++j) {
+    if (choice[j] == 0) continue;
+    if (after[j] <= kRelabelToleranceRad &&
+        after[j] < out.residual_before[j]) {
+      out.choice[j] = choice[j];
+      ++out.relabelled;
+    } else {
+      ++out.rejected;
+    }
+  }
+  for (size_t j = 0; j < n; ++j) {
+    relabelled_b[j] = symmetries[out.choice[j]].new_from_old * b[j];
+  }
+  out.residual_after = MotionAngleResiduals(a, relabelled_b);
+  return out;
 }
 
 }  // namespace handeye

@@ -12,6 +12,7 @@
 #ifndef HANDEYE_CORE_TARGET_SYMMETRY_H_
 #define HANDEYE_CORE_TARGET_SYMMETRY_H_
 
+#include <cmath>
 #include <vector>
 
 #include "core/rigid3.h"
@@ -38,6 +39,45 @@ std::vector<TargetSymmetry> TargetSymmetries(const TargetSpec& target);
 // a[i], b[i] are the view's A_i and B_i (B_i = target_from_camera in the
 // detector's labelling). View 0 keeps its labelling.
 std::vector<int> ChooseTargetSymmetries(
+    const std::vector<Rigid3d>& a, const std::vector<Rigid3d>& b,
+    const std::vector<TargetSymmetry>& symmetries);
+
+// A view's rotation-angle residual against the others: the median over
+// views i != j of |angle(A_i^-1 A_j) - angle(B_i^-1 B_j)| (radians). Zero
+// for noise-free data with a correct robot, whatever X and Y are.
+std::vector<double> MotionAngleResiduals(const std::vector<Rigid3d>& a,
+                                         const std::vector<Rigid3d>& b);
+
+// A turned view's residual must fall to this after its relabelling for the
+// relabelling to count as explaining it (radians; far above the angle noise
+// of a usable robot and PnP, far below what a half turn changes).
+inline constexpr double kRelabelToleranceRad = 2.0 * M_PI / 180.0;
+
+// The guarded choice of labellings behind the pipeline's relabelling.
+struct TargetLabelDecision {
+  // The symmetry to apply to each view (index into `symmetries`; 0 keeps
+  // the detector's labelling), after the guard below.
+  std::vector<int> choice;
+  // Views whose labelling disagrees with the robot motion, counted against
+  // the labelling most views share (so a turned first view is not all the
+  // others turned).
+  int proposed = 0;
+  // Of those, the views the residual test accepted: relabelled, the view's
+  // MotionAngleResiduals falls to kRelabelToleranceRad or less; rejected
+  // ones keep their labelling.
+  int relabelled = 0;
+  int rejected = 0;
+  // More than a third of the views disagree: a symmetric board does not
+  // explain that, a wrong robot model or inverted poses do. `choice` is
+  // then all zeros.
+  bool implausible = false;
+  std::vector<double> residual_before;  // per view, radians
+  std::vector<double> residual_after;
+};
+
+// ChooseTargetSymmetries, re-referenced to the majority labelling, with the
+// residual test and the one-third guard (TargetLabelDecision).
+TargetLabelDecision DecideTargetLabels(
     const std::vector<Rigid3d>& a, const std::vector<Rigid3d>& b,
     const std::vector<TargetSymmetry>& symmetries);
 

@@ -84,7 +84,8 @@ if(NOT HANDEYE_BUILD_TOOLS)
 endif()
 
 # tools/cli/: the handeye command, run as a user runs it.
-foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli)
+foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
+             relabel_guard)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE

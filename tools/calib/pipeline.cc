@@ -186,11 +186,13 @@ void ComputeViewPoses(const Dataset& dataset,
   }
 }
 
-int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records) {
-  if (!dataset->target.has_value()) return 0;
+bool UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records,
+                       int* relabelled, std::string* error) {
+  *relabelled = 0;
+  if (!dataset->target.has_value()) return true;
   const std::vector<TargetSymmetry> symmetries =
       TargetSymmetries(*dataset->target);
-  if (symmetries.size() < 2) return 0;
+  if (symmetries.size() < 2) return true;
   std::vector<size_t> views;
   std::vector<Rigid3d> a, b;
   for (size_t i = 0; i < records->size(); ++i) {
@@ -200,11 +202,20 @@ int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records) {
     a.push_back(AxybA(dataset->setup, r.base_from_flange));
     b.push_back(AxybB(r.camera_from_target));
   }
-  const std::vector<int> choice = ChooseTargetSymmetries(a, b, symmetries);
-  int relabelled = 0;
+  const TargetLabelDecision decision = DecideTargetLabels(a, b, symmetries);
+  if (decision.implausible) {
+    *error = std::to_string(decision.proposed) + " of " +
+             std::to_string(views.size()) +
+             " views disagree with the robot motion the way a turned " +
+             TargetTypeName(dataset->target->type) +
+             " would; more than a third is not a symmetric board: the robot "
+             "model (DH parameters, joint order or units) or the pose "
+             "directions (base_from_flange inverted?) are the likelier cause";
+    return false;
+  }
   for (size_t k = 0; k < views.size(); ++k) {
-    if (choice[k] == 0) continue;
-    const TargetSymmetry& sym = symmetries[choice[k]];
+    if (decision.choice[k] == 0) continue;
+    const TargetSymmetry& sym = symmetries[decision.choice[k]];
     ViewRecord& record = (*records)[views[k]];
     for (CornerObservation& corner : dataset->samples[views[k]].corners) {
       corner.id = sym.id_map[corner.id];
@@ -217,8 +228,15 @@ int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records) {
     record.camera_from_target =
         record.camera_from_target * sym.new_from_old.Inverse();
     record.relabel_quarter_turns = sym.quarter_turns;
-    ++relabelled;
+    ++*relabelled;
   }
+  return true;
+}
+
+int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records) {
+  int relabelled = 0;
+  std::string ignored;
+  UnifyTargetLabels(dataset, records, &relabelled, &ignored);
   return relabelled;
 }
 

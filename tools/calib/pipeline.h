@@ -66,9 +66,18 @@ void ComputeViewPoses(const Dataset& dataset, std::vector<ViewRecord>* records);
 // For targets whose corner layout is symmetric (a chessboard or circle grid
 // seen half-turned from one view to the next), relabels the corners of the
 // views whose labelling disagrees with the robot motion
-// (core/target_symmetry.h), updating their corners in `dataset` and their
-// camera_from_target in `records`, and notes it in the record. Returns how
-// many views were relabelled.
+// (core/target_symmetry.h DecideTargetLabels), updating their corners in
+// `dataset` and their camera_from_target in `records`, and notes it in the
+// record. A view is relabelled only when the turn makes it agree with the
+// others (its motion-angle residual falls to kRelabelToleranceRad); the
+// others keep their labels. Sets *relabelled to the number of views
+// relabelled. Returns false, changing nothing, with *error set (one line;
+// exit code 2) when more than a third of the views disagree: a wrong robot
+// model or inverted poses are then the likelier cause.
+bool UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records,
+                       int* relabelled, std::string* error);
+// As above, for callers that go on regardless: returns the number of views
+// relabelled (0 when refused).
 int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records);
 
 struct ClosedFormRun {

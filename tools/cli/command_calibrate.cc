@@ -239,7 +239,11 @@ int RunCalibrate() {
     return kExitUndetermined;
   }
   ComputeViewPoses(dataset, &records);
-  const int relabelled = UnifyTargetLabels(&dataset, &records);
+  int relabelled = 0;
+  if (!UnifyTargetLabels(&dataset, &records, &relabelled, &error)) {
+    PrintError("calibrate", error);
+    return kExitBadInput;
+  }
   int used = 0;
   for (const ViewRecord& r : records) used += r.used ? 1 : 0;
   std::printf("handeye calibrate: %s\n  %s, %d of %zu views used\n",
