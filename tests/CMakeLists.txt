@@ -51,7 +51,7 @@ handeye_add_test(refine_kinematic_chain_refine_test
 
 # io/formats/
 foreach(test dataset_io dataset_poses dataset_samples dataset_models result_io
-             atomic_file sha256 report_data_io)
+             atomic_file sha256 report_data_io dataset_refusals)
   handeye_add_test(io_formats_${test}_test SOURCES io/formats/${test}_test.cc
                    LIBS handeye::formats)
 endforeach()
@@ -62,6 +62,12 @@ handeye_add_test(io_formats_exports_test SOURCES io/formats/exports_test.cc
 handeye_add_test(io_formats_robot_model_io_test
                  SOURCES io/formats/robot_model_io_test.cc
                  LIBS handeye::formats)
+
+# The fuzzers' seeds, replayed through the readers and importers.
+handeye_add_test(io_formats_fuzz_seeds_test SOURCES io/formats/fuzz_seeds_test.cc
+                 LIBS handeye::formats handeye::import)
+target_compile_definitions(io_formats_fuzz_seeds_test PRIVATE
+  HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # io/import/
 foreach(test importers visp industrial tabb csv)
@@ -102,7 +108,7 @@ endif()
 
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
-             import_chain)
+             import_chain relabel_guard)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE

@@ -183,7 +183,11 @@ bool PrepareViews(const CalibrateOptions& options, CalibrateOutput* out,
     return false;
   }
   ComputeViewPoses(dataset, &records);
-  const int relabelled = UnifyTargetLabels(&dataset, &records);
+  int relabelled = 0;
+  if (!UnifyTargetLabels(&dataset, &records, &relabelled, error)) {
+    out->status = CalibrateStatus::kBadInput;
+    return false;
+  }
   int used = 0;
   for (const ViewRecord& r : records) used += r.used ? 1 : 0;
   const std::string& source = options.dataset_path.empty()
