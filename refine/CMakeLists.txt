@@ -8,6 +8,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   identifiability.h identifiability.cc
   covariance.h covariance.cc
   crlb.h crlb.cc
+  view_information.h view_information.cc
   refinement.h refinement.cc
   internal/refinement_problem.h internal/refinement_problem.cc
   internal/refinement_problem_output.cc
