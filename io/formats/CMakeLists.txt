@@ -9,6 +9,8 @@ handeye_add_library(formats EXPORT formats SOURCES
   dataset_io.h dataset_io.cc
   result_io.h result_io.cc
   report_data.h report_data_io.h report_data_io.cc
+  candidates_io.h candidates_io.cc
+  plan_io.h plan_io.cc
 )
 target_link_libraries(handeye_formats PUBLIC handeye::core
                       PRIVATE yaml-cpp glog::glog)
