@@ -7,6 +7,7 @@ handeye_add_library(calib EXPORT calib SOURCES
   report_builder.h report_builder.cc report_motion.cc report_loo.cc
   report_assemble.cc
   calibrate_outputs.h calibrate_outputs.cc
+  plan.h plan.cc plan_sampling.cc
 )
 target_link_libraries(handeye_calib PUBLIC handeye::core handeye::refine
                       handeye::formats handeye::vision handeye::report
