@@ -76,6 +76,9 @@ if(NOT HANDEYE_BUILD_TOOLS)
   return()
 endif()
 
+# tools/calib/: the pipeline library.
+handeye_add_test(tools_calib_plan_test SOURCES tools/calib/plan_test.cc LIBS handeye::calib)
+
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
@@ -84,3 +87,8 @@ foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli)
     HANDEYE_BINARY="$<TARGET_FILE:handeye>")
   add_dependencies(tools_cli_${test}_test handeye)
 endforeach()
+handeye_add_test(tools_cli_plan_cli_test SOURCES tools/cli/plan_cli_test.cc
+                 LIBS handeye::formats yaml-cpp)
+target_compile_definitions(tools_cli_plan_cli_test PRIVATE
+  HANDEYE_BINARY="$<TARGET_FILE:handeye>")
+add_dependencies(tools_cli_plan_cli_test handeye)

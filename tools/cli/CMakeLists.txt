@@ -13,6 +13,7 @@ add_executable(handeye
   command_detect.cc
   command_bench.cc
   command_report.cc
+  command_plan.cc
 )
 target_link_libraries(handeye PRIVATE handeye::calib handeye::bench gflags
                       glog::glog handeye_opencv::imgcodecs)

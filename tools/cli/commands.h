@@ -21,6 +21,7 @@ const Command& ImportCommand();
 const Command& DetectCommand();
 const Command& BenchCommand();
 const Command& ReportCommand();
+const Command& PlanCommand();
 
 // One line "handeye <command>: <message>" on stderr.
 void PrintError(const std::string& command, const std::string& message);

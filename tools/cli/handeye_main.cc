@@ -21,7 +21,7 @@ namespace {
 
 std::vector<const Command*> AllCommands() {
   return {&CalibrateCommand(), &SimulateCommand(), &DetectCommand(), &ImportCommand(),
-          &ReportCommand(), &BenchCommand()};
+          &ReportCommand(), &BenchCommand(), &PlanCommand()};
 }
 
 void PrintUsage(FILE* out) {
