@@ -19,3 +19,6 @@ handeye_add_benchmark(refine_benchmark
 handeye_add_benchmark(detect_benchmark
   SOURCES detect_benchmark.cc
   LIBS handeye::vision)
+handeye_add_benchmark(plan_benchmark
+  SOURCES plan_benchmark.cc
+  LIBS handeye::calib)
