@@ -253,6 +253,9 @@ int RunPlan() {
                    ": " + error);
     return kExitBadInput;
   }
+  if (FLAGS_candidates.empty()) {
+    plan.notes.insert(plan.notes.begin(), "candidates: " + source);
+  }
   std::string sha;
   if (!Sha256OfFile(FLAGS_dataset, &sha, &error)) sha.clear();
   const PlanFile file = ToPlanFile(plan, sha, source);

@@ -113,6 +113,9 @@ TEST_F(PlanCliTest, SamplesCandidatesWithoutAFile) {
   ASSERT_TRUE(ReadPlan(Path("out/plan.yaml"), &plan, nullptr, &error))
       << error;
   EXPECT_THAT(plan.candidates, HasSubstr("neighbourhood of the dataset"));
+  ASSERT_FALSE(plan.notes.empty());
+  EXPECT_THAT(plan.notes[0],
+              HasSubstr("candidates: 20 from the neighbourhood"));
   ASSERT_EQ(plan.selected.size(), 2u);
   EXPECT_TRUE(plan.selected[0].base_from_flange.has_value());
   EXPECT_LT(plan.selected[1].sigmas.max_translation_std_mm,
