@@ -27,10 +27,15 @@ handeye_add_test(core_dual_quaternion_test SOURCES core/dual_quaternion_test.cc)
 handeye_add_test(core_kinematics_test SOURCES core/kinematics_test.cc LIBS Ceres::ceres)
 handeye_add_test(core_kinematic_chain_test SOURCES core/kinematic_chain_test.cc)
 handeye_add_test(core_target_symmetry_test SOURCES core/target_symmetry_test.cc)
-handeye_add_test(core_closed_form_test SOURCES core/closed_form_test.cc LIBS yaml-cpp)
+handeye_add_test(core_closed_form_test SOURCES core/closed_form_test.cc)
+handeye_add_test(core_closed_form_reference_test
+                 SOURCES core/closed_form_reference_test.cc LIBS yaml-cpp)
+handeye_add_test(core_closed_form_refusal_test
+                 SOURCES core/closed_form_refusal_test.cc)
 handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
 handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
+handeye_add_test(core_sim_scene_noise_test SOURCES core/sim/scene_noise_test.cc)
 handeye_add_test(core_axyb_mapping_test SOURCES core/axyb_mapping_test.cc)
 handeye_add_test(core_closed_form_accuracy_test
                  SOURCES core/closed_form_accuracy_test.cc)

@@ -85,6 +85,9 @@ CameraModel DefaultSceneCamera(bool distortion);
 std::vector<double> DefaultSceneDistortion();
 // A 9 x 6 inner-corner chessboard, 25 mm squares.
 TargetSpec DefaultSceneTarget();
+// The centre of the bounding box of `corners` (the target's corner_in_target
+// points); `corners` must not be empty.
+Eigen::Vector3d BoardCentre(const std::vector<Eigen::Vector3d>& corners);
 // The default unknown on the robot for a setup (flange_from_camera or
 // flange_from_target): ~0.1 m offset, a rotation of tens of degrees.
 Rigid3d DefaultRobotSide(Setup setup, const TargetSpec& target);

@@ -85,6 +85,8 @@ TEST_P(DhRefinementTest, RecoversTheOffsetsAndPredictsHeldOutViews) {
 
   RefineOptions dh_options;
   dh_options.refine_robot = true;
+  // The arm's error here is in its DH table, not in the joint readings.
+  dh_options.robot_noise = RobotNoise::kNone;
 
   // The identifiable truth: on noise-free data the refinement reaches zero
   // residual with the parameters the data cannot separate held at nominal;
@@ -235,7 +237,9 @@ TEST_P(DhRefinementTest, RecoversTheOffsetsAndPredictsHeldOutViews) {
   // X and Y only, on the nominal arm.
   RefineResult nominal;
   RefineSummary nominal_summary;
-  ASSERT_TRUE(Refine(training, start, RefineOptions(), &nominal,
+  RefineOptions nominal_options;
+  nominal_options.robot_noise = RobotNoise::kNone;
+  ASSERT_TRUE(Refine(training, start, nominal_options, &nominal,
                      &nominal_summary))
       << nominal_summary.message;
 

@@ -120,7 +120,8 @@ void JointNoiseTest::RunTrials(double joint_noise, uint64_t seed,
       Bound(truth_dataset, truth, kPixelNoise, 0.0);
   const Eigen::MatrixXd bound_information = bound.inverse();
 
-  RefineOptions exact;  // the joints as exact (the default)
+  RefineOptions exact;  // the joints as exact
+  exact.robot_noise = RobotNoise::kNone;
   RefineOptions corrected;
   corrected.joint_correction_sigma_rad = joint_noise;
   Scatter exact_scatter, corrected_scatter;
