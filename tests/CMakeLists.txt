@@ -88,13 +88,15 @@ endforeach()
 target_link_libraries(io_vision_charuco_test PRIVATE handeye_opencv::aruco)
 
 # io/report/
-handeye_add_test(io_report_report_html_test SOURCES io/report/report_html_test.cc
-                 LIBS handeye::report)
 # The headless-browser screenshot test reads the PNG back with OpenCV.
-target_link_libraries(io_report_report_html_test PRIVATE
-                      handeye_opencv::core handeye_opencv::imgcodecs)
-target_compile_definitions(io_report_report_html_test PRIVATE
-  HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+foreach(test report_html report_plots)
+  handeye_add_test(io_report_${test}_test SOURCES io/report/${test}_test.cc
+                   LIBS handeye::report)
+  target_link_libraries(io_report_${test}_test PRIVATE
+                        handeye_opencv::core handeye_opencv::imgcodecs)
+  target_compile_definitions(io_report_${test}_test PRIVATE
+    HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
 
 # find_package(handeye) from a downstream project against the installed tree.
 add_test(NAME package_consumer
