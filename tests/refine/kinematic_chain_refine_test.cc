@@ -295,6 +295,8 @@ TEST(PositionerRefineRobot, CornersAndPoseOnlySamples) {
   RefineOptions pose_options = options;
   pose_options.pose_sigma_rotation_rad = kRot;
   pose_options.pose_sigma_translation_m = kTrans;
+  // The measurement noise is known here: weigh the poses by it.
+  pose_options.estimate_pose_sigma = false;
   RefineResult refined;
   RefineSummary summary;
   ASSERT_TRUE(Refine(pose_training, start, pose_options, &refined, &summary))
