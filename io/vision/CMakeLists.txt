@@ -2,7 +2,7 @@
 # ChArUco, markers), PnP, intrinsics, rendering, overlays. The only library
 # room that includes OpenCV.
 handeye_add_library(vision EXPORT vision SOURCES
-  render.h render.cc
+  render.h render.cc render_png.cc
   circle_grid.h circle_grid.cc
   detect.h detect.cc
   cv_pose.h cv_pose.cc

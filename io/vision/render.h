@@ -96,6 +96,15 @@ bool RenderTarget(const CameraModel& camera,
                   cv::Mat* image_u8,
                   std::string* error);
 
+// RenderTarget, then the image encoded as PNG bytes in *png (for writing to
+// a file). Fails as RenderTarget does, or when the encoding fails.
+bool RenderTargetPng(const CameraModel& camera,
+                     const TargetSpec& target,
+                     const Rigid3d& camera_from_target,
+                     const RenderOptions& options,
+                     std::string* png,
+                     std::string* error);
+
 // Inverts the distortion of core/camera.h: finds the normalised undistorted
 // point (x, y) = (X/Z, Y/Z) whose distortion is (xd, yd). `distortion` holds
 // the 8 padded coefficients (PaddedDistortion). On entry *x, *y are the

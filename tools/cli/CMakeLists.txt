@@ -16,7 +16,7 @@ add_executable(handeye
   command_plan.cc
 )
 target_link_libraries(handeye PRIVATE handeye::calib handeye::bench gflags
-                      glog::glog handeye_opencv::imgcodecs)
+                      glog::glog)
 set_target_properties(handeye PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS handeye RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include <gflags/gflags.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/sim/synthetic_scene.h"
 #include "io/formats/atomic_file.h"
@@ -160,22 +159,16 @@ bool RenderImages(const SceneTruth& truth, const std::string& out_dir,
   for (size_t i = 0; i < dataset->samples.size(); ++i) {
     Sample& sample = dataset->samples[i];
     render.seed = FLAGS_seed * 1000003u + i;
-    cv::Mat image;
-    if (!RenderTarget(truth.camera, *dataset->target,
-                      truth.views[i].camera_from_target, render, &image,
-                      error)) {
+    std::string png;
+    if (!RenderTargetPng(truth.camera, *dataset->target,
+                         truth.views[i].camera_from_target, render, &png,
+                         error)) {
       *error = "sample \"" + sample.id + "\": " + *error;
-      return false;
-    }
-    std::vector<uchar> png;
-    if (!cv::imencode(".png", image, png)) {
-      *error = "sample \"" + sample.id + "\": PNG encoding failed";
       return false;
     }
     const std::string relative = "images/" + sample.id + ".png";
     const std::string path = (images / (sample.id + ".png")).string();
-    if (!WriteFileAtomically(path, std::string(png.begin(), png.end()),
-                             error)) {
+    if (!WriteFileAtomically(path, png, error)) {
       return false;
     }
     sample.image = relative;
