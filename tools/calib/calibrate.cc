@@ -111,10 +111,61 @@ CalibrateStatus FromRefine(RefineStatus status) {
                                                : CalibrateStatus::kFailed;
 }
 
+// formats.md's name of a refine/noise_model.h component.
+std::string ResultComponentName(const std::string& name) {
+  if (name == "robot_joint") return "robot.joints";
+  if (name == "robot_rotation") return "robot.rotation";
+  if (name == "robot_translation") return "robot.translation";
+  if (name == "pose_rotation") return "target_pose.rotation";
+  if (name == "pose_translation") return "target_pose.translation";
+  return name;
+}
+
+// result.yaml's `noise:` section. `chosen_by_flag`: --robot_noise named the
+// model or a sigma flag fixed it; else the likelihood-ratio test (or the
+// data's lack of a candidate) chose it, as the summary's reason says.
+NoiseModelInfo ToNoiseModelInfo(const RefineSummary& summary,
+                                bool chosen_by_flag) {
+  NoiseModelInfo n;
+  n.model = summary.noise_model == RobotNoise::kJoints ? "joints"
+            : summary.noise_model == RobotNoise::kPose ? "pose"
+                                                       : "none";
+  n.chosen_by = chosen_by_flag ? "flag" : summary.noise_reason;
+  for (const NoiseComponent& c : summary.noise) {
+    n.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
+                            c.unit, c.estimated});
+  }
+  return n;
+}
+
+// The noise model: which robot component and why, then every component's
+// sigma-hat with its standard deviation, each in its own unit.
+void PrintNoiseModel(const RefineSummary& summary, Console* console) {
+  console->Printf("\n  noise model: %s (%s)\n",
+                  RobotNoiseName(summary.noise_model),
+                  summary.noise_reason.c_str());
+  if (summary.noise.empty() && summary.sigma_px > 0.0) {
+    console->Printf("    %-18s %10.4g %-12s px\n", "pixel", summary.sigma_px,
+                    "");
+  }
+  for (const NoiseComponent& c : summary.noise) {
+    if (c.estimated) {
+      console->Printf("    %-18s %10.4g +- %-9.2g %-3s (estimated, redundancy "
+                      "%.1f of %d)\n",
+                      c.name.c_str(), c.sigma, c.std, c.unit.c_str(),
+                      c.redundancy, c.observations);
+    } else {
+      console->Printf("    %-18s %10.4g %-12s %-3s (fixed)\n", c.name.c_str(),
+                      c.sigma, "", c.unit.c_str());
+    }
+  }
+}
+
 // The refinement's part of the result and of the console.
 void AddRefinement(const std::vector<ViewRecord>& records,
                    const RefineResult& refined, const RefineSummary& summary,
-                   CalibrationResult* result, Console* console) {
+                   bool chosen_by_flag, CalibrationResult* result,
+                   Console* console) {
   RefinedSolution solution;
   solution.robot_side = refined.robot_side;
   solution.world_side = refined.world_side;
@@ -128,10 +179,18 @@ void AddRefinement(const std::vector<ViewRecord>& records,
   result->residuals.median_px = summary.median_px;
   result->residuals.p95_px = summary.p95_px;
   for (const auto& s : summary.samples) {
-    result->residuals.samples.push_back({s.sample_id, s.rms_px, s.corners,
-                                         s.used ? "used" : "rejected",
-                                         s.reason});
+    ResultSampleResidual row;
+    row.id = s.sample_id;
+    row.rms_px = s.rms_px;
+    row.corners = s.corners;
+    row.pose = s.pose;
+    row.rot_deg = s.rot_deg;
+    row.trans_mm = s.trans_mm;
+    row.status = s.used ? "used" : "rejected";
+    row.reason = s.reason;
+    result->residuals.samples.push_back(row);
   }
+  result->noise = ToNoiseModelInfo(summary, chosen_by_flag);
   // Views set aside before the solvers are listed with their reasons too.
   for (const ViewRecord& r : records) {
     if (!r.used) {
@@ -142,8 +201,9 @@ void AddRefinement(const std::vector<ViewRecord>& records,
   result->solver =
       SolverInfo{summary.iterations, summary.termination, summary.seconds};
 
-  console->Printf("\n  sigma_hat %.3f px; %zu corners and %zu views rejected\n",
-                  summary.sigma_px, summary.rejected_corners.size(),
+  PrintNoiseModel(summary, console);
+  console->Printf("  %zu corners and %zu views rejected\n",
+                  summary.rejected_corners.size(),
                   summary.rejected_views.size());
   for (const auto& v : summary.rejected_views) {
     console->Printf("  rejected view \"%s\": %s\n", v.sample_id.c_str(),
@@ -344,7 +404,12 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
           FormatError(refined.world_side, truth->world_side).c_str());
     }
     console->Printf("\n");
-    AddRefinement(records, refined, summary, &result, console);
+    const RefineOptions& ro = options.refine_options;
+    const bool chosen_by_flag = ro.robot_noise != RobotNoise::kAuto ||
+                                ro.joint_correction_sigma_rad > 0.0 ||
+                                ro.pose_correction_sigma_rad > 0.0;
+    AddRefinement(records, refined, summary, chosen_by_flag, &result,
+                  console);
   } else {
     for (const ViewRecord& r : records) {
       result.residuals.samples.push_back(

@@ -47,6 +47,18 @@ DEFINE_double(pose_sigma_deg, 0.0,
               "degrees (robot measurement noise)");
 DEFINE_double(pose_sigma_mm, 0.0,
               "> 0: translation prior of the per-view pose correction, mm");
+DEFINE_string(robot_noise, "auto",
+              "the robot's error: auto (a likelihood-ratio test decides "
+              "whether the data show one) | none (the robot poses are exact) "
+              "| joints (estimate one joint sigma) | pose (estimate a "
+              "rotation and a translation sigma of base_from_flange); "
+              "--joint_sigma_deg or --pose_sigma_* fix it instead");
+DEFINE_double(pose_loss_scale_deg, 1.0,
+              "scale of the robust loss on the rotation residual of a "
+              "pose-only sample, degrees");
+DEFINE_double(pose_loss_scale_mm, 5.0,
+              "scale of the robust loss on the translation residual of a "
+              "pose-only sample, mm");
 
 DEFINE_double(qa_max_rms_px, 1.0,
               "QA: largest acceptable reprojection RMS of the final "
@@ -103,18 +115,86 @@ bool LoadOrSimulate(Dataset* dataset, std::string* source, std::string* error,
   return true;
 }
 
+// One line naming the flag when a value is not a finite number >= 0 (or
+// > 0 with `positive`).
+bool CheckFlagValue(const char* flag, double value, bool positive,
+                    std::string* error) {
+  if (std::isfinite(value) && (positive ? value > 0.0 : value >= 0.0)) {
+    return true;
+  }
+  *error = std::string("flag --") + flag + ": must be " +
+           (positive ? "> 0" : ">= 0") + ", got " + std::to_string(value);
+  return false;
+}
+
+// The noise-model flags, checked here so that the messages name the flags
+// (RefineOptions::IsValid names its own fields).
+bool CheckNoiseFlags(RobotNoise model, std::string* error) {
+  if (!CheckFlagValue("joint_sigma_deg", FLAGS_joint_sigma_deg, false,
+                      error) ||
+      !CheckFlagValue("pose_sigma_deg", FLAGS_pose_sigma_deg, false, error) ||
+      !CheckFlagValue("pose_sigma_mm", FLAGS_pose_sigma_mm, false, error) ||
+      !CheckFlagValue("pose_loss_scale_deg", FLAGS_pose_loss_scale_deg, true,
+                      error) ||
+      !CheckFlagValue("pose_loss_scale_mm", FLAGS_pose_loss_scale_mm, true,
+                      error) ||
+      !CheckFlagValue("loss_scale_px", FLAGS_loss_scale_px,
+                      FLAGS_loss != "none", error)) {
+    return false;
+  }
+  const bool joint = FLAGS_joint_sigma_deg > 0.0;
+  const bool pose = FLAGS_pose_sigma_deg > 0.0 || FLAGS_pose_sigma_mm > 0.0;
+  if ((FLAGS_pose_sigma_deg > 0.0) != (FLAGS_pose_sigma_mm > 0.0)) {
+    *error = "flags --pose_sigma_deg and --pose_sigma_mm go together";
+    return false;
+  }
+  if (joint && pose) {
+    *error = "flags --joint_sigma_deg and --pose_sigma_* exclude each other "
+             "(one robot component)";
+    return false;
+  }
+  if (FLAGS_refine_robot && pose) {
+    *error = "--pose_sigma_* apply to measured robot poses; with "
+             "--refine_robot use --joint_sigma_deg";
+    return false;
+  }
+  if (FLAGS_refine_robot && model == RobotNoise::kPose) {
+    *error = "--robot_noise=pose applies to measured robot poses; with "
+             "--refine_robot use --robot_noise=joints";
+    return false;
+  }
+  if ((joint || pose) && model != RobotNoise::kAuto &&
+      model != (joint ? RobotNoise::kJoints : RobotNoise::kPose)) {
+    *error = std::string("flag --robot_noise=") + RobotNoiseName(model) +
+             " contradicts --" +
+             (joint ? "joint_sigma_deg" : "pose_sigma_deg/--pose_sigma_mm") +
+             ", which fix" + (joint ? "es the joints" : " the pose") +
+             " component";
+    return false;
+  }
+  return true;
+}
+
 bool RefineOptionsFromFlags(RefineOptions* options, std::string* error) {
   if (!ParseLossType(FLAGS_loss, &options->loss)) {
     *error = "flag --loss: unknown loss '" + FLAGS_loss +
              "' (none | huber | cauchy | soft_l1 | tukey)";
     return false;
   }
+  if (!ParseRobotNoise(FLAGS_robot_noise, &options->robot_noise)) {
+    *error = "flag --robot_noise: unknown model '" + FLAGS_robot_noise +
+             "' (auto | none | joints | pose)";
+    return false;
+  }
+  if (!CheckNoiseFlags(options->robot_noise, error)) return false;
   options->loss_scale_px = FLAGS_loss_scale_px;
   options->refine_robot = FLAGS_refine_robot;
   options->refine_intrinsics = FLAGS_refine_intrinsics;
   options->joint_correction_sigma_rad = FLAGS_joint_sigma_deg * M_PI / 180.0;
   options->pose_correction_sigma_rad = FLAGS_pose_sigma_deg * M_PI / 180.0;
   options->pose_correction_sigma_m = FLAGS_pose_sigma_mm * 1e-3;
+  options->pose_loss_scale_deg = FLAGS_pose_loss_scale_deg;
+  options->pose_loss_scale_mm = FLAGS_pose_loss_scale_mm;
   return options->IsValid(error);
 }
 
@@ -239,7 +319,8 @@ const Command& CalibrateCommand() {
       "flags)",
       {"dataset", "out", "method", "refine", "refine_robot",
        "refine_intrinsics", "loss", "loss_scale_px", "seed",
-       "joint_sigma_deg", "pose_sigma_deg", "pose_sigma_mm",
+       "joint_sigma_deg", "pose_sigma_deg", "pose_sigma_mm", "robot_noise",
+       "pose_loss_scale_deg", "pose_loss_scale_mm",
        // The built-in simulated dataset: the simulate flags but --render.
        "setup", "views", "pixel_noise", "robot", "joint_noise_deg",
        "dh_noise", "pose_noise_deg", "pose_noise_mm", "distortion",

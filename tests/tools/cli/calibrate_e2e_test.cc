@@ -188,5 +188,74 @@ TEST_F(CalibrateEndToEnd, ReportIsSelfContainedAndOverlaysAreWritten) {
   }
 }
 
+// The noise-model flags: bad values exit 2 with one line that names the
+// flag, before anything is solved.
+class CalibrateFlags : public testing::CliTest {
+ protected:
+  CalibrateFlags() : CliTest("calibrate_flags") {}
+
+  void ExpectRejected(const std::string& flags, const std::string& message) {
+    SCOPED_TRACE(flags);
+    const RunResult r =
+        Run("calibrate --out=" + Path("cal") + " --views=6 " + flags);
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_THAT(r.err, HasSubstr(message));
+    EXPECT_FALSE(std::filesystem::exists(Path("cal/result.yaml")));
+  }
+};
+
+TEST_F(CalibrateFlags, BadNoiseFlagsNameTheFlag) {
+  ExpectRejected("--joint_sigma_deg=-1",
+                 "flag --joint_sigma_deg: must be >= 0");
+  ExpectRejected("--pose_sigma_deg=0.1",
+                 "flags --pose_sigma_deg and --pose_sigma_mm go together");
+  ExpectRejected("--pose_sigma_mm=nan", "flag --pose_sigma_mm: must be >= 0");
+  ExpectRejected("--refine_robot --pose_sigma_deg=0.1 --pose_sigma_mm=1",
+                 "--pose_sigma_* apply to measured robot poses; with "
+                 "--refine_robot use --joint_sigma_deg");
+  ExpectRejected("--refine_robot --robot_noise=pose",
+                 "--robot_noise=pose applies to measured robot poses");
+  ExpectRejected("--joint_sigma_deg=0.1 --pose_sigma_deg=0.1 "
+                 "--pose_sigma_mm=1",
+                 "flags --joint_sigma_deg and --pose_sigma_* exclude");
+  ExpectRejected("--robot_noise=pose --joint_sigma_deg=0.1",
+                 "flag --robot_noise=pose contradicts --joint_sigma_deg");
+  ExpectRejected("--robot_noise=robot", "flag --robot_noise: unknown model");
+  ExpectRejected("--pose_loss_scale_deg=0",
+                 "flag --pose_loss_scale_deg: must be > 0");
+  ExpectRejected("--pose_loss_scale_mm=-5",
+                 "flag --pose_loss_scale_mm: must be > 0");
+}
+
+// The console says which model was chosen and gives each component in its
+// own unit: on the built-in simulation with 0.05 deg of joint noise the
+// default finds the joint component (of that order), with --robot_noise=none
+// there is none, and a fixed --joint_sigma_deg is printed as fixed.
+TEST_F(CalibrateFlags, ConsoleNamesTheNoiseModelAndItsComponents) {
+  const std::string base = "calibrate --views=20 --seed=3 --loo=false "
+                           "--joint_noise_deg=0.05 --out=" + Path("cal");
+  const RunResult automatic = Run(base);
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.out << automatic.err;
+  EXPECT_THAT(automatic.out, HasSubstr("noise model: joints (robot noise "
+                                       "detected"));
+  EXPECT_THAT(automatic.out, ::testing::ContainsRegex(
+                                 "robot_joint +0\\.0[3-7][0-9]* \\+- "));
+  EXPECT_THAT(automatic.out, HasSubstr(" deg (estimated"));
+  EXPECT_THAT(automatic.out, ::testing::ContainsRegex("pixel +0\\.[23]"));
+
+  const RunResult none = Run(base + " --robot_noise=none");
+  ASSERT_EQ(none.exit_code, 0) << none.out << none.err;
+  EXPECT_THAT(none.out, HasSubstr("noise model: none (robot poses taken as "
+                                  "exact"));
+  EXPECT_THAT(none.out, Not(HasSubstr("robot_joint")));
+
+  const RunResult fixed = Run(base + " --joint_sigma_deg=0.05");
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.out << fixed.err;
+  EXPECT_THAT(fixed.out, HasSubstr("noise model: joints (robot component "
+                                   "fixed by the options)"));
+  EXPECT_THAT(fixed.out, ::testing::ContainsRegex(
+                             "robot_joint +0\\.05 .* deg \\(fixed\\)"));
+}
+
 }  // namespace
 }  // namespace handeye
