@@ -72,6 +72,9 @@ struct ResultParameter {
   double value = 0.0;
   double stddev = 0.0;  // key `std`
   std::string unit;
+  // The leave-one-view-out scatter of the same component, same tangent and
+  // unit (key `jackknife_std`); absent when leave-one-out did not run.
+  std::optional<double> jackknife_std;
 };
 
 struct ResultFixedParameter {
@@ -95,6 +98,11 @@ struct ResultSampleResidual {
   int corners = 0;
   std::string status = "used";  // e.g. used | rejected | no_detection
   std::string reason;
+  // A pose-only sample (camera_from_target, no corners): its residual is
+  // rot_deg / trans_mm (keys written instead of rms_px and corners).
+  bool pose = false;
+  double rot_deg = 0.0;
+  double trans_mm = 0.0;
 };
 
 struct Residuals {
@@ -102,6 +110,23 @@ struct Residuals {
   double median_px = 0.0;
   double p95_px = 0.0;
   std::vector<ResultSampleResidual> samples;
+};
+
+// One variance component of the noise model (`noise.components`), sigma and
+// std in `unit` (px, deg, mm).
+struct ResultNoiseComponent {
+  std::string name;  // pixel | robot.joints | robot.rotation | ...
+  double sigma = 0.0;
+  double stddev = 0.0;  // key `std`; 0 when fixed
+  std::string unit;
+  bool estimated = false;  // false: fixed by a flag
+};
+
+// The noise model the final fit used (`noise`).
+struct NoiseModelInfo {
+  std::string model = "none";  // none | joints | pose
+  std::string chosen_by;       // "flag" or the test that chose it
+  std::vector<ResultNoiseComponent> components;
 };
 
 struct SolverInfo {
@@ -119,6 +144,7 @@ struct CalibrationResult {
   std::vector<ClosedFormSolution> alternatives;
   std::optional<RefinedSolution> refined;  // absent when refinement is off
   std::optional<Uncertainty> uncertainty;
+  std::optional<NoiseModelInfo> noise;  // with the refinement
   Residuals residuals;
   std::optional<SolverInfo> solver;
   // Free-form snippets for other tools, keyed by name (`exports`), e.g.

@@ -49,6 +49,7 @@ class ResultParser {
                               Setup setup) const;
   Uncertainty ParseUncertainty(const YAML::Node& node) const;
   Residuals ParseResiduals(const YAML::Node& node) const;
+  NoiseModelInfo ParseNoise(const YAML::Node& node) const;
 
   YamlReader reader_;
 };
@@ -132,13 +133,17 @@ Uncertainty ResultParser::ParseUncertainty(const YAML::Node& node) const {
     }
     for (size_t i = 0; i < list.size(); ++i) {
       const std::string key = Index("uncertainty.parameters", i);
-      reader_.ExpectMap(list[i], key, {"name", "value", "std", "unit"});
+      reader_.ExpectMap(list[i], key,
+                        {"name", "value", "std", "jackknife_std", "unit"});
       ResultParameter p;
       p.name = reader_.String(reader_.Required(list[i], key, "name"),
                               JoinKey(key, "name"));
       p.value = Number(list[i], key, "value");
       p.stddev = Number(list[i], key, "std");
       p.unit = String(list[i], key, "unit");
+      if (YamlReader::Has(list[i], "jackknife_std")) {
+        p.jackknife_std = Number(list[i], key, "jackknife_std");
+      }
       u.parameters.push_back(p);
     }
   }
@@ -188,6 +193,42 @@ Uncertainty ResultParser::ParseUncertainty(const YAML::Node& node) const {
   return u;
 }
 
+NoiseModelInfo ResultParser::ParseNoise(const YAML::Node& node) const {
+  const std::string path = "noise";
+  reader_.ExpectMap(node, path, {"model", "chosen_by", "components"});
+  NoiseModelInfo n;
+  n.model = reader_.String(reader_.Required(node, path, "model"),
+                           JoinKey(path, "model"));
+  if (n.model != "none" && n.model != "joints" && n.model != "pose") {
+    reader_.Fail(node["model"], JoinKey(path, "model"),
+                 "unknown model '" + n.model + "' (none | joints | pose)");
+  }
+  n.chosen_by = String(node, path, "chosen_by");
+  if (YamlReader::Has(node, "components")) {
+    const YAML::Node list = node["components"];
+    if (!list.IsSequence()) {
+      reader_.Fail(list, "noise.components", "expected a list");
+    }
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string key = Index("noise.components", i);
+      reader_.ExpectMap(list[i], key,
+                        {"name", "sigma", "std", "unit", "estimated"});
+      ResultNoiseComponent c;
+      c.name = reader_.String(reader_.Required(list[i], key, "name"),
+                              JoinKey(key, "name"));
+      c.sigma = Number(list[i], key, "sigma");
+      c.stddev = Number(list[i], key, "std");
+      c.unit = String(list[i], key, "unit");
+      if (YamlReader::Has(list[i], "estimated")) {
+        c.estimated =
+            reader_.Bool(list[i]["estimated"], JoinKey(key, "estimated"));
+      }
+      n.components.push_back(c);
+    }
+  }
+  return n;
+}
+
 Residuals ResultParser::ParseResiduals(const YAML::Node& node) const {
   const std::string path = "residuals";
   reader_.ExpectMap(node, path, {"rms_px", "median_px", "p95_px", "samples"});
@@ -201,12 +242,18 @@ Residuals ResultParser::ParseResiduals(const YAML::Node& node) const {
       reader_.Fail(list, "residuals.samples", "expected a list");
     for (size_t i = 0; i < list.size(); ++i) {
       const std::string key = Index("residuals.samples", i);
-      reader_.ExpectMap(
-          list[i], key, {"id", "rms_px", "corners", "status", "reason"});
+      reader_.ExpectMap(list[i], key,
+                        {"id", "rms_px", "corners", "rot_deg", "trans_mm",
+                         "status", "reason"});
       ResultSampleResidual s;
       s.id = reader_.String(reader_.Required(list[i], key, "id"),
                             JoinKey(key, "id"));
       s.rms_px = Number(list[i], key, "rms_px");
+      // A pose-only sample gives its residual in deg and mm.
+      s.pose = YamlReader::Has(list[i], "rot_deg") ||
+               YamlReader::Has(list[i], "trans_mm");
+      s.rot_deg = Number(list[i], key, "rot_deg");
+      s.trans_mm = Number(list[i], key, "trans_mm");
       if (YamlReader::Has(list[i], "corners")) {
         s.corners =
             reader_.Integer(list[i]["corners"], JoinKey(key, "corners"));
@@ -247,6 +294,7 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
                      "alternatives",
                      "refined",
                      "uncertainty",
+                     "noise",
                      "residuals",
                      "solver",
                      "exports",
@@ -313,6 +361,9 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
   }
   if (YamlReader::Has(root, "uncertainty")) {
     result->uncertainty = ParseUncertainty(root["uncertainty"]);
+  }
+  if (YamlReader::Has(root, "noise")) {
+    result->noise = ParseNoise(root["noise"]);
   }
   result->residuals = ParseResiduals(reader_.Required(root, "", "residuals"));
   if (YamlReader::Has(root, "solver")) {

@@ -163,6 +163,9 @@ std::string ResultToYaml(const CalibrationResult& result) {
     for (const ResultParameter& p : u.parameters) {
       w.Item("{name: " + QuoteString(p.name) + ", value: " +
              FormatNumber(p.value) + ", std: " + FormatNumber(p.stddev) +
+             (p.jackknife_std.has_value()
+                  ? ", jackknife_std: " + FormatNumber(*p.jackknife_std)
+                  : std::string()) +
              ", unit: " + QuoteString(p.unit) + "}");
     }
     w.Close();
@@ -188,14 +191,33 @@ std::string ResultToYaml(const CalibrationResult& result) {
     w.Close();
     w.Close();
   }
+  if (result.noise.has_value()) {
+    const NoiseModelInfo& n = *result.noise;
+    w.Open("noise");
+    w.Field("model", QuoteString(n.model));
+    w.Field("chosen_by", QuoteString(n.chosen_by));
+    w.Open("components");
+    for (const ResultNoiseComponent& c : n.components) {
+      w.Item("{name: " + QuoteString(c.name) + ", sigma: " +
+             FormatNumber(c.sigma) + ", std: " + FormatNumber(c.stddev) +
+             ", unit: " + QuoteString(c.unit) +
+             ", estimated: " + (c.estimated ? "true" : "false") + "}");
+    }
+    w.Close();
+    w.Close();
+  }
   w.Open("residuals");
   w.Field("rms_px", FormatNumber(result.residuals.rms_px));
   w.Field("median_px", FormatNumber(result.residuals.median_px));
   w.Field("p95_px", FormatNumber(result.residuals.p95_px));
   w.Open("samples");
   for (const ResultSampleResidual& s : result.residuals.samples) {
-    w.Item("{id: " + QuoteString(s.id) + ", rms_px: " + FormatNumber(s.rms_px) +
-           ", corners: " + std::to_string(s.corners) + ", status: " +
+    const std::string residual =
+        s.pose ? "rot_deg: " + FormatNumber(s.rot_deg) +
+                     ", trans_mm: " + FormatNumber(s.trans_mm)
+               : "rms_px: " + FormatNumber(s.rms_px) +
+                     ", corners: " + std::to_string(s.corners);
+    w.Item("{id: " + QuoteString(s.id) + ", " + residual + ", status: " +
            QuoteString(s.status) + ", reason: " + QuoteString(s.reason) + "}");
   }
   w.Close();

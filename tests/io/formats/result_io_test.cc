@@ -95,8 +95,8 @@ CalibrationResult FullResult(Setup setup) {
   Uncertainty u;
   u.sigma_px = 0.31;
   const std::string robot_side = RobotSideName(setup);
-  u.parameters = {{robot_side + ".rx", 0.5, 0.01, "deg"},
-                  {robot_side + ".tx", 12.5, 0.2, "mm"}};
+  u.parameters = {{robot_side + ".rx", 0.5, 0.01, "deg", 0.0125},
+                  {robot_side + ".tx", 12.5, 0.2, "mm", std::nullopt}};
   const int n = 13;
   Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n);
   u.covariance = a * a.transpose() * 1e-6;
@@ -113,7 +113,18 @@ CalibrationResult FullResult(Setup setup) {
   r.residuals.p95_px = 0.71;
   r.residuals.samples = {{"001", 0.3, 54, "used", ""},
                          {"002", 4.5, 54, "rejected", "rms 4.5 px > 3 sigma"},
-                         {"003", 0.0, 0, "no_detection", "board not found"}};
+                         {"003", 0.0, 0, "no_detection", "board not found"},
+                         {"p04", 0.0, 0, "used", "", true, 0.12, 1.9},
+                         {"p05", 0.0, 0, "rejected", "outlier pose: 22 deg",
+                          true, 22.1, 307.0}};
+  NoiseModelInfo noise;
+  noise.model = "pose";
+  noise.chosen_by =
+      "robot noise detected: -2 log(L_none / L_pose) = 41 > 9.55";
+  noise.components = {{"pixel", 0.31, 0.01, "px", true},
+                      {"robot.rotation", 0.21, 0.03, "deg", true},
+                      {"robot.translation", 2.4, 0.0, "mm", false}};
+  r.noise = noise;
   r.solver = SolverInfo{17, "CONVERGENCE", 0.125};
   r.exports = StandardExports(setup, r.RobotSide(), r.WorldSide());
   return r;
@@ -158,6 +169,7 @@ void ExpectResultEq(const CalibrationResult& a, const CalibrationResult& b) {
       EXPECT_EQ(u.parameters[i].value, v.parameters[i].value);
       EXPECT_EQ(u.parameters[i].stddev, v.parameters[i].stddev);
       EXPECT_EQ(u.parameters[i].unit, v.parameters[i].unit);
+      EXPECT_EQ(u.parameters[i].jackknife_std, v.parameters[i].jackknife_std);
     }
     EXPECT_EQ(u.covariance_labels, v.covariance_labels);
     EXPECT_EQ(u.covariance, v.covariance);
@@ -177,12 +189,31 @@ void ExpectResultEq(const CalibrationResult& a, const CalibrationResult& b) {
     EXPECT_EQ(a.residuals.samples[i].corners, b.residuals.samples[i].corners);
     EXPECT_EQ(a.residuals.samples[i].status, b.residuals.samples[i].status);
     EXPECT_EQ(a.residuals.samples[i].reason, b.residuals.samples[i].reason);
+    EXPECT_EQ(a.residuals.samples[i].pose, b.residuals.samples[i].pose);
+    EXPECT_EQ(a.residuals.samples[i].rot_deg, b.residuals.samples[i].rot_deg);
+    EXPECT_EQ(a.residuals.samples[i].trans_mm,
+              b.residuals.samples[i].trans_mm);
   }
   ASSERT_EQ(a.solver.has_value(), b.solver.has_value());
   if (a.solver) {
     EXPECT_EQ(a.solver->iterations, b.solver->iterations);
     EXPECT_EQ(a.solver->termination, b.solver->termination);
     EXPECT_EQ(a.solver->seconds, b.solver->seconds);
+  }
+  ASSERT_EQ(a.noise.has_value(), b.noise.has_value());
+  if (a.noise) {
+    EXPECT_EQ(a.noise->model, b.noise->model);
+    EXPECT_EQ(a.noise->chosen_by, b.noise->chosen_by);
+    ASSERT_EQ(a.noise->components.size(), b.noise->components.size());
+    for (size_t i = 0; i < a.noise->components.size(); ++i) {
+      const ResultNoiseComponent& c = a.noise->components[i];
+      const ResultNoiseComponent& d = b.noise->components[i];
+      EXPECT_EQ(c.name, d.name);
+      EXPECT_EQ(c.sigma, d.sigma);
+      EXPECT_EQ(c.stddev, d.stddev);
+      EXPECT_EQ(c.unit, d.unit);
+      EXPECT_EQ(c.estimated, d.estimated);
+    }
   }
   EXPECT_EQ(a.exports, b.exports);
 }
@@ -202,6 +233,34 @@ TEST(ResultIo, RoundTrip) {
     ExpectResultEq(again, original);
     EXPECT_EQ(ResultToYaml(again), testing::ReadFileText(path));
   }
+}
+
+// The contract's spelling (formats.md, "result.yaml additions"): the noise
+// section, pose-sample rows in deg / mm without rms_px, jackknife_std only
+// where leave-one-out gave one.
+TEST(ResultIo, NoiseSectionPoseRowsAndJackknifeAsTheContractSpellsThem) {
+  const std::string text = ResultToYaml(FullResult(Setup::kEyeInHand));
+  EXPECT_THAT(text, HasSubstr("\nnoise:\n  model: \"pose\"\n"));
+  EXPECT_THAT(text, HasSubstr("{name: \"robot.rotation\", sigma: 0.21, std: "
+                              "0.03, unit: \"deg\", estimated: true}"));
+  EXPECT_THAT(text, HasSubstr("estimated: false}"));
+  EXPECT_THAT(text, HasSubstr("{id: \"p04\", rot_deg: 0.12, trans_mm: 1.9, "
+                              "status: \"used\", reason: \"\"}"));
+  EXPECT_THAT(text, HasSubstr("{id: \"001\", rms_px: 0.3, corners: 54, "));
+  EXPECT_THAT(text, HasSubstr("std: 0.01, jackknife_std: 0.0125, unit: "));
+  EXPECT_THAT(text, HasSubstr("std: 0.2, unit: \"mm\"}"));
+}
+
+// A noise model the contract does not name is an error naming the key.
+TEST(ResultIo, UnknownNoiseModelIsAnError) {
+  std::string text = ResultToYaml(FullResult(Setup::kEyeInHand));
+  const std::string from = "model: \"pose\"";
+  text.replace(text.find(from), from.size(), "model: \"robot\"");
+  CalibrationResult result;
+  std::string error;
+  EXPECT_FALSE(ParseResult(text, "r.yaml", &result, nullptr, &error));
+  EXPECT_THAT(error, HasSubstr("noise.model"));
+  EXPECT_THAT(error, HasSubstr("unknown model 'robot'"));
 }
 
 TEST(ResultIo, MinimalResultRoundTrip) {
