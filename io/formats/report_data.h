@@ -104,6 +104,10 @@ struct QaCheck {
   // Why the check could not be evaluated (then value is NaN and pass is
   // false), e.g. "no covariance: refinement off"; empty otherwise.
   std::string note;
+  // False: the check does not apply to these data ("n/a", e.g. the
+  // reprojection RMS of pose-only samples): value NaN, pass true, the note
+  // says why. Key `applies`, written only when false.
+  bool applies = true;
 };
 
 struct QaVerdict {

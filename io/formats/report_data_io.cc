@@ -158,7 +158,8 @@ void WriteReportData(const char* key,
               ", value: " + FormatNumber(c.value) +
               ", limit: " + FormatNumber(c.limit) +
               ", unit: " + QuoteString(c.unit) + ", pass: " + Bool(c.pass) +
-              ", note: " + QuoteString(c.note) + "}");
+              ", note: " + QuoteString(c.note) +
+              (c.applies ? "" : ", applies: false") + "}");
     }
     w->Close();
   }
@@ -410,7 +411,9 @@ class ReportParser {
     q.summary = String(node, path, "summary");
     ForEach(node, path, "checks", [&](const YAML::Node& n,
                                       const std::string& k) {
-      r_.ExpectMap(n, k, {"name", "value", "limit", "unit", "pass", "note"});
+      r_.ExpectMap(n, k,
+                   {"name", "value", "limit", "unit", "pass", "note",
+                    "applies"});
       QaCheck c;
       c.name = r_.String(r_.Required(n, k, "name"), JoinKey(k, "name"));
       c.value = Number(n, k, "value", 0.0);
@@ -418,6 +421,7 @@ class ReportParser {
       c.unit = String(n, k, "unit");
       c.pass = Flag(n, k, "pass", false);
       c.note = String(n, k, "note");
+      c.applies = Flag(n, k, "applies", true);
       q.checks.push_back(c);
     });
     return q;

@@ -114,8 +114,9 @@ std::string VerdictSection(const CalibrationResult& result) {
               FormatInUnit(c.value, c.unit) + "</td><td class=\"num\">" +
               FormatInUnit(c.limit, c.unit) + "</td><td>" + Escape(c.unit) +
               "</td>" +
-              (c.pass ? "<td class=\"pass\">PASS</td>"
-                      : "<td class=\"fail\">FAIL</td>") +
+              (!c.applies ? "<td class=\"na\">n/a</td>"
+               : c.pass   ? "<td class=\"pass\">PASS</td>"
+                          : "<td class=\"fail\">FAIL</td>") +
               (notes ? "<td>" + Escape(c.note) + "</td>" : "") + "</tr>\n";
     }
     body += "</tbody></table>\n";

@@ -27,6 +27,13 @@ namespace handeye {
 // page.
 std::string RenderReportHtml(const CalibrationResult& result);
 
+// One plain sentence when the fit's noise model has an estimated robot
+// component (result.noise: kept by the likelihood-ratio test or asked for),
+// e.g. "the robot's poses scatter by about 0.3° / 3 mm: that, not the
+// camera, limits this calibration"; empty otherwise. The console and the
+// report say the same.
+std::string RobotErrorSentence(const CalibrationResult& result);
+
 // Writes RenderReportHtml(result) to `path` atomically (io/formats/atomic_file.h).
 // False with *error (one line naming the path and the system's reason) when
 // it cannot be written; any existing file at `path` is then left untouched.

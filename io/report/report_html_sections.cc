@@ -10,6 +10,7 @@
 #include "core/statistics.h"
 #include "io/report/internal/report_html_plots.h"
 #include "io/report/internal/report_html_util.h"
+#include "io/report/report_html.h"
 
 namespace handeye {
 namespace report_html {
@@ -82,26 +83,74 @@ std::string UncertaintySection(const CalibrationResult& result) {
                            "covariance"));
   }
   const Uncertainty& u = *result.uncertainty;
-  std::string body =
-      "<p>One standard deviation of each free parameter, from the "
-      "covariance of the final least-squares fit scaled by the measured "
-      "residual σ̂ = " +
-      Px(u.sigma_px) + " px per image axis.</p>\n";
+  std::string body;
+  if (result.noise.has_value() && !result.noise->components.empty()) {
+    const NoiseModelInfo& n = *result.noise;
+    body =
+        "<p>One standard deviation of each free parameter, from the "
+        "covariance of the final least-squares fit with every residual "
+        "weighed by the σ̂ of its noise component. Noise model: <b>" +
+        Escape(n.model) + "</b> (" + Escape(n.chosen_by) + ").</p>\n";
+    std::vector<std::vector<std::string>> rows;
+    for (const ResultNoiseComponent& c : n.components) {
+      rows.push_back({"<code>" + Escape(c.name) + "</code>",
+                      FormatInUnit(c.sigma, c.unit),
+                      c.estimated ? "±" + FormatInUnit(c.stddev, c.unit)
+                                  : std::string("fixed"),
+                      Escape(c.unit)});
+    }
+    body += Table({"noise component", "σ̂", "its σ", "unit"}, rows);
+  } else {
+    body =
+        "<p>One standard deviation of each free parameter, from the "
+        "covariance of the final least-squares fit scaled by the measured "
+        "residual σ̂ = " +
+        Px(u.sigma_px) + " px per image axis.</p>\n";
+  }
   if (u.parameters.empty()) {
     body += NotAvailable("the result lists no free parameters");
   } else {
+    bool jackknife = false;
+    for (const ResultParameter& p : u.parameters) {
+      jackknife |= p.jackknife_std.has_value();
+    }
     std::vector<std::vector<std::string>> rows;
     for (const ResultParameter& p : u.parameters) {
       std::string unit = p.unit;
       const double value = ToReportUnit(p.value, &unit);
       std::string su = p.unit;
       const double s = ToReportUnit(p.stddev, &su);
-      rows.push_back({"<code>" + Escape(p.name) + "</code>",
-                      FormatInUnit(value, unit),
-                      "±" + FormatInUnit(s, su),
-                      Escape(unit)});
+      std::vector<std::string> row = {"<code>" + Escape(p.name) + "</code>",
+                                      FormatInUnit(value, unit),
+                                      "±" + FormatInUnit(s, su)};
+      if (jackknife) {
+        if (p.jackknife_std.has_value()) {
+          std::string ju = p.unit;
+          const double j = ToReportUnit(*p.jackknife_std, &ju);
+          row.push_back(FormatInUnit(j, ju));
+          row.push_back(*p.jackknife_std > 0.0
+                            ? General(p.stddev / *p.jackknife_std, 3)
+                            : std::string("–"));
+        } else {
+          row.push_back("");
+          row.push_back("");
+        }
+      }
+      row.push_back(Escape(unit));
+      rows.push_back(row);
     }
-    body += Table({"parameter", "value", "σ", "unit"}, rows);
+    if (jackknife) {
+      body +=
+          "<p>The leave-one-out scatter is the jackknife standard deviation "
+          "of each component over the solutions with one view left out in "
+          "turn; σ / scatter near 1 says the reported σ holds, well below 1 "
+          "that it is too small.</p>\n";
+      body += Table({"parameter", "value", "σ", "leave-one-out scatter",
+                     "σ / scatter", "unit"},
+                    rows);
+    } else {
+      body += Table({"parameter", "value", "σ", "unit"}, rows);
+    }
   }
   body += "<h3>Correlations</h3>\n";
   const Eigen::MatrixXd rho = CorrelationFromCovariance(u.covariance);
@@ -253,6 +302,32 @@ std::string LeaveOneOutSection(const CalibrationResult& result) {
   return Section("leave-one-out", "Leave-one-view-out", body);
 }
 
+}  // namespace report_html
+
+std::string RobotErrorSentence(const CalibrationResult& result) {
+  if (!result.noise.has_value() || result.noise->model == "none") return "";
+  double rotation = -1.0, translation = -1.0, joints = -1.0;
+  for (const ResultNoiseComponent& c : result.noise->components) {
+    if (!c.estimated) continue;
+    if (c.name == "robot.rotation" && c.unit == "deg") rotation = c.sigma;
+    if (c.name == "robot.translation" && c.unit == "mm") translation = c.sigma;
+    if (c.name == "robot.joints" && c.unit == "deg") joints = c.sigma;
+  }
+  const std::string tail = ": that, not the camera, limits this calibration";
+  if (rotation >= 0.0 && translation >= 0.0) {
+    return "the robot's poses scatter by about " +
+           report_html::General(rotation, 2) + "° / " +
+           report_html::General(translation, 2) + " mm" + tail;
+  }
+  if (joints >= 0.0) {
+    return "the robot's joints scatter by about " +
+           report_html::General(joints, 2) + "°" + tail;
+  }
+  return "";
+}
+
+namespace report_html {
+
 std::string CorrectionsSection(const CalibrationResult& result) {
   const char* kTitle = "Per-view robot corrections";
   if (!result.report.has_value()) {
@@ -268,13 +343,51 @@ std::string CorrectionsSection(const CalibrationResult& result) {
                                 "of the robot measurement (see "
                                 "--joint_sigma_deg / --pose_sigma_deg)"));
   }
+  // Against the estimated sigma of the robot pose (per axis): a correction's
+  // norm over three axes is about sqrt(3) sigma.
+  double rotation_sigma = 0.0, translation_sigma = 0.0;
+  if (result.noise.has_value() && result.noise->model == "pose") {
+    for (const ResultNoiseComponent& n : result.noise->components) {
+      if (n.name == "robot.rotation" && n.unit == "deg") {
+        rotation_sigma = n.sigma;
+      }
+      if (n.name == "robot.translation" && n.unit == "mm") {
+        translation_sigma = n.sigma;
+      }
+    }
+  }
+  const bool against = rotation_sigma > 0.0 && translation_sigma > 0.0;
   std::vector<std::vector<std::string>> rows;
   for (const ViewCorrection& v : c) {
-    rows.push_back({Escape(v.id), Deg(v.rotation_deg), Mm(v.translation_mm)});
+    std::vector<std::string> row = {Escape(v.id), Deg(v.rotation_deg),
+                                    Mm(v.translation_mm)};
+    if (against) {
+      row.push_back(
+          General(v.rotation_deg / (std::sqrt(3.0) * rotation_sigma), 3));
+      row.push_back(General(
+          v.translation_mm / (std::sqrt(3.0) * translation_sigma), 3));
+    }
+    rows.push_back(row);
   }
-  std::string body = CorrectionsFigure(c);
+  std::string body;
+  const std::string sentence = RobotErrorSentence(result);
+  if (!sentence.empty()) {
+    body += "<p><b>" + Escape(sentence) + ".</b></p>\n";
+  }
+  if (against) {
+    body += "<p>Estimated robot σ: " + Deg(rotation_sigma) + "° and " +
+            Mm(translation_sigma) +
+            " mm per axis; the last two columns give each correction over "
+            "its expected size √3 σ (about 1 when the model holds, above 3 "
+            "a view to look at).</p>\n";
+  }
+  body += CorrectionsFigure(c);
   body += "<details><summary>the numbers</summary>\n" +
-          Table({"view", "rotation (deg)", "translation (mm)"}, rows) +
+          (against ? Table({"view", "rotation (deg)", "translation (mm)",
+                            "rotation / √3σ", "translation / √3σ"},
+                           rows)
+                   : Table({"view", "rotation (deg)", "translation (mm)"},
+                           rows)) +
           "</details>\n";
   return Section("corrections", kTitle, body);
 }

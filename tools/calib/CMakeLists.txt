@@ -4,7 +4,7 @@
 # printing, no gflags.
 handeye_add_library(calib EXPORT calib SOURCES
   pipeline.h pipeline.cc
-  calibrate.h calibrate.cc
+  calibrate.h calibrate.cc calibrate_noise.h calibrate_noise.cc
   leave_one_out.h leave_one_out.cc
   motion_diversity.h motion_diversity.cc
   qa_verdict.h qa_verdict.cc

@@ -1,5 +1,6 @@
 #include "tools/calib/calibrate.h"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -11,7 +12,10 @@
 #include "core/rotation.h"
 #include "core/statistics.h"
 #include "io/formats/sha256.h"
+#include "io/report/report_html.h"
+#include "tools/calib/calibrate_noise.h"
 #include "tools/calib/calibrate_outputs.h"
+#include "tools/calib/leave_one_out.h"
 
 namespace handeye {
 namespace {
@@ -111,56 +115,6 @@ CalibrateStatus FromRefine(RefineStatus status) {
                                                : CalibrateStatus::kFailed;
 }
 
-// formats.md's name of a refine/noise_model.h component.
-std::string ResultComponentName(const std::string& name) {
-  if (name == "robot_joint") return "robot.joints";
-  if (name == "robot_rotation") return "robot.rotation";
-  if (name == "robot_translation") return "robot.translation";
-  if (name == "pose_rotation") return "target_pose.rotation";
-  if (name == "pose_translation") return "target_pose.translation";
-  return name;
-}
-
-// result.yaml's `noise:` section. `chosen_by_flag`: --robot_noise named the
-// model or a sigma flag fixed it; else the likelihood-ratio test (or the
-// data's lack of a candidate) chose it, as the summary's reason says.
-NoiseModelInfo ToNoiseModelInfo(const RefineSummary& summary,
-                                bool chosen_by_flag) {
-  NoiseModelInfo n;
-  n.model = summary.noise_model == RobotNoise::kJoints ? "joints"
-            : summary.noise_model == RobotNoise::kPose ? "pose"
-                                                       : "none";
-  n.chosen_by = chosen_by_flag ? "flag" : summary.noise_reason;
-  for (const NoiseComponent& c : summary.noise) {
-    n.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
-                            c.unit, c.estimated});
-  }
-  return n;
-}
-
-// The noise model: which robot component and why, then every component's
-// sigma-hat with its standard deviation, each in its own unit.
-void PrintNoiseModel(const RefineSummary& summary, Console* console) {
-  console->Printf("\n  noise model: %s (%s)\n",
-                  RobotNoiseName(summary.noise_model),
-                  summary.noise_reason.c_str());
-  if (summary.noise.empty() && summary.sigma_px > 0.0) {
-    console->Printf("    %-18s %10.4g %-12s px\n", "pixel", summary.sigma_px,
-                    "");
-  }
-  for (const NoiseComponent& c : summary.noise) {
-    if (c.estimated) {
-      console->Printf("    %-18s %10.4g +- %-9.2g %-3s (estimated, redundancy "
-                      "%.1f of %d)\n",
-                      c.name.c_str(), c.sigma, c.std, c.unit.c_str(),
-                      c.redundancy, c.observations);
-    } else {
-      console->Printf("    %-18s %10.4g %-12s %-3s (fixed)\n", c.name.c_str(),
-                      c.sigma, "", c.unit.c_str());
-    }
-  }
-}
-
 // The refinement's part of the result and of the console.
 void AddRefinement(const std::vector<ViewRecord>& records,
                    const RefineResult& refined, const RefineSummary& summary,
@@ -201,7 +155,7 @@ void AddRefinement(const std::vector<ViewRecord>& records,
   result->solver =
       SolverInfo{summary.iterations, summary.termination, summary.seconds};
 
-  PrintNoiseModel(summary, console);
+  console->Printf("%s", NoiseModelText(summary).c_str());
   console->Printf("  %zu corners and %zu views rejected\n",
                   summary.rejected_corners.size(),
                   summary.rejected_views.size());
@@ -212,16 +166,7 @@ void AddRefinement(const std::vector<ViewRecord>& records,
   for (const auto& f : summary.fixed) {
     console->Printf("  held fixed %s: %s\n", f.name.c_str(), f.reason.c_str());
   }
-  if (refined.covariance.ok()) {
-    console->Printf("\n  %-28s %14s %12s\n", "parameter", "value", "std");
-    for (const auto& p : refined.covariance.parameters) {
-      console->Printf("  %-28s %14.4f %12.4f %s\n", p.name.c_str(), p.value,
-                      p.std, p.unit.c_str());
-    }
-    const Eigen::Vector3d& axes = refined.covariance.target_origin_semi_axes_mm;
-    console->Printf("  target origin in the base frame, 3-sigma semi-axes: "
-                    "%.3f, %.3f, %.3f mm\n", axes.x(), axes.y(), axes.z());
-  } else {
+  if (!refined.covariance.ok()) {
     console->Printf("  covariance: %s\n", refined.covariance.message.c_str());
   }
 }
@@ -420,8 +365,20 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
       StandardExports(dataset.setup, result.RobotSide(), result.WorldSide());
 
   const auto report_start = std::chrono::steady_clock::now();
-  result.report = BuildReportData(MakeReportInputs(options, *out), result);
+  std::map<std::string, double> jackknife;
+  ReportInputs report_inputs = MakeReportInputs(options, *out);
+  report_inputs.jackknife_std = &jackknife;
+  result.report = BuildReportData(report_inputs, result);
+  if (result.uncertainty.has_value() && !jackknife.empty()) {
+    ApplyJackknife(jackknife, &*result.uncertainty);
+    result.report->qa = EvaluateQa(result, options.qa);
+  }
   const ReportData& report = *result.report;
+  if (out->refined && out->refine_result.covariance.ok()) {
+    console->Printf("%s", ParameterTableText(out->refine_result.covariance,
+                                             result.uncertainty)
+                              .c_str());
+  }
   if (!options.refine) FillClosedFormResiduals(report, &result.residuals);
   if (options.leave_one_out && !report.leave_one_out.empty()) {
     console->Printf(
@@ -445,6 +402,11 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
       FormatWithStd(result, robot_name, result.RobotSide()).c_str(),
       world_name,
       FormatWithStd(result, world_name, result.WorldSide()).c_str());
+  const std::string robot_sentence = RobotErrorSentence(result);
+  if (!robot_sentence.empty()) {
+    console->Printf("  %c%s.\n", std::toupper(robot_sentence[0]),
+                    robot_sentence.c_str() + 1);
+  }
   console->Printf("  QA %s\n", report.qa.summary.c_str());
   out->status = CalibrateStatus::kOk;
   return true;
@@ -456,9 +418,15 @@ bool CalibrateOptions::IsValid(std::string* error) const {
   const struct {
     const char* name;
     double value;
-  } limits[3] = {{"qa_max_rms_px", qa.max_rms_px},
+  } limits[9] = {{"qa_max_rms_px", qa.max_rms_px},
                  {"qa_max_rotation_std_deg", qa.max_rotation_std_deg},
-                 {"qa_max_translation_std_mm", qa.max_translation_std_mm}};
+                 {"qa_max_translation_std_mm", qa.max_translation_std_mm},
+                 {"qa_min_sigma_ratio", qa.min_sigma_ratio},
+                 {"qa_max_pose_rotation_deg", qa.max_pose_rotation_deg},
+                 {"qa_max_pose_translation_mm", qa.max_pose_translation_mm},
+                 {"qa_max_robot_rotation_deg", qa.max_robot_rotation_deg},
+                 {"qa_max_robot_translation_mm", qa.max_robot_translation_mm},
+                 {"qa_max_robot_joint_deg", qa.max_robot_joint_deg}};
   for (const auto& l : limits) {
     if (!(l.value >= 0.0) || !std::isfinite(l.value)) {
       *error = std::string("QA limit ") + l.name +

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "refine/pose_manifold.h"
+
 namespace handeye {
 
 double HeldOutRms(const Dataset& one_view, const ChainEstimate& estimate,
@@ -70,6 +72,7 @@ LeaveOneOutFigures LeaveOneViewOut(const Dataset& dataset,
                             &corners[e.method])
                : -1.0;
       fold.rms_px[e.method] = rms;
+      if (e.ok) fold.estimates[e.method] = e.estimate;
       int& answered = figures.answered_folds[e.method];
       if (rms >= 0.0) ++answered;
     }
@@ -87,6 +90,47 @@ LeaveOneOutFigures LeaveOneViewOut(const Dataset& dataset,
     }
   }
   return figures;
+}
+
+std::map<std::string, double> JackknifeStd(
+    Setup setup, const ChainEstimate& full,
+    const std::vector<ChainEstimate>& folds) {
+  std::map<std::string, double> out;
+  const size_t n = folds.size();
+  if (n < 2) return out;
+  // Per fold: [robot side rotation (3), translation (3), world side ...].
+  std::vector<Eigen::Matrix<double, 12, 1>> theta(n);
+  Eigen::Matrix<double, 12, 1> mean = Eigen::Matrix<double, 12, 1>::Zero();
+  for (size_t i = 0; i < n; ++i) {
+    theta[i] << PoseTangentError(folds[i].robot_side, full.robot_side),
+        PoseTangentError(folds[i].world_side, full.world_side);
+    mean += theta[i] / static_cast<double>(n);
+  }
+  Eigen::Matrix<double, 12, 1> sum = Eigen::Matrix<double, 12, 1>::Zero();
+  for (const auto& t : theta) sum += (t - mean).cwiseAbs2();
+  const Eigen::Matrix<double, 12, 1> std =
+      (sum * (static_cast<double>(n) - 1.0) / static_cast<double>(n))
+          .cwiseSqrt();
+  const std::string frames[2] = {RobotSideName(setup), WorldSideName(setup)};
+  const char* const axes[6] = {"rx", "ry", "rz", "tx", "ty", "tz"};
+  for (int f = 0; f < 2; ++f) {
+    for (int k = 0; k < 6; ++k) {
+      const double scale = k < 3 ? 180.0 / M_PI : 1e3;  // deg, mm
+      out[frames[f] + "." + axes[k]] = std(6 * f + k) * scale;
+    }
+  }
+  return out;
+}
+
+void ApplyJackknife(const std::map<std::string, double>& jackknife,
+                    Uncertainty* uncertainty) {
+  for (ResultParameter& p : uncertainty->parameters) {
+    const auto it = jackknife.find(p.name);
+    if (it == jackknife.end()) continue;
+    const bool rotation = p.name.size() > 3 &&
+                          p.name[p.name.size() - 2] == 'r';
+    if (p.unit == (rotation ? "deg" : "mm")) p.jackknife_std = it->second;
+  }
 }
 
 }  // namespace handeye

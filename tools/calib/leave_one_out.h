@@ -48,6 +48,8 @@ struct LeaveOneOutFold {
   int corners = 0;  // its corners
   // Held-out RMS by method, pixels; -1 where the estimator failed.
   std::map<std::string, double> rms_px;
+  // The fold's answer by method, for the estimators that answered.
+  std::map<std::string, ChainEstimate> estimates;
 };
 
 struct LeaveOneOutFigures {
@@ -73,6 +75,21 @@ LeaveOneOutFigures LeaveOneViewOut(const Dataset& dataset,
 // projects.
 double HeldOutRms(const Dataset& one_view, const ChainEstimate& estimate,
                   double* sum_squares, int* corners);
+
+// The jackknife scatter of the two unknowns over the fold solutions:
+// sqrt((n - 1) / n * sum_i (theta_i - mean)^2) per tangent component, with
+// theta_i = PoseTangentError(fold_i, full) (refine/pose_manifold.h: the
+// rotation about the transform's own axes, then the translation), keyed as
+// the uncertainty rows, <robot side>.rx .. .tz then <world side>.rx .. .tz,
+// in deg and mm. Empty with fewer than 2 folds.
+std::map<std::string, double> JackknifeStd(
+    Setup setup, const ChainEstimate& full,
+    const std::vector<ChainEstimate>& folds);
+
+// Sets jackknife_std on the rows of `uncertainty` that `jackknife` names
+// (deg rows from deg, mm rows from mm; rows in other units are left).
+void ApplyJackknife(const std::map<std::string, double>& jackknife,
+                    Uncertainty* uncertainty);
 
 }  // namespace handeye
 

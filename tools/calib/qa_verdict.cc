@@ -52,6 +52,137 @@ std::string FormatLimit(double value) {
   return buffer;
 }
 
+constexpr char kSigmaRatioCheck[] = "sigma vs leave-one-out scatter";
+
+// The smallest std / jackknife_std over the rx .. tz rows of both unknowns.
+QaCheck SigmaRatioCheck(const CalibrationResult& result,
+                        const std::vector<std::string>& frames,
+                        double min_ratio) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  QaCheck check{kSigmaRatioCheck, nan, min_ratio, "ratio", true, ""};
+  const char* const axes[6] = {"rx", "ry", "rz", "tx", "ty", "tz"};
+  double smallest = std::numeric_limits<double>::infinity();
+  std::string worst;
+  int found = 0;
+  if (result.uncertainty.has_value()) {
+    for (const ResultParameter& p : result.uncertainty->parameters) {
+      bool component = false;
+      for (const std::string& frame : frames) {
+        for (const char* axis : axes) component |= p.name == frame + "." + axis;
+      }
+      if (!component || !p.jackknife_std.has_value()) continue;
+      ++found;
+      if (!(*p.jackknife_std > 0.0)) continue;  // no scatter: nothing to miss
+      const double ratio = p.stddev / *p.jackknife_std;
+      if (ratio < smallest) {
+        smallest = ratio;
+        worst = p.name;
+      }
+    }
+  }
+  if (found < 12) {
+    check.applies = false;
+    check.note = !result.uncertainty.has_value()
+                     ? "no covariance to compare"
+                     : "leave-one-out did not run (or a fold failed): no "
+                       "jackknife scatter";
+    return check;
+  }
+  if (worst.empty()) {
+    check.applies = false;
+    check.note = "the leave-one-out solutions do not scatter";
+    return check;
+  }
+  check.value = smallest;
+  check.pass = smallest >= min_ratio;
+  check.note = "smallest at " + worst;
+  return check;
+}
+
+// RMS over the used pose-only samples of their rotation and translation
+// residual; n/a without such samples.
+void AddPoseChecks(const CalibrationResult& result, const QaLimits& limits,
+                   std::vector<QaCheck>* checks) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double rot = 0.0, trans = 0.0;
+  int n = 0;
+  for (const ResultSampleResidual& s : result.residuals.samples) {
+    if (!s.pose || s.status != "used") continue;
+    rot += s.rot_deg * s.rot_deg;
+    trans += s.trans_mm * s.trans_mm;
+    ++n;
+  }
+  QaCheck r{"pose residual rotation RMS", nan, limits.max_pose_rotation_deg,
+            "deg", true, ""};
+  QaCheck t{"pose residual translation RMS", nan,
+            limits.max_pose_translation_mm, "mm", true, ""};
+  for (QaCheck* c : {&r, &t}) {
+    if (n == 0) {
+      c->applies = false;
+      c->note = "no pose-only samples";
+    }
+  }
+  if (n > 0) {
+    r.value = std::sqrt(rot / n);
+    t.value = std::sqrt(trans / n);
+    r.pass = r.value <= r.limit;
+    t.pass = t.value <= t.limit;
+  }
+  checks->push_back(r);
+  checks->push_back(t);
+}
+
+// The estimated robot error against its limits; n/a without an estimated
+// robot component (none, or fixed by a flag).
+void AddRobotChecks(const CalibrationResult& result, const QaLimits& limits,
+                    std::vector<QaCheck>* checks) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const struct {
+    const char* component;
+    const char* name;
+    double limit;
+    const char* unit;
+  } specs[3] = {{"robot.rotation", "robot error rotation",
+                 limits.max_robot_rotation_deg, "deg"},
+                {"robot.translation", "robot error translation",
+                 limits.max_robot_translation_mm, "mm"},
+                {"robot.joints", "robot error joints",
+                 limits.max_robot_joint_deg, "deg"}};
+  const bool joints =
+      result.noise.has_value() && result.noise->model == "joints";
+  for (const auto& spec : specs) {
+    const bool joint_spec = std::string(spec.component) == "robot.joints";
+    if (joint_spec != joints) continue;  // the checks of the model in use
+    QaCheck c{spec.name, nan, spec.limit, spec.unit, true, ""};
+    const ResultNoiseComponent* found = nullptr;
+    if (result.noise.has_value()) {
+      for (const ResultNoiseComponent& n : result.noise->components) {
+        if (n.name == spec.component && n.estimated && n.unit == spec.unit) {
+          found = &n;
+        }
+      }
+    }
+    if (found == nullptr) {
+      c.applies = false;
+      c.note = "no estimated robot component";
+    } else {
+      c.value = found->sigma;
+      c.pass = c.value <= c.limit;
+    }
+    checks->push_back(c);
+  }
+}
+
+// What a failing check says about the cause.
+const char* CauseOf(const QaCheck& c) {
+  const std::string& n = c.name;
+  if (n.rfind("robot error", 0) == 0) return "robot";
+  if (n == "reprojection RMS" || n.rfind("pose residual", 0) == 0) {
+    return "camera";
+  }
+  return "data";
+}
+
 }  // namespace
 
 QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
@@ -65,7 +196,8 @@ QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
   }
   if (corners == 0) {
     rms.value = nan;
-    rms.pass = false;
+    rms.pass = true;
+    rms.applies = false;
     rms.note = "no corners: the samples give target poses only";
   }
   qa.checks.push_back(rms);
@@ -104,15 +236,31 @@ QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
     }
     qa.checks.push_back(check);
   }
+  qa.checks.push_back(SigmaRatioCheck(result, frames, limits.min_sigma_ratio));
+  AddPoseChecks(result, limits, &qa.checks);
+  AddRobotChecks(result, limits, &qa.checks);
   int passed = 0;
+  int not_applicable = 0;
   std::string failures;
+  std::vector<std::string> causes;
   for (const QaCheck& c : qa.checks) {
+    if (!c.applies) {
+      ++not_applicable;
+      continue;
+    }
     if (c.pass) {
       ++passed;
       continue;
     }
+    if (std::find(causes.begin(), causes.end(), CauseOf(c)) == causes.end()) {
+      causes.push_back(CauseOf(c));
+    }
     char buffer[160];
-    if (!c.note.empty()) {
+    if (c.name == kSigmaRatioCheck) {
+      std::snprintf(buffer, sizeof(buffer), "%s %.3g < %s, %s",
+                    c.name.c_str(), c.value, FormatLimit(c.limit).c_str(),
+                    c.note.c_str());
+    } else if (!c.note.empty()) {
       std::snprintf(buffer, sizeof(buffer), "%s not available (%s)",
                     c.name.c_str(), c.note.c_str());
     } else {
@@ -122,10 +270,22 @@ QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
     }
     failures += (failures.empty() ? "" : "; ") + std::string(buffer);
   }
-  qa.pass = passed == static_cast<int>(qa.checks.size());
+  const int applicable = static_cast<int>(qa.checks.size()) - not_applicable;
+  qa.pass = passed == applicable;
   qa.summary = (qa.pass ? "PASS: " : "FAIL: ") + std::to_string(passed) +
-               " of " + std::to_string(qa.checks.size()) + " checks pass" +
+               " of " + std::to_string(applicable) + " checks pass" +
+               (not_applicable > 0
+                    ? ", " + std::to_string(not_applicable) + " n/a"
+                    : std::string()) +
                (failures.empty() ? "" : " (" + failures + ")");
+  if (!causes.empty()) {
+    std::string list;
+    for (size_t i = 0; i < causes.size(); ++i) {
+      list += (i == 0 ? "" : i + 1 == causes.size() ? " and " : ", ") +
+              std::string("the ") + causes[i];
+    }
+    qa.summary += "; cause: " + list;
+  }
   return qa;
 }
 

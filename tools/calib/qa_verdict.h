@@ -13,6 +13,18 @@ struct QaLimits {
   double max_rms_px = 1.0;
   double max_rotation_std_deg = 0.1;
   double max_translation_std_mm = 1.0;
+  // The smallest acceptable std / jackknife scatter of any of the 12
+  // components of the two unknowns (`--qa_min_sigma_ratio`).
+  double min_sigma_ratio = 0.5;
+  // Pose-only samples: the RMS over the used samples of the rotation (deg)
+  // and translation (mm) residual of camera_from_target.
+  double max_pose_rotation_deg = 0.5;
+  double max_pose_translation_mm = 5.0;
+  // The estimated robot error (result.noise): robot.rotation (deg),
+  // robot.translation (mm), robot.joints (deg).
+  double max_robot_rotation_deg = 0.5;
+  double max_robot_translation_mm = 5.0;
+  double max_robot_joint_deg = 0.1;
 };
 
 // Checks the final reprojection RMS, and the largest rotation (deg) and
@@ -21,8 +33,19 @@ struct QaLimits {
 // Each uncertainty row is read in its own unit: "deg" or "rad" for a
 // rotation, "mm" or "m" for a translation, converted to deg and mm before
 // the comparison. Checks that cannot be evaluated fail with a note (shown
-// as "not available"): no corners for the RMS; no covariance (refinement
-// off, or it could not be computed) or a row in another unit for the stds.
+// as "not available"): no covariance (refinement off, or it could not be
+// computed) or a row in another unit for the stds. "sigma vs leave-one-out
+// scatter": the smallest std / jackknife_std over the 12 components must be
+// at least min_sigma_ratio (a reported sigma more than 1 / min_sigma_ratio
+// times smaller than the scatter of the answer fails). A check that does
+// not apply is "n/a" (applies false, not a failure): the reprojection RMS
+// without corners, the sigma ratio when leave-one-out did not run, the
+// pose-residual checks without pose-only samples, the robot checks without
+// an estimated robot component. Under a robot component the reprojection
+// RMS is the corners' after the per-view corrections (the refinement's),
+// what the camera explains. The summary names the cause of a failure: the
+// camera (reprojection or pose residual), the robot (its estimated error)
+// or the data (the stds: too few or too similar views; the sigma check).
 QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits);
 
 }  // namespace handeye

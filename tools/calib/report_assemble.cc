@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/calib/leave_one_out.h"
 #include "tools/calib/report_builder.h"
 
 namespace handeye {
@@ -65,6 +66,10 @@ ReportData BuildReportData(const ReportInputs& in,
                        refined ? in.refine_options : nullptr,
                        in.leave_one_out_progress);
     report.leave_one_out = loo.rows;
+    if (refined && in.jackknife_std != nullptr) {
+      *in.jackknife_std = JackknifeStd(dataset.setup, estimate,
+                                       loo.refined_folds);
+    }
     for (MethodComparison& row : report.methods) {
       const auto pooled = loo.pooled_rms_px.find(row.method);
       if (pooled != loo.pooled_rms_px.end()) row.loo_rms_px = pooled->second;

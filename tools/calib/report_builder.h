@@ -84,6 +84,9 @@ struct LeaveOneOutResult {
   // By method name ("refined" too): the RMS pooled over the corners of all
   // held-out views; a method that failed on some fold is left out.
   std::map<std::string, double> pooled_rms_px;
+  // The refined answer of every fold, when the refinement answered them
+  // all (empty otherwise): the jackknife's sample.
+  std::vector<ChainEstimate> refined_folds;
 };
 LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
                                  const std::vector<ViewRecord>& records,
@@ -123,6 +126,10 @@ struct ReportInputs {
   LeaveOneOutProgress leave_one_out_progress;  // may be empty
   ReportCamera camera;  // filled by the caller (it knows the source)
   QaLimits qa;
+  // Out (may be null): the jackknife scatter of the refined unknowns by
+  // uncertainty row name (leave_one_out.h's JackknifeStd); left empty when
+  // leave-one-out did not run or a fold's refinement failed.
+  std::map<std::string, double>* jackknife_std = nullptr;
 };
 
 // The whole ReportData: methods (closed forms in `runs` order, then

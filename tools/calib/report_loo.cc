@@ -61,6 +61,16 @@ LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
     if (refined != fold.rms_px.end()) row.refined_rms_px = refined->second;
     result.rows.push_back(row);
   }
+  if (refine_options != nullptr) {
+    for (const LeaveOneOutFold& fold : figures.folds) {
+      const auto it = fold.estimates.find("refined");
+      if (it == fold.estimates.end()) {
+        result.refined_folds.clear();
+        break;
+      }
+      result.refined_folds.push_back(it->second);
+    }
+  }
   // A method that failed on some fold has no figure in the report.
   for (const auto& [method, rms] : figures.pooled_rms_px) {
     const auto answered = figures.answered_folds.find(method);

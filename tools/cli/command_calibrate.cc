@@ -69,6 +69,26 @@ DEFINE_double(qa_max_rotation_std_deg, 0.1,
 DEFINE_double(qa_max_translation_std_mm, 1.0,
               "QA: largest acceptable translation standard deviation of any "
               "component of the two unknowns, mm");
+DEFINE_double(qa_min_sigma_ratio, 0.5,
+              "QA: smallest acceptable ratio of a reported std to the "
+              "leave-one-view-out (jackknife) scatter of the same component "
+              "of the two unknowns (0.5: fail when a sigma is more than 2x "
+              "too small)");
+DEFINE_double(qa_max_pose_rotation_deg, 0.5,
+              "QA: largest acceptable RMS rotation residual of the pose-only "
+              "samples, degrees");
+DEFINE_double(qa_max_pose_translation_mm, 5.0,
+              "QA: largest acceptable RMS translation residual of the "
+              "pose-only samples, mm");
+DEFINE_double(qa_max_robot_rotation_deg, 0.5,
+              "QA: largest acceptable estimated rotation error of the robot "
+              "poses (per axis), degrees");
+DEFINE_double(qa_max_robot_translation_mm, 5.0,
+              "QA: largest acceptable estimated translation error of the "
+              "robot poses (per axis), mm");
+DEFINE_double(qa_max_robot_joint_deg, 0.1,
+              "QA: largest acceptable estimated joint error of the robot, "
+              "degrees");
 DEFINE_bool(qa_strict, false,
             "exit with code 4 when the QA verdict fails (after writing "
             "result.yaml and report.html)");
@@ -202,9 +222,16 @@ bool QaLimitsFromFlags(QaLimits* limits, std::string* error) {
   const struct {
     const char* flag;
     double value;
-  } flags[3] = {{"qa_max_rms_px", FLAGS_qa_max_rms_px},
-                {"qa_max_rotation_std_deg", FLAGS_qa_max_rotation_std_deg},
-                {"qa_max_translation_std_mm", FLAGS_qa_max_translation_std_mm}};
+  } flags[9] = {
+      {"qa_max_rms_px", FLAGS_qa_max_rms_px},
+      {"qa_max_rotation_std_deg", FLAGS_qa_max_rotation_std_deg},
+      {"qa_max_translation_std_mm", FLAGS_qa_max_translation_std_mm},
+      {"qa_min_sigma_ratio", FLAGS_qa_min_sigma_ratio},
+      {"qa_max_pose_rotation_deg", FLAGS_qa_max_pose_rotation_deg},
+      {"qa_max_pose_translation_mm", FLAGS_qa_max_pose_translation_mm},
+      {"qa_max_robot_rotation_deg", FLAGS_qa_max_robot_rotation_deg},
+      {"qa_max_robot_translation_mm", FLAGS_qa_max_robot_translation_mm},
+      {"qa_max_robot_joint_deg", FLAGS_qa_max_robot_joint_deg}};
   for (const auto& f : flags) {
     if (!(f.value >= 0.0) || !std::isfinite(f.value)) {
       *error = std::string("flag --") + f.flag +
@@ -215,6 +242,12 @@ bool QaLimitsFromFlags(QaLimits* limits, std::string* error) {
   limits->max_rms_px = FLAGS_qa_max_rms_px;
   limits->max_rotation_std_deg = FLAGS_qa_max_rotation_std_deg;
   limits->max_translation_std_mm = FLAGS_qa_max_translation_std_mm;
+  limits->min_sigma_ratio = FLAGS_qa_min_sigma_ratio;
+  limits->max_pose_rotation_deg = FLAGS_qa_max_pose_rotation_deg;
+  limits->max_pose_translation_mm = FLAGS_qa_max_pose_translation_mm;
+  limits->max_robot_rotation_deg = FLAGS_qa_max_robot_rotation_deg;
+  limits->max_robot_translation_mm = FLAGS_qa_max_robot_translation_mm;
+  limits->max_robot_joint_deg = FLAGS_qa_max_robot_joint_deg;
   return true;
 }
 
@@ -327,7 +360,9 @@ const Command& CalibrateCommand() {
        "outliers", "outlier_px", "bad_views", "board", "board_cols",
        "board_rows", "square_mm", "camera_width", "camera_height", "focal_px",
        "qa_max_rms_px", "qa_max_rotation_std_deg", "qa_max_translation_std_mm",
-       "qa_strict", "overlays", "loo"},
+       "qa_min_sigma_ratio", "qa_max_pose_rotation_deg",
+       "qa_max_pose_translation_mm", "qa_max_robot_rotation_deg",
+       "qa_max_robot_translation_mm", "qa_max_robot_joint_deg", "qa_strict", "overlays", "loo"},
       &RunCalibrate};
   return command;
 }

@@ -155,5 +155,61 @@ TEST(LeaveOneOut, FoldsHoldOutOneViewAndPoolOverCorners) {
   EXPECT_EQ(figures.folds[2].rms_px.at("flaky"), -1.0);
 }
 
+// The jackknife on folds made by hand: each fold is the full solution moved
+// by a known right-perturbation, so the scatter follows from the numbers.
+// rx of the robot side: +a, -a, +a, -a (mean 0) -> sqrt(3/4 * 4 a^2) =
+// sqrt(3) a; tx of the world side: 0, 0, 0, 4 mm (mean 1) -> sqrt(3/4 *
+// (1 + 1 + 1 + 9)) = 3 mm; every other component 0.
+TEST(LeaveOneOut, JackknifeScatterOfHandMadeFolds) {
+  ChainEstimate full;
+  full.robot_side = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(
+                                0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+                            Eigen::Vector3d(0.05, -0.02, 0.1));
+  full.world_side = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(
+                                -1.2, Eigen::Vector3d(0, 1, 1).normalized())),
+                            Eigen::Vector3d(0.5, 0.3, -0.8));
+  const double a = 1e-3;  // rad
+  std::vector<ChainEstimate> folds;
+  for (int i = 0; i < 4; ++i) {
+    ChainEstimate f = full;
+    // About the transform's own x axis: R <- R Exp([+-a, 0, 0]).
+    f.robot_side.rotation =
+        full.robot_side.rotation *
+        Eigen::Quaterniond(Eigen::AngleAxisd(i % 2 == 0 ? a : -a,
+                                             Eigen::Vector3d::UnitX()));
+    if (i == 3) f.world_side.translation.x() += 4e-3;
+    folds.push_back(f);
+  }
+  const std::map<std::string, double> jk =
+      JackknifeStd(Setup::kEyeInHand, full, folds);
+  ASSERT_EQ(jk.size(), 12u);
+  EXPECT_NEAR(jk.at("flange_from_camera.rx"), std::sqrt(3.0) * a * 180 / M_PI,
+              1e-9);
+  EXPECT_NEAR(jk.at("base_from_target.tx"), 3.0, 1e-9);
+  for (const auto& [name, value] : jk) {
+    if (name == "flange_from_camera.rx" || name == "base_from_target.tx") {
+      continue;
+    }
+    EXPECT_NEAR(value, 0.0, 1e-9) << name;
+  }
+  // Fewer than two folds: no scatter.
+  EXPECT_TRUE(JackknifeStd(Setup::kEyeInHand, full, {folds[0]}).empty());
+
+  // Applied to the uncertainty rows of the same unit only.
+  Uncertainty u;
+  u.parameters = {{"flange_from_camera.rx", 0.0, 0.1, "deg"},
+                  {"base_from_target.tx", 0.0, 2.0, "mm"},
+                  {"base_from_target.ty", 0.0, 2.0, "m"},
+                  {"robot.joint2.theta", 0.0, 0.1, "deg"}};
+  ApplyJackknife(jk, &u);
+  ASSERT_TRUE(u.parameters[0].jackknife_std.has_value());
+  EXPECT_NEAR(*u.parameters[0].jackknife_std, jk.at("flange_from_camera.rx"),
+              1e-15);
+  ASSERT_TRUE(u.parameters[1].jackknife_std.has_value());
+  EXPECT_NEAR(*u.parameters[1].jackknife_std, 3.0, 1e-9);
+  EXPECT_FALSE(u.parameters[2].jackknife_std.has_value());
+  EXPECT_FALSE(u.parameters[3].jackknife_std.has_value());
+}
+
 }  // namespace
 }  // namespace handeye

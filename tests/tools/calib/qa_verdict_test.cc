@@ -54,8 +54,10 @@ const QaCheck& Check(const QaVerdict& qa, const std::string& name) {
 TEST(QaVerdict, GoodResultPassesAllThree) {
   const QaVerdict qa = EvaluateQa(GoodResult(), QaLimits());
   EXPECT_TRUE(qa.pass);
-  ASSERT_EQ(qa.checks.size(), 3u);
-  EXPECT_EQ(qa.summary, "PASS: 3 of 3 checks pass");
+  ASSERT_EQ(qa.checks.size(), 8u);
+  // Without leave-one-out, pose-only samples or a robot component the
+  // sigma, pose and robot checks do not apply.
+  EXPECT_EQ(qa.summary, "PASS: 3 of 3 checks pass, 5 n/a");
   EXPECT_DOUBLE_EQ(Check(qa, "largest rotation std").value, 0.01);
   EXPECT_DOUBLE_EQ(Check(qa, "largest translation std").value, 0.1);
 }
@@ -69,8 +71,8 @@ TEST(QaVerdict, RotationStdOfEitherUnknownFails) {
   EXPECT_DOUBLE_EQ(Check(qa, "largest rotation std").value, 0.25);
   EXPECT_TRUE(Check(qa, "largest translation std").pass);
   EXPECT_EQ(qa.summary,
-            "FAIL: 2 of 3 checks pass (largest rotation std 0.25 deg > 0.1 "
-            "deg)");
+            "FAIL: 2 of 3 checks pass, 5 n/a (largest rotation std 0.25 deg > "
+            "0.1 deg); cause: the data");
 }
 
 TEST(QaVerdict, TranslationStdFails) {
@@ -146,9 +148,10 @@ TEST(QaVerdict, WithoutCovarianceTheStdChecksAreNotAvailable) {
   EXPECT_EQ(Check(qa, "largest translation std").note,
             "no covariance: refinement off");
   EXPECT_EQ(qa.summary,
-            "FAIL: 1 of 3 checks pass (largest rotation std not available "
-            "(no covariance: refinement off); largest translation std not "
-            "available (no covariance: refinement off))");
+            "FAIL: 1 of 3 checks pass, 5 n/a (largest rotation std not "
+            "available (no covariance: refinement off); largest translation "
+            "std not available (no covariance: refinement off)); cause: the "
+            "data");
 }
 
 TEST(QaVerdict, NoCornersMakesTheRmsCheckNotAvailable) {
@@ -157,8 +160,77 @@ TEST(QaVerdict, NoCornersMakesTheRmsCheckNotAvailable) {
   r.residuals.rms_px = 0.0;
   const QaVerdict qa = EvaluateQa(r, QaLimits());
   const QaCheck& c = Check(qa, "reprojection RMS");
-  EXPECT_FALSE(c.pass);
+  // Pose-only samples: the check does not apply, it is not a failure.
+  EXPECT_FALSE(c.applies);
+  EXPECT_TRUE(c.pass);
   EXPECT_TRUE(std::isnan(c.value));
+  EXPECT_THAT(c.note, HasSubstr("no corners"));
+  EXPECT_TRUE(qa.pass);
+  EXPECT_EQ(qa.summary, "PASS: 2 of 2 checks pass, 6 n/a");
+}
+
+// Gives every uncertainty row the jackknife scatter std / ratio, so that
+// std / jackknife = ratio on every row.
+void SetJackknife(CalibrationResult* r, double ratio) {
+  for (ResultParameter& p : r->uncertainty->parameters) {
+    p.jackknife_std = p.stddev / ratio;
+  }
+}
+
+TEST(QaVerdict, SigmaAgreeingWithTheLeaveOneOutScatterPasses) {
+  CalibrationResult r = GoodResult();
+  SetJackknife(&r, 1.0);
+  const QaVerdict qa = EvaluateQa(r, QaLimits());
+  const QaCheck& c = Check(qa, "sigma vs leave-one-out scatter");
+  EXPECT_TRUE(c.applies);
+  EXPECT_TRUE(c.pass);
+  EXPECT_NEAR(c.value, 1.0, 1e-12);
+  EXPECT_EQ(qa.summary, "PASS: 4 of 4 checks pass, 4 n/a");
+}
+
+TEST(QaVerdict, SigmaMoreThanTwiceTooSmallFailsAtThatComponent) {
+  CalibrationResult r = GoodResult();
+  SetJackknife(&r, 1.0);
+  // 0.01 deg reported, 0.03 deg scatter: a third.
+  Row(&r, "base_from_target.rz").jackknife_std = 0.03;
+  QaVerdict qa = EvaluateQa(r, QaLimits());
+  const QaCheck& c = Check(qa, "sigma vs leave-one-out scatter");
+  EXPECT_FALSE(c.pass);
+  EXPECT_NEAR(c.value, 1.0 / 3.0, 1e-12);
+  EXPECT_EQ(c.limit, 0.5);
+  EXPECT_THAT(c.note, HasSubstr("base_from_target.rz"));
+  EXPECT_FALSE(qa.pass);
+  EXPECT_THAT(qa.summary,
+              HasSubstr("sigma vs leave-one-out scatter 0.333 < 0.5"));
+  // The factor is the limit's: at 0.3 a third passes.
+  QaLimits lenient;
+  lenient.min_sigma_ratio = 0.3;
+  qa = EvaluateQa(r, lenient);
+  EXPECT_TRUE(Check(qa, "sigma vs leave-one-out scatter").pass);
+  EXPECT_TRUE(qa.pass);
+  // Exactly at the limit passes; a translation row counts as well.
+  SetJackknife(&r, 1.0);
+  Row(&r, "flange_from_camera.ty").jackknife_std = 0.2;  // 0.1 / 0.2
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_TRUE(Check(qa, "sigma vs leave-one-out scatter").pass);
+  Row(&r, "flange_from_camera.ty").jackknife_std = 0.2001;
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_FALSE(Check(qa, "sigma vs leave-one-out scatter").pass);
+}
+
+TEST(QaVerdict, SigmaCheckIsNotApplicableWithoutLeaveOneOut) {
+  CalibrationResult r = GoodResult();
+  QaVerdict qa = EvaluateQa(r, QaLimits());
+  const QaCheck& c = Check(qa, "sigma vs leave-one-out scatter");
+  EXPECT_FALSE(c.applies);
+  EXPECT_TRUE(c.pass);
+  EXPECT_THAT(c.note, HasSubstr("leave-one-out did not run"));
+  // One of the 12 rows without its scatter: still n/a, not a partial check.
+  SetJackknife(&r, 1.0);
+  Row(&r, "flange_from_camera.rx").jackknife_std.reset();
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_FALSE(Check(qa, "sigma vs leave-one-out scatter").applies);
+  EXPECT_TRUE(qa.pass);
 }
 
 TEST(QaVerdict, EyeToHandReadsItsOwnFrameNames) {
@@ -168,6 +240,80 @@ TEST(QaVerdict, EyeToHandReadsItsOwnFrameNames) {
   const QaVerdict qa = EvaluateQa(r, QaLimits());
   EXPECT_FALSE(Check(qa, "largest rotation std").pass);
   EXPECT_TRUE(std::isnan(Check(qa, "largest rotation std").value));
+}
+
+// Pose-only samples: the RMS over the used ones of rot_deg and trans_mm
+// (rejected pairs do not count) against the limits; the camera is the cause.
+TEST(QaVerdict, PoseResidualChecksOnPoseOnlySamples) {
+  CalibrationResult r = GoodResult();
+  r.residuals.samples.clear();
+  for (const double rot : {0.3, 0.4}) {  // RMS sqrt((0.09 + 0.16) / 2)
+    ResultSampleResidual s;
+    s.id = "p";
+    s.pose = true;
+    s.rot_deg = rot;
+    s.trans_mm = 3.0;
+    r.residuals.samples.push_back(s);
+  }
+  ResultSampleResidual outlier;
+  outlier.id = "x";
+  outlier.pose = true;
+  outlier.rot_deg = 20.0;
+  outlier.trans_mm = 300.0;
+  outlier.status = "rejected";
+  r.residuals.samples.push_back(outlier);
+  QaVerdict qa = EvaluateQa(r, QaLimits());
+  const QaCheck& rot = Check(qa, "pose residual rotation RMS");
+  EXPECT_TRUE(rot.applies);
+  EXPECT_NEAR(rot.value, std::sqrt(0.125), 1e-12);
+  EXPECT_TRUE(rot.pass);
+  EXPECT_NEAR(Check(qa, "pose residual translation RMS").value, 3.0, 1e-12);
+  EXPECT_FALSE(Check(qa, "reprojection RMS").applies);
+  EXPECT_TRUE(qa.pass);
+  QaLimits tight;
+  tight.max_pose_translation_mm = 2.0;
+  qa = EvaluateQa(r, tight);
+  EXPECT_FALSE(Check(qa, "pose residual translation RMS").pass);
+  EXPECT_FALSE(qa.pass);
+  EXPECT_THAT(qa.summary, HasSubstr("; cause: the camera"));
+}
+
+// An estimated robot component against its limits: the robot is the cause;
+// a component fixed by a flag is not checked.
+TEST(QaVerdict, RobotErrorChecksNameTheRobot) {
+  CalibrationResult r = GoodResult();
+  NoiseModelInfo noise;
+  noise.model = "pose";
+  noise.chosen_by = "test";
+  noise.components = {{"pixel", 0.3, 0.01, "px", true},
+                      {"robot.rotation", 0.8, 0.1, "deg", true},
+                      {"robot.translation", 3.0, 0.4, "mm", true}};
+  r.noise = noise;
+  QaVerdict qa = EvaluateQa(r, QaLimits());
+  EXPECT_FALSE(Check(qa, "robot error rotation").pass);
+  EXPECT_DOUBLE_EQ(Check(qa, "robot error rotation").value, 0.8);
+  EXPECT_TRUE(Check(qa, "robot error translation").pass);
+  EXPECT_FALSE(qa.pass);
+  EXPECT_THAT(qa.summary, HasSubstr("; cause: the robot"));
+  // With a failing std too, both causes are named.
+  Row(&r, "base_from_target.tz").stddev = 2.0;
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_THAT(qa.summary, HasSubstr("; cause: the data and the robot"));
+  // Fixed by a flag: n/a.
+  r.noise->components[1].estimated = false;
+  r.noise->components[2].estimated = false;
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_FALSE(Check(qa, "robot error rotation").applies);
+  // The joints model has its own check.
+  r.noise->model = "joints";
+  r.noise->components = {{"pixel", 0.3, 0.01, "px", true},
+                         {"robot.joints", 0.05, 0.004, "deg", true}};
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_TRUE(Check(qa, "robot error joints").pass);
+  QaLimits tight;
+  tight.max_robot_joint_deg = 0.02;
+  qa = EvaluateQa(r, tight);
+  EXPECT_FALSE(Check(qa, "robot error joints").pass);
 }
 
 }  // namespace

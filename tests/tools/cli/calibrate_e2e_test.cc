@@ -167,7 +167,11 @@ TEST_F(CalibrateEndToEnd, ResultCarriesTheReportSection) {
   EXPECT_EQ(report.leave_one_out.size(), 8u);
   EXPECT_EQ(report.motion.rotations.size(), 7u);
   EXPECT_TRUE(report.has_target_origin);
-  ASSERT_EQ(report.qa.checks.size(), 3u);
+  // RMS, the two stds, sigma vs leave-one-out (applies: leave-one-out
+  // ran), and the pose-only and robot checks (n/a on these data).
+  ASSERT_EQ(report.qa.checks.size(), 8u);
+  EXPECT_TRUE(report.qa.checks[3].applies);
+  EXPECT_EQ(report.qa.checks[3].name, "sigma vs leave-one-out scatter");
   EXPECT_THAT(calibrate_->out, HasSubstr("QA " + report.qa.summary));
 }
 

@@ -46,7 +46,7 @@ TEST_F(ReportCli, CalibrateWritesBothFilesAndReportRebuildsThePage) {
   EXPECT_THAT(r.out, HasSubstr(", refined "));
   EXPECT_THAT(r.out, HasSubstr("flange_from_camera: t = ["));
   EXPECT_THAT(r.out, HasSubstr(" ± "));
-  EXPECT_THAT(r.out, HasSubstr("QA PASS: 3 of 3 checks pass"));
+  EXPECT_THAT(r.out, HasSubstr("QA PASS: 4 of 4 checks pass, 4 n/a"));
   const std::string result = ReadAll(Path("cal/result.yaml"));
   EXPECT_THAT(result, HasSubstr("\nreport:\n"));
   EXPECT_THAT(result, HasSubstr("matrix.flange_from_camera"));

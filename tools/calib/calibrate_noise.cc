@@ -1,0 +1,101 @@
+#include "tools/calib/calibrate_noise.h"
+
+#include <cstdarg>
+#include <cstdio>
+#include <string>
+
+namespace handeye {
+namespace {
+
+std::string Format(const char* format, ...)
+    __attribute__((format(printf, 1, 2)));
+std::string Format(const char* format, ...) {
+  char buffer[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buffer, sizeof(buffer), format, args);
+  va_end(args);
+  return buffer;
+}
+
+}  // namespace
+
+std::string ResultComponentName(const std::string& name) {
+  if (name == "robot_joint") return "robot.joints";
+  if (name == "robot_rotation") return "robot.rotation";
+  if (name == "robot_translation") return "robot.translation";
+  if (name == "pose_rotation") return "target_pose.rotation";
+  if (name == "pose_translation") return "target_pose.translation";
+  return name;
+}
+
+NoiseModelInfo ToNoiseModelInfo(const RefineSummary& summary,
+                                bool chosen_by_flag) {
+  NoiseModelInfo n;
+  n.model = summary.noise_model == RobotNoise::kJoints ? "joints"
+            : summary.noise_model == RobotNoise::kPose ? "pose"
+                                                       : "none";
+  n.chosen_by = chosen_by_flag ? "flag" : summary.noise_reason;
+  for (const NoiseComponent& c : summary.noise) {
+    n.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
+                            c.unit, c.estimated});
+  }
+  return n;
+}
+
+std::string NoiseModelText(const RefineSummary& summary) {
+  std::string text = Format("\n  noise model: %s (%s)\n",
+                            RobotNoiseName(summary.noise_model),
+                            summary.noise_reason.c_str());
+  if (summary.noise.empty() && summary.sigma_px > 0.0) {
+    text += Format("    %-18s %10.4g %-12s px\n", "pixel", summary.sigma_px,
+                   "");
+  }
+  for (const NoiseComponent& c : summary.noise) {
+    if (c.estimated) {
+      text += Format("    %-18s %10.4g +- %-9.2g %-3s (estimated, redundancy "
+                     "%.1f of %d)\n",
+                     c.name.c_str(), c.sigma, c.std, c.unit.c_str(),
+                     c.redundancy, c.observations);
+    } else {
+      text += Format("    %-18s %10.4g %-12s %-3s (fixed)\n", c.name.c_str(),
+                     c.sigma, "", c.unit.c_str());
+    }
+  }
+  return text;
+}
+
+std::string ParameterTableText(const CovarianceReport& covariance,
+                               const std::optional<Uncertainty>& uncertainty) {
+  bool jackknife = false;
+  if (uncertainty.has_value()) {
+    for (const ResultParameter& p : uncertainty->parameters) {
+      jackknife |= p.jackknife_std.has_value();
+    }
+  }
+  std::string text = Format("\n  %-28s %14s %12s", "parameter", "value", "std");
+  text += jackknife ? Format(" %12s %9s\n", "jackknife", "std/jk") : "\n";
+  for (const auto& p : covariance.parameters) {
+    text += Format("  %-28s %14.4f %12.4f", p.name.c_str(), p.value, p.std);
+    const ResultParameter* row = nullptr;
+    if (uncertainty.has_value()) {
+      for (const ResultParameter& r : uncertainty->parameters) {
+        if (r.name == p.name) row = &r;
+      }
+    }
+    if (jackknife && row != nullptr && row->jackknife_std.has_value()) {
+      const double jk = *row->jackknife_std;
+      text += Format(" %12.4f", jk);
+      text += jk > 0.0 ? Format(" %9.2f", p.std / jk) : Format(" %9s", "-");
+    } else if (jackknife) {
+      text += Format(" %12s %9s", "", "");
+    }
+    text += " " + p.unit + "\n";
+  }
+  const Eigen::Vector3d& axes = covariance.target_origin_semi_axes_mm;
+  text += Format("  target origin in the base frame, 3-sigma semi-axes: "
+                 "%.3f, %.3f, %.3f mm\n", axes.x(), axes.y(), axes.z());
+  return text;
+}
+
+}  // namespace handeye

@@ -1,0 +1,39 @@
+// The noise model and the parameter table of a calibration, as the console
+// shows them and as result.yaml records them (formats.md: `noise:`,
+// `uncertainty.parameters[].jackknife_std`).
+#ifndef HANDEYE_TOOLS_CALIB_CALIBRATE_NOISE_H_
+#define HANDEYE_TOOLS_CALIB_CALIBRATE_NOISE_H_
+
+#include <optional>
+#include <string>
+
+#include "io/formats/result_io.h"
+#include "refine/covariance.h"
+#include "refine/refinement.h"
+
+namespace handeye {
+
+// formats.md's name of a refine/noise_model.h component: robot_joint ->
+// robot.joints, robot_rotation -> robot.rotation, pose_rotation ->
+// target_pose.rotation, ...; pixel stays.
+std::string ResultComponentName(const std::string& name);
+
+// result.yaml's `noise:` section. `chosen_by_flag`: --robot_noise named the
+// model or a sigma flag fixed it ("flag"); else the summary's reason (the
+// likelihood-ratio test, or why there was no robot candidate).
+NoiseModelInfo ToNoiseModelInfo(const RefineSummary& summary,
+                                bool chosen_by_flag);
+
+// Console text, lines ending in '\n': the model and why, then every
+// component's sigma-hat with its standard deviation in its own unit.
+std::string NoiseModelText(const RefineSummary& summary);
+
+// Console text: the parameter table (value, std, and where leave-one-out
+// gave it the jackknife scatter and std / jackknife), then the target
+// origin's 3-sigma semi-axes.
+std::string ParameterTableText(const CovarianceReport& covariance,
+                               const std::optional<Uncertainty>& uncertainty);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_TOOLS_CALIB_CALIBRATE_NOISE_H_
