@@ -129,7 +129,8 @@ target_link_libraries(tools_cli_import_chain_test PRIVATE
                       handeye_opencv::imgcodecs)
 
 # tools/calib/: the pipeline as a library, without the command.
-foreach(test calibrate leave_one_out qa_verdict motion_diversity result_files)
+foreach(test calibrate leave_one_out qa_verdict motion_diversity result_files
+             pose_only)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h

@@ -80,11 +80,19 @@ struct MotionDiversity {
 };
 
 // Leave-one-view-out: each used view held out in turn, the calibration
-// solved on the others, the held-out view's reprojection RMS.
+// solved on the others, the held-out view's reprojection RMS; for a
+// pose-only sample (pose = true) the held-out pose's residual instead: the
+// rotation angle (deg) and translation length (mm) of measured^-1 *
+// predicted camera_from_target.
 struct LeaveOneOutRow {
   std::string id;
   double closed_form_rms_px = 0.0;
   double refined_rms_px = -1.0;  // < 0: refinement off
+  bool pose = false;
+  double closed_form_rot_deg = -1.0;  // < 0: the closed form failed
+  double closed_form_trans_mm = -1.0;
+  double refined_rot_deg = -1.0;  // < 0: refinement off
+  double refined_trans_mm = -1.0;
 };
 
 // A per-view correction of the robot measurement the data asked for

@@ -121,6 +121,16 @@ void WriteReportData(const char* key,
   if (!report.leave_one_out.empty()) {
     w->Open("leave_one_out");
     for (const LeaveOneOutRow& r : report.leave_one_out) {
+      if (r.pose) {
+        w->Item("{id: " + QuoteString(r.id) + ", closed_form_rot_deg: " +
+                FormatNumber(r.closed_form_rot_deg) +
+                ", closed_form_trans_mm: " +
+                FormatNumber(r.closed_form_trans_mm) +
+                ", refined_rot_deg: " + FormatNumber(r.refined_rot_deg) +
+                ", refined_trans_mm: " + FormatNumber(r.refined_trans_mm) +
+                "}");
+        continue;
+      }
       w->Item("{id: " + QuoteString(r.id) +
               ", closed_form_rms_px: " + FormatNumber(r.closed_form_rms_px) +
               ", refined_rms_px: " + FormatNumber(r.refined_rms_px) + "}");
@@ -212,11 +222,18 @@ class ReportParser {
     }
     ForEach(node, path, "leave_one_out", [&](const YAML::Node& n,
                                              const std::string& k) {
-      r_.ExpectMap(n, k, {"id", "closed_form_rms_px", "refined_rms_px"});
+      r_.ExpectMap(n, k, {"id", "closed_form_rms_px", "refined_rms_px",
+                          "closed_form_rot_deg", "closed_form_trans_mm",
+                          "refined_rot_deg", "refined_trans_mm"});
       LeaveOneOutRow row;
       row.id = r_.String(r_.Required(n, k, "id"), JoinKey(k, "id"));
       row.closed_form_rms_px = Number(n, k, "closed_form_rms_px", 0.0);
       row.refined_rms_px = Number(n, k, "refined_rms_px", -1.0);
+      row.pose = YamlReader::Has(n, "closed_form_rot_deg");
+      row.closed_form_rot_deg = Number(n, k, "closed_form_rot_deg", -1.0);
+      row.closed_form_trans_mm = Number(n, k, "closed_form_trans_mm", -1.0);
+      row.refined_rot_deg = Number(n, k, "refined_rot_deg", -1.0);
+      row.refined_trans_mm = Number(n, k, "refined_trans_mm", -1.0);
       d.leave_one_out.push_back(row);
     });
     ForEach(node, path, "corrections", [&](const YAML::Node& n,

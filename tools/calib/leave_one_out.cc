@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "core/axyb_mapping.h"
+#include "core/rotation.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {
@@ -20,6 +22,29 @@ double HeldOutRms(const Dataset& one_view, const ChainEstimate& estimate,
   return ResidualRms(residuals, false);
 }
 
+bool HeldOutPoseResidual(const Dataset& dataset, const Sample& sample,
+                         const ChainEstimate& estimate, double* rot_deg,
+                         double* trans_mm) {
+  if (!sample.camera_from_target.has_value()) return false;
+  // The held-out sample has no correction: its measured pose.
+  ChainEstimate measured = estimate;
+  measured.corrected_base_from_flange.erase(sample.id);
+  measured.joint_corrections.erase(sample.id);
+  Rigid3d base_from_flange;
+  if (!EstimatedBaseFromFlange(dataset, sample, measured, &base_from_flange)) {
+    return false;
+  }
+  const Rigid3d predicted =
+      SceneCameraFromTarget(dataset.setup, estimate.robot_side,
+                            estimate.world_side, base_from_flange);
+  const Rigid3d& observed = *sample.camera_from_target;
+  *rot_deg = RotationDistance(observed.RotationMatrix(),
+                              predicted.RotationMatrix()) *
+             180.0 / M_PI;
+  *trans_mm = 1e3 * (predicted.translation - observed.translation).norm();
+  return true;
+}
+
 LeaveOneOutFigures LeaveOneViewOut(const Dataset& dataset,
                                    const std::vector<ViewRecord>& records,
                                    const std::vector<std::string>& held_out,
@@ -33,7 +58,9 @@ LeaveOneOutFigures LeaveOneViewOut(const Dataset& dataset,
     for (size_t i = 0; i < records.size(); ++i) {
       if (records[i].id == id && records[i].used) index = i;
     }
-    if (index == records.size() || dataset.samples[index].corners.empty()) {
+    if (index == records.size()) continue;
+    const Sample& sample = dataset.samples[index];
+    if (sample.corners.empty() && !sample.camera_from_target.has_value()) {
       continue;
     }
     indices.push_back(index);
@@ -66,7 +93,21 @@ LeaveOneOutFigures LeaveOneViewOut(const Dataset& dataset,
     LeaveOneOutFold fold;
     fold.id = dataset.samples[index].id;
     fold.corners = static_cast<int>(dataset.samples[index].corners.size());
+    fold.pose = fold.corners == 0;
     for (const FoldEstimate& e : estimates) {
+      if (fold.pose) {
+        double rot = -1.0, trans = -1.0;
+        if (e.ok && !HeldOutPoseResidual(dataset, dataset.samples[index],
+                                         e.estimate, &rot, &trans)) {
+          rot = trans = -1.0;
+        }
+        fold.rot_deg[e.method] = rot;
+        fold.trans_mm[e.method] = trans;
+        if (e.ok) fold.estimates[e.method] = e.estimate;
+        int& answered = figures.answered_folds[e.method];
+        if (rot >= 0.0) ++answered;
+        continue;
+      }
       const double rms =
           e.ok ? HeldOutRms(one_view, e.estimate, &sum_squares[e.method],
                             &corners[e.method])

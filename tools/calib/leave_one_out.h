@@ -4,8 +4,11 @@
 // each estimate with the view's measured robot pose (a held-out view has no
 // correction) and the estimate's camera (the dataset's when not refined).
 //
-// The figures: per fold, the RMS over the held-out view's corners; per
-// estimator, the RMS pooled over every corner of every held-out view,
+// The figures: per fold, the RMS over the held-out view's corners (or, for
+// a pose-only sample, the held-out pose's residual: the rotation angle of
+// measured^-1 * predicted camera_from_target in degrees and the length of
+// its translation difference in millimetres, as the refinement's pose rows);
+// per estimator, the RMS pooled over every corner of every held-out view,
 // sqrt(sum of squared residuals / number of corners). Pooling weighs every
 // corner once, as the in-sample reprojection RMS does, so the two are
 // comparable and a view that shows few corners does not weigh as much as a
@@ -46,8 +49,13 @@ using LeaveOneOutProgress =
 struct LeaveOneOutFold {
   std::string id;   // the held-out sample
   int corners = 0;  // its corners
+  bool pose = false;  // a pose-only sample: rot_deg / trans_mm, no rms_px
   // Held-out RMS by method, pixels; -1 where the estimator failed.
   std::map<std::string, double> rms_px;
+  // Pose-only samples: the held-out pose's residual by method, deg and mm;
+  // -1 where the estimator failed.
+  std::map<std::string, double> rot_deg;
+  std::map<std::string, double> trans_mm;
   // The fold's answer by method, for the estimators that answered.
   std::map<std::string, ChainEstimate> estimates;
 };
@@ -62,7 +70,8 @@ struct LeaveOneOutFigures {
 };
 
 // The held-out views are the sample ids of `held_out` that `records` marks
-// used and that have corners (others are skipped).
+// used and that have corners or a measured camera_from_target (others are
+// skipped).
 LeaveOneOutFigures LeaveOneViewOut(const Dataset& dataset,
                                    const std::vector<ViewRecord>& records,
                                    const std::vector<std::string>& held_out,
@@ -75,6 +84,15 @@ LeaveOneOutFigures LeaveOneViewOut(const Dataset& dataset,
 // projects.
 double HeldOutRms(const Dataset& one_view, const ChainEstimate& estimate,
                   double* sum_squares, int* corners);
+
+// The residual of a pose-only `sample` (its camera_from_target) through
+// `estimate` and the sample's measured robot pose: the rotation angle of
+// measured^-1 * predicted in degrees, the length of the translation
+// difference in millimetres. False when the sample has no robot pose or no
+// camera_from_target.
+bool HeldOutPoseResidual(const Dataset& dataset, const Sample& sample,
+                         const ChainEstimate& estimate, double* rot_deg,
+                         double* trans_mm);
 
 // The jackknife scatter of the two unknowns over the fold solutions:
 // sqrt((n - 1) / n * sum_i (theta_i - mean)^2) per tangent component, with

@@ -55,6 +55,24 @@ LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
   for (const LeaveOneOutFold& fold : figures.folds) {
     LeaveOneOutRow row;
     row.id = fold.id;
+    if (fold.pose) {
+      row.pose = true;
+      row.closed_form_rms_px = -1.0;
+      const auto rot = fold.rot_deg.find(chosen_name);
+      const auto trans = fold.trans_mm.find(chosen_name);
+      if (rot != fold.rot_deg.end()) row.closed_form_rot_deg = rot->second;
+      if (trans != fold.trans_mm.end()) {
+        row.closed_form_trans_mm = trans->second;
+      }
+      const auto refined_rot = fold.rot_deg.find("refined");
+      const auto refined_trans = fold.trans_mm.find("refined");
+      if (refined_rot != fold.rot_deg.end()) {
+        row.refined_rot_deg = refined_rot->second;
+        row.refined_trans_mm = refined_trans->second;
+      }
+      result.rows.push_back(row);
+      continue;
+    }
     const auto closed = fold.rms_px.find(chosen_name);
     row.closed_form_rms_px = closed != fold.rms_px.end() ? closed->second : -1;
     const auto refined = fold.rms_px.find("refined");
