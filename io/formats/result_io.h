@@ -115,7 +115,7 @@ struct Residuals {
 // One variance component of the noise model (`noise.components`), sigma and
 // std in `unit` (px, deg, mm).
 struct ResultNoiseComponent {
-  std::string name;  // pixel | robot.joints | robot.rotation | ...
+  std::string name;  // pixel | robot.rotation | robot.joint1 | ...
   double sigma = 0.0;
   double stddev = 0.0;  // key `std`; 0 when fixed
   std::string unit;

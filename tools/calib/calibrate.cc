@@ -116,7 +116,8 @@ CalibrateStatus FromRefine(RefineStatus status) {
 }
 
 // The refinement's part of the result and of the console.
-void AddRefinement(const std::vector<ViewRecord>& records,
+void AddRefinement(const Dataset& dataset,
+                   const std::vector<ViewRecord>& records,
                    const RefineResult& refined, const RefineSummary& summary,
                    bool chosen_by_flag, CalibrationResult* result,
                    Console* console) {
@@ -144,7 +145,10 @@ void AddRefinement(const std::vector<ViewRecord>& records,
     row.reason = s.reason;
     result->residuals.samples.push_back(row);
   }
-  result->noise = ToNoiseModelInfo(summary, chosen_by_flag);
+  const RobotModel* robot = refined.robot.has_value() ? &*refined.robot
+                            : dataset.robot.has_value() ? &*dataset.robot
+                                                        : nullptr;
+  result->noise = ToNoiseModelInfo(summary, chosen_by_flag, dataset, robot);
   // Views set aside before the solvers are listed with their reasons too.
   for (const ViewRecord& r : records) {
     if (!r.used) {
@@ -353,8 +357,8 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
     const bool chosen_by_flag = ro.robot_noise != RobotNoise::kAuto ||
                                 ro.joint_correction_sigma_rad > 0.0 ||
                                 ro.pose_correction_sigma_rad > 0.0;
-    AddRefinement(records, refined, summary, chosen_by_flag, &result,
-                  console);
+    AddRefinement(dataset, records, refined, summary, chosen_by_flag,
+                  &result, console);
   } else {
     for (const ViewRecord& r : records) {
       result.residuals.samples.push_back(

@@ -1,5 +1,6 @@
 #include "tools/calib/calibrate_noise.h"
 
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <string>
@@ -21,7 +22,6 @@ std::string Format(const char* format, ...) {
 }  // namespace
 
 std::string ResultComponentName(const std::string& name) {
-  if (name == "robot_joint") return "robot.joints";
   if (name == "robot_rotation") return "robot.rotation";
   if (name == "robot_translation") return "robot.translation";
   if (name == "pose_rotation") return "target_pose.rotation";
@@ -30,15 +30,40 @@ std::string ResultComponentName(const std::string& name) {
 }
 
 NoiseModelInfo ToNoiseModelInfo(const RefineSummary& summary,
-                                bool chosen_by_flag) {
+                                bool chosen_by_flag, const Dataset& dataset,
+                                const RobotModel* robot) {
   NoiseModelInfo n;
   n.model = summary.noise_model == RobotNoise::kJoints ? "joints"
             : summary.noise_model == RobotNoise::kPose ? "pose"
                                                        : "none";
   n.chosen_by = chosen_by_flag ? "flag" : summary.noise_reason;
   for (const NoiseComponent& c : summary.noise) {
-    n.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
-                            c.unit, c.estimated});
+    if (c.name != "robot_joint") {
+      n.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
+                              c.unit, c.estimated});
+      continue;
+    }
+    size_t joints = robot != nullptr ? robot->joints.size() : 0;
+    if (joints == 0) {
+      for (const Sample& s : dataset.samples) {
+        if (s.joints.has_value()) {
+          joints = s.joints->size();
+          break;
+        }
+      }
+    }
+    // The shared sigma is in radians for a revolute joint and the same
+    // number in metres for a prismatic one; the component gives it in deg.
+    const double deg_to_mm = M_PI / 180.0 * 1e3;
+    for (size_t j = 0; j < joints; ++j) {
+      const bool prismatic = robot != nullptr &&
+                             robot->joints[j].type == JointType::kPrismatic;
+      n.components.push_back(
+          {"robot.joint" + std::to_string(j + 1),
+           prismatic ? c.sigma * deg_to_mm : c.sigma,
+           prismatic ? c.std * deg_to_mm : c.std, prismatic ? "mm" : "deg",
+           c.estimated});
+    }
   }
   return n;
 }

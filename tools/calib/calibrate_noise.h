@@ -13,16 +13,22 @@
 
 namespace handeye {
 
-// formats.md's name of a refine/noise_model.h component: robot_joint ->
-// robot.joints, robot_rotation -> robot.rotation, pose_rotation ->
-// target_pose.rotation, ...; pixel stays.
+// formats.md's name of a refine/noise_model.h component: robot_rotation ->
+// robot.rotation, pose_rotation -> target_pose.rotation, ...; pixel stays.
+// (robot_joint becomes one row per joint, see ToNoiseModelInfo.)
 std::string ResultComponentName(const std::string& name);
 
 // result.yaml's `noise:` section. `chosen_by_flag`: --robot_noise named the
 // model or a sigma flag fixed it ("flag"); else the summary's reason (the
-// likelihood-ratio test, or why there was no robot candidate).
+// likelihood-ratio test, or why there was no robot candidate). The joint
+// component (one sigma shared by every joint, radians or metres for a
+// prismatic joint) is written as robot.joint1 .. robot.jointN, N and the
+// joint types from `robot` (the refined or the dataset's model; without one
+// N is the joints of the first sample that has them): deg for a revolute
+// joint, mm for a prismatic one.
 NoiseModelInfo ToNoiseModelInfo(const RefineSummary& summary,
-                                bool chosen_by_flag);
+                                bool chosen_by_flag, const Dataset& dataset,
+                                const RobotModel* robot);
 
 // Console text, lines ending in '\n': the model and why, then every
 // component's sigma-hat with its standard deviation in its own unit.

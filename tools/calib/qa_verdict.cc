@@ -1,6 +1,7 @@
 #include "tools/calib/qa_verdict.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -132,13 +133,17 @@ void AddPoseChecks(const CalibrationResult& result, const QaLimits& limits,
   checks->push_back(t);
 }
 
-// The estimated robot error against its limits; n/a without an estimated
-// robot component (none, or fixed by a flag).
+// The estimated robot error against its limits, each component read in
+// its own unit (deg or rad, mm or m; another unit makes the check "not
+// available", never a pass); n/a without an estimated robot component
+// (none, or fixed by a flag). The joint check takes the largest sigma of
+// the revolute joints robot.joint1 .. N (a prismatic joint's mm is not an
+// angle and is not compared).
 void AddRobotChecks(const CalibrationResult& result, const QaLimits& limits,
                     std::vector<QaCheck>* checks) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const struct {
-    const char* component;
+    const char* component;  // a name, or a prefix ending in "joint"
     const char* name;
     double limit;
     const char* unit;
@@ -146,27 +151,50 @@ void AddRobotChecks(const CalibrationResult& result, const QaLimits& limits,
                  limits.max_robot_rotation_deg, "deg"},
                 {"robot.translation", "robot error translation",
                  limits.max_robot_translation_mm, "mm"},
-                {"robot.joints", "robot error joints",
+                {"robot.joint", "robot error joints",
                  limits.max_robot_joint_deg, "deg"}};
   const bool joints =
       result.noise.has_value() && result.noise->model == "joints";
   for (const auto& spec : specs) {
-    const bool joint_spec = std::string(spec.component) == "robot.joints";
+    const std::string component = spec.component;
+    const bool joint_spec = component == "robot.joint";
     if (joint_spec != joints) continue;  // the checks of the model in use
+    const bool angle = std::string(spec.unit) == "deg";
     QaCheck c{spec.name, nan, spec.limit, spec.unit, true, ""};
-    const ResultNoiseComponent* found = nullptr;
+    bool found = false;
+    std::string bad_unit;
+    double largest = 0.0;
     if (result.noise.has_value()) {
       for (const ResultNoiseComponent& n : result.noise->components) {
-        if (n.name == spec.component && n.estimated && n.unit == spec.unit) {
-          found = &n;
+        if (!n.estimated) continue;
+        const bool match =
+            joint_spec ? n.name.rfind(component, 0) == 0 &&
+                             n.name.size() > component.size() &&
+                             std::isdigit(static_cast<unsigned char>(
+                                 n.name[component.size()]))
+                       : n.name == component;
+        if (!match) continue;
+        if (joint_spec && (n.unit == "mm" || n.unit == "m")) continue;
+        const UnitScale* scale = nullptr;
+        for (const UnitScale& u : angle ? kAngleUnits : kLengthUnits) {
+          if (n.unit == u.unit) scale = &u;
         }
+        if (scale == nullptr) {
+          if (bad_unit.empty()) bad_unit = n.name + " in '" + n.unit + "'";
+          continue;
+        }
+        largest = std::max(largest, n.sigma * scale->to_report);
+        found = true;
       }
     }
-    if (found == nullptr) {
+    if (!bad_unit.empty()) {
+      c.pass = false;
+      c.note = "unknown unit: " + bad_unit;
+    } else if (!found) {
       c.applies = false;
       c.note = "no estimated robot component";
     } else {
-      c.value = found->sigma;
+      c.value = largest;
       c.pass = c.value <= c.limit;
     }
     checks->push_back(c);

@@ -21,7 +21,8 @@ struct QaLimits {
   double max_pose_rotation_deg = 0.5;
   double max_pose_translation_mm = 5.0;
   // The estimated robot error (result.noise): robot.rotation (deg),
-  // robot.translation (mm), robot.joints (deg).
+  // robot.translation (mm), the largest of robot.joint1 .. N (deg, the
+  // revolute joints).
   double max_robot_rotation_deg = 0.5;
   double max_robot_translation_mm = 5.0;
   double max_robot_joint_deg = 0.1;
@@ -41,7 +42,8 @@ struct QaLimits {
 // not apply is "n/a" (applies false, not a failure): the reprojection RMS
 // without corners, the sigma ratio when leave-one-out did not run, the
 // pose-residual checks without pose-only samples, the robot checks without
-// an estimated robot component. Under a robot component the reprojection
+// an estimated robot component. The robot components are read in their
+// own units too (deg or rad, mm or m); another unit is "not available". Under a robot component the reprojection
 // RMS is the corners' after the per-view corrections (the refinement's),
 // what the camera explains. The summary names the cause of a failure: the
 // camera (reprojection or pose residual), the robot (its estimated error)

@@ -306,14 +306,145 @@ TEST(QaVerdict, RobotErrorChecksNameTheRobot) {
   EXPECT_FALSE(Check(qa, "robot error rotation").applies);
   // The joints model has its own check.
   r.noise->model = "joints";
-  r.noise->components = {{"pixel", 0.3, 0.01, "px", true},
-                         {"robot.joints", 0.05, 0.004, "deg", true}};
+  r.noise->components = {{"pixel", 0.3, 0.01, "px", true}};
+  for (int j = 1; j <= 6; ++j) {
+    r.noise->components.push_back(
+        {"robot.joint" + std::to_string(j), 0.05, 0.004, "deg", true});
+  }
   qa = EvaluateQa(r, QaLimits());
   EXPECT_TRUE(Check(qa, "robot error joints").pass);
   QaLimits tight;
   tight.max_robot_joint_deg = 0.02;
   qa = EvaluateQa(r, tight);
   EXPECT_FALSE(Check(qa, "robot error joints").pass);
+}
+
+// Each of the checks that compare a value with a limit: exactly at the
+// limit passes, the next double above fails, and the failure is in the
+// summary with the right cause.
+TEST(QaVerdict, EveryLimitIsInclusiveAndTheNextValueFails) {
+  CalibrationResult r = GoodResult();
+  Row(&r, "flange_from_camera.rz").stddev = 0.1;
+  Row(&r, "base_from_target.tz").stddev = 1.0;
+  EXPECT_TRUE(EvaluateQa(r, QaLimits()).pass);
+  Row(&r, "flange_from_camera.rz").stddev = std::nextafter(0.1, 1.0);
+  QaVerdict qa = EvaluateQa(r, QaLimits());
+  EXPECT_FALSE(Check(qa, "largest rotation std").pass);
+  EXPECT_TRUE(Check(qa, "largest translation std").pass);
+  EXPECT_THAT(qa.summary, HasSubstr("largest rotation std 0.1 deg > 0.1 deg"));
+  EXPECT_THAT(qa.summary, HasSubstr("; cause: the data"));
+  Row(&r, "flange_from_camera.rz").stddev = 0.1;
+  Row(&r, "base_from_target.tz").stddev = std::nextafter(1.0, 2.0);
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_TRUE(Check(qa, "largest rotation std").pass);
+  EXPECT_FALSE(Check(qa, "largest translation std").pass);
+
+  // The robot's estimated error at its limits (0.5 deg, 5 mm).
+  r = GoodResult();
+  NoiseModelInfo noise;
+  noise.model = "pose";
+  noise.components = {{"robot.rotation", 0.5, 0.05, "deg", true},
+                      {"robot.translation", 5.0, 0.5, "mm", true}};
+  r.noise = noise;
+  EXPECT_TRUE(EvaluateQa(r, QaLimits()).pass);
+  r.noise->components[1].sigma = std::nextafter(5.0, 6.0);
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_TRUE(Check(qa, "robot error rotation").pass);
+  EXPECT_FALSE(Check(qa, "robot error translation").pass);
+  EXPECT_THAT(qa.summary, HasSubstr("; cause: the robot"));
+
+  // A pose-only sample's residual at the limits (0.5 deg, 5 mm).
+  r = GoodResult();
+  r.residuals.samples.clear();
+  ResultSampleResidual pose;
+  pose.id = "p";
+  pose.pose = true;
+  pose.rot_deg = 0.5;
+  pose.trans_mm = 5.0;
+  r.residuals.samples = {pose, pose};
+  EXPECT_TRUE(EvaluateQa(r, QaLimits()).pass);
+  r.residuals.samples[1].rot_deg = 0.51;
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_FALSE(Check(qa, "pose residual rotation RMS").pass);
+  EXPECT_TRUE(Check(qa, "pose residual translation RMS").pass);
+}
+
+// A robot sigma given in radians or metres is converted before the
+// comparison: 0.01 rad (0.57 deg) fails the 0.5 deg limit although
+// 0.01 < 0.5, and 0.004 m is 4 mm. A unit the verdict does not know is
+// "not available" (a failure), never n/a or a pass.
+TEST(QaVerdict, RobotSigmaInRadiansIsNotTakenAsDegrees) {
+  CalibrationResult r = GoodResult();
+  NoiseModelInfo noise;
+  noise.model = "pose";
+  noise.components = {{"robot.rotation", 0.01, 0.001, "rad", true},
+                      {"robot.translation", 0.004, 0.0005, "m", true}};
+  r.noise = noise;
+  QaVerdict qa = EvaluateQa(r, QaLimits());
+  const QaCheck& rotation = Check(qa, "robot error rotation");
+  EXPECT_TRUE(rotation.applies);
+  EXPECT_FALSE(rotation.pass);
+  EXPECT_NEAR(rotation.value, 0.01 * 180.0 / M_PI, 1e-12);
+  EXPECT_TRUE(Check(qa, "robot error translation").pass);
+  EXPECT_NEAR(Check(qa, "robot error translation").value, 4.0, 1e-12);
+  EXPECT_FALSE(qa.pass);
+
+  r.noise->components[0] = {"robot.rotation", 0.2, 0.01, "grad", true};
+  qa = EvaluateQa(r, QaLimits());
+  const QaCheck& unknown = Check(qa, "robot error rotation");
+  EXPECT_TRUE(unknown.applies);
+  EXPECT_FALSE(unknown.pass);
+  EXPECT_THAT(unknown.note, HasSubstr("robot.rotation in 'grad'"));
+  EXPECT_FALSE(qa.pass);
+
+  // Joints: the largest revolute joint in deg; a joint in rad converted;
+  // a prismatic joint (mm) is not compared with the angle limit.
+  r.noise->model = "joints";
+  r.noise->components = {{"robot.joint1", 50.0, 1.0, "mm", true},
+                         {"robot.joint2", 0.05, 0.004, "deg", true},
+                         {"robot.joint3", 0.002, 0.0001, "rad", true}};
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_NEAR(Check(qa, "robot error joints").value, 0.002 * 180.0 / M_PI,
+              1e-12);
+  EXPECT_FALSE(Check(qa, "robot error joints").pass);  // 0.115 > 0.1 deg
+  r.noise->components[2].sigma = 0.001;               // 0.057 deg
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_NEAR(Check(qa, "robot error joints").value, 0.001 * 180.0 / M_PI,
+              1e-12);
+  EXPECT_TRUE(Check(qa, "robot error joints").pass);
+}
+
+// Every check that does not apply is n/a (not counted, not a failure),
+// and a result with nothing but n/a besides the applicable ones passes;
+// the count in the summary is of the applicable checks.
+TEST(QaVerdict, NotApplicableChecksAreNeitherPassesNorFailures) {
+  CalibrationResult r = GoodResult();
+  QaVerdict qa = EvaluateQa(r, QaLimits());
+  int not_applicable = 0;
+  for (const QaCheck& c : qa.checks) {
+    if (c.applies) continue;
+    ++not_applicable;
+    EXPECT_TRUE(c.pass) << c.name;
+    EXPECT_TRUE(std::isnan(c.value)) << c.name;
+    EXPECT_FALSE(c.note.empty()) << c.name;
+  }
+  // The sigma ratio, two pose-residual and two robot checks.
+  EXPECT_EQ(not_applicable, 5);
+  // A failing check that does not apply cannot fail the verdict: a robot
+  // component over its limit but fixed by a flag.
+  NoiseModelInfo noise;
+  noise.model = "pose";
+  noise.components = {{"robot.rotation", 5.0, 0.0, "deg", false},
+                      {"robot.translation", 50.0, 0.0, "mm", false}};
+  r.noise = noise;
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_FALSE(Check(qa, "robot error rotation").applies);
+  EXPECT_TRUE(qa.pass) << qa.summary;
+  // But a check that applies and cannot be evaluated fails.
+  r.uncertainty.reset();
+  qa = EvaluateQa(r, QaLimits());
+  EXPECT_TRUE(Check(qa, "largest rotation std").applies);
+  EXPECT_FALSE(qa.pass);
 }
 
 }  // namespace
