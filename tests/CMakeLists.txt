@@ -89,7 +89,7 @@ target_link_libraries(io_vision_charuco_test PRIVATE handeye_opencv::aruco)
 
 # io/report/
 # The headless-browser screenshot test reads the PNG back with OpenCV.
-foreach(test report_html report_plots)
+foreach(test report_html report_plots report_noise)
   handeye_add_test(io_report_${test}_test SOURCES io/report/${test}_test.cc
                    LIBS handeye::report)
   target_link_libraries(io_report_${test}_test PRIVATE

@@ -285,8 +285,12 @@ std::string LeaveOneOutSection(const CalibrationResult& result) {
                    "Leave-one-view-out",
                    NotAvailable("the result has no report section"));
   }
-  const std::vector<LeaveOneOutRow>& rows = result.report->leave_one_out;
-  std::string body = LeaveOneOutFigure(rows);
+  std::vector<LeaveOneOutRow> rows, pose_rows;
+  for (const LeaveOneOutRow& r : result.report->leave_one_out) {
+    (r.pose ? pose_rows : rows).push_back(r);
+  }
+  std::string body;
+  if (!rows.empty() || pose_rows.empty()) body += LeaveOneOutFigure(rows);
   if (!rows.empty()) {
     std::vector<std::vector<std::string>> table;
     for (const LeaveOneOutRow& r : rows) {
@@ -298,6 +302,26 @@ std::string LeaveOneOutSection(const CalibrationResult& result) {
         "<details><summary>the numbers</summary>\n" +
         Table({"held-out view", "closed form (px)", "refined (px)"}, table) +
         "</details>\n";
+  }
+  if (!pose_rows.empty()) {
+    // Pose-only samples: the held-out pose's residual in its own units.
+    const auto value = [](double v, bool deg) {
+      return v >= 0.0 ? (deg ? Deg(v) : Mm(v)) : std::string("—");
+    };
+    std::vector<std::vector<std::string>> table;
+    for (const LeaveOneOutRow& r : pose_rows) {
+      table.push_back({Escape(r.id), value(r.closed_form_rot_deg, true),
+                       value(r.closed_form_trans_mm, false),
+                       value(r.refined_rot_deg, true),
+                       value(r.refined_trans_mm, false)});
+    }
+    body += "<p>Pose-only samples: each held out in turn, the residual of "
+            "its measured camera_from_target against the pose predicted "
+            "from the others' solution (rotation angle, translation "
+            "length).</p>\n" +
+            Table({"held-out sample", "closed form (deg)",
+                   "closed form (mm)", "refined (deg)", "refined (mm)"},
+                  table);
   }
   return Section("leave-one-out", "Leave-one-view-out", body);
 }
@@ -311,7 +335,9 @@ std::string RobotErrorSentence(const CalibrationResult& result) {
     if (!c.estimated) continue;
     if (c.name == "robot.rotation" && c.unit == "deg") rotation = c.sigma;
     if (c.name == "robot.translation" && c.unit == "mm") translation = c.sigma;
-    if (c.name == "robot.joints" && c.unit == "deg") joints = c.sigma;
+    if (c.name.rfind("robot.joint", 0) == 0 && c.unit == "deg") {
+      joints = std::max(joints, c.sigma);  // the revolute joints' sigma
+    }
   }
   const std::string tail = ": that, not the camera, limits this calibration";
   if (rotation >= 0.0 && translation >= 0.0) {
@@ -381,7 +407,19 @@ std::string CorrectionsSection(const CalibrationResult& result) {
             "its expected size √3 σ (about 1 when the model holds, above 3 "
             "a view to look at).</p>\n";
   }
-  body += CorrectionsFigure(c);
+  if (!against && result.noise.has_value() &&
+      result.noise->model == "joints") {
+    for (const ResultNoiseComponent& n : result.noise->components) {
+      if (n.name == "robot.joint1" && n.unit == "deg") {
+        body += "<p>Estimated joint σ: " + Deg(n.sigma) +
+                "° per joint; the bars are the change of the flange pose "
+                "the joint corrections make.</p>\n";
+      }
+    }
+  }
+  body += against ? CorrectionsFigure(c, std::sqrt(3.0) * rotation_sigma,
+                                      std::sqrt(3.0) * translation_sigma)
+                  : CorrectionsFigure(c);
   body += "<details><summary>the numbers</summary>\n" +
           (against ? Table({"view", "rotation (deg)", "translation (mm)",
                             "rotation / √3σ", "translation / √3σ"},

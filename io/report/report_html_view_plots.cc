@@ -27,6 +27,7 @@ std::string ViewBars(const std::vector<std::string>& ids,
                      const std::string& y_title,
                      const std::string& unit,
                      int decimals,
+                     double expected,
                      int* cut) {
   const int n = static_cast<int>(values.size());
   double largest = 0.0;
@@ -34,7 +35,8 @@ std::string ViewBars(const std::vector<std::string>& ids,
     if (std::isfinite(v)) largest = std::max(largest, v);
   }
   const double median = Median(values);
-  const double y_max = BarAxisMax(largest, 2.0 * median);
+  const double y_max =
+      std::max(BarAxisMax(largest, 2.0 * median), 1.25 * expected);
   const double label_room = RotatedLabelRoom(ids, 14);
   SvgPlot plot(width, 260 + label_room, 80, 16, 34, label_room + 30);
   plot.SetXRange(0, n);
@@ -68,6 +70,17 @@ std::string ViewBars(const std::vector<std::string>& ids,
             y_line - 5,
             "median " + Fixed(median, decimals) + " " + unit,
             "text-anchor=\"end\" class=\"legend halo\"");
+  if (expected > 0.0) {
+    // The size of a correction under the estimated robot error.
+    const double y_expected = plot.Y(expected);
+    plot.Add("<line x1=\"" + Coord(plot.left()) + "\" y1=\"" +
+             Coord(y_expected) + "\" x2=\"" + Coord(plot.right()) +
+             "\" y2=\"" + Coord(y_expected) +
+             "\" stroke=\"#404040\" stroke-width=\"1.5\"/>");
+    plot.Text(plot.left() + 4, y_expected - 5,
+              "√3 σ " + Fixed(expected, decimals) + " " + unit,
+              "class=\"legend halo\"");
+  }
   ViewAxisTitle(&plot, label_room, "view id");
   plot.Frame();
   return plot.Svg(y_title + " per view");
@@ -172,7 +185,9 @@ std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows) {
   return Figure(plot.Svg("leave-one-view-out RMS"), caption);
 }
 
-std::string CorrectionsFigure(const std::vector<ViewCorrection>& corrections) {
+std::string CorrectionsFigure(const std::vector<ViewCorrection>& corrections,
+                              double expected_rotation_deg,
+                              double expected_translation_mm) {
   if (corrections.empty()) {
     return NotAvailable("no per-view corrections of the robot measurement");
   }
@@ -186,10 +201,10 @@ std::string CorrectionsFigure(const std::vector<ViewCorrection>& corrections) {
   int cut = 0;
   const std::string svgs =
       "<div class=\"panels\">\n" +
-      ViewBars(
-          ids, rotation, 540, "rotation correction (deg)", "deg", 4, &cut) +
-      ViewBars(
-          ids, translation, 540, "translation correction (mm)", "mm", 3, &cut) +
+      ViewBars(ids, rotation, 540, "rotation correction (deg)", "deg", 4,
+               expected_rotation_deg, &cut) +
+      ViewBars(ids, translation, 540, "translation correction (mm)", "mm", 3,
+               expected_translation_mm, &cut) +
       "</div>\n";
   std::string caption =
       "How far the fit moved each view's measured robot pose: the rotation "
@@ -197,6 +212,12 @@ std::string CorrectionsFigure(const std::vector<ViewCorrection>& corrections) {
       "translation in millimetres (right), one bar per view; the dashed "
       "line is the median. A view that needs a much larger correction than "
       "the others points at a bad robot reading (or a bad detection).";
+  if (expected_rotation_deg > 0.0 && expected_translation_mm > 0.0) {
+    caption +=
+        " The solid line is the size a correction has when the estimated "
+        "robot error holds (√3 σ: σ per axis over three axes); bars far "
+        "above it are views the noise model does not explain.";
+  }
   if (cut > 0) {
     caption += " " + std::to_string(cut) + " bar" +
                (cut == 1 ? " rises" : "s rise") +

@@ -83,7 +83,12 @@ std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows);
 
 // Per-view corrections of the robot measurement: rotation (deg) and
 // translation (mm) bars, a dashed line at each median.
-std::string CorrectionsFigure(const std::vector<ViewCorrection>& corrections);
+// `expected_rotation_deg` / `expected_translation_mm` > 0: the size a
+// correction has when the noise model holds (sqrt(3) sigma of the
+// estimated robot error per axis), drawn as a line on each panel.
+std::string CorrectionsFigure(const std::vector<ViewCorrection>& corrections,
+                              double expected_rotation_deg = 0.0,
+                              double expected_translation_mm = 0.0);
 
 // io/report/report_html_model_plots.cc
 
