@@ -39,6 +39,11 @@ handeye_add_test(core_sim_scene_noise_test SOURCES core/sim/scene_noise_test.cc)
 handeye_add_test(core_axyb_mapping_test SOURCES core/axyb_mapping_test.cc)
 handeye_add_test(core_closed_form_accuracy_test
                  SOURCES core/closed_form_accuracy_test.cc)
+# Li and Shah against OpenCV's calibrateRobotWorldHandEye (the test alone
+# links OpenCV; core does not).
+handeye_add_test(core_closed_form_opencv_test
+                 SOURCES core/closed_form_opencv_test.cc
+                 LIBS handeye_opencv::calib3d handeye_opencv::core)
 
 # refine/
 foreach(test pose_manifold cost_functions identifiability refinement
@@ -129,7 +134,8 @@ target_link_libraries(tools_cli_import_chain_test PRIVATE
                       handeye_opencv::imgcodecs)
 
 # tools/calib/: the pipeline as a library, without the command.
-foreach(test calibrate leave_one_out qa_verdict motion_diversity result_files)
+foreach(test calibrate leave_one_out qa_verdict motion_diversity result_files
+             report_next_views)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h

@@ -11,6 +11,7 @@ handeye_add_library(formats EXPORT formats SOURCES
   dataset_io.h dataset_io.cc
   result_io.h result_writer.cc result_reader.cc
   report_data.h report_data_io.h report_data_io.cc
+  report_next_views_io.cc
   candidates_io.h candidates_io.cc
   plan_io.h plan_io.cc
 )

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "core/camera.h"
+#include "core/rigid3.h"
 #include "core/target.h"
 
 namespace handeye {
@@ -112,6 +113,29 @@ struct QaVerdict {
   std::string summary;  // one line, e.g. "PASS: 3 of 3 checks"
 };
 
+// One robot pose the plan suggests collecting next (tools/calib/plan.h),
+// with the largest standard deviations of the two unknowns predicted after
+// adding it and every suggestion above it.
+struct SuggestedView {
+  std::string id;
+  Rigid3d base_from_flange;       // SI
+  std::vector<double> joints;     // radians; empty when sampled as a pose
+  int corners = 0;                // predicted usable corners
+  double max_rotation_std_deg = 0.0;
+  double max_translation_std_mm = 0.0;
+};
+
+// The views that would most help when the QA verdict fails on a standard
+// deviation (issue: "which data to collect"); absent otherwise.
+struct NextViews {
+  bool present = false;
+  double current_max_rotation_std_deg = 0.0;  // in the plan's model
+  double current_max_translation_std_mm = 0.0;
+  std::string candidates;  // how the candidates were drawn
+  std::vector<SuggestedView> views;  // in the order to collect them
+  std::vector<std::string> notes;    // e.g. why fewer than asked
+};
+
 struct ReportData {
   std::string dataset_description;  // e.g. "dataset.yaml (16 views)"
   std::string target_description;   // e.g. "chessboard 9x6, 25.0 mm"
@@ -128,6 +152,7 @@ struct ReportData {
   Eigen::Vector3d target_origin_semi_axes_mm = Eigen::Vector3d::Zero();
   Eigen::Matrix3d target_origin_axes = Eigen::Matrix3d::Identity();
   QaVerdict qa;
+  NextViews next_views;
 };
 
 }  // namespace handeye

@@ -163,6 +163,7 @@ void WriteReportData(const char* key,
     w->Close();
   }
   w->Close();
+  WriteNextViews(report.next_views, w);
   w->Close();
 }
 
@@ -187,7 +188,8 @@ class ReportParser {
                   "leave_one_out",
                   "corrections",
                   "target_origin",
-                  "qa"});
+                  "qa",
+                  "next_views"});
     ReportData d;
     d.dataset_description = String(node, path, "dataset");
     d.target_description = String(node, path, "target");
@@ -247,6 +249,10 @@ class ReportParser {
       }
     }
     if (YamlReader::Has(node, "qa")) d.qa = Qa(node["qa"], JoinKey(path, "qa"));
+    if (YamlReader::Has(node, "next_views")) {
+      d.next_views = ParseNextViews(node["next_views"],
+                                    JoinKey(path, "next_views"), r_);
+    }
     return d;
   }
 

@@ -21,10 +21,16 @@
 //     corrections: [{id, rotation_deg, translation_mm}]
 //     target_origin: {semi_axes_mm: [a, b, c], axes: [[...], [...], [...]]}
 //     qa: {pass, summary, checks: [{name, value, limit, unit, pass, note}]}
+//     next_views: {current: {max_rotation_std_deg, max_translation_std_mm},
+//                  candidates, views: [{id, max_rotation_std_deg,
+//                  max_translation_std_mm, corners, base_from_flange,
+//                  joints}], notes: [...]}   # only when the plan ran
 //
 // Corners are one flow row each (there are thousands).
 #ifndef HANDEYE_IO_FORMATS_REPORT_DATA_IO_H_
 #define HANDEYE_IO_FORMATS_REPORT_DATA_IO_H_
+
+#include <string>
 
 #include "core/dataset.h"
 #include "io/formats/report_data.h"
@@ -51,6 +57,12 @@ ReportData ParseReportData(const YAML::Node& node,
                            const char* key,
                            Setup setup,
                            const YamlReader& reader);
+
+// The `next_views:` key (io/formats/report_next_views_io.cc); nothing is
+// written when `next.present` is false.
+void WriteNextViews(const NextViews& next, YamlWriter* writer);
+NextViews ParseNextViews(const YAML::Node& node, const std::string& path,
+                         const YamlReader& reader);
 
 }  // namespace internal
 }  // namespace handeye

@@ -337,6 +337,7 @@ std::string RenderReportHtml(const CalibrationResult& result) {
   page += ExportsSection(result);
   page += MethodsSection(result);
   page += UncertaintySection(result);
+  page += NextViewsSection(result);
   page += ResidualsSection(result);
   page += MotionSection(result);
   page += LeaveOneOutSection(result);

@@ -9,6 +9,7 @@ handeye_add_library(calib EXPORT calib SOURCES
   motion_diversity.h motion_diversity.cc
   qa_verdict.h qa_verdict.cc
   report_builder.h report_builder.cc report_loo.cc report_assemble.cc
+  report_next_views.cc
   calibrate_outputs.h calibrate_outputs.cc
   result_files.h result_files.cc
   plan.h plan.cc plan_sampling.cc

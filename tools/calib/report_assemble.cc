@@ -81,6 +81,10 @@ ReportData BuildReportData(const ReportInputs& in,
     }
   }
   report.qa = EvaluateQa(result, in.qa);
+  if (refined && QaFailsOnStd(report.qa)) {
+    report.next_views = SuggestNextViewsForReport(
+        dataset, records, *in.refined, *in.summary, in.qa, /*count=*/3);
+  }
   return report;
 }
 

@@ -108,6 +108,20 @@ MethodComparison ClosedFormRow(const Dataset& used,
                                const ClosedFormRun& run,
                                const std::optional<GroundTruth>& truth);
 
+// True when a standard-deviation check of `qa` failed on its value (not
+// for want of a covariance).
+bool QaFailsOnStd(const QaVerdict& qa);
+
+// The `count` poses from the neighbourhood of the views the refinement kept
+// that would most reduce the largest standard deviations (SuggestNextViews
+// of tools/calib/plan.h, seed 1, the criterion normalised by `limits`),
+// with the predicted stds; a plan that cannot be made is a note.
+NextViews SuggestNextViewsForReport(const Dataset& dataset,
+                                    const std::vector<ViewRecord>& records,
+                                    const RefineResult& refined,
+                                    const RefineSummary& summary,
+                                    const QaLimits& limits, int count);
+
 // Everything the report is built from (pointers owned by the caller).
 struct ReportInputs {
   std::string dataset_description;  // e.g. "data/cell.yaml (20 views)"
@@ -130,7 +144,9 @@ struct ReportInputs {
 // before the solvers and corners or views the refinement rejected have
 // kept = false), motion diversity, leave-one-view-out over the views the
 // final estimate kept, per-view corrections, the target-origin semi-axes
-// and the QA verdict of `result` (its residuals and uncertainty).
+// and the QA verdict of `result` (its residuals and uncertainty); when the
+// verdict fails on a standard deviation, the 3 next views that would most
+// help (SuggestNextViewsForReport).
 ReportData BuildReportData(const ReportInputs& in,
                            const CalibrationResult& result);
 

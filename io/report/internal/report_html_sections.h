@@ -36,6 +36,9 @@ std::string MotionSection(const CalibrationResult& result);
 std::string LeaveOneOutSection(const CalibrationResult& result);
 std::string CorrectionsSection(const CalibrationResult& result);
 
+// io/report/report_html_next_views.cc
+std::string NextViewsSection(const CalibrationResult& result);
+
 // A value in the report's unit: metres become millimetres, radians
 // degrees; `unit` is updated. Other units are returned unchanged.
 double ToReportUnit(double value, std::string* unit);

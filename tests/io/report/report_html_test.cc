@@ -47,6 +47,7 @@ TEST(ReportHtmlTest, HasEverySection) {
                          "exports",
                          "methods",
                          "uncertainty",
+                         "next-views",
                          "residuals",
                          "motion",
                          "leave-one-out",
