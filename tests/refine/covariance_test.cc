@@ -56,13 +56,18 @@ void RunMonteCarlo(Setup setup, uint64_t seed, int trials, MonteCarlo* mc) {
   }
   const Eigen::MatrixXd crlb_info = mc->crlb.inverse();
   mc->mean_reported = Eigen::MatrixXd::Zero(12, 12);
+  // The pixel-only model, whose covariance the bound is: on these exact
+  // robot poses the default (robot_noise auto) keeps exactly this model
+  // (NoiseModelTest.CleanRobotKeepsThePixelOnlyAnswer) at ~50x the cost.
+  RefineOptions options;
+  options.robot_noise = RobotNoise::kNone;
   for (int t = 0; t < trials; ++t) {
     Dataset dataset = truth_dataset;
     AddPixelNoise(kPixelNoise, &dataset);
     RefineResult result;
     RefineSummary summary;
     ASSERT_TRUE(Refine(dataset, PerturbedStart(truth, 1.0 * kDeg, 0.01),
-                       RefineOptions(), &result, &summary))
+                       options, &result, &summary))
         << summary.message;
     ASSERT_TRUE(result.covariance.ok()) << result.covariance.message;
     const Eigen::MatrixXd& p = result.covariance.covariance;

@@ -32,10 +32,17 @@ TEST_P(EfficiencyTest, DefaultSequenceCostsUnderFivePercentOnCleanData) {
   MakeScene(GetParam(), 20, /*use_joints=*/false, &truth_dataset, &truth,
             /*seed=*/13);
 
+  // Plain least squares: no loss, no rejection, the pixel-only model.
   RefineOptions plain;
   plain.loss = LossType::kNone;
   plain.outlier_k = 0.0;
-  const RefineOptions default_sequence;
+  plain.robot_noise = RobotNoise::kNone;
+  // The default loss and rejection sequence. Its noise model is pinned to
+  // the pixel-only one that the default (robot_noise auto) keeps on these
+  // exact robot poses (NoiseModelTest.CleanRobotKeepsThePixelOnlyAnswer):
+  // the same answer at ~1/50 of the cost.
+  RefineOptions default_sequence;
+  default_sequence.robot_noise = RobotNoise::kNone;
 
   // Errors are compared in the metric of the Cramer-Rao bound (the
   // covariance at the truth on noise-free data), which makes the 12

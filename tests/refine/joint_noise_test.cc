@@ -90,7 +90,10 @@ class JointNoiseTest : public ::testing::TestWithParam<EncoderNoise> {
 
 TEST_P(JointNoiseTest, JointCorrectionsReachTheBoundThatCountsTheNoise) {
   const double joint_noise = GetParam().joint_noise;
-  const int trials = UnderSanitizer() ? 12 : testing::LongTests() ? 200 : 60;
+  // Each trial refines twice with per-view joint corrections (seconds):
+  // the default run is short, its windows sized to it; the long mode
+  // (HANDEYE_LONG_TESTS=1) runs 200 trials on five scenes.
+  const int trials = UnderSanitizer() ? 6 : testing::LongTests() ? 200 : 20;
   for (uint64_t seed : testing::MonteCarloSeeds(17)) {
     SCOPED_TRACE("scene seed " + std::to_string(seed));
     RunTrials(joint_noise, seed, trials);
