@@ -123,7 +123,7 @@ handeye_add_test(tools_calib_plan_test SOURCES tools/calib/plan_test.cc LIBS han
 
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
-             import_chain relabel_guard)
+             import_chain relabel_guard cli_table)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE

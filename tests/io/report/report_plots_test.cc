@@ -135,9 +135,29 @@ TEST(ReportHtmlTest, WriteReportHtml) {
 // Renders the page with headless Chromium (scripts/report_screenshot.sh)
 // and checks the picture: 1280 px wide, mostly drawn, with the green PASS
 // banner near the top.
+// The browser as the script finds it: $CHROMIUM, else chromium or
+// chromium-browser on the PATH; empty when there is none.
+std::string FindChromium() {
+  if (const char* env = std::getenv("CHROMIUM")) {
+    return access(env, X_OK) == 0 ? std::string(env) : std::string();
+  }
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path != nullptr ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    for (const char* name : {"chromium", "chromium-browser"}) {
+      const std::string candidate = (dir.empty() ? "." : dir) + "/" + name;
+      if (access(candidate.c_str(), X_OK) == 0) return candidate;
+    }
+  }
+  return "";
+}
+
 TEST(ReportHtmlTest, HeadlessBrowserScreenshot) {
-  if (access("/usr/bin/chromium", X_OK) != 0) {
-    GTEST_SKIP() << "/usr/bin/chromium is not installed";
+  if (FindChromium().empty()) {
+    GTEST_SKIP() << "no headless browser: $CHROMIUM is unset or not "
+                    "executable and neither chromium nor chromium-browser "
+                    "is on the PATH (Debian: apt-get install chromium)";
   }
   char dir_template[] = "/tmp/report_html_shotXXXXXX";
   const std::string dir = mkdtemp(dir_template);
