@@ -15,6 +15,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/refinement_problem_output.cc
   internal/noise_estimation.h internal/noise_estimation.cc
   internal/refinement_pipeline.h internal/refinement_pipeline.cc
+  internal/robot_noise_score.h internal/robot_noise_score.cc
   noise_model.h
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres

@@ -33,6 +33,17 @@
 // which can only make the statistic smaller. The robot component is kept
 // when -2 log(L0 / L1) exceeds the 1e-3 false-alarm point of the boundary
 // null distribution (1/2 chi2_0 + 1/2 chi2_1): 9.55.
+//
+// The screen before that fit: the score (Lagrange-multiplier) test of the
+// robot component at zero, from the pixel-only solution's per-view
+// residuals and Jacobians (refine/internal/robot_noise_score.h), S = sum
+// over the robot components of max(z_k, 0)^2, asymptotically the same
+// statistic as the likelihood ratio. S <= 4 (every z_k <= 2, well inside
+// the likelihood-ratio threshold's sqrt(9.55) = 3.09) keeps the pixel-only
+// model without fitting the robot one; above it the likelihood-ratio test
+// decides as before. Without robot noise the robot model is then fitted in
+// about 2% of runs; a component the likelihood-ratio test would detect has
+// z well above 2.
 #ifndef HANDEYE_REFINE_NOISE_MODEL_H_
 #define HANDEYE_REFINE_NOISE_MODEL_H_
 
@@ -53,6 +64,8 @@ bool ParseRobotNoise(const std::string& name, RobotNoise* noise);
 
 // The likelihood-ratio threshold of the model choice (false alarm 1e-3).
 inline constexpr double kRobotNoiseLrThreshold = 9.55;
+// The score screen's threshold (see above).
+inline constexpr double kRobotNoiseScoreThreshold = 4.0;
 
 struct NoiseComponent {
   std::string name;   // "pixel", "robot_joint", "robot_rotation", ...

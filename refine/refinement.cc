@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <utility>
 
 #include <ceres/ceres.h>
 #include <glog/logging.h>
@@ -225,6 +227,35 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
     summary->noise_reason = "robot poses taken as exact (robot_noise none)";
     return finish(ok);
   }
+  // kAuto: the pixel-only model first, with the score test of the robot
+  // component at zero; only when that test does not rule the component
+  // out is the robot model fitted and the likelihood-ratio test decides.
+  RefineResult none_result;
+  RefineSummary none_summary;
+  bool none_ok = false;
+  double score = -1.0;
+  if (config.likelihood_ratio) {
+    RunConfig screen;
+    screen.score_model = model;
+    screen.score = &score;
+    if (!options.robot_noise_screen) screen = RunConfig();
+    none_ok = RunPipeline(dataset, initial, options, screen, &none_result,
+                          &none_summary);
+    if (none_ok && score >= 0.0 && score <= kRobotNoiseScoreThreshold) {
+      *result = std::move(none_result);
+      *summary = std::move(none_summary);
+      char buffer[256];
+      std::snprintf(buffer, sizeof(buffer),
+                    "no robot noise detected: the score statistic of the %s "
+                    "component at zero is %.3g <= %.3g, the robot poses are "
+                    "taken as exact",
+                    RobotNoiseName(model), score, kRobotNoiseScoreThreshold);
+      summary->noise_model = RobotNoise::kNone;
+      summary->noise_reason = buffer;
+      summary->robot_noise_score = score;
+      return finish(true);
+    }
+  }
   config.estimate_robot = true;
   if (model == RobotNoise::kJoints) {
     config.joint = options.robot_joint_sigma_start_rad;
@@ -249,6 +280,7 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
                   "%.3g (false alarm 1e-3)",
                   RobotNoiseName(model), lr, kRobotNoiseLrThreshold);
     summary->noise_reason = buffer;
+    summary->robot_noise_score = std::max(score, 0.0);
     return finish(true);
   }
   if (ok) {
@@ -263,12 +295,18 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
                   RobotNoiseName(model), summary->message.c_str());
   }
   const std::string reason = buffer;
-  config = RunConfig();
-  const bool none_ok = RunPipeline(dataset, initial, options, config, result,
-                                   summary);
+  if (none_ok) {
+    // The pixel-only run above is that answer.
+    *result = std::move(none_result);
+    *summary = std::move(none_summary);
+  } else {
+    none_ok = RunPipeline(dataset, initial, options, RunConfig(), result,
+                          summary);
+  }
   summary->noise_model = RobotNoise::kNone;
   summary->noise_reason = reason;
   summary->robot_noise_lr = lr;
+  summary->robot_noise_score = std::max(score, 0.0);
   return finish(none_ok);
 }
 

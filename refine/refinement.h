@@ -123,6 +123,11 @@ struct RefineOptions {
   // as exact. Pose-only data get no robot component: their pose_rotation /
   // pose_translation components absorb the robot's error.
   RobotNoise robot_noise = RobotNoise::kAuto;
+  // kAuto: screen with the score test of the robot component at zero on
+  // the pixel-only fit, and fit the robot model only when the screen does
+  // not rule it out (refine/noise_model.h); false fits it always and lets
+  // the likelihood-ratio test alone decide (same decisions, dearer).
+  bool robot_noise_screen = true;
   // Starting sigmas of an estimated robot component.
   double robot_joint_sigma_start_rad = 0.05 * M_PI / 180.0;
   double robot_rotation_sigma_start_rad = 0.1 * M_PI / 180.0;
@@ -228,6 +233,11 @@ struct RefineSummary {
   RobotNoise noise_model = RobotNoise::kNone;
   std::string noise_reason;
   double robot_noise_lr = 0.0;
+  // kAuto: the score statistic of the robot component at zero, from the
+  // pixel-only fit (refine/noise_model.h); when it is at most
+  // kRobotNoiseScoreThreshold the robot model is not fitted and
+  // robot_noise_lr stays 0.
+  double robot_noise_score = 0.0;
   int variance_iterations = 0;
   std::vector<NoiseComponent> noise;
 };

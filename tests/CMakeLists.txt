@@ -49,6 +49,7 @@ endforeach()
 handeye_add_test(refine_crlb_independent_test
                  SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
+handeye_add_test(refine_noise_model_score_test SOURCES refine/noise_model_score_test.cc LIBS handeye::refine)
 handeye_add_test(refine_pose_samples_test SOURCES refine/pose_samples_test.cc LIBS handeye::refine)
 handeye_add_test(refine_kinematic_chain_refine_test
                  SOURCES refine/kinematic_chain_refine_test.cc

@@ -14,6 +14,7 @@
 #include "core/statistics.h"
 #include "refine/identifiability.h"
 #include "refine/internal/noise_estimation.h"
+#include "refine/internal/robot_noise_score.h"
 
 namespace handeye {
 namespace internal {
@@ -418,6 +419,15 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
     }
   }
   for (const FixedParameter& f : rp.OptionFixed()) summary->fixed.push_back(f);
+  if (config.score != nullptr) {
+    *config.score = -1.0;
+    double score = 0.0;
+    if (config.score_model != RobotNoise::kNone && !rp.has_priors() &&
+        RobotNoiseScore(dataset, options, rp, summary->sigma_px,
+                        config.score_model, &score)) {
+      *config.score = score;
+    }
+  }
 
   rp.FillResult(result);
   summary->status = termination == "NO_CONVERGENCE"

@@ -17,6 +17,11 @@ struct RunConfig {
   // Also fit the pixel-only model on the same observations and put the
   // likelihood-ratio statistic in summary->robot_noise_lr.
   bool likelihood_ratio = false;
+  // kJoints | kPose: after the solve, the score test of that robot
+  // component at zero (refine/internal/robot_noise_score.h) into *score,
+  // -1 when it cannot be formed. Only for runs without a robot component.
+  RobotNoise score_model = RobotNoise::kNone;
+  double* score = nullptr;
 };
 
 // Fills *summary and *result afresh (summary->seconds, noise_model and

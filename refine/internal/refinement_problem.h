@@ -136,6 +136,12 @@ class RefinementProblem {
   std::vector<SampleResidual> SampleResiduals() const;
 
   void FillResult(RefineResult* result) const;
+  // Takes the state of `solved` (a problem of the same dataset and options,
+  // another robot model, initialized): X, Y, the camera and DH values and
+  // their free masks, the sigmas of the non-robot groups, and which views
+  // and corners are kept. False when the views do not match (a view kept
+  // there is not usable here).
+  bool AdoptState(const RefinementProblem& solved);
   // Fills the 3-sigma semi-axes of the target origin in the base frame.
   void PropagateTargetOrigin(CovarianceReport* report) const;
 

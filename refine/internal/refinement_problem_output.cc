@@ -1,5 +1,6 @@
 // The read-out half of RefinementProblem: labels for the analyses, the
 // per-sample residuals, the result and the target-origin propagation.
+#include <algorithm>
 #include <cmath>
 
 #include <glog/logging.h>
@@ -206,6 +207,41 @@ void RefinementProblem::FillResult(RefineResult* result) const {
           ParametersToRigid3(view.base_from_flange);
     }
   }
+}
+
+bool RefinementProblem::AdoptState(const RefinementProblem& solved) {
+  if (solved.views_.size() != views_.size()) return false;
+  for (size_t v = 0; v < views_.size(); ++v) {
+    const View& from = solved.views_[v];
+    View& to = views_[v];
+    if (from.id != to.id || (from.kept && !to.usable) ||
+        from.corners.size() != to.corners.size()) {
+      return false;
+    }
+    to.kept = from.kept;
+    to.reason = from.reason;
+    for (size_t c = 0; c < to.corners.size(); ++c) {
+      to.corners[c].kept = from.corners[c].kept;
+    }
+  }
+  std::copy(solved.robot_side_, solved.robot_side_ + kPoseParameterSize,
+            robot_side_);
+  std::copy(solved.world_side_, solved.world_side_ + kPoseParameterSize,
+            world_side_);
+  std::copy(solved.intrinsics_, solved.intrinsics_ + 4, intrinsics_);
+  std::copy(solved.distortion_, solved.distortion_ + 8, distortion_);
+  intrinsics_free_ = solved.intrinsics_free_;
+  distortion_free_ = solved.distortion_free_;
+  if (solved.dh_.size() == dh_.size()) {
+    dh_ = solved.dh_;
+    dh_free_ = solved.dh_free_;
+  } else if (!solved.dh_.empty()) {
+    return false;
+  }
+  for (Group g : {kPixelGroup, kPoseRotationGroup, kPoseTranslationGroup}) {
+    sigma_[g] = solved.sigma_[g];
+  }
+  return true;
 }
 
 void RefinementProblem::PropagateTargetOrigin(
