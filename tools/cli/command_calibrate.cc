@@ -6,6 +6,7 @@
 // Without --dataset it runs on a built-in simulated dataset.
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -135,6 +136,13 @@ bool LoadOrSimulate(Dataset* dataset, std::string* source, std::string* error,
   return true;
 }
 
+// A flag's value as the user typed it ("-1", "0.25", "inf").
+std::string FlagNumber(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 // One line naming the flag when a value is not a finite number >= 0 (or
 // > 0 with `positive`).
 bool CheckFlagValue(const char* flag, double value, bool positive,
@@ -143,7 +151,7 @@ bool CheckFlagValue(const char* flag, double value, bool positive,
     return true;
   }
   *error = std::string("flag --") + flag + ": must be " +
-           (positive ? "> 0" : ">= 0") + ", got " + std::to_string(value);
+           (positive ? "> 0" : ">= 0") + ", got " + FlagNumber(value);
   return false;
 }
 
@@ -235,7 +243,7 @@ bool QaLimitsFromFlags(QaLimits* limits, std::string* error) {
   for (const auto& f : flags) {
     if (!(f.value >= 0.0) || !std::isfinite(f.value)) {
       *error = std::string("flag --") + f.flag +
-               ": must be a finite number >= 0, got " + std::to_string(f.value);
+               ": must be a finite number >= 0, got " + FlagNumber(f.value);
       return false;
     }
   }

@@ -60,11 +60,11 @@ const Row kRows[] = {
      "handeye calibrate: flag --loss: unknown loss 'quadratic' (none | huber "
      "| cauchy | soft_l1 | tukey)", true},
     {"calibrate_joint_sigma", "calibrate --out={D}/o --joint_sigma_deg=-1", 2,
-     "handeye calibrate: correction sigmas must be >= 0", true},
+     "handeye calibrate: flag --joint_sigma_deg: must be >= 0, got -1", true},
     {"calibrate_pose_sigma_deg", "calibrate --out={D}/o --pose_sigma_deg=-1",
-     2, "handeye calibrate: correction sigmas must be >= 0", true},
+     2, "handeye calibrate: flag --pose_sigma_deg: must be >= 0, got -1", true},
     {"calibrate_pose_sigma_mm", "calibrate --out={D}/o --pose_sigma_mm=-1", 2,
-     "handeye calibrate: correction sigmas must be >= 0", true},
+     "handeye calibrate: flag --pose_sigma_mm: must be >= 0, got -1", true},
     {"calibrate_refine_robot", "calibrate --out={D}/o --refine_robot=maybe",
      2, "handeye calibrate: invalid value 'maybe' for flag --refine_robot "
         "(bool expected) (see 'handeye calibrate --help')", true},
