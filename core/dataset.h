@@ -63,6 +63,16 @@ struct GroundTruth {
   std::optional<double> pixel_noise;
 };
 
+// The clock offset of a dataset made from two time-stamped streams: a camera
+// sample stamped t was paired with the robot's pose at robot time
+// t + value_s (seconds); std_s its standard deviation, `method` how both were
+// obtained.
+struct TimeOffset {
+  double value_s = 0.0;
+  double std_s = 0.0;
+  std::string method;
+};
+
 struct Dataset {
   Setup setup = Setup::kEyeInHand;
   std::optional<CameraModel> camera;
@@ -70,6 +80,7 @@ struct Dataset {
   std::optional<RobotModel> robot;
   std::vector<Sample> samples;
   std::optional<GroundTruth> ground_truth;
+  std::optional<TimeOffset> time_offset;
 };
 
 // base_from_flange of a sample: its pose, or the forward kinematics of its

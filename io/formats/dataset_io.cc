@@ -1,6 +1,7 @@
 #include "io/formats/dataset_io.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -46,6 +47,7 @@ class DatasetParser {
                     const Dataset& dataset,
                     Sample* sample);
   GroundTruth ParseGroundTruth(const YAML::Node& node, Setup setup);
+  TimeOffset ParseTimeOffset(const YAML::Node& node);
 
   std::string path_;
   YamlReader reader_;
@@ -81,7 +83,8 @@ void DatasetParser::Parse(const YAML::Node& root, Dataset* dataset) {
                      "target",
                      "robot",
                      "samples",
-                     "ground_truth"});
+                     "ground_truth",
+                     "time_offset"});
   const YAML::Node setup =
       reader_.Required(root, "", "setup", "eye_in_hand or eye_to_hand");
   const std::string setup_name = reader_.String(setup, "setup");
@@ -110,6 +113,32 @@ void DatasetParser::Parse(const YAML::Node& root, Dataset* dataset) {
     dataset->ground_truth =
         ParseGroundTruth(root["ground_truth"], dataset->setup);
   }
+  if (YamlReader::Has(root, "time_offset")) {
+    dataset->time_offset = ParseTimeOffset(root["time_offset"]);
+  }
+}
+
+// Seconds whatever the file's `units` (the keys say so).
+TimeOffset DatasetParser::ParseTimeOffset(const YAML::Node& node) {
+  if (!node.IsMap()) {
+    reader_.Fail(node, "time_offset",
+                 "expected {value_s: ..., std_s: ..., method: \"...\"}");
+  }
+  reader_.ExpectMap(node, "time_offset", {"value_s", "std_s", "method"});
+  TimeOffset offset;
+  offset.value_s = reader_.Number(
+      reader_.Required(node, "time_offset", "value_s", "seconds"),
+      "time_offset.value_s");
+  if (YamlReader::Has(node, "std_s")) {
+    offset.std_s = reader_.Number(node["std_s"], "time_offset.std_s");
+    if (offset.std_s < 0.0) {
+      reader_.Fail(node["std_s"], "time_offset.std_s", "must not be negative");
+    }
+  }
+  if (YamlReader::Has(node, "method")) {
+    offset.method = reader_.String(node["method"], "time_offset.method");
+  }
+  return offset;
 }
 
 void DatasetParser::ParseSamples(const YAML::Node& samples, Dataset* dataset) {
@@ -381,6 +410,12 @@ std::string DatasetToYaml(const Dataset& dataset) {
   w.Field("format", kDatasetFormat);
   w.Field("setup", SetupName(dataset.setup));
   w.Field("units", "{length: m, angle: rad}");
+  if (dataset.time_offset.has_value()) {
+    const TimeOffset& offset = *dataset.time_offset;
+    w.Field("time_offset", "{value_s: " + FormatNumber(offset.value_s) +
+                               ", std_s: " + FormatNumber(offset.std_s) +
+                               ", method: " + QuoteString(offset.method) + "}");
+  }
   if (dataset.camera.has_value())
     internal::WriteCamera("camera", *dataset.camera, &w);
   if (dataset.target.has_value())
@@ -426,6 +461,14 @@ std::string DatasetToYaml(const Dataset& dataset) {
     w.Close();
   }
   return w.Text();
+}
+
+std::string TimeOffsetText(const TimeOffset& offset) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.2f ms +- %.2f ms", offset.value_s * 1e3,
+                offset.std_s * 1e3);
+  return std::string(buffer) +
+         (offset.method.empty() ? "" : " (" + offset.method + ")");
 }
 
 bool WriteDataset(const Dataset& dataset,

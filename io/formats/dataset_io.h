@@ -64,6 +64,9 @@ bool WriteDataset(const Dataset& dataset,
 // The text WriteDataset writes.
 std::string DatasetToYaml(const Dataset& dataset);
 
+// A dataset's time offset for people: "37.02 ms +- 0.41 ms (method)".
+std::string TimeOffsetText(const TimeOffset& offset);
+
 // A path written in the dataset (an image), resolved against the directory
 // of the dataset file; absolute paths are returned unchanged.
 std::string ResolveDatasetPath(const std::string& dataset_path,
