@@ -68,6 +68,10 @@ handeye_add_test(io_formats_robot_model_io_test
                  SOURCES io/formats/robot_model_io_test.cc
                  LIBS handeye::formats)
 
+handeye_add_test(io_formats_dataset_time_offset_test
+                 SOURCES io/formats/dataset_time_offset_test.cc
+                 LIBS handeye::formats)
+
 # The fuzzers' seeds, replayed through the readers and importers.
 handeye_add_test(io_formats_fuzz_seeds_test SOURCES io/formats/fuzz_seeds_test.cc
                  LIBS handeye::formats handeye::import)
@@ -75,10 +79,22 @@ target_compile_definitions(io_formats_fuzz_seeds_test PRIVATE
   HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # io/import/
-foreach(test importers visp industrial tabb csv)
+foreach(test importers visp industrial tabb csv streams)
   handeye_add_test(io_import_${test}_test SOURCES io/import/${test}_test.cc
                    LIBS handeye::import)
 endforeach()
+
+# The README's "Bring your own data" blocks, read from README.md itself.
+handeye_add_test(io_import_readme_snippets_test
+                 SOURCES io/import/readme_snippets_test.cc
+                 LIBS handeye::import)
+target_compile_definitions(io_import_readme_snippets_test PRIVATE
+  HANDEYE_README="${PROJECT_SOURCE_DIR}/README.md")
+
+# Files written by cv::FileStorage in the test; the importer has no OpenCV.
+handeye_add_test(io_import_opencv_pairs_test
+                 SOURCES io/import/opencv_pairs_test.cc
+                 LIBS handeye::import handeye_opencv::core)
 
 # io/vision/
 foreach(test render detect pnp charuco marker modified_circle_grid intrinsics)
@@ -127,6 +143,12 @@ foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
 endforeach()
 target_link_libraries(tools_cli_import_chain_test PRIVATE
                       handeye_opencv::imgcodecs)
+handeye_add_test(tools_cli_import_streams_cli_test
+                 SOURCES tools/cli/import_streams_cli_test.cc
+                 LIBS handeye::formats)
+target_compile_definitions(tools_cli_import_streams_cli_test PRIVATE
+  HANDEYE_BINARY="$<TARGET_FILE:handeye>")
+add_dependencies(tools_cli_import_streams_cli_test handeye)
 
 # tools/calib/: the pipeline as a library, without the command.
 foreach(test calibrate leave_one_out qa_verdict motion_diversity result_files)

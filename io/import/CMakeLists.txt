@@ -9,6 +9,11 @@ handeye_add_library(import EXPORT import SOURCES
   import_visp.cc
   internal/visp_readers.h internal/visp_camera.cc internal/visp_target.cc
   import_industrial.cc import_tabb.cc import_csv.cc
+  import_streams.h import_streams.cc
+  internal/opencv_yaml.h internal/opencv_yaml.cc
+  import_opencv_pairs.cc import_detections.cc
+  internal/pose_stream.h internal/pose_stream.cc
+  internal/clock_offset.h internal/clock_offset.cc
 )
 target_link_libraries(handeye_import PUBLIC handeye::formats
                       PRIVATE yaml-cpp tinyxml2::tinyxml2 glog::glog)

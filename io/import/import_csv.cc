@@ -51,15 +51,34 @@ bool ImportCsv(const std::string& in_path,
                Dataset* dataset,
                std::vector<std::string>* notes,
                std::string* error) {
+  return internal::ImportCsvRows(in_path, options, dataset, notes, nullptr,
+                                 error);
+}
+
+bool internal::ImportCsvRows(const std::string& in_path,
+                             const ImportOptions& options, Dataset* dataset,
+                             std::vector<std::string>* notes,
+                             SampleOrigins* origins, std::string* error) {
   std::string file = in_path;
   if (internal::IsDirectory(in_path)) {
     std::vector<std::string> csvs;
     for (const std::string& name : internal::ListFiles(in_path)) {
       if (internal::Extension(name) == "csv") csvs.push_back(name);
     }
-    if (csvs.size() != 1) {
-      *error = in_path + ": expected one .csv file in this folder, found " +
-               std::to_string(csvs.size()) + " (pass the file itself)";
+    if (csvs.empty()) {
+      *error = in_path + ": no .csv file in this folder";
+      return false;
+    }
+    if (csvs.size() > 1) {
+      std::string list;
+      for (const std::string& name : csvs) {
+        list += (list.empty() ? "" : ", ") + name;
+      }
+      *error = in_path + ": " + std::to_string(csvs.size()) +
+               " .csv files in this folder (" + list +
+               "): pass one with --in=FILE (a table of poses with ids), or "
+               "use --from=streams --robot=R.csv --camera=C.csv for two "
+               "time-stamped pose streams";
       return false;
     }
     file = JoinPath(in_path, csvs.front());
@@ -171,6 +190,7 @@ bool ImportCsv(const std::string& in_path,
     tolerance.AddQuaternion(norm);
     sample.base_from_flange =
         Rigid3d(q, Eigen::Vector3d(v[kX], v[kY], v[kZ]) * metres_per_unit);
+    if (origins != nullptr) (*origins)[sample.id] = Where(file, line);
     d.samples.push_back(sample);
     sample_lines.push_back(line);
   }

@@ -15,6 +15,16 @@ bool ImportOptions::IsValid(std::string* error) const {
     *error = "import: metres_per_unit must be a positive number";
     return false;
   }
+  if (opencv_hand != "gripper2base" && opencv_hand != "base2gripper") {
+    *error = "import: --hand must be gripper2base or base2gripper, got '" +
+             opencv_hand + "'";
+    return false;
+  }
+  if (opencv_camera != "target2cam" && opencv_camera != "cam2target") {
+    *error = "import: --camera must be target2cam or cam2target, got '" +
+             opencv_camera + "'";
+    return false;
+  }
   if (marker_id.has_value() && *marker_id < 0) {
     *error = "import: marker_id must be 0 or more";
     return false;
@@ -23,7 +33,8 @@ bool ImportOptions::IsValid(std::string* error) const {
 }
 
 std::vector<std::string> ImportKinds() {
-  return {"visp", "industrial_calibration", "tabb", "csv"};
+  return {"visp", "industrial_calibration", "tabb", "csv", "opencv_pairs",
+          "detections"};
 }
 
 bool ImportDataset(const std::string& kind,
@@ -34,12 +45,14 @@ bool ImportDataset(const std::string& kind,
   return ImportDataset(kind, in_path, ImportOptions(), dataset, notes, error);
 }
 
-bool ImportDataset(const std::string& kind,
-                   const std::string& in_path,
-                   const ImportOptions& options,
-                   Dataset* dataset,
-                   std::vector<std::string>* notes,
-                   std::string* error) {
+namespace {
+
+bool ImportDatasetWithOrigins(const std::string& kind,
+                              const std::string& in_path,
+                              const ImportOptions& options, Dataset* dataset,
+                              std::vector<std::string>* notes,
+                              internal::SampleOrigins* origins,
+                              std::string* error) {
   if (!options.IsValid(error)) return false;
   *dataset = Dataset();
   notes->clear();
@@ -51,7 +64,12 @@ bool ImportDataset(const std::string& kind,
   } else if (kind == "tabb") {
     ok = ImportTabb(in_path, options, dataset, notes, error);
   } else if (kind == "csv") {
-    ok = ImportCsv(in_path, options, dataset, notes, error);
+    ok = internal::ImportCsvRows(in_path, options, dataset, notes, origins,
+                                 error);
+  } else if (kind == "opencv_pairs") {
+    ok = ImportOpenCvPairs(in_path, options, dataset, notes, error);
+  } else if (kind == "detections") {
+    ok = ImportDetections(in_path, options, dataset, notes, error);
   } else {
     std::string kinds;
     for (const std::string& k : ImportKinds()) {
@@ -77,6 +95,33 @@ bool ImportDataset(const std::string& kind,
   return true;
 }
 
+// The sample a validation message names (`sample "ID": ...`), if any.
+std::string SampleNamed(const std::string& message) {
+  const std::string key = "sample \"";
+  const size_t begin = message.find(key);
+  if (begin == std::string::npos) return "";
+  const size_t end = message.find('"', begin + key.size());
+  if (end == std::string::npos) return "";
+  return message.substr(begin + key.size(), end - begin - key.size());
+}
+
+bool WriteWithOrigins(const Dataset& imported, const std::string& kind,
+                      const std::string& in_path, const std::string& out_dir,
+                      const internal::SampleOrigins& origins,
+                      std::vector<std::string>* notes, std::string* error);
+
+}  // namespace
+
+bool ImportDataset(const std::string& kind,
+                   const std::string& in_path,
+                   const ImportOptions& options,
+                   Dataset* dataset,
+                   std::vector<std::string>* notes,
+                   std::string* error) {
+  return ImportDatasetWithOrigins(kind, in_path, options, dataset, notes,
+                                  nullptr, error);
+}
+
 bool ImportAndWrite(const std::string& kind,
                     const std::string& in_path,
                     const std::string& out_dir,
@@ -92,32 +137,61 @@ bool ImportAndWrite(const std::string& kind,
                     std::vector<std::string>* notes,
                     std::string* error) {
   Dataset dataset;
-  if (!ImportDataset(kind, in_path, options, &dataset, notes, error)) {
+  internal::SampleOrigins origins;
+  if (!ImportDatasetWithOrigins(kind, in_path, options, &dataset, notes,
+                                &origins, error)) {
     return false;
   }
+  return WriteWithOrigins(dataset, kind, in_path, out_dir, origins, notes,
+                          error);
+}
+
+bool WriteImportedDataset(const Dataset& imported,
+                          const std::string& kind,
+                          const std::string& in_path,
+                          const std::string& out_dir,
+                          std::vector<std::string>* notes,
+                          std::string* error) {
+  return WriteWithOrigins(imported, kind, in_path, out_dir, {}, notes, error);
+}
+
+namespace {
+
+bool WriteWithOrigins(const Dataset& imported, const std::string& kind,
+                      const std::string& in_path, const std::string& out_dir,
+                      const internal::SampleOrigins& origins,
+                      std::vector<std::string>* notes, std::string* error) {
+  Dataset dataset = imported;
   namespace fs = std::filesystem;
   const fs::path out = fs::path(internal::AbsolutePath(out_dir));
   const std::string out_file = (out / "dataset.yaml").string();
-  // Image paths relative to the output file, as io/formats/FORMATS.md wants them.
+  // Image paths relative to the output file, as io/formats/FORMATS.md wants
+  // them.
   for (Sample& sample : dataset.samples) {
     if (sample.image.empty()) continue;
     const fs::path relative =
         fs::path(internal::AbsolutePath(sample.image)).lexically_relative(out);
     if (!relative.empty()) sample.image = relative.generic_string();
   }
-  // Validate the text before writing anything.
+  // Validate the text before writing anything. The reader names the file it
+  // parses: the output, which does not exist yet, so its name and line are
+  // replaced by the input's (the sample id names the row).
   const std::string text = DatasetToYaml(dataset);
   Dataset check;
   std::vector<std::string> warnings;
   std::string parse_error;
   if (!ParseDataset(text, out_file, &check, &warnings, &parse_error)) {
-    *error = "import --from=" + kind +
-             ": the converted dataset does not "
-             "validate: " +
-             parse_error;
+    const auto origin = origins.find(SampleNamed(parse_error));
+    *error = (origin != origins.end() ? origin->second
+                                      : internal::AbsolutePath(in_path)) +
+             ": import --from=" + kind +
+             ": the converted data are not a valid dataset, nothing written: " +
+             internal::WithoutLocation(parse_error, out_file);
     return false;
   }
-  for (const std::string& w : warnings) notes->push_back("warning: " + w);
+  for (const std::string& w : warnings) {
+    notes->push_back("warning: " + internal::WithoutLocation(w, out_file));
+  }
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) {
@@ -126,5 +200,7 @@ bool ImportAndWrite(const std::string& kind,
   }
   return WriteDataset(dataset, out_file, error);
 }
+
+}  // namespace
 
 }  // namespace handeye

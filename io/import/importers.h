@@ -38,7 +38,16 @@
 //    chess_width: inner corners, mm) and images/camera0/*.
 //  * "csv": `id,x,y,z,qx,qy,qz,qw` lines (header optional, '#' comments) of
 //    base_from_flange in metres (quaternion Hamilton, w last); images
-//    images/<id>.<ext> next to the file when that folder exists.
+//    images/<id>.<ext> next to the file when that folder exists. A folder
+//    with several CSVs is refused, listing them (two time-stamped streams
+//    are --from=streams, import_streams.h).
+//  * "opencv_pairs": pose pairs in OpenCV FileStorage YAML (T1_i / T2_i 4x4
+//    matrices, e.g. handeye_calib_camodocal's TransformPairsInput.yml), read
+//    through yaml-cpp; directions ImportOptions::opencv_hand / opencv_camera
+//    (import_opencv_pairs.cc).
+//  * "detections": one YAML/JSON file of object points, per-view image
+//    points and hand poses, intrinsics and distortion -> a `points` target
+//    with corners (import_detections.cc; keys in README.md).
 #ifndef HANDEYE_IO_IMPORT_IMPORTERS_H_
 #define HANDEYE_IO_IMPORT_IMPORTERS_H_
 
@@ -66,6 +75,11 @@ struct ImportOptions {
   // SI units.
   std::optional<TargetSpec> target;
   std::optional<CameraModel> camera;
+  // opencv_pairs: the direction of the hand matrices, OpenCV's names:
+  // "gripper2base" (= base_from_flange) or "base2gripper"; of the camera
+  // matrices: "target2cam" (= camera_from_target) or "cam2target".
+  std::string opencv_hand = "gripper2base";
+  std::string opencv_camera = "target2cam";
 
   bool IsValid(std::string* error) const;
 };
@@ -109,6 +123,17 @@ bool ImportAndWrite(const std::string& kind,
                     std::vector<std::string>* notes,
                     std::string* error);
 
+// The second half of ImportAndWrite, for importers with their own inputs
+// (import_streams.h): validates `dataset` and writes `out_dir`/dataset.yaml.
+// A validation error names `in_path` (the converted input), never the
+// output file, which is not written.
+bool WriteImportedDataset(const Dataset& dataset,
+                          const std::string& kind,
+                          const std::string& in_path,
+                          const std::string& out_dir,
+                          std::vector<std::string>* notes,
+                          std::string* error);
+
 // The individual importers (same contract as ImportDataset; they do not
 // apply ImportOptions::target / camera, ImportDataset does).
 bool ImportVisp(const std::string& in_path,
@@ -131,6 +156,16 @@ bool ImportCsv(const std::string& in_path,
                Dataset* dataset,
                std::vector<std::string>* notes,
                std::string* error);
+bool ImportOpenCvPairs(const std::string& in_path,
+                       const ImportOptions& options,
+                       Dataset* dataset,
+                       std::vector<std::string>* notes,
+                       std::string* error);
+bool ImportDetections(const std::string& in_path,
+                      const ImportOptions& options,
+                      Dataset* dataset,
+                      std::vector<std::string>* notes,
+                      std::string* error);
 
 }  // namespace handeye
 

@@ -10,6 +10,7 @@
 
 #include "core/rotation.h"
 #include "core/statistics.h"
+#include "io/formats/dataset_io.h"
 #include "io/formats/sha256.h"
 #include "tools/calib/calibrate_outputs.h"
 
@@ -230,6 +231,11 @@ ReportInputs MakeReportInputs(const CalibrateOptions& options,
           ? options.source_description
           : options.dataset_path + " (" +
                 std::to_string(dataset.samples.size()) + " views)";
+  if (dataset.time_offset.has_value()) {
+    inputs.dataset_description +=
+        "; streams paired at camera time + " +
+        TimeOffsetText(*dataset.time_offset);
+  }
   inputs.dataset = &dataset;
   inputs.records = &out.records;
   inputs.runs = &out.runs;

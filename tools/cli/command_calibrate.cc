@@ -85,6 +85,10 @@ bool LoadOrSimulate(Dataset* dataset, std::string* source, std::string* error,
     for (const std::string& w : warnings) {
       std::fprintf(stderr, "warning: %s\n", w.c_str());
     }
+    if (dataset->time_offset.has_value()) {
+      std::printf("  time offset (camera stamp t = robot time t + offset): "
+                  "%s\n", TimeOffsetText(*dataset->time_offset).c_str());
+    }
     *source = FLAGS_dataset;
     return true;
   }

@@ -1,49 +1,134 @@
 // handeye import --from=KIND --in=PATH --out=DIR: a public layout as
-// DIR/dataset.yaml.
+// DIR/dataset.yaml; --from=streams reads two time-stamped pose streams
+// (--robot=R.csv --camera=C.csv) instead of --in.
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include <gflags/gflags.h>
 
+#include "io/formats/dataset_io.h"
+#include "io/import/import_streams.h"
 #include "io/import/importers.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
 
 DECLARE_string(out);
 DECLARE_string(setup);
+DECLARE_string(robot);  // simulate's robot model; the robot stream here
 
 DEFINE_string(from, "",
-              "input layout: visp | industrial_calibration | tabb | csv");
-DEFINE_string(in, "", "input folder (or file, for industrial_calibration and csv)");
+              "input layout: visp | industrial_calibration | tabb | csv | "
+              "opencv_pairs | detections | streams");
+DEFINE_string(in, "",
+              "input folder (or file, for industrial_calibration, csv, "
+              "opencv_pairs, detections)");
 DEFINE_double(metres_per_unit, 0.0,
               "> 0: override the length unit of the input (tabb: 0.001, "
-              "csv: 1)");
+              "csv, streams, opencv_pairs: 1)");
 DEFINE_int32(marker_id, -1,
              ">= 0: visp with an AprilTag: the tag's id (ViSP's files do not "
              "record it)");
+DEFINE_string(camera, "",
+              "streams: the camera pose stream CSV (t,x,y,z,qx,qy,qz,qw); "
+              "opencv_pairs: the direction of the camera matrices, target2cam "
+              "(default) | cam2target");
+DEFINE_string(hand, "gripper2base",
+              "opencv_pairs: the direction of the hand matrices, "
+              "gripper2base | base2gripper");
+DEFINE_string(camera_pose, "camera_from_target",
+              "streams: the camera stream's poses, camera_from_target | "
+              "target_from_camera");
+DEFINE_string(robot_pose, "base_from_flange",
+              "streams: the robot stream's poses, base_from_flange | "
+              "flange_from_base");
+DEFINE_double(time_offset_s, 0.0,
+              "streams: when given, fixes the clock offset (a camera stamp t "
+              "pairs with robot time t + offset) instead of estimating it");
+DEFINE_double(max_time_offset_s, 1.0,
+              "streams: the clock offset is searched in +-this, seconds");
+DEFINE_double(max_gap_s, 0.1,
+              "streams: a robot interval longer than this is a gap (no "
+              "camera sample is paired inside it), seconds");
+DEFINE_int32(max_samples, 300,
+             "streams: at most this many samples, spread over the robot "
+             "poses");
 
 namespace handeye {
 
 namespace {
 
+bool IsGiven(const char* flag) {
+  return !gflags::GetCommandLineFlagInfoOrDie(flag).is_default;
+}
+
+int RunStreams(Setup setup, bool setup_given) {
+  if (!IsGiven("robot") || FLAGS_camera.empty() || FLAGS_out.empty()) {
+    PrintError("import", "--from=streams needs --robot=R.csv, --camera=C.csv "
+                         "and --out=DIR");
+    return kExitBadInput;
+  }
+  StreamImportOptions options;
+  options.setup = setup;
+  if (!ParseCameraPose(FLAGS_camera_pose, &options.camera_pose)) {
+    PrintError("import", "flag --camera_pose: unknown '" + FLAGS_camera_pose +
+                             "' (camera_from_target | target_from_camera)");
+    return kExitBadInput;
+  }
+  if (!ParseRobotPose(FLAGS_robot_pose, &options.robot_pose)) {
+    PrintError("import", "flag --robot_pose: unknown '" + FLAGS_robot_pose +
+                             "' (base_from_flange | flange_from_base)");
+    return kExitBadInput;
+  }
+  if (IsGiven("time_offset_s")) options.time_offset_s = FLAGS_time_offset_s;
+  options.max_time_offset_s = FLAGS_max_time_offset_s;
+  options.max_gap_s = FLAGS_max_gap_s;
+  options.max_samples = FLAGS_max_samples;
+  if (FLAGS_metres_per_unit > 0.0) {
+    options.metres_per_unit = FLAGS_metres_per_unit;
+  }
+  std::string error;
+  if (!options.IsValid(&error)) {
+    PrintError("import", error);
+    return kExitBadInput;
+  }
+  StreamImportSummary summary;
+  std::vector<std::string> notes;
+  if (!ImportStreamsAndWrite(FLAGS_robot, FLAGS_camera, options, FLAGS_out,
+                             &summary, &notes, &error)) {
+    PrintError("import", error);
+    return summary.undetermined ? kExitUndetermined : kExitBadInput;
+  }
+  for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());
+  if (!setup_given) {
+    std::printf("note: setup eye_in_hand assumed (--setup)\n");
+  }
+  std::printf("time offset: %s\n", TimeOffsetText(summary.time_offset).c_str());
+  std::printf("wrote %s/dataset.yaml\n", FLAGS_out.c_str());
+  return kExitOk;
+}
+
 int RunImport() {
+  Setup setup = Setup::kEyeInHand;
+  const bool setup_given = IsGiven("setup");
+  if (setup_given && !ParseSetup(FLAGS_setup, &setup)) {
+    PrintError("import", "flag --setup: unknown setup '" + FLAGS_setup +
+                             "' (eye_in_hand | eye_to_hand)");
+    return kExitBadInput;
+  }
+  if (FLAGS_from == "streams") return RunStreams(setup, setup_given);
   if (FLAGS_from.empty() || FLAGS_in.empty() || FLAGS_out.empty()) {
     PrintError("import", "flags --from, --in and --out are required");
     return kExitBadInput;
   }
   ImportOptions options;
-  if (!gflags::GetCommandLineFlagInfoOrDie("setup").is_default) {
-    Setup setup;
-    if (!ParseSetup(FLAGS_setup, &setup)) {
-      PrintError("import", "flag --setup: unknown setup '" + FLAGS_setup +
-                               "' (eye_in_hand | eye_to_hand)");
-      return kExitBadInput;
-    }
-    options.setup = setup;
-  }
+  if (setup_given) options.setup = setup;
   if (FLAGS_metres_per_unit > 0.0) options.metres_per_unit = FLAGS_metres_per_unit;
   if (FLAGS_marker_id >= 0) options.marker_id = FLAGS_marker_id;
+  if (FLAGS_from == "opencv_pairs") {
+    options.opencv_hand = FLAGS_hand;
+    if (!FLAGS_camera.empty()) options.opencv_camera = FLAGS_camera;
+  }
   std::string error;
   if (!options.IsValid(&error)) {
     PrintError("import", error);
@@ -57,7 +142,7 @@ int RunImport() {
       kinds += (kinds.empty() ? "" : " | ") + kind;
     }
     PrintError("import", "flag --from: unknown layout '" + FLAGS_from + "' (" +
-                             kinds + ")");
+                             kinds + " | streams)");
     return kExitBadInput;
   }
   std::vector<std::string> notes;
@@ -76,9 +161,12 @@ int RunImport() {
 const Command& ImportCommand() {
   static const Command command = {
       "import",
-      "convert a public layout (visp, industrial_calibration, tabb, csv) to "
-      "DIR/dataset.yaml",
-      {"from", "in", "out", "setup", "metres_per_unit", "marker_id"},
+      "convert a public layout (visp, industrial_calibration, tabb, csv, "
+      "opencv_pairs, detections) or two time-stamped pose streams "
+      "(--from=streams --robot=R.csv --camera=C.csv) to DIR/dataset.yaml",
+      {"from", "in", "out", "setup", "metres_per_unit", "marker_id", "robot",
+       "camera", "hand", "camera_pose", "robot_pose", "time_offset_s",
+       "max_time_offset_s", "max_gap_s", "max_samples"},
       &RunImport};
   return command;
 }

@@ -293,5 +293,24 @@ std::string Where(const std::string& file, int line) {
   return line > 0 ? file + ":" + std::to_string(line) : file;
 }
 
+std::string WithoutLocation(const std::string& message,
+                            const std::string& file) {
+  if (message.compare(0, file.size(), file) != 0) return message;
+  size_t k = file.size();
+  if (k < message.size() && message[k] == ':') {
+    ++k;
+    size_t digits = k;
+    while (digits < message.size() && std::isdigit(
+                                          (unsigned char)message[digits])) {
+      ++digits;
+    }
+    if (digits > k && digits < message.size() && message[digits] == ':') {
+      k = digits + 1;
+    }
+    while (k < message.size() && message[k] == ' ') ++k;
+  }
+  return message.substr(k);
+}
+
 }  // namespace internal
 }  // namespace handeye

@@ -4,8 +4,11 @@
 #ifndef HANDEYE_IO_IMPORT_INTERNAL_IMPORT_UTIL_H_
 #define HANDEYE_IO_IMPORT_INTERNAL_IMPORT_UTIL_H_
 
+#include <map>
 #include <string>
 #include <vector>
+
+#include "io/import/importers.h"
 
 namespace handeye {
 namespace internal {
@@ -49,6 +52,20 @@ bool ParseDouble(const std::string& token, double* value);
 bool ParseInt(const std::string& token, int* value);
 // "file:line: message" (line >= 1), or "file: message" for line 0.
 std::string Where(const std::string& file, int line);
+// `message` without a leading "file:line: " or "file: " naming `file`.
+std::string WithoutLocation(const std::string& message,
+                            const std::string& file);
+
+// ---- Origins --------------------------------------------------------------
+
+// Sample id -> "file:line" of the input row it came from, for the messages of
+// the validation in WriteImportedDataset (importers that know their lines
+// fill it: csv).
+using SampleOrigins = std::map<std::string, std::string>;
+// ImportCsv, recording each sample's row.
+bool ImportCsvRows(const std::string& in_path, const ImportOptions& options,
+                   Dataset* dataset, std::vector<std::string>* notes,
+                   SampleOrigins* origins, std::string* error);
 
 }  // namespace internal
 }  // namespace handeye

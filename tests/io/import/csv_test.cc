@@ -111,5 +111,37 @@ TEST(ImportCsvTest, MalformedLinesNameFileAndLine) {
   EXPECT_THAT(error, HasSubstr("'qw'"));
 }
 
+TEST(ImportCsvTest, SeveralCsvsInAFolderAreListed) {
+  TempDir tmp;
+  WriteFile(tmp.Sub("robot.csv"), CsvRow("1", RandomRigid(0.5)));
+  WriteFile(tmp.Sub("camera.csv"), CsvRow("1", RandomRigid(0.5)));
+  Dataset d;
+  std::vector<std::string> notes;
+  std::string error;
+  EXPECT_FALSE(ImportDataset("csv", tmp.Path(), &d, &notes, &error));
+  EXPECT_THAT(error, HasSubstr("camera.csv, robot.csv"));
+  EXPECT_THAT(error, HasSubstr("--from=streams"));
+}
+
+// A conversion that does not validate (images, but a CSV has no target)
+// names the input row, never the dataset.yaml that is not written.
+TEST(ImportCsvTest, AConversionErrorNamesTheInputLine) {
+  TempDir tmp;
+  WriteFile(tmp.Sub("poses.csv"), "id,x,y,z,qx,qy,qz,qw\n" +
+                                      CsvRow("000", RandomRigid(0.5)) +
+                                      CsvRow("001", RandomRigid(0.5)));
+  WritePng(tmp.Sub("images/000.png"), 5, 4);
+  WritePng(tmp.Sub("images/001.png"), 5, 4);
+  std::vector<std::string> notes;
+  std::string error;
+  EXPECT_FALSE(ImportAndWrite("csv", tmp.Sub("poses.csv"), tmp.Sub("out"),
+                              &notes, &error));
+  EXPECT_THAT(error, HasSubstr("poses.csv:2: "));
+  EXPECT_THAT(error, HasSubstr("an image needs a 'camera' and a 'target'"));
+  EXPECT_THAT(error, HasSubstr("nothing written"));
+  EXPECT_THAT(error, ::testing::Not(HasSubstr("dataset.yaml")));
+  EXPECT_FALSE(fs::exists(tmp.Sub("out/dataset.yaml")));
+}
+
 }  // namespace
 }  // namespace handeye
