@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes every reader with libFuzzer for SECONDS (default 600) per target:
 # the dataset and result readers (io/formats) and the ViSP,
-# industrial_calibration and CSV importers (io/import). Each target is seeded
+# industrial_calibration, CSV, time-stamped streams and OpenCV FileStorage
+# pairs importers (io/import). Each target is seeded
 # with tests/fuzz/seeds/<target>/ (the dataset target also with a simulated
 # dataset). The targets run one after another unless JOBS (default 1) says
 # how many may run at once. Exits non-zero on any crash, hang (> 10 s on one
@@ -12,7 +13,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_TO_RUN="${1:-600}"
-TARGETS="${TARGETS:-dataset result visp industrial csv}"
+TARGETS="${TARGETS:-dataset result visp industrial csv streams opencv_pairs}"
 JOBS="${JOBS:-1}"
 if [ -z "${HANDEYE_NO_INSTALL:-}" ]; then
   SUDO=""; if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

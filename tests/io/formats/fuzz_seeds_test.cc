@@ -108,6 +108,8 @@ const std::map<std::string, Layout>& Layouts() {
         ""}},
       {"csv", {"csv", {"poses.csv"}, {"images/1.png", "images/2.png"},
                "poses.csv"}},
+      {"opencv_pairs",
+       {"opencv_pairs", {"pairs.yml"}, {}, "pairs.yml"}},
   };
   return *layouts;
 }
@@ -135,7 +137,8 @@ TEST_P(ImporterSeedsTest, EverySeedImportsTwoSamples) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Importers, ImporterSeedsTest,
-                         ::testing::Values("visp", "industrial", "csv"));
+                         ::testing::Values("visp", "industrial", "csv",
+                                           "opencv_pairs"));
 
 }  // namespace
 }  // namespace handeye
