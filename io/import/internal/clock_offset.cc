@@ -15,6 +15,7 @@ namespace internal {
 namespace {
 
 constexpr double kCoarseStep = 1e-3;
+constexpr double kSpeedWindow = 0.2;
 constexpr size_t kMaxCorrelated = 3000;
 constexpr size_t kMaxRefined = 1000;
 
@@ -36,8 +37,17 @@ std::vector<size_t> Thin(const std::vector<size_t>& rows, size_t limit) {
 bool Coarse(const PoseStream& robot, const PoseStream& camera,
             const ClockOffsetOptions& options, ClockOffsetEstimate* estimate,
             std::string* error) {
-  const SpeedSamples robot_speed = AngularSpeeds(robot, options.max_gap_s);
-  const SpeedSamples camera_speed = AngularSpeeds(camera, options.max_gap_s);
+  // Speeds over the same window on both streams: three camera periods, at
+  // least 0.2 s.
+  std::vector<double> periods;
+  for (size_t j = 0; j + 1 < camera.t.size(); ++j) {
+    periods.push_back(camera.t[j + 1] - camera.t[j]);
+  }
+  const double window = std::max(kSpeedWindow, 3.0 * Median(periods));
+  const SpeedSamples robot_speed =
+      AngularSpeeds(robot, window, options.max_gap_s);
+  const SpeedSamples camera_speed =
+      AngularSpeeds(camera, window, options.max_gap_s);
   std::vector<size_t> all(camera_speed.t.size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
   const std::vector<size_t> rows = Thin(all, kMaxCorrelated);

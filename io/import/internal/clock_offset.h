@@ -2,9 +2,10 @@
 // (import_streams.cc): a camera sample stamped t shows the robot at robot
 // time t + offset. Internal to io/import.
 //
-// 1. Coarse: the angular speed of each stream (the rotation angle between
-//    consecutive rows over their interval; the same number in the flange and
-//    in the camera, whatever the hand-eye rotation) is correlated over a
+// 1. Coarse: the angular speed of each stream (the rotation angle over a
+//    window of three camera periods, at least 0.2 s; the same number in the
+//    flange and in the camera, whatever the hand-eye rotation) is
+//    correlated over a
 //    1 ms grid of offsets in [-max_offset_s, max_offset_s]; the peak of the
 //    Pearson correlation, refined by a parabola through its neighbours.
 // 2. Refined: the closed-form A_i X = Y B_i (core/closed_form.h) is solved on

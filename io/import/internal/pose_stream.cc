@@ -177,14 +177,26 @@ bool Interpolate(const PoseStream& stream, double time, double max_gap_s,
   return true;
 }
 
-SpeedSamples AngularSpeeds(const PoseStream& stream, double max_gap_s) {
+SpeedSamples AngularSpeeds(const PoseStream& stream, double window_s,
+                           double max_gap_s) {
   SpeedSamples out;
+  size_t end = 0;
   for (size_t k = 0; k + 1 < stream.t.size(); ++k) {
-    const double dt = stream.t[k + 1] - stream.t[k];
-    if (dt > max_gap_s) continue;
+    end = std::max(end, k + 1);
+    while (end < stream.t.size() && stream.t[end] - stream.t[k] < window_s) {
+      ++end;
+    }
+    if (end >= stream.t.size()) break;
+    // A gap inside (k, end]?
+    bool gap = false;
+    for (size_t g = k + 1; g <= end && !gap; ++g) {
+      gap = stream.t[g] - stream.t[g - 1] > max_gap_s;
+    }
+    if (gap) continue;
+    const double dt = stream.t[end] - stream.t[k];
     const Eigen::Quaterniond step =
-        stream.pose[k].rotation.conjugate() * stream.pose[k + 1].rotation;
-    out.t.push_back(0.5 * (stream.t[k] + stream.t[k + 1]));
+        stream.pose[k].rotation.conjugate() * stream.pose[end].rotation;
+    out.t.push_back(0.5 * (stream.t[k] + stream.t[end]));
     out.speed.push_back(QuaternionLog(step).norm() / dt);
   }
   return out;

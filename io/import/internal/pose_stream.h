@@ -46,13 +46,17 @@ bool Covers(const PoseStream& stream, double a, double b, double max_gap_s);
 bool Interpolate(const PoseStream& stream, double time, double max_gap_s,
                  Rigid3d* pose);
 
-// Angular speed (rad/s) over each pair of consecutive rows closer than
-// `max_gap_s`, stamped at the middle of the pair.
+// Angular speed (rad/s) from each row to the first row at least `window_s`
+// later (the rotation angle between them over their interval), stamped at
+// the middle; pairs spanning a gap longer than `max_gap_s` are skipped. A
+// window of several camera periods averages the camera's pose noise out of
+// the speed, and the same window on both streams keeps them comparable.
 struct SpeedSamples {
   std::vector<double> t;
   std::vector<double> speed;
 };
-SpeedSamples AngularSpeeds(const PoseStream& stream, double max_gap_s);
+SpeedSamples AngularSpeeds(const PoseStream& stream, double window_s,
+                           double max_gap_s);
 
 // Linear interpolation of `samples` at `time`; false outside them or across
 // a pair further apart than `max_gap_s`.
