@@ -30,7 +30,7 @@ TEST(ImportDatasetTest, UnknownKindIsRefused) {
   EXPECT_FALSE(ImportDataset("kalibr", "/nonexistent", &d, &notes, &error));
   EXPECT_THAT(error, HasSubstr("kalibr"));
   EXPECT_THAT(error, HasSubstr("visp"));
-  EXPECT_EQ(ImportKinds().size(), 4u);
+  EXPECT_EQ(ImportKinds().size(), 6u);
 }
 
 TEST(ImportDatasetTest, BadOptionsAreRefused) {
@@ -56,7 +56,8 @@ TEST(ImportAndWriteTest, WritesRelativeImagesAndRoundTrips) {
   // Images but no target: refused before anything is written.
   EXPECT_FALSE(ImportAndWrite(
       "csv", tmp.Sub("in/poses.csv"), tmp.Sub("out"), &notes, &error));
-  EXPECT_THAT(error, HasSubstr("does not validate"));
+  EXPECT_THAT(error, HasSubstr("poses.csv:1: "));
+  EXPECT_THAT(error, HasSubstr("not a valid dataset, nothing written"));
   EXPECT_FALSE(fs::exists(tmp.Sub("out/dataset.yaml")));
 
   ImportOptions options;

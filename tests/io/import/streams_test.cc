@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -19,6 +20,7 @@
 #include "core/rotation.h"
 #include "tests/io/import/import_test_util.h"
 #include "tests/io/import/stream_test_util.h"
+#include "tests/stat_windows.h"
 
 namespace handeye {
 namespace {
@@ -272,6 +274,53 @@ TEST(ImportStreamsTest, WritesAPoseOnlyDatasetWithTheOffset) {
                          std::istreambuf_iterator<char>());
   EXPECT_THAT(text, HasSubstr("time_offset: {value_s: -0.0"));
   EXPECT_THAT(text, HasSubstr("camera_from_target"));
+}
+
+// Rotation-free motion cannot fix the offset: refused as undetermined (exit
+// code 3 on the command line), not answered.
+TEST(ImportStreamsTest, NoRotationLeavesTheOffsetUndetermined) {
+  TempDir tmp;
+  std::string robot, camera;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = k / 100.0;
+    robot += stream_test::Row(
+        t, Rigid3d(Eigen::Quaterniond::Identity(),
+                   Eigen::Vector3d(0.5 + 0.1 * std::sin(t), 0.1, 0.5)));
+  }
+  for (int j = 0; j < 290; ++j) {
+    const double t = 0.2 + j / 30.0;
+    camera += stream_test::Row(
+        t, Rigid3d(Eigen::Quaterniond::Identity(),
+                   Eigen::Vector3d(0.1 * std::sin(t), 0.0, 0.5)));
+  }
+  const Imported r = Import(tmp, robot, camera);
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.summary.undetermined);
+  EXPECT_THAT(r.error, HasSubstr("too little rotation"));
+}
+
+// The reported std against the scatter of the estimate: the mean of
+// ((estimate - truth) / std)^2 over independent noise draws is a mean of
+// chi2(1) draws. HANDEYE_LONG_TESTS=1 runs 40 trials, the default 6.
+TEST(ImportStreamsTest, TheOffsetStdMatchesItsScatter) {
+  const char* long_tests = std::getenv("HANDEYE_LONG_TESTS");
+  const int trials = long_tests && std::string(long_tests) == "1" ? 40 : 6;
+  double sum = 0.0;
+  for (int trial = 0; trial < trials; ++trial) {
+    TempDir tmp;
+    StreamScene scene = stream_test::DefaultScene(0.011 * trial - 0.02);
+    scene.duration_s = 15.0;
+    StreamImportOptions options;
+    options.max_samples = 10;
+    const Imported r = Import(tmp, stream_test::RobotCsv(scene),
+                              stream_test::CameraCsv(scene), options);
+    ASSERT_TRUE(r.ok) << r.error;
+    const double z = (r.dataset.time_offset->value_s - scene.offset_s) /
+                     r.dataset.time_offset->std_s;
+    sum += z * z;
+  }
+  const testing::Window window = testing::MeanChiSquareWindow(1, trials);
+  EXPECT_TRUE(window.Contains(sum / trials)) << sum / trials << " " << window;
 }
 
 }  // namespace
