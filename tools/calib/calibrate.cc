@@ -11,6 +11,7 @@
 
 #include "core/rotation.h"
 #include "core/statistics.h"
+#include "io/formats/dataset_io.h"
 #include "io/formats/sha256.h"
 #include "io/report/report_html.h"
 #include "tools/calib/calibrate_noise.h"
@@ -239,6 +240,11 @@ ReportInputs MakeReportInputs(const CalibrateOptions& options,
           ? options.source_description
           : options.dataset_path + " (" +
                 std::to_string(dataset.samples.size()) + " views)";
+  if (dataset.time_offset.has_value()) {
+    inputs.dataset_description +=
+        "; streams paired at camera time + " +
+        TimeOffsetText(*dataset.time_offset);
+  }
   inputs.dataset = &dataset;
   inputs.records = &out.records;
   inputs.runs = &out.runs;
