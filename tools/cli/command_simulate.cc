@@ -26,12 +26,14 @@ DEFINE_bool(render, false,
             "also write PNG images of the board (DIR/images/); the samples "
             "then carry images instead of corners");
 DEFINE_string(robot, "paper",
-              "nominal robot model: 'paper' (the six-joint arm of the paper's "
+              "simulate: the nominal robot model: 'paper' (the six-joint arm "
+              "of the paper's "
               "Table 4), 'panda' (the Franka Panda's seven-joint modified-DH "
               "table, with joint limits), 'positioner' (a two-axis part "
               "positioner; use with --setup=eye_to_hand: the target on its "
               "table), or 'none' for samples that carry base_from_flange "
-              "poses only");
+              "poses only; import --from=streams: the robot pose stream CSV "
+              "(t,x,y,z,qx,qy,qz,qw), which must then be given");
 DEFINE_double(joint_noise_deg, 0.0, "encoder noise on the reported joints, deg");
 DEFINE_string(dh_noise, "0",
               "true robot = nominal + N(0, s^2) per DH parameter: 'MM,DEG' "
