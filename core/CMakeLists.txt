@@ -9,6 +9,7 @@ handeye_add_library(core EXPORT core SOURCES
   camera.h
   target.h target.cc
   dataset.h dataset.cc
+  rig.h rig.cc
   axyb_mapping.h
   statistics.h statistics.cc
   target_symmetry.h target_symmetry.cc

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -39,6 +40,21 @@ struct CornerObservation {
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();
 };
 
+// One camera's observation of the target in a sample of a camera rig
+// (core/rig.h): the fields of a single-camera sample's observation.
+struct CameraView {
+  std::string camera;  // the id of a RigCamera of the dataset
+  std::string image;   // path as written in the file, or ""
+  std::vector<CornerObservation> corners;
+  std::optional<Rigid3d> camera_from_target;
+};
+
+// One camera of a rig: its id (the frame name `<id>`) and its model.
+struct RigCamera {
+  std::string id;
+  CameraModel model;
+};
+
 // One view, keyed by its id so that a failed detection can never shift the
 // pairing of images and robot poses.
 struct Sample {
@@ -51,6 +67,9 @@ struct Sample {
   std::vector<CornerObservation> corners;
   // A measured target pose (pose-only datasets).
   std::optional<Rigid3d> camera_from_target;
+  // A camera rig: one entry per camera that saw the target in this robot
+  // pose (image, corners and camera_from_target above are then unused).
+  std::vector<CameraView> views;
 };
 
 struct GroundTruth {
@@ -61,11 +80,18 @@ struct GroundTruth {
   std::optional<RobotModel> robot;
   std::optional<CameraModel> camera;
   std::optional<double> pixel_noise;
+  // A camera rig: the per-camera unknown by camera id (flange_from_<id> or
+  // base_from_<id>); the shared one is world_side (eye_in_hand,
+  // base_from_target) or robot_side (eye_to_hand, flange_from_target).
+  std::vector<std::pair<std::string, Rigid3d>> cameras;
 };
 
 struct Dataset {
   Setup setup = Setup::kEyeInHand;
   std::optional<CameraModel> camera;
+  // A camera rig (core/rig.h) instead of `camera`: one or more cameras,
+  // observed through each sample's `views`.
+  std::vector<RigCamera> cameras;
   std::optional<TargetSpec> target;
   std::optional<RobotModel> robot;
   std::vector<Sample> samples;

@@ -11,6 +11,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   crlb.h crlb.cc
   view_information.h view_information.cc
   refinement.h refinement.cc
+  rig_refinement.h rig_refinement.cc
   internal/refinement_problem.h internal/refinement_problem.cc
   internal/refinement_problem_output.cc
   internal/noise_estimation.h internal/noise_estimation.cc

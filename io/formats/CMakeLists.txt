@@ -8,6 +8,7 @@ handeye_add_library(formats EXPORT formats SOURCES
   internal/yaml_writer.h internal/yaml_writer.cc
   internal/yaml_reader.h internal/yaml_reader.cc
   internal/yaml_reader_models.cc
+  internal/yaml_reader_rig.h internal/yaml_reader_rig.cc
   dataset_io.h dataset_io.cc
   result_io.h result_writer.cc result_reader.cc
   report_data.h report_data_io.h report_data_io.cc

@@ -6,7 +6,9 @@
 #include <set>
 
 #include "io/formats/atomic_file.h"
+#include "core/rig.h"
 #include "io/formats/internal/yaml_reader.h"
+#include "io/formats/internal/yaml_reader_rig.h"
 #include "io/formats/internal/yaml_writer.h"
 
 namespace handeye {
@@ -45,6 +47,9 @@ class DatasetParser {
   void ParseCorners(const YAML::Node& node,
                     const Dataset& dataset,
                     Sample* sample);
+  void ParseCornerList(const YAML::Node& node, const std::string& corners_key,
+                       const TargetSpec& target, const CameraModel& camera,
+                       std::vector<CornerObservation>* corners);
   GroundTruth ParseGroundTruth(const YAML::Node& node, Setup setup);
 
   std::string path_;
@@ -78,6 +83,7 @@ void DatasetParser::Parse(const YAML::Node& root, Dataset* dataset) {
                      "setup",
                      "units",
                      "camera",
+                     "cameras",
                      "target",
                      "robot",
                      "samples",
@@ -98,6 +104,14 @@ void DatasetParser::Parse(const YAML::Node& root, Dataset* dataset) {
   if (YamlReader::Has(root, "camera")) {
     dataset->camera = reader_.Camera(root["camera"], "camera");
   }
+  if (YamlReader::Has(root, "cameras")) {
+    if (dataset->camera.has_value()) {
+      reader_.Fail(root["cameras"], "cameras",
+                   "give either 'camera' (one camera) or 'cameras' (a rig), "
+                   "not both");
+    }
+    dataset->cameras = internal::ReadRigCameras(reader_, root["cameras"]);
+  }
   if (YamlReader::Has(root, "target")) {
     dataset->target = reader_.Target(root["target"], "target");
   }
@@ -108,7 +122,10 @@ void DatasetParser::Parse(const YAML::Node& root, Dataset* dataset) {
                dataset);
   if (YamlReader::Has(root, "ground_truth")) {
     dataset->ground_truth =
-        ParseGroundTruth(root["ground_truth"], dataset->setup);
+        IsRig(*dataset)
+            ? internal::ReadRigGroundTruth(reader_, root["ground_truth"],
+                                           *dataset)
+            : ParseGroundTruth(root["ground_truth"], dataset->setup);
   }
 }
 
@@ -123,6 +140,7 @@ void DatasetParser::ParseSamples(const YAML::Node& samples, Dataset* dataset) {
     dataset->samples.push_back(ParseSample(samples[i], i, *dataset));
   }
   reader_.set_context("");
+  if (IsRig(*dataset)) internal::CheckRigCoverage(reader_, samples, *dataset);
 }
 
 Sample DatasetParser::ParseSample(const YAML::Node& node,
@@ -148,7 +166,8 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
                      "base_from_flange",
                      "joints",
                      "corners",
-                     "camera_from_target"});
+                     "camera_from_target",
+                     "views"});
   const auto [first, inserted] = ids_.emplace(sample.id, YamlReader::Line(id));
   if (!inserted) {
     reader_.Fail(id,
@@ -180,6 +199,32 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
                  "'joints' (with a 'robot')");
   }
 
+  if (IsRig(dataset)) {
+    for (const char* single : {"image", "corners", "camera_from_target"}) {
+      if (YamlReader::Has(node, single)) {
+        reader_.Fail(node[single], single,
+                     "a dataset with 'cameras' gives each camera's "
+                     "observation in 'views' ({camera: ID, " +
+                         std::string(single) + ": ...})");
+      }
+    }
+    internal::ReadRigViews(
+        reader_, reader_.Required(node, "", "views",
+                                  "one entry per camera that saw the target"),
+        dataset, path_,
+        [&](const YAML::Node& corners, const std::string& key,
+            const CameraModel& camera,
+            std::vector<CornerObservation>* out) {
+          ParseCornerList(corners, key, *dataset.target, camera, out);
+        },
+        &sample);
+    return sample;
+  }
+  if (YamlReader::Has(node, "views")) {
+    reader_.Fail(node["views"], "views",
+                 "views need 'cameras' (the rig) at the top level of the "
+                 "file");
+  }
   bool image_found = false;
   YAML::Node image_node;
   if (YamlReader::Has(node, "image")) {
@@ -235,16 +280,23 @@ void DatasetParser::ParseCorners(const YAML::Node& node,
                      " at the top level of the file (the ids and pixels "
                      "refer to them)");
   }
+  ParseCornerList(node, "corners", *dataset.target, *dataset.camera,
+                  &sample->corners);
+}
+
+void DatasetParser::ParseCornerList(const YAML::Node& node,
+                                    const std::string& corners_key,
+                                    const TargetSpec& target,
+                                    const CameraModel& camera,
+                                    std::vector<CornerObservation>* corners) {
   if (!node.IsSequence()) {
-    reader_.Fail(node, "corners", "expected a list of [id, u, v]");
+    reader_.Fail(node, corners_key, "expected a list of [id, u, v]");
   }
-  const TargetSpec& target = *dataset.target;
-  const CameraModel& camera = *dataset.camera;
   const int num_corners = NumCorners(target);
   std::set<int> seen;
   for (size_t i = 0; i < node.size(); ++i) {
     const YAML::Node& entry = node[i];
-    const std::string key = Index("corners", i);
+    const std::string key = Index(corners_key, i);
     if (!entry.IsSequence() || entry.size() != 3) {
       reader_.Fail(
           entry,
@@ -292,7 +344,7 @@ void DatasetParser::ParseCorners(const YAML::Node& node,
       }
       reader_.Warn(entry, key, where);
     }
-    sample->corners.push_back(corner);
+    corners->push_back(corner);
   }
 }
 
@@ -383,6 +435,7 @@ std::string DatasetToYaml(const Dataset& dataset) {
   w.Field("units", "{length: m, angle: rad}");
   if (dataset.camera.has_value())
     internal::WriteCamera("camera", *dataset.camera, &w);
+  if (IsRig(dataset)) internal::WriteRigCameras(dataset, &w);
   if (dataset.target.has_value())
     internal::WriteTarget("target", *dataset.target, &w);
   if (dataset.robot.has_value())
@@ -408,10 +461,13 @@ std::string DatasetToYaml(const Dataset& dataset) {
     if (sample.camera_from_target.has_value()) {
       w.Field("camera_from_target", PoseFlow(*sample.camera_from_target));
     }
+    if (!sample.views.empty()) internal::WriteRigViews(sample, &w);
     w.CloseItem();
   }
   w.Close();
-  if (dataset.ground_truth.has_value()) {
+  if (dataset.ground_truth.has_value() && IsRig(dataset)) {
+    internal::WriteRigGroundTruth(dataset, &w);
+  } else if (dataset.ground_truth.has_value()) {
     const GroundTruth& truth = *dataset.ground_truth;
     w.Open("ground_truth");
     w.Field(RobotSideName(dataset.setup), PoseFlow(truth.robot_side));

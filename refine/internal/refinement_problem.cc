@@ -35,6 +35,8 @@ void AddEuclidean(ceres::Problem* problem, double* values,
   }
 }
 
+}  // namespace
+
 ceres::LossFunction* MakeLoss(LossType type, double scale) {
   switch (type) {
     case LossType::kNone: return nullptr;
@@ -45,8 +47,6 @@ ceres::LossFunction* MakeLoss(LossType type, double scale) {
   }
   return nullptr;
 }
-
-}  // namespace
 
 RefinementProblem::RefinementProblem(const Dataset& dataset,
                                      const RefineOptions& options)

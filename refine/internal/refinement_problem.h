@@ -72,6 +72,12 @@ struct View {
   std::vector<CornerTerm> corners;
 };
 
+// The robust loss of `type` at `scale` (whitened units); null for kNone.
+ceres::LossFunction* MakeLoss(LossType type, double scale);
+// The labels of a pose block named `name` (formats.md's tangent
+// [rx ry rz tx ty tz], reported in degrees and millimetres).
+LabeledBlock PoseLabels(const std::string& name, double* values);
+
 class RefinementProblem {
  public:
   RefinementProblem(const Dataset& dataset, const RefineOptions& options);

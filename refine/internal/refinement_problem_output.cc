@@ -21,6 +21,8 @@ const char* const kIntrinsicsNames[4] = {"fx", "fy", "cx", "cy"};
 const char* const kDistortionNames[8] = {"k1", "k2", "p1", "p2",
                                          "k3", "k4", "k5", "k6"};
 
+}  // namespace
+
 LabeledBlock PoseLabels(const std::string& name, double* values) {
   LabeledBlock block;
   block.values_ptr = values;
@@ -38,8 +40,6 @@ LabeledBlock PoseLabels(const std::string& name, double* values) {
   }
   return block;
 }
-
-}  // namespace
 
 std::vector<LabeledBlock> RefinementProblem::Labels() {
   std::vector<LabeledBlock> blocks;

@@ -172,6 +172,11 @@ void WriteCamera(const std::string& key,
                  const CameraModel& camera,
                  YamlWriter* writer) {
   writer->Open(key);
+  WriteCameraFields(camera, writer);
+  writer->Close();
+}
+
+void WriteCameraFields(const CameraModel& camera, YamlWriter* writer) {
   writer->Field("width", std::to_string(camera.width));
   writer->Field("height", std::to_string(camera.height));
   writer->Field(
@@ -183,7 +188,6 @@ void WriteCamera(const std::string& key,
   if (!camera.distortion.empty()) {
     writer->Field("distortion", FormatNumbers(camera.distortion));
   }
-  writer->Close();
 }
 
 void WriteTarget(const std::string& key,

@@ -71,6 +71,8 @@ void WriteRobot(const std::string& key,
 void WriteCamera(const std::string& key,
                  const CameraModel& camera,
                  YamlWriter* writer);
+// The fields of WriteCamera at the writer's current level (no key).
+void WriteCameraFields(const CameraModel& camera, YamlWriter* writer);
 void WriteTarget(const std::string& key,
                  const TargetSpec& target,
                  YamlWriter* writer);
