@@ -17,6 +17,7 @@ handeye_add_library(core EXPORT core SOURCES
   internal/closed_form_internal.h internal/closed_form_internal.cc
   sim/synthetic_axyb.h sim/synthetic_axyb.cc
   sim/synthetic_scene.h sim/synthetic_scene.cc sim/scene_options.cc
+  sim/synthetic_rig.h sim/synthetic_rig.cc
   sim/inverse_kinematics.h sim/inverse_kinematics.cc
 )
 target_link_libraries(handeye_core PUBLIC Eigen3::Eigen PRIVATE glog::glog)

@@ -46,6 +46,8 @@ foreach(test pose_manifold cost_functions identifiability refinement
   handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
                    LIBS handeye::refine)
 endforeach()
+handeye_add_test(refine_rig_refinement_test
+                 SOURCES refine/rig_refinement_test.cc LIBS handeye::refine)
 handeye_add_test(refine_crlb_independent_test
                  SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
@@ -56,7 +58,7 @@ handeye_add_test(refine_kinematic_chain_refine_test
 
 # io/formats/
 foreach(test dataset_io dataset_poses dataset_samples dataset_models result_io
-             atomic_file sha256 report_data_io dataset_refusals)
+             atomic_file sha256 report_data_io dataset_refusals dataset_rig)
   handeye_add_test(io_formats_${test}_test SOURCES io/formats/${test}_test.cc
                    LIBS handeye::formats)
 endforeach()
@@ -118,7 +120,7 @@ handeye_add_test(tools_calib_plan_test SOURCES tools/calib/plan_test.cc LIBS han
 
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
-             import_chain relabel_guard)
+             import_chain relabel_guard rig_cli)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE

@@ -110,6 +110,24 @@ struct SolverInfo {
   double seconds = 0.0;
 };
 
+// A transform under its frame name, e.g. {flange_from_left, ...}.
+struct NamedTransform {
+  std::string name;
+  Rigid3d pose;
+};
+
+// A camera rig's answer (formats.md "Several cameras"): the per-camera
+// unknowns (flange_from_<id> | base_from_<id>) and the shared one
+// (base_from_target | flange_from_target) of the closed forms and of the
+// refinement, and the camera-to-camera transforms <a>_from_<b>. When set,
+// the file's closed_form and refined sections hold these names instead of
+// robot_side / world_side, and `derived` is written.
+struct RigSolution {
+  std::vector<NamedTransform> closed_form;  // each camera's, then the shared
+  std::vector<NamedTransform> refined;
+  std::vector<NamedTransform> derived;
+};
+
 struct CalibrationResult {
   Setup setup = Setup::kEyeInHand;
   std::string dataset_path;
@@ -126,6 +144,8 @@ struct CalibrationResult {
   std::map<std::string, std::string> exports;
   // What the QA report shows beyond the keys above (`report`).
   std::optional<ReportData> report;
+  // A camera rig (see RigSolution).
+  std::optional<RigSolution> rig;
 
   // The answer: the refined transforms when present, else the closed form.
   const Rigid3d& RobotSide() const {
@@ -148,6 +168,11 @@ struct CalibrationResult {
 std::map<std::string, std::string> StandardExports(Setup setup,
                                                    const Rigid3d& robot_side,
                                                    const Rigid3d& world_side);
+
+// The exports above for any list of named transforms (a camera rig's
+// unknowns and derived transforms).
+std::map<std::string, std::string> TransformExports(
+    const std::vector<NamedTransform>& transforms);
 
 // Writes `result` atomically (io/formats/atomic_file.h): false with *error when it
 // cannot be written, leaving any existing file untouched.

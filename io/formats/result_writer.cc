@@ -125,6 +125,23 @@ std::map<std::string, std::string> StandardExports(Setup setup,
   return out;
 }
 
+std::map<std::string, std::string> TransformExports(
+    const std::vector<NamedTransform>& transforms) {
+  std::map<std::string, std::string> out;
+  for (const NamedTransform& t : transforms) AddExports(t.name, t.pose, &out);
+  return out;
+}
+
+namespace {
+
+void WriteNamed(const std::vector<NamedTransform>& transforms, YamlWriter* w) {
+  for (const NamedTransform& t : transforms) {
+    internal::WritePoseAllEncodings(t.name, t.pose, w);
+  }
+}
+
+}  // namespace
+
 std::string ResultToYaml(const CalibrationResult& result) {
   const Setup setup = result.setup;
   YamlWriter w;
@@ -135,7 +152,13 @@ std::string ResultToYaml(const CalibrationResult& result) {
           "{path: " + QuoteString(result.dataset_path) +
               ", sha256: " + QuoteString(result.dataset_sha256) + "}");
   w.Open("closed_form");
-  WriteSolutionBody(setup, result.closed_form, &w);
+  if (result.rig.has_value()) {
+    w.Field("method", QuoteString(result.closed_form.method));
+    WriteNamed(result.rig->closed_form, &w);
+    WriteDiagnostics(result.closed_form.diagnostics, &w);
+  } else {
+    WriteSolutionBody(setup, result.closed_form, &w);
+  }
   w.Close();
   if (!result.alternatives.empty()) {
     w.Open("alternatives");
@@ -146,7 +169,16 @@ std::string ResultToYaml(const CalibrationResult& result) {
     }
     w.Close();
   }
-  if (result.refined.has_value()) {
+  if (result.rig.has_value() && !result.rig->refined.empty()) {
+    w.Open("refined");
+    WriteNamed(result.rig->refined, &w);
+    w.Close();
+    if (!result.rig->derived.empty()) {
+      w.Open("derived");
+      WriteNamed(result.rig->derived, &w);
+      w.Close();
+    }
+  } else if (result.refined.has_value()) {
     const RefinedSolution& r = *result.refined;
     w.Open("refined");
     internal::WritePoseAllEncodings(RobotSideName(setup), r.robot_side, &w);

@@ -2,7 +2,7 @@
 # SVG plots.
 handeye_add_library(report EXPORT report SOURCES
   report_html.h report_html.cc
-  report_html_answer.cc
+  report_html_answer.cc report_html_rig.cc
   internal/report_html_sections.h report_html_sections.cc
   internal/report_html_plots.h report_html_residual_plots.cc
   report_html_model_plots.cc report_html_view_plots.cc

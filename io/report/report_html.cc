@@ -331,11 +331,17 @@ std::string RenderReportHtml(const CalibrationResult& result) {
   page += VerdictSection(result);
   page += SetupSection(result);
   page += DataSection(result);
-  page += CameraSection(result);
-  page += TargetSection(result);
-  page += AnswerSection(result);
-  page += ExportsSection(result);
-  page += MethodsSection(result);
+  if (result.rig.has_value()) {
+    // A camera rig: one section per camera, then the rig.
+    page += TargetSection(result);
+    page += RigSections(result);
+  } else {
+    page += CameraSection(result);
+    page += TargetSection(result);
+    page += AnswerSection(result);
+    page += ExportsSection(result);
+    page += MethodsSection(result);
+  }
   page += UncertaintySection(result);
   page += ResidualsSection(result);
   page += MotionSection(result);

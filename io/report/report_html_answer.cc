@@ -306,5 +306,17 @@ std::string MethodsSection(const CalibrationResult& result) {
   return Section("methods", "Closed forms and refinement", body);
 }
 
+std::string NamedTransformTable(const CalibrationResult& result,
+                                const std::string& name,
+                                const Rigid3d& pose) {
+  return TransformTable(result, name, pose);
+}
+
+std::string NamedTransformExports(const CalibrationResult& result,
+                                  const std::string& name,
+                                  const Rigid3d& pose) {
+  return ExportsFor(result, name, pose);
+}
+
 }  // namespace report_html
 }  // namespace handeye

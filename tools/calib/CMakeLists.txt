@@ -5,6 +5,7 @@
 handeye_add_library(calib EXPORT calib SOURCES
   pipeline.h pipeline.cc
   calibrate.h calibrate.cc
+  calibrate_rig.h calibrate_rig.cc
   leave_one_out.h leave_one_out.cc
   motion_diversity.h motion_diversity.cc
   qa_verdict.h qa_verdict.cc

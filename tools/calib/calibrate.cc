@@ -11,7 +11,9 @@
 #include "core/rotation.h"
 #include "core/statistics.h"
 #include "io/formats/sha256.h"
+#include "core/rig.h"
 #include "tools/calib/calibrate_outputs.h"
+#include "tools/calib/calibrate_rig.h"
 
 namespace handeye {
 namespace {
@@ -407,6 +409,14 @@ bool CalibrateOptions::IsValid(std::string* error) const {
 bool Calibrate(const CalibrateOptions& options, const Dataset& dataset,
                CalibrateOutput* out, std::string* error) {
   *out = CalibrateOutput();
+  if (IsRig(dataset)) {
+    // Several cameras: tools/calib/calibrate_rig.h.
+    if (!options.IsValid(error)) {
+      out->status = CalibrateStatus::kBadInput;
+      return false;
+    }
+    return CalibrateRig(options, dataset, out, error);
+  }
   out->dataset = dataset;
   Console console;
   const bool ok = CalibrateImpl(options, out, &console, error);

@@ -7,7 +7,7 @@ add_executable(handeye
   common_flags.cc
   exit_codes.h
   simulate_flags.h
-  command_simulate.cc
+  command_simulate.cc simulate_rig.cc
   command_calibrate.cc
   command_import.cc
   command_detect.cc

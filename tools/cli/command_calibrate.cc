@@ -12,6 +12,7 @@
 #include <gflags/gflags.h>
 
 #include "core/closed_form.h"
+#include "core/rig.h"
 #include "core/sim/synthetic_scene.h"
 #include "io/formats/dataset_io.h"
 #include "refine/refinement.h"
@@ -86,6 +87,19 @@ bool LoadOrSimulate(Dataset* dataset, std::string* source, std::string* error,
       std::fprintf(stderr, "warning: %s\n", w.c_str());
     }
     *source = FLAGS_dataset;
+    return true;
+  }
+  if (RigCamerasFlag() > 1) {
+    RigSceneOptions rig;
+    if (!RigSceneOptionsFromFlags(&rig, error)) {
+      *exit_code = kExitBadInput;
+      return false;
+    }
+    *dataset = MakeRigScene(rig);
+    *source = "built-in simulated rig (seed " + std::to_string(FLAGS_seed) +
+              ", " + std::to_string(rig.num_cameras) + " cameras, " +
+              std::to_string(dataset->samples.size()) + " views, " +
+              SetupName(rig.setup) + ")";
     return true;
   }
   SceneOptions options;
@@ -193,6 +207,14 @@ int RunCalibrate() {
     return exit_code;
   }
 
+  if (IsRig(dataset) && (FLAGS_overlays || FLAGS_qa_strict)) {
+    PrintError("calibrate", std::string("--") +
+                                (FLAGS_overlays ? "overlays" : "qa_strict") +
+                                " is not available for a camera rig "
+                                "(dataset with 'cameras')");
+    return kExitBadInput;
+  }
+
   CalibrateOutput out;
   const bool ok = Calibrate(options, dataset, &out, &error);
   PrintLines(out.lines);
@@ -207,6 +229,7 @@ int RunCalibrate() {
     return kExitFailure;
   }
   std::printf("\n  wrote %s\n  wrote %s\n", path.c_str(), html.c_str());
+  if (!out.result.report.has_value()) return kExitOk;  // a camera rig
   const ReportData& report = *out.result.report;
   if (FLAGS_overlays) {
     std::vector<std::string> warnings;
@@ -246,7 +269,7 @@ const Command& CalibrateCommand() {
        "outliers", "outlier_px", "bad_views", "board", "board_cols",
        "board_rows", "square_mm", "camera_width", "camera_height", "focal_px",
        "qa_max_rms_px", "qa_max_rotation_std_deg", "qa_max_translation_std_mm",
-       "qa_strict", "overlays", "loo"},
+       "qa_strict", "overlays", "loo", "cameras", "baseline_mm"},
       &RunCalibrate};
   return command;
 }

@@ -177,11 +177,50 @@ bool RenderImages(const SceneTruth& truth, const std::string& out_dir,
   return true;
 }
 
+// --cameras > 1: a camera rig (tools/cli/simulate_rig.cc).
+int RunSimulateRig() {
+  RigSceneOptions options;
+  std::string error;
+  if (!RigSceneOptionsFromFlags(&options, &error)) {
+    PrintError("simulate", error);
+    return kExitBadInput;
+  }
+  Dataset dataset = MakeRigScene(options);
+  if (static_cast<int>(dataset.samples.size()) < options.num_views) {
+    PrintError("simulate", "only " + std::to_string(dataset.samples.size()) +
+                               " views with the board inside every camera");
+    return kExitUndetermined;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(FLAGS_out, ec);
+  if (ec) {
+    PrintError("simulate", "cannot create " + FLAGS_out + ": " + ec.message());
+    return kExitFailure;
+  }
+  if (FLAGS_render && !RenderRigImages(FLAGS_out, &dataset, &error)) {
+    PrintError("simulate", error);
+    return kExitFailure;
+  }
+  const std::string path =
+      (std::filesystem::path(FLAGS_out) / "dataset.yaml").string();
+  if (!WriteDataset(dataset, path, &error)) {
+    PrintError("simulate", error);
+    return kExitFailure;
+  }
+  std::printf("wrote %s: %s, a rig of %zu cameras %.0f mm apart, %zu views, "
+              "%s\n",
+              path.c_str(), SetupName(dataset.setup), dataset.cameras.size(),
+              options.baseline_m * 1e3, dataset.samples.size(),
+              FLAGS_render ? "with rendered images" : "with corners");
+  return kExitOk;
+}
+
 int RunSimulate() {
   if (FLAGS_out.empty()) {
     PrintError("simulate", "flag --out is required (the output directory)");
     return kExitBadInput;
   }
+  if (RigCamerasFlag() > 1) return RunSimulateRig();
   SceneOptions options;
   std::string error;
   if (!SceneOptionsFromFlags(&options, &error)) {
@@ -228,7 +267,7 @@ const Command& SimulateCommand() {
        "joint_noise_deg", "dh_noise", "pose_noise_deg", "pose_noise_mm",
        "distortion", "outliers", "outlier_px", "bad_views", "board",
        "board_cols", "board_rows", "square_mm", "camera_width",
-       "camera_height", "focal_px"},
+       "camera_height", "focal_px", "cameras", "baseline_mm"},
       &RunSimulate};
   return command;
 }

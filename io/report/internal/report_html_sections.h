@@ -28,6 +28,18 @@ std::string TargetSection(const CalibrationResult& result);
 std::string AnswerSection(const CalibrationResult& result);
 std::string ExportsSection(const CalibrationResult& result);
 std::string MethodsSection(const CalibrationResult& result);
+// One transform's table (value and σ from uncertainty.parameters) and its
+// ready-to-paste exports, for any frame name (the camera rig's).
+std::string NamedTransformTable(const CalibrationResult& result,
+                                const std::string& name, const Rigid3d& pose);
+std::string NamedTransformExports(const CalibrationResult& result,
+                                  const std::string& name,
+                                  const Rigid3d& pose);
+
+// io/report/report_html_rig.cc: the page body of a camera rig (one
+// section per camera, then the rig), used instead of the single-camera
+// answer, exports and methods sections when result.rig is set.
+std::string RigSections(const CalibrationResult& result);
 
 // io/report/report_html_sections.cc
 std::string UncertaintySection(const CalibrationResult& result);

@@ -1,0 +1,145 @@
+// A camera rig end to end, as a user runs it: `handeye simulate
+// --cameras=2` (corners, and rendered images), `handeye calibrate` on it
+// (result.yaml with every camera's transform, the shared one and the
+// derived camera-to-camera transform; report.html with a section per
+// camera and the rig), and the refusals with exit code 2.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "core/rig.h"
+#include "core/rotation.h"
+#include "io/formats/dataset_io.h"
+#include "tests/tools/cli/cli_test_util.h"
+
+namespace handeye {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ReadAll;
+using testing::RunHandeye;
+using testing::RunResult;
+
+class RigCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("handeye_rig_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Path(const std::string& name) const {
+    return (dir_ / name).string();
+  }
+  std::filesystem::path dir_;
+};
+
+double StdOf(const YAML::Node& result, const std::string& name) {
+  for (const YAML::Node& row : result["uncertainty"]["parameters"]) {
+    if (row["name"].as<std::string>() == name) return row["std"].as<double>();
+  }
+  return NAN;
+}
+
+TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
+  const RunResult sim = RunHandeye(
+      dir_, "simulate --cameras=2 --baseline_mm=120 --views=10 --seed=3 "
+            "--out=" + Path("sim"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  Dataset d;
+  std::string error;
+  ASSERT_TRUE(ReadDataset(Path("sim/dataset.yaml"), &d, nullptr, &error))
+      << error;
+  ASSERT_EQ(d.cameras.size(), 2u);
+  ASSERT_TRUE(d.ground_truth.has_value());
+  const Rigid3d truth = CameraFromCamera(d.ground_truth->cameras[0].second,
+                                         d.ground_truth->cameras[1].second);
+  EXPECT_NEAR(truth.translation.norm(), 0.12, 1e-9);
+
+  const RunResult cal = RunHandeye(
+      dir_, "calibrate --dataset=" + Path("sim/dataset.yaml") +
+                " --out=" + Path("cal"));
+  ASSERT_EQ(cal.exit_code, 0) << cal.out << cal.err;
+  EXPECT_THAT(cal.out, HasSubstr("camera 'left'"));
+  EXPECT_THAT(cal.out, HasSubstr("left_from_right"));
+  const std::string text = ReadAll(Path("cal/result.yaml"));
+  for (const char* key :
+       {"flange_from_left:", "flange_from_right:", "base_from_target:",
+        "derived:", "left_from_right.tx",
+        "ros_static_transform_publisher.left_from_right"}) {
+    EXPECT_THAT(text, HasSubstr(key));
+  }
+  const YAML::Node result = YAML::Load(text);
+  const YAML::Node t = result["derived"]["left_from_right"]["t"];
+  ASSERT_TRUE(t.IsSequence());
+  for (int i = 0; i < 3; ++i) {
+    const std::string axis = std::string(".t") + "xyz"[i];
+    const double sd = StdOf(result, "left_from_right" + axis) * 1e-3;
+    ASSERT_GT(sd, 0.0);
+    EXPECT_LT(std::abs(t[i].as<double>() - truth.translation[i]), 5.0 * sd)
+        << axis;
+  }
+  const std::string html = ReadAll(Path("cal/report.html"));
+  EXPECT_THAT(html, HasSubstr("Camera left"));
+  EXPECT_THAT(html, HasSubstr("Camera right"));
+  EXPECT_THAT(html, HasSubstr("id=\"rig\""));
+  EXPECT_THAT(html, HasSubstr("left_from_right"));
+}
+
+TEST_F(RigCli, DetectsTheCornersOfRenderedImagesPerCamera) {
+  const RunResult sim = RunHandeye(
+      dir_, "simulate --cameras=2 --views=5 --seed=4 --render --setup="
+            "eye_to_hand --out=" + Path("sim"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_TRUE(std::filesystem::exists(Path("sim/images/001_right.png")));
+  const RunResult cal = RunHandeye(
+      dir_, "calibrate --dataset=" + Path("sim/dataset.yaml") +
+                " --out=" + Path("cal"));
+  ASSERT_EQ(cal.exit_code, 0) << cal.out << cal.err;
+  const std::string text = ReadAll(Path("cal/result.yaml"));
+  EXPECT_THAT(text, HasSubstr("base_from_left:"));
+  EXPECT_THAT(text, HasSubstr("flange_from_target:"));
+  const YAML::Node result = YAML::Load(text);
+  EXPECT_LT(result["residuals"]["rms_px"].as<double>(), 1.0);
+}
+
+TEST_F(RigCli, RefusesBadRigsAndLeftOutFeaturesWithExitCode2) {
+  ASSERT_EQ(RunHandeye(dir_, "simulate --cameras=2 --views=6 --out=" +
+                                 Path("sim"))
+                .exit_code,
+            0);
+  std::string text = ReadAll(Path("sim/dataset.yaml"));
+  const std::string right = "camera: \"right\"";
+  text.replace(text.find(right), right.size(), "camera: \"middle\"");
+  std::ofstream(Path("bad.yaml")) << text;
+  RunResult r = RunHandeye(dir_, "calibrate --dataset=" + Path("bad.yaml") +
+                                     " --out=" + Path("cal"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unknown camera 'middle'"));
+  EXPECT_THAT(r.err, HasSubstr("\"001\""));
+  EXPECT_FALSE(std::filesystem::exists(Path("cal/result.yaml")));
+
+  r = RunHandeye(dir_, "calibrate --refine_intrinsics --dataset=" +
+                           Path("sim/dataset.yaml") + " --out=" + Path("cal"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("not available for a camera rig"));
+  r = RunHandeye(dir_, "calibrate --overlays --dataset=" +
+                           Path("sim/dataset.yaml") + " --out=" + Path("cal"));
+  EXPECT_EQ(r.exit_code, 2);
+  r = RunHandeye(dir_, "simulate --cameras=2 --board=circles --out=" +
+                           Path("sim2"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--board"));
+}
+
+}  // namespace
+}  // namespace handeye

@@ -1,0 +1,261 @@
+#include "tools/calib/calibrate_rig.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/rig.h"
+#include "core/rotation.h"
+#include "io/formats/sha256.h"
+#include "refine/rig_refinement.h"
+#include "tools/calib/pipeline.h"
+
+namespace handeye {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string Format(const char* format, double a = 0, double b = 0,
+                   double c = 0, double d = 0) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof(buffer), format, a, b, c, d);
+  return buffer;
+}
+
+bool Refuse(CalibrateOutput* out, std::string* error, CalibrateStatus status,
+            const std::string& message) {
+  out->status = status;
+  *error = message;
+  return false;
+}
+
+// "name: r x.xxx deg (+- s), t x.x mm (+- s)" from the covariance rows.
+std::string TransformLine(const std::string& name, const Rigid3d& pose,
+                          const CovarianceReport& cov) {
+  double rot_std = 0.0, trans_std = 0.0;
+  for (const ParameterUncertainty& p : cov.parameters) {
+    if (p.name.rfind(name + ".", 0) != 0) continue;
+    const bool rotation = p.unit == "deg";
+    double& s = rotation ? rot_std : trans_std;
+    s = std::max(s, p.std);
+  }
+  return "  " + name +
+         Format(": angle %.4f deg, |t| %.2f mm (largest std %.4f deg, "
+                "%.3f mm)",
+                RotationAngle(pose.RotationMatrix()) * kRadToDeg,
+                1e3 * pose.translation.norm(), rot_std, trans_std);
+}
+
+// The largest |correlation| between the rows of `a` and those of `b`.
+double LargestCorrelation(const CovarianceReport& cov, const std::string& a,
+                          const std::string& b) {
+  double best = 0.0;
+  for (size_t i = 0; i < cov.labels.size(); ++i) {
+    if (cov.labels[i].rfind(a + ".", 0) != 0) continue;
+    for (size_t j = 0; j < cov.labels.size(); ++j) {
+      if (cov.labels[j].rfind(b + ".", 0) != 0) continue;
+      best = std::max(best, std::abs(cov.correlation(i, j)));
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
+                  CalibrateOutput* out, std::string* error) {
+  out->dataset = dataset;
+  Dataset& rig = out->dataset;
+  std::vector<std::string>& lines = out->lines;
+  if (!ValidateRig(rig, error)) {
+    out->status = CalibrateStatus::kBadInput;
+    return false;
+  }
+  const RefineOptions& ro = options.refine_options;
+  if (ro.refine_robot) {
+    return Refuse(out, error, CalibrateStatus::kBadInput,
+                  "--refine_robot is not available for a camera rig");
+  }
+  if (ro.refine_intrinsics) {
+    return Refuse(out, error, CalibrateStatus::kBadInput,
+                  "--refine_intrinsics is not available for a camera rig");
+  }
+  if (ro.joint_correction_sigma_rad > 0.0 ||
+      ro.pose_correction_sigma_rad > 0.0 || ro.pose_correction_sigma_m > 0.0 ||
+      ro.robot_noise == RobotNoise::kJoints ||
+      ro.robot_noise == RobotNoise::kPose) {
+    return Refuse(out, error, CalibrateStatus::kBadInput,
+                  "robot-noise estimation (--robot_noise joints|pose, "
+                  "--joint_sigma_deg, --pose_sigma_deg/_mm) is not available "
+                  "for a camera rig");
+  }
+  const Setup setup = rig.setup;
+  const bool eih = setup == Setup::kEyeInHand;
+  const std::string& source = options.dataset_path.empty()
+                                  ? options.source_description
+                                  : options.dataset_path;
+  lines.push_back("handeye calibrate: " + source);
+  lines.push_back(std::string("  ") + SetupName(setup) + ", a rig of " +
+                  std::to_string(rig.cameras.size()) + " cameras, " +
+                  std::to_string(rig.samples.size()) + " samples");
+
+  // Each camera on its own: detection, intrinsics, PnP, closed forms.
+  RigRefineInput start;
+  CalibrationResult& result = out->result;
+  result.rig.emplace();
+  for (size_t k = 0; k < rig.cameras.size(); ++k) {
+    const std::string& id = rig.cameras[k].id;
+    Dataset single = RigCameraDataset(rig, static_cast<int>(k));
+    std::vector<ViewRecord> records;
+    if (!DetectCorners(options.dataset_path, &single, &records,
+                       options.show_detection_progress, error)) {
+      *error = "camera '" + id + "': " + *error;
+      out->status = CalibrateStatus::kBadInput;
+      return false;
+    }
+    IntrinsicsCalibration intrinsics;
+    if (!CalibrateIntrinsicsIfMissing(&single, records, &intrinsics, error)) {
+      *error = "camera '" + id + "': " + *error;
+      out->status = CalibrateStatus::kUndetermined;
+      return false;
+    }
+    rig.cameras[k].model = *single.camera;
+    // The detected corners back into the rig's views.
+    size_t next = 0;
+    for (Sample& sample : rig.samples) {
+      for (CameraView& view : sample.views) {
+        if (view.camera != id) continue;
+        view.corners = single.samples[next++].corners;
+      }
+    }
+    ComputeViewPoses(single, &records);
+    int used = 0;
+    for (const ViewRecord& r : records) used += r.used ? 1 : 0;
+    std::vector<ClosedFormRun> runs =
+        RunClosedForms(setup, records, options.method);
+    const ClosedFormRun& chosen = runs.front();
+    lines.push_back("  camera '" + id + "': " + std::to_string(used) +
+                    " of " + std::to_string(records.size()) +
+                    " views used" +
+                    (intrinsics.performed
+                         ? Format(", intrinsics calibrated (%.3f px RMS)",
+                                  intrinsics.rms_px)
+                         : std::string()));
+    for (const ViewRecord& r : records) {
+      if (!r.used) {
+        lines.push_back("    set aside \"" + r.id + "\": " + r.reason);
+      }
+    }
+    if (!chosen.ok) {
+      out->status = chosen.summary.status == ClosedFormStatus::kInconsistent
+                        ? CalibrateStatus::kBadInput
+                        : CalibrateStatus::kUndetermined;
+      *error = "camera '" + id + "': closed form " +
+               ClosedFormMethodName(chosen.method) + ": " +
+               chosen.summary.message;
+      return false;
+    }
+    start.cameras.push_back(eih ? chosen.robot_side : chosen.world_side);
+    if (k == 0) {
+      start.shared = eih ? chosen.world_side : chosen.robot_side;
+      out->runs = runs;
+    }
+  }
+  RigSolution& solution = *result.rig;
+  for (size_t k = 0; k < rig.cameras.size(); ++k) {
+    solution.closed_form.push_back(
+        {RigCameraUnknownName(setup, rig.cameras[k].id), start.cameras[k]});
+  }
+  solution.closed_form.push_back({RigSharedUnknownName(setup), start.shared});
+  result.setup = setup;
+  result.dataset_path = options.dataset_path.empty() ? "builtin:simulated"
+                                                     : options.dataset_path;
+  if (!options.dataset_path.empty()) {
+    std::string sha, sha_error;
+    if (Sha256OfFile(options.dataset_path, &sha, &sha_error)) {
+      result.dataset_sha256 = sha;
+    }
+  }
+  result.closed_form = ToSolution(out->runs.front());
+  lines.push_back(std::string("  closed form: ") +
+                  ClosedFormMethodName(options.method) +
+                  " per camera; the shared " + RigSharedUnknownName(setup) +
+                  " starts from camera '" + rig.cameras[0].id + "'");
+  if (!options.refine) {
+    result.exports = TransformExports(solution.closed_form);
+    out->status = CalibrateStatus::kOk;
+    return true;
+  }
+
+  RefineOptions refine_options = ro;
+  if (refine_options.robot_noise == RobotNoise::kAuto) {
+    refine_options.robot_noise = RobotNoise::kNone;
+  }
+  RigRefineResult refined;
+  RigRefineSummary summary;
+  if (!RefineRig(rig, start, refine_options, &refined, &summary)) {
+    out->status = summary.status == RefineStatus::kInvalidInput
+                      ? CalibrateStatus::kBadInput
+                  : summary.status == RefineStatus::kDegenerate
+                      ? CalibrateStatus::kUndetermined
+                      : CalibrateStatus::kFailed;
+    *error = "rig refinement: " + summary.message;
+    return false;
+  }
+  lines.push_back(Format("  joint refinement: %.0f residuals, RMS "
+                         "%.3f -> %.3f px, sigma %.3f px",
+                         summary.num_residuals, summary.initial_rms_px,
+                         summary.final_rms_px, summary.sigma_px) +
+                  ", " + std::to_string(summary.rejected_corners.size()) +
+                  " corners rejected (robot noise: none, not estimated for "
+                  "a rig)");
+  for (size_t k = 0; k < rig.cameras.size(); ++k) {
+    solution.refined.push_back(
+        {RigCameraUnknownName(setup, rig.cameras[k].id), refined.cameras[k]});
+  }
+  solution.refined.push_back({RigSharedUnknownName(setup), refined.shared});
+  for (const RigDerived& d : refined.derived) {
+    solution.derived.push_back({d.name, d.pose});
+  }
+  RefinedSolution single_view;
+  single_view.robot_side = eih ? refined.cameras[0] : refined.shared;
+  single_view.world_side = eih ? refined.shared : refined.cameras[0];
+  result.refined = single_view;
+  const CovarianceReport& cov = refined.covariance;
+  Uncertainty u;
+  u.sigma_px = summary.sigma_px;
+  for (const ParameterUncertainty& p : cov.parameters) {
+    u.parameters.push_back({p.name, p.value, p.std, p.unit});
+  }
+  u.covariance_labels = cov.labels;
+  u.covariance = cov.covariance;
+  result.uncertainty = u;
+  result.residuals.rms_px = summary.final_rms_px;
+  result.residuals.median_px = summary.median_px;
+  result.residuals.p95_px = summary.p95_px;
+  for (const RigViewResidual& v : summary.views) {
+    result.residuals.samples.push_back({v.sample_id + "/" + v.camera,
+                                        v.rms_px, v.corners,
+                                        v.used ? "used" : "rejected",
+                                        v.reason});
+  }
+  result.solver =
+      SolverInfo{summary.iterations, summary.termination, summary.seconds};
+  std::vector<NamedTransform> all = solution.refined;
+  all.insert(all.end(), solution.derived.begin(), solution.derived.end());
+  result.exports = TransformExports(all);
+  for (const NamedTransform& t : solution.refined) {
+    lines.push_back(TransformLine(t.name, t.pose, cov));
+  }
+  for (const NamedTransform& t : solution.derived) {
+    const std::string shared = RigSharedUnknownName(setup);
+    lines.push_back(TransformLine(t.name, t.pose, cov) + ", |correlation| " +
+                    "with " + shared +
+                    Format(" <= %.2f", LargestCorrelation(cov, t.name, shared)));
+  }
+  lines.push_back("  not done for a rig: leave-one-view-out, the QA "
+                  "verdict");
+  out->status = CalibrateStatus::kOk;
+  return true;
+}
+
+}  // namespace handeye

@@ -1,0 +1,31 @@
+// Calibrate() for a camera rig (core/rig.h): per camera, detection of its
+// images, intrinsics when missing, PnP and every closed form on that
+// camera's own A_i X = Y B_i; then one joint refinement of all cameras'
+// transforms and the shared one (refine/rig_refinement.h), and the result
+// in the rig's frame names with the camera-to-camera transforms.
+//
+// Left out against the single-camera path, refused with kBadInput when
+// asked for: refine_robot, refine_intrinsics, robot-noise estimation
+// (robot_noise joints | pose, the joint and pose correction priors); auto
+// resolves to none and says so. Not done for a rig (said in the lines):
+// leave-one-view-out, the QA verdict (result.report stays empty; the page
+// shows one section per camera and the rig instead).
+#ifndef HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
+#define HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
+
+#include <string>
+
+#include "core/dataset.h"
+#include "tools/calib/calibrate.h"
+
+namespace handeye {
+
+// Called by Calibrate() for a dataset with `cameras`; same contract.
+// out->runs holds the first camera's closed forms; out->result.rig the
+// rig's transforms.
+bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
+                  CalibrateOutput* out, std::string* error);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
