@@ -312,10 +312,17 @@ std::string RenderReportHtml(const CalibrationResult& result) {
       Escape(result.dataset_path.empty() ? std::string("built-in dataset")
                                          : result.dataset_path) +
       "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
+  std::string unknowns = Escape(RobotSideName(result.setup)) + " and " +
+                         Escape(WorldSideName(result.setup));
+  if (result.rig.has_value()) {
+    // A camera rig: its own unknowns (tools/calib/calibrate_rig.h).
+    unknowns.clear();
+    for (const NamedTransform& t : result.rig->closed_form) {
+      unknowns += (unknowns.empty() ? "" : ", ") + Escape(t.name);
+    }
+  }
   page += "<h1>Hand-eye calibration QA report</h1>\n<p class=\"sub\">" +
-          Escape(SetupName(result.setup)) + " · " +
-          Escape(RobotSideName(result.setup)) + " and " +
-          Escape(WorldSideName(result.setup)) + " · dataset " +
+          Escape(SetupName(result.setup)) + " · " + unknowns + " · dataset " +
           Escape(result.dataset_path.empty() ? std::string("(built in)")
                                              : result.dataset_path) +
           "</p>\n";

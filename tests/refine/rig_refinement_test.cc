@@ -118,7 +118,7 @@ struct MonteCarlo {
   int dof = 0;
 };
 
-MonteCarlo Run(Setup setup, uint64_t geometry_seed) {
+MonteCarlo RunMonteCarlo(Setup setup, uint64_t geometry_seed) {
   RigSceneOptions o;
   o.setup = setup;
   o.num_views = 15;
@@ -161,6 +161,11 @@ MonteCarlo Run(Setup setup, uint64_t geometry_seed) {
 }
 
 void ExpectEfficientAndConsistent(const MonteCarlo& mc) {
+  ::testing::Test::RecordProperty("trials", mc.trials);
+  ::testing::Test::RecordProperty("mean_nees", std::to_string(mc.mean_nees));
+  ::testing::Test::RecordProperty("rmse_over_crb", std::to_string(mc.crb_ratio));
+  ::testing::Test::RecordProperty("worst_coordinate_rmse_over_crb",
+                                  std::to_string(mc.worst_coordinate));
   const testing::Window nees = MeanChiSquareWindow(mc.dof, mc.trials);
   EXPECT_TRUE(nees.Contains(mc.mean_nees))
       << "mean NEES " << mc.mean_nees << " outside " << nees;
@@ -180,15 +185,16 @@ void ExpectEfficientAndConsistent(const MonteCarlo& mc) {
 }
 
 TEST(RigRefinementTest, WristStereoPairReachesTheJointBound) {
-  ExpectEfficientAndConsistent(Run(Setup::kEyeInHand, 11));
+  ExpectEfficientAndConsistent(RunMonteCarlo(handeye::Setup::kEyeInHand, 11));
 }
 
 TEST(RigRefinementTest, TwoStaticCamerasReachTheJointBound) {
-  ExpectEfficientAndConsistent(Run(Setup::kEyeToHand, 23));
+  ExpectEfficientAndConsistent(RunMonteCarlo(handeye::Setup::kEyeToHand, 23));
 }
 
 TEST(RigRefinementTest, NoiseFreeDataGiveTheTruthAndDerivedNames) {
-  for (Setup setup : {Setup::kEyeInHand, Setup::kEyeToHand}) {
+  for (handeye::Setup setup :
+       {handeye::Setup::kEyeInHand, handeye::Setup::kEyeToHand}) {
     RigSceneOptions o;
     o.setup = setup;
     o.num_cameras = 3;
@@ -266,6 +272,10 @@ TEST(RigRefinementTest, SharedUnknownIsBetterDeterminedThanByOneCamera) {
     start.shared = truth.shared;
     const Eigen::Vector2d alone = shared_sigma(one, start);
     for (int i = 0; i < 2; ++i) {
+      RecordProperty("camera" + std::to_string(k) +
+                         (i == 0 ? "_rotation" : "_translation") +
+                         "_joint_over_alone",
+                     std::to_string(joint[i] / alone[i]));
       EXPECT_LT(joint[i], alone[i]);
       EXPECT_NEAR(joint[i] / alone[i], 1.0 / std::sqrt(2.0), 0.1)
           << "camera " << k << (i == 0 ? " rotation" : " translation");

@@ -23,7 +23,7 @@ target: {type: chessboard, cols: 9, rows: 6, square: 0.025}
 samples:
 )";
 
-std::string Sample(const std::string& id, const std::string& views) {
+std::string SampleText(const std::string& id, const std::string& views) {
   return "  - id: \"" + id +
          "\"\n    base_from_flange: {t: [0.1, 0.2, 0.3], q_wxyz: [1, 0, 0, "
          "0]}\n    views:\n" +
@@ -36,8 +36,8 @@ constexpr char kBothViews[] =
     "[1, 0, 0, 0]}}\n";
 
 std::string GoodRig() {
-  return std::string(kRigHeader) + Sample("001", kBothViews) +
-         Sample("002", kBothViews) + Sample("003", kBothViews);
+  return std::string(kRigHeader) + SampleText("001", kBothViews) +
+         SampleText("002", kBothViews) + SampleText("003", kBothViews);
 }
 
 bool Parse(const std::string& text, Dataset* dataset, std::string* error) {
@@ -107,9 +107,9 @@ TEST(DatasetRigTest, WritesAndReadsBack) {
 
 TEST(DatasetRigTest, RefusesAViewOfAnUnknownCamera) {
   const std::string text =
-      std::string(kRigHeader) + Sample("001", kBothViews) +
-      Sample("002", kBothViews) +
-      Sample("003", "      - {camera: middle, corners: [[0, 1, 2]]}\n");
+      std::string(kRigHeader) + SampleText("001", kBothViews) +
+      SampleText("002", kBothViews) +
+      SampleText("003", "      - {camera: middle, corners: [[0, 1, 2]]}\n");
   Dataset d;
   std::string error;
   EXPECT_FALSE(Parse(text, &d, &error));
@@ -119,10 +119,10 @@ TEST(DatasetRigTest, RefusesAViewOfAnUnknownCamera) {
 
 TEST(DatasetRigTest, RefusesTwoViewsOfOneCameraInASample) {
   const std::string text =
-      std::string(kRigHeader) + Sample("001", kBothViews) +
-      Sample("002", std::string(kBothViews) +
+      std::string(kRigHeader) + SampleText("001", kBothViews) +
+      SampleText("002", std::string(kBothViews) +
                         "      - {camera: left, corners: [[1, 3, 4]]}\n") +
-      Sample("003", kBothViews);
+      SampleText("003", kBothViews);
   Dataset d;
   std::string error;
   EXPECT_FALSE(Parse(text, &d, &error));
@@ -134,9 +134,9 @@ TEST(DatasetRigTest, RefusesACameraSeenInFewerThanThreeSamples) {
   const std::string left_only =
       "      - {camera: left, corners: [[0, 100, 200]]}\n";
   const std::string text = std::string(kRigHeader) +
-                           Sample("001", kBothViews) +
-                           Sample("002", kBothViews) +
-                           Sample("003", left_only);
+                           SampleText("001", kBothViews) +
+                           SampleText("002", kBothViews) +
+                           SampleText("003", left_only);
   Dataset d;
   std::string error;
   EXPECT_FALSE(Parse(text, &d, &error));

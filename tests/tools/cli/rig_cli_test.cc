@@ -17,6 +17,7 @@
 #include "core/rig.h"
 #include "core/rotation.h"
 #include "io/formats/dataset_io.h"
+#include "tests/stat_windows.h"
 #include "tests/tools/cli/cli_test_util.h"
 
 namespace handeye {
@@ -95,7 +96,10 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
   EXPECT_THAT(html, HasSubstr("left_from_right"));
 }
 
+// Rendering ten 1280x1024 images and detecting them takes seconds: in the
+// long suite only (HANDEYE_LONG_TESTS=1).
 TEST_F(RigCli, DetectsTheCornersOfRenderedImagesPerCamera) {
+  if (!testing::LongTests()) GTEST_SKIP() << "HANDEYE_LONG_TESTS=1 runs it";
   const RunResult sim = RunHandeye(
       dir_, "simulate --cameras=2 --views=5 --seed=4 --render --setup="
             "eye_to_hand --out=" + Path("sim"));
