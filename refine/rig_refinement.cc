@@ -94,7 +94,9 @@ bool RigProblem::Initialize(const RigRefineInput& initial,
   }
   Rigid3ToParameters(initial.shared, shared_.data());
   std::vector<Eigen::Vector3d> in_target;
-  if (dataset_.target.has_value()) in_target = CornersInTarget(*dataset_.target);
+  if (dataset_.target.has_value()) {
+    in_target = CornersInTarget(*dataset_.target);
+  }
   for (const Sample& sample : dataset_.samples) {
     Rigid3d base_from_flange;
     if (!SampleBaseFromFlange(dataset_, sample, &base_from_flange)) {

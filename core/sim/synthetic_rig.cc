@@ -68,7 +68,8 @@ Dataset MakeRigScene(const RigSceneOptions& options) {
   std::vector<Rigid3d> centre_from_camera;
   for (int k = 0; k < n; ++k) {
     RigCamera camera;
-    camera.id = n == 2 ? (k == 0 ? "left" : "right") : "cam" + std::to_string(k);
+    camera.id =
+        n == 2 ? (k == 0 ? "left" : "right") : "cam" + std::to_string(k);
     camera.model = model;
     d.cameras.push_back(camera);
     centre_from_camera.push_back(Rigid3d::FromRotationTranslation(
@@ -106,7 +107,8 @@ Dataset MakeRigScene(const RigSceneOptions& options) {
       Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal().toDenseMatrix();
   const double max_tilt = options.max_tilt_deg * M_PI / 180.0;
   int made = 0;
-  for (int attempt = 0; made < options.num_views && attempt < 100 * options.num_views;
+  for (int attempt = 0;
+       made < options.num_views && attempt < 100 * options.num_views;
        ++attempt) {
     // The rig's centre looks at the board's centre from `distance_m`, its
     // direction tilted up to max_tilt from the normal, rolled at random.

@@ -32,9 +32,11 @@ constexpr double kPixelSigma = 0.3;
 
 int Trials() { return LongTests() ? 60 : (UnderSanitizer() ? 8 : 16); }
 
-Rigid3d RightPerturbed(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& d) {
+Rigid3d RightPerturbed(const Rigid3d& pose,
+                       const Eigen::Matrix<double, 6, 1>& d) {
   return Rigid3d::FromRotationTranslation(
-      pose.RotationMatrix() * ExpSO3(d.head<3>()), pose.translation + d.tail<3>());
+      pose.RotationMatrix() * ExpSO3(d.head<3>()),
+      pose.translation + d.tail<3>());
 }
 
 struct Truth {
@@ -44,7 +46,9 @@ struct Truth {
 
 Truth TruthOf(const Dataset& d) {
   Truth t;
-  for (const auto& [id, pose] : d.ground_truth->cameras) t.cameras.push_back(pose);
+  for (const auto& [id, pose] : d.ground_truth->cameras) {
+    t.cameras.push_back(pose);
+  }
   t.shared = d.setup == Setup::kEyeInHand ? d.ground_truth->world_side
                                           : d.ground_truth->robot_side;
   return t;
@@ -75,7 +79,8 @@ Eigen::MatrixXd CramerRao(const Dataset& d, const Truth& t, double sigma) {
       const int k = RigCameraIndex(d, v.camera);
       const CameraModel& model = d.cameras[k].model;
       auto project = [&](const Eigen::VectorXd& delta, int corner) {
-        const Rigid3d own = RightPerturbed(t.cameras[k], delta.segment<6>(6 * k));
+        const Rigid3d own =
+            RightPerturbed(t.cameras[k], delta.segment<6>(6 * k));
         const Rigid3d shared = RightPerturbed(t.shared, delta.tail<6>());
         const Rigid3d& bf = *s.base_from_flange;
         const Rigid3d camera_from_target =
@@ -147,7 +152,8 @@ MonteCarlo RunMonteCarlo(Setup setup, uint64_t geometry_seed) {
         << summary.message;
     EXPECT_TRUE(result.covariance.ok());
     const Eigen::VectorXd e = Error(result, truth);
-    const Eigen::MatrixXd cov = result.covariance.covariance.topLeftCorner(p, p);
+    const Eigen::MatrixXd cov =
+        result.covariance.covariance.topLeftCorner(p, p);
     mc.mean_nees += e.dot(cov.ldlt().solve(e)) / mc.trials;
     crb_sum += e.dot(crb_info * e);
     squared += e.cwiseAbs2();
@@ -163,7 +169,8 @@ MonteCarlo RunMonteCarlo(Setup setup, uint64_t geometry_seed) {
 void ExpectEfficientAndConsistent(const MonteCarlo& mc) {
   ::testing::Test::RecordProperty("trials", mc.trials);
   ::testing::Test::RecordProperty("mean_nees", std::to_string(mc.mean_nees));
-  ::testing::Test::RecordProperty("rmse_over_crb", std::to_string(mc.crb_ratio));
+  ::testing::Test::RecordProperty("rmse_over_crb",
+                                  std::to_string(mc.crb_ratio));
   ::testing::Test::RecordProperty("worst_coordinate_rmse_over_crb",
                                   std::to_string(mc.worst_coordinate));
   const testing::Window nees = MeanChiSquareWindow(mc.dof, mc.trials);

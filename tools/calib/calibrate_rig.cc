@@ -250,7 +250,8 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
     const std::string shared = RigSharedUnknownName(setup);
     lines.push_back(TransformLine(t.name, t.pose, cov) + ", |correlation| " +
                     "with " + shared +
-                    Format(" <= %.2f", LargestCorrelation(cov, t.name, shared)));
+                    Format(" <= %.2f",
+                           LargestCorrelation(cov, t.name, shared)));
   }
   lines.push_back("  not done for a rig: leave-one-view-out, the QA "
                   "verdict");

@@ -8,6 +8,7 @@
 
 #include "core/rig.h"
 #include "io/formats/dataset_io.h"
+#include "io/formats/result_io.h"
 
 namespace handeye {
 namespace {
@@ -197,6 +198,59 @@ TEST(DatasetRigTest, RigCameraDatasetIsTheSingleCameraView) {
   EXPECT_EQ(RigCameraUnknownName(Setup::kEyeToHand, "right"),
             "base_from_right");
   EXPECT_STREQ(RigSharedUnknownName(Setup::kEyeToHand), "flange_from_target");
+}
+
+// result.yaml of a rig: the unknowns and derived transforms under their
+// names, read back into RigSolution (the first camera and the shared one
+// also as robot_side / world_side).
+TEST(DatasetRigTest, RigResultWritesAndReadsBack) {
+  for (handeye::Setup setup : {Setup::kEyeInHand, Setup::kEyeToHand}) {
+    const auto pose = [](double x) {
+      return Rigid3d::FromRotationTranslation(
+          Eigen::AngleAxisd(x, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+          Eigen::Vector3d(x, 0.0, 0.0));
+    };
+    CalibrationResult r;
+    r.setup = setup;
+    r.closed_form.method = "dq_two_step";
+    RigSolution rig;
+    rig.closed_form = {{RigCameraUnknownName(setup, "left"), pose(0.1)},
+                       {RigCameraUnknownName(setup, "right"), pose(0.2)},
+                       {RigSharedUnknownName(setup), pose(0.3)}};
+    rig.refined = {{RigCameraUnknownName(setup, "left"), pose(0.4)},
+                   {RigCameraUnknownName(setup, "right"), pose(0.5)},
+                   {RigSharedUnknownName(setup), pose(0.6)}};
+    rig.derived = {{"left_from_right", pose(0.7)}};
+    r.rig = rig;
+    r.exports = TransformExports(rig.derived);
+    const std::string text = ResultToYaml(r);
+    EXPECT_THAT(text, HasSubstr("derived:"));
+    EXPECT_EQ(r.exports.count(
+                  "ros_static_transform_publisher.left_from_right"),
+              1u);
+    EXPECT_THAT(r.exports["ros_static_transform_publisher.left_from_right"],
+                HasSubstr(" left right"));
+    CalibrationResult back;
+    std::vector<std::string> warnings;
+    std::string error;
+    ASSERT_TRUE(ParseResult(text, "result.yaml", &back, &warnings, &error))
+        << error << "\n" << text;
+    EXPECT_TRUE(warnings.empty()) << warnings.front();
+    ASSERT_TRUE(back.rig.has_value());
+    ASSERT_EQ(back.rig->refined.size(), 3u);
+    EXPECT_EQ(back.rig->refined[1].name, RigCameraUnknownName(setup, "right"));
+    EXPECT_NEAR(back.rig->refined[1].pose.translation.x(), 0.5, 1e-12);
+    ASSERT_EQ(back.rig->derived.size(), 1u);
+    EXPECT_NEAR(back.rig->derived[0].pose.translation.x(), 0.7, 1e-12);
+    const bool eih = setup == Setup::kEyeInHand;
+    ASSERT_TRUE(back.refined.has_value());
+    EXPECT_NEAR(back.refined->robot_side.translation.x(), eih ? 0.4 : 0.6,
+                1e-12);
+    EXPECT_NEAR(back.refined->world_side.translation.x(), eih ? 0.6 : 0.4,
+                1e-12);
+    EXPECT_NEAR(back.closed_form.world_side.translation.x(), eih ? 0.3 : 0.1,
+                1e-12);
+  }
 }
 
 }  // namespace

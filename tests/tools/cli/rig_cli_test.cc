@@ -94,6 +94,15 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
   EXPECT_THAT(html, HasSubstr("Camera right"));
   EXPECT_THAT(html, HasSubstr("id=\"rig\""));
   EXPECT_THAT(html, HasSubstr("left_from_right"));
+
+  // The result reads back: `handeye report` renders the same rig page.
+  const RunResult report = RunHandeye(
+      dir_, "report --result=" + Path("cal/result.yaml") + " --out=" +
+                Path("again.html"));
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const std::string again = ReadAll(Path("again.html"));
+  EXPECT_THAT(again, HasSubstr("Camera right"));
+  EXPECT_THAT(again, HasSubstr("id=\"rig\""));
 }
 
 // Rendering ten 1280x1024 images and detecting them takes seconds: in the
