@@ -9,6 +9,7 @@
 #include <optional>
 #include <utility>
 
+#include "core/rig.h"
 #include "core/rotation.h"
 #include "core/statistics.h"
 #include "io/formats/dataset_io.h"
@@ -16,6 +17,7 @@
 #include "io/report/report_html.h"
 #include "tools/calib/calibrate_noise.h"
 #include "tools/calib/calibrate_outputs.h"
+#include "tools/calib/calibrate_rig.h"
 #include "tools/calib/leave_one_out.h"
 
 namespace handeye {
@@ -450,6 +452,14 @@ bool CalibrateOptions::IsValid(std::string* error) const {
 bool Calibrate(const CalibrateOptions& options, const Dataset& dataset,
                CalibrateOutput* out, std::string* error) {
   *out = CalibrateOutput();
+  if (IsRig(dataset)) {
+    // Several cameras: tools/calib/calibrate_rig.h.
+    if (!options.IsValid(error)) {
+      out->status = CalibrateStatus::kBadInput;
+      return false;
+    }
+    return CalibrateRig(options, dataset, out, error);
+  }
   out->dataset = dataset;
   Console console;
   const bool ok = CalibrateImpl(options, out, &console, error);

@@ -13,6 +13,7 @@
 #include <gflags/gflags.h>
 
 #include "core/closed_form.h"
+#include "core/rig.h"
 #include "core/sim/synthetic_scene.h"
 #include "io/formats/dataset_io.h"
 #include "refine/refinement.h"
@@ -123,6 +124,19 @@ bool LoadOrSimulate(Dataset* dataset, std::string* source, std::string* error,
                   "%s\n", TimeOffsetText(*dataset->time_offset).c_str());
     }
     *source = FLAGS_dataset;
+    return true;
+  }
+  if (RigCamerasFlag() > 1) {
+    RigSceneOptions rig;
+    if (!RigSceneOptionsFromFlags(&rig, error)) {
+      *exit_code = kExitBadInput;
+      return false;
+    }
+    *dataset = MakeRigScene(rig);
+    *source = "built-in simulated rig (seed " + std::to_string(FLAGS_seed) +
+              ", " + std::to_string(rig.num_cameras) + " cameras, " +
+              std::to_string(dataset->samples.size()) + " views, " +
+              SetupName(rig.setup) + ")";
     return true;
   }
   SceneOptions options;
@@ -318,6 +332,14 @@ int RunCalibrate() {
     return exit_code;
   }
 
+  if (IsRig(dataset) && (FLAGS_overlays || FLAGS_qa_strict)) {
+    PrintError("calibrate", std::string("--") +
+                                (FLAGS_overlays ? "overlays" : "qa_strict") +
+                                " is not available for a camera rig "
+                                "(dataset with 'cameras')");
+    return kExitBadInput;
+  }
+
   CalibrateOutput out;
   const bool ok = Calibrate(options, dataset, &out, &error);
   PrintLines(out.lines);
@@ -332,6 +354,7 @@ int RunCalibrate() {
     return kExitFailure;
   }
   std::printf("\n  wrote %s\n  wrote %s\n", path.c_str(), html.c_str());
+  if (!out.result.report.has_value()) return kExitOk;  // a camera rig
   const ReportData& report = *out.result.report;
   if (FLAGS_overlays) {
     std::vector<std::string> warnings;
@@ -374,7 +397,8 @@ const Command& CalibrateCommand() {
        "qa_max_rms_px", "qa_max_rotation_std_deg", "qa_max_translation_std_mm",
        "qa_min_sigma_ratio", "qa_max_pose_rotation_deg",
        "qa_max_pose_translation_mm", "qa_max_robot_rotation_deg",
-       "qa_max_robot_translation_mm", "qa_max_robot_joint_deg", "qa_strict", "overlays", "loo"},
+       "qa_max_robot_translation_mm", "qa_max_robot_joint_deg", "qa_strict",
+       "overlays", "loo", "cameras", "baseline_mm"},
       &RunCalibrate};
   return command;
 }
