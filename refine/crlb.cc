@@ -35,11 +35,6 @@ bool CrlbOptions::IsValid(std::string* error) const {
     *error = "the bound: joint_sigma_rad must be finite and not negative";
     return false;
   }
-  if (dh_free.size() % kDhParametersPerJoint != 0) {
-    *error = "the bound: dh_free needs 4 entries per joint, got " +
-             std::to_string(dh_free.size());
-    return false;
-  }
   return true;
 }
 
@@ -78,13 +73,13 @@ bool CramerRaoBound(const Dataset& dataset,
     }
   }
   const int num_joints = truth.robot.NumJoints();
+  const int num_offsets =
+      KinematicParametersPerJoint(truth.robot) * num_joints;
   if (!options.dh_free.empty() &&
-      options.dh_free.size() !=
-          static_cast<size_t>(kDhParametersPerJoint * num_joints)) {
+      options.dh_free.size() != static_cast<size_t>(num_offsets)) {
     *error = "the bound: dh_free has " +
              std::to_string(options.dh_free.size()) +
-             " entries; the robot needs " +
-             std::to_string(kDhParametersPerJoint * num_joints);
+             " entries; the robot needs " + std::to_string(num_offsets);
     return false;
   }
   if (use_joints && num_joints < 1) {
@@ -101,7 +96,7 @@ bool CramerRaoBound(const Dataset& dataset,
                                         dataset.camera->cy};
   Eigen::Matrix<double, kDistortionSize, 1> distortion =
       PaddedDistortion(*dataset.camera);
-  std::vector<double> dh(kDhParametersPerJoint * num_joints, 0.0);
+  std::vector<double> dh(num_offsets, 0.0);
   std::vector<std::vector<double>> corrections(
       dataset.samples.size(), std::vector<double>(num_joints, 0.0));
   const auto robot = std::make_shared<const RobotModel>(truth.robot);

@@ -58,7 +58,7 @@ class ViewKinematics {
     CHECK(robot_ != nullptr);
     CHECK_EQ(robot_->NumJoints(), static_cast<int>(joints_.size()));
     num_joints_ = robot_->NumJoints();
-    dh_size_ = kDhParametersPerJoint * num_joints_;
+    dh_size_ = KinematicParametersPerJoint(*robot_) * num_joints_;
     key_.assign(dh_size_ + num_joints_, 0.0);
     jacobian_ = Jacobian::Zero(12, dh_size_ + num_joints_);
   }

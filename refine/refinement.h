@@ -75,7 +75,8 @@ struct RefineOptions {
   // Refine the DH offsets (da, dalpha, dd, dtheta) of the robot. Needs joint
   // readings in every sample and a robot model (any number of joints, revolute
   // or prismatic; pose-only samples need joints too). The four flags
-  // select the kinds; `dh_mask` (4 per joint, same order) overrides them
+  // select the kinds; `dh_mask` (4 per joint, same order; a URDF chain 7,
+  // core/kinematics.h) overrides them
   // when not empty. Parameters the data cannot separate are fixed anyway.
   bool refine_robot = false;
   bool refine_dh_a = true;

@@ -38,6 +38,16 @@ bool SolveInverseKinematics(const RobotModel& robot,
     Eigen::Matrix4d t = robot.base_from_link0.Matrix();
     for (int i = 0; i < n; ++i) {
       const DhJoint& j = robot.joints[i];
+      if (robot.IsUrdf()) {
+        // Joint i moves about / along its axis through its frame's origin.
+        const UrdfJoint& g = robot.urdf[i];
+        const Eigen::Matrix4d frame =
+            t * g.fixed_before.Matrix() * g.origin.Matrix();
+        axes[i] = frame.block<3, 3>(0, 0) * g.axis;
+        origins[i] = frame.block<3, 1>(0, 3);
+        t = (t * internal::UrdfLink<double>(robot, i, q[i], nullptr)).eval();
+        continue;
+      }
       if (robot.convention == DhConvention::kStandard) {
         // Joint i turns about z of frame i-1.
         axes[i] = t.block<3, 1>(0, 2);

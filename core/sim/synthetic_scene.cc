@@ -185,19 +185,15 @@ bool SynthesizeScene(const SceneOptions& options,
   t.setup = setup;
   t.camera = camera;
   t.robot = options.robot;
-  t.dh_offsets.assign(kDhParametersPerJoint * n, 0.0);
-  for (int i = 0; i < n; ++i) {
-    double* offset = t.dh_offsets.data() + kDhParametersPerJoint * i;
-    offset[0] = rng.Gaussian(options.dh_noise_length);
-    offset[1] = rng.Gaussian(options.dh_noise_angle);
-    offset[2] = rng.Gaussian(options.dh_noise_length);
-    offset[3] = rng.Gaussian(options.dh_noise_angle);
-    DhJoint& joint = t.robot.joints[i];
-    joint.a += offset[0];
-    joint.alpha += offset[1];
-    joint.d += offset[2];
-    joint.theta += offset[3];
+  const int per_joint = KinematicParametersPerJoint(options.robot);
+  t.dh_offsets.assign(per_joint * n, 0.0);
+  for (int k = 0; k < per_joint * n; ++k) {
+    t.dh_offsets[k] =
+        rng.Gaussian(KinematicParameterIsAngle(options.robot, k)
+                         ? options.dh_noise_angle
+                         : options.dh_noise_length);
   }
+  t.robot = ApplyKinematicOffsets(options.robot, t.dh_offsets);
   const RobotModel& true_robot = t.robot;
 
   // The two unknowns.

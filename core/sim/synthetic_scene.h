@@ -108,7 +108,8 @@ struct SceneOptions {
   double joint_noise = 0.0;  // rad, encoder noise on the reported joints
   // The true robot = nominal + N(0, sigma^2) on every DH parameter: a and d
   // (metres) with dh_noise_length, alpha and theta (radians) with
-  // dh_noise_angle.
+  // dh_noise_angle (a URDF chain: its 7 offsets per joint, lengths and
+  // angles likewise).
   double dh_noise_length = 0.0;
   double dh_noise_angle = 0.0;
   // false: samples carry base_from_flange only and the dataset no robot.
@@ -161,7 +162,8 @@ struct SceneTruth {
   Setup setup = Setup::kEyeInHand;
   RobotModel robot;  // the true kinematics
   // true - nominal DH parameters, kDhParametersPerJoint per joint (da,
-  // dalpha, dd, dtheta): the layout of ForwardKinematicsMatrix's offsets.
+  // dalpha, dd, dtheta; a URDF chain kUrdfParametersPerJoint): the layout
+  // of ForwardKinematicsMatrix's offsets.
   std::vector<double> dh_offsets;
   CameraModel camera;
   Rigid3d robot_side;  // flange_from_camera / flange_from_target

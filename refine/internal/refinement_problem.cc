@@ -16,8 +16,6 @@ namespace internal {
 
 namespace {
 
-const char* const kDhNames[kDhParametersPerJoint] = {"a", "alpha", "d",
-                                                     "theta"};
 const char* const kIntrinsicsNames[4] = {"fx", "fy", "cx", "cy"};
 
 void AddEuclidean(ceres::Problem* problem, double* values,
@@ -105,7 +103,8 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
       return false;
     }
     robot_ = std::make_shared<const RobotModel>(*dataset_.robot);
-    const int n = kDhParametersPerJoint * robot_->NumJoints();
+    const int per_joint = KinematicParametersPerJoint(*robot_);
+    const int n = per_joint * robot_->NumJoints();
     dh_.assign(n, 0.0);
     dh_free_.assign(n, false);
     if (options_.refine_robot) {
@@ -117,14 +116,15 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
       }
       const bool kinds[4] = {options_.refine_dh_a, options_.refine_dh_alpha,
                              options_.refine_dh_d, options_.refine_dh_theta};
+      // The DH kind switches apply to DH chains; a URDF chain refines all
+      // its offsets unless dh_mask says otherwise.
       for (int i = 0; i < n; ++i) {
-        dh_free_[i] = options_.dh_mask.empty() ? kinds[i % 4]
+        const bool kind_free = robot_->IsUrdf() || kinds[i % per_joint];
+        dh_free_[i] = options_.dh_mask.empty() ? kind_free
                                                : options_.dh_mask[i];
         if (!dh_free_[i]) {
-          option_fixed_.push_back(
-              {"robot.joint" + std::to_string(i / 4 + 1) + "." +
-                   kDhNames[i % 4],
-               "held fixed by the options"});
+          option_fixed_.push_back({KinematicParameterName(*robot_, i),
+                                   "held fixed by the options"});
         }
       }
     }

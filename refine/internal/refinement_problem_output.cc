@@ -15,8 +15,6 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kMToMm = 1e3;
-const char* const kDhNames[kDhParametersPerJoint] = {"a", "alpha", "d",
-                                                     "theta"};
 const char* const kIntrinsicsNames[4] = {"fx", "fy", "cx", "cy"};
 const char* const kDistortionNames[8] = {"k1", "k2", "p1", "p2",
                                          "k3", "k4", "k5", "k6"};
@@ -49,18 +47,31 @@ std::vector<LabeledBlock> RefinementProblem::Labels() {
     LabeledBlock robot;
     robot.values_ptr = dh_.data();
     robot.block_name = "robot";
+    const int per_joint = KinematicParametersPerJoint(*robot_);
     for (size_t i = 0; i < dh_.size(); ++i) {
-      const int joint = static_cast<int>(i) / kDhParametersPerJoint;
-      const int kind = static_cast<int>(i) % kDhParametersPerJoint;
+      const int index = static_cast<int>(i);
+      const int joint = index / per_joint;
+      const int kind = index % per_joint;
       const DhJoint& nominal = robot_->joints[joint];
-      const double base[4] = {nominal.a, nominal.alpha, nominal.d,
+      // The value: the nominal parameter plus its offset (DH); for a URDF
+      // chain the zero offset and the origin's translation, its rotation
+      // offsets alone (they rotate about the origin's own axes).
+      double base = 0.0;
+      if (robot_->IsUrdf()) {
+        if (kind == 0) base = nominal.theta;
+        if (kind >= 1 && kind <= 3) {
+          base = robot_->urdf[joint].origin.translation[kind - 1];
+        }
+      } else {
+        const double dh[4] = {nominal.a, nominal.alpha, nominal.d,
                               nominal.theta};
-      const bool angle = kind == 1 || kind == 3;
-      robot.names.push_back("robot.joint" + std::to_string(joint + 1) + "." +
-                            kDhNames[kind]);
+        base = dh[kind];
+      }
+      const bool angle = KinematicParameterIsAngle(*robot_, index);
+      robot.names.push_back(KinematicParameterName(*robot_, index));
       robot.units.push_back(angle ? "deg" : "mm");
       robot.to_human.push_back(angle ? kRadToDeg : kMToMm);
-      robot.values.push_back(base[kind] + dh_[i]);
+      robot.values.push_back(base + dh_[i]);
       robot.free.push_back(dh_free_[i]);
     }
     blocks.push_back(robot);
@@ -174,15 +185,7 @@ void RefinementProblem::FillResult(RefineResult* result) const {
   result->robot_side = ParametersToRigid3(robot_side_);
   result->world_side = ParametersToRigid3(world_side_);
   if (options_.refine_robot) {
-    RobotModel robot = *robot_;
-    for (int j = 0; j < robot.NumJoints(); ++j) {
-      const double* o = dh_.data() + kDhParametersPerJoint * j;
-      robot.joints[j].a += o[0];
-      robot.joints[j].alpha += o[1];
-      robot.joints[j].d += o[2];
-      robot.joints[j].theta += o[3];
-    }
-    result->robot = robot;
+    result->robot = ApplyKinematicOffsets(*robot_, dh_);
     result->dh_offsets = dh_;
   }
   if (options_.refine_intrinsics && dataset_.camera.has_value()) {
