@@ -47,6 +47,8 @@ find_package(yaml-cpp REQUIRED)
 # (io/import): Debian libssl-dev and libtinyxml2-dev.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(tinyxml2 REQUIRED)
+# URDF robot models (io/formats): Debian liburdfdom-dev.
+find_package(urdfdom REQUIRED)
 # Only the OpenCV modules the project uses (Debian ships no CMake config
 # without the full libopencv-dev meta package).
 include(HandeyeOpenCV)

@@ -14,6 +14,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # SHA-256 (libcrypto) and XML (ViSP camera files).
   libssl-dev libtinyxml2-dev
+  # URDF robot models.
+  liburdfdom-dev
   # Only the OpenCV modules the project links.
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
   libopencv-imgcodecs-dev

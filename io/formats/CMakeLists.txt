@@ -1,18 +1,20 @@
-# handeye::formats — + yaml-cpp and OpenSSL libcrypto (private), no OpenCV:
-# dataset, result and report-data files, YAML/JSON reading and writing,
-# atomic writes, SHA-256.
+# handeye::formats — + yaml-cpp, OpenSSL libcrypto, urdfdom and tinyxml2
+# (private), no OpenCV: dataset, result and report-data files, URDF robot
+# models, YAML/JSON reading and writing, atomic writes, SHA-256.
 handeye_add_library(formats EXPORT formats SOURCES
   atomic_file.h atomic_file.cc
   sha256.h sha256.cc
   json_writer.h json_writer.cc
   internal/yaml_writer.h internal/yaml_writer.cc
   internal/yaml_reader.h internal/yaml_reader.cc
-  internal/yaml_reader_models.cc
+  internal/yaml_reader_models.cc internal/yaml_reader_urdf.cc
   dataset_io.h dataset_io.cc
   result_io.h result_writer.cc result_reader.cc
   report_data.h report_data_io.h report_data_io.cc
   candidates_io.h candidates_io.cc
   plan_io.h plan_io.cc
+  urdf_chain.h urdf_chain.cc
 )
 target_link_libraries(handeye_formats PUBLIC handeye::core
-                      PRIVATE yaml-cpp OpenSSL::Crypto glog::glog)
+                      PRIVATE yaml-cpp OpenSSL::Crypto urdfdom::urdfdom_model
+                              tinyxml2::tinyxml2 glog::glog)

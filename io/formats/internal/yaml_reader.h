@@ -135,11 +135,16 @@ class YamlReader {
   DhJoint Joint(const YAML::Node& row, const std::string& path) const;
   // A sample's joint readings in SI (radians, metres for prismatic joints),
   // refused when the count differs from the robot's or a reading is outside
-  // its joint's range (JointReadingInRange).
+  // its joint's range (JointReadingInRange). A list in chain order, or for
+  // a URDF chain a mapping {joint_name: value} naming every joint.
   std::vector<double> JointReadings(const YAML::Node& node,
                                     const std::string& key,
                                     const RobotModel& robot) const;
   RobotModel Robot(const YAML::Node& node, const std::string& key) const;
+  // `robot: {urdf: FILE, base_link, tip_link, joints?}` (the path relative
+  // to this file's directory; `joints`, as written in refined.robot, gives
+  // each joint's {name, offset, origin} over the URDF's).
+  RobotModel UrdfRobot(const YAML::Node& node, const std::string& key) const;
   CameraModel Camera(const YAML::Node& node, const std::string& key) const;
   TargetSpec Target(const YAML::Node& node, const std::string& key) const;
 

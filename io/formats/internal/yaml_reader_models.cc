@@ -26,9 +26,11 @@ RobotModel YamlReader::Robot(const YAML::Node& node,
     }
     return model;
   }
+  if (node.IsMap() && Has(node, "urdf")) return UrdfRobot(node, key);
   ExpectMap(node,
             key,
             {"model",
+             "urdf",
              "name",
              "convention",
              "joints",
@@ -129,8 +131,38 @@ DhJoint YamlReader::Joint(const YAML::Node& row,
 std::vector<double> YamlReader::JointReadings(const YAML::Node& node,
                                               const std::string& key,
                                               const RobotModel& robot) const {
-  std::vector<double> q = Numbers(node, key);
+  std::vector<double> q;
   const int expected = robot.NumJoints();
+  if (node.IsMap()) {
+    if (!robot.IsUrdf()) {
+      Fail(node, key,
+           "joint readings by name need a URDF robot; give a list in chain "
+           "order");
+    }
+    q.assign(expected, 0.0);
+    std::vector<bool> seen(expected, false);
+    for (const auto& entry : node) {
+      const std::string name = entry.first.as<std::string>();
+      int index = -1;
+      for (int i = 0; i < expected; ++i) {
+        if (robot.urdf[i].name == name) index = i;
+      }
+      if (index < 0) {
+        Fail(node, JoinKey(key, name),
+             "unknown joint '" + name + "' (not a movable joint of the "
+             "chain)");
+      }
+      q[index] = Number(entry.second, JoinKey(key, name));
+      seen[index] = true;
+    }
+    for (int i = 0; i < expected; ++i) {
+      if (!seen[i]) {
+        Fail(node, key, "missing joint '" + robot.urdf[i].name + "'");
+      }
+    }
+  } else {
+    q = Numbers(node, key);
+  }
   if (static_cast<int>(q.size()) != expected) {
     Fail(node, key,
          "expected " + std::to_string(expected) + " values (robot has " +
@@ -143,16 +175,20 @@ std::vector<double> YamlReader::JointReadings(const YAML::Node& node,
     const double unit = prismatic ? units().length : units().angle;
     const double value = q[i] * unit;
     if (!JointReadingInRange(joint, value)) {
+      const std::string which = robot.IsUrdf()
+                                    ? "'" + robot.urdf[i].name + "'"
+                                    : std::to_string(i + 1);
       char what[256];
       if (joint.has_limits) {
         std::snprintf(what, sizeof(what),
-                      "joint %d reading %g is outside its limits [%g, %g]",
-                      i + 1, q[i], joint.lower / unit, joint.upper / unit);
+                      "joint %s reading %g is outside its limits [%g, %g]",
+                      which.c_str(), q[i], joint.lower / unit,
+                      joint.upper / unit);
       } else {
         std::snprintf(what, sizeof(what),
-                      "joint %d reading %g is outside |q| <= 4 pi (%g) for a "
+                      "joint %s reading %g is outside |q| <= 4 pi (%g) for a "
                       "revolute joint without limits",
-                      i + 1, q[i], kMaxRevoluteReading / unit);
+                      which.c_str(), q[i], kMaxRevoluteReading / unit);
       }
       Fail(node, key, what);
     }

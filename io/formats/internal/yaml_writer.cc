@@ -146,6 +146,22 @@ void WriteRobot(const std::string& key,
                 YamlWriter* writer) {
   writer->Open(key);
   if (!robot.name.empty()) writer->Field("name", QuoteString(robot.name));
+  if (robot.IsUrdf()) {
+    // The chain's source and, per joint, its zero offset and origin (SI).
+    writer->Field("urdf", QuoteString(robot.urdf_source.file));
+    writer->Field("base_link", QuoteString(robot.urdf_source.base_link));
+    writer->Field("tip_link", QuoteString(robot.urdf_source.tip_link));
+    writer->Open("joints");
+    for (int i = 0; i < robot.NumJoints(); ++i) {
+      writer->Item("{name: " + QuoteString(robot.urdf[i].name) +
+                   ", offset: " + FormatNumber(robot.joints[i].theta) +
+                   ", origin: " + PoseFlow(robot.urdf[i].origin) + "}");
+    }
+    writer->Close();
+    writer->Field("base_from_link0", PoseFlow(robot.base_from_link0));
+    writer->Close();
+    return;
+  }
   writer->Field("convention",
                 robot.convention == DhConvention::kModified ? "modified_dh"
                                                             : "standard_dh");
