@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -47,6 +48,10 @@ bool LoadUrdfChain(const std::string& file, const std::string& base_link,
     if (error != nullptr) *error = file + ": " + what;
     return false;
   };
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    return fail("no such file (or not a regular file)");
+  }
   const urdf::ModelInterfaceSharedPtr urdf = ParseQuietly(file);
   if (urdf == nullptr) {
     return fail("not a readable URDF (missing file or malformed XML/URDF)");

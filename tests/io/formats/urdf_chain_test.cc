@@ -99,6 +99,8 @@ TEST(UrdfChain, RefusalsNameTheLinkOrJoint) {
   EXPECT_NE(error.find(broken), std::string::npos) << error;
   EXPECT_FALSE(LoadUrdfChain(dir.File("absent.urdf"), "world", "flange",
                              &model, &error));
+  EXPECT_NE(error.find("no such file"), std::string::npos) << error;
+  EXPECT_FALSE(LoadUrdfChain(dir.path(), "world", "flange", &model, &error));
 }
 
 // The refined chain exported and read back has the refined kinematics: the
