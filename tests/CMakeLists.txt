@@ -26,6 +26,7 @@ handeye_add_test(core_rotation_test SOURCES core/rotation_test.cc LIBS Ceres::ce
 handeye_add_test(core_dual_quaternion_test SOURCES core/dual_quaternion_test.cc)
 handeye_add_test(core_kinematics_test SOURCES core/kinematics_test.cc LIBS Ceres::ceres)
 handeye_add_test(core_kinematic_chain_test SOURCES core/kinematic_chain_test.cc)
+handeye_add_test(core_urdf_chain_fk_test SOURCES core/urdf_chain_fk_test.cc)
 handeye_add_test(core_target_symmetry_test SOURCES core/target_symmetry_test.cc)
 handeye_add_test(core_closed_form_test SOURCES core/closed_form_test.cc)
 handeye_add_test(core_closed_form_reference_test
@@ -53,6 +54,8 @@ handeye_add_test(refine_pose_samples_test SOURCES refine/pose_samples_test.cc LI
 handeye_add_test(refine_kinematic_chain_refine_test
                  SOURCES refine/kinematic_chain_refine_test.cc
                  LIBS handeye::refine)
+handeye_add_test(refine_urdf_refine_test SOURCES refine/urdf_refine_test.cc
+                 LIBS handeye::refine)
 
 # io/formats/
 foreach(test dataset_io dataset_poses dataset_samples dataset_models result_io
@@ -66,6 +69,9 @@ handeye_add_test(io_formats_exports_test SOURCES io/formats/exports_test.cc
                  LIBS handeye::formats)
 handeye_add_test(io_formats_robot_model_io_test
                  SOURCES io/formats/robot_model_io_test.cc
+                 LIBS handeye::formats)
+handeye_add_test(io_formats_urdf_chain_test
+                 SOURCES io/formats/urdf_chain_test.cc
                  LIBS handeye::formats)
 
 # The fuzzers' seeds, replayed through the readers and importers.
@@ -118,7 +124,7 @@ handeye_add_test(tools_calib_plan_test SOURCES tools/calib/plan_test.cc LIBS han
 
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
-             import_chain relabel_guard)
+             import_chain relabel_guard robot_models_cli)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE

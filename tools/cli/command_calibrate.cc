@@ -14,6 +14,7 @@
 #include "core/closed_form.h"
 #include "core/sim/synthetic_scene.h"
 #include "io/formats/dataset_io.h"
+#include "io/formats/urdf_chain.h"
 #include "refine/refinement.h"
 #include "tools/calib/calibrate.h"
 #include "tools/calib/calibrate_outputs.h"
@@ -33,6 +34,10 @@ DEFINE_string(method, "dq_two_step",
 DEFINE_bool(refine, true, "refine on the corner reprojection error");
 DEFINE_bool(refine_robot, false, "also refine the robot's DH offsets");
 DEFINE_bool(refine_intrinsics, false, "also refine the camera intrinsics");
+DEFINE_string(export_urdf, "",
+              "with --refine_robot and a URDF robot: also write the refined "
+              "chain to this file as a URDF (its joint origins carry the "
+              "calibration)");
 DEFINE_string(loss, "huber",
               "robust loss of the first solve: none | huber | cauchy | "
               "soft_l1 | tukey");
@@ -185,12 +190,25 @@ int RunCalibrate() {
     std::fflush(stderr);
   };
 
+  if (!FLAGS_export_urdf.empty() && !(FLAGS_refine && FLAGS_refine_robot)) {
+    PrintError("calibrate",
+               "flag --export_urdf needs --refine_robot (and --refine)");
+    return kExitBadInput;
+  }
+
   Dataset dataset;
   int exit_code = kExitFailure;
   if (!LoadOrSimulate(&dataset, &options.source_description, &error,
                       &exit_code)) {
     PrintError("calibrate", error);
     return exit_code;
+  }
+  if (!FLAGS_export_urdf.empty() &&
+      !(dataset.robot.has_value() && dataset.robot->IsUrdf())) {
+    PrintError("calibrate",
+               "flag --export_urdf needs a URDF robot (robot: {urdf: ...}) "
+               "in the dataset");
+    return kExitBadInput;
   }
 
   CalibrateOutput out;
@@ -207,6 +225,17 @@ int RunCalibrate() {
     return kExitFailure;
   }
   std::printf("\n  wrote %s\n  wrote %s\n", path.c_str(), html.c_str());
+  if (!FLAGS_export_urdf.empty()) {
+    if (!out.refined || !out.refine_result.robot.has_value()) {
+      PrintError("calibrate", "--export_urdf: the robot was not refined");
+      return kExitFailure;
+    }
+    if (!ExportUrdf(*out.refine_result.robot, FLAGS_export_urdf, &error)) {
+      PrintError("calibrate", error);
+      return kExitFailure;
+    }
+    std::printf("  wrote %s\n", FLAGS_export_urdf.c_str());
+  }
   const ReportData& report = *out.result.report;
   if (FLAGS_overlays) {
     std::vector<std::string> warnings;
@@ -237,7 +266,7 @@ const Command& CalibrateCommand() {
       "DIR/result.yaml and DIR/report.html (without "
       "--dataset: a built-in simulated dataset, configured by the simulate "
       "flags)",
-      {"dataset", "out", "method", "refine", "refine_robot",
+      {"dataset", "out", "method", "refine", "refine_robot", "export_urdf",
        "refine_intrinsics", "loss", "loss_scale_px", "seed",
        "joint_sigma_deg", "pose_sigma_deg", "pose_sigma_mm",
        // The built-in simulated dataset: the simulate flags but --render.
