@@ -35,6 +35,12 @@ bool CrlbOptions::IsValid(std::string* error) const {
     *error = "the bound: joint_sigma_rad must be finite and not negative";
     return false;
   }
+  if (dh_free.size() % kDhParametersPerJoint != 0 &&
+      dh_free.size() % kUrdfParametersPerJoint != 0) {
+    *error = "the bound: dh_free needs 4 entries per joint (7 for a URDF "
+             "chain), got " + std::to_string(dh_free.size());
+    return false;
+  }
   return true;
 }
 

@@ -103,6 +103,10 @@ bool RefineOptions::IsValid(std::string* error) const {
   if (max_variance_iterations < 0) {
     return fail("max_variance_iterations must be >= 0");
   }
+  if (!dh_mask.empty() && dh_mask.size() % kDhParametersPerJoint != 0 &&
+      dh_mask.size() % kUrdfParametersPerJoint != 0) {
+    return fail("dh_mask needs 4 entries per joint (7 for a URDF chain)");
+  }
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (!(identifiability_tolerance > 0.0)) {
     return fail("identifiability_tolerance must be > 0");
