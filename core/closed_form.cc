@@ -10,11 +10,10 @@
 #include <glog/logging.h>
 
 #include "core/internal/closed_form_internal.h"
+#include "core/rotation.h"
 
 namespace handeye {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 std::string FormatDouble(const char* format, double value) {
   char buffer[64];

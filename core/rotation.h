@@ -12,6 +12,11 @@
 
 namespace handeye {
 
+// Degrees per radian and back: the one conversion between the SI inside
+// and the degrees of reports and flags.
+inline constexpr double kRadToDeg = 180.0 / M_PI;
+inline constexpr double kDegToRad = M_PI / 180.0;
+
 // Shepperd's method: picks the largest of (trace, R00, R11, R22) as the
 // pivot, so no branch divides by a small number. Returns a unit quaternion
 // whose sign is arbitrary (callers that sum quaternions must align signs).

@@ -17,8 +17,6 @@
 namespace handeye {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-
 struct RigCorner {
   Eigen::Vector3d in_target;
   Eigen::Vector2d uv;

@@ -8,14 +8,13 @@
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
 
+#include "core/rotation.h"
 #include "core/statistics.h"
 
 namespace handeye {
 namespace internal {
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 // Smallest sigma of each group (SI; px for the corners): keeps a component
 // that the data drive to zero well posed.

@@ -14,7 +14,6 @@ namespace internal {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kMToMm = 1e3;
 const char* const kIntrinsicsNames[4] = {"fx", "fy", "cx", "cy"};
 const char* const kDistortionNames[8] = {"k1", "k2", "p1", "p2",

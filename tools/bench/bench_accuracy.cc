@@ -24,7 +24,6 @@ namespace handeye {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // chi-square quantile, 12 degrees of freedom, 0.95.
 constexpr double kChi2Dof12Q95 = 21.026;

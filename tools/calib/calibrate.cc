@@ -23,8 +23,6 @@
 namespace handeye {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-
 // The console text, printf-style; split into lines at the end.
 class Console {
  public:

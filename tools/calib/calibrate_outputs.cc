@@ -13,8 +13,6 @@
 namespace handeye {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-
 // The std of uncertainty row `name`, or NaN when there is none.
 double StdOf(const CalibrationResult& result, const std::string& name) {
   if (result.uncertainty.has_value()) {

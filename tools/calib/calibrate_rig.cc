@@ -12,8 +12,6 @@
 namespace handeye {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-
 std::string Format(const char* format, double a = 0, double b = 0,
                    double c = 0, double d = 0) {
   char buffer[256];

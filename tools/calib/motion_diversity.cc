@@ -13,7 +13,6 @@
 namespace handeye {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 // Advice thresholds: the weakest direction's share of the rotation energy
 // (1/3 for an even spread; 5% is about 13 deg of rotation about it for
 // every 60 deg about the others) and the largest relative rotation.

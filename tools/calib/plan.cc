@@ -1,5 +1,7 @@
 #include "tools/calib/plan.h"
 
+#include "core/rotation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +15,6 @@ namespace handeye {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 std::string FormatLimit(double value) {

@@ -12,8 +12,6 @@ namespace handeye {
 
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
-
 bool CheckSampling(const PlanProblem& problem,
                    const CandidateSampling& sampling, std::string* error) {
   if (sampling.samples < 1) {

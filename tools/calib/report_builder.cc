@@ -14,8 +14,6 @@
 namespace handeye {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-
 double Round4(double value) { return std::round(value * 1e4) / 1e4; }
 
 std::string CornerKey(const std::string& sample_id, int corner_id) {

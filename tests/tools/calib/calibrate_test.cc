@@ -20,7 +20,6 @@ using ::testing::HasSubstr;
 using testing::HandSumSquares;
 using testing::SimulatedDataset;
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 double StdOf(const CalibrationResult& result, const std::string& name) {
   for (const ResultParameter& p : result.uncertainty->parameters) {

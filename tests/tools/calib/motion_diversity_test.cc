@@ -17,7 +17,6 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-constexpr double kDegToRad = M_PI / 180.0;
 
 // Views whose camera_from_target (and base_from_flange) are the given
 // rotations; one extra view is set aside and must not count.

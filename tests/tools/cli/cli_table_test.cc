@@ -114,7 +114,8 @@ const Row kRows[] = {
      "handeye import: flags --from, --in and --out are required", true},
     {"import_layout", "import --from=nonsense --in={D}/sim --out={D}/imp", 2,
      "handeye import: flag --from: unknown layout 'nonsense' (visp | "
-     "industrial_calibration | tabb | csv)", true},
+     "industrial_calibration | tabb | csv | opencv_pairs | detections | "
+     "streams)", true},
     {"import_tabb_files", "import --from=tabb --in={D}/sim --out={D}/imp", 2,
      "handeye import: {D}/sim: no robot_cali.txt", true},
     // bench
@@ -180,7 +181,7 @@ void CheckRow(const fs::path& root, const Row& row) {
                          kDegenerate);
   } else if (name == "calibrate_qa_strict") {
     EXPECT_EQ(first.rfind("handeye calibrate: QA failed (--qa_strict): FAIL: "
-                          "0 of 3 checks pass (reprojection RMS ",
+                          "0 of 3 checks pass, 5 n/a (reprojection RMS ",
                           0),
               0u)
         << first;
