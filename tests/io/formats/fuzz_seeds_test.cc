@@ -15,6 +15,7 @@
 
 #include "io/formats/dataset_io.h"
 #include "io/formats/result_io.h"
+#include "io/import/import_streams.h"
 #include "io/import/importers.h"
 #include "tests/fuzz/fuzz_files.h"
 
@@ -139,6 +140,40 @@ TEST_P(ImporterSeedsTest, EverySeedImportsTwoSamples) {
 INSTANTIATE_TEST_SUITE_P(Importers, ImporterSeedsTest,
                          ::testing::Values("visp", "industrial", "csv",
                                            "opencv_pairs"));
+
+// The streams seeds, through the streams fuzzer's layout (robot.csv and
+// camera.csv in one input), with the clock offset fixed at zero (the
+// fuzzer's second path): a seed pairs into a pose-only dataset, or (a seed
+// too short to pair, kept for the refusal path) is refused naming the
+// camera file; at least two seeds pair.
+TEST(FuzzSeeds, StreamSeedsPairWithTheOffsetFixed) {
+  const auto seeds = Seeds("streams");
+  ASSERT_GE(seeds.size(), 2u);
+  fuzz::ScratchDir dir;
+  int paired = 0;
+  for (const auto& [name, text] : seeds) {
+    dir.Reset(text, {"robot.csv", "camera.csv"}, {});
+    StreamImportOptions options;
+    options.max_samples = 20;
+    options.time_offset_s = 0.0;
+    Dataset dataset;
+    StreamImportSummary summary;
+    std::vector<std::string> notes;
+    std::string error;
+    if (ImportStreams((dir.path() / "robot.csv").string(),
+                      (dir.path() / "camera.csv").string(), options, &dataset,
+                      &summary, &notes, &error)) {
+      ++paired;
+      EXPECT_GE(dataset.samples.size(), 3u) << name;
+      for (const Sample& sample : dataset.samples) {
+        EXPECT_TRUE(sample.camera_from_target.has_value()) << name;
+      }
+    } else {
+      EXPECT_THAT(error, ::testing::HasSubstr("camera.csv")) << name;
+    }
+  }
+  EXPECT_GE(paired, 2);
+}
 
 }  // namespace
 }  // namespace handeye
