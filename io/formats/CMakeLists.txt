@@ -9,8 +9,9 @@ handeye_add_library(formats EXPORT formats SOURCES
   internal/yaml_reader.h internal/yaml_reader.cc
   internal/yaml_reader_models.cc internal/yaml_reader_urdf.cc
   internal/yaml_reader_rig.h internal/yaml_reader_rig.cc
-  dataset_io.h dataset_io.cc
-  result_io.h result_writer.cc result_reader.cc
+  dataset_io.h dataset_io.cc dataset_write.cc
+  result_io.h result_writer.cc result_reader.cc result_reader_rig.cc
+  internal/result_parser.h
   report_data.h report_data_io.h report_data_io.cc
   report_next_views_io.cc
   candidates_io.h candidates_io.cc

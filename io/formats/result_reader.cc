@@ -3,61 +3,21 @@
 #include <cctype>
 #include <cmath>
 
+#include "io/formats/internal/result_parser.h"
 #include "io/formats/internal/yaml_reader.h"
 #include "io/formats/report_data_io.h"
 #include "io/formats/result_io.h"
 
 namespace handeye {
+namespace internal {
 namespace {
-
-using internal::JoinKey;
-using internal::YamlInputError;
-using internal::YamlReader;
 
 std::string Index(const std::string& key, size_t i) {
   return key + "[" + std::to_string(i) + "]";
 }
 
-class ResultParser {
- public:
-  ResultParser(const std::string& path, std::vector<std::string>* warnings)
-      : reader_(path, warnings) {
-    reader_.set_allow_nonfinite(true);
-  }
-  void Parse(const YAML::Node& root, CalibrationResult* result);
+}  // namespace
 
- private:
-  double Number(const YAML::Node& map,
-                const std::string& path,
-                const std::string& key,
-                double fallback = 0.0) const {
-    return YamlReader::Has(map, key)
-               ? reader_.Number(map[key], JoinKey(path, key))
-               : fallback;
-  }
-  std::string String(const YAML::Node& map,
-                     const std::string& path,
-                     const std::string& key) const {
-    return YamlReader::Has(map, key)
-               ? reader_.String(map[key], JoinKey(path, key))
-               : std::string();
-  }
-  ClosedFormDiagnostics Diagnostics(const YAML::Node& node,
-                                    const std::string& path) const;
-  ClosedFormSolution Solution(const YAML::Node& node,
-                              const std::string& path,
-                              Setup setup) const;
-  // A camera rig's closed_form, refined and derived (RigSolution).
-  bool IsRigResult(const YAML::Node& root, Setup setup) const;
-  std::vector<NamedTransform> NamedPoses(const YAML::Node& node,
-                                         const std::string& path) const;
-  void ParseRig(const YAML::Node& root, CalibrationResult* result) const;
-  Uncertainty ParseUncertainty(const YAML::Node& node) const;
-  Residuals ParseResiduals(const YAML::Node& node) const;
-  NoiseModelInfo ParseNoise(const YAML::Node& node) const;
-
-  YamlReader reader_;
-};
 
 ClosedFormDiagnostics ResultParser::Diagnostics(const YAML::Node& node,
                                                 const std::string& path) const {
@@ -123,88 +83,6 @@ ClosedFormSolution ResultParser::Solution(const YAML::Node& node,
   s.diagnostics = Diagnostics(reader_.Required(node, path, "diagnostics"),
                               JoinKey(path, "diagnostics"));
   return s;
-}
-
-// A rig's closed_form holds a transform other than the setup's two.
-bool ResultParser::IsRigResult(const YAML::Node& root, Setup setup) const {
-  if (YamlReader::Has(root, "derived")) return true;
-  if (!YamlReader::Has(root, "closed_form") || !root["closed_form"].IsMap()) {
-    return false;
-  }
-  for (auto it = root["closed_form"].begin(); it != root["closed_form"].end();
-       ++it) {
-    const std::string key = it->first.as<std::string>();
-    if (key.find("_from_") != std::string::npos &&
-        key != RobotSideName(setup) && key != WorldSideName(setup)) {
-      return true;
-    }
-  }
-  return false;
-}
-
-std::vector<NamedTransform> ResultParser::NamedPoses(
-    const YAML::Node& node, const std::string& path) const {
-  if (!node.IsMap()) reader_.Fail(node, path, "expected a mapping");
-  std::vector<NamedTransform> out;
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    const std::string key = reader_.String(it->first, path);
-    if (key.find("_from_") == std::string::npos) continue;
-    out.push_back({key, reader_.Pose(it->second, JoinKey(path, key), true)});
-  }
-  return out;
-}
-
-void ResultParser::ParseRig(const YAML::Node& root,
-                            CalibrationResult* result) const {
-  const Setup setup = result->setup;
-  const std::string shared = setup == Setup::kEyeInHand
-                                 ? WorldSideName(setup)
-                                 : RobotSideName(setup);
-  RigSolution rig;
-  const YAML::Node cf = reader_.Required(root, "", "closed_form");
-  rig.closed_form = NamedPoses(cf, "closed_form");
-  // The shared unknown last, a camera's first (as the writer orders them).
-  auto split = [&](const std::vector<NamedTransform>& all,
-                   const std::string& path, Rigid3d* camera, Rigid3d* world) {
-    const NamedTransform* first = nullptr;
-    const NamedTransform* found = nullptr;
-    for (const NamedTransform& t : all) {
-      if (t.name == shared) {
-        found = &t;
-      } else if (first == nullptr) {
-        first = &t;
-      }
-    }
-    if (found == nullptr || first == nullptr) {
-      reader_.Fail(root[path], path,
-                   "a camera rig's result needs '" + shared +
-                       "' and one transform per camera");
-    }
-    *camera = first->pose;
-    *world = found->pose;
-  };
-  ClosedFormSolution& s = result->closed_form;
-  s.method = reader_.String(reader_.Required(cf, "closed_form", "method"),
-                            "closed_form.method");
-  Rigid3d camera, other;
-  split(rig.closed_form, "closed_form", &camera, &other);
-  s.robot_side = setup == Setup::kEyeInHand ? camera : other;
-  s.world_side = setup == Setup::kEyeInHand ? other : camera;
-  if (YamlReader::Has(cf, "diagnostics")) {
-    s.diagnostics = Diagnostics(cf["diagnostics"], "closed_form.diagnostics");
-  }
-  if (YamlReader::Has(root, "refined")) {
-    rig.refined = NamedPoses(root["refined"], "refined");
-    split(rig.refined, "refined", &camera, &other);
-    RefinedSolution refined;
-    refined.robot_side = setup == Setup::kEyeInHand ? camera : other;
-    refined.world_side = setup == Setup::kEyeInHand ? other : camera;
-    result->refined = refined;
-  }
-  if (YamlReader::Has(root, "derived")) {
-    rig.derived = NamedPoses(root["derived"], "derived");
-  }
-  result->rig = rig;
 }
 
 Uncertainty ResultParser::ParseUncertainty(const YAML::Node& node) const {
@@ -488,7 +366,7 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
   }
 }
 
-}  // namespace
+}  // namespace internal
 
 bool ParseResult(const std::string& text,
                  const std::string& path,
@@ -497,7 +375,7 @@ bool ParseResult(const std::string& text,
                  std::string* error) {
   *result = CalibrationResult();
   return internal::CatchInputErrors(path, error, [&] {
-    ResultParser(path, warnings).Parse(internal::LoadYaml(text, path), result);
+    internal::ResultParser(path, warnings).Parse(internal::LoadYaml(text, path), result);
   });
 }
 
