@@ -158,6 +158,8 @@ foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
 endforeach()
 target_link_libraries(tools_cli_import_chain_test PRIVATE
                       handeye_opencv::imgcodecs)
+# The bound that the simulate -> calibrate sigmas are checked against.
+target_link_libraries(tools_cli_calibrate_e2e_test PRIVATE handeye::refine)
 handeye_add_test(tools_cli_import_streams_cli_test
                  SOURCES tools/cli/import_streams_cli_test.cc
                  LIBS handeye::formats)
@@ -166,8 +168,8 @@ target_compile_definitions(tools_cli_import_streams_cli_test PRIVATE
 add_dependencies(tools_cli_import_streams_cli_test handeye)
 
 # tools/calib/: the pipeline as a library, without the command.
-foreach(test calibrate leave_one_out qa_verdict motion_diversity result_files
-             pose_only report_next_views)
+foreach(test calibrate calibrate_nees leave_one_out qa_verdict
+             motion_diversity result_files pose_only report_next_views)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h

@@ -16,7 +16,10 @@
 
 #include "core/rotation.h"
 #include "io/formats/dataset_io.h"
+#include "core/sim/synthetic_scene.h"
 #include "io/formats/result_io.h"
+#include "refine/crlb.h"
+#include "tests/test_util.h"
 #include "tests/tools/cli/cli_test_util.h"
 
 namespace handeye {
@@ -130,6 +133,63 @@ TEST_F(CalibrateEndToEnd, RecoversTheSimulatedTruthWithinItsCovariance) {
                           dataset.ground_truth->robot_side);
   ExpectWithinReportedStd(result, "base_from_target", result.WorldSide(),
                           dataset.ground_truth->world_side);
+}
+
+// The within-5-sigma check above passes any inflated sigma; here the
+// sigmas are pinned to the Cramer-Rao bound of the simulated views. The
+// seed re-creates the scene the command simulated (its ground truth must
+// equal the file's), and the bound is evaluated at that truth with the
+// pixel sigma the calibration reported (detection noise is not a known
+// input): what is left between the two is the information at the estimate
+// against the one at the truth (measured: every ratio in 1.000-1.007), so
+// +-5 % fails on a covariance scaled by 2 (sigma x 1.41), on a wrong noise
+// model or on a wrong unit conversion of the rows.
+TEST_F(CalibrateEndToEnd, ReportedSigmasAreTheCramerRaoSigmasOfTheViews) {
+  SceneOptions scene;  // the command's flags above, the rest its defaults
+  scene.views = 8;
+  scene.seed = 5;
+  scene.camera = DefaultSceneCamera(false);
+  scene.camera.width = 640;
+  scene.camera.height = 480;
+  scene.camera.fx = scene.camera.fy = 560.0;
+  scene.camera.cx = 0.5 * (640 - 1);
+  scene.camera.cy = 0.5 * (480 - 1);
+  Dataset recreated;
+  SceneTruth truth;
+  std::string error;
+  ASSERT_TRUE(SynthesizeScene(scene, &recreated, &truth, &error)) << error;
+  Dataset written;
+  ASSERT_TRUE(ReadDataset(Path("sim/dataset.yaml"), &written, nullptr, &error))
+      << error;
+  ASSERT_TRUE(written.ground_truth.has_value());
+  EXPECT_THAT(written.ground_truth->robot_side,
+              testing::Rigid3Near(truth.robot_side, 1e-9, 1e-9));
+  EXPECT_THAT(written.ground_truth->world_side,
+              testing::Rigid3Near(truth.world_side, 1e-9, 1e-9));
+
+  CalibrationResult result;
+  ASSERT_TRUE(ReadResult(Path("cal/result.yaml"), &result, nullptr, &error))
+      << error;
+  ASSERT_TRUE(result.uncertainty.has_value());
+  CrlbOptions options;
+  options.pixel_sigma = result.uncertainty->sigma_px;
+  Eigen::Matrix<double, 12, 12> bound;
+  ASSERT_TRUE(CramerRaoBound(recreated, truth, options, &bound, &error))
+      << error;
+  const char* const rows[12] = {
+      "flange_from_camera.rx", "flange_from_camera.ry", "flange_from_camera.rz",
+      "flange_from_camera.tx", "flange_from_camera.ty", "flange_from_camera.tz",
+      "base_from_target.rx",   "base_from_target.ry",   "base_from_target.rz",
+      "base_from_target.tx",   "base_from_target.ty",   "base_from_target.tz"};
+  for (int k = 0; k < 12; ++k) {
+    SCOPED_TRACE(rows[k]);
+    // The rows are in deg and mm.
+    const double bound_std =
+        std::sqrt(bound(k, k)) * (k % 6 < 3 ? 180.0 / M_PI : 1e3);
+    const double ratio = StdOf(result, rows[k]) / bound_std;
+    EXPECT_GT(ratio, 0.95);
+    EXPECT_LT(ratio, 1.05);
+  }
 }
 
 TEST_F(CalibrateEndToEnd, ResultCarriesTheReportSection) {
