@@ -146,6 +146,10 @@ endif()
 # tools/calib/: the pipeline library.
 handeye_add_test(tools_calib_plan_test SOURCES tools/calib/plan_test.cc LIBS handeye::calib)
 
+# tools/bench/: the OpenCV adapter's convention.
+handeye_add_test(tools_bench_opencv_test SOURCES tools/bench/bench_opencv_test.cc
+                 LIBS handeye::bench)
+
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
              import_chain relabel_guard cli_table rig_cli

@@ -2,10 +2,10 @@
 // algorithms on the same noisy A_i X = Y B_i data must give the same X and
 // Y to rounding. OpenCV solves world2cam_i base2world = gripper2cam
 // base2gripper_i; given A_i as world2cam and B_i as base2gripper it solves
-// our equation term for term (X = base2world, Y = gripper2cam). (The bench
-// adapter of bench_opencv.h feeds it the inverted equation instead, with
-// the frames' own meaning: with noise that is another least-squares
-// problem, and its answer differs at the noise level.)
+// our equation term for term (X = base2world, Y = gripper2cam), as the
+// bench adapter of bench_opencv.h does (tests/tools/bench pins it). (Given
+// the inverted equation, with the frames' own meaning, it would solve
+// another least-squares problem, whose answer differs at the noise level.)
 #include <string>
 #include <vector>
 

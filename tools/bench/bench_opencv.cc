@@ -44,8 +44,8 @@ OpenCvAxybInput ToOpenCv(const std::vector<Rigid3d>& a,
   OpenCvAxybInput in;
   for (size_t i = 0; i < a.size(); ++i) {
     Push(a[i], &in.r_a, &in.t_a);
-    Push(a[i].Inverse(), &in.r_a_inv, &in.t_a_inv);
     Push(b[i].Inverse(), &in.r_b_inv, &in.t_b_inv);
+    Push(b[i], &in.r_b, &in.t_b);
   }
   in.a = a;
   in.b = b;
@@ -76,17 +76,14 @@ bool SolveAxybOpenCv(const OpenCvAxybInput& in, OpenCvMethod method,
   try {
     if (method == OpenCvMethod::kShah || method == OpenCvMethod::kLi) {
       cv::calibrateRobotWorldHandEye(
-          in.r_b_inv, in.t_b_inv, in.r_a_inv, in.t_a_inv, r1, t1, r2, t2,
+          in.r_a, in.t_a, in.r_b, in.t_b, r1, t1, r2, t2,
           method == OpenCvMethod::kShah ? cv::CALIB_ROBOT_WORLD_HAND_EYE_SHAH
                                         : cv::CALIB_ROBOT_WORLD_HAND_EYE_LI);
-      Rigid3d base2world, gripper2cam;
-      if (!PoseFromCv(r1, t1, &base2world) ||
-          !PoseFromCv(r2, t2, &gripper2cam)) {
+      // base2world is X, gripper2cam is Y (the header).
+      if (!PoseFromCv(r1, t1, x) || !PoseFromCv(r2, t2, y)) {
         *error = "OpenCV returned no rotation";
         return false;
       }
-      *x = gripper2cam.Inverse();
-      *y = base2world.Inverse();
       return true;
     }
     cv::HandEyeCalibrationMethod m = cv::CALIB_HAND_EYE_PARK;

@@ -6,11 +6,15 @@
 //
 // OpenCV's conventions, and how the mapping meets them:
 //  * cv::calibrateRobotWorldHandEye solves cTw_i * wTb = cTg * gTb_i
-//    ("world2cam", "base2world", "gripper2cam", "base2gripper"). Inverting
-//    A_i X = Y B_i gives B_i^-1 Y^-1 = X^-1 A_i^-1, so world2cam_i = B_i^-1
-//    (camera_from_target), base2gripper_i = A_i^-1 (flange_from_base for
-//    eye_in_hand but base_from_flange for eye_to_hand: the convention trap
-//    of eye-to-hand), and X = gripper2cam^-1, Y = base2world^-1.
+//    ("world2cam", "base2world", "gripper2cam", "base2gripper"): the form
+//    A_i X = Y B_i itself, so it is given our equation term for term,
+//    world2cam_i = A_i and base2gripper_i = B_i, and returns X = base2world
+//    and Y = gripper2cam (the names are OpenCV's eye-in-hand reading; the
+//    algebra does not care). Li and Shah then solve the same least-squares
+//    problem as core/closed_form.h's Li and Shah. (Given the inverted
+//    equation B_i^-1 Y^-1 = X^-1 A_i^-1, with the frames' own meaning, they
+//    would solve another problem: the same answer on exact data, one that
+//    differs at the noise level on real data.)
 //  * cv::calibrateHandEye solves the AX = XB form from absolute poses
 //    gripper2base_i = A_i and target2cam_i = B_i^-1 and returns
 //    cam2gripper = X (flange_from_camera, or base_from_camera when given
@@ -48,9 +52,11 @@ std::vector<OpenCvMethod> AllOpenCvMethods();
 
 // The poses converted once to OpenCV's containers (3x3 and 3x1 CV_64F).
 struct OpenCvAxybInput {
-  std::vector<cv::Mat> r_a, t_a;          // A_i (gripper2base)
-  std::vector<cv::Mat> r_b_inv, t_b_inv;  // B_i^-1 (target2cam, world2cam)
-  std::vector<cv::Mat> r_a_inv, t_a_inv;  // A_i^-1 (base2gripper)
+  // A_i (gripper2base of calibrateHandEye, world2cam of
+  // calibrateRobotWorldHandEye).
+  std::vector<cv::Mat> r_a, t_a;
+  std::vector<cv::Mat> r_b_inv, t_b_inv;  // B_i^-1 (target2cam)
+  std::vector<cv::Mat> r_b, t_b;          // B_i (base2gripper)
   std::vector<Rigid3d> a, b;              // for the mean Y
 };
 
