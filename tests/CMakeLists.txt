@@ -173,12 +173,15 @@ add_dependencies(tools_cli_import_streams_cli_test handeye)
 
 # tools/calib/: the pipeline as a library, without the command.
 foreach(test calibrate calibrate_nees leave_one_out qa_verdict
-             motion_diversity result_files pose_only report_next_views)
+             motion_diversity result_files result_numbers pose_only
+             report_next_views)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h
                    LIBS handeye::calib)
 endforeach()
+# result.yaml read back by yaml-cpp itself, not the project's reader.
+target_link_libraries(tools_calib_result_numbers_test PRIVATE yaml-cpp)
 handeye_add_test(tools_cli_plan_cli_test SOURCES tools/cli/plan_cli_test.cc
                  LIBS handeye::formats yaml-cpp)
 target_compile_definitions(tools_cli_plan_cli_test PRIVATE
