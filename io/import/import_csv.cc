@@ -275,9 +275,12 @@ bool internal::ImportCsvRows(const std::string& in_path,
     notes->push_back("images: no images/ folder next to " + file +
                      "; pose-only samples");
   }
-  notes->push_back(
-      "could not map: camera intrinsics and the target (a CSV "
-      "has neither); set them before calibrating");
+  if (!options.target || !options.camera) {
+    notes->push_back(
+        "could not map: camera intrinsics and the target (a CSV has "
+        "neither); give them (--board*, --square_mm, --intrinsics) or set "
+        "them before calibrating");
+  }
   return true;
 }
 

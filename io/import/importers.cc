@@ -89,8 +89,21 @@ bool ImportDatasetWithOrigins(const std::string& kind,
     notes->push_back("target: replaced by the given one");
   }
   if (options.camera.has_value()) {
-    dataset->camera = options.camera;
-    notes->push_back("camera: replaced by the given one");
+    // A given camera without an image size keeps the one the importer
+    // read from the images.
+    CameraModel camera = *options.camera;
+    const bool size_kept = (camera.width <= 0 || camera.height <= 0) &&
+                           dataset->camera.has_value() &&
+                           dataset->camera->width > 0 &&
+                           dataset->camera->height > 0;
+    if (size_kept) {
+      camera.width = dataset->camera->width;
+      camera.height = dataset->camera->height;
+    }
+    dataset->camera = camera;
+    notes->push_back(size_kept ? "camera: replaced by the given one (image "
+                                 "size from the images)"
+                               : "camera: replaced by the given one");
   }
   return true;
 }

@@ -72,7 +72,9 @@ struct ImportOptions {
   // importer takes an "id: N" line of the tag description, else 0.
   std::optional<int> marker_id;
   // Replace whatever the importer found (or did not find: a CSV has neither),
-  // SI units.
+  // SI units (`handeye import --board* --square_mm`, `--intrinsics`). A
+  // camera with width or height 0 keeps the image size the importer read
+  // from the images.
   std::optional<TargetSpec> target;
   std::optional<CameraModel> camera;
   // opencv_pairs: the direction of the hand matrices, OpenCV's names:

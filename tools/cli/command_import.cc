@@ -1,12 +1,17 @@
 // handeye import --from=KIND --in=PATH --out=DIR: a public layout as
 // DIR/dataset.yaml; --from=streams reads two time-stamped pose streams
 // (--robot=R.csv --camera=C.csv) instead of --in.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <gflags/gflags.h>
 
+#include "core/camera.h"
+#include "core/target.h"
 #include "io/formats/dataset_io.h"
 #include "io/import/import_streams.h"
 #include "io/import/importers.h"
@@ -16,6 +21,14 @@
 DECLARE_string(out);
 DECLARE_string(setup);
 DECLARE_string(robot);  // simulate's robot model; the robot stream here
+// The target and camera size flags of simulate (and calibrate's built-in
+// dataset), here the target and camera a layout without them lacks.
+DECLARE_string(board);
+DECLARE_int32(board_cols);
+DECLARE_int32(board_rows);
+DECLARE_double(square_mm);
+DECLARE_int32(camera_width);
+DECLARE_int32(camera_height);
 
 DEFINE_string(from, "",
               "input layout: visp | industrial_calibration | tabb | csv | "
@@ -50,6 +63,13 @@ DEFINE_double(max_time_offset_s, 1.0,
 DEFINE_double(max_gap_s, 0.1,
               "streams: a robot interval longer than this is a gap (no "
               "camera sample is paired inside it), seconds");
+DEFINE_string(intrinsics, "",
+              "fx,fy,cx,cy in pixels: the camera, replacing the layout's (a "
+              "csv has none); image size from the images or --camera_width "
+              "and --camera_height");
+DEFINE_string(distortion_coeffs, "",
+              "with --intrinsics: OpenCV distortion k1,k2,p1,p2[,k3[,k4,k5,"
+              "k6]] (none: pinhole)");
 DEFINE_int32(max_samples, 300,
              "streams: at most this many samples, spread over the robot "
              "poses");
@@ -108,6 +128,107 @@ int RunStreams(Setup setup, bool setup_given) {
   return kExitOk;
 }
 
+// Comma-separated finite numbers; false when a field is not one.
+bool ParseNumbers(const std::string& text, std::vector<double>* values) {
+  values->clear();
+  size_t start = 0;
+  while (true) {
+    const size_t end = text.find(',', start);
+    const std::string field = text.substr(
+        start, end == std::string::npos ? std::string::npos : end - start);
+    char* rest = nullptr;
+    const double v = std::strtod(field.c_str(), &rest);
+    if (field.empty() || rest == field.c_str() || *rest != '\0' ||
+        !std::isfinite(v)) {
+      return false;
+    }
+    values->push_back(v);
+    if (end == std::string::npos) return true;
+    start = end + 1;
+  }
+}
+
+// --board, --board_cols, --board_rows, --square_mm: the target, when one of
+// them is given (the others then keep their defaults, a 9 x 6 chessboard of
+// 25 mm).
+bool TargetFromFlags(std::optional<TargetSpec>* target, std::string* error) {
+  if (!IsGiven("board") && !IsGiven("board_cols") && !IsGiven("board_rows") &&
+      !IsGiven("square_mm")) {
+    return true;
+  }
+  TargetSpec spec;
+  if (!ParseTargetType(FLAGS_board, &spec.type) ||
+      (spec.type != TargetType::kChessboard &&
+       spec.type != TargetType::kCircles &&
+       spec.type != TargetType::kAsymmetricCircles)) {
+    *error = "flag --board: '" + FLAGS_board +
+             "' cannot be given by flags (chessboard | circles | "
+             "asymmetric_circles; other targets: write `target:` into the "
+             "dataset)";
+    return false;
+  }
+  if (FLAGS_board_cols < 2 || FLAGS_board_rows < 2) {
+    *error = "flags --board_cols and --board_rows: must be >= 2";
+    return false;
+  }
+  if (!(std::isfinite(FLAGS_square_mm) && FLAGS_square_mm > 0.0)) {
+    *error = "flag --square_mm: must be > 0";
+    return false;
+  }
+  spec.cols = FLAGS_board_cols;
+  spec.rows = FLAGS_board_rows;
+  spec.square = FLAGS_square_mm * 1e-3;
+  *target = spec;
+  return true;
+}
+
+// --intrinsics, --distortion_coeffs, --camera_width, --camera_height: the
+// camera. Without a size the importer's (from the images) is kept.
+bool CameraFromFlags(std::optional<CameraModel>* camera, std::string* error) {
+  const bool size_given = IsGiven("camera_width") || IsGiven("camera_height");
+  if (FLAGS_intrinsics.empty()) {
+    if (!FLAGS_distortion_coeffs.empty() || size_given) {
+      *error = "flags --distortion_coeffs, --camera_width and "
+               "--camera_height go with --intrinsics";
+      return false;
+    }
+    return true;
+  }
+  std::vector<double> k;
+  if (!ParseNumbers(FLAGS_intrinsics, &k) || k.size() != 4 || k[0] <= 0.0 ||
+      k[1] <= 0.0) {
+    *error = "flag --intrinsics: expected fx,fy,cx,cy in pixels (fx, fy > 0), "
+             "got '" + FLAGS_intrinsics + "'";
+    return false;
+  }
+  CameraModel model;
+  model.fx = k[0];
+  model.fy = k[1];
+  model.cx = k[2];
+  model.cy = k[3];
+  if (!FLAGS_distortion_coeffs.empty()) {
+    if (!ParseNumbers(FLAGS_distortion_coeffs, &model.distortion) ||
+        (model.distortion.size() != 4 && model.distortion.size() != 5 &&
+         model.distortion.size() != 8)) {
+      *error = "flag --distortion_coeffs: expected 4, 5 or 8 numbers "
+               "(k1,k2,p1,p2[,k3[,k4,k5,k6]]), got '" +
+               FLAGS_distortion_coeffs + "'";
+      return false;
+    }
+    model.model = CameraModelType::kOpenCv;
+  }
+  if (size_given) {
+    if (FLAGS_camera_width <= 0 || FLAGS_camera_height <= 0) {
+      *error = "flags --camera_width and --camera_height: both must be > 0";
+      return false;
+    }
+    model.width = FLAGS_camera_width;
+    model.height = FLAGS_camera_height;
+  }
+  *camera = model;
+  return true;
+}
+
 int RunImport() {
   Setup setup = Setup::kEyeInHand;
   const bool setup_given = IsGiven("setup");
@@ -116,12 +237,25 @@ int RunImport() {
                              "' (eye_in_hand | eye_to_hand)");
     return kExitBadInput;
   }
-  if (FLAGS_from == "streams") return RunStreams(setup, setup_given);
+  ImportOptions options;
+  std::string error;
+  if (!TargetFromFlags(&options.target, &error) ||
+      !CameraFromFlags(&options.camera, &error)) {
+    PrintError("import", error);
+    return kExitBadInput;
+  }
+  if (FLAGS_from == "streams") {
+    if (options.target || options.camera) {
+      PrintError("import", "flags --board* / --square_mm and --intrinsics do "
+                           "not apply to --from=streams (poses, no images)");
+      return kExitBadInput;
+    }
+    return RunStreams(setup, setup_given);
+  }
   if (FLAGS_from.empty() || FLAGS_in.empty() || FLAGS_out.empty()) {
     PrintError("import", "flags --from, --in and --out are required");
     return kExitBadInput;
   }
-  ImportOptions options;
   if (setup_given) options.setup = setup;
   if (FLAGS_metres_per_unit > 0.0) options.metres_per_unit = FLAGS_metres_per_unit;
   if (FLAGS_marker_id >= 0) options.marker_id = FLAGS_marker_id;
@@ -129,7 +263,6 @@ int RunImport() {
     options.opencv_hand = FLAGS_hand;
     if (!FLAGS_camera.empty()) options.opencv_camera = FLAGS_camera;
   }
-  std::string error;
   if (!options.IsValid(&error)) {
     PrintError("import", error);
     return kExitBadInput;
@@ -166,7 +299,9 @@ const Command& ImportCommand() {
       "(--from=streams --robot=R.csv --camera=C.csv) to DIR/dataset.yaml",
       {"from", "in", "out", "setup", "metres_per_unit", "marker_id", "robot",
        "camera", "hand", "camera_pose", "robot_pose", "time_offset_s",
-       "max_time_offset_s", "max_gap_s", "max_samples"},
+       "max_time_offset_s", "max_gap_s", "max_samples", "board", "board_cols",
+       "board_rows", "square_mm", "intrinsics", "distortion_coeffs",
+       "camera_width", "camera_height"},
       &RunImport};
   return command;
 }

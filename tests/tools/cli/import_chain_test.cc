@@ -19,6 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/rotation.h"
+#include "io/formats/dataset_io.h"
 #include "io/formats/result_io.h"
 #include "io/vision/render.h"
 #include "tests/tools/cli/cli_test_util.h"
@@ -228,6 +229,24 @@ void WriteIndustrial(const Scene& s, const std::string& dir) {
   WriteText(dir + "/cal_data.yaml", cal);
 }
 
+// A CSV of base_from_flange rows (id,x,y,z,qx,qy,qz,qw, metres, w last;
+// the columns shuffled under a header) and images/<id>.png beside it. The
+// target and camera come from the command line: a CSV has neither.
+void WriteCsv(const Scene& s, const std::string& dir) {
+  std::string csv = "# robot poses\nqw,id,x,y,z,qx,qy,qz\n";
+  for (size_t i = 0; i < s.base_from_flange.size(); ++i) {
+    char id[16];
+    std::snprintf(id, sizeof(id), "view%02zu", i);
+    const Rigid3d& p = s.base_from_flange[i];
+    const Eigen::Quaterniond q(p.RotationMatrix());
+    csv += Number(q.w()) + "," + id + "," + Number(p.translation.x()) + "," +
+           Number(p.translation.y()) + "," + Number(p.translation.z()) + "," +
+           Number(q.x()) + "," + Number(q.y()) + "," + Number(q.z()) + "\n";
+    WriteImage(s, static_cast<int>(i), dir + "/images/" + id + ".png");
+  }
+  WriteText(dir + "/poses.csv", csv);
+}
+
 // ---- The chain -----------------------------------------------------------
 
 class ImportChainTest : public testing::CliTest {
@@ -363,6 +382,69 @@ TEST_F(ImportChainTest, IndustrialCalibrationCharucoStaticCamera) {
   WriteIndustrial(s, in);
   ExpectScene(Chain("--from=industrial_calibration --in=" + in), s, 0.01,
               0.1);
+}
+
+// A CSV of images becomes a dataset with the target and the intrinsics of
+// the command line.
+TEST_F(ImportChainTest, CsvEyeInHandTargetAndIntrinsicsByFlags) {
+  const Scene s = MakeScene(Setup::kEyeInHand, Chessboard(), 10, 0.5);
+  const std::string in = Path("csv");
+  WriteCsv(s, in);
+  ExpectScene(Chain("--from=csv --in=" + in + "/poses.csv --board=chessboard"
+                    " --board_cols=9 --board_rows=6 --square_mm=25"
+                    " --intrinsics=600,602,321.5,238.25"),
+              s, 0.005, 0.05);
+  Dataset imported;
+  std::string error;
+  ASSERT_TRUE(ReadDataset(Path("imported/dataset.yaml"), &imported, nullptr,
+                          &error))
+      << error;
+  ASSERT_TRUE(imported.camera.has_value());
+  EXPECT_EQ(imported.camera->width, 640);  // from the images
+  EXPECT_EQ(imported.camera->height, 480);
+  EXPECT_EQ(imported.camera->fy, 602.0);
+  ASSERT_TRUE(imported.target.has_value());
+  EXPECT_EQ(imported.target->square, 0.025);
+}
+
+// Eye-to-hand by --setup, the intrinsics left to calibrate.
+TEST_F(ImportChainTest, CsvEyeToHandTargetByFlagsIntrinsicsCalibrated) {
+  const Scene s = MakeScene(Setup::kEyeToHand, Chessboard(), 12, 0.6);
+  const std::string in = Path("csv");
+  WriteCsv(s, in);
+  ExpectScene(Chain("--from=csv --setup=eye_to_hand --in=" + in +
+                    "/poses.csv --board_cols=9 --board_rows=6"
+                    " --square_mm=25"),
+              s, 0.01, 0.1);
+}
+
+// The flags' refusals name the flag (exit 2, nothing written).
+TEST_F(ImportChainTest, CsvTargetAndCameraFlagsRefused) {
+  const std::string in = Path("csv");
+  WriteText(in + "/poses.csv", "001,0.4,0.1,0.5,0,0,0,1\n");
+  const struct {
+    const char* flags;
+    const char* message;
+  } cases[] = {
+      {"--board=charuco", "flag --board: 'charuco' cannot be given by flags"},
+      {"--board_cols=1", "flags --board_cols and --board_rows: must be >= 2"},
+      {"--square_mm=0", "flag --square_mm: must be > 0"},
+      {"--intrinsics=600,600,320", "flag --intrinsics: expected fx,fy,cx,cy"},
+      {"--intrinsics=-1,600,320,240",
+       "flag --intrinsics: expected fx,fy,cx,cy"},
+      {"--intrinsics=600,600,320,240 --distortion_coeffs=0.1,0.2",
+       "flag --distortion_coeffs: expected 4, 5 or 8 numbers"},
+      {"--distortion_coeffs=0,0,0,0", "go with --intrinsics"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.flags);
+    const testing::RunResult r =
+        Run(std::string("import --from=csv --in=") + in + "/poses.csv " +
+            c.flags + " --out=" + Path("refused"));
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_THAT(r.err, ::testing::HasSubstr(c.message));
+    EXPECT_FALSE(fs::exists(Path("refused/dataset.yaml")));
+  }
 }
 
 }  // namespace
