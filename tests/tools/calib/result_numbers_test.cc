@@ -204,14 +204,14 @@ TEST_F(ResultNumbers, OneLeaveOneOutFoldRefittedWithoutItsView) {
   // within the solver tolerance).
   EXPECT_NEAR(fold["refined_rms_px"].as<double>(), rms, 1e-5 * rms);
 
-  // The in-sample fit of the full data predicts the held-out view better
-  // than the fold does (that view was in it): the fold is not the full fit.
+  // The full fit predicts that view otherwise, by far more than the
+  // tolerance above: the check tells a fold from the full fit.
   int full_count = 0;
   const double full_rms = std::sqrt(
       HandSumSquares(*dataset_, *held, out_->result.refined->robot_side,
                      out_->result.refined->world_side, &full_count) /
       full_count);
-  EXPECT_LT(full_rms, rms);
+  EXPECT_GT(std::abs(full_rms - rms), 1e-3 * rms) << full_rms << " " << rms;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -56,6 +57,8 @@ TEST_F(BenchCli, AccuracyRowsNoiseFreeExactAndRefinementNearTheBound) {
   // (setup, noise) -> the names seen.
   std::map<std::pair<std::string, double>, std::set<std::string>> seen;
   int noisy_refined = 0;
+  std::map<std::pair<std::string, double>, YAML::Node> bounds;
+  std::vector<YAML::Node> noisy_rows;
   for (const YAML::Node& row : doc["rows"]) {
     const std::string name = row["name"].as<std::string>();
     const std::string setup = row["setup"].as<std::string>();
@@ -104,10 +107,27 @@ TEST_F(BenchCli, AccuracyRowsNoiseFreeExactAndRefinementNearTheBound) {
     }
     if (name == "crlb" && noise > 0.0) {
       EXPECT_GT(row["rmse"]["x_trans_mm"].as<double>(), 0.0);
-      EXPECT_DOUBLE_EQ(row["crlb_ratio"]["y_trans_mm"].as<double>(), 1.0);
+      bounds[{setup, noise}] = row;
     }
+    if (noise > 0.0) noisy_rows.push_back(row);
   }
   EXPECT_EQ(noisy_refined, 2);
+  // Every noisy row's crlb_ratio is its RMSE over the bound of its setup
+  // (the crlb row's own ratio, which the bench sets to 1, included).
+  ASSERT_EQ(bounds.size(), 2u);
+  for (const YAML::Node& row : noisy_rows) {
+    const std::string name = row["name"].as<std::string>();
+    const YAML::Node& bound = bounds[{row["setup"].as<std::string>(),
+                                      row["pixel_noise"].as<double>()}];
+    if (row["failures"].as<int>() > 0) continue;
+    for (const char* key : kComponents) {
+      const double expected_ratio =
+          row["rmse"][key].as<double>() / bound["rmse"][key].as<double>();
+      EXPECT_NEAR(row["crlb_ratio"][key].as<double>(), expected_ratio,
+                  5e-5 * expected_ratio)  // six digits in the JSON
+          << name << " " << key;
+    }
+  }
   ASSERT_EQ(seen.size(), 4u);
   for (const auto& [key, names] : seen) {
     EXPECT_EQ(names, expected) << key.first << " " << key.second;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -206,13 +207,48 @@ TEST_F(CalibrateEndToEnd, ResultCarriesTheReportSection) {
   // leave-one-out RMS.
   ASSERT_EQ(report.methods.size(), 6u);
   EXPECT_EQ(report.methods.back().method, "refined");
+  // Each method's truth errors, recomputed from its transforms in the file
+  // and the simulated truth of the dataset.
+  Dataset dataset;
+  ASSERT_TRUE(ReadDataset(Path("sim/dataset.yaml"), &dataset, nullptr, &error))
+      << error;
+  ASSERT_TRUE(dataset.ground_truth.has_value());
+  std::map<std::string, std::pair<Rigid3d, Rigid3d>> answers;
+  answers[result.closed_form.method] = {result.closed_form.robot_side,
+                                        result.closed_form.world_side};
+  for (const ClosedFormSolution& a : result.alternatives) {
+    answers[a.method] = {a.robot_side, a.world_side};
+  }
+  answers["refined"] = {result.refined->robot_side,
+                        result.refined->world_side};
+  const auto rotation_deg = [](const Rigid3d& a, const Rigid3d& b) {
+    return RotationDistance(a.RotationMatrix(), b.RotationMatrix()) * 180.0 /
+           M_PI;
+  };
+  const auto translation_mm = [](const Rigid3d& a, const Rigid3d& b) {
+    return 1e3 * (a.translation - b.translation).norm();
+  };
+  const GroundTruth& truth = *dataset.ground_truth;
+  int checked = 0;
   for (const MethodComparison& m : report.methods) {
     SCOPED_TRACE(m.method);
     if (!m.ok) continue;
     EXPECT_TRUE(m.has_truth_error);
     EXPECT_GT(m.rms_px, 0.0);
     EXPECT_GT(m.loo_rms_px, 0.0);
+    ASSERT_EQ(answers.count(m.method), 1u);
+    const auto& [x, y] = answers[m.method];
+    EXPECT_NEAR(m.robot_side_rotation_error_deg,
+                rotation_deg(x, truth.robot_side), 1e-7);
+    EXPECT_NEAR(m.robot_side_translation_error_mm,
+                translation_mm(x, truth.robot_side), 1e-7);
+    EXPECT_NEAR(m.world_side_rotation_error_deg,
+                rotation_deg(y, truth.world_side), 1e-7);
+    EXPECT_NEAR(m.world_side_translation_error_mm,
+                translation_mm(y, truth.world_side), 1e-7);
+    ++checked;
   }
+  EXPECT_EQ(checked, 6);
   // Every detected corner has a residual; their RMS over the kept ones is
   // the refinement's.
   int kept = 0;
