@@ -212,7 +212,13 @@ TEST_P(PlanSetupTest, SuggestNextViewsLowersTheBound) {
   ASSERT_EQ(plan.selected.size(), 3u);
   ASSERT_FALSE(plan.notes.empty());
   EXPECT_THAT(plan.notes.front(), HasSubstr("neighbourhood"));
-  EXPECT_LT(plan.selected.back().sigmas.criterion, plan.current.criterion);
+  // Adding views can only lower a predicted std, so "lower" alone could
+  // not fail: three more views as informative as the average of the six
+  // would scale the stds by sqrt(6 / 9); the suggested ones must do better
+  // (measured: 0.63 eye_in_hand, 0.56 eye_to_hand).
+  const double more_of_the_same = std::sqrt(6.0 / 9.0);
+  EXPECT_LT(plan.selected.back().sigmas.criterion,
+            more_of_the_same * plan.current.criterion);
 
   // The bound at the truth with the suggested views (their predicted
   // corners), poses as base_from_flange.
@@ -261,7 +267,8 @@ TEST_P(PlanSetupTest, SuggestNextViewsLowersTheBound) {
     truth.views.push_back(view);
   }
   const double after = bound_of(dataset, truth);
-  EXPECT_LT(after, before);
+  // The same at the truth (measured: 0.61 and 0.35).
+  EXPECT_LT(after, more_of_the_same * before);
   EXPECT_NEAR(plan.selected.back().sigmas.max_translation_std_mm, after,
               0.3 * after);
 }
