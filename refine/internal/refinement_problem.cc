@@ -69,7 +69,10 @@ void RefinementProblem::PoseResidual(const View& view, double* rotation_rad,
                                      double* translation_m) const {
   std::unique_ptr<ceres::CostFunction> cost(PoseObservationCost::Create(
       dataset_.setup, view.camera_from_target, 1.0, 1.0));
-  const double* blocks[3] = {robot_side_, world_side_, view.base_from_flange};
+  // Through the current kinematics when the chain is refined.
+  double flange[kPoseParameterSize];
+  Rigid3ToParameters(CurrentBaseFromFlange(view), flange);
+  const double* blocks[3] = {robot_side_, world_side_, flange};
   double r[6];
   cost->Evaluate(blocks, r, nullptr);
   *rotation_rad = Eigen::Vector3d(r[0], r[1], r[2]).norm();
@@ -330,38 +333,42 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
         problem->SetParameterBlockConstant(view.base_from_flange);
       }
     }
-    if (view.pose_only && use_fk_) {
-      // The measured target pose through the kinematics (positioners).
-      std::vector<double*> blocks = {robot_side_, world_side_, dh_.data()};
-      if (joint_corrections_) {
-        problem->AddResidualBlock(
-            new JointCorrectionPriorN(std::vector<double>(
-                view.joints.size(), options_.joint_correction_sigma_rad)),
-            nullptr, view.joint_correction.data());
-        blocks.push_back(view.joint_correction.data());
-      }
-      problem->AddResidualBlock(
-          new KinematicPoseCost(dataset_.setup, view.kinematics,
-                                joint_corrections_, view.camera_from_target,
-                                options_.pose_sigma_rotation_rad,
-                                options_.pose_sigma_translation_m),
-          nullptr, blocks);
-      continue;
-    }
     if (view.pose_only) {
+      // Whitened by the group's sigma, or by the loss scales (deg, mm) in
+      // the robust solve; tagged like every observation so that the
+      // variance components and the score test see them.
       const double rotation =
           robust_poses ? options_.pose_loss_scale_deg * M_PI / 180.0
                        : sigma_[kPoseRotationGroup];
       const double translation = robust_poses
                                      ? options_.pose_loss_scale_mm * 1e-3
                                      : sigma_[kPoseTranslationGroup];
-      block_tags_.push_back(
-          {problem->AddResidualBlock(
-               PoseObservationCost::Create(dataset_.setup,
-                                           view.camera_from_target, rotation,
-                                           translation),
-               pose_loss, robot_side_, world_side_, view.base_from_flange),
-           kPoseObservationBlock});
+      ceres::ResidualBlockId id;
+      if (use_fk_) {
+        // The measured target pose through the kinematics (positioners).
+        std::vector<double*> blocks = {robot_side_, world_side_, dh_.data()};
+        if (joint_corrections_) {
+          block_tags_.push_back(
+              {problem->AddResidualBlock(
+                   new JointCorrectionPriorN(std::vector<double>(
+                       view.joints.size(), sigma_[kRobotJointGroup])),
+                   nullptr, view.joint_correction.data()),
+               kJointPriorBlock});
+          blocks.push_back(view.joint_correction.data());
+        }
+        id = problem->AddResidualBlock(
+            new KinematicPoseCost(dataset_.setup, view.kinematics,
+                                  joint_corrections_, view.camera_from_target,
+                                  rotation, translation),
+            pose_loss, blocks);
+      } else {
+        id = problem->AddResidualBlock(
+            PoseObservationCost::Create(dataset_.setup,
+                                        view.camera_from_target, rotation,
+                                        translation),
+            pose_loss, robot_side_, world_side_, view.base_from_flange);
+      }
+      block_tags_.push_back({id, kPoseObservationBlock});
       pose_loss_used |= pose_loss != nullptr;
       continue;
     }

@@ -1,11 +1,11 @@
 // The handeye command on robot models: a simulated two-axis positioner
 // (eye_to_hand, the target on its table) through `simulate
 // --robot=positioner` and `calibrate --refine_robot` from corners, the
-// refined chain predicting held-out target poses; a URDF robot refined and
-// exported with --export_urdf; the refusals. (Pose-only samples with
-// --refine_robot are covered at the library level,
-// tests/refine/kinematic_chain_refine_test.cc.)
+// refined chain predicting held-out target poses, and from pose-only samples
+// with the default noise model (the pose sigma estimated); a URDF robot
+// refined and exported with --export_urdf; the refusals.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -16,10 +16,12 @@
 
 #include "core/axyb_mapping.h"
 #include "core/kinematics.h"
+#include "core/rotation.h"
 #include "io/formats/dataset_io.h"
 #include "io/formats/result_io.h"
 #include "io/formats/urdf_chain.h"
 #include "tests/core/urdf_test_util.h"
+#include "tests/test_util.h"
 #include "tests/tools/cli/cli_test_util.h"
 
 namespace handeye {
@@ -99,7 +101,70 @@ TEST_F(RobotModelsCli, PositionerFromCorners) {
   // 0.3 px at ~0.6 m with f = 1400 px: the held-out target positions are
   // predicted to a fraction of a millimetre.
   EXPECT_LT(HeldOutRms(corners, truth, kTraining), 0.3e-3);
+}
 
+// Pose-only samples (camera_from_target measured with 0.2 mrad / 0.2 mm,
+// no corners) with the default noise model, which estimates the pose
+// measurement's sigma: --refine_robot succeeds and every free positioner
+// parameter lands within 4 sigma of the simulated truth.
+TEST_F(RobotModelsCli, PositionerFromPoseOnlySamples) {
+  ASSERT_NO_FATAL_FAILURE(Simulate(kTraining));
+  constexpr double kRot = 2e-4, kTrans = 2e-4;
+  Dataset poses = dataset_;
+  for (size_t i = 0; i < poses.samples.size(); ++i) {
+    Sample& s = poses.samples[i];
+    const Rigid3d c = TrueCameraFromTarget(i);
+    s.corners.clear();
+    s.camera_from_target = Rigid3d::FromRotationTranslation(
+        c.RotationMatrix() * ExpSO3(testing::GaussianVector(kRot)),
+        c.translation + testing::GaussianVector(kTrans));
+  }
+  poses.target.reset();
+  poses.camera.reset();
+  const RobotModel true_robot = *poses.ground_truth->robot;
+  poses.ground_truth.reset();
+  std::string error;
+  ASSERT_TRUE(WriteDataset(poses, Path("sim/poses.yaml"), &error)) << error;
+  const testing::RunResult r =
+      Run("calibrate --dataset=" + Path("sim/poses.yaml") +
+          " --refine_robot --loo=false --out=" + Path("poses"));
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  CalibrationResult result;
+  ASSERT_TRUE(ReadResult(Path("poses/result.yaml"), &result, nullptr, &error))
+      << error;
+  ASSERT_TRUE(result.refined.has_value() && result.refined->robot);
+  ASSERT_TRUE(result.uncertainty.has_value());
+  const RobotModel& nominal = *poses.robot;
+  int checked = 0, nominal_off = 0;
+  for (const ResultParameter& p : result.uncertainty->parameters) {
+    int joint = 0;
+    char field[16] = {0};
+    if (std::sscanf(p.name.c_str(), "robot.joint%d.%15s", &joint, field) !=
+        2) {
+      continue;
+    }
+    ASSERT_GE(joint, 1);
+    ASSERT_LE(joint, true_robot.NumJoints());
+    // In the parameter's unit (mm, deg).
+    auto value = [&](const DhJoint& j, const std::string& f) {
+      if (f == "a") return j.a * 1e3;
+      if (f == "d") return j.d * 1e3;
+      if (f == "alpha") return j.alpha * kRadToDeg;
+      return j.theta * kRadToDeg;
+    };
+    const std::string f = field;
+    if (f != "a" && f != "d" && f != "alpha" && f != "theta") continue;
+    const double truth = value(true_robot.joints[joint - 1], f);
+    const double start = value(nominal.joints[joint - 1], f);
+    nominal_off += std::abs(start - truth) > 4.0 * p.stddev;
+    ASSERT_GT(p.stddev, 0.0) << p.name;
+    EXPECT_LT(std::abs(p.value - truth), 4.0 * p.stddev)
+        << p.name << " " << p.value << " vs " << truth << " " << p.unit;
+    ++checked;
+  }
+  EXPECT_GE(checked, 2);
+  // The nominal chain is measurably off: the test can tell.
+  EXPECT_GE(nominal_off, 1);
 }
 
 TEST_F(RobotModelsCli, UrdfRobotRefinedAndExported) {
