@@ -33,6 +33,12 @@ struct ReportCamera {
   CameraModel camera;
   double calibration_rms_px = 0.0;  // when calibrated
   std::vector<IntrinsicUncertainty> intrinsics;  // when calibrated
+  // The camera-model check (tools/calib/calibrate_noise.h
+  // CheckCameraDistortion): empty when it did not run; else what the
+  // refit with lens distortion gave, and whether it makes an unmodelled
+  // distortion the likelier cause of the estimated robot error.
+  std::string distortion_check;
+  bool distortion_suspect = false;
 };
 
 // One row of the comparison table: a closed form or the refinement.

@@ -93,6 +93,10 @@ void WriteReportData(const char* key,
   if (camera.camera.width > 0 && camera.camera.height > 0) {
     WriteCamera("model", camera.camera, w);
   }
+  if (!camera.distortion_check.empty()) {
+    w->Field("distortion_check", QuoteString(camera.distortion_check));
+    w->Field("distortion_suspect", Bool(camera.distortion_suspect));
+  }
   if (!camera.intrinsics.empty()) {
     w->Open("parameters");
     for (const IntrinsicUncertainty& p : camera.intrinsics) {
@@ -314,9 +318,14 @@ class ReportParser {
 
   ReportCamera Camera(const YAML::Node& node, const std::string& path) const {
     r_.ExpectMap(
-        node, path, {"source", "calibration_rms_px", "model", "parameters"});
+        node, path, {"source", "calibration_rms_px", "model", "parameters",
+                     "distortion_check", "distortion_suspect"});
     ReportCamera c;
     if (YamlReader::Has(node, "source")) c.source = String(node, path, "source");
+    if (YamlReader::Has(node, "distortion_check")) {
+      c.distortion_check = String(node, path, "distortion_check");
+    }
+    c.distortion_suspect = Flag(node, path, "distortion_suspect", false);
     c.calibration_rms_px = Number(node, path, "calibration_rms_px", 0.0);
     if (YamlReader::Has(node, "model")) {
       c.camera = r_.Camera(node["model"], JoinKey(path, "model"));

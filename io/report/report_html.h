@@ -32,7 +32,17 @@ std::string RenderReportHtml(const CalibrationResult& result);
 // e.g. "the robot's poses scatter by about 0.3° / 3 mm: that, not the
 // camera, limits this calibration"; empty otherwise. The console and the
 // report say the same.
+// When CameraModelSuspect(result) the sentence is softened: the scatter is
+// stated as what it looks like, and an unmodelled lens distortion named as
+// the likelier cause.
 std::string RobotErrorSentence(const CalibrationResult& result);
+
+// True when the camera-model check (report.camera.distortion_suspect, see
+// tools/calib/calibrate_noise.h CheckCameraDistortion) found that the
+// estimated robot error at least halves once the intrinsics and a lens
+// distortion are refined: the per-view robot corrections then absorbed the
+// lens's systematic error, which scatters the answer beyond its sigma.
+bool CameraModelSuspect(const CalibrationResult& result);
 
 // Writes RenderReportHtml(result) to `path` atomically (io/formats/atomic_file.h).
 // False with *error (one line naming the path and the system's reason) when

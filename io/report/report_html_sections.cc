@@ -339,17 +339,33 @@ std::string RobotErrorSentence(const CalibrationResult& result) {
       joints = std::max(joints, c.sigma);  // the revolute joints' sigma
     }
   }
-  const std::string tail = ": that, not the camera, limits this calibration";
+  const bool suspect = CameraModelSuspect(result);
+  const std::string tail =
+      suspect ? ", but the camera model has no lens distortion, and " +
+                    result.report->camera.distortion_check +
+                    ": an unmodelled distortion, not the robot, is the "
+                    "likelier cause (omit the intrinsics so that calibrate "
+                    "fits them with distortion from the views)"
+              : std::string(": that, not the camera, limits this calibration");
+  const std::string head = suspect ? "the residuals look like " : "";
   if (rotation >= 0.0 && translation >= 0.0) {
-    return "the robot's poses scatter by about " +
+    return head +
+           (suspect ? "a scatter of the robot's poses by about "
+                    : "the robot's poses scatter by about ") +
            report_html::General(rotation, 2) + "° / " +
            report_html::General(translation, 2) + " mm" + tail;
   }
   if (joints >= 0.0) {
-    return "the robot's joints scatter by about " +
+    return head +
+           (suspect ? "a scatter of the robot's joints by about "
+                    : "the robot's joints scatter by about ") +
            report_html::General(joints, 2) + "°" + tail;
   }
   return "";
+}
+
+bool CameraModelSuspect(const CalibrationResult& result) {
+  return result.report.has_value() && result.report->camera.distortion_suspect;
 }
 
 namespace report_html {

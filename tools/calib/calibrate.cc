@@ -340,6 +340,7 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
       used_dataset, chosen.robot_side, chosen.world_side, nullptr);
   result.residuals.rms_px = closed_rms;
 
+  DistortionCheck distortion;
   if (options.refine) {
     RefineResult& refined = out->refine_result;
     RefineSummary& summary = out->refine_summary;
@@ -365,6 +366,9 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
                                 ro.pose_correction_sigma_rad > 0.0;
     AddRefinement(dataset, records, refined, summary, chosen_by_flag,
                   &result, console);
+    if (!out->intrinsics.performed) {
+      distortion = CheckCameraDistortion(used_dataset, ro, refined, summary);
+    }
   } else {
     for (const ViewRecord& r : records) {
       result.residuals.samples.push_back(
@@ -379,10 +383,13 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   ReportInputs report_inputs = MakeReportInputs(options, *out);
   report_inputs.jackknife_std = &jackknife;
   result.report = BuildReportData(report_inputs, result);
+  result.report->camera.distortion_check = distortion.text;
+  result.report->camera.distortion_suspect = distortion.suspect;
   if (result.uncertainty.has_value() && !jackknife.empty()) {
     ApplyJackknife(jackknife, &*result.uncertainty);
-    result.report->qa = EvaluateQa(result, options.qa);
   }
+  // Again with the report's data (the jackknife, the camera's source).
+  result.report->qa = EvaluateQa(result, options.qa);
   const ReportData& report = *result.report;
   if (out->refined && out->refine_result.covariance.ok()) {
     console->Printf("%s", ParameterTableText(out->refine_result.covariance,
@@ -416,6 +423,9 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   if (!robot_sentence.empty()) {
     console->Printf("  %c%s.\n", std::toupper(robot_sentence[0]),
                     robot_sentence.c_str() + 1);
+  }
+  if (distortion.performed && !distortion.suspect) {
+    console->Printf("  Camera-model check: %s.\n", distortion.text.c_str());
   }
   console->Printf("  QA %s\n", report.qa.summary.c_str());
   out->status = CalibrateStatus::kOk;

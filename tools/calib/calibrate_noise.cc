@@ -90,6 +90,60 @@ std::string NoiseModelText(const RefineSummary& summary) {
   return text;
 }
 
+DistortionCheck CheckCameraDistortion(const Dataset& used,
+                                      const RefineOptions& options,
+                                      const RefineResult& refined,
+                                      const RefineSummary& summary) {
+  DistortionCheck check;
+  if (summary.noise_model == RobotNoise::kNone || !used.camera.has_value() ||
+      !used.camera->HasIntrinsics() || options.refine_robot) {
+    return check;
+  }
+  for (double d : used.camera->distortion) {
+    if (d != 0.0) return check;
+  }
+  bool corners = false;
+  for (const Sample& s : used.samples) corners |= !s.corners.empty();
+  std::vector<const NoiseComponent*> robot;
+  for (const NoiseComponent& c : summary.noise) {
+    if (c.estimated && c.name.rfind("robot_", 0) == 0 && c.sigma > 0.0) {
+      robot.push_back(&c);
+    }
+  }
+  if (!corners || robot.empty()) return check;
+  Dataset probe = used;
+  probe.camera->model = CameraModelType::kOpenCv;
+  probe.camera->distortion.assign(5, 0.0);
+  RefineOptions o = options;
+  o.refine_intrinsics = true;
+  o.robot_noise = summary.noise_model;
+  o.compute_covariance = false;
+  RefineResult result;
+  RefineSummary s;
+  if (!Refine(probe, RefineInput{refined.robot_side, refined.world_side}, o,
+              &result, &s)) {
+    return check;
+  }
+  check.performed = true;
+  check.suspect = true;
+  std::string before, after;
+  for (const NoiseComponent* c : robot) {
+    const NoiseComponent* match = nullptr;
+    for (const NoiseComponent& n : s.noise) {
+      if (n.name == c->name && n.estimated) match = &n;
+    }
+    const double now = match != nullptr ? match->sigma : 0.0;
+    check.suspect &= now <= 0.5 * c->sigma;
+    before += Format("%s%.2g %s", before.empty() ? "" : " / ", c->sigma,
+                     c->unit.c_str());
+    after += Format("%s%.2g %s", after.empty() ? "" : " / ", now,
+                    c->unit.c_str());
+  }
+  check.text = "with the intrinsics and a lens distortion refined, the "
+               "robot error is " + after + " (" + before + " without)";
+  return check;
+}
+
 std::string ParameterTableText(const CovarianceReport& covariance,
                                const std::optional<Uncertainty>& uncertainty) {
   bool jackknife = false;

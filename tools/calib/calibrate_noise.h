@@ -40,6 +40,27 @@ std::string NoiseModelText(const RefineSummary& summary);
 std::string ParameterTableText(const CovarianceReport& covariance,
                                const std::optional<Uncertainty>& uncertainty);
 
+// The camera-model check: an unmodelled lens distortion is the same in
+// every view, so the per-view robot corrections absorb part of it and it
+// looks like robot error. It runs when the noise model has an estimated
+// robot component and the corners went through intrinsics without lens
+// distortion (pinhole, or every term zero) that this run did not calibrate
+// from the views: the refinement again from `refined`, with the
+// intrinsics and a five-term OpenCV distortion free and the same robot
+// model. `suspect` when every estimated robot component is at most half
+// its size there. On the ROS-Industrial ChArUco set (pinhole intrinsics):
+// 0.56 deg / 4.6 mm -> 0.048 deg / 0.54 mm, suspect; on the ViSP set
+// (pinhole too): 0.285 deg / 3.07 mm -> 0.273 deg / 3.16 mm, the robot's.
+struct DistortionCheck {
+  bool performed = false;
+  bool suspect = false;
+  std::string text;  // what the refit gave, one line
+};
+DistortionCheck CheckCameraDistortion(const Dataset& used,
+                                      const RefineOptions& options,
+                                      const RefineResult& refined,
+                                      const RefineSummary& summary);
+
 }  // namespace handeye
 
 #endif  // HANDEYE_TOOLS_CALIB_CALIBRATE_NOISE_H_

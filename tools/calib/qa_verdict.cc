@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "io/report/report_html.h"
+
 namespace handeye {
 namespace {
 
@@ -201,9 +203,15 @@ void AddRobotChecks(const CalibrationResult& result, const QaLimits& limits,
   }
 }
 
-// What a failing check says about the cause.
-const char* CauseOf(const QaCheck& c) {
+// What a failing check says about the cause. With a camera model that
+// has no lens distortion (CameraModelSuspect), the estimated robot error
+// and a sigma below the jackknife scatter point at the camera model first.
+const char* CauseOf(const QaCheck& c, bool camera_suspect) {
   const std::string& n = c.name;
+  if (camera_suspect &&
+      (n.rfind("robot error", 0) == 0 || n == kSigmaRatioCheck)) {
+    return "camera model (no lens distortion)";
+  }
   if (n.rfind("robot error", 0) == 0) return "robot";
   if (n == "reprojection RMS" || n.rfind("pose residual", 0) == 0) {
     return "camera";
@@ -271,6 +279,9 @@ QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
   int not_applicable = 0;
   std::string failures;
   std::vector<std::string> causes;
+  const bool camera_suspect =
+      result.noise.has_value() && result.noise->model != "none" &&
+      CameraModelSuspect(result);
   for (const QaCheck& c : qa.checks) {
     if (!c.applies) {
       ++not_applicable;
@@ -280,8 +291,9 @@ QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
       ++passed;
       continue;
     }
-    if (std::find(causes.begin(), causes.end(), CauseOf(c)) == causes.end()) {
-      causes.push_back(CauseOf(c));
+    const char* cause = CauseOf(c, camera_suspect);
+    if (std::find(causes.begin(), causes.end(), cause) == causes.end()) {
+      causes.push_back(cause);
     }
     char buffer[160];
     if (c.name == kSigmaRatioCheck) {

@@ -45,6 +45,8 @@ ReportData FullReport() {
   d.camera.camera.cy = 239.75;
   d.camera.camera.distortion = {-0.12, 0.05, 4e-4, -3e-4, 0.0};
   d.camera.calibration_rms_px = 0.173;
+  d.camera.distortion_check = "with a lens distortion refined: 0.05 deg";
+  d.camera.distortion_suspect = true;
   d.camera.intrinsics = {{"fx", 600.25, 0.81}, {"k1", -0.12, 0.0031}};
 
   MethodComparison closed;
@@ -115,6 +117,8 @@ void ExpectReportEq(const ReportData& a, const ReportData& b) {
   EXPECT_EQ(a.camera.camera.cy, b.camera.camera.cy);
   EXPECT_EQ(a.camera.camera.distortion, b.camera.camera.distortion);
   EXPECT_EQ(a.camera.calibration_rms_px, b.camera.calibration_rms_px);
+  EXPECT_EQ(a.camera.distortion_check, b.camera.distortion_check);
+  EXPECT_EQ(a.camera.distortion_suspect, b.camera.distortion_suspect);
   ASSERT_EQ(a.camera.intrinsics.size(), b.camera.intrinsics.size());
   for (size_t i = 0; i < a.camera.intrinsics.size(); ++i) {
     EXPECT_EQ(a.camera.intrinsics[i].name, b.camera.intrinsics[i].name);

@@ -9,10 +9,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "io/report/report_html.h"
+
 namespace handeye {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // An eye-in-hand result with 0.5 px RMS over 40 corners and every std row
 // of both unknowns at 0.01 deg and 0.1 mm.
@@ -295,6 +298,24 @@ TEST(QaVerdict, RobotErrorChecksNameTheRobot) {
   EXPECT_TRUE(Check(qa, "robot error translation").pass);
   EXPECT_FALSE(qa.pass);
   EXPECT_THAT(qa.summary, HasSubstr("; cause: the robot"));
+  // The camera-model check found the robot error halving with a lens
+  // distortion refined: the camera model is named instead of the robot, in
+  // the verdict and in the plain sentence.
+  {
+    CalibrationResult suspect = r;
+    suspect.report = ReportData();
+    suspect.report->camera.distortion_check = "refit";
+    suspect.report->camera.distortion_suspect = true;
+    const QaVerdict camera = EvaluateQa(suspect, QaLimits());
+    EXPECT_FALSE(camera.pass);
+    EXPECT_THAT(camera.summary,
+                HasSubstr("; cause: the camera model (no lens distortion)"));
+    EXPECT_THAT(camera.summary, Not(HasSubstr("the robot")));
+    EXPECT_THAT(RobotErrorSentence(suspect),
+                HasSubstr("not the robot, is the likelier cause"));
+    EXPECT_THAT(RobotErrorSentence(r),
+                HasSubstr("that, not the camera, limits"));
+  }
   // With a failing std too, both causes are named.
   Row(&r, "base_from_target.tz").stddev = 2.0;
   qa = EvaluateQa(r, QaLimits());
