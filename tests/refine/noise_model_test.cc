@@ -134,6 +134,10 @@ TEST(NoiseModelTest, UnannouncedJointNoiseIsEstimatedAndCovered) {
   // RMSE over the bound: the relative error of an RMSE from n trials is
   // about 1 / sqrt(2 n).
   EXPECT_LT(ratio, std::max(1.2, 1.0 + kZ / std::sqrt(2.0 * trials)));
+  RecordProperty("joint_sigma_over_truth",
+                 std::to_string(Median(joint_sigmas) / joint_noise));
+  RecordProperty("pixel_sigma_over_truth",
+                 std::to_string(Median(pixel_sigmas) / kPixelNoise));
   EXPECT_NEAR(Median(joint_sigmas) / joint_noise, 1.0, 0.2);
   EXPECT_NEAR(Median(pixel_sigmas) / kPixelNoise, 1.0, 0.2);
 }
@@ -185,6 +189,10 @@ TEST(NoiseModelTest, UnannouncedPoseNoiseIsEstimatedAndCovered) {
   const double nees = scatter.nees / trials;
   RecordProperty("nees", std::to_string(nees));
   ExpectNees(nees, trials);
+  RecordProperty("rotation_sigma_over_truth",
+                 std::to_string(Median(rotations) / rotation_noise));
+  RecordProperty("translation_sigma_over_truth",
+                 std::to_string(Median(translations) / translation_noise));
   EXPECT_NEAR(Median(rotations) / rotation_noise, 1.0, 0.2);
   EXPECT_NEAR(Median(translations) / translation_noise, 1.0, 0.2);
 }

@@ -120,12 +120,15 @@ bool SolverSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
   return true;
 }
 
-// A simulated eye-in-hand scene (0.3 px) and the dq_two_step start on it.
+// A simulated eye-in-hand scene (0.3 px; `joint_noise` rad of unannounced
+// encoder noise) and the dq_two_step start on it.
 bool SceneAndStart(int views, uint64_t seed, Dataset* dataset,
-                   RefineInput* start, std::string* error) {
+                   RefineInput* start, std::string* error,
+                   double joint_noise = 0.0) {
   SceneOptions scene;
   scene.views = views;
   scene.pixel_noise = 0.3;
+  scene.joint_noise = joint_noise;
   scene.seed = seed;
   if (!SynthesizeScene(scene, dataset, nullptr, error)) return false;
   std::vector<ViewRecord> records;
@@ -144,12 +147,17 @@ bool SceneAndStart(int views, uint64_t seed, Dataset* dataset,
 bool RefineSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
                  std::string* error) {
   for (int views : options.refine_views) {
-    Dataset dataset;
-    RefineInput start;
-    if (!SceneAndStart(views, options.seed, &dataset, &start, error)) {
+    Dataset dataset, noisy;
+    RefineInput start, noisy_start;
+    // refine/xy_noise: 0.02 deg of unannounced encoder noise, so that the
+    // default (robot_noise auto) estimates the joint component too.
+    if (!SceneAndStart(views, options.seed, &dataset, &start, error) ||
+        !SceneAndStart(views, options.seed, &noisy, &noisy_start, error,
+                       0.02 * kDegToRad)) {
       return false;
     }
-    auto refine = [&](bool robot, bool intrinsics, bool covariance) {
+    auto refine = [&](bool robot, bool intrinsics, bool covariance,
+                      bool noise = false) {
       RefineOptions o;
       o.refine_robot = robot;
       o.refine_intrinsics = intrinsics;
@@ -157,18 +165,22 @@ bool RefineSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
       return Microseconds([&]() {
         RefineResult result;
         RefineSummary summary;
-        return Refine(dataset, start, o, &result, &summary);
+        return noise ? Refine(noisy, noisy_start, o, &result, &summary)
+                     : Refine(dataset, start, o, &result, &summary);
       });
     };
     const struct {
       const char* name;
-      bool robot, intrinsics;
-    } variants[] = {{"refine/xy", false, false},
-                    {"refine/xy_dh", true, false},
-                    {"refine/xy_intrinsics", false, true}};
+      bool robot, intrinsics, noise;
+    } variants[] = {{"refine/xy", false, false, false},
+                    {"refine/xy_noise", false, false, true},
+                    {"refine/xy_dh", true, false, false},
+                    {"refine/xy_intrinsics", false, true, false}};
     for (const auto& v : variants) {
       if (!Measure(options, v.name, "views", views,
-                   [&]() { return refine(v.robot, v.intrinsics, false); },
+                   [&]() {
+                     return refine(v.robot, v.intrinsics, false, v.noise);
+                   },
                    rows, error)) {
         return false;
       }

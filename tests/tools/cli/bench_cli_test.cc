@@ -173,7 +173,8 @@ TEST_F(BenchCli, SpeedRowsAndAbsentRealDataIsANote) {
   std::set<std::string> expected;
   for (const char* m : kClosedForms) expected.insert(std::string("closed_form/") + m);
   for (const char* m : kOpenCv) expected.insert(std::string("opencv/") + m);
-  for (const char* m : {"refine/xy", "refine/xy_dh", "refine/xy_intrinsics",
+  for (const char* m : {"refine/xy", "refine/xy_noise", "refine/xy_dh",
+                        "refine/xy_intrinsics",
                         "covariance", "detect/image", "calibrate/total"}) {
     expected.insert(m);
   }
