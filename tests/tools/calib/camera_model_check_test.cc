@@ -21,7 +21,8 @@ constexpr double kDeg = M_PI / 180.0;
 
 // An 8-view pose dataset (0.3 px) through `scene`'s camera, written with
 // the camera's distortion dropped; the refinement from the true unknowns.
-void RefineAndCheck(SceneOptions scene, DistortionCheck* check, RefineSummary* summary) {
+void RefineAndCheck(SceneOptions scene, DistortionCheck* check,
+                    RefineSummary* summary) {
   scene.views = 8;
   scene.pixel_noise = 0.3;
   scene.use_joints = false;
