@@ -17,6 +17,8 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/noise_estimation.h internal/noise_estimation.cc
   internal/refinement_pipeline.h internal/refinement_pipeline.cc
   internal/robot_noise_score.h internal/robot_noise_score.cc
+  internal/outlier_thresholds.h internal/outlier_thresholds.cc
+  internal/rig_derived.h internal/rig_derived.cc
   noise_model.h
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres

@@ -11,7 +11,9 @@
 #include "core/statistics.h"
 #include "refine/analytic_corner_cost.h"
 #include "refine/cost_functions.h"
+#include "refine/internal/outlier_thresholds.h"
 #include "refine/internal/refinement_problem.h"
+#include "refine/internal/rig_derived.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {
@@ -32,6 +34,8 @@ struct RigView {
   double base_from_flange[kPoseParameterSize];
   Rigid3d measured_base_from_flange;
   std::vector<RigCorner> corners;
+  bool kept = true;  // false: rejected as an outlier view
+  std::string reason;
 };
 
 class RigProblem {
@@ -46,7 +50,9 @@ class RigProblem {
   double CornerResidualPx(const RigView& view, const RigCorner& c) const;
   void PoseResidual(const RigView& view, double* rot, double* trans) const;
   std::vector<double> KeptCornerNorms() const;
-  void RejectCorners(RigRefineSummary* summary);
+  // The single-camera refinement's rejection (outlier views among all
+  // views of all cameras, then outlier corners), after the robust solve.
+  void RejectOutliers(RigRefineSummary* summary);
   std::vector<LabeledBlock> Labels();
   void Fill(RigRefineResult* result, RigRefineSummary* summary) const;
 
@@ -144,6 +150,7 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
                              new RigidRightManifold);
   const double sigma = options_.pixel_sigma;
   for (RigView& view : views_) {
+    if (!view.kept) continue;
     double* robot = robot_block(view.camera);
     double* world = world_block(view.camera);
     if (view.pose_only) {
@@ -229,6 +236,7 @@ void RigProblem::PoseResidual(const RigView& view, double* rot,
 std::vector<double> RigProblem::KeptCornerNorms() const {
   std::vector<double> norms;
   for (const RigView& view : views_) {
+    if (!view.kept) continue;
     for (const RigCorner& c : view.corners) {
       if (c.kept) norms.push_back(CornerResidualPx(view, c));
     }
@@ -236,29 +244,57 @@ std::vector<double> RigProblem::KeptCornerNorms() const {
   return norms;
 }
 
-void RigProblem::RejectCorners(RigRefineSummary* summary) {
-  const std::vector<double> norms = KeptCornerNorms();
-  if (norms.empty() || options_.outlier_k <= 0.0) return;
-  // The median norm of a 2-D Gaussian residual is sigma sqrt(2 ln 2).
-  const double sigma = Median(norms) / std::sqrt(2.0 * std::log(2.0));
-  const double threshold = std::max(options_.outlier_k * std::sqrt(2.0) * sigma,
-                                    options_.min_rejection_px);
-  for (RigView& view : views_) {
+void RigProblem::RejectOutliers(RigRefineSummary* summary) {
+  const double k = options_.outlier_k;
+  if (k <= 0.0) return;
+  std::vector<double> all, view_medians;
+  std::vector<std::vector<double>> per_view(views_.size());
+  for (size_t v = 0; v < views_.size(); ++v) {
+    const RigView& view = views_[v];
+    if (!view.kept || view.pose_only) continue;
+    for (const RigCorner& c : view.corners) {
+      if (c.kept) per_view[v].push_back(CornerResidualPx(view, c));
+    }
+    all.insert(all.end(), per_view[v].begin(), per_view[v].end());
+    if (!per_view[v].empty()) view_medians.push_back(Median(per_view[v]));
+  }
+  if (all.empty()) return;
+  const internal::CornerThreshold corner =
+      internal::CornerOutlierThreshold(all, k, options_.min_rejection_px);
+  const internal::ViewThreshold view_threshold =
+      internal::ViewOutlierThreshold(view_medians, k,
+                                     options_.min_rejection_px);
+  for (size_t v = 0; v < views_.size(); ++v) {
+    RigView& view = views_[v];
+    if (!view.kept || view.pose_only || per_view[v].empty()) continue;
+    const std::string id =
+        view.sample_id + "/" + dataset_.cameras[view.camera].id;
+    const double median = Median(per_view[v]);
+    if (median > view_threshold.threshold) {
+      view.kept = false;
+      view.reason = internal::ViewOutlierReason(median, k, view_threshold);
+      summary->rejected_views.push_back({id, view.reason});
+      continue;
+    }
     int kept = 0;
+    size_t i = 0;
     for (RigCorner& c : view.corners) {
       if (!c.kept) continue;
-      const double r = CornerResidualPx(view, c);
-      if (r > threshold) {
+      const double r = per_view[v][i++];
+      if (r > corner.threshold) {
         c.kept = false;
         summary->rejected_corners.push_back(
-            {view.sample_id + "/" + dataset_.cameras[view.camera].id, c.id, r,
-             "residual above the outlier threshold"});
+            {id, c.id, r, internal::CornerOutlierReason(r, k, corner)});
       } else {
         ++kept;
       }
     }
-    if (!view.corners.empty() && kept < options_.min_corners_per_view) {
-      for (RigCorner& c : view.corners) c.kept = false;
+    if (kept < options_.min_corners_per_view) {
+      view.kept = false;
+      view.reason = "fewer than " +
+                    std::to_string(options_.min_corners_per_view) +
+                    " corners left after outlier rejection";
+      summary->rejected_views.push_back({id, view.reason});
     }
   }
 }
@@ -288,7 +324,17 @@ void RigProblem::Fill(RigRefineResult* result,
     r.sample_id = view.sample_id;
     r.camera = dataset_.cameras[view.camera].id;
     r.pose = view.pose_only;
-    if (view.pose_only) {
+    if (!view.kept) {
+      // A rejected view: its residual at the final estimate, all corners.
+      r.used = false;
+      r.reason = view.reason;
+      std::vector<double> norms;
+      for (const RigCorner& c : view.corners) {
+        norms.push_back(CornerResidualPx(view, c));
+      }
+      r.corners = 0;
+      r.rms_px = norms.empty() ? 0.0 : Rms(norms);
+    } else if (view.pose_only) {
       double rot = 0.0, trans = 0.0;
       PoseResidual(view, &rot, &trans);
       r.rot_deg = rot * kRadToDeg;
@@ -311,69 +357,7 @@ void RigProblem::Fill(RigRefineResult* result,
   }
 }
 
-// Appends each derived transform's rows to the covariance report:
-// Sigma_aug = L Sigma L^T with L = [I; J_1; ...].
-void PropagateDerived(const std::vector<RigDerived>& derived,
-                      const std::vector<Rigid3d>& cameras,
-                      CovarianceReport* report) {
-  const int n = static_cast<int>(report->covariance.rows());
-  const int m = n + 6 * static_cast<int>(derived.size());
-  Eigen::MatrixXd l = Eigen::MatrixXd::Zero(m, n);
-  l.topLeftCorner(n, n).setIdentity();
-  for (size_t k = 0; k < derived.size(); ++k) {
-    const RigDerived& d = derived[k];
-    const Eigen::Matrix<double, 6, 12> j =
-        CameraFromCameraJacobian(cameras[d.a], cameras[d.b]);
-    l.block<6, 6>(n + 6 * k, 6 * d.a) = j.leftCols<6>();
-    l.block<6, 6>(n + 6 * k, 6 * d.b) = j.rightCols<6>();
-  }
-  report->covariance = l * report->covariance * l.transpose();
-  const Eigen::VectorXd sd = report->covariance.diagonal().cwiseMax(0.0)
-                                 .cwiseSqrt();
-  report->correlation.resize(m, m);
-  for (int r = 0; r < m; ++r) {
-    for (int c = 0; c < m; ++c) {
-      const double s = sd[r] * sd[c];
-      report->correlation(r, c) = s > 0.0 ? report->covariance(r, c) / s
-                                          : (r == c ? 1.0 : 0.0);
-    }
-  }
-  const char* const tangent[6] = {"rx", "ry", "rz", "tx", "ty", "tz"};
-  for (size_t k = 0; k < derived.size(); ++k) {
-    const Eigen::Vector3d rotvec = LogSO3(derived[k].pose.RotationMatrix());
-    for (int i = 0; i < 6; ++i) {
-      const int row = n + 6 * static_cast<int>(k) + i;
-      const double to_human = i < 3 ? kRadToDeg : 1e3;
-      ParameterUncertainty p;
-      p.name = derived[k].name + "." + tangent[i];
-      p.value = (i < 3 ? rotvec[i] : derived[k].pose.translation[i - 3]) *
-                to_human;
-      p.std = sd[row] * to_human;
-      p.unit = i < 3 ? "deg" : "mm";
-      report->labels.push_back(p.name);
-      report->parameters.push_back(p);
-    }
-  }
-}
-
 }  // namespace
-
-Eigen::Matrix<double, 6, 12> CameraFromCameraJacobian(
-    const Rigid3d& parent_from_a, const Rigid3d& parent_from_b) {
-  // D = A^-1 B. Right-perturbing B: R_D Exp(dr_b), t_D + R_A^T dt_b.
-  // Right-perturbing A: R_D Exp(-R_D^T dr_a),
-  // t_D + [t_D]x dr_a - R_A^T dt_a (first order).
-  const Rigid3d d = CameraFromCamera(parent_from_a, parent_from_b);
-  const Eigen::Matrix3d ra_t = parent_from_a.RotationMatrix().transpose();
-  const Eigen::Matrix3d rd_t = d.RotationMatrix().transpose();
-  Eigen::Matrix<double, 6, 12> j = Eigen::Matrix<double, 6, 12>::Zero();
-  j.block<3, 3>(0, 0) = -rd_t;
-  j.block<3, 3>(3, 0) = Hat(d.translation);
-  j.block<3, 3>(3, 3) = -ra_t;
-  j.block<3, 3>(0, 6).setIdentity();
-  j.block<3, 3>(3, 9) = ra_t;
-  return j;
-}
 
 bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
                const RefineOptions& options, RigRefineResult* result,
@@ -419,7 +403,7 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
       return false;
     }
   }
-  rp.RejectCorners(summary);
+  rp.RejectOutliers(summary);
   // Stage 2: plain least squares on what is kept, and the covariance.
   ceres::Problem problem;
   rp.Build(false, &problem);
@@ -469,7 +453,7 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
                              : scale_sigma * scale_sigma;
     const std::vector<LabeledBlock> blocks = rp.Labels();
     if (ComputeCovariance(&problem, blocks, cov, &result->covariance)) {
-      PropagateDerived(result->derived, result->cameras, &result->covariance);
+      internal::PropagateDerived(result->derived, result->cameras, &result->covariance);
     } else {
       summary->status = RefineStatus::kDegenerate;
       summary->message = "the covariance of the rig is " +

@@ -10,9 +10,11 @@
 // unknown and world_side = the shared one (eye_in_hand), or robot_side =
 // the shared one and world_side = camera c's (eye_to_hand).
 //
-// Sequence: solve with the robust loss -> reject corners above
-// k sqrt(2) sigma (sigma from the median residual norm, as the single-camera
-// refinement does) -> solve again without the loss on what is kept -> the
+// Sequence: solve with the robust loss -> reject, with the single-camera
+// refinement's thresholds (refine/internal/outlier_thresholds.h), the views
+// whose median residual is an outlier among all views of all cameras and
+// the corners above k sqrt(2) sigma; a view is one camera in one sample,
+// named "<sample id>/<camera id>" -> solve again without the loss on what is kept -> the
 // covariance of all unknowns in formats.md's tangent scaled by sigma_hat^2
 // -> each camera pair's <a>_from_<b> with its covariance propagated through
 // the analytic Jacobian of the composition (CameraFromCameraJacobian).
@@ -78,6 +80,7 @@ struct RigRefineSummary {
   int num_parameters = 0;
   // sample_id is "<sample id>/<camera id>".
   std::vector<RejectedCorner> rejected_corners;
+  std::vector<RejectedView> rejected_views;
   std::vector<RigViewResidual> views;
 };
 

@@ -14,6 +14,7 @@
 #include "core/statistics.h"
 #include "refine/identifiability.h"
 #include "refine/internal/noise_estimation.h"
+#include "refine/internal/outlier_thresholds.h"
 #include "refine/internal/robot_noise_score.h"
 
 namespace handeye {
@@ -100,35 +101,23 @@ void RejectOutliers(const RefineOptions& options, RefinementProblem* rp,
     }
   }
   if (all.empty()) return;
-  // The median norm of a 2-D Gaussian residual is sigma sqrt(2 ln 2).
-  const double sigma = Median(all) / std::sqrt(2.0 * std::log(2.0));
-  const double corner_threshold =
-      std::max(k * std::sqrt(2.0) * sigma, options.min_rejection_px);
-
+  const CornerThreshold corner = CornerOutlierThreshold(
+      all, k, options.min_rejection_px);
   std::vector<double> view_medians;
   for (const auto& r : per_view) {
     if (!r.empty()) view_medians.push_back(Median(r));
   }
-  const double m = Median(view_medians);
-  std::vector<double> deviations;
-  for (double x : view_medians) deviations.push_back(std::abs(x - m));
-  const double spread = std::max(
-      {1.4826 * Median(deviations), 0.1 * m, options.min_rejection_px});
-  const double view_threshold = m + k * spread;
+  const ViewThreshold view_threshold =
+      ViewOutlierThreshold(view_medians, k, options.min_rejection_px);
 
   for (size_t v = 0; v < rp->views().size(); ++v) {
     View& view = rp->mutable_views()[v];
     if (!view.kept || view.pose_only || per_view[v].empty()) continue;
     const double median = Median(per_view[v]);
-    if (median > view_threshold) {
+    if (median > view_threshold.threshold) {
       view.kept = false;
-      char buffer[192];
-      std::snprintf(buffer, sizeof(buffer),
-                    "outlier view: median residual %.3g px > %.3g px "
-                    "(median %.3g + %.3g x %.3g over views)",
-                    median, view_threshold, m, k, spread);
-      view.reason = buffer;
-      summary->rejected_views.push_back({view.id, buffer});
+      view.reason = ViewOutlierReason(median, k, view_threshold);
+      summary->rejected_views.push_back({view.id, view.reason});
       continue;
     }
     int kept = 0;
@@ -136,14 +125,10 @@ void RejectOutliers(const RefineOptions& options, RefinementProblem* rp,
     for (CornerTerm& c : view.corners) {
       if (!c.kept) continue;
       const double r = per_view[v][i++];
-      if (r > corner_threshold) {
+      if (r > corner.threshold) {
         c.kept = false;
-        char buffer[96];
-        std::snprintf(buffer, sizeof(buffer),
-                      "residual %.3g px > %.3g px (k %.3g x sigma %.3g x "
-                      "sqrt 2)",
-                      r, corner_threshold, k, sigma);
-        summary->rejected_corners.push_back({view.id, c.id, r, buffer});
+        summary->rejected_corners.push_back(
+            {view.id, c.id, r, CornerOutlierReason(r, k, corner)});
       } else {
         ++kept;
       }

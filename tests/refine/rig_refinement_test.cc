@@ -307,5 +307,47 @@ TEST(RigRefinementTest, RefusesWhatTheRigPathLeavesOut) {
   EXPECT_THAT(summary.message, ::testing::HasSubstr("robot-noise"));
 }
 
+// One camera's view of one sample shifted by 8 px (a bad view) among 0.3 px
+// noise: the robust sequence rejects that view, named by sample and camera
+// with the single camera's outlier-view reason, keeps every other view,
+// and the answer stays within 5 sigma of the truth.
+TEST(RigRefinementTest, RejectsAnOutlierViewOfOneCamera) {
+  RigSceneOptions o;
+  o.pixel_noise = kPixelSigma;
+  Dataset d = MakeRigScene(o);
+  const Truth truth = TruthOf(d);
+  Sample& bad = d.samples[5];
+  ASSERT_EQ(bad.views.size(), 2u);
+  for (CornerObservation& c : bad.views[1].corners) {
+    c.uv += Eigen::Vector2d(8.0, -3.0);
+  }
+  RigRefineResult result;
+  RigRefineSummary summary;
+  RefineOptions options;
+  options.robot_noise = RobotNoise::kNone;
+  ASSERT_TRUE(RefineRig(d, PerturbedStart(truth), options, &result,
+                        &summary))
+      << summary.message;
+  ASSERT_EQ(summary.rejected_views.size(), 1u);
+  EXPECT_EQ(summary.rejected_views[0].sample_id,
+            bad.id + "/" + bad.views[1].camera);
+  EXPECT_THAT(summary.rejected_views[0].reason,
+              ::testing::StartsWith("outlier view: median residual"));
+  int unused = 0;
+  for (const RigViewResidual& v : summary.views) {
+    if (v.used) continue;
+    ++unused;
+    EXPECT_EQ(v.sample_id, bad.id);
+    EXPECT_EQ(v.camera, bad.views[1].camera);
+    EXPECT_GT(v.rms_px, 5.0);
+  }
+  EXPECT_EQ(unused, 1);
+  const Eigen::VectorXd e = Error(result, truth);
+  const Eigen::MatrixXd& c = result.covariance.covariance;
+  for (int i = 0; i < e.size(); ++i) {
+    EXPECT_LT(std::abs(e[i]), 5.0 * std::sqrt(c(i, i))) << "row " << i;
+  }
+}
+
 }  // namespace
 }  // namespace handeye

@@ -204,8 +204,13 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                          summary.num_residuals, summary.initial_rms_px,
                          summary.final_rms_px, summary.sigma_px) +
                   ", " + std::to_string(summary.rejected_corners.size()) +
-                  " corners rejected (robot noise: none, not estimated for "
+                  " corners and " +
+                  std::to_string(summary.rejected_views.size()) +
+                  " views rejected (robot noise: none, not estimated for "
                   "a rig)");
+  for (const RejectedView& v : summary.rejected_views) {
+    lines.push_back("    rejected \"" + v.sample_id + "\": " + v.reason);
+  }
   for (size_t k = 0; k < rig.cameras.size(); ++k) {
     solution.refined.push_back(
         {RigCameraUnknownName(setup, rig.cameras[k].id), refined.cameras[k]});
