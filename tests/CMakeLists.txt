@@ -145,6 +145,8 @@ endif()
 
 # tools/calib/: the pipeline library.
 handeye_add_test(tools_calib_plan_test SOURCES tools/calib/plan_test.cc LIBS handeye::calib)
+handeye_add_test(tools_calib_calibrate_rig_test
+                 SOURCES tools/calib/calibrate_rig_test.cc LIBS handeye::calib)
 
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli

@@ -7,6 +7,11 @@
 #include "core/rotation.h"
 #include "io/formats/sha256.h"
 #include "refine/rig_refinement.h"
+#include "tools/calib/internal/rig_labels.h"
+#include "tools/calib/internal/rig_leave_one_out.h"
+#include "tools/calib/leave_one_out.h"
+#include "tools/calib/qa_verdict.h"
+#include "tools/calib/report_builder.h"
 #include "tools/calib/pipeline.h"
 
 namespace handeye {
@@ -98,6 +103,8 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
 
   // Each camera on its own: detection, intrinsics, PnP, closed forms.
   RigRefineInput start;
+  std::vector<Rigid3d> shared_by_camera;  // each camera's closed form's
+  std::vector<ResultSampleResidual> set_aside;  // views, "<sample>/<id>"
   CalibrationResult& result = out->result;
   result.rig.emplace();
   for (size_t k = 0; k < rig.cameras.size(); ++k) {
@@ -117,15 +124,34 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
       return false;
     }
     rig.cameras[k].model = *single.camera;
-    // The detected corners back into the rig's views.
+    ComputeViewPoses(single, &records);
+    int relabelled = 0;
+    if (!UnifyTargetLabels(&single, &records, &relabelled, error)) {
+      *error = "camera '" + id + "': " + *error;
+      out->status = CalibrateStatus::kBadInput;
+      return false;
+    }
+    // The detected (and relabelled) corners back into the rig's views; the
+    // views set aside leave the joint refinement too.
     size_t next = 0;
     for (Sample& sample : rig.samples) {
-      for (CameraView& view : sample.views) {
-        if (view.camera != id) continue;
-        view.corners = single.samples[next++].corners;
+      for (size_t v = 0; v < sample.views.size();) {
+        if (sample.views[v].camera != id) {
+          ++v;
+          continue;
+        }
+        const size_t at = next++;
+        sample.views[v].corners = single.samples[at].corners;
+        if (records[at].used) {
+          ++v;
+        } else {
+          set_aside.push_back({sample.id + "/" + id, 0.0,
+                               records[at].corners, "set_aside",
+                               records[at].reason});
+          sample.views.erase(sample.views.begin() + v);
+        }
       }
     }
-    ComputeViewPoses(single, &records);
     int used = 0;
     for (const ViewRecord& r : records) used += r.used ? 1 : 0;
     std::vector<ClosedFormRun> runs =
@@ -134,6 +160,9 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
     lines.push_back("  camera '" + id + "': " + std::to_string(used) +
                     " of " + std::to_string(records.size()) +
                     " views used" +
+                    (relabelled > 0 ? ", " + std::to_string(relabelled) +
+                                          " relabelled (symmetric target)"
+                                    : std::string()) +
                     (intrinsics.performed
                          ? Format(", intrinsics calibrated (%.3f px RMS)",
                                   intrinsics.rms_px)
@@ -153,11 +182,13 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
       return false;
     }
     start.cameras.push_back(eih ? chosen.robot_side : chosen.world_side);
+    shared_by_camera.push_back(eih ? chosen.world_side : chosen.robot_side);
     if (k == 0) {
-      start.shared = eih ? chosen.world_side : chosen.robot_side;
+      start.shared = shared_by_camera[0];
       out->runs = runs;
     }
   }
+  AlignCameraLabellings(&shared_by_camera, &rig, &lines);
   RigSolution& solution = *result.rig;
   for (size_t k = 0; k < rig.cameras.size(); ++k) {
     solution.closed_form.push_back(
@@ -178,8 +209,23 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                   ClosedFormMethodName(options.method) +
                   " per camera; the shared " + RigSharedUnknownName(setup) +
                   " starts from camera '" + rig.cameras[0].id + "'");
+  ReportData report;
+  report.dataset_description = source + " (a rig of " +
+                               std::to_string(rig.cameras.size()) +
+                               " cameras, " +
+                               std::to_string(rig.samples.size()) +
+                               " robot poses)";
+  report.target_description = rig.target.has_value()
+                                  ? DescribeTarget(*rig.target)
+                                  : "none (the views give target poses)";
+  for (const Sample& s : dataset.samples) {
+    report.views_total += static_cast<int>(s.views.size());
+  }
   if (!options.refine) {
     result.exports = TransformExports(solution.closed_form);
+    report.qa = EvaluateQa(result, options.qa);
+    result.report = report;
+    lines.push_back("  QA " + report.qa.summary);
     out->status = CalibrateStatus::kOk;
     return true;
   }
@@ -236,11 +282,16 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   result.residuals.median_px = summary.median_px;
   result.residuals.p95_px = summary.p95_px;
   for (const RigViewResidual& v : summary.views) {
-    result.residuals.samples.push_back({v.sample_id + "/" + v.camera,
-                                        v.rms_px, v.corners,
-                                        v.used ? "used" : "rejected",
-                                        v.reason});
+    ResultSampleResidual row{v.sample_id + "/" + v.camera, v.rms_px,
+                             v.corners, v.used ? "used" : "rejected",
+                             v.reason};
+    row.pose = v.pose;
+    row.rot_deg = v.rot_deg;
+    row.trans_mm = v.trans_mm;
+    result.residuals.samples.push_back(row);
   }
+  result.residuals.samples.insert(result.residuals.samples.end(),
+                                  set_aside.begin(), set_aside.end());
   result.solver =
       SolverInfo{summary.iterations, summary.termination, summary.seconds};
   std::vector<NamedTransform> all = solution.refined;
@@ -256,8 +307,24 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                     Format(" <= %.2f",
                            LargestCorrelation(cov, t.name, shared)));
   }
-  lines.push_back("  not done for a rig: leave-one-view-out, the QA "
-                  "verdict");
+  if (options.leave_one_out) {
+    const RigLeaveOneOut loo = RigLeaveOneSampleOut(
+        rig, options.method, refined, refine_options,
+        options.leave_one_out_progress);
+    ApplyJackknife(loo.jackknife_std, &*result.uncertainty);
+    lines.push_back(
+        "  leave-one-sample-out: " + std::to_string(loo.folds) +
+        " robot poses held out in turn" +
+        (loo.failed > 0 ? " (" + std::to_string(loo.failed) +
+                              " failed: no jackknife scatter)"
+                        : std::string()) +
+        Format(", held-out RMS closed form %.3f px, refined %.3f px",
+               loo.pooled_closed_form_px, loo.pooled_refined_px));
+    report.leave_one_out = loo.rows;
+  }
+  report.qa = EvaluateQa(result, options.qa);
+  result.report = report;
+  lines.push_back("  QA " + report.qa.summary);
   out->status = CalibrateStatus::kOk;
   return true;
 }

@@ -4,12 +4,19 @@
 // transforms and the shared one (refine/rig_refinement.h), and the result
 // in the rig's frame names with the camera-to-camera transforms.
 //
+// Each camera's views are brought to one labelling of a symmetric target
+// (UnifyTargetLabels), then every camera to camera 0's
+// (tools/calib/internal/rig_labels.h); views set aside by PnP leave the
+// joint refinement. With leave_one_out, each robot pose (sample) is held out
+// in turn with all its views (tools/calib/internal/rig_leave_one_out.h):
+// the held-out views' RMS per camera in result.report->leave_one_out and
+// the jackknife scatter on every uncertainty row. result.report carries the
+// QA verdict (EvaluateQa: per camera and over every transform of the rig).
+//
 // Left out against the single-camera path, refused with kBadInput when
 // asked for: refine_robot, refine_intrinsics, robot-noise estimation
 // (robot_noise joints | pose, the joint and pose correction priors); auto
-// resolves to none and says so. Not done for a rig (said in the lines):
-// leave-one-view-out, the QA verdict (result.report stays empty; the page
-// shows one section per camera and the rig instead).
+// resolves to none and says so.
 #ifndef HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 #define HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 

@@ -55,7 +55,7 @@ std::string FormatLimit(double value) {
 
 constexpr char kSigmaRatioCheck[] = "sigma vs leave-one-out scatter";
 
-// The smallest std / jackknife_std over the rx .. tz rows of both unknowns.
+// The smallest std / jackknife_std over the rx .. tz rows of `frames`.
 QaCheck SigmaRatioCheck(const CalibrationResult& result,
                         const std::vector<std::string>& frames,
                         double min_ratio) {
@@ -81,7 +81,7 @@ QaCheck SigmaRatioCheck(const CalibrationResult& result,
       }
     }
   }
-  if (found < 12) {
+  if (found < 6 * static_cast<int>(frames.size())) {
     check.applies = false;
     check.note = !result.uncertainty.has_value()
                      ? "no covariance to compare"
@@ -205,10 +205,66 @@ void AddRobotChecks(const CalibrationResult& result, const QaLimits& limits,
 const char* CauseOf(const QaCheck& c) {
   const std::string& n = c.name;
   if (n.rfind("robot error", 0) == 0) return "robot";
-  if (n == "reprojection RMS" || n.rfind("pose residual", 0) == 0) {
+  if (n.rfind("reprojection RMS", 0) == 0 ||
+      n.rfind("pose residual", 0) == 0) {
     return "camera";
   }
   return "data";
+}
+
+// The frames whose rows the std and sigma checks read: the two unknowns,
+// or for a refined camera rig every camera's unknown, the shared one and
+// every derived camera-to-camera transform.
+std::vector<std::string> CheckedFrames(const CalibrationResult& result) {
+  if (result.rig.has_value() && !result.rig->refined.empty()) {
+    std::vector<std::string> frames;
+    for (const NamedTransform& t : result.rig->refined) {
+      frames.push_back(t.name);
+    }
+    for (const NamedTransform& t : result.rig->derived) {
+      frames.push_back(t.name);
+    }
+    return frames;
+  }
+  return {RobotSideName(result.setup), WorldSideName(result.setup)};
+}
+
+// A camera rig: the reprojection RMS of each camera over its used views
+// (rows "<sample>/<camera id>"), pooled over their corners.
+void AddRigReprojectionChecks(const CalibrationResult& result,
+                              const QaLimits& limits,
+                              std::vector<QaCheck>* checks) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<NamedTransform>& unknowns =
+      result.rig->refined.empty() ? result.rig->closed_form
+                                  : result.rig->refined;
+  for (size_t k = 0; k + 1 < unknowns.size(); ++k) {
+    const std::string& name = unknowns[k].name;
+    const size_t at = name.find("_from_");
+    const std::string id =
+        at == std::string::npos ? name : name.substr(at + 6);
+    double sum = 0.0;
+    int corners = 0;
+    for (const ResultSampleResidual& s : result.residuals.samples) {
+      const size_t slash = s.id.rfind('/');
+      if (slash == std::string::npos || s.id.substr(slash + 1) != id ||
+          s.status != "used") {
+        continue;
+      }
+      sum += s.rms_px * s.rms_px * s.corners;
+      corners += s.corners;
+    }
+    QaCheck c{"reprojection RMS (camera " + id + ")", nan, limits.max_rms_px,
+              "px", true, ""};
+    if (corners == 0) {
+      c.applies = false;
+      c.note = "no corners: the views give target poses only";
+    } else {
+      c.value = std::sqrt(sum / corners);
+      c.pass = c.value <= c.limit;
+    }
+    checks->push_back(c);
+  }
 }
 
 }  // namespace
@@ -216,21 +272,25 @@ const char* CauseOf(const QaCheck& c) {
 QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
   QaVerdict qa;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  QaCheck rms{"reprojection RMS", result.residuals.rms_px, limits.max_rms_px,
-              "px", result.residuals.rms_px <= limits.max_rms_px, ""};
-  int corners = 0;
-  for (const ResultSampleResidual& s : result.residuals.samples) {
-    corners += s.corners;
+  if (result.rig.has_value()) {
+    AddRigReprojectionChecks(result, limits, &qa.checks);
+  } else {
+    QaCheck rms{"reprojection RMS", result.residuals.rms_px,
+                limits.max_rms_px, "px",
+                result.residuals.rms_px <= limits.max_rms_px, ""};
+    int corners = 0;
+    for (const ResultSampleResidual& s : result.residuals.samples) {
+      corners += s.corners;
+    }
+    if (corners == 0) {
+      rms.value = nan;
+      rms.pass = true;
+      rms.applies = false;
+      rms.note = "no corners: the samples give target poses only";
+    }
+    qa.checks.push_back(rms);
   }
-  if (corners == 0) {
-    rms.value = nan;
-    rms.pass = true;
-    rms.applies = false;
-    rms.note = "no corners: the samples give target poses only";
-  }
-  qa.checks.push_back(rms);
-  const std::vector<std::string> frames = {RobotSideName(result.setup),
-                                           WorldSideName(result.setup)};
+  const std::vector<std::string> frames = CheckedFrames(result);
   const char* const rotations[3] = {"rx", "ry", "rz"};
   const char* const translations[3] = {"tx", "ty", "tz"};
   const struct {

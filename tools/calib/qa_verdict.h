@@ -48,6 +48,11 @@ struct QaLimits {
 // what the camera explains. The summary names the cause of a failure: the
 // camera (reprojection or pose residual), the robot (its estimated error)
 // or the data (the stds: too few or too similar views; the sigma check).
+// A camera rig (result.rig) is checked the same way on all its transforms:
+// one reprojection RMS per camera ("reprojection RMS (camera <id>)", over
+// its used views "<sample>/<id>"), and the stds and the sigma ratio over
+// every camera's unknown, the shared one and every derived
+// camera-to-camera transform (6 rows each).
 QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits);
 
 }  // namespace handeye

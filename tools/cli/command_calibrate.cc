@@ -350,11 +350,9 @@ int RunCalibrate() {
     return kExitBadInput;
   }
 
-  if (IsRig(dataset) && (FLAGS_overlays || FLAGS_qa_strict)) {
-    PrintError("calibrate", std::string("--") +
-                                (FLAGS_overlays ? "overlays" : "qa_strict") +
-                                " is not available for a camera rig "
-                                "(dataset with 'cameras')");
+  if (IsRig(dataset) && FLAGS_overlays) {
+    PrintError("calibrate", "--overlays is not available for a camera rig "
+                            "(dataset with 'cameras')");
     return kExitBadInput;
   }
 
@@ -383,7 +381,7 @@ int RunCalibrate() {
     }
     std::printf("  wrote %s\n", FLAGS_export_urdf.c_str());
   }
-  if (!out.result.report.has_value()) return kExitOk;  // a camera rig
+  if (!out.result.report.has_value()) return kExitOk;
   const ReportData& report = *out.result.report;
   if (FLAGS_overlays) {
     std::vector<std::string> warnings;

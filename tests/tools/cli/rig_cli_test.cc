@@ -154,5 +154,27 @@ TEST_F(RigCli, RefusesBadRigsAndLeftOutFeaturesWithExitCode2) {
   EXPECT_THAT(r.err, HasSubstr("--board"));
 }
 
+// The QA verdict on a rig: PASS in the report's verdict, and --qa_strict
+// exits 4 when a camera's reprojection RMS is above a limit set below the
+// simulated noise (0.3 px per axis: 0.42 px per corner).
+TEST_F(RigCli, QaStrictOnARigExitsFourOnAFailedCheck) {
+  ASSERT_EQ(RunHandeye(dir_, "simulate --cameras=2 --views=8 --seed=5 "
+                             "--out=" + Path("sim"))
+                .exit_code,
+            0);
+  RunResult r = RunHandeye(dir_, "calibrate --qa_strict --loo=false "
+                                 "--dataset=" + Path("sim/dataset.yaml") +
+                                 " --out=" + Path("cal"));
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("QA PASS"));
+  EXPECT_THAT(ReadAll(Path("cal/report.html")),
+              HasSubstr("reprojection RMS (camera right)"));
+  r = RunHandeye(dir_, "calibrate --qa_strict --loo=false --qa_max_rms_px="
+                       "0.2 --dataset=" + Path("sim/dataset.yaml") +
+                       " --out=" + Path("cal2"));
+  EXPECT_EQ(r.exit_code, 4) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr("reprojection RMS (camera left)"));
+}
+
 }  // namespace
 }  // namespace handeye

@@ -1,0 +1,163 @@
+// The rig pipeline (tools/calib/calibrate_rig.h) on simulated rigs against
+// their ground truth: a camera labelled with the target half-turned, the
+// leave-one-sample-out scatter against the noise, the QA verdict per camera
+// and an outlier view of one camera rejected by sample and camera.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/rig.h"
+#include "core/sim/synthetic_rig.h"
+#include "refine/pose_manifold.h"
+#include "tools/calib/calibrate.h"
+
+namespace handeye {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr double kPixelSigma = 0.3;
+
+Dataset Scene(Setup setup, int views, uint64_t seed) {
+  RigSceneOptions o;
+  o.setup = setup;
+  o.num_views = views;
+  o.pixel_noise = kPixelSigma;
+  o.geometry_seed = seed;
+  o.noise_seed = seed + 100;
+  return MakeRigScene(o);
+}
+
+CalibrateOptions Options(bool leave_one_out) {
+  CalibrateOptions options;
+  options.leave_one_out = leave_one_out;
+  return options;
+}
+
+const ResultParameter* Row(const CalibrationResult& r,
+                           const std::string& name) {
+  for (const ResultParameter& p : r.uncertainty->parameters) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+// The derived transform against the truth, each component within 5 sigma.
+void ExpectDerivedNearTruth(const Dataset& d, const CalibrationResult& r) {
+  ASSERT_TRUE(r.rig.has_value());
+  ASSERT_EQ(r.rig->derived.size(), 1u);
+  const Rigid3d truth = CameraFromCamera(d.ground_truth->cameras[0].second,
+                                         d.ground_truth->cameras[1].second);
+  const Eigen::Matrix<double, 6, 1> e =
+      PoseTangentError(r.rig->derived[0].pose, truth);
+  const char* const axes[6] = {"rx", "ry", "rz", "tx", "ty", "tz"};
+  for (int i = 0; i < 6; ++i) {
+    const ResultParameter* p = Row(r, r.rig->derived[0].name + "." + axes[i]);
+    ASSERT_NE(p, nullptr);
+    const double std_si = p->stddev * (i < 3 ? M_PI / 180.0 : 1e-3);
+    EXPECT_LT(std::abs(e[i]), 5.0 * std_si) << axes[i];
+  }
+}
+
+// The detector labels a 9x6 chessboard either way round: camera 'right'
+// sees it half-turned in every view (corner id k -> 53 - k) and camera
+// 'left' in one view. The pipeline brings both to one labelling, and the
+// camera-to-camera transform is the true one.
+TEST(CalibrateRigTest, AlignsACameraThatSeesTheTargetHalfTurned) {
+  Dataset d = Scene(Setup::kEyeInHand, 12, 5);
+  ASSERT_TRUE(d.target.has_value());
+  const int last = d.target->cols * d.target->rows - 1;
+  ASSERT_EQ(last, 53);
+  for (size_t i = 0; i < d.samples.size(); ++i) {
+    for (CameraView& v : d.samples[i].views) {
+      if (v.camera != "right" && !(v.camera == "left" && i == 4)) continue;
+      for (CornerObservation& c : v.corners) c.id = last - c.id;
+    }
+  }
+  CalibrateOutput out;
+  std::string error;
+  ASSERT_TRUE(Calibrate(Options(false), d, &out, &error)) << error;
+  std::string text;
+  for (const std::string& line : out.lines) text += line + "\n";
+  EXPECT_THAT(text, HasSubstr("camera 'right': target labelling turned"));
+  EXPECT_THAT(text, HasSubstr("1 relabelled"));
+  ExpectDerivedNearTruth(d, out.result);
+  EXPECT_LT(out.result.residuals.rms_px, 2.0 * kPixelSigma);
+}
+
+// Leave-one-sample-out on a stereo pair: every row of every transform gets
+// its jackknife scatter, and that scatter agrees with the covariance's
+// sigma (the median ratio over the 24 rows near 1; the jackknife of 15
+// folds scatters by about 1/sqrt(14) per row). The QA verdict checks each
+// camera's reprojection RMS, which is the noise's sigma sqrt(2) (per-corner
+// Euclidean), and passes.
+TEST(CalibrateRigTest, LeaveOneSampleOutAndQaVerdictOnAStereoPair) {
+  const Dataset d = Scene(Setup::kEyeInHand, 15, 7);
+  CalibrateOutput out;
+  std::string error;
+  ASSERT_TRUE(Calibrate(Options(true), d, &out, &error)) << error;
+  const CalibrationResult& r = out.result;
+  ASSERT_TRUE(r.uncertainty.has_value());
+  std::vector<double> ratios;
+  for (const ResultParameter& p : r.uncertainty->parameters) {
+    ASSERT_TRUE(p.jackknife_std.has_value()) << p.name;
+    ASSERT_GT(*p.jackknife_std, 0.0) << p.name;
+    ratios.push_back(p.stddev / *p.jackknife_std);
+  }
+  ASSERT_EQ(ratios.size(), 24u);
+  std::nth_element(ratios.begin(), ratios.begin() + 12, ratios.end());
+  EXPECT_GT(ratios[12], 0.7);
+  EXPECT_LT(ratios[12], 1.4);
+  ASSERT_TRUE(r.report.has_value());
+  EXPECT_EQ(r.report->leave_one_out.size(), 30u);  // 15 poses x 2 cameras
+  const QaVerdict& qa = r.report->qa;
+  EXPECT_TRUE(qa.pass) << qa.summary;
+  int cameras = 0;
+  for (const QaCheck& c : qa.checks) {
+    if (c.name.rfind("reprojection RMS (camera ", 0) != 0) continue;
+    ++cameras;
+    EXPECT_NEAR(c.value, kPixelSigma * std::sqrt(2.0), 0.05) << c.name;
+  }
+  EXPECT_EQ(cameras, 2);
+  // A tighter reprojection limit fails on the camera.
+  CalibrateOptions strict = Options(false);
+  strict.qa.max_rms_px = 0.2;
+  CalibrateOutput failed;
+  ASSERT_TRUE(Calibrate(strict, d, &failed, &error)) << error;
+  EXPECT_FALSE(failed.result.report->qa.pass);
+  EXPECT_THAT(failed.result.report->qa.summary,
+              HasSubstr("reprojection RMS (camera left)"));
+  EXPECT_THAT(failed.result.report->qa.summary, HasSubstr("the camera"));
+}
+
+// Eye-to-hand, one view of camera 'right' shifted by 10 px: rejected as an
+// outlier view named "<sample>/right" in the residuals, the other views
+// used, and the answer still the truth's.
+TEST(CalibrateRigTest, RejectsAnOutlierViewOfOneStaticCamera) {
+  Dataset d = Scene(Setup::kEyeToHand, 12, 9);
+  const std::string bad = d.samples[3].id + "/" + d.samples[3].views[1].camera;
+  ASSERT_EQ(d.samples[3].views[1].camera, "right");
+  for (CornerObservation& c : d.samples[3].views[1].corners) {
+    c.uv += Eigen::Vector2d(-6.0, 8.0);
+  }
+  CalibrateOutput out;
+  std::string error;
+  ASSERT_TRUE(Calibrate(Options(false), d, &out, &error)) << error;
+  int rejected = 0;
+  for (const ResultSampleResidual& s : out.result.residuals.samples) {
+    if (s.status == "used") continue;
+    ++rejected;
+    EXPECT_EQ(s.id, bad);
+    EXPECT_EQ(s.status, "rejected");
+    EXPECT_THAT(s.reason, HasSubstr("outlier view"));
+  }
+  EXPECT_EQ(rejected, 1);
+  ExpectDerivedNearTruth(d, out.result);
+}
+
+}  // namespace
+}  // namespace handeye
