@@ -19,6 +19,8 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/robot_noise_score.h internal/robot_noise_score.cc
   internal/outlier_thresholds.h internal/outlier_thresholds.cc
   internal/rig_derived.h internal/rig_derived.cc
+  internal/rig_problem.h internal/rig_problem.cc
+  internal/rig_problem_output.cc
   noise_model.h
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres

@@ -19,10 +19,13 @@
 // -> each camera pair's <a>_from_<b> with its covariance propagated through
 // the analytic Jacobian of the composition (CameraFromCameraJacobian).
 //
+// refine_intrinsics refines each camera's [fx fy cx cy] and the distortion
+// coefficients its model has (intrinsics_mask, distortion_mask), labelled
+// "<camera id>.fx" .. "<camera id>.k1" .., after the transforms' rows.
+//
 // Left out against the single-camera path (refused with kInvalidInput when
 // asked for): robot-noise estimation (robot_noise joints/pose, joint or pose
-// correction priors), refine_robot, refine_intrinsics. robot_noise kAuto
-// resolves to none. Pose-only views are weighed by the options' fixed pose
+// correction priors), refine_robot. robot_noise kAuto resolves to none. Pose-only views are weighed by the options' fixed pose
 // sigmas.
 #ifndef HANDEYE_REFINE_RIG_REFINEMENT_H_
 #define HANDEYE_REFINE_RIG_REFINEMENT_H_
@@ -88,6 +91,9 @@ struct RigRefineResult {
   std::vector<Rigid3d> cameras;
   Rigid3d shared;
   std::vector<RigDerived> derived;
+  // Each camera's model (intrinsics and distortion refined when
+  // refine_intrinsics), in dataset.cameras' order.
+  std::vector<CameraModel> camera_models;
   // Labels: each camera's unknown, the shared one, then each derived
   // transform (its rows propagated, so its correlations with the unknowns
   // are in `correlation`).

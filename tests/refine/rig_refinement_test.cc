@@ -297,10 +297,10 @@ TEST(RigRefinementTest, RefusesWhatTheRigPathLeavesOut) {
   RigRefineResult result;
   RigRefineSummary summary;
   RefineOptions options;
-  options.refine_intrinsics = true;
+  options.refine_robot = true;
   EXPECT_FALSE(RefineRig(d, PerturbedStart(truth), options, &result, &summary));
   EXPECT_EQ(summary.status, RefineStatus::kInvalidInput);
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("refine_intrinsics"));
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("refine_robot"));
   options = RefineOptions();
   options.robot_noise = RobotNoise::kPose;
   EXPECT_FALSE(RefineRig(d, PerturbedStart(truth), options, &result, &summary));
@@ -347,6 +347,53 @@ TEST(RigRefinementTest, RejectsAnOutlierViewOfOneCamera) {
   for (int i = 0; i < e.size(); ++i) {
     EXPECT_LT(std::abs(e[i]), 5.0 * std::sqrt(c(i, i))) << "row " << i;
   }
+}
+
+// refine_intrinsics on a rig: camera 'right' given with fx 1% and cx 4 px
+// off, camera 'left' with its true model. Each camera's intrinsics block is
+// refined and labelled by its id; the truth is within 5 sigma of every
+// refined intrinsic and every transform, and the wrong start is not.
+TEST(RigRefinementTest, RefinesEachCamerasIntrinsics) {
+  RigSceneOptions o;
+  o.pixel_noise = kPixelSigma;
+  o.num_views = 20;
+  Dataset d = MakeRigScene(o);
+  const Truth truth = TruthOf(d);
+  const CameraModel true_right = d.cameras[1].model;
+  d.cameras[1].model.fx *= 1.01;
+  d.cameras[1].model.cx += 4.0;
+  RigRefineResult result;
+  RigRefineSummary summary;
+  RefineOptions options;
+  options.robot_noise = RobotNoise::kNone;
+  options.refine_intrinsics = true;
+  ASSERT_TRUE(RefineRig(d, PerturbedStart(truth), options, &result,
+                        &summary))
+      << summary.message;
+  ASSERT_EQ(result.camera_models.size(), 2u);
+  const CovarianceReport& cov = result.covariance;
+  auto std_of = [&](const std::string& label) {
+    for (size_t i = 0; i < cov.labels.size(); ++i) {
+      if (cov.labels[i] == label) return std::sqrt(cov.covariance(i, i));
+    }
+    ADD_FAILURE() << "no row " << label;
+    return 0.0;
+  };
+  const CameraModel& right = result.camera_models[1];
+  const double fx_std = std_of("right.fx"), cx_std = std_of("right.cx");
+  EXPECT_LT(std::abs(right.fx - true_right.fx), 5.0 * fx_std);
+  EXPECT_LT(std::abs(right.cx - true_right.cx), 5.0 * cx_std);
+  EXPECT_GT(0.01 * true_right.fx, 5.0 * fx_std);  // the start was wrong
+  EXPECT_GT(4.0, 5.0 * cx_std);
+  EXPECT_GT(std_of("left.fy"), 0.0);
+  const Eigen::VectorXd e = Error(result, truth);
+  for (int i = 0; i < e.size(); ++i) {
+    EXPECT_LT(std::abs(e[i]), 5.0 * std::sqrt(cov.covariance(i, i)))
+        << "row " << i;
+  }
+  // 3 transforms + 2 x 4 intrinsics (pinhole: no distortion) + 1 derived.
+  EXPECT_EQ(cov.labels.size(), 18u + 8u + 6u);
+  EXPECT_EQ(summary.num_parameters, 18 + 8);
 }
 
 }  // namespace

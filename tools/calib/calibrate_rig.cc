@@ -78,10 +78,6 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
     return Refuse(out, error, CalibrateStatus::kBadInput,
                   "--refine_robot is not available for a camera rig");
   }
-  if (ro.refine_intrinsics) {
-    return Refuse(out, error, CalibrateStatus::kBadInput,
-                  "--refine_intrinsics is not available for a camera rig");
-  }
   if (ro.joint_correction_sigma_rad > 0.0 ||
       ro.pose_correction_sigma_rad > 0.0 || ro.pose_correction_sigma_m > 0.0 ||
       ro.robot_noise == RobotNoise::kJoints ||
@@ -256,6 +252,18 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                   "a rig)");
   for (const RejectedView& v : summary.rejected_views) {
     lines.push_back("    rejected \"" + v.sample_id + "\": " + v.reason);
+  }
+  if (refine_options.refine_intrinsics) {
+    for (size_t k = 0; k < rig.cameras.size(); ++k) {
+      const CameraModel& before = rig.cameras[k].model;
+      const CameraModel& after = refined.camera_models[k];
+      lines.push_back("  camera '" + rig.cameras[k].id + "' intrinsics " +
+                      Format("refined: fx %.2f -> %.2f, fy %.2f -> %.2f px",
+                             before.fx, after.fx, before.fy, after.fy) +
+                      Format(", cx %.2f -> %.2f, cy %.2f -> %.2f px",
+                             before.cx, after.cx, before.cy, after.cy));
+      rig.cameras[k].model = after;
+    }
   }
   for (size_t k = 0; k < rig.cameras.size(); ++k) {
     solution.refined.push_back(

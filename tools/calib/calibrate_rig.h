@@ -14,9 +14,11 @@
 // QA verdict (EvaluateQa: per camera and over every transform of the rig).
 //
 // Left out against the single-camera path, refused with kBadInput when
-// asked for: refine_robot, refine_intrinsics, robot-noise estimation
+// asked for: refine_robot, robot-noise estimation
 // (robot_noise joints | pose, the joint and pose correction priors); auto
-// resolves to none and says so.
+// resolves to none and says so. refine_intrinsics refines each camera's
+// intrinsics in the joint problem (rows "<camera id>.fx" ..); out->dataset
+// then carries the refined models.
 #ifndef HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 #define HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 

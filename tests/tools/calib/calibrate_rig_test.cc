@@ -159,5 +159,27 @@ TEST(CalibrateRigTest, RejectsAnOutlierViewOfOneStaticCamera) {
   ExpectDerivedNearTruth(d, out.result);
 }
 
+// --refine_intrinsics on a rig through the pipeline: camera 'left' given
+// with fy 1.5% off comes back within 5 sigma of its true fy (the row
+// "left.fy"), and the returned dataset carries the refined model.
+TEST(CalibrateRigTest, RefinesTheIntrinsicsOfEachCamera) {
+  Dataset d = Scene(Setup::kEyeInHand, 16, 11);
+  const double true_fy = d.cameras[0].model.fy;
+  d.cameras[0].model.fy *= 1.015;
+  CalibrateOptions options = Options(false);
+  options.refine_options.refine_intrinsics = true;
+  CalibrateOutput out;
+  std::string error;
+  ASSERT_TRUE(Calibrate(options, d, &out, &error)) << error;
+  const ResultParameter* fy = Row(out.result, "left.fy");
+  ASSERT_NE(fy, nullptr);
+  EXPECT_EQ(fy->unit, "px");
+  EXPECT_LT(std::abs(out.dataset.cameras[0].model.fy - true_fy),
+            5.0 * fy->stddev);
+  EXPECT_LT(5.0 * fy->stddev, 0.015 * true_fy);
+  EXPECT_NE(Row(out.result, "right.cx"), nullptr);
+  ExpectDerivedNearTruth(d, out.result);
+}
+
 }  // namespace
 }  // namespace handeye

@@ -10,11 +10,16 @@
 namespace handeye {
 namespace {
 
-// robot_side, world_side of camera k's chain.
-ChainEstimate CameraChain(Setup setup, const Rigid3d& camera,
-                          const Rigid3d& shared) {
-  return setup == Setup::kEyeInHand ? EstimateOf(camera, shared)
-                                    : EstimateOf(shared, camera);
+// Camera k's chain in a fold's answer: robot_side, world_side, and its
+// refined model when the fold refined the intrinsics.
+ChainEstimate CameraChain(Setup setup, const RigRefineResult& fold, int k,
+                          bool intrinsics) {
+  const Rigid3d& camera = fold.cameras[k];
+  ChainEstimate e = setup == Setup::kEyeInHand
+                        ? EstimateOf(camera, fold.shared)
+                        : EstimateOf(fold.shared, camera);
+  if (intrinsics) e.camera = fold.camera_models[k];
+  return e;
 }
 
 // JackknifeStd's rows of one transform under `name`: the transform is
@@ -123,7 +128,7 @@ RigLeaveOneOut RigLeaveOneSampleOut(const Dataset& rig,
         if (ok) {
           HeldOutPoseResidual(
               one, one.samples[0],
-              CameraChain(setup, refined.cameras[k], refined.shared),
+              CameraChain(setup, refined, k, options.refine_intrinsics),
               &row.refined_rot_deg, &row.refined_trans_mm);
         }
       } else {
@@ -135,8 +140,8 @@ RigLeaveOneOut RigLeaveOneSampleOut(const Dataset& rig,
                       : -1.0;
         row.refined_rms_px =
             ok ? HeldOutRms(one,
-                            CameraChain(setup, refined.cameras[k],
-                                        refined.shared),
+                            CameraChain(setup, refined, k,
+                                        options.refine_intrinsics),
                             &sum_refined, &corners_refined)
                : -1.0;
       }

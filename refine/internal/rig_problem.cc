@@ -1,0 +1,257 @@
+// The rig refinement's problem (refine/internal/rig_problem.h).
+#include "refine/internal/rig_problem.h"
+
+#include <cmath>
+
+#include "core/rig.h"
+#include "core/rotation.h"
+#include "core/statistics.h"
+#include "refine/analytic_corner_cost.h"
+#include "refine/cost_functions.h"
+#include "refine/internal/outlier_thresholds.h"
+#include "refine/internal/refinement_problem.h"
+#include "refine/pose_costs.h"
+
+namespace handeye {
+namespace internal {
+
+bool RigProblem::Initialize(const RigRefineInput& initial,
+                            std::string* error) {
+  const size_t n = dataset_.cameras.size();
+  if (n == 0 || initial.cameras.size() != n) {
+    *error = "the rig refinement needs one starting transform per camera";
+    return false;
+  }
+  cameras_.resize(n);
+  for (size_t c = 0; c < n; ++c) {
+    const CameraModel& model = dataset_.cameras[c].model;
+    if (!model.HasIntrinsics()) {
+      *error = "camera '" + dataset_.cameras[c].id + "' has no intrinsics";
+      return false;
+    }
+    intrinsics_.push_back({model.fx, model.fy, model.cx, model.cy});
+    const Eigen::Matrix<double, 8, 1> d = PaddedDistortion(model);
+    std::array<double, 8> dist;
+    for (int i = 0; i < 8; ++i) dist[i] = d[i];
+    distortion_.push_back(dist);
+    std::array<bool, 4> intrinsics_free = {false, false, false, false};
+    std::array<bool, 8> distortion_free = {};
+    if (options_.refine_intrinsics) {
+      for (int i = 0; i < 4; ++i) {
+        intrinsics_free[i] = options_.intrinsics_mask[i];
+      }
+      const int m = model.model == CameraModelType::kOpenCv
+                        ? static_cast<int>(model.distortion.size())
+                        : 0;
+      for (int i = 0; i < m && i < 8; ++i) {
+        distortion_free[i] = options_.distortion_mask[i];
+      }
+    }
+    intrinsics_free_.push_back(intrinsics_free);
+    distortion_free_.push_back(distortion_free);
+    Rigid3ToParameters(initial.cameras[c], cameras_[c].data());
+  }
+  Rigid3ToParameters(initial.shared, shared_.data());
+  std::vector<Eigen::Vector3d> in_target;
+  if (dataset_.target.has_value()) {
+    in_target = CornersInTarget(*dataset_.target);
+  }
+  sample_poses_.resize(dataset_.samples.size());
+  for (size_t i = 0; i < dataset_.samples.size(); ++i) {
+    const Sample& sample = dataset_.samples[i];
+    Rigid3d base_from_flange;
+    if (!SampleBaseFromFlange(dataset_, sample, &base_from_flange)) {
+      *error = "sample \"" + sample.id + "\": no robot pose";
+      return false;
+    }
+    Rigid3ToParameters(base_from_flange, sample_poses_[i].data());
+    for (const CameraView& v : sample.views) {
+      RigView view;
+      view.sample_id = sample.id;
+      view.sample = static_cast<int>(i);
+      view.camera = RigCameraIndex(dataset_, v.camera);
+      if (view.camera < 0) {
+        *error = "sample \"" + sample.id + "\": unknown camera '" + v.camera +
+                 "'";
+        return false;
+      }
+      for (const CornerObservation& c : v.corners) {
+        if (c.id < 0 || c.id >= static_cast<int>(in_target.size())) {
+          *error = "sample \"" + sample.id + "\": corner id " +
+                   std::to_string(c.id) + " is not on the target";
+          return false;
+        }
+        view.corners.push_back({in_target[c.id], c.uv, c.id, true});
+      }
+      if (view.corners.empty()) {
+        if (!v.camera_from_target.has_value()) continue;
+        view.pose_only = true;
+        view.camera_from_target = *v.camera_from_target;
+      }
+      views_.push_back(view);
+    }
+  }
+  if (views_.empty()) {
+    *error = "no view of any camera has corners or a target pose";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// A Euclidean block with the coordinates `free` says refined (constant when
+// none is).
+template <size_t N>
+void AddEuclideanBlock(ceres::Problem* problem, double* values,
+                       const std::array<bool, N>& free) {
+  problem->AddParameterBlock(values, static_cast<int>(N));
+  std::vector<int> constant;
+  for (size_t i = 0; i < N; ++i) {
+    if (!free[i]) constant.push_back(static_cast<int>(i));
+  }
+  if (constant.size() == N) {
+    problem->SetParameterBlockConstant(values);
+  } else if (!constant.empty()) {
+    problem->SetManifold(values,
+                         new ceres::SubsetManifold(static_cast<int>(N),
+                                                   constant));
+  }
+}
+
+}  // namespace
+
+void RigProblem::Build(bool robust, ceres::Problem* problem) {
+  for (auto& block : cameras_) {
+    problem->AddParameterBlock(block.data(), kPoseParameterSize,
+                               new RigidRightManifold);
+  }
+  problem->AddParameterBlock(shared_.data(), kPoseParameterSize,
+                             new RigidRightManifold);
+  if (!fixed_cameras()) {
+    for (size_t c = 0; c < cameras_.size(); ++c) {
+      AddEuclideanBlock(problem, intrinsics_[c].data(), intrinsics_free_[c]);
+      AddEuclideanBlock(problem, distortion_[c].data(), distortion_free_[c]);
+    }
+  }
+  const double sigma = options_.pixel_sigma;
+  for (RigView& view : views_) {
+    if (!view.kept) continue;
+    double* robot = robot_block(view.camera);
+    double* world = world_block(view.camera);
+    double* pose = sample_poses_[view.sample].data();
+    if ((view.pose_only || !fixed_cameras()) &&
+        !problem->HasParameterBlock(pose)) {
+      problem->AddParameterBlock(pose, kPoseParameterSize,
+                                 new RigidRightManifold);
+      problem->SetParameterBlockConstant(pose);
+    }
+    if (view.pose_only) {
+      ceres::LossFunction* loss =
+          robust ? MakeLoss(options_.loss, 1.0) : nullptr;
+      problem->AddResidualBlock(
+          PoseObservationCost::Create(dataset_.setup, view.camera_from_target,
+                                      options_.pose_sigma_rotation_rad,
+                                      options_.pose_sigma_translation_m),
+          loss, robot, world, pose);
+      continue;
+    }
+    const Rigid3d measured = SamplePose(view.sample);
+    for (const RigCorner& c : view.corners) {
+      if (!c.kept) continue;
+      ceres::LossFunction* loss =
+          robust ? MakeLoss(options_.loss, options_.loss_scale_px / sigma)
+                 : nullptr;
+      if (fixed_cameras()) {
+        problem->AddResidualBlock(
+            new AnalyticFixedCameraCornerCost(
+                dataset_.setup, measured, intrinsics_[view.camera].data(),
+                distortion_[view.camera].data(), c.in_target, c.uv, sigma),
+            loss, robot, world);
+      } else {
+        problem->AddResidualBlock(
+            PoseCornerCost::Create(dataset_.setup, c.in_target, c.uv, sigma),
+            loss, robot, world, pose, intrinsics_[view.camera].data(),
+            distortion_[view.camera].data());
+      }
+    }
+  }
+}
+
+int RigProblem::NumFreeParameters(const ceres::Problem& problem) {
+  std::vector<double*> blocks;
+  problem.GetParameterBlocks(&blocks);
+  int n = 0;
+  for (double* b : blocks) {
+    if (!problem.IsParameterBlockConstant(b)) {
+      n += problem.ParameterBlockTangentSize(b);
+    }
+  }
+  return n;
+}
+
+bool RigProblem::Solve(ceres::Problem* problem, RigRefineSummary* summary) {
+  ceres::Solver::Options solver_options;
+  solver_options.max_num_iterations = options_.max_iterations;
+  solver_options.function_tolerance = options_.function_tolerance;
+  solver_options.parameter_tolerance = options_.parameter_tolerance;
+  solver_options.gradient_tolerance = options_.gradient_tolerance;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.num_threads = 1;
+  ceres::Solver::Summary s;
+  ceres::Solve(solver_options, problem, &s);
+  summary->iterations += static_cast<int>(s.iterations.size());
+  summary->termination = ceres::TerminationTypeToString(s.termination_type);
+  return s.termination_type == ceres::CONVERGENCE ||
+         s.termination_type == ceres::NO_CONVERGENCE;
+}
+
+double RigProblem::CornerResidualPx(const RigView& view,
+                                    const RigCorner& c) const {
+  const int k = view.camera;
+  const double* robot = dataset_.setup == Setup::kEyeInHand
+                            ? cameras_[k].data()
+                            : shared_.data();
+  const double* world = dataset_.setup == Setup::kEyeInHand
+                            ? shared_.data()
+                            : cameras_[k].data();
+  AnalyticFixedCameraCornerCost cost(
+      dataset_.setup, SamplePose(view.sample), intrinsics_[k].data(),
+      distortion_[k].data(), c.in_target, c.uv, 1.0);
+  const double* parameters[2] = {robot, world};
+  double r[2];
+  if (!cost.Evaluate(parameters, r, nullptr)) return INFINITY;
+  return std::hypot(r[0], r[1]);
+}
+
+void RigProblem::PoseResidual(const RigView& view, double* rot,
+                              double* trans) const {
+  const int k = view.camera;
+  const bool eih = dataset_.setup == Setup::kEyeInHand;
+  const Rigid3d robot =
+      ParametersToRigid3(eih ? cameras_[k].data() : shared_.data());
+  const Rigid3d world =
+      ParametersToRigid3(eih ? shared_.data() : cameras_[k].data());
+  const Rigid3d bf = SamplePose(view.sample);
+  const Rigid3d predicted = eih ? robot.Inverse() * bf.Inverse() * world
+                                : world.Inverse() * bf * robot;
+  const Eigen::Matrix<double, 6, 1> e =
+      PoseTangentError(predicted, view.camera_from_target);
+  *rot = e.head<3>().norm();
+  *trans = e.tail<3>().norm();
+}
+
+std::vector<double> RigProblem::KeptCornerNorms() const {
+  std::vector<double> norms;
+  for (const RigView& view : views_) {
+    if (!view.kept) continue;
+    for (const RigCorner& c : view.corners) {
+      if (c.kept) norms.push_back(CornerResidualPx(view, c));
+    }
+  }
+  return norms;
+}
+
+}  // namespace internal
+}  // namespace handeye
