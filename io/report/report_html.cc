@@ -137,14 +137,41 @@ std::string SetupSection(const CalibrationResult& result) {
                               "flange, the target fixed in the cell"
                             : " — the camera is fixed in the cell, "
                               "the target on the robot's flange"));
-  body += Row2("unknown on the robot",
-               CodeText(robot_side) +
-                   (in_hand ? ": the camera's pose in the flange frame"
-                            : ": the target's pose in the flange frame"));
-  body += Row2("unknown in the world",
-               CodeText(world_side) +
-                   (in_hand ? ": the target's pose in the robot base frame"
-                            : ": the camera's pose in the robot base frame"));
+  if (result.rig.has_value()) {
+    // A camera rig: one unknown per camera and the shared one.
+    const std::vector<NamedTransform>& unknowns = result.rig->closed_form;
+    for (size_t k = 0; k + 1 < unknowns.size(); ++k) {
+      const std::string& name = unknowns[k].name;
+      const std::string id = name.substr(name.find("_from_") + 6);
+      body += Row2("camera " + Escape(id),
+                   CodeText(name) + (in_hand ? ": the camera's pose in the "
+                                               "flange frame"
+                                             : ": the camera's pose in the "
+                                               "robot base frame"));
+    }
+    if (!unknowns.empty()) {
+      body += Row2("shared unknown",
+                   CodeText(unknowns.back().name) +
+                       (in_hand ? ": the target's pose in the robot base "
+                                  "frame, seen by every camera"
+                                : ": the target's pose in the flange frame, "
+                                  "seen by every camera"));
+    }
+    body += Row2("derived",
+                 "<code>&lt;a&gt;_from_&lt;b&gt;</code>: camera b's pose in "
+                 "camera a's frame, for each pair, its σ propagated from the "
+                 "joint covariance");
+  } else {
+    body += Row2("unknown on the robot",
+                 CodeText(robot_side) +
+                     (in_hand ? ": the camera's pose in the flange frame"
+                              : ": the target's pose in the flange frame"));
+    body += Row2("unknown in the world",
+                 CodeText(world_side) +
+                     (in_hand ? ": the target's pose in the robot base frame"
+                              : ": the camera's pose in the robot base "
+                                "frame"));
+  }
   body += Row2("frames",
                "<code>base</code> (robot base), <code>flange</code>, "
                "<code>camera</code> (x right, y down, z along the optical "
@@ -327,15 +354,20 @@ std::string RenderReportHtml(const CalibrationResult& result) {
           Escape(result.dataset_path.empty() ? std::string("(built in)")
                                              : result.dataset_path) +
           "</p>\n";
-  page +=
-      "<nav><a href=\"#verdict\">verdict</a><a href=\"#setup\">setup</a>"
-      "<a href=\"#data\">data</a><a href=\"#camera\">camera</a>"
-      "<a href=\"#target\">target</a><a href=\"#answer\">answer</a>"
-      "<a href=\"#exports\">exports</a><a href=\"#methods\">methods</a>"
-      "<a href=\"#uncertainty\">uncertainty</a>"
-      "<a href=\"#residuals\">residuals</a><a href=\"#motion\">motion</a>"
-      "<a href=\"#leave-one-out\">leave-one-out</a>"
-      "<a href=\"#corrections\">robot corrections</a></nav>\n";
+  if (result.rig.has_value()) {
+    // A camera rig: its own sections (report_html_rig.cc).
+    page += RigNavigation(result);
+  } else {
+    page +=
+        "<nav><a href=\"#verdict\">verdict</a><a href=\"#setup\">setup</a>"
+        "<a href=\"#data\">data</a><a href=\"#camera\">camera</a>"
+        "<a href=\"#target\">target</a><a href=\"#answer\">answer</a>"
+        "<a href=\"#exports\">exports</a><a href=\"#methods\">methods</a>"
+        "<a href=\"#uncertainty\">uncertainty</a>"
+        "<a href=\"#residuals\">residuals</a><a href=\"#motion\">motion</a>"
+        "<a href=\"#leave-one-out\">leave-one-out</a>"
+        "<a href=\"#corrections\">robot corrections</a></nav>\n";
+  }
   page += VerdictSection(result);
   page += SetupSection(result);
   page += DataSection(result);
@@ -353,9 +385,9 @@ std::string RenderReportHtml(const CalibrationResult& result) {
   page += UncertaintySection(result);
   page += NextViewsSection(result);
   page += ResidualsSection(result);
-  page += MotionSection(result);
+  if (!result.rig.has_value()) page += MotionSection(result);
   page += LeaveOneOutSection(result);
-  page += CorrectionsSection(result);
+  if (!result.rig.has_value()) page += CorrectionsSection(result);
   page +=
       "<section id=\"signoff\">\n<h2>Sign-off</h2>\n<table class=\"signoff\">"
       "<tr><th>checked by</th><td></td></tr><tr><th>date</th><td></td></tr>"

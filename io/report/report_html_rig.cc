@@ -64,6 +64,28 @@ std::string CameraSectionOf(const CalibrationResult& result,
 
 }  // namespace
 
+std::string RigNavigation(const CalibrationResult& result) {
+  const RigSolution& rig = *result.rig;
+  const std::vector<NamedTransform>& answer =
+      rig.refined.empty() ? rig.closed_form : rig.refined;
+  std::string nav =
+      "<nav><a href=\"#verdict\">verdict</a><a href=\"#setup\">setup</a>"
+      "<a href=\"#data\">data</a><a href=\"#target\">target</a>"
+      "<a href=\"#rig-answer\">answer</a>";
+  for (size_t k = 0; k + 1 < answer.size(); ++k) {
+    const std::string id = Suffix(answer[k].name);
+    nav += "<a href=\"#camera-" + Escape(id) + "\">camera " + Escape(id) +
+           "</a>";
+  }
+  nav +=
+      "<a href=\"#shared\">shared</a><a href=\"#rig\">rig</a>"
+      "<a href=\"#exports\">exports</a>"
+      "<a href=\"#uncertainty\">uncertainty</a>"
+      "<a href=\"#residuals\">residuals</a>"
+      "<a href=\"#leave-one-out\">leave-one-out</a></nav>\n";
+  return nav;
+}
+
 std::string RigSections(const CalibrationResult& result) {
   const RigSolution& rig = *result.rig;
   const std::vector<NamedTransform>& answer =

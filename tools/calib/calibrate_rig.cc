@@ -64,6 +64,17 @@ double LargestCorrelation(const CovarianceReport& cov, const std::string& a,
 
 }  // namespace
 
+std::vector<Dataset> RigViewDatasets(const Dataset& rig) {
+  std::vector<Dataset> out;
+  for (size_t k = 0; k < rig.cameras.size(); ++k) {
+    Dataset single = RigCameraDataset(rig, static_cast<int>(k));
+    for (Sample& s : single.samples) s.id += "/" + rig.cameras[k].id;
+    single.ground_truth.reset();
+    out.push_back(single);
+  }
+  return out;
+}
+
 bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                   CalibrateOutput* out, std::string* error) {
   out->dataset = dataset;
@@ -286,6 +297,18 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   u.covariance_labels = cov.labels;
   u.covariance = cov.covariance;
   result.uncertainty = u;
+  // The noise model: pixels only (robot-noise estimation is not available
+  // for a rig; --robot_noise joints|pose is refused above).
+  NoiseModelInfo noise;
+  noise.model = "none";
+  noise.chosen_by =
+      "camera rig: robot-noise estimation is not available for a rig, the "
+      "robot poses are taken as exact";
+  const int dof = summary.num_residuals - summary.num_parameters;
+  noise.components.push_back(
+      {"pixel", summary.sigma_px,
+       dof > 0 ? summary.sigma_px / std::sqrt(2.0 * dof) : 0.0, "px", true});
+  result.noise = noise;
   result.residuals.rms_px = summary.final_rms_px;
   result.residuals.median_px = summary.median_px;
   result.residuals.p95_px = summary.p95_px;
@@ -314,6 +337,23 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                     "with " + shared +
                     Format(" <= %.2f",
                            LargestCorrelation(cov, t.name, shared)));
+  }
+  // Every corner's residual, per camera, for the page and the overlays.
+  std::vector<std::string> rejected;
+  for (const RejectedView& v : summary.rejected_views) {
+    rejected.push_back(v.sample_id);
+  }
+  for (const RejectedCorner& c : summary.rejected_corners) {
+    rejected.push_back(c.sample_id + "/" + std::to_string(c.corner_id));
+  }
+  const std::vector<Dataset> views = RigViewDatasets(rig);
+  for (size_t k = 0; k < views.size(); ++k) {
+    ChainEstimate chain = eih ? EstimateOf(refined.cameras[k], refined.shared)
+                              : EstimateOf(refined.shared, refined.cameras[k]);
+    const std::vector<CornerResidual> corners =
+        ComputeCornerResiduals(views[k], chain, rejected);
+    report.corners.insert(report.corners.end(), corners.begin(),
+                          corners.end());
   }
   if (options.leave_one_out) {
     const RigLeaveOneOut loo = RigLeaveOneSampleOut(

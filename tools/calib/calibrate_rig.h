@@ -23,11 +23,18 @@
 #define HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 
 #include <string>
+#include <vector>
 
 #include "core/dataset.h"
 #include "tools/calib/calibrate.h"
 
 namespace handeye {
+
+// Each camera's views as a single-camera dataset (core/rig.h
+// RigCameraDataset) whose sample ids are "<sample id>/<camera id>", the ids
+// of the rig's residual rows and report corners: what WriteOverlays
+// (tools/calib/calibrate_outputs.h) takes, one camera at a time.
+std::vector<Dataset> RigViewDatasets(const Dataset& rig);
 
 // Called by Calibrate() for a dataset with `cameras`; same contract.
 // out->runs holds the first camera's closed forms; out->result.rig the

@@ -2,7 +2,8 @@
 // closed form, the refinement and its covariance (Calibrate(),
 // tools/calib/calibrate.h); writes DIR/result.yaml
 // with its `report:` section, the QA page DIR/report.html and, with
-// --overlays, DIR/overlays/<id>.png per view with an image.
+// --overlays, DIR/overlays/<id>.png per view with an image (a camera rig:
+// <sample id>_<camera id>.png).
 // Without --dataset it runs on a built-in simulated dataset.
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "refine/refinement.h"
 #include "tools/calib/calibrate.h"
 #include "tools/calib/calibrate_outputs.h"
+#include "tools/calib/calibrate_rig.h"
 #include "tools/calib/result_files.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
@@ -350,11 +352,6 @@ int RunCalibrate() {
     return kExitBadInput;
   }
 
-  if (IsRig(dataset) && FLAGS_overlays) {
-    PrintError("calibrate", "--overlays is not available for a camera rig "
-                            "(dataset with 'cameras')");
-    return kExitBadInput;
-  }
 
   CalibrateOutput out;
   const bool ok = Calibrate(options, dataset, &out, &error);
@@ -386,8 +383,15 @@ int RunCalibrate() {
   if (FLAGS_overlays) {
     std::vector<std::string> warnings;
     std::string dir;
-    const int written = WriteOverlays(out.dataset, FLAGS_dataset, report,
-                                      FLAGS_out, &warnings, &dir);
+    // A camera rig: every camera's views, "<sample>_<camera>.png".
+    const std::vector<Dataset> views =
+        IsRig(out.dataset) ? RigViewDatasets(out.dataset)
+                           : std::vector<Dataset>{out.dataset};
+    int written = 0;
+    for (const Dataset& d : views) {
+      written +=
+          WriteOverlays(d, FLAGS_dataset, report, FLAGS_out, &warnings, &dir);
+    }
     for (const std::string& w : warnings) {
       std::fprintf(stderr, "warning: %s\n", w.c_str());
     }

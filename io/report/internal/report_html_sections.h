@@ -40,6 +40,10 @@ std::string NamedTransformExports(const CalibrationResult& result,
 // section per camera, then the rig), used instead of the single-camera
 // answer, exports and methods sections when result.rig is set.
 std::string RigSections(const CalibrationResult& result);
+// The rig page's <nav>: verdict, setup, data, target, answer, each camera,
+// the shared unknown, the rig, exports, uncertainty, residuals,
+// leave-one-out.
+std::string RigNavigation(const CalibrationResult& result);
 
 // io/report/report_html_sections.cc
 std::string UncertaintySection(const CalibrationResult& result);

@@ -114,6 +114,19 @@ TEST(CalibrateRigTest, LeaveOneSampleOutAndQaVerdictOnAStereoPair) {
   EXPECT_LT(ratios[12], 1.4);
   ASSERT_TRUE(r.report.has_value());
   EXPECT_EQ(r.report->leave_one_out.size(), 30u);  // 15 poses x 2 cameras
+  // Every corner of every camera in the report, named "<sample>/<camera>",
+  // its residual the noise's (per axis sigma).
+  ASSERT_EQ(r.report->corners.size(), 15u * 2u * 54u);
+  double sum = 0.0;
+  int right = 0;
+  for (const CornerResidual& c : r.report->corners) {
+    sum += c.du * c.du + c.dv * c.dv;
+    right += c.sample_id.size() > 6 &&
+             c.sample_id.compare(c.sample_id.size() - 6, 6, "/right") == 0;
+  }
+  EXPECT_EQ(right, 15 * 54);
+  EXPECT_NEAR(std::sqrt(sum / (2.0 * r.report->corners.size())), kPixelSigma,
+              0.03);
   const QaVerdict& qa = r.report->qa;
   EXPECT_TRUE(qa.pass) << qa.summary;
   int cameras = 0;

@@ -94,6 +94,26 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
   EXPECT_THAT(html, HasSubstr("Camera right"));
   EXPECT_THAT(html, HasSubstr("id=\"rig\""));
   EXPECT_THAT(html, HasSubstr("left_from_right"));
+  // Navigation: every link of the rig page's <nav> has its section.
+  const size_t nav = html.find("<nav>");
+  ASSERT_NE(nav, std::string::npos);
+  const std::string links = html.substr(nav, html.find("</nav>") - nav);
+  EXPECT_THAT(links, HasSubstr("#camera-left"));
+  EXPECT_THAT(links, HasSubstr("#camera-right"));
+  for (size_t at = links.find("href=\"#"); at != std::string::npos;
+       at = links.find("href=\"#", at + 1)) {
+    const size_t end = links.find('"', at + 7);
+    const std::string id = links.substr(at + 7, end - at - 7);
+    EXPECT_THAT(html, HasSubstr("<section id=\"" + id + "\""))
+        << "nav link #" << id;
+  }
+  // The setup names the rig's unknowns, not the single camera's.
+  const size_t setup = html.find("<section id=\"setup\"");
+  const std::string setup_text =
+      html.substr(setup, html.find("</section>", setup) - setup);
+  EXPECT_THAT(setup_text, HasSubstr("flange_from_right"));
+  EXPECT_THAT(setup_text, HasSubstr("base_from_target"));
+  EXPECT_THAT(setup_text, ::testing::Not(HasSubstr("flange_from_camera")));
 
   // The result reads back: `handeye report` renders the same rig page.
   const RunResult report = RunHandeye(
@@ -115,9 +135,12 @@ TEST_F(RigCli, DetectsTheCornersOfRenderedImagesPerCamera) {
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   EXPECT_TRUE(std::filesystem::exists(Path("sim/images/001_right.png")));
   const RunResult cal = RunHandeye(
-      dir_, "calibrate --dataset=" + Path("sim/dataset.yaml") +
+      dir_, "calibrate --overlays --dataset=" + Path("sim/dataset.yaml") +
                 " --out=" + Path("cal"));
   ASSERT_EQ(cal.exit_code, 0) << cal.out << cal.err;
+  // One overlay per camera and view.
+  EXPECT_TRUE(std::filesystem::exists(Path("cal/overlays/001_left.png")));
+  EXPECT_TRUE(std::filesystem::exists(Path("cal/overlays/001_right.png")));
   const std::string text = ReadAll(Path("cal/result.yaml"));
   EXPECT_THAT(text, HasSubstr("base_from_left:"));
   EXPECT_THAT(text, HasSubstr("flange_from_target:"));
@@ -146,9 +169,6 @@ TEST_F(RigCli, RefusesBadRigsAndLeftOutFeaturesWithExitCode2) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--robot_noise joints|pose"));
   EXPECT_THAT(r.err, HasSubstr("not available for a camera rig"));
-  r = RunHandeye(dir_, "calibrate --overlays --dataset=" +
-                           Path("sim/dataset.yaml") + " --out=" + Path("cal"));
-  EXPECT_EQ(r.exit_code, 2);
   r = RunHandeye(dir_, "simulate --cameras=2 --board=circles --out=" +
                            Path("sim2"));
   EXPECT_EQ(r.exit_code, 2);
