@@ -21,6 +21,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/rig_derived.h internal/rig_derived.cc
   internal/rig_problem.h internal/rig_problem.cc
   internal/rig_problem_output.cc
+  internal/rig_noise.h internal/rig_noise.cc
   noise_model.h
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres

@@ -2,13 +2,16 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <memory>
 
 #include <ceres/ceres.h>
 
 #include "core/rig.h"
+#include "core/rotation.h"
 #include "core/statistics.h"
 #include "refine/internal/rig_derived.h"
+#include "refine/internal/rig_noise.h"
 #include "refine/internal/rig_problem.h"
 
 namespace handeye {
@@ -30,13 +33,10 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
     return refuse("refine_robot is not available for a camera rig");
   }
   if (options.robot_noise == RobotNoise::kJoints ||
-      options.robot_noise == RobotNoise::kPose ||
-      options.joint_correction_sigma_rad > 0.0 ||
-      options.pose_correction_sigma_rad > 0.0 ||
-      options.pose_correction_sigma_m > 0.0) {
+      options.joint_correction_sigma_rad > 0.0) {
     return refuse(
-        "robot-noise estimation is not available for a camera rig (use "
-        "robot_noise none)");
+        "joint-noise estimation (robot_noise joints, joint corrections) is "
+        "not available for a camera rig (robot_noise pose or none)");
   }
   internal::RigProblem rp(dataset, options);
   if (!rp.Initialize(initial, &error)) return refuse(error);
@@ -55,27 +55,94 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
     }
   }
   rp.RejectOutliers(summary);
-  // Stage 2: plain least squares on what is kept, and the covariance.
-  ceres::Problem problem;
-  rp.Build(false, &problem);
-  if (!rp.Solve(&problem, summary)) {
+  // Stage 2: plain least squares on what is kept, and the covariance. With
+  // robot-pose corrections the pixel and (robot_noise pose) the robot
+  // sigmas are estimated by the iterated variance components, and every
+  // residual is whitened by its estimate.
+  auto problem = std::make_unique<ceres::Problem>();
+  rp.Build(false, problem.get());
+  if (!rp.Solve(problem.get(), summary)) {
     summary->status = RefineStatus::kFailed;
     summary->message = "the final solve failed: " + summary->termination;
     return false;
   }
+  internal::RigGroups groups;
+  if (rp.corrections()) {
+    const bool robot = options.robot_noise == RobotNoise::kPose &&
+                       !(options.pose_correction_sigma_rad > 0.0) &&
+                       !(options.pose_correction_sigma_m > 0.0);
+    const double floor_px = options.min_pixel_sigma;
+    for (int it = 0;; ++it) {
+      if (!internal::RigGroupStatistics(rp, problem.get(), &groups)) {
+        summary->status = RefineStatus::kDegenerate;
+        summary->message = "the rig's noise model cannot be estimated";
+        return false;
+      }
+      double s[3] = {rp.sigma_px(), rp.sigma_rotation(),
+                     rp.sigma_translation()};
+      double change = 0.0;
+      for (int g = 0; g < 3; ++g) {
+        const bool estimate = g == 0 ? options.estimate_pixel_sigma : robot;
+        if (!estimate || !(groups.redundancy[g] > 0.0) ||
+            !(groups.ss[g] > 0.0)) {
+          continue;
+        }
+        double next = s[g] * std::sqrt(groups.ss[g] / groups.redundancy[g]);
+        if (g == 0) next = std::max(next, floor_px);
+        change = std::max(change, std::abs(next / s[g] - 1.0));
+        s[g] = next;
+      }
+      ++summary->variance_iterations;
+      if (change < 0.01 || it + 1 >= options.max_variance_iterations) break;
+      rp.SetWhitening(s[0], s[1], s[2]);
+      problem = std::make_unique<ceres::Problem>();
+      rp.Build(false, problem.get());
+      if (!rp.Solve(problem.get(), summary)) {
+        summary->status = RefineStatus::kFailed;
+        summary->message = "the final solve failed: " + summary->termination;
+        return false;
+      }
+    }
+    summary->noise_model = RobotNoise::kPose;
+    auto component = [&](const char* name, double sigma, int g,
+                         double to_unit, const char* unit, bool estimated) {
+      NoiseComponent c;
+      c.name = name;
+      c.sigma = sigma * to_unit;
+      c.estimated = estimated;
+      c.unit = unit;
+      c.redundancy = groups.redundancy[g];
+      c.observations = groups.rows[g];
+      c.std = estimated && groups.redundancy[g] > 0.0
+                  ? c.sigma / std::sqrt(2.0 * groups.redundancy[g])
+                  : 0.0;
+      summary->noise.push_back(c);
+    };
+    component("pixel", rp.sigma_px(), 0, 1.0, "px",
+              options.estimate_pixel_sigma);
+    component("robot_rotation", rp.sigma_rotation(), 1, kRadToDeg, "deg",
+              robot);
+    component("robot_translation", rp.sigma_translation(), 2, 1e3, "mm",
+              robot);
+  }
   double cost = 0.0;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr,
-                   nullptr);
-  summary->num_residuals = problem.NumResiduals();
-  summary->num_parameters = internal::RigProblem::NumFreeParameters(problem);
+  problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
+                    nullptr, nullptr);
+  summary->num_residuals = problem->NumResiduals();
+  summary->num_parameters =
+      internal::RigProblem::NumFreeParameters(*problem);
   const int dof = summary->num_residuals - summary->num_parameters;
   if (dof <= 0) {
     summary->status = RefineStatus::kDegenerate;
     summary->message = "fewer residuals than unknowns";
     return false;
   }
-  const double scale_sigma = std::sqrt(2.0 * cost / dof);
-  summary->sigma_px = scale_sigma * options.pixel_sigma;
+  // Without corrections: sigma_hat from the cost (the corners' only). With
+  // them: the estimated pixel sigma, and the covariance needs no scale.
+  const double scale_sigma =
+      rp.corrections() ? 1.0 : std::sqrt(2.0 * cost / dof);
+  summary->sigma_px = rp.corrections() ? rp.sigma_px()
+                                       : scale_sigma * options.pixel_sigma;
   const std::vector<double> norms = rp.KeptCornerNorms();
   if (!norms.empty()) {
     summary->final_rms_px = Rms(norms);
@@ -99,11 +166,12 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
   if (options.compute_covariance) {
     CovarianceOptions cov;
     const double known = options.known_pixel_sigma;
-    cov.variance_scale = known > 0.0
+    cov.variance_scale = rp.corrections() ? 1.0
+                         : known > 0.0
                              ? std::pow(known / options.pixel_sigma, 2)
                              : scale_sigma * scale_sigma;
     const std::vector<LabeledBlock> blocks = rp.Labels();
-    if (ComputeCovariance(&problem, blocks, cov, &result->covariance)) {
+    if (ComputeCovariance(problem.get(), blocks, cov, &result->covariance)) {
       internal::PropagateDerived(result->derived, result->cameras,
                                  &result->covariance);
     } else {

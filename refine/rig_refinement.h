@@ -23,9 +23,18 @@
 // coefficients its model has (intrinsics_mask, distortion_mask), labelled
 // "<camera id>.fx" .. "<camera id>.k1" .., after the transforms' rows.
 //
+// The noise model: robot_noise kPose (or the pose correction priors fixed
+// by pose_correction_sigma_*) frees each sample's base_from_flange with a
+// prior, one correction shared by every camera's view of the sample (the
+// robot's error is the sample's, not the camera's); the pixel and robot
+// sigmas are estimated by iterated variance components
+// (refine/internal/rig_noise.h) and the covariance is that of the whitened
+// problem. Pose-only views are refused under corrections.
+//
 // Left out against the single-camera path (refused with kInvalidInput when
-// asked for): robot-noise estimation (robot_noise joints/pose, joint or pose
-// correction priors), refine_robot. robot_noise kAuto resolves to none. Pose-only views are weighed by the options' fixed pose
+// asked for): joint-noise estimation (robot_noise joints, joint correction
+// priors), refine_robot. robot_noise kAuto is left to the caller (it runs
+// as kNone here: no likelihood-ratio choice on a rig). Pose-only views are weighed by the options' fixed pose
 // sigmas.
 #ifndef HANDEYE_REFINE_RIG_REFINEMENT_H_
 #define HANDEYE_REFINE_RIG_REFINEMENT_H_
@@ -85,6 +94,11 @@ struct RigRefineSummary {
   std::vector<RejectedCorner> rejected_corners;
   std::vector<RejectedView> rejected_views;
   std::vector<RigViewResidual> views;
+  // The noise model: kNone (pixels only), or kPose with the components
+  // (pixel, robot_rotation, robot_translation; refine/noise_model.h).
+  RobotNoise noise_model = RobotNoise::kNone;
+  int variance_iterations = 0;
+  std::vector<NoiseComponent> noise;
 };
 
 struct RigRefineResult {

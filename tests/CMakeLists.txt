@@ -54,6 +54,8 @@ foreach(test pose_manifold cost_functions identifiability refinement
 endforeach()
 handeye_add_test(refine_rig_refinement_test
                  SOURCES refine/rig_refinement_test.cc LIBS handeye::refine)
+handeye_add_test(refine_rig_noise_test
+                 SOURCES refine/rig_noise_test.cc LIBS handeye::refine)
 handeye_add_test(refine_crlb_independent_test
                  SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)

@@ -2,6 +2,7 @@
 #include "refine/internal/rig_problem.h"
 
 #include <cmath>
+#include <memory>
 
 #include "core/rig.h"
 #include "core/rotation.h"
@@ -56,6 +57,18 @@ bool RigProblem::Initialize(const RigRefineInput& initial,
   if (dataset_.target.has_value()) {
     in_target = CornersInTarget(*dataset_.target);
   }
+  sigma_px_ = options_.pixel_sigma;
+  if (options_.robot_noise == RobotNoise::kPose ||
+      options_.pose_correction_sigma_rad > 0.0 ||
+      options_.pose_correction_sigma_m > 0.0) {
+    corrections_ = true;
+    sigma_rotation_ = options_.pose_correction_sigma_rad > 0.0
+                          ? options_.pose_correction_sigma_rad
+                          : options_.robot_rotation_sigma_start_rad;
+    sigma_translation_ = options_.pose_correction_sigma_m > 0.0
+                             ? options_.pose_correction_sigma_m
+                             : options_.robot_translation_sigma_start_m;
+  }
   sample_poses_.resize(dataset_.samples.size());
   for (size_t i = 0; i < dataset_.samples.size(); ++i) {
     const Sample& sample = dataset_.samples[i];
@@ -65,6 +78,7 @@ bool RigProblem::Initialize(const RigRefineInput& initial,
       return false;
     }
     Rigid3ToParameters(base_from_flange, sample_poses_[i].data());
+    measured_poses_.push_back(base_from_flange);
     for (const CameraView& v : sample.views) {
       RigView view;
       view.sample_id = sample.id;
@@ -85,6 +99,12 @@ bool RigProblem::Initialize(const RigRefineInput& initial,
       }
       if (view.corners.empty()) {
         if (!v.camera_from_target.has_value()) continue;
+        if (corrections_) {
+          *error = "sample \"" + sample.id + "\", camera '" + v.camera +
+                   "': robot-pose corrections on a rig need corners in "
+                   "every view (this one gives a target pose only)";
+          return false;
+        }
         view.pose_only = true;
         view.camera_from_target = *v.camera_from_target;
       }
@@ -134,7 +154,8 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
       AddEuclideanBlock(problem, distortion_[c].data(), distortion_free_[c]);
     }
   }
-  const double sigma = options_.pixel_sigma;
+  const double sigma = sigma_px_;
+  tags_.clear();
   for (RigView& view : views_) {
     if (!view.kept) continue;
     double* robot = robot_block(view.camera);
@@ -144,7 +165,17 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
         !problem->HasParameterBlock(pose)) {
       problem->AddParameterBlock(pose, kPoseParameterSize,
                                  new RigidRightManifold);
-      problem->SetParameterBlockConstant(pose);
+      if (corrections_) {
+        tags_.push_back(
+            {problem->AddResidualBlock(
+                 PoseCorrectionPrior::Create(measured_poses_[view.sample],
+                                             sigma_rotation_,
+                                             sigma_translation_),
+                 nullptr, pose),
+             1});
+      } else {
+        problem->SetParameterBlockConstant(pose);
+      }
     }
     if (view.pose_only) {
       ceres::LossFunction* loss =
@@ -162,18 +193,20 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
       ceres::LossFunction* loss =
           robust ? MakeLoss(options_.loss, options_.loss_scale_px / sigma)
                  : nullptr;
+      ceres::ResidualBlockId id;
       if (fixed_cameras()) {
-        problem->AddResidualBlock(
+        id = problem->AddResidualBlock(
             new AnalyticFixedCameraCornerCost(
                 dataset_.setup, measured, intrinsics_[view.camera].data(),
                 distortion_[view.camera].data(), c.in_target, c.uv, sigma),
             loss, robot, world);
       } else {
-        problem->AddResidualBlock(
+        id = problem->AddResidualBlock(
             PoseCornerCost::Create(dataset_.setup, c.in_target, c.uv, sigma),
             loss, robot, world, pose, intrinsics_[view.camera].data(),
             distortion_[view.camera].data());
       }
+      tags_.push_back({id, 0});
     }
   }
 }
@@ -198,6 +231,21 @@ bool RigProblem::Solve(ceres::Problem* problem, RigRefineSummary* summary) {
   solver_options.gradient_tolerance = options_.gradient_tolerance;
   solver_options.logging_type = ceres::SILENT;
   solver_options.linear_solver_type = ceres::DENSE_QR;
+  if (corrections_) {
+    // Each residual touches one sample's pose: eliminated by the Schur
+    // complement sample by sample.
+    solver_options.linear_solver_type = ceres::DENSE_SCHUR;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    std::vector<double*> blocks;
+    problem->GetParameterBlocks(&blocks);
+    for (double* b : blocks) ordering->AddElementToGroup(b, 1);
+    for (auto& pose : sample_poses_) {
+      if (problem->HasParameterBlock(pose.data())) {
+        ordering->AddElementToGroup(pose.data(), 0);
+      }
+    }
+    solver_options.linear_solver_ordering = ordering;
+  }
   solver_options.num_threads = 1;
   ceres::Solver::Summary s;
   ceres::Solve(solver_options, problem, &s);

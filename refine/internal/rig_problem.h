@@ -13,6 +13,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -66,6 +67,25 @@ class RigProblem {
   // blocks, less the coordinates a subset manifold holds).
   static int NumFreeParameters(const ceres::Problem& problem);
 
+  // Robot-pose corrections (robot_noise kPose or the pose correction
+  // priors): each sample's base_from_flange is freed with the prior
+  // PoseCorrectionPrior(measured, sigma_rotation, sigma_translation), one
+  // correction shared by every camera's view of that sample.
+  bool corrections() const { return corrections_; }
+  // The whitening of the corners (px) and of the priors (rad, m).
+  void SetWhitening(double pixel, double rotation, double translation) {
+    sigma_px_ = pixel;
+    sigma_rotation_ = rotation;
+    sigma_translation_ = translation;
+  }
+  double sigma_px() const { return sigma_px_; }
+  double sigma_rotation() const { return sigma_rotation_; }
+  double sigma_translation() const { return sigma_translation_; }
+  // The residual blocks of the last Build: 0 a corner, 1 a prior.
+  const std::vector<std::pair<ceres::ResidualBlockId, int>>& tags() const {
+    return tags_;
+  }
+
   double* robot_block(int camera) {
     return dataset_.setup == Setup::kEyeInHand ? cameras_[camera].data()
                                                : shared_.data();
@@ -76,7 +96,9 @@ class RigProblem {
   }
 
  private:
-  bool fixed_cameras() const { return !options_.refine_intrinsics; }
+  bool fixed_cameras() const {
+    return !options_.refine_intrinsics && !corrections_;
+  }
   Rigid3d SamplePose(int sample) const {
     return ParametersToRigid3(sample_poses_[sample].data());
   }
@@ -92,6 +114,12 @@ class RigProblem {
   // base_from_flange of each sample (measured).
   std::vector<std::array<double, kPoseParameterSize>> sample_poses_;
   std::vector<RigView> views_;
+  std::vector<Rigid3d> measured_poses_;
+  bool corrections_ = false;
+  double sigma_px_ = 1.0;
+  double sigma_rotation_ = 0.0;
+  double sigma_translation_ = 0.0;
+  std::vector<std::pair<ceres::ResidualBlockId, int>> tags_;
 };
 
 }  // namespace internal

@@ -302,9 +302,9 @@ TEST(RigRefinementTest, RefusesWhatTheRigPathLeavesOut) {
   EXPECT_EQ(summary.status, RefineStatus::kInvalidInput);
   EXPECT_THAT(summary.message, ::testing::HasSubstr("refine_robot"));
   options = RefineOptions();
-  options.robot_noise = RobotNoise::kPose;
+  options.robot_noise = RobotNoise::kJoints;
   EXPECT_FALSE(RefineRig(d, PerturbedStart(truth), options, &result, &summary));
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("robot-noise"));
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("joint-noise"));
 }
 
 // One camera's view of one sample shifted by 8 px (a bad view) among 0.3 px

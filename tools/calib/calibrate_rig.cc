@@ -7,6 +7,7 @@
 #include "core/rotation.h"
 #include "io/formats/sha256.h"
 #include "refine/rig_refinement.h"
+#include "tools/calib/calibrate_noise.h"
 #include "tools/calib/internal/rig_labels.h"
 #include "tools/calib/internal/rig_leave_one_out.h"
 #include "tools/calib/leave_one_out.h"
@@ -90,13 +91,11 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                   "--refine_robot is not available for a camera rig");
   }
   if (ro.joint_correction_sigma_rad > 0.0 ||
-      ro.pose_correction_sigma_rad > 0.0 || ro.pose_correction_sigma_m > 0.0 ||
-      ro.robot_noise == RobotNoise::kJoints ||
-      ro.robot_noise == RobotNoise::kPose) {
+      ro.robot_noise == RobotNoise::kJoints) {
     return Refuse(out, error, CalibrateStatus::kBadInput,
-                  "robot-noise estimation (--robot_noise joints|pose, "
-                  "--joint_sigma_deg, --pose_sigma_deg/_mm) is not available "
-                  "for a camera rig");
+                  "joint-noise estimation (--robot_noise joints, "
+                  "--joint_sigma_deg) is not available for a camera rig "
+                  "(--robot_noise pose or none)");
   }
   const Setup setup = rig.setup;
   const bool eih = setup == Setup::kEyeInHand;
@@ -259,8 +258,7 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                   ", " + std::to_string(summary.rejected_corners.size()) +
                   " corners and " +
                   std::to_string(summary.rejected_views.size()) +
-                  " views rejected (robot noise: none, not estimated for "
-                  "a rig)");
+                  " views rejected");
   for (const RejectedView& v : summary.rejected_views) {
     lines.push_back("    rejected \"" + v.sample_id + "\": " + v.reason);
   }
@@ -297,18 +295,39 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   u.covariance_labels = cov.labels;
   u.covariance = cov.covariance;
   result.uncertainty = u;
-  // The noise model: pixels only (robot-noise estimation is not available
-  // for a rig; --robot_noise joints|pose is refused above).
+  // The noise model: pixels only, or the robot-pose corrections (one per
+  // sample, shared by its cameras) with their estimated sigmas.
   NoiseModelInfo noise;
-  noise.model = "none";
-  noise.chosen_by =
-      "camera rig: robot-noise estimation is not available for a rig, the "
-      "robot poses are taken as exact";
-  const int dof = summary.num_residuals - summary.num_parameters;
-  noise.components.push_back(
-      {"pixel", summary.sigma_px,
-       dof > 0 ? summary.sigma_px / std::sqrt(2.0 * dof) : 0.0, "px", true});
+  const bool by_flag = ro.pose_correction_sigma_rad > 0.0 ||
+                       ro.pose_correction_sigma_m > 0.0 ||
+                       ro.robot_noise != RobotNoise::kAuto;
+  if (summary.noise_model == RobotNoise::kPose) {
+    noise.model = "pose";
+    noise.chosen_by = "flag";
+    for (const NoiseComponent& c : summary.noise) {
+      noise.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
+                                  c.unit, c.estimated});
+    }
+  } else {
+    noise.model = "none";
+    noise.chosen_by =
+        by_flag ? std::string("flag")
+                : "camera rig: --robot_noise auto takes the robot poses as "
+                  "exact (no likelihood-ratio choice on a rig; --robot_noise "
+                  "pose estimates one pose error per sample)";
+    const int dof = summary.num_residuals - summary.num_parameters;
+    noise.components.push_back(
+        {"pixel", summary.sigma_px,
+         dof > 0 ? summary.sigma_px / std::sqrt(2.0 * dof) : 0.0, "px",
+         true});
+  }
   result.noise = noise;
+  std::string noise_line = "  noise model: " + noise.model + " (" +
+                           noise.chosen_by + ")";
+  for (const ResultNoiseComponent& c : noise.components) {
+    noise_line += ", " + c.name + Format(" %.4g ", c.sigma) + c.unit;
+  }
+  lines.push_back(noise_line);
   result.residuals.rms_px = summary.final_rms_px;
   result.residuals.median_px = summary.median_px;
   result.residuals.p95_px = summary.p95_px;

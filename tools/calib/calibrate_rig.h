@@ -13,12 +13,16 @@
 // the jackknife scatter on every uncertainty row. result.report carries the
 // QA verdict (EvaluateQa: per camera and over every transform of the rig).
 //
+// refine_intrinsics refines each camera's intrinsics in the joint problem
+// (rows "<camera id>.fx" ..); out->dataset then carries the refined models.
+// The noise model: robot_noise pose (or --pose_sigma_deg/_mm) estimates one
+// robot-pose error per sample, shared by every camera of it
+// (refine/rig_refinement.h), result.noise "pose"; none takes the poses as
+// exact; auto resolves to none on a rig and says so in result.noise.
+//
 // Left out against the single-camera path, refused with kBadInput when
-// asked for: refine_robot, robot-noise estimation
-// (robot_noise joints | pose, the joint and pose correction priors); auto
-// resolves to none and says so. refine_intrinsics refines each camera's
-// intrinsics in the joint problem (rows "<camera id>.fx" ..); out->dataset
-// then carries the refined models.
+// asked for: refine_robot, joint-noise estimation (robot_noise joints,
+// the joint correction prior).
 #ifndef HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 #define HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 

@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "core/rig.h"
+#include "core/rotation.h"
 #include "core/sim/synthetic_rig.h"
 #include "refine/pose_manifold.h"
+#include "tests/test_util.h"
 #include "tools/calib/calibrate.h"
 
 namespace handeye {
@@ -192,6 +194,50 @@ TEST(CalibrateRigTest, RefinesTheIntrinsicsOfEachCamera) {
   EXPECT_LT(5.0 * fy->stddev, 0.015 * true_fy);
   EXPECT_NE(Row(out.result, "right.cx"), nullptr);
   ExpectDerivedNearTruth(d, out.result);
+}
+
+// --robot_noise pose on a rig whose recorded robot poses carry errors of
+// 0.1 deg and 0.5 mm per axis (one per sample, shared by both cameras):
+// result.noise is "pose" with the robot components near those sigmas, the
+// QA verdict checks them, and auto takes the poses as exact and says so.
+TEST(CalibrateRigTest, PoseNoiseModelOnARig) {
+  Dataset d = Scene(Setup::kEyeInHand, 18, 13);
+  for (Sample& sample : d.samples) {
+    const Rigid3d truth = *sample.base_from_flange;
+    sample.base_from_flange = Rigid3d::FromRotationTranslation(
+        truth.RotationMatrix() *
+            ExpSO3(testing::GaussianVector(0.1 * M_PI / 180.0)),
+        truth.translation + testing::GaussianVector(0.5e-3));
+  }
+  CalibrateOptions options = Options(false);
+  options.refine_options.robot_noise = RobotNoise::kPose;
+  CalibrateOutput out;
+  std::string error;
+  ASSERT_TRUE(Calibrate(options, d, &out, &error)) << error;
+  ASSERT_TRUE(out.result.noise.has_value());
+  EXPECT_EQ(out.result.noise->model, "pose");
+  int robot = 0;
+  for (const ResultNoiseComponent& c : out.result.noise->components) {
+    if (c.name == "robot.rotation") {
+      ++robot;
+      EXPECT_NEAR(c.sigma, 0.1, 0.045);
+      EXPECT_EQ(c.unit, "deg");
+    } else if (c.name == "robot.translation") {
+      ++robot;
+      EXPECT_NEAR(c.sigma, 0.5, 0.225);
+      EXPECT_EQ(c.unit, "mm");
+    }
+  }
+  EXPECT_EQ(robot, 2);
+  bool robot_check = false;
+  for (const QaCheck& c : out.result.report->qa.checks) {
+    robot_check |= c.name == "robot error rotation" && c.applies;
+  }
+  EXPECT_TRUE(robot_check);
+  CalibrateOutput automatic;
+  ASSERT_TRUE(Calibrate(Options(false), d, &automatic, &error)) << error;
+  EXPECT_EQ(automatic.result.noise->model, "none");
+  EXPECT_THAT(automatic.result.noise->chosen_by, HasSubstr("camera rig"));
 }
 
 }  // namespace

@@ -164,10 +164,10 @@ TEST_F(RigCli, RefusesBadRigsAndLeftOutFeaturesWithExitCode2) {
   EXPECT_THAT(r.err, HasSubstr("\"001\""));
   EXPECT_FALSE(std::filesystem::exists(Path("cal/result.yaml")));
 
-  r = RunHandeye(dir_, "calibrate --robot_noise=pose --dataset=" +
+  r = RunHandeye(dir_, "calibrate --robot_noise=joints --dataset=" +
                            Path("sim/dataset.yaml") + " --out=" + Path("cal"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--robot_noise joints|pose"));
+  EXPECT_THAT(r.err, HasSubstr("--robot_noise joints"));
   EXPECT_THAT(r.err, HasSubstr("not available for a camera rig"));
   r = RunHandeye(dir_, "simulate --cameras=2 --board=circles --out=" +
                            Path("sim2"));
