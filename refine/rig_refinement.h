@@ -14,8 +14,9 @@
 // refinement's thresholds (refine/internal/outlier_thresholds.h), the views
 // whose median residual is an outlier among all views of all cameras and
 // the corners above k sqrt(2) sigma; a view is one camera in one sample,
-// named "<sample id>/<camera id>" -> solve again without the loss on what is kept -> the
-// covariance of all unknowns in formats.md's tangent scaled by sigma_hat^2
+// named "<sample id>/<camera id>" -> solve again without the loss on what
+// is kept -> the covariance of all unknowns in formats.md's tangent scaled
+// by sigma_hat^2
 // -> each camera pair's <a>_from_<b> with its covariance propagated through
 // the analytic Jacobian of the composition (CameraFromCameraJacobian).
 //
@@ -34,8 +35,8 @@
 // Left out against the single-camera path (refused with kInvalidInput when
 // asked for): joint-noise estimation (robot_noise joints, joint correction
 // priors), refine_robot. robot_noise kAuto is left to the caller (it runs
-// as kNone here: no likelihood-ratio choice on a rig). Pose-only views are weighed by the options' fixed pose
-// sigmas.
+// as kNone here: no likelihood-ratio choice on a rig). Pose-only views are
+// weighed by the options' fixed pose sigmas.
 #ifndef HANDEYE_REFINE_RIG_REFINEMENT_H_
 #define HANDEYE_REFINE_RIG_REFINEMENT_H_
 
