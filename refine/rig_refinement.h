@@ -10,18 +10,33 @@
 // unknown and world_side = the shared one (eye_in_hand), or robot_side =
 // the shared one and world_side = camera c's (eye_to_hand).
 //
-// Sequence: solve with the robust loss -> reject corners above
-// k sqrt(2) sigma (sigma from the median residual norm, as the single-camera
-// refinement does) -> solve again without the loss on what is kept -> the
-// covariance of all unknowns in formats.md's tangent scaled by sigma_hat^2
+// Sequence: solve with the robust loss -> reject, with the single-camera
+// refinement's thresholds (refine/internal/outlier_thresholds.h), the views
+// whose median residual is an outlier among all views of all cameras and
+// the corners above k sqrt(2) sigma; a view is one camera in one sample,
+// named "<sample id>/<camera id>" -> solve again without the loss on what
+// is kept -> the covariance of all unknowns in formats.md's tangent scaled
+// by sigma_hat^2
 // -> each camera pair's <a>_from_<b> with its covariance propagated through
 // the analytic Jacobian of the composition (CameraFromCameraJacobian).
 //
+// refine_intrinsics refines each camera's [fx fy cx cy] and the distortion
+// coefficients its model has (intrinsics_mask, distortion_mask), labelled
+// "<camera id>.fx" .. "<camera id>.k1" .., after the transforms' rows.
+//
+// The noise model: robot_noise kPose (or the pose correction priors fixed
+// by pose_correction_sigma_*) frees each sample's base_from_flange with a
+// prior, one correction shared by every camera's view of the sample (the
+// robot's error is the sample's, not the camera's); the pixel and robot
+// sigmas are estimated by iterated variance components
+// (refine/internal/rig_noise.h) and the covariance is that of the whitened
+// problem. Pose-only views are refused under corrections.
+//
 // Left out against the single-camera path (refused with kInvalidInput when
-// asked for): robot-noise estimation (robot_noise joints/pose, joint or pose
-// correction priors), refine_robot, refine_intrinsics. robot_noise kAuto
-// resolves to none. Pose-only views are weighed by the options' fixed pose
-// sigmas.
+// asked for): joint-noise estimation (robot_noise joints, joint correction
+// priors), refine_robot. robot_noise kAuto is left to the caller (it runs
+// as kNone here: no likelihood-ratio choice on a rig). Pose-only views are
+// weighed by the options' fixed pose sigmas.
 #ifndef HANDEYE_REFINE_RIG_REFINEMENT_H_
 #define HANDEYE_REFINE_RIG_REFINEMENT_H_
 
@@ -78,13 +93,22 @@ struct RigRefineSummary {
   int num_parameters = 0;
   // sample_id is "<sample id>/<camera id>".
   std::vector<RejectedCorner> rejected_corners;
+  std::vector<RejectedView> rejected_views;
   std::vector<RigViewResidual> views;
+  // The noise model: kNone (pixels only), or kPose with the components
+  // (pixel, robot_rotation, robot_translation; refine/noise_model.h).
+  RobotNoise noise_model = RobotNoise::kNone;
+  int variance_iterations = 0;
+  std::vector<NoiseComponent> noise;
 };
 
 struct RigRefineResult {
   std::vector<Rigid3d> cameras;
   Rigid3d shared;
   std::vector<RigDerived> derived;
+  // Each camera's model (intrinsics and distortion refined when
+  // refine_intrinsics), in dataset.cameras' order.
+  std::vector<CameraModel> camera_models;
   // Labels: each camera's unknown, the shared one, then each derived
   // transform (its rows propagated, so its correlations with the unknowns
   // are in `correlation`).

@@ -54,6 +54,8 @@ foreach(test pose_manifold cost_functions identifiability refinement
 endforeach()
 handeye_add_test(refine_rig_refinement_test
                  SOURCES refine/rig_refinement_test.cc LIBS handeye::refine)
+handeye_add_test(refine_rig_noise_test
+                 SOURCES refine/rig_noise_test.cc LIBS handeye::refine)
 handeye_add_test(refine_crlb_independent_test
                  SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
@@ -145,6 +147,8 @@ endif()
 
 # tools/calib/: the pipeline library.
 handeye_add_test(tools_calib_plan_test SOURCES tools/calib/plan_test.cc LIBS handeye::calib)
+handeye_add_test(tools_calib_calibrate_rig_test
+                 SOURCES tools/calib/calibrate_rig_test.cc LIBS handeye::calib)
 
 # tools/bench/: the OpenCV adapter's convention.
 handeye_add_test(tools_bench_opencv_test SOURCES tools/bench/bench_opencv_test.cc

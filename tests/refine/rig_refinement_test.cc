@@ -297,14 +297,103 @@ TEST(RigRefinementTest, RefusesWhatTheRigPathLeavesOut) {
   RigRefineResult result;
   RigRefineSummary summary;
   RefineOptions options;
-  options.refine_intrinsics = true;
+  options.refine_robot = true;
   EXPECT_FALSE(RefineRig(d, PerturbedStart(truth), options, &result, &summary));
   EXPECT_EQ(summary.status, RefineStatus::kInvalidInput);
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("refine_intrinsics"));
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("refine_robot"));
   options = RefineOptions();
-  options.robot_noise = RobotNoise::kPose;
+  options.robot_noise = RobotNoise::kJoints;
   EXPECT_FALSE(RefineRig(d, PerturbedStart(truth), options, &result, &summary));
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("robot-noise"));
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("joint-noise"));
+}
+
+// One camera's view of one sample shifted by 8 px (a bad view) among 0.3 px
+// noise: the robust sequence rejects that view, named by sample and camera
+// with the single camera's outlier-view reason, keeps every other view,
+// and the answer stays within 5 sigma of the truth.
+TEST(RigRefinementTest, RejectsAnOutlierViewOfOneCamera) {
+  RigSceneOptions o;
+  o.pixel_noise = kPixelSigma;
+  Dataset d = MakeRigScene(o);
+  const Truth truth = TruthOf(d);
+  Sample& bad = d.samples[5];
+  ASSERT_EQ(bad.views.size(), 2u);
+  for (CornerObservation& c : bad.views[1].corners) {
+    c.uv += Eigen::Vector2d(8.0, -3.0);
+  }
+  RigRefineResult result;
+  RigRefineSummary summary;
+  RefineOptions options;
+  options.robot_noise = RobotNoise::kNone;
+  ASSERT_TRUE(RefineRig(d, PerturbedStart(truth), options, &result,
+                        &summary))
+      << summary.message;
+  ASSERT_EQ(summary.rejected_views.size(), 1u);
+  EXPECT_EQ(summary.rejected_views[0].sample_id,
+            bad.id + "/" + bad.views[1].camera);
+  EXPECT_THAT(summary.rejected_views[0].reason,
+              ::testing::StartsWith("outlier view: median residual"));
+  int unused = 0;
+  for (const RigViewResidual& v : summary.views) {
+    if (v.used) continue;
+    ++unused;
+    EXPECT_EQ(v.sample_id, bad.id);
+    EXPECT_EQ(v.camera, bad.views[1].camera);
+    EXPECT_GT(v.rms_px, 5.0);
+  }
+  EXPECT_EQ(unused, 1);
+  const Eigen::VectorXd e = Error(result, truth);
+  const Eigen::MatrixXd& c = result.covariance.covariance;
+  for (int i = 0; i < e.size(); ++i) {
+    EXPECT_LT(std::abs(e[i]), 5.0 * std::sqrt(c(i, i))) << "row " << i;
+  }
+}
+
+// refine_intrinsics on a rig: camera 'right' given with fx 1% and cx 4 px
+// off, camera 'left' with its true model. Each camera's intrinsics block is
+// refined and labelled by its id; the truth is within 5 sigma of every
+// refined intrinsic and every transform, and the wrong start is not.
+TEST(RigRefinementTest, RefinesEachCamerasIntrinsics) {
+  RigSceneOptions o;
+  o.pixel_noise = kPixelSigma;
+  o.num_views = 20;
+  Dataset d = MakeRigScene(o);
+  const Truth truth = TruthOf(d);
+  const CameraModel true_right = d.cameras[1].model;
+  d.cameras[1].model.fx *= 1.01;
+  d.cameras[1].model.cx += 4.0;
+  RigRefineResult result;
+  RigRefineSummary summary;
+  RefineOptions options;
+  options.robot_noise = RobotNoise::kNone;
+  options.refine_intrinsics = true;
+  ASSERT_TRUE(RefineRig(d, PerturbedStart(truth), options, &result,
+                        &summary))
+      << summary.message;
+  ASSERT_EQ(result.camera_models.size(), 2u);
+  const CovarianceReport& cov = result.covariance;
+  auto std_of = [&](const std::string& label) {
+    for (size_t i = 0; i < cov.labels.size(); ++i) {
+      if (cov.labels[i] == label) return std::sqrt(cov.covariance(i, i));
+    }
+    ADD_FAILURE() << "no row " << label;
+    return 0.0;
+  };
+  const CameraModel& right = result.camera_models[1];
+  const double fx_std = std_of("right.fx"), cx_std = std_of("right.cx");
+  EXPECT_LT(std::abs(right.fx - true_right.fx), 5.0 * fx_std);
+  EXPECT_LT(std::abs(right.cx - true_right.cx), 5.0 * cx_std);
+  EXPECT_GT(0.01 * true_right.fx, 5.0 * fx_std);  // the start was wrong
+  EXPECT_GT(4.0, 5.0 * cx_std);
+  EXPECT_GT(std_of("left.fy"), 0.0);
+  const Eigen::VectorXd e = Error(result, truth);
+  for (int i = 0; i < e.size(); ++i) {
+    EXPECT_LT(std::abs(e[i]), 5.0 * std::sqrt(cov.covariance(i, i)))
+        << "row " << i;
+  }
+  // 3 transforms + 2 x 4 intrinsics (pinhole: no distortion) + 1 derived.
+  EXPECT_EQ(cov.labels.size(), 18u + 8u + 6u);
+  EXPECT_EQ(summary.num_parameters, 18 + 8);
 }
 
 }  // namespace

@@ -7,6 +7,12 @@
 #include "core/rotation.h"
 #include "io/formats/sha256.h"
 #include "refine/rig_refinement.h"
+#include "tools/calib/calibrate_noise.h"
+#include "tools/calib/internal/rig_labels.h"
+#include "tools/calib/internal/rig_leave_one_out.h"
+#include "tools/calib/leave_one_out.h"
+#include "tools/calib/qa_verdict.h"
+#include "tools/calib/report_builder.h"
 #include "tools/calib/pipeline.h"
 
 namespace handeye {
@@ -59,6 +65,17 @@ double LargestCorrelation(const CovarianceReport& cov, const std::string& a,
 
 }  // namespace
 
+std::vector<Dataset> RigViewDatasets(const Dataset& rig) {
+  std::vector<Dataset> out;
+  for (size_t k = 0; k < rig.cameras.size(); ++k) {
+    Dataset single = RigCameraDataset(rig, static_cast<int>(k));
+    for (Sample& s : single.samples) s.id += "/" + rig.cameras[k].id;
+    single.ground_truth.reset();
+    out.push_back(single);
+  }
+  return out;
+}
+
 bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                   CalibrateOutput* out, std::string* error) {
   out->dataset = dataset;
@@ -73,18 +90,12 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
     return Refuse(out, error, CalibrateStatus::kBadInput,
                   "--refine_robot is not available for a camera rig");
   }
-  if (ro.refine_intrinsics) {
-    return Refuse(out, error, CalibrateStatus::kBadInput,
-                  "--refine_intrinsics is not available for a camera rig");
-  }
   if (ro.joint_correction_sigma_rad > 0.0 ||
-      ro.pose_correction_sigma_rad > 0.0 || ro.pose_correction_sigma_m > 0.0 ||
-      ro.robot_noise == RobotNoise::kJoints ||
-      ro.robot_noise == RobotNoise::kPose) {
+      ro.robot_noise == RobotNoise::kJoints) {
     return Refuse(out, error, CalibrateStatus::kBadInput,
-                  "robot-noise estimation (--robot_noise joints|pose, "
-                  "--joint_sigma_deg, --pose_sigma_deg/_mm) is not available "
-                  "for a camera rig");
+                  "joint-noise estimation (--robot_noise joints, "
+                  "--joint_sigma_deg) is not available for a camera rig "
+                  "(--robot_noise pose or none)");
   }
   const Setup setup = rig.setup;
   const bool eih = setup == Setup::kEyeInHand;
@@ -98,6 +109,8 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
 
   // Each camera on its own: detection, intrinsics, PnP, closed forms.
   RigRefineInput start;
+  std::vector<Rigid3d> shared_by_camera;  // each camera's closed form's
+  std::vector<ResultSampleResidual> set_aside;  // views, "<sample>/<id>"
   CalibrationResult& result = out->result;
   result.rig.emplace();
   for (size_t k = 0; k < rig.cameras.size(); ++k) {
@@ -117,15 +130,34 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
       return false;
     }
     rig.cameras[k].model = *single.camera;
-    // The detected corners back into the rig's views.
+    ComputeViewPoses(single, &records);
+    int relabelled = 0;
+    if (!UnifyTargetLabels(&single, &records, &relabelled, error)) {
+      *error = "camera '" + id + "': " + *error;
+      out->status = CalibrateStatus::kBadInput;
+      return false;
+    }
+    // The detected (and relabelled) corners back into the rig's views; the
+    // views set aside leave the joint refinement too.
     size_t next = 0;
     for (Sample& sample : rig.samples) {
-      for (CameraView& view : sample.views) {
-        if (view.camera != id) continue;
-        view.corners = single.samples[next++].corners;
+      for (size_t v = 0; v < sample.views.size();) {
+        if (sample.views[v].camera != id) {
+          ++v;
+          continue;
+        }
+        const size_t at = next++;
+        sample.views[v].corners = single.samples[at].corners;
+        if (records[at].used) {
+          ++v;
+        } else {
+          set_aside.push_back({sample.id + "/" + id, 0.0,
+                               records[at].corners, "set_aside",
+                               records[at].reason});
+          sample.views.erase(sample.views.begin() + v);
+        }
       }
     }
-    ComputeViewPoses(single, &records);
     int used = 0;
     for (const ViewRecord& r : records) used += r.used ? 1 : 0;
     std::vector<ClosedFormRun> runs =
@@ -134,6 +166,9 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
     lines.push_back("  camera '" + id + "': " + std::to_string(used) +
                     " of " + std::to_string(records.size()) +
                     " views used" +
+                    (relabelled > 0 ? ", " + std::to_string(relabelled) +
+                                          " relabelled (symmetric target)"
+                                    : std::string()) +
                     (intrinsics.performed
                          ? Format(", intrinsics calibrated (%.3f px RMS)",
                                   intrinsics.rms_px)
@@ -153,11 +188,13 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
       return false;
     }
     start.cameras.push_back(eih ? chosen.robot_side : chosen.world_side);
+    shared_by_camera.push_back(eih ? chosen.world_side : chosen.robot_side);
     if (k == 0) {
-      start.shared = eih ? chosen.world_side : chosen.robot_side;
+      start.shared = shared_by_camera[0];
       out->runs = runs;
     }
   }
+  AlignCameraLabellings(&shared_by_camera, &rig, &lines);
   RigSolution& solution = *result.rig;
   for (size_t k = 0; k < rig.cameras.size(); ++k) {
     solution.closed_form.push_back(
@@ -178,8 +215,23 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                   ClosedFormMethodName(options.method) +
                   " per camera; the shared " + RigSharedUnknownName(setup) +
                   " starts from camera '" + rig.cameras[0].id + "'");
+  ReportData report;
+  report.dataset_description = source + " (a rig of " +
+                               std::to_string(rig.cameras.size()) +
+                               " cameras, " +
+                               std::to_string(rig.samples.size()) +
+                               " robot poses)";
+  report.target_description = rig.target.has_value()
+                                  ? DescribeTarget(*rig.target)
+                                  : "none (the views give target poses)";
+  for (const Sample& s : dataset.samples) {
+    report.views_total += static_cast<int>(s.views.size());
+  }
   if (!options.refine) {
     result.exports = TransformExports(solution.closed_form);
+    report.qa = EvaluateQa(result, options.qa);
+    result.report = report;
+    lines.push_back("  QA " + report.qa.summary);
     out->status = CalibrateStatus::kOk;
     return true;
   }
@@ -204,8 +256,24 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                          summary.num_residuals, summary.initial_rms_px,
                          summary.final_rms_px, summary.sigma_px) +
                   ", " + std::to_string(summary.rejected_corners.size()) +
-                  " corners rejected (robot noise: none, not estimated for "
-                  "a rig)");
+                  " corners and " +
+                  std::to_string(summary.rejected_views.size()) +
+                  " views rejected");
+  for (const RejectedView& v : summary.rejected_views) {
+    lines.push_back("    rejected \"" + v.sample_id + "\": " + v.reason);
+  }
+  if (refine_options.refine_intrinsics) {
+    for (size_t k = 0; k < rig.cameras.size(); ++k) {
+      const CameraModel& before = rig.cameras[k].model;
+      const CameraModel& after = refined.camera_models[k];
+      lines.push_back("  camera '" + rig.cameras[k].id + "' intrinsics " +
+                      Format("refined: fx %.2f -> %.2f, fy %.2f -> %.2f px",
+                             before.fx, after.fx, before.fy, after.fy) +
+                      Format(", cx %.2f -> %.2f, cy %.2f -> %.2f px",
+                             before.cx, after.cx, before.cy, after.cy));
+      rig.cameras[k].model = after;
+    }
+  }
   for (size_t k = 0; k < rig.cameras.size(); ++k) {
     solution.refined.push_back(
         {RigCameraUnknownName(setup, rig.cameras[k].id), refined.cameras[k]});
@@ -227,15 +295,53 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   u.covariance_labels = cov.labels;
   u.covariance = cov.covariance;
   result.uncertainty = u;
+  // The noise model: pixels only, or the robot-pose corrections (one per
+  // sample, shared by its cameras) with their estimated sigmas.
+  NoiseModelInfo noise;
+  const bool by_flag = ro.pose_correction_sigma_rad > 0.0 ||
+                       ro.pose_correction_sigma_m > 0.0 ||
+                       ro.robot_noise != RobotNoise::kAuto;
+  if (summary.noise_model == RobotNoise::kPose) {
+    noise.model = "pose";
+    noise.chosen_by = "flag";
+    for (const NoiseComponent& c : summary.noise) {
+      noise.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
+                                  c.unit, c.estimated});
+    }
+  } else {
+    noise.model = "none";
+    noise.chosen_by =
+        by_flag ? std::string("flag")
+                : "camera rig: --robot_noise auto takes the robot poses as "
+                  "exact (no likelihood-ratio choice on a rig; --robot_noise "
+                  "pose estimates one pose error per sample)";
+    const int dof = summary.num_residuals - summary.num_parameters;
+    noise.components.push_back(
+        {"pixel", summary.sigma_px,
+         dof > 0 ? summary.sigma_px / std::sqrt(2.0 * dof) : 0.0, "px",
+         true});
+  }
+  result.noise = noise;
+  std::string noise_line = "  noise model: " + noise.model + " (" +
+                           noise.chosen_by + ")";
+  for (const ResultNoiseComponent& c : noise.components) {
+    noise_line += ", " + c.name + Format(" %.4g ", c.sigma) + c.unit;
+  }
+  lines.push_back(noise_line);
   result.residuals.rms_px = summary.final_rms_px;
   result.residuals.median_px = summary.median_px;
   result.residuals.p95_px = summary.p95_px;
   for (const RigViewResidual& v : summary.views) {
-    result.residuals.samples.push_back({v.sample_id + "/" + v.camera,
-                                        v.rms_px, v.corners,
-                                        v.used ? "used" : "rejected",
-                                        v.reason});
+    ResultSampleResidual row{v.sample_id + "/" + v.camera, v.rms_px,
+                             v.corners, v.used ? "used" : "rejected",
+                             v.reason};
+    row.pose = v.pose;
+    row.rot_deg = v.rot_deg;
+    row.trans_mm = v.trans_mm;
+    result.residuals.samples.push_back(row);
   }
+  result.residuals.samples.insert(result.residuals.samples.end(),
+                                  set_aside.begin(), set_aside.end());
   result.solver =
       SolverInfo{summary.iterations, summary.termination, summary.seconds};
   std::vector<NamedTransform> all = solution.refined;
@@ -251,8 +357,41 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
                     Format(" <= %.2f",
                            LargestCorrelation(cov, t.name, shared)));
   }
-  lines.push_back("  not done for a rig: leave-one-view-out, the QA "
-                  "verdict");
+  // Every corner's residual, per camera, for the page and the overlays.
+  std::vector<std::string> rejected;
+  for (const RejectedView& v : summary.rejected_views) {
+    rejected.push_back(v.sample_id);
+  }
+  for (const RejectedCorner& c : summary.rejected_corners) {
+    rejected.push_back(c.sample_id + "/" + std::to_string(c.corner_id));
+  }
+  const std::vector<Dataset> views = RigViewDatasets(rig);
+  for (size_t k = 0; k < views.size(); ++k) {
+    ChainEstimate chain = eih ? EstimateOf(refined.cameras[k], refined.shared)
+                              : EstimateOf(refined.shared, refined.cameras[k]);
+    const std::vector<CornerResidual> corners =
+        ComputeCornerResiduals(views[k], chain, rejected);
+    report.corners.insert(report.corners.end(), corners.begin(),
+                          corners.end());
+  }
+  if (options.leave_one_out) {
+    const RigLeaveOneOut loo = RigLeaveOneSampleOut(
+        rig, options.method, refined, refine_options,
+        options.leave_one_out_progress);
+    ApplyJackknife(loo.jackknife_std, &*result.uncertainty);
+    lines.push_back(
+        "  leave-one-sample-out: " + std::to_string(loo.folds) +
+        " robot poses held out in turn" +
+        (loo.failed > 0 ? " (" + std::to_string(loo.failed) +
+                              " failed: no jackknife scatter)"
+                        : std::string()) +
+        Format(", held-out RMS closed form %.3f px, refined %.3f px",
+               loo.pooled_closed_form_px, loo.pooled_refined_px));
+    report.leave_one_out = loo.rows;
+  }
+  report.qa = EvaluateQa(result, options.qa);
+  result.report = report;
+  lines.push_back("  QA " + report.qa.summary);
   out->status = CalibrateStatus::kOk;
   return true;
 }

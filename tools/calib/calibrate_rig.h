@@ -4,21 +4,41 @@
 // transforms and the shared one (refine/rig_refinement.h), and the result
 // in the rig's frame names with the camera-to-camera transforms.
 //
+// Each camera's views are brought to one labelling of a symmetric target
+// (UnifyTargetLabels), then every camera to camera 0's
+// (tools/calib/internal/rig_labels.h); views set aside by PnP leave the
+// joint refinement. With leave_one_out, each robot pose (sample) is held out
+// in turn with all its views (tools/calib/internal/rig_leave_one_out.h):
+// the held-out views' RMS per camera in result.report->leave_one_out and
+// the jackknife scatter on every uncertainty row. result.report carries the
+// QA verdict (EvaluateQa: per camera and over every transform of the rig).
+//
+// refine_intrinsics refines each camera's intrinsics in the joint problem
+// (rows "<camera id>.fx" ..); out->dataset then carries the refined models.
+// The noise model: robot_noise pose (or --pose_sigma_deg/_mm) estimates one
+// robot-pose error per sample, shared by every camera of it
+// (refine/rig_refinement.h), result.noise "pose"; none takes the poses as
+// exact; auto resolves to none on a rig and says so in result.noise.
+//
 // Left out against the single-camera path, refused with kBadInput when
-// asked for: refine_robot, refine_intrinsics, robot-noise estimation
-// (robot_noise joints | pose, the joint and pose correction priors); auto
-// resolves to none and says so. Not done for a rig (said in the lines):
-// leave-one-view-out, the QA verdict (result.report stays empty; the page
-// shows one section per camera and the rig instead).
+// asked for: refine_robot, joint-noise estimation (robot_noise joints,
+// the joint correction prior).
 #ifndef HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 #define HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 
 #include <string>
+#include <vector>
 
 #include "core/dataset.h"
 #include "tools/calib/calibrate.h"
 
 namespace handeye {
+
+// Each camera's views as a single-camera dataset (core/rig.h
+// RigCameraDataset) whose sample ids are "<sample id>/<camera id>", the ids
+// of the rig's residual rows and report corners: what WriteOverlays
+// (tools/calib/calibrate_outputs.h) takes, one camera at a time.
+std::vector<Dataset> RigViewDatasets(const Dataset& rig);
 
 // Called by Calibrate() for a dataset with `cameras`; same contract.
 // out->runs holds the first camera's closed forms; out->result.rig the
