@@ -5,6 +5,16 @@ add_library(handeye_test_main STATIC test_main.cc test_util.h)
 target_link_libraries(handeye_test_main PUBLIC GTest::gtest GTest::gmock
                       handeye::core glog::glog)
 target_include_directories(handeye_test_main PUBLIC ${PROJECT_SOURCE_DIR})
+# Build time: the test code itself is compiled at -O1 (the libraries it
+# tests keep the build type's optimisation), and every test binary reuses
+# one precompiled header of the heavy third-party headers most tests
+# include. -Winvalid-pch makes a rejected header visible in the build log.
+set(HANDEYE_TEST_COMPILE_OPTIONS $<$<CONFIG:Release>:-O1> -Winvalid-pch)
+target_compile_options(handeye_test_main PRIVATE
+                       ${HANDEYE_TEST_COMPILE_OPTIONS})
+target_precompile_headers(handeye_test_main PRIVATE
+  <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <Eigen/Geometry>
+  <algorithm> <cmath> <string> <vector>)
 
 include(GoogleTest)
 # handeye_add_test(<name> SOURCES <files...> LIBS <targets...>)
@@ -12,6 +22,8 @@ function(handeye_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE handeye_test_main ${ARG_LIBS})
+  target_compile_options(${name} PRIVATE ${HANDEYE_TEST_COMPILE_OPTIONS})
+  target_precompile_headers(${name} REUSE_FROM handeye_test_main)
   target_compile_definitions(${name} PRIVATE
     HANDEYE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
