@@ -4,7 +4,7 @@
 handeye_add_library(vision EXPORT vision SOURCES
   render.h render.cc render_png.cc
   circle_grid.h circle_grid.cc
-  detect.h detect.cc
+  detect.h detect.cc chessboard.cc
   cv_pose.h cv_pose.cc
   pnp.h pnp.cc
   aruco.h aruco.cc

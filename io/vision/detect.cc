@@ -54,84 +54,17 @@ bool DetectChessboard(const cv::Mat& gray,
                       const DetectOptions& options,
                       std::vector<Eigen::Vector2d>* points,
                       std::string* error) {
-  const cv::Size size(target.cols, target.rows);
-  std::vector<cv::Point2f> corners;
-  bool found = false, classic = false;
-  try {
-    if (options.use_sector_based) {
-      found = cv::findChessboardCornersSB(
-          gray,
-          size,
-          corners,
-          cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE |
-              (options.sector_based_accuracy ? cv::CALIB_CB_ACCURACY : 0));
-    }
-    if (!found && (options.fallback_to_classic || !options.use_sector_based)) {
-      found = cv::findChessboardCorners(gray,
-                                        size,
-                                        corners,
-                                        cv::CALIB_CB_ADAPTIVE_THRESH |
-                                            cv::CALIB_CB_NORMALIZE_IMAGE |
-                                            cv::CALIB_CB_FAST_CHECK);
-      classic = true;
-    }
-    found = found && corners.size() == static_cast<size_t>(size.area());
-    if (found && (options.refine_corners || classic)) {
-      int half = options.subpix_half_window;
-      if (half == 0) {
-        double spacing = 1e18;
-        for (int r = 0; r < target.rows; ++r) {
-          for (int c = 0; c < target.cols; ++c) {
-            const cv::Point2f& p = corners[r * target.cols + c];
-            if (c + 1 < target.cols) {
-              spacing = std::min<double>(
-                  spacing, cv::norm(p - corners[r * target.cols + c + 1]));
-            }
-            if (r + 1 < target.rows) {
-              spacing = std::min<double>(
-                  spacing, cv::norm(p - corners[(r + 1) * target.cols + c]));
-            }
-          }
-        }
-        half = std::clamp(static_cast<int>(0.4 * spacing), 2, 15);
-      }
-      cv::Mat work = gray;
-      if (options.subpix_pre_blur_sigma > 0.0) {
-        gray.convertTo(work, CV_32F);
-        cv::GaussianBlur(work,
-                         work,
-                         cv::Size(0, 0),
-                         options.subpix_pre_blur_sigma,
-                         options.subpix_pre_blur_sigma,
-                         cv::BORDER_REPLICATE);
-      }
-      cv::cornerSubPix(
-          work,
-          corners,
-          cv::Size(half, half),
-          cv::Size(-1, -1),
-          cv::TermCriteria(
-              cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-    }
-  } catch (const cv::Exception& e) {
-    if (error != nullptr) {
-      *error =
-          std::string("chessboard detection failed in OpenCV: ") + e.what();
-    }
-    return false;
+  const int longer = std::max(gray.cols, gray.rows);
+  const int factor =
+      options.detect_max_side > 0
+          ? (longer + options.detect_max_side - 1) / options.detect_max_side
+          : 1;
+  if (factor > 1 && internal::DetectChessboardAtScale(
+                        gray, target, options, factor, points, error)) {
+    return true;
   }
-  if (!found) {
-    if (error != nullptr) {
-      std::ostringstream out;
-      out << "no chessboard of " << target.cols << " x " << target.rows
-          << " inner corners found";
-      *error = out.str();
-    }
-    return false;
-  }
-  points->clear();
-  for (const cv::Point2f& p : corners) points->emplace_back(p.x, p.y);
-  return true;
+  return internal::DetectChessboardAtScale(gray, target, options, 1, points,
+                                           error);
 }
 
 }  // namespace
@@ -139,6 +72,10 @@ bool DetectChessboard(const cv::Mat& gray,
 bool DetectOptions::IsValid(std::string* error) const {
   if (subpix_half_window < 0 || subpix_half_window > 50) {
     if (error != nullptr) *error = "subpix_half_window must be in [0, 50]";
+    return false;
+  }
+  if (detect_max_side < 0) {
+    if (error != nullptr) *error = "detect_max_side must be >= 0";
     return false;
   }
   if (!(subpix_pre_blur_sigma >= 0.0 && subpix_pre_blur_sigma <= 10.0)) {

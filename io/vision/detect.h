@@ -54,6 +54,14 @@ struct DetectOptions {
   // below gets 0.02 px. Off by default since the corners are refined.
   bool sector_based_accuracy = false;
   bool fallback_to_classic = true;
+  // A chessboard in an image whose longer side exceeds detect_max_side px
+  // is searched in a copy shrunk by the smallest integer factor that
+  // brings it within (cv::INTER_AREA), and its corners are then refined
+  // by cv::cornerSubPix in the full image (the window below, in full-size
+  // pixels): a 1600 x 1200 image is searched at 800 x 600, about 4x
+  // faster, with the accuracy of the full image. When the shrunk copy
+  // shows no board, the full image is searched. 0: always the full image.
+  int detect_max_side = 1000;
   // Refine the chessboard corners with cv::cornerSubPix (always done after
   // the classic detector). Half window in pixels; 0 picks 40% of the
   // smallest corner spacing, clamped to [2, 15]. The refinement runs on a
@@ -111,6 +119,18 @@ bool OrderIds(const TargetSpec& target,
               std::vector<int>* ids,
               std::string* error,
               int origin_point = -1);
+
+// The chessboard's inner corners in the detector's row-by-row order,
+// searched in `gray` shrunk by the integer `factor` (1: as it is) and
+// refined by cv::cornerSubPix in `gray` itself (DetectOptions'
+// detect_max_side; exposed so that tests can take the shrunk path alone).
+// False with *error when the board is not found in the shrunk image.
+bool DetectChessboardAtScale(const cv::Mat& gray,
+                             const TargetSpec& target,
+                             const DetectOptions& options,
+                             int factor,
+                             std::vector<Eigen::Vector2d>* points,
+                             std::string* error);
 
 // The index in `points` (a cols x rows grid in the detector's order) of the
 // large origin dot among the four corner dots, from the dots' image areas

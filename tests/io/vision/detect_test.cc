@@ -193,6 +193,58 @@ TEST(DetectTarget, RefusesWhatItCannotDetect) {
   EXPECT_NE(error.find("subpix_pre_blur_sigma"), std::string::npos);
 }
 
+// A 1600 x 1200 image is searched at 800 x 600 (DetectOptions'
+// detect_max_side) and its corners refined in the full image: the corners
+// DetectTarget returns are those of the shrunk search, and they are as
+// close to the rendered truth as the full-size detection of the 640 x 480
+// views above (0.05 px clean, 0.2 px realistic; the full-size search gets
+// 0.017-0.029 px on such views, the shrunk one the same to 1e-4 px).
+TEST(DetectTarget, LargeImageSearchedShrunkWithFullSizeAccuracy) {
+  CameraModel camera = TestCamera();
+  camera.width = 1600;
+  camera.height = 1200;
+  camera.fx = 1400.0;
+  camera.fy = 1398.0;
+  camera.cx = 799.3;
+  camera.cy = 601.1;
+  camera.distortion = {-0.08, 0.03, 2e-4, -1e-4, 0.0};
+  const TargetSpec target = TestTarget(TargetType::kChessboard);
+  struct LargeView {
+    double tilt, roll, distance;
+    bool realistic;
+  };
+  for (const LargeView& view : {LargeView{0.15, 0.1, 0.8, false},
+                                LargeView{0.65, -0.3, 1.8, true}}) {
+    const Rigid3d pose = ViewPose(target, view.tilt, view.roll, view.distance);
+    cv::Mat image;
+    std::string error;
+    ASSERT_TRUE(RenderTarget(camera, target, pose,
+                             view.realistic ? Realistic(11) : RenderOptions(),
+                             &image, &error));
+    std::vector<Eigen::Vector2d> shrunk;
+    ASSERT_TRUE(internal::DetectChessboardAtScale(
+        image, target, DetectOptions(), 2, &shrunk, &error))
+        << error;
+    std::vector<CornerObservation> corners;
+    ASSERT_TRUE(
+        DetectTarget(image, target, DetectOptions(), &corners, &error))
+        << error;
+    ASSERT_EQ(corners.size(), shrunk.size());
+    for (const CornerObservation& c : corners) {
+      double nearest = 1e9;
+      for (const Eigen::Vector2d& p : shrunk) {
+        nearest = std::min(nearest, (p - c.uv).norm());
+      }
+      EXPECT_LT(nearest, 1e-9) << "corner " << c.id;
+    }
+    const std::vector<Eigen::Vector2d> truth =
+        TrueCorners(camera, target, pose);
+    const double rms = std::min(RmsError(corners, truth, IdentityIds(target)),
+                                RmsError(corners, truth, HalfTurnIds(target)));
+    EXPECT_LE(rms, view.realistic ? 0.2 : 0.05) << "tilt " << view.tilt;
+  }
+}
+
 // OrderIds on the true corners of views rolled all the way round: the
 // labelling is the identity up to +-90 degrees of roll, the half turn past
 // that, and a mirrored detector order is refused.
