@@ -160,6 +160,41 @@ void RefineCharucoCorners(
   }
 }
 
+// The board's markers (ids below `markers`) with one adaptive threshold
+// (a 23 px window) first: a third of the cost of OpenCV's default three
+// (3, 13 and 23 px), and the same markers when every marker of the board is
+// in view. When that pass misses any of them, OpenCV's default is run and
+// kept if it finds at least as many: a view with markers out of the image
+// or hard to see then costs 1.3x, and gets what it got before.
+void DetectBoardMarkers(const cv::Mat& gray,
+                        const cv::Ptr<cv::aruco::Dictionary>& dict,
+                        int markers,
+                        std::vector<std::vector<cv::Point2f>>* corners,
+                        std::vector<int>* ids,
+                        std::vector<std::vector<cv::Point2f>>* rejected) {
+  auto on_board = [markers](const std::vector<int>& found) {
+    return static_cast<int>(std::count_if(
+        found.begin(), found.end(), [markers](int id) { return id < markers; }));
+  };
+  const cv::Ptr<cv::aruco::DetectorParameters> one =
+      cv::aruco::DetectorParameters::create();
+  one->adaptiveThreshWinSizeMin = 23;
+  one->adaptiveThreshWinSizeMax = 23;
+  cv::aruco::detectMarkers(gray, dict, *corners, *ids, one, *rejected);
+  const int first = on_board(*ids);
+  if (first >= markers) return;
+  std::vector<std::vector<cv::Point2f>> all_corners, all_rejected;
+  std::vector<int> all_ids;
+  cv::aruco::detectMarkers(gray, dict, all_corners, all_ids,
+                           cv::aruco::DetectorParameters::create(),
+                           all_rejected);
+  if (on_board(all_ids) >= first) {
+    *corners = std::move(all_corners);
+    *ids = std::move(all_ids);
+    *rejected = std::move(all_rejected);
+  }
+}
+
 }  // namespace
 
 bool ArucoOptions::IsValid(std::string* error) const {
@@ -231,10 +266,8 @@ bool DetectCharuco(const cv::Mat& gray,
                                         static_cast<float>(target.square),
                                         static_cast<float>(target.marker),
                                         dict);
-    const cv::Ptr<cv::aruco::DetectorParameters> params =
-        cv::aruco::DetectorParameters::create();
-    cv::aruco::detectMarkers(
-        gray, dict, marker_corners, marker_ids, params, rejected);
+    DetectBoardMarkers(
+        gray, dict, markers, &marker_corners, &marker_ids, &rejected);
     if (!marker_ids.empty()) {
       cv::aruco::refineDetectedMarkers(
           gray, board, marker_corners, marker_ids, rejected);
