@@ -14,6 +14,7 @@ handeye_add_library(calib EXPORT calib SOURCES
   calibrate_outputs.h calibrate_outputs.cc
   result_files.h result_files.cc
   plan.h plan.cc plan_sampling.cc
+  internal/progress.h internal/progress.cc
 )
 target_link_libraries(handeye_calib PUBLIC handeye::core handeye::refine
                       handeye::formats handeye::vision handeye::report

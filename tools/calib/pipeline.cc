@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <mutex>
 #include <thread>
 
 #include "core/axyb_mapping.h"
@@ -18,6 +16,7 @@
 #include "io/vision/detect.h"
 #include "io/vision/intrinsics.h"
 #include "io/vision/pnp.h"
+#include "tools/calib/internal/progress.h"
 
 namespace handeye {
 
@@ -43,9 +42,11 @@ bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
   const TargetSpec target = *dataset->target;
   DetectOptions options;
   std::atomic<size_t> next{0}, done{0};
-  std::mutex mutex;
-  std::string first_error;
-  const auto start = std::chrono::steady_clock::now();
+  // Per image, so that the error reported is that of the first image in
+  // the dataset's order whichever thread meets it first.
+  std::vector<std::string> errors(todo.size());
+  ProgressLine progress("detect", "views", static_cast<int>(todo.size()),
+                        show_progress);
   auto worker = [&]() {
     for (size_t k = next++; k < todo.size(); k = next++) {
       Sample& sample = dataset->samples[todo[k]];
@@ -53,8 +54,8 @@ bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
       cv::Mat gray;
       std::string message;
       if (!LoadImageGray(path, &gray, &message)) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (first_error.empty()) first_error = "sample \"" + sample.id + "\": " + message;
+        errors[k] = "sample \"" + sample.id + "\": " + message;
+        progress.Update(static_cast<int>(++done));
         continue;
       }
       std::vector<CornerObservation> corners;
@@ -66,18 +67,7 @@ bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
         record.reason = "no " + std::string(TargetTypeName(target.type)) +
                         " found in " + sample.image + ": " + message;
       }
-      const size_t n = ++done;
-      if (show_progress) {
-        const double seconds = std::chrono::duration<double>(
-                                   std::chrono::steady_clock::now() - start)
-                                   .count();
-        if (seconds > 2.0) {
-          std::lock_guard<std::mutex> lock(mutex);
-          std::fprintf(stderr, "\rdetecting: %zu / %zu images (%.0f s)", n,
-                       todo.size(), seconds);
-          if (n == todo.size()) std::fprintf(stderr, "\n");
-        }
-      }
+      progress.Update(static_cast<int>(++done));
     }
   };
   const unsigned threads =
@@ -86,9 +76,12 @@ bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
-  if (!first_error.empty()) {
-    *error = first_error;
-    return false;
+  progress.Finish();
+  for (const std::string& e : errors) {
+    if (!e.empty()) {
+      *error = e;
+      return false;
+    }
   }
   return true;
 }

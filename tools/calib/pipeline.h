@@ -29,10 +29,14 @@ struct ViewRecord {
 };
 
 // Fills in corners for samples that carry an image and no corners (target
-// detection, in parallel on all cores). `dataset_path` anchors relative
-// image paths. A sample whose image has no board keeps no corners and is
+// detection, in parallel on all cores; each image decoded once, each
+// view's result in its own slot, so the outcome is that of a serial run).
+// `dataset_path` anchors relative image paths. With `show_progress`, once
+// detection has run for 2 s a line "detect: 40/200 views (3 s)" on stderr
+// (tools/calib/internal/progress.h). A sample whose image has no board keeps no corners and is
 // reported in *records (used = false). Returns false with *error for an
-// unreadable or corrupt image file (naming its path) or a dataset whose
+// unreadable or corrupt image file (naming its path; the first such sample
+// in the dataset's order) or a dataset whose
 // images cannot be used (no target).
 bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
                    std::vector<ViewRecord>* records, bool show_progress,

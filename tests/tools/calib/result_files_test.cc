@@ -119,6 +119,41 @@ TEST_F(ResultFiles, AFailureAtAnyStepLeavesAnExistingPairUntouched) {
   }
 }
 
+// Real failures, not injected ones. Writing the second file fails: its
+// temporary name is taken by a directory. Neither file appears, and the
+// first one's temporary file is gone.
+TEST_F(ResultFiles, ARealFailureWritingTheReportLeavesNoNewFile) {
+  const std::string blocker =
+      ".report.html.new." + std::to_string(::getpid());
+  fs::create_directories(dir_ / blocker);
+  std::ofstream(dir_ / blocker / "x") << "x";
+  std::string error;
+  EXPECT_FALSE(WriteResultFiles(SomeResult(0.01), dir_.string(), nullptr,
+                                nullptr, &error));
+  EXPECT_THAT(error, ::testing::HasSubstr("report.html"));
+  EXPECT_EQ(Names(dir_), std::vector<std::string>{blocker});
+}
+
+// Moving the second file into place fails (report.html is a directory that
+// is not empty): the result.yaml already moved is put back as it was, and
+// no temporary or backup file is left.
+TEST_F(ResultFiles, ARealFailureRenamingTheReportRestoresTheResult) {
+  fs::create_directories(dir_ / "report.html");
+  std::ofstream(dir_ / "report.html" / "x") << "x";
+  std::ofstream(dir_ / "result.yaml") << "old";
+  std::string error;
+  EXPECT_FALSE(WriteResultFiles(SomeResult(0.01), dir_.string(), nullptr,
+                                nullptr, &error));
+  EXPECT_THAT(error, ::testing::HasSubstr("report.html"));
+  EXPECT_EQ(ReadAll(dir_ / "result.yaml"), "old");
+  EXPECT_EQ(Names(dir_), (std::vector<std::string>{"report.html",
+                                                   "result.yaml"}));
+  fs::remove(dir_ / "result.yaml");
+  EXPECT_FALSE(WriteResultFiles(SomeResult(0.01), dir_.string(), nullptr,
+                                nullptr, &error));
+  EXPECT_EQ(Names(dir_), std::vector<std::string>{"report.html"});
+}
+
 TEST_F(ResultFiles, AnOutputPathThatIsAFileIsAnErrorNamingIt) {
   fs::create_directories(dir_);
   std::ofstream(dir_ / "file") << "x";
