@@ -160,38 +160,46 @@ void RefineCharucoCorners(
   }
 }
 
-// The board's markers (ids below `markers`) with one adaptive threshold
-// (a 23 px window) first: a third of the cost of OpenCV's default three
-// (3, 13 and 23 px), and the same markers when every marker of the board is
-// in view. When that pass misses any of them, OpenCV's default is run and
-// kept if it finds at least as many: a view with markers out of the image
-// or hard to see then costs 1.3x, and gets what it got before.
+// The board's markers (ids below `markers`), with the board's missing
+// markers searched for again (cv::aruco::refineDetectedMarkers), using one
+// adaptive threshold (a 23 px window) first: a third of the cost of
+// OpenCV's default three (3, 13 and 23 px), and the same markers when all
+// of the board's are then found. When that pass misses any of them,
+// OpenCV's default is run and kept if it finds at least as many: a view
+// with markers out of the image or hard to see then costs 1.3x, and gets
+// what it got before.
 void DetectBoardMarkers(const cv::Mat& gray,
                         const cv::Ptr<cv::aruco::Dictionary>& dict,
+                        const cv::Ptr<cv::aruco::CharucoBoard>& board,
                         int markers,
                         std::vector<std::vector<cv::Point2f>>* corners,
-                        std::vector<int>* ids,
-                        std::vector<std::vector<cv::Point2f>>* rejected) {
+                        std::vector<int>* ids) {
   auto on_board = [markers](const std::vector<int>& found) {
     return static_cast<int>(std::count_if(
         found.begin(), found.end(), [markers](int id) { return id < markers; }));
+  };
+  auto detect = [&](const cv::Ptr<cv::aruco::DetectorParameters>& params,
+                    std::vector<std::vector<cv::Point2f>>* c,
+                    std::vector<int>* i) {
+    std::vector<std::vector<cv::Point2f>> rejected;
+    cv::aruco::detectMarkers(gray, dict, *c, *i, params, rejected);
+    if (!i->empty()) {
+      cv::aruco::refineDetectedMarkers(gray, board, *c, *i, rejected);
+    }
   };
   const cv::Ptr<cv::aruco::DetectorParameters> one =
       cv::aruco::DetectorParameters::create();
   one->adaptiveThreshWinSizeMin = 23;
   one->adaptiveThreshWinSizeMax = 23;
-  cv::aruco::detectMarkers(gray, dict, *corners, *ids, one, *rejected);
+  detect(one, corners, ids);
   const int first = on_board(*ids);
   if (first >= markers) return;
-  std::vector<std::vector<cv::Point2f>> all_corners, all_rejected;
+  std::vector<std::vector<cv::Point2f>> all_corners;
   std::vector<int> all_ids;
-  cv::aruco::detectMarkers(gray, dict, all_corners, all_ids,
-                           cv::aruco::DetectorParameters::create(),
-                           all_rejected);
+  detect(cv::aruco::DetectorParameters::create(), &all_corners, &all_ids);
   if (on_board(all_ids) >= first) {
     *corners = std::move(all_corners);
     *ids = std::move(all_ids);
-    *rejected = std::move(all_rejected);
   }
 }
 
@@ -255,7 +263,7 @@ bool DetectCharuco(const cv::Mat& gray,
     }
     return false;
   }
-  std::vector<std::vector<cv::Point2f>> marker_corners, rejected;
+  std::vector<std::vector<cv::Point2f>> marker_corners;
   std::vector<int> marker_ids;
   std::vector<cv::Point2f> charuco_corners;
   std::vector<int> charuco_ids;
@@ -266,12 +274,8 @@ bool DetectCharuco(const cv::Mat& gray,
                                         static_cast<float>(target.square),
                                         static_cast<float>(target.marker),
                                         dict);
-    DetectBoardMarkers(
-        gray, dict, markers, &marker_corners, &marker_ids, &rejected);
-    if (!marker_ids.empty()) {
-      cv::aruco::refineDetectedMarkers(
-          gray, board, marker_corners, marker_ids, rejected);
-    }
+    DetectBoardMarkers(gray, dict, board, markers, &marker_corners,
+                       &marker_ids);
     // Markers of the dictionary that are not on this board.
     for (size_t i = marker_ids.size(); i-- > 0;) {
       if (marker_ids[i] >= markers) {
