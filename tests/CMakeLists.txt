@@ -167,7 +167,7 @@ add_dependencies(tools_cli_import_streams_cli_test handeye)
 
 # tools/calib/: the pipeline as a library, without the command.
 foreach(test calibrate leave_one_out qa_verdict motion_diversity result_files
-             pose_only report_next_views progress)
+             pose_only report_next_views progress overlays)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h

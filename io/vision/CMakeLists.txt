@@ -11,6 +11,7 @@ handeye_add_library(vision EXPORT vision SOURCES
   marker_edges.h marker_edges.cc
   intrinsics.h intrinsics.cc
   overlay.h overlay.cc
+  image_store.h
 )
 target_link_libraries(handeye_vision PUBLIC handeye::core handeye::formats
                       handeye_opencv::core handeye_opencv::imgproc

@@ -119,6 +119,17 @@ bool WriteResidualOverlay(const std::string& image_path,
                           std::string* error) {
   cv::Mat gray;
   if (!LoadImageGray(image_path, &gray, error)) return false;
+  return WriteResidualOverlay(gray, sample_id, corners, options, out_path,
+                              magnification_used, error);
+}
+
+bool WriteResidualOverlay(const cv::Mat& gray,
+                          const std::string& sample_id,
+                          const std::vector<CornerResidual>& corners,
+                          const OverlayOptions& options,
+                          const std::string& out_path,
+                          double* magnification_used,
+                          std::string* error) {
   double magnification = options.magnification;
   if (!(magnification > 0.0)) {
     std::vector<double> norms;

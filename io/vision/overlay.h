@@ -48,6 +48,15 @@ bool WriteResidualOverlay(const std::string& image_path,
                           double* magnification_used,
                           std::string* error);
 
+// As above with the image already decoded (grey or BGR, 8 bit).
+bool WriteResidualOverlay(const cv::Mat& image,
+                          const std::string& sample_id,
+                          const std::vector<CornerResidual>& corners,
+                          const OverlayOptions& options,
+                          const std::string& out_path,
+                          double* magnification_used,
+                          std::string* error);
+
 }  // namespace handeye
 
 #endif  // HANDEYE_IO_VISION_OVERLAY_H_

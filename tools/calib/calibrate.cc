@@ -183,7 +183,8 @@ bool PrepareViews(const CalibrateOptions& options, CalibrateOutput* out,
   Dataset& dataset = out->dataset;
   std::vector<ViewRecord>& records = out->records;
   if (!DetectCorners(options.dataset_path, &dataset, &records,
-                     options.show_detection_progress, error)) {
+                     options.show_detection_progress, error,
+                     options.keep_images)) {
     out->status = CalibrateStatus::kBadInput;
     return false;
   }

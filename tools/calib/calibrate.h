@@ -37,6 +37,9 @@ struct CalibrateOptions {
   LeaveOneOutProgress leave_one_out_progress;  // may be empty
   // Passed to DetectCorners (tools/calib/pipeline.h).
   bool show_detection_progress = false;
+  // When set, detection keeps the images it decoded there (e.g. for
+  // WriteOverlays, tools/calib/calibrate_outputs.h). Not owned.
+  ImageStore* keep_images = nullptr;
 
   // False with one line naming the option when it is unusable.
   bool IsValid(std::string* error) const;

@@ -8,6 +8,7 @@
 
 #include "core/rotation.h"
 #include "io/formats/dataset_io.h"
+#include "io/vision/image_store.h"
 #include "io/vision/overlay.h"
 
 namespace handeye {
@@ -65,7 +66,7 @@ int WriteOverlays(const Dataset& dataset,
                   const ReportData& report,
                   const std::string& out_dir,
                   std::vector<std::string>* warnings,
-                  std::string* dir_path) {
+                  std::string* dir_path, const ImageStore* images) {
   const std::filesystem::path dir = std::filesystem::path(out_dir) / "overlays";
   if (dir_path != nullptr) *dir_path = dir.string();
   std::error_code ec;
@@ -85,10 +86,18 @@ int WriteOverlays(const Dataset& dataset,
     }
     if (corners.empty()) continue;
     std::string error;
-    if (!WriteResidualOverlay(ResolveDatasetPath(dataset_path, sample.image),
-                              sample.id, corners, OverlayOptions(),
-                              (dir / (OverlayFileName(sample.id) + ".png")).string(),
-                              &factor, &error)) {
+    const std::string out_path =
+        (dir / (OverlayFileName(sample.id) + ".png")).string();
+    const cv::Mat kept =
+        images != nullptr ? images->Find(sample.id) : cv::Mat();
+    const bool ok =
+        kept.empty()
+            ? WriteResidualOverlay(
+                  ResolveDatasetPath(dataset_path, sample.image), sample.id,
+                  corners, OverlayOptions(), out_path, &factor, &error)
+            : WriteResidualOverlay(kept, sample.id, corners, OverlayOptions(),
+                                   out_path, &factor, &error);
+    if (!ok) {
       warnings->push_back("overlay of sample \"" + sample.id + "\": " + error);
       continue;
     }

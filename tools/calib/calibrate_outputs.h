@@ -15,6 +15,8 @@
 
 namespace handeye {
 
+class ImageStore;  // io/vision/image_store.h
+
 // "t = [x ± s, y ± s, z ± s] mm, rotvec = [a ± s, b ± s, c ± s] deg" of
 // `transform`, the std from `result`'s uncertainty rows <name>.tx .. .rz
 // (the rotation std is that of the covariance tangent, a right
@@ -28,7 +30,8 @@ std::string FormatWithStd(const CalibrationResult& result,
 std::string OverlayFileName(const std::string& id);
 
 // OUT_DIR/overlays/<id>.png for every sample with an image (relative to
-// `dataset_path`) and rows in report.corners. Problems (an image that
+// `dataset_path`; taken from `images` when detection kept it there, so
+// that it is not decoded twice) and rows in report.corners. Problems (an image that
 // cannot be read, a PNG that cannot be written) go to *warnings, one line
 // each; returns how many overlays were written, and *dir (optional) the
 // folder.
@@ -37,7 +40,8 @@ int WriteOverlays(const Dataset& dataset,
                   const ReportData& report,
                   const std::string& out_dir,
                   std::vector<std::string>* warnings,
-                  std::string* dir = nullptr);
+                  std::string* dir = nullptr,
+                  const ImageStore* images = nullptr);
 
 }  // namespace handeye
 

@@ -14,6 +14,7 @@
 #include "core/target_symmetry.h"
 #include "io/formats/dataset_io.h"
 #include "io/vision/detect.h"
+#include "io/vision/image_store.h"
 #include "io/vision/intrinsics.h"
 #include "io/vision/pnp.h"
 #include "tools/calib/internal/progress.h"
@@ -22,7 +23,7 @@ namespace handeye {
 
 bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
                    std::vector<ViewRecord>* records, bool show_progress,
-                   std::string* error) {
+                   std::string* error, ImageStore* keep) {
   std::vector<size_t> todo;
   for (size_t i = 0; i < dataset->samples.size(); ++i) {
     const Sample& s = dataset->samples[i];
@@ -63,6 +64,7 @@ bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
       if (DetectTarget(gray, target, options, &corners, &message)) {
         sample.corners = std::move(corners);
         record.detected = true;
+        if (keep != nullptr) keep->Put(sample.id, gray);
       } else {
         record.reason = "no " + std::string(TargetTypeName(target.type)) +
                         " found in " + sample.image + ": " + message;

@@ -15,6 +15,8 @@
 
 namespace handeye {
 
+class ImageStore;  // io/vision/image_store.h
+
 // What happened to one sample before the solvers saw it.
 struct ViewRecord {
   std::string id;
@@ -38,9 +40,11 @@ struct ViewRecord {
 // unreadable or corrupt image file (naming its path; the first such sample
 // in the dataset's order) or a dataset whose
 // images cannot be used (no target).
+// With `keep`, the decoded images of the views detected are kept there by
+// sample id (within its budget) for a later stage of the run.
 bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
                    std::vector<ViewRecord>* records, bool show_progress,
-                   std::string* error);
+                   std::string* error, ImageStore* keep = nullptr);
 
 // Intrinsics calibrated by this run from the dataset's own views (io/
 // intrinsics.h), for a dataset that gives none.

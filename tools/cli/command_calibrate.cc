@@ -18,6 +18,7 @@
 #include "io/formats/dataset_io.h"
 #include "io/formats/urdf_chain.h"
 #include "refine/refinement.h"
+#include "io/vision/image_store.h"
 #include "tools/calib/calibrate.h"
 #include "tools/calib/calibrate_outputs.h"
 #include "tools/calib/result_files.h"
@@ -322,6 +323,10 @@ int RunCalibrate() {
   options.leave_one_out = FLAGS_loo;
   options.dataset_path = FLAGS_dataset;
   options.show_detection_progress = true;
+  // With --overlays, the images detection decodes are drawn on afterwards
+  // instead of being decoded a second time.
+  ImageStore images;
+  if (FLAGS_overlays) options.keep_images = &images;
   options.leave_one_out_progress = [](int done, int total, double elapsed) {
     if (elapsed < kProgressAfterSeconds) return;
     std::fprintf(stderr, "\r  leave-one-view-out: %d of %d views (%.1f s)%s",
@@ -389,7 +394,7 @@ int RunCalibrate() {
     std::vector<std::string> warnings;
     std::string dir;
     const int written = WriteOverlays(out.dataset, FLAGS_dataset, report,
-                                      FLAGS_out, &warnings, &dir);
+                                      FLAGS_out, &warnings, &dir, &images);
     for (const std::string& w : warnings) {
       std::fprintf(stderr, "warning: %s\n", w.c_str());
     }
