@@ -175,8 +175,9 @@ void DetectBoardMarkers(const cv::Mat& gray,
                         std::vector<std::vector<cv::Point2f>>* corners,
                         std::vector<int>* ids) {
   auto on_board = [markers](const std::vector<int>& found) {
-    return static_cast<int>(std::count_if(
-        found.begin(), found.end(), [markers](int id) { return id < markers; }));
+    return static_cast<int>(
+        std::count_if(found.begin(), found.end(),
+                      [markers](int id) { return id < markers; }));
   };
   auto detect = [&](const cv::Ptr<cv::aruco::DetectorParameters>& params,
                     std::vector<std::vector<cv::Point2f>>* c,
