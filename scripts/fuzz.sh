@@ -5,16 +5,19 @@
 # pairs importers (io/import). Each target is seeded
 # with tests/fuzz/seeds/<target>/ (the dataset target also with a simulated
 # dataset). The targets run one after another unless JOBS (default 1) says
-# how many may run at once. Exits non-zero on any crash, hang (> 10 s on one
-# input) or sanitizer report; findings are left in build-fuzz/findings/,
+# how many may run at once. Exits non-zero on any crash, hang (> TIMEOUT s,
+# default 10, on one input) or sanitizer report; findings are left in build-fuzz/findings/,
 # each target's log in build-fuzz/logs/.
 #   bash scripts/fuzz.sh 600                 # ten minutes per target
 #   TARGETS="csv visp" bash scripts/fuzz.sh 60
+#   TIMEOUT=60 nice -n 19 bash scripts/fuzz.sh   # on a loaded machine: a
+#     niced fuzzer can wait > 10 s for the CPU on an input that takes ms
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_TO_RUN="${1:-600}"
 TARGETS="${TARGETS:-dataset result visp industrial csv streams opencv_pairs}"
 JOBS="${JOBS:-1}"
+TIMEOUT="${TIMEOUT:-10}"
 if [ -z "${HANDEYE_NO_INSTALL:-}" ]; then
   SUDO=""; if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends clang libclang-rt-14-dev
@@ -37,7 +40,7 @@ run_one() {
       cp build-fuzz/sim/dataset.yaml "$corpus"/simulated.yaml
   fi
   build-fuzz/bin/"${t}_fuzzer" "$corpus" -max_total_time="$SECONDS_TO_RUN" \
-    -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    -timeout="$TIMEOUT" -rss_limit_mb=2048 -max_len=65536 \
     -artifact_prefix=build-fuzz/findings/"$t"- -print_final_stats=1 \
     >build-fuzz/logs/"$t".log 2>&1
 }
