@@ -190,7 +190,7 @@ add_dependencies(tools_cli_import_streams_cli_test handeye)
 # tools/calib/: the pipeline as a library, without the command.
 foreach(test calibrate calibrate_nees leave_one_out qa_verdict
              motion_diversity result_files result_numbers pose_only
-             report_next_views camera_model_check)
+             report_next_views camera_model_check progress overlays)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h

@@ -4,13 +4,14 @@
 handeye_add_library(vision EXPORT vision SOURCES
   render.h render.cc render_png.cc
   circle_grid.h circle_grid.cc
-  detect.h detect.cc
+  detect.h detect.cc chessboard.cc
   cv_pose.h cv_pose.cc
   pnp.h pnp.cc
   aruco.h aruco.cc
   marker_edges.h marker_edges.cc
   intrinsics.h intrinsics.cc
   overlay.h overlay.cc
+  image_store.h
 )
 target_link_libraries(handeye_vision PUBLIC handeye::core handeye::formats
                       handeye_opencv::core handeye_opencv::imgproc

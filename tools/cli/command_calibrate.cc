@@ -19,6 +19,7 @@
 #include "io/formats/dataset_io.h"
 #include "io/formats/urdf_chain.h"
 #include "refine/refinement.h"
+#include "io/vision/image_store.h"
 #include "tools/calib/calibrate.h"
 #include "tools/calib/calibrate_outputs.h"
 #include "tools/calib/calibrate_rig.h"
@@ -324,6 +325,10 @@ int RunCalibrate() {
   options.leave_one_out = FLAGS_loo;
   options.dataset_path = FLAGS_dataset;
   options.show_detection_progress = true;
+  // With --overlays, the images detection decodes are drawn on afterwards
+  // instead of being decoded a second time.
+  ImageStore images;
+  if (FLAGS_overlays) options.keep_images = &images;
   options.leave_one_out_progress = [](int done, int total, double elapsed) {
     if (elapsed < kProgressAfterSeconds) return;
     std::fprintf(stderr, "\r  leave-one-view-out: %d of %d views (%.1f s)%s",
@@ -383,14 +388,16 @@ int RunCalibrate() {
   if (FLAGS_overlays) {
     std::vector<std::string> warnings;
     std::string dir;
-    // A camera rig: every camera's views, "<sample>_<camera>.png".
+    // A camera rig: every camera's views, "<sample>_<camera>.png". The
+    // kept images are keyed by sample id alone, so a rig's cameras decode
+    // their own images again.
+    const bool rig = IsRig(out.dataset);
     const std::vector<Dataset> views =
-        IsRig(out.dataset) ? RigViewDatasets(out.dataset)
-                           : std::vector<Dataset>{out.dataset};
+        rig ? RigViewDatasets(out.dataset) : std::vector<Dataset>{out.dataset};
     int written = 0;
     for (const Dataset& d : views) {
-      written +=
-          WriteOverlays(d, FLAGS_dataset, report, FLAGS_out, &warnings, &dir);
+      written += WriteOverlays(d, FLAGS_dataset, report, FLAGS_out, &warnings,
+                               &dir, rig ? nullptr : &images);
     }
     for (const std::string& w : warnings) {
       std::fprintf(stderr, "warning: %s\n", w.c_str());
