@@ -1,5 +1,10 @@
 find_package(GTest REQUIRED)
 
+# The test targets are not built position-independent (the project's
+# default), so that the static main and the executables agree on -fPIC /
+# -fPIE and can share the precompiled header.
+set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
+
 # One gtest main for every test binary: seeds the project's PRNG per test.
 add_library(handeye_test_main STATIC test_main.cc test_util.h)
 target_link_libraries(handeye_test_main PUBLIC GTest::gtest GTest::gmock
