@@ -17,6 +17,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/noise_estimation.h internal/noise_estimation.cc
   internal/refinement_pipeline.h internal/refinement_pipeline.cc
   internal/robot_noise_score.h internal/robot_noise_score.cc
+  internal/leave_one_out_steps.h internal/leave_one_out_steps.cc
   noise_model.h
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres

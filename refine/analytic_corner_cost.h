@@ -57,6 +57,116 @@ inline Eigen::Matrix<double, 3, 4> ConjugateProductJacobian(
   return j;
 }
 
+// The corner in the camera frame through robot_side (7), world_side (7)
+// and a base_from_flange given as rotation r_bf and translation t_bf, and,
+// when `d` is not null, its derivatives: d/dq (3 x 4) and d/dt (3 x 3) of
+// each side and, when `with_flange`, d/d r_bf (3 x 9, column k = entry
+// (k % 3, k / 3), the column-major layout of ViewKinematics::Pose) and
+// d/d t_bf (3 x 3). The chain is differentiated exactly as it is evaluated.
+struct CornerInCameraJacobian {
+  Eigen::Matrix<double, 3, 4> dq_r, dq_w;
+  Eigen::Matrix3d dt_r, dt_w;
+  Eigen::Matrix<double, 3, 9> d_rotation;
+  Eigen::Matrix3d d_translation;
+};
+
+inline Eigen::Vector3d CornerInCamera(Setup setup, const double* robot,
+                                      const double* world,
+                                      const Eigen::Matrix3d& r_bf,
+                                      const Eigen::Vector3d& t_bf,
+                                      const Eigen::Vector3d& p,
+                                      bool with_flange,
+                                      CornerInCameraJacobian* d) {
+  const Eigen::Vector3d u_r(robot[0], robot[1], robot[2]);
+  const Eigen::Vector3d t_r(robot[4], robot[5], robot[6]);
+  const Eigen::Vector3d u_w(world[0], world[1], world[2]);
+  const Eigen::Vector3d t_w(world[4], world[5], world[6]);
+  const double w_r = robot[3], w_w = world[3];
+  if (setup == Setup::kEyeInHand) {
+    // robot = flange_from_camera, world = base_from_target:
+    // camera = conj(q_r) * (R_bf^T (q_w * p + t_w - t_bf) - t_r).
+    const Eigen::Vector3d s = QuaternionProductMatrix(u_w, w_w) * p + t_w - t_bf;
+    const Eigen::Vector3d v = r_bf.transpose() * s - t_r;
+    const Eigen::Matrix3d m_r = QuaternionProductMatrix(-u_r, w_r);
+    if (d != nullptr) {
+      d->dq_r = ConjugateProductJacobian(u_r, w_r, v);
+      d->dt_r = -m_r;
+      d->dt_w = m_r * r_bf.transpose();
+      d->dq_w = d->dt_w * QuaternionProductJacobian(u_w, w_w, p);
+      if (with_flange) {
+        // (R^T s)_c = sum_r R(r, c) s_r.
+        for (int c = 0; c < 3; ++c) {
+          for (int r = 0; r < 3; ++r) d->d_rotation.col(3 * c + r) = m_r.col(c) * s[r];
+        }
+        d->d_translation = -d->dt_w;
+      }
+    }
+    return m_r * v;
+  }
+  // robot = flange_from_target, world = base_from_camera:
+  // camera = conj(q_w) * (R_bf (q_r * p + t_r) + t_bf - t_w).
+  const Eigen::Vector3d a = QuaternionProductMatrix(u_r, w_r) * p + t_r;
+  const Eigen::Vector3d v = r_bf * a + t_bf - t_w;
+  const Eigen::Matrix3d m_w = QuaternionProductMatrix(-u_w, w_w);
+  if (d != nullptr) {
+    d->dq_w = ConjugateProductJacobian(u_w, w_w, v);
+    d->dt_w = -m_w;
+    d->dt_r = m_w * r_bf;
+    d->dq_r = d->dt_r * QuaternionProductJacobian(u_r, w_r, p);
+    if (with_flange) {
+      // (R a)_r = sum_c R(r, c) a_c.
+      for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r) d->d_rotation.col(3 * c + r) = m_w.col(r) * a[c];
+      }
+      d->d_translation = m_w;
+    }
+  }
+  return m_w * v;
+}
+
+// The whitened residual of the corner at `in_camera` through the camera
+// (intrinsics 4, distortion 8, fixed) and, when `d_uv` is not null, its
+// derivative with respect to in_camera (2 x 3, by Jets of 3). False behind
+// the camera.
+inline bool ProjectCorner(const double* intrinsics, const double* distortion,
+                          const Eigen::Vector3d& in_camera,
+                          const ObservedCorner& corner, double* residuals,
+                          Eigen::Matrix<double, 2, 3>* d_uv) {
+  if (d_uv == nullptr) {
+    double uv[2];
+    if (!ProjectPoint<double>(intrinsics, distortion, in_camera, uv)) {
+      return false;
+    }
+    residuals[0] = (uv[0] - corner.observed_uv.x()) * corner.inv_sigma;
+    residuals[1] = (uv[1] - corner.observed_uv.y()) * corner.inv_sigma;
+    return true;
+  }
+  using Jet = ceres::Jet<double, 3>;
+  Jet k[kIntrinsicsSize], dist[kDistortionSize];
+  for (int i = 0; i < kIntrinsicsSize; ++i) k[i] = Jet(intrinsics[i]);
+  for (int i = 0; i < kDistortionSize; ++i) dist[i] = Jet(distortion[i]);
+  const Vector3<Jet> point(Jet(in_camera.x(), 0), Jet(in_camera.y(), 1),
+                           Jet(in_camera.z(), 2));
+  Jet uv[2];
+  if (!ProjectPoint<Jet>(k, dist, point, uv)) return false;
+  residuals[0] = (uv[0].a - corner.observed_uv.x()) * corner.inv_sigma;
+  residuals[1] = (uv[1].a - corner.observed_uv.y()) * corner.inv_sigma;
+  d_uv->row(0) = uv[0].v.transpose() * corner.inv_sigma;
+  d_uv->row(1) = uv[1].v.transpose() * corner.inv_sigma;
+  return true;
+}
+
+// d(residual) / d(pose block, 7 ambient) = d_uv * [dq dt], row-major 2 x 7.
+inline void WritePoseJacobian(const Eigen::Matrix<double, 2, 3>& d_uv,
+                              const Eigen::Matrix<double, 3, 4>& dq,
+                              const Eigen::Matrix3d& dt, double* out) {
+  if (out == nullptr) return;
+  Eigen::Map<Eigen::Matrix<double, 2, kPoseParameterSize, Eigen::RowMajor>> j(
+      out);
+  j.leftCols<4>() = d_uv * dq;
+  j.rightCols<3>() = d_uv * dt;
+}
+
 }  // namespace internal
 
 // Blocks: robot_side 7, world_side 7 (layout of pose_manifold.h).
@@ -79,91 +189,24 @@ class AnalyticFixedCameraCornerCost
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const double* robot = parameters[0];
-    const double* world = parameters[1];
-    const Eigen::Vector3d u_r(robot[0], robot[1], robot[2]);
-    const Eigen::Vector3d t_r(robot[4], robot[5], robot[6]);
-    const Eigen::Vector3d u_w(world[0], world[1], world[2]);
-    const Eigen::Vector3d t_w(world[4], world[5], world[6]);
-    const double w_r = robot[3], w_w = world[3];
-    const Eigen::Vector3d& p = corner_.corner_in_target;
-
-    // Corner in the camera, and its derivatives: d/dq (3 x 4), d/dt (3 x 3)
-    // for the robot side (r) and the world side (w).
-    Eigen::Vector3d in_camera;
-    Eigen::Matrix<double, 3, 4> dq_r, dq_w;
-    Eigen::Matrix3d dt_r, dt_w;
-    const bool derivatives = jacobians != nullptr;
-    if (corner_.setup == Setup::kEyeInHand) {
-      // robot = flange_from_camera, world = base_from_target:
-      // camera = conj(q_r) * (R_bf^T (q_w * p + t_w - t_bf) - t_r).
-      const Eigen::Vector3d in_flange =
-          fixed_.r_bf.transpose() *
-          (internal::QuaternionProductMatrix(u_w, w_w) * p + t_w - fixed_.t_bf);
-      const Eigen::Vector3d v = in_flange - t_r;
-      const Eigen::Matrix3d m_r = internal::QuaternionProductMatrix(-u_r, w_r);
-      in_camera = m_r * v;
-      if (derivatives) {
-        dq_r = internal::ConjugateProductJacobian(u_r, w_r, v);
-        dt_r = -m_r;
-        dt_w = m_r * fixed_.r_bf.transpose();
-        dq_w = dt_w * internal::QuaternionProductJacobian(u_w, w_w, p);
-      }
-    } else {
-      // robot = flange_from_target, world = base_from_camera:
-      // camera = conj(q_w) * (R_bf (q_r * p + t_r) + t_bf - t_w).
-      const Eigen::Vector3d in_base =
-          fixed_.r_bf *
-              (internal::QuaternionProductMatrix(u_r, w_r) * p + t_r) +
-          fixed_.t_bf;
-      const Eigen::Vector3d v = in_base - t_w;
-      const Eigen::Matrix3d m_w = internal::QuaternionProductMatrix(-u_w, w_w);
-      in_camera = m_w * v;
-      if (derivatives) {
-        dq_w = internal::ConjugateProductJacobian(u_w, w_w, v);
-        dt_w = -m_w;
-        dt_r = m_w * fixed_.r_bf;
-        dq_r = dt_r * internal::QuaternionProductJacobian(u_r, w_r, p);
-      }
+    if (jacobians == nullptr) {
+      const Eigen::Vector3d in_camera = internal::CornerInCamera(
+          corner_.setup, parameters[0], parameters[1], fixed_.r_bf,
+          fixed_.t_bf, corner_.corner_in_target, false, nullptr);
+      return internal::ProjectCorner(fixed_.intrinsics, fixed_.distortion,
+                                     in_camera, corner_, residuals, nullptr);
     }
-
-    if (!derivatives) {
-      double uv[2];
-      if (!ProjectPoint<double>(fixed_.intrinsics, fixed_.distortion, in_camera,
-                                uv)) {
-        return false;
-      }
-      residuals[0] = (uv[0] - corner_.observed_uv.x()) * corner_.inv_sigma;
-      residuals[1] = (uv[1] - corner_.observed_uv.y()) * corner_.inv_sigma;
-      return true;
-    }
-    using Jet = ceres::Jet<double, 3>;
-    Jet intrinsics[kIntrinsicsSize], distortion[kDistortionSize];
-    for (int i = 0; i < kIntrinsicsSize; ++i) {
-      intrinsics[i] = Jet(fixed_.intrinsics[i]);
-    }
-    for (int i = 0; i < kDistortionSize; ++i) {
-      distortion[i] = Jet(fixed_.distortion[i]);
-    }
-    const Vector3<Jet> point(Jet(in_camera.x(), 0), Jet(in_camera.y(), 1),
-                             Jet(in_camera.z(), 2));
-    Jet uv[2];
-    if (!ProjectPoint<Jet>(intrinsics, distortion, point, uv)) return false;
-    residuals[0] = (uv[0].a - corner_.observed_uv.x()) * corner_.inv_sigma;
-    residuals[1] = (uv[1].a - corner_.observed_uv.y()) * corner_.inv_sigma;
+    internal::CornerInCameraJacobian d;
+    const Eigen::Vector3d in_camera = internal::CornerInCamera(
+        corner_.setup, parameters[0], parameters[1], fixed_.r_bf, fixed_.t_bf,
+        corner_.corner_in_target, false, &d);
     Eigen::Matrix<double, 2, 3> d_uv;
-    d_uv.row(0) = uv[0].v.transpose() * corner_.inv_sigma;
-    d_uv.row(1) = uv[1].v.transpose() * corner_.inv_sigma;
-    const auto write = [&](double* out, const Eigen::Matrix<double, 3, 4>& dq,
-                           const Eigen::Matrix3d& dt) {
-      if (out == nullptr) return;
-      Eigen::Map<Eigen::Matrix<double, 2, kPoseParameterSize, Eigen::RowMajor>>
-          j(out);
-      j.leftCols<4>() = d_uv * dq;
-      j.rightCols<3>() = d_uv * dt;
-    };
-    write(jacobians[0], dq_r, dt_r);
-    write(jacobians[1], dq_w, dt_w);
+    if (!internal::ProjectCorner(fixed_.intrinsics, fixed_.distortion,
+                                 in_camera, corner_, residuals, &d_uv)) {
+      return false;
+    }
+    internal::WritePoseJacobian(d_uv, d.dq_r, d.dt_r, jacobians[0]);
+    internal::WritePoseJacobian(d_uv, d.dq_w, d.dt_w, jacobians[1]);
     return true;
   }
 

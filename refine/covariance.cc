@@ -8,7 +8,6 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <ceres/crs_matrix.h>
-#include <ceres/covariance.h>
 #include <glog/logging.h>
 
 namespace handeye {
@@ -17,11 +16,15 @@ namespace {
 
 // Fails when (s_min / s_max)^2 of the Jacobian over every free parameter
 // block (those of interest first) is below `min_reciprocal_condition`: the
-// test ceres::Covariance's DENSE_SVD applies to J^T J.
+// test ceres::Covariance's DENSE_SVD applies to J^T J. Otherwise fills
+// *covariance with the leading `dimension` rows and columns of
+// (J^T J)^-1 = V S^-2 V^T from the same SVD (what ceres::Covariance's
+// DENSE_SVD computes, without evaluating and decomposing J again).
 bool CheckRank(ceres::Problem* problem,
                const std::vector<const double*>& of_interest,
                const std::vector<std::string>& labels,
-               double min_reciprocal_condition, std::string* message) {
+               double min_reciprocal_condition, int dimension,
+               Eigen::MatrixXd* covariance, std::string* message) {
   ceres::Problem::EvaluateOptions evaluate_options;
   for (const double* b : of_interest) {
     evaluate_options.parameter_blocks.push_back(const_cast<double*>(b));
@@ -57,7 +60,12 @@ bool CheckRank(ceres::Problem* problem,
   const Eigen::BDCSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeThinV);
   const Eigen::VectorXd& s = svd.singularValues();
   const double ratio = s[s.size() - 1] / s[0];
-  if (s[0] > 0.0 && ratio * ratio >= min_reciprocal_condition) return true;
+  if (s[0] > 0.0 && ratio * ratio >= min_reciprocal_condition) {
+    const Eigen::MatrixXd v = svd.matrixV().topRows(dimension);
+    *covariance =
+        v * s.cwiseAbs2().cwiseInverse().asDiagonal() * v.transpose();
+    return true;
+  }
   // Name the labelled parameter that dominates the weakest direction.
   const Eigen::VectorXd v = svd.matrixV().col(s.size() - 1);
   int top = 0;
@@ -115,47 +123,18 @@ bool ComputeCovariance(ceres::Problem* problem,
     return true;
   }
 
-  // Rank check first, on the Jacobian of every free block (ours first):
-  // ceres::Covariance would log an error for a rank-deficient problem, and
-  // here the weakest direction can be named.
+  // The rank check and the covariance from one SVD of the Jacobian of every
+  // free block (ours first); a rank-deficient problem names its weakest
+  // direction. Dense: the problems are small (tens of parameters plus
+  // per-view nuisance blocks).
+  Eigen::MatrixXd c;
   if (!CheckRank(problem, parameter_blocks, report->labels,
-                 options.min_reciprocal_condition_number, &report->message)) {
+                 options.min_reciprocal_condition_number, dimension, &c,
+                 &report->message)) {
     report->status = "rank_deficient";
     return false;
   }
-
-  // Dense SVD: the problems are small (tens of parameters plus per-view
-  // nuisance blocks), and it reports rank deficiency through the condition
-  // number instead of failing inside a sparse factorisation.
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
-  covariance_options.min_reciprocal_condition_number =
-      options.min_reciprocal_condition_number;
-  covariance_options.null_space_rank = 0;
-  covariance_options.apply_loss_function = true;
-  ceres::Covariance covariance(covariance_options);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (size_t i = 0; i < parameter_blocks.size(); ++i) {
-    for (size_t j = i; j < parameter_blocks.size(); ++j) {
-      pairs.emplace_back(parameter_blocks[i], parameter_blocks[j]);
-    }
-  }
-  if (!covariance.Compute(pairs, problem)) {
-    report->status = "rank_deficient";
-    report->message =
-        "the covariance is rank deficient: the data do not determine every "
-        "free parameter (see the identifiability report)";
-    return false;
-  }
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(
-      dimension, dimension);
-  if (!covariance.GetCovarianceMatrixInTangentSpace(parameter_blocks,
-                                                    c.data())) {
-    report->status = "failed";
-    report->message = "the covariance matrix could not be extracted";
-    return false;
-  }
-  report->covariance = options.variance_scale * Eigen::MatrixXd(c);
+  report->covariance = options.variance_scale * c;
   report->correlation = Eigen::MatrixXd::Identity(dimension, dimension);
   const Eigen::VectorXd variances = report->covariance.diagonal();
   for (int i = 0; i < dimension; ++i) {

@@ -14,8 +14,9 @@
 //     a new point, e.g. a trial step, recomputes it).
 //   * KinematicCornerCost differentiates the projection with respect to
 //     robot_side, world_side, the 12 entries of base_from_flange and, when
-//     they are refined, intrinsics and distortion (Jets of 26 or 38), then
-//     multiplies by the kinematic Jacobian. Residuals and Jacobians are
+//     they are refined, intrinsics and distortion (Jets of 38; by hand,
+//     analytic_corner_cost.h, when the camera is fixed), then multiplies by
+//     the kinematic Jacobian. Residuals and Jacobians are
 //     those of the reference functors (tests/refine/cost_functions_test.cc
 //     checks both).
 #ifndef HANDEYE_REFINE_KINEMATIC_CORNER_COST_H_
@@ -35,6 +36,7 @@
 #include <glog/logging.h>
 
 #include "core/kinematics.h"
+#include "refine/analytic_corner_cost.h"
 #include "refine/cost_functions.h"
 #include "refine/pose_manifold.h"
 
@@ -168,6 +170,32 @@ bool DifferentiateFlangePoseCorner(
     const double* base_from_flange, double* residuals, double* d_robot,
     double* d_world, double* d_intrinsics, double* d_distortion,
     double* d_pose) {
+  if constexpr (!kWithCamera) {
+    // The camera fixed: the same chain differentiated by hand
+    // (analytic_corner_cost.h), a fraction of the Jets' cost.
+    const Eigen::Map<const Eigen::Matrix<double, 3, 4>> m(base_from_flange);
+    const Eigen::Matrix3d r_bf = m.block<3, 3>(0, 0);
+    const Eigen::Vector3d t_bf = m.col(3);
+    ObservedCorner corner(setup, corner_in_target, observed_uv, 1.0);
+    corner.inv_sigma = inv_sigma;
+    CornerInCameraJacobian d;
+    const Eigen::Vector3d in_camera =
+        CornerInCamera(setup, robot_side, world_side, r_bf, t_bf,
+                       corner_in_target, d_pose != nullptr, &d);
+    Eigen::Matrix<double, 2, 3> d_uv;
+    if (!ProjectCorner(intrinsics, distortion, in_camera, corner, residuals,
+                       &d_uv)) {
+      return false;
+    }
+    WritePoseJacobian(d_uv, d.dq_r, d.dt_r, d_robot);
+    WritePoseJacobian(d_uv, d.dq_w, d.dt_w, d_world);
+    if (d_pose != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, 2, 12, Eigen::RowMajor>> j(d_pose);
+      j.leftCols<9>() = d_uv * d.d_rotation;
+      j.rightCols<3>() = d_uv * d.d_translation;
+    }
+    return true;
+  }
   constexpr int kCamera = kWithCamera ? kIntrinsicsSize + kDistortionSize : 0;
   constexpr int kSize = 2 * kPoseParameterSize + 12 + kCamera;
   using Jet = ceres::Jet<double, kSize>;

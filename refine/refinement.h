@@ -159,6 +159,10 @@ struct RefineOptions {
   bool estimate_pixel_sigma = true;
   double min_pixel_sigma = 0.01;
 
+  // Also form the one-step leave-one-view-out estimates
+  // (RefineResult::leave_one_out) from the final solve.
+  bool leave_one_out_steps = false;
+
   bool IsValid(std::string* error) const;
 };
 
@@ -243,6 +247,41 @@ struct RefineSummary {
   std::vector<NoiseComponent> noise;
 };
 
+// One kept view's leave-one-view-out estimate by one Gauss-Newton step from
+// the full solution with the view's block removed from the normal
+// equations: with H = J^T J over the free shared parameters (whitened, at
+// the solution) and H_v, g_v = J_v^T r_v the view's share,
+//   delta_v = (H - H_v)^-1 g_v,
+// applied on the parameters' manifolds. Exact to second order in delta_v
+// for a view that is not influential. The step marks a view influential,
+// to be refitted in full, when either
+//   * its leverage, the largest eigenvalue of H^-1 H_v, exceeds
+//     kLeaveOneOutMaxLeverage (the view carries most of the information
+//     in some direction, so the rest's quadratic model is poorly
+//     determined there), or
+//   * its Cook's distance, delta_v^T H delta_v / (n sigma_hat^2) with n the
+//     free parameters, exceeds kLeaveOneOutMaxCook / (kept views) (the view
+//     moves the answer by several times what a typical view does: a
+//     one-step error of second order in delta_v may no longer be small).
+// Only without per-view nuisance blocks (robot corrections): otherwise
+// `ok` is false for every view and each fold is refitted.
+constexpr double kLeaveOneOutMaxLeverage = 0.5;
+constexpr double kLeaveOneOutMaxCook = 4.0;
+
+struct LeaveOneOutStep {
+  std::string sample_id;
+  bool ok = false;           // false: not formed (refit in full)
+  bool influential = false;  // the criterion above: refit in full
+  double leverage = 0.0;
+  double cook = 0.0;
+  // The estimate without the view (when ok).
+  Rigid3d robot_side;
+  Rigid3d world_side;
+  std::optional<RobotModel> robot;
+  std::vector<double> dh_offsets;
+  std::optional<CameraModel> camera;
+};
+
 struct RefineResult {
   Rigid3d robot_side;
   Rigid3d world_side;
@@ -256,6 +295,9 @@ struct RefineResult {
   std::map<std::string, std::vector<double>> joint_corrections;
   std::map<std::string, Rigid3d> corrected_base_from_flange;
   CovarianceReport covariance;
+  // With options.leave_one_out_steps: one entry per kept view, dataset
+  // order (see LeaveOneOutStep).
+  std::vector<LeaveOneOutStep> leave_one_out;
 };
 
 // Refines `initial` on `dataset`. Samples with corners give reprojection

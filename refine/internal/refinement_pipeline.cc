@@ -13,6 +13,7 @@
 
 #include "core/statistics.h"
 #include "refine/identifiability.h"
+#include "refine/internal/leave_one_out_steps.h"
 #include "refine/internal/noise_estimation.h"
 #include "refine/internal/robot_noise_score.h"
 
@@ -61,7 +62,7 @@ bool Solve(const RefineOptions& options, ceres::Problem* problem,
   // in the shared parameters only: the same steps as dense QR on the whole
   // Jacobian, at a fraction of its cost (it was ~45% of a joint-correction
   // refinement), and it stays small for hundreds of views.
-  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   if (free_nuisance) {
     solver_options.linear_solver_type = ceres::DENSE_SCHUR;
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
@@ -437,6 +438,15 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
                          ? "converged"
                          : "iteration limit reached";
 
+  if (options.leave_one_out_steps) {
+    const double sigma = options.known_pixel_sigma > 0.0
+                             ? options.known_pixel_sigma
+                             : summary->sigma_px;
+    const double scale =
+        vce ? 1.0 : (sigma / rp.corner_sigma()) * (sigma / rp.corner_sigma());
+    ComputeLeaveOneOutSteps(&rp, problem.get(), scale,
+                            &result->leave_one_out);
+  }
   if (options.compute_covariance) {
     CovarianceOptions covariance_options;
     if (vce) {

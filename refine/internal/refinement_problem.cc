@@ -312,7 +312,9 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
   ceres::LossFunction* pose_loss =
       robust_poses ? MakeLoss(options_.loss, 1.0) : nullptr;
   bool pose_loss_used = false;
-  for (View& view : views_) {
+  for (size_t v = 0; v < views_.size(); ++v) {
+    View& view = views_[v];
+    const int index = static_cast<int>(v);
     if (!view.kept) continue;
     if (!use_fk_ && (view.pose_only || !fixed_camera_)) {
       problem->AddParameterBlock(view.base_from_flange, kPoseParameterSize,
@@ -325,7 +327,7 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
                      sigma_[kRobotRotationGroup],
                      sigma_[kRobotTranslationGroup]),
                  nullptr, view.base_from_flange),
-             kPosePriorBlock});
+             kPosePriorBlock, index});
       } else {
         problem->SetParameterBlockConstant(view.base_from_flange);
       }
@@ -361,7 +363,7 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
                                            view.camera_from_target, rotation,
                                            translation),
                pose_loss, robot_side_, world_side_, view.base_from_flange),
-           kPoseObservationBlock});
+           kPoseObservationBlock, index});
       pose_loss_used |= pose_loss != nullptr;
       continue;
     }
@@ -371,14 +373,14 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
                new JointCorrectionPriorN(std::vector<double>(
                    view.joints.size(), sigma_[kRobotJointGroup])),
                nullptr, view.joint_correction.data()),
-           kJointPriorBlock});
+           kJointPriorBlock, index});
     }
     const std::vector<double*> blocks = CornerBlocks(&view);
     for (const CornerTerm& c : view.corners) {
       if (!c.kept) continue;
       block_tags_.push_back(
           {problem->AddResidualBlock(MakeCornerCost(view, c), loss, blocks),
-           kCornerBlock});
+           kCornerBlock, index});
       loss_used = true;
     }
   }

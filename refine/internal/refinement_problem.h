@@ -47,6 +47,7 @@ enum BlockKind {
 struct BlockTag {
   ceres::ResidualBlockId id = nullptr;
   BlockKind kind = kCornerBlock;
+  int view = -1;  // index into views()
 };
 
 struct CornerTerm {

@@ -343,8 +343,11 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   if (options.refine) {
     RefineResult& refined = out->refine_result;
     RefineSummary& summary = out->refine_summary;
+    // The report's leave-one-view-out takes its folds from this solve.
+    RefineOptions refine_options = options.refine_options;
+    refine_options.leave_one_out_steps = options.leave_one_out;
     if (!Refine(used_dataset, RefineInput{chosen.robot_side, chosen.world_side},
-                options.refine_options, &refined, &summary)) {
+                refine_options, &refined, &summary)) {
       *error = "refinement: " + summary.message;
       out->status = FromRefine(summary.status);
       return false;

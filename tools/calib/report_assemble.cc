@@ -64,7 +64,8 @@ ReportData BuildReportData(const ReportInputs& in,
     const LeaveOneOutResult loo =
         RunLeaveOneOut(dataset, records, held_out, chosen.method,
                        refined ? in.refine_options : nullptr,
-                       in.leave_one_out_progress);
+                       in.leave_one_out_progress,
+                       refined ? &in.refined->leave_one_out : nullptr);
     report.leave_one_out = loo.rows;
     if (refined && in.jackknife_std != nullptr) {
       *in.jackknife_std = JackknifeStd(dataset.setup, estimate,

@@ -1,5 +1,6 @@
 // Leave-one-view-out for the QA report (tools/calib/report_builder.h) on
 // the one fold loop of tools/calib/leave_one_out.h.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,8 @@ LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
                                  const std::vector<std::string>& held_out,
                                  ClosedFormMethod chosen,
                                  const RefineOptions* refine_options,
-                                 const LeaveOneOutProgress& progress) {
+                                 const LeaveOneOutProgress& progress,
+                                 const std::vector<LeaveOneOutStep>* steps) {
   RefineOptions options;
   if (refine_options != nullptr) {
     // Only the estimate is needed: no covariance, a convex loss.
@@ -21,9 +23,23 @@ LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
     options.compute_covariance = false;
     if (options.loss != LossType::kNone) options.loss = LossType::kHuber;
   }
+  // The one-step estimates by held-out sample id.
+  std::map<std::string, const LeaveOneOutStep*> step_of;
+  if (steps != nullptr) {
+    for (const LeaveOneOutStep& step : *steps) {
+      if (step.ok && !step.influential) step_of[step.sample_id] = &step;
+    }
+  }
+  std::vector<std::string> refitted;
+  int one_step = 0;
   const FoldSolver solve = [&](const Dataset& used,
                                const std::vector<ViewRecord>& fold) {
     std::vector<FoldEstimate> estimates;
+    // The held-out view: used in `records`, not in the fold.
+    std::string held;
+    for (size_t i = 0; i < fold.size() && i < records.size(); ++i) {
+      if (records[i].used && !fold[i].used) held = records[i].id;
+    }
     const std::vector<ClosedFormRun> runs =
         RunClosedForms(dataset.setup, fold, chosen);
     for (const ClosedFormRun& run : runs) {
@@ -37,7 +53,19 @@ LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
       FoldEstimate e;
       e.method = "refined";
       const ClosedFormRun& seed = runs.front();
-      if (seed.ok) {
+      const auto step = step_of.find(held);
+      if (step != step_of.end()) {
+        RefineResult at;
+        at.robot_side = step->second->robot_side;
+        at.world_side = step->second->world_side;
+        at.robot = step->second->robot;
+        at.dh_offsets = step->second->dh_offsets;
+        at.camera = step->second->camera;
+        e.ok = true;
+        e.estimate = EstimateOf(at);
+        ++one_step;
+      } else if (seed.ok) {
+        refitted.push_back(held);
         RefineResult refined;
         RefineSummary summary;
         e.ok = Refine(used, RefineInput{seed.robot_side, seed.world_side},
@@ -51,6 +79,8 @@ LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
   const LeaveOneOutFigures figures =
       LeaveOneViewOut(dataset, records, held_out, solve, progress);
   LeaveOneOutResult result;
+  result.refitted = refitted;
+  result.one_step = one_step;
   const std::string chosen_name = ClosedFormMethodName(chosen);
   for (const LeaveOneOutFold& fold : figures.folds) {
     LeaveOneOutRow row;

@@ -6,6 +6,7 @@
 // Without --dataset it runs on a built-in simulated dataset.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -322,10 +323,17 @@ int RunCalibrate() {
   options.leave_one_out = FLAGS_loo;
   options.dataset_path = FLAGS_dataset;
   options.show_detection_progress = true;
-  options.leave_one_out_progress = [](int done, int total, double elapsed) {
+  // Rate-limited: at most one line every 0.5 s, and the last one.
+  auto last_shown = std::make_shared<double>(-1.0);
+  options.leave_one_out_progress = [last_shown](int done, int total,
+                                                double elapsed) {
     if (elapsed < kProgressAfterSeconds) return;
-    std::fprintf(stderr, "\r  leave-one-view-out: %d of %d views (%.1f s)%s",
-                 done, total, elapsed, done == total ? "\n" : "");
+    if (done != total && *last_shown >= 0.0 && elapsed - *last_shown < 0.5) {
+      return;
+    }
+    *last_shown = elapsed;
+    std::fprintf(stderr, "\rleave-one-out: %d/%d views (%.1f s)%s", done,
+                 total, elapsed, done == total ? "\n" : "");
     std::fflush(stderr);
   };
 

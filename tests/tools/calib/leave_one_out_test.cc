@@ -4,6 +4,7 @@
 // mechanics with a solver that records what it was given.
 #include "tools/calib/leave_one_out.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 
 #include "tests/tools/calib/calib_test_util.h"
 #include "tools/calib/calibrate.h"
+#include "tools/calib/report_builder.h"
 
 namespace handeye {
 namespace {
@@ -209,6 +211,72 @@ TEST(LeaveOneOut, JackknifeScatterOfHandMadeFolds) {
   EXPECT_NEAR(*u.parameters[1].jackknife_std, 3.0, 1e-9);
   EXPECT_FALSE(u.parameters[2].jackknife_std.has_value());
   EXPECT_FALSE(u.parameters[3].jackknife_std.has_value());
+}
+
+// The one-step folds (refine/refinement.h, LeaveOneOutStep) against full
+// refits, the independent derivation: a seeded 20-view scene whose view 8
+// has its corners shifted by 0.25 px (kept by the rejection, but pulling
+// the answer: influential), so that view is refitted and most other folds
+// are one-step estimates; the per-fold and pooled figures and the
+// jackknife scatter agree within 1 %.
+TEST(LeaveOneOut, OneStepFoldsMatchFullRefitsAndRefitTheInfluentialView) {
+  Dataset dataset = SimulatedDataset(20, 0.3, 31);
+  for (CornerObservation& c : dataset.samples[7].corners) c.uv.x() += 0.25;
+  std::vector<ViewRecord> records;
+  ComputeViewPoses(dataset, &records);
+  const std::vector<ClosedFormRun> runs =
+      RunClosedForms(dataset.setup, records, ClosedFormMethod::kDqTwoStep);
+  ASSERT_TRUE(runs.front().ok);
+  const Dataset used = UsedSamples(dataset, records);
+  RefineOptions options;
+  options.leave_one_out_steps = true;
+  options.compute_covariance = false;
+  RefineResult full;
+  RefineSummary summary;
+  ASSERT_TRUE(Refine(used,
+                     RefineInput{runs.front().robot_side,
+                                 runs.front().world_side},
+                     options, &full, &summary))
+      << summary.message;
+  std::vector<std::string> held_out;
+  for (const SampleResidual& s : summary.samples) {
+    if (s.used) held_out.push_back(s.sample_id);
+  }
+  ASSERT_EQ(held_out.size(), 20u);
+  ASSERT_EQ(full.leave_one_out.size(), 20u);
+  const LeaveOneOutResult refits =
+      RunLeaveOneOut(dataset, records, held_out, ClosedFormMethod::kDqTwoStep,
+                     &options);
+  const LeaveOneOutResult steps =
+      RunLeaveOneOut(dataset, records, held_out, ClosedFormMethod::kDqTwoStep,
+                     &options, {}, &full.leave_one_out);
+  EXPECT_EQ(refits.refitted.size(), 20u);
+  // The shifted view is refitted, with at most a few others the criterion
+  // marks; the rest are one-step folds.
+  EXPECT_NE(std::find(steps.refitted.begin(), steps.refitted.end(),
+                      dataset.samples[7].id),
+            steps.refitted.end());
+  EXPECT_LE(steps.refitted.size(), 4u);
+  EXPECT_EQ(steps.one_step + static_cast<int>(steps.refitted.size()), 20);
+  ASSERT_EQ(steps.rows.size(), refits.rows.size());
+  for (size_t i = 0; i < steps.rows.size(); ++i) {
+    EXPECT_EQ(steps.rows[i].id, refits.rows[i].id);
+    EXPECT_NEAR(steps.rows[i].refined_rms_px, refits.rows[i].refined_rms_px,
+                0.01 * refits.rows[i].refined_rms_px)
+        << steps.rows[i].id;
+  }
+  EXPECT_NEAR(steps.pooled_rms_px.at("refined"),
+              refits.pooled_rms_px.at("refined"),
+              0.01 * refits.pooled_rms_px.at("refined"));
+  const ChainEstimate estimate = EstimateOf(full);
+  const std::map<std::string, double> jk_steps =
+      JackknifeStd(dataset.setup, estimate, steps.refined_folds);
+  const std::map<std::string, double> jk_refits =
+      JackknifeStd(dataset.setup, estimate, refits.refined_folds);
+  ASSERT_EQ(jk_steps.size(), 12u);
+  for (const auto& [name, value] : jk_refits) {
+    EXPECT_NEAR(jk_steps.at(name), value, 0.01 * value) << name;
+  }
 }
 
 }  // namespace
