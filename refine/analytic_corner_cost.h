@@ -85,7 +85,8 @@ inline Eigen::Vector3d CornerInCamera(Setup setup, const double* robot,
   if (setup == Setup::kEyeInHand) {
     // robot = flange_from_camera, world = base_from_target:
     // camera = conj(q_r) * (R_bf^T (q_w * p + t_w - t_bf) - t_r).
-    const Eigen::Vector3d s = QuaternionProductMatrix(u_w, w_w) * p + t_w - t_bf;
+    const Eigen::Vector3d s =
+        QuaternionProductMatrix(u_w, w_w) * p + t_w - t_bf;
     const Eigen::Vector3d v = r_bf.transpose() * s - t_r;
     const Eigen::Matrix3d m_r = QuaternionProductMatrix(-u_r, w_r);
     if (d != nullptr) {
@@ -96,7 +97,9 @@ inline Eigen::Vector3d CornerInCamera(Setup setup, const double* robot,
       if (with_flange) {
         // (R^T s)_c = sum_r R(r, c) s_r.
         for (int c = 0; c < 3; ++c) {
-          for (int r = 0; r < 3; ++r) d->d_rotation.col(3 * c + r) = m_r.col(c) * s[r];
+          for (int r = 0; r < 3; ++r) {
+            d->d_rotation.col(3 * c + r) = m_r.col(c) * s[r];
+          }
         }
         d->d_translation = -d->dt_w;
       }
@@ -116,7 +119,9 @@ inline Eigen::Vector3d CornerInCamera(Setup setup, const double* robot,
     if (with_flange) {
       // (R a)_r = sum_c R(r, c) a_c.
       for (int c = 0; c < 3; ++c) {
-        for (int r = 0; r < 3; ++r) d->d_rotation.col(3 * c + r) = m_w.col(r) * a[c];
+        for (int r = 0; r < 3; ++r) {
+          d->d_rotation.col(3 * c + r) = m_w.col(r) * a[c];
+        }
       }
       d->d_translation = m_w;
     }

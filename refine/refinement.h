@@ -260,13 +260,16 @@ struct RefineSummary {
 //     in some direction, so the rest's quadratic model is poorly
 //     determined there), or
 //   * its Cook's distance, delta_v^T H delta_v / (n sigma_hat^2) with n the
-//     free parameters, exceeds kLeaveOneOutMaxCook / (kept views) (the view
-//     moves the answer by several times what a typical view does: a
-//     one-step error of second order in delta_v may no longer be small).
+//     free parameters, exceeds both kLeaveOneOutMaxCook / (kept views) (the
+//     view moves the answer by several times what a typical view does) and
+//     kLeaveOneOutMinCook (a move of a fixed fraction of the answer's own
+//     standard deviation: below it the one-step error, of second order in
+//     delta_v, is negligible however many views there are).
 // Only without per-view nuisance blocks (robot corrections): otherwise
 // `ok` is false for every view and each fold is refitted.
 constexpr double kLeaveOneOutMaxLeverage = 0.5;
 constexpr double kLeaveOneOutMaxCook = 4.0;
+constexpr double kLeaveOneOutMinCook = 0.02;
 
 struct LeaveOneOutStep {
   std::string sample_id;

@@ -26,7 +26,8 @@ void ComputeLeaveOneOutSteps(RefinementProblem* rp, ceres::Problem* problem,
   // Free per-view nuisance blocks would have to be eliminated view by view:
   // left to full refits, as residuals that belong to no view.
   for (double* b : rp->NuisanceBlocks()) {
-    if (problem->HasParameterBlock(b) && !problem->IsParameterBlockConstant(b)) {
+    if (problem->HasParameterBlock(b) &&
+        !problem->IsParameterBlockConstant(b)) {
       return;
     }
   }
@@ -108,7 +109,8 @@ void ComputeLeaveOneOutSteps(RefinementProblem* rp, ceres::Problem* problem,
     if (!delta.allFinite()) continue;
     step.cook = delta.dot(h * delta) / (n * std::max(variance_scale, 1e-300));
     step.influential = !(step.leverage <= kLeaveOneOutMaxLeverage) ||
-                       !(step.cook <= kLeaveOneOutMaxCook / kept);
+                       !(step.cook <= std::max(kLeaveOneOutMaxCook / kept,
+                                               kLeaveOneOutMinCook));
     bool applied = true;
     for (size_t b = 0; b < evaluate.parameter_blocks.size(); ++b) {
       double* values = evaluate.parameter_blocks[b];
