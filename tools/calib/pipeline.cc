@@ -17,7 +17,7 @@
 #include "io/vision/image_store.h"
 #include "io/vision/intrinsics.h"
 #include "io/vision/pnp.h"
-#include "tools/calib/internal/progress.h"
+#include "tools/calib/progress.h"
 
 namespace handeye {
 

@@ -35,7 +35,7 @@ struct ViewRecord {
 // view's result in its own slot, so the outcome is that of a serial run).
 // `dataset_path` anchors relative image paths. With `show_progress`, once
 // detection has run for 2 s a line "detect: 40/200 views (3 s)" on stderr
-// (tools/calib/internal/progress.h). A sample whose image has no board keeps no corners and is
+// (tools/calib/progress.h). A sample whose image has no board keeps no corners and is
 // reported in *records (used = false). Returns false with *error for an
 // unreadable or corrupt image file (naming its path; the first such sample
 // in the dataset's order) or a dataset whose

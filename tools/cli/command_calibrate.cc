@@ -7,6 +7,7 @@
 // Without --dataset it runs on a built-in simulated dataset.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "tools/calib/calibrate.h"
 #include "tools/calib/calibrate_outputs.h"
 #include "tools/calib/calibrate_rig.h"
+#include "tools/calib/progress.h"
 #include "tools/calib/result_files.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
@@ -112,9 +114,6 @@ DEFINE_bool(loo, true,
 namespace handeye {
 
 namespace {
-
-// Leave-one-out's progress on stderr once it has run for 2 s.
-constexpr double kProgressAfterSeconds = 2.0;
 
 bool LoadOrSimulate(Dataset* dataset, std::string* source, std::string* error,
                     int* exit_code) {
@@ -329,11 +328,14 @@ int RunCalibrate() {
   // instead of being decoded a second time.
   ImageStore images;
   if (FLAGS_overlays) options.keep_images = &images;
-  options.leave_one_out_progress = [](int done, int total, double elapsed) {
-    if (elapsed < kProgressAfterSeconds) return;
-    std::fprintf(stderr, "\r  leave-one-view-out: %d of %d views (%.1f s)%s",
-                 done, total, elapsed, done == total ? "\n" : "");
-    std::fflush(stderr);
+  // The leave-one-out line, shown once the stage has run for 2 s.
+  auto loo_line = std::make_shared<std::unique_ptr<ProgressLine>>();
+  options.leave_one_out_progress = [loo_line](int done, int total, double) {
+    if (!*loo_line) {
+      *loo_line = std::make_unique<ProgressLine>("leave-one-out", "views",
+                                                 total);
+    }
+    (*loo_line)->Update(done);
   };
 
   if (!FLAGS_export_urdf.empty() && !(FLAGS_refine && FLAGS_refine_robot)) {

@@ -1,5 +1,5 @@
-// The progress line of long stages (tools/calib/internal/progress.h).
-#include "tools/calib/internal/progress.h"
+// The progress line of long stages (tools/calib/progress.h).
+#include "tools/calib/progress.h"
 
 #include <cstdio>
 #include <string>

@@ -1,4 +1,4 @@
-#include "tools/calib/internal/progress.h"
+#include "tools/calib/progress.h"
 
 #include <utility>
 
