@@ -12,6 +12,7 @@
 #include "core/statistics.h"
 #include "refine/internal/rig_derived.h"
 #include "refine/internal/rig_noise.h"
+#include "refine/internal/problem_size.h"
 #include "refine/internal/rig_problem.h"
 
 namespace handeye {
@@ -130,7 +131,7 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
                     nullptr, nullptr);
   summary->num_residuals = problem->NumResiduals();
   summary->num_parameters =
-      internal::RigProblem::NumFreeParameters(*problem);
+      internal::NumFreeParameters(*problem);
   const int dof = summary->num_residuals - summary->num_parameters;
   if (dof <= 0) {
     summary->status = RefineStatus::kDegenerate;

@@ -16,6 +16,7 @@
 #include "refine/internal/leave_one_out_steps.h"
 #include "refine/internal/noise_estimation.h"
 #include "refine/internal/outlier_thresholds.h"
+#include "refine/internal/problem_size.h"
 #include "refine/internal/robot_noise_score.h"
 
 namespace handeye {
@@ -161,7 +162,7 @@ double EstimateCornerSigma(const RefinementProblem& rp,
   const double s = rp.corner_sigma();
   const double others = std::max(0.0, 2.0 * cost - sum_px2 / (s * s));
   const double redundancy =
-      problem->NumResiduals() - rp.NumFreeParameters(*problem) - others;
+      problem->NumResiduals() - NumFreeParameters(*problem) - others;
   if (!(redundancy > 0.0) || sum_px2 <= 0.0) return s;
   return std::sqrt(sum_px2 / redundancy);
 }
@@ -379,7 +380,7 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
   problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
                     nullptr, nullptr);
   summary->num_residuals = problem->NumResiduals();
-  summary->num_parameters = rp.NumFreeParameters(*problem);
+  summary->num_parameters = NumFreeParameters(*problem);
   const int dof = summary->num_residuals - summary->num_parameters;
   if (vce) {
     // Every group is whitened by its estimate (or its fixed sigma).

@@ -315,6 +315,15 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
   ceres::LossFunction* pose_loss =
       robust_poses ? MakeLoss(options_.loss, 1.0) : nullptr;
   bool pose_loss_used = false;
+  // A view's joint corrections: a zero-mean prior of the joint group's sigma.
+  auto add_joint_prior = [&](View* view, int index) {
+    block_tags_.push_back(
+        {problem->AddResidualBlock(
+             new JointCorrectionPriorN(std::vector<double>(
+                 view->joints.size(), sigma_[kRobotJointGroup])),
+             nullptr, view->joint_correction.data()),
+         kJointPriorBlock, index});
+  };
   for (size_t v = 0; v < views_.size(); ++v) {
     View& view = views_[v];
     const int index = static_cast<int>(v);
@@ -350,12 +359,7 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
         // The measured target pose through the kinematics (positioners).
         std::vector<double*> blocks = {robot_side_, world_side_, dh_.data()};
         if (joint_corrections_) {
-          block_tags_.push_back(
-              {problem->AddResidualBlock(
-                   new JointCorrectionPriorN(std::vector<double>(
-                       view.joints.size(), sigma_[kRobotJointGroup])),
-                   nullptr, view.joint_correction.data()),
-               kJointPriorBlock, index});
+          add_joint_prior(&view, index);
           blocks.push_back(view.joint_correction.data());
         }
         id = problem->AddResidualBlock(
@@ -374,14 +378,7 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
       pose_loss_used |= pose_loss != nullptr;
       continue;
     }
-    if (joint_corrections_) {
-      block_tags_.push_back(
-          {problem->AddResidualBlock(
-               new JointCorrectionPriorN(std::vector<double>(
-                   view.joints.size(), sigma_[kRobotJointGroup])),
-               nullptr, view.joint_correction.data()),
-           kJointPriorBlock, index});
-    }
+    if (joint_corrections_) add_joint_prior(&view, index);
     const std::vector<double*> blocks = CornerBlocks(&view);
     for (const CornerTerm& c : view.corners) {
       if (!c.kept) continue;

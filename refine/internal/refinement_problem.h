@@ -137,7 +137,6 @@ class RefinementProblem {
   std::vector<double*> NuisanceBlocks();
 
   int NumKeptViews() const;
-  int NumFreeParameters(const ceres::Problem& problem) const;
   const std::vector<View>& views() const { return views_; }
   std::vector<View>& mutable_views() { return views_; }
   std::vector<SampleResidual> SampleResiduals() const;

@@ -128,18 +128,6 @@ int RefinementProblem::NumKeptViews() const {
   return n;
 }
 
-int RefinementProblem::NumFreeParameters(const ceres::Problem& problem) const {
-  std::vector<double*> blocks;
-  problem.GetParameterBlocks(&blocks);
-  int n = 0;
-  for (double* b : blocks) {
-    if (!problem.IsParameterBlockConstant(b)) {
-      n += problem.ParameterBlockTangentSize(b);
-    }
-  }
-  return n;
-}
-
 std::vector<SampleResidual> RefinementProblem::SampleResiduals() const {
   std::vector<SampleResidual> out;
   for (const View& view : views_) {

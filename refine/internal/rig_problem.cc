@@ -211,18 +211,6 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
   }
 }
 
-int RigProblem::NumFreeParameters(const ceres::Problem& problem) {
-  std::vector<double*> blocks;
-  problem.GetParameterBlocks(&blocks);
-  int n = 0;
-  for (double* b : blocks) {
-    if (!problem.IsParameterBlockConstant(b)) {
-      n += problem.ParameterBlockTangentSize(b);
-    }
-  }
-  return n;
-}
-
 bool RigProblem::Solve(ceres::Problem* problem, RigRefineSummary* summary) {
   ceres::Solver::Options solver_options;
   solver_options.max_num_iterations = options_.max_iterations;

@@ -63,9 +63,6 @@ class RigProblem {
   // camera's intrinsics "<id>.fx" .. and distortion "<id>.k1" ...
   std::vector<LabeledBlock> Labels();
   void Fill(RigRefineResult* result, RigRefineSummary* summary) const;
-  // The free coordinates of `problem` (tangent sizes of its non-constant
-  // blocks, less the coordinates a subset manifold holds).
-  static int NumFreeParameters(const ceres::Problem& problem);
 
   // Robot-pose corrections (robot_noise kPose or the pose correction
   // priors): each sample's base_from_flange is freed with the prior
