@@ -233,6 +233,27 @@ Eigen::Matrix4d RotationGenerator(const Eigen::Vector3d& axis) {
 // and each factor's derivative is the factor times its generator (the
 // motion's generator commutes with the motion), so every derivative is a
 // product of the factors with one generator inserted.
+// The partial products of a chain's links L_0 .. L_{n-1}:
+// prefix[i] = base_from_link0 * L_0 ... L_{i-1} (i = 0 .. n) and
+// suffix[i] = L_{i+1} ... L_{n-1} * last_from_flange, and their whole.
+void ChainProducts(const RobotModel& model,
+                   const std::vector<Eigen::Matrix4d>& links,
+                   std::vector<Eigen::Matrix4d>* prefix,
+                   std::vector<Eigen::Matrix4d>* suffix,
+                   Eigen::Matrix4d* base_from_flange) {
+  const int n = static_cast<int>(links.size());
+  prefix->resize(n + 1);
+  suffix->resize(n);
+  (*prefix)[0] = model.base_from_link0.Matrix();
+  for (int i = 0; i < n; ++i) (*prefix)[i + 1] = (*prefix)[i] * links[i];
+  Eigen::Matrix4d tail = model.last_from_flange.Matrix();
+  for (int i = n - 1; i >= 0; --i) {
+    (*suffix)[i] = tail;
+    tail = (links[i] * tail).eval();
+  }
+  *base_from_flange = (*prefix)[n] * model.last_from_flange.Matrix();
+}
+
 void UrdfForwardKinematicsWithJacobian(const RobotModel& model,
                                        const double* joints,
                                        const double* offsets,
@@ -281,15 +302,8 @@ void UrdfForwardKinematicsWithJacobian(const RobotModel& model,
     }
     links[i] = f.head * f.rotation * f.rx * f.ry * f.rz * f.motion;
   }
-  std::vector<Eigen::Matrix4d> prefix(n + 1), suffix(n);
-  prefix[0] = model.base_from_link0.Matrix();
-  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] * links[i];
-  Eigen::Matrix4d tail = model.last_from_flange.Matrix();
-  for (int i = n - 1; i >= 0; --i) {
-    suffix[i] = tail;
-    tail = (links[i] * tail).eval();
-  }
-  *base_from_flange = prefix[n] * model.last_from_flange.Matrix();
+  std::vector<Eigen::Matrix4d> prefix, suffix;
+  ChainProducts(model, links, &prefix, &suffix, base_from_flange);
   if (d_dh == nullptr && d_joints == nullptr) return;
   if (d_dh != nullptr) d_dh->resize(kP * n);
   if (d_joints != nullptr) d_joints->resize(n);
@@ -359,17 +373,8 @@ void ForwardKinematicsWithJacobian(const RobotModel& model,
     }
     links[i] = internal::DhLink<double>(model.convention, a, alpha, d, theta);
   }
-  // prefix[i] = base_from_link0 * L_0 ... L_{i-1};
-  // suffix[i] = L_{i+1} ... L_{n-1} * last_from_flange.
-  std::vector<Eigen::Matrix4d> prefix(n + 1), suffix(n);
-  prefix[0] = model.base_from_link0.Matrix();
-  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] * links[i];
-  Eigen::Matrix4d tail = model.last_from_flange.Matrix();
-  for (int i = n - 1; i >= 0; --i) {
-    suffix[i] = tail;
-    tail = (links[i] * tail).eval();
-  }
-  *base_from_flange = prefix[n] * model.last_from_flange.Matrix();
+  std::vector<Eigen::Matrix4d> prefix, suffix;
+  ChainProducts(model, links, &prefix, &suffix, base_from_flange);
   if (d_dh == nullptr && d_joints == nullptr) return;
   if (d_dh != nullptr) d_dh->resize(kDhParametersPerJoint * n);
   if (d_joints != nullptr) d_joints->resize(n);

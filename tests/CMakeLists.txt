@@ -80,8 +80,10 @@ handeye_add_test(refine_noise_model_score_test SOURCES refine/noise_model_score_
 handeye_add_test(refine_pose_samples_test SOURCES refine/pose_samples_test.cc LIBS handeye::refine)
 handeye_add_test(refine_kinematic_chain_refine_test
                  SOURCES refine/kinematic_chain_refine_test.cc
+                         refine/kinematic_test_util.h
                  LIBS handeye::refine)
-handeye_add_test(refine_urdf_refine_test SOURCES refine/urdf_refine_test.cc
+handeye_add_test(refine_urdf_refine_test
+                 SOURCES refine/urdf_refine_test.cc refine/kinematic_test_util.h
                  LIBS handeye::refine)
 
 # io/formats/

@@ -16,24 +16,11 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// A gantry: three prismatic axes and a revolute wrist (modified DH).
+// The gantry with its wrist turned 10 deg, a tilted base and an offset
+// flange.
 RobotModel Gantry() {
-  RobotModel robot;
-  robot.name = "gantry";
-  DhJoint z;
-  z.type = JointType::kPrismatic;
-  z.d = 0.2;
-  DhJoint y = z;
-  y.alpha = -90 * kDeg;
-  DhJoint x = z;
-  x.alpha = 90 * kDeg;
-  x.theta = 90 * kDeg;
-  DhJoint wrist;
-  wrist.a = 0.03;
-  wrist.alpha = 30 * kDeg;
-  wrist.d = 0.07;
-  wrist.theta = 10 * kDeg;
-  robot.joints = {z, y, x, wrist};
+  RobotModel robot = testing::DhGantry();
+  robot.joints[3].theta = 10 * kDeg;
   robot.base_from_link0 = Rigid3d::FromRotationTranslation(
       Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())
           .toRotationMatrix(),

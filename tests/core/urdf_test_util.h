@@ -4,6 +4,7 @@
 #ifndef HANDEYE_TESTS_CORE_URDF_TEST_UTIL_H_
 #define HANDEYE_TESTS_CORE_URDF_TEST_UTIL_H_
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -14,6 +15,28 @@
 
 namespace handeye {
 namespace testing {
+
+// A gantry: three prismatic axes and a revolute wrist; modified DH, base
+// and flange at the identity, no joint limits.
+inline RobotModel DhGantry() {
+  constexpr double kDeg = M_PI / 180.0;
+  RobotModel robot;
+  robot.name = "gantry";
+  DhJoint z;
+  z.type = JointType::kPrismatic;
+  z.d = 0.2;
+  DhJoint y = z;
+  y.alpha = -90 * kDeg;
+  DhJoint x = z;
+  x.alpha = 90 * kDeg;
+  x.theta = 90 * kDeg;
+  DhJoint wrist;
+  wrist.a = 0.03;
+  wrist.alpha = 30 * kDeg;
+  wrist.d = 0.07;
+  robot.joints = {z, y, x, wrist};
+  return robot;
+}
 
 // Joint i of a modified-DH chain as a URDF joint with axis z: RotZ(theta +
 // q) TransZ(d) = TransZ(d) RotZ(theta) RotZ(q), so the origin is

@@ -20,110 +20,32 @@
 #include "refine/pose_manifold.h"
 #include "refine/refinement.h"
 #include "tests/core/urdf_test_util.h"
+#include "tests/refine/kinematic_test_util.h"
 #include "tests/refine/refine_test_util.h"
 
 namespace handeye {
 namespace {
 
+using testing::FixedNames;
+using testing::FixedReason;
+
 constexpr double kDeg = M_PI / 180.0;
 
+// The DH gantry written as URDF.
 RobotModel UrdfGantry() {
-  RobotModel robot;
-  robot.name = "gantry";
-  DhJoint z;
-  z.type = JointType::kPrismatic;
-  z.d = 0.2;
-  DhJoint y = z;
-  y.alpha = -90 * kDeg;
-  DhJoint x = z;
-  x.alpha = 90 * kDeg;
-  x.theta = 90 * kDeg;
-  DhJoint wrist;
-  wrist.a = 0.03;
-  wrist.alpha = 30 * kDeg;
-  wrist.d = 0.07;
-  robot.joints = {z, y, x, wrist};
-  RobotModel urdf = testing::UrdfModelFromDh(robot);
+  RobotModel urdf = testing::UrdfModelFromDh(testing::DhGantry());
   // A tilted axis, so that the Jacobians do not rest on axis = z.
   urdf.urdf[3].axis = Eigen::Vector3d(0.2, -0.3, 1.0).normalized();
   return urdf;
 }
 
-double MaxJacobianError(const ceres::CostFunction& cost,
-                        const std::vector<double*>& parameters,
-                        const std::vector<const ceres::Manifold*>& manifolds) {
-  ceres::NumericDiffOptions numeric;
-  numeric.ridders_relative_initial_step_size = 1e-3;
-  ceres::GradientChecker checker(&cost, &manifolds, numeric);
-  ceres::GradientChecker::ProbeResults results;
-  checker.Probe(parameters.data(), 1e-6, &results);
-  double worst = 0.0;
-  for (size_t b = 0; b < parameters.size(); ++b) {
-    const Eigen::MatrixXd& a = results.local_jacobians[b];
-    const Eigen::MatrixXd& n = results.local_numeric_jacobians[b];
-    const double scale = std::max(1.0, n.cwiseAbs().maxCoeff());
-    worst = std::max(worst, (a - n).cwiseAbs().maxCoeff() / scale);
-  }
-  return worst;
-}
-
 TEST(UrdfCostJacobian, PrismaticChainCornerAndPoseCosts) {
   const auto robot = std::make_shared<const RobotModel>(UrdfGantry());
   const std::vector<double> q = {0.12, -0.05, 0.3, 0.4};
-  const auto view = std::make_shared<const ViewKinematics>(robot, q);
-  ASSERT_EQ(view->dh_size(), 28);
-  std::vector<double> offsets(28), correction(4);
+  ASSERT_EQ(ViewKinematics(robot, q).dh_size(), 28);
+  std::vector<double> offsets(28);
   for (double& v : offsets) v = testing::Gaussian(1e-2);
-  for (double& v : correction) v = testing::Gaussian(1e-3);
-  const Rigid3d bf = ForwardKinematics(*robot, q);
-  const Rigid3d x = testing::RandomRigid(0.1);
-  const Rigid3d camera_from_target(
-      Eigen::Quaterniond(testing::RandomRotationInBall(0.3)),
-      Eigen::Vector3d(0.02, -0.01, 0.5));
-  const Rigid3d y = bf * x * camera_from_target;  // eye_in_hand
-  double robot_side[7], world_side[7];
-  Rigid3ToParameters(x, robot_side);
-  Rigid3ToParameters(y, world_side);
-  double intrinsics[4] = {800, 805, 320, 240};
-  double distortion[8] = {-0.1, 0.02, 1e-4, -2e-4, 0, 0, 0, 0};
-  const RigidRightManifold pose;
-  for (bool corrected : {false, true}) {
-    const KinematicCornerCost corner(Setup::kEyeInHand, view, corrected,
-                                     Eigen::Vector3d(0.03, 0.02, 0),
-                                     Eigen::Vector2d(330, 250), 0.5);
-    std::vector<double*> p = {robot_side, world_side, intrinsics, distortion,
-                              offsets.data()};
-    std::vector<const ceres::Manifold*> m = {&pose, &pose, nullptr, nullptr,
-                                             nullptr};
-    if (corrected) {
-      p.push_back(correction.data());
-      m.push_back(nullptr);
-    }
-    EXPECT_LT(MaxJacobianError(corner, p, m), 1e-6) << corrected;
-    const KinematicPoseCost pose_cost(Setup::kEyeInHand, view, corrected,
-                                      testing::RandomRigid(0.5), 1e-3, 1e-3);
-    std::vector<double*> pp = {robot_side, world_side, offsets.data()};
-    std::vector<const ceres::Manifold*> pm = {&pose, &pose, nullptr};
-    if (corrected) {
-      pp.push_back(correction.data());
-      pm.push_back(nullptr);
-    }
-    EXPECT_LT(MaxJacobianError(pose_cost, pp, pm), 1e-6) << corrected;
-  }
-}
-
-std::set<std::string> FixedNames(const RefineSummary& summary) {
-  std::set<std::string> out;
-  for (const FixedParameter& f : summary.fixed) out.insert(f.name);
-  return out;
-}
-
-std::string FixedReason(const RefineSummary& summary,
-                        const std::string& name) {
-  for (const FixedParameter& f : summary.fixed) {
-    if (f.name == name) return f.reason;
-  }
-  return "";
+  testing::ExpectKinematicCostJacobiansMatch(robot, q, offsets);
 }
 
 // Noise-free corners of `dh` written as a URDF chain with its offsets

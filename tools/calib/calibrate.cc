@@ -182,21 +182,15 @@ bool PrepareViews(const CalibrateOptions& options, CalibrateOutput* out,
                   Console* console, std::string* error) {
   Dataset& dataset = out->dataset;
   std::vector<ViewRecord>& records = out->records;
-  if (!DetectCorners(options.dataset_path, &dataset, &records,
-                     options.show_detection_progress, error,
-                     options.keep_images)) {
-    out->status = CalibrateStatus::kBadInput;
-    return false;
-  }
-  if (!CalibrateIntrinsicsIfMissing(&dataset, records, &out->intrinsics,
-                                    error)) {
-    out->status = CalibrateStatus::kUndetermined;
-    return false;
-  }
-  ComputeViewPoses(dataset, &records);
   int relabelled = 0;
-  if (!UnifyTargetLabels(&dataset, &records, &relabelled, error)) {
-    out->status = CalibrateStatus::kBadInput;
+  bool undetermined = false;
+  if (!PrepareCameraViews(options.dataset_path,
+                          options.show_detection_progress,
+                          options.keep_images, &dataset, &records,
+                          &out->intrinsics, &relabelled, &undetermined,
+                          error)) {
+    out->status = undetermined ? CalibrateStatus::kUndetermined
+                               : CalibrateStatus::kBadInput;
     return false;
   }
   int used = 0;

@@ -117,26 +117,19 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
     const std::string& id = rig.cameras[k].id;
     Dataset single = RigCameraDataset(rig, static_cast<int>(k));
     std::vector<ViewRecord> records;
-    if (!DetectCorners(options.dataset_path, &single, &records,
-                       options.show_detection_progress, error)) {
-      *error = "camera '" + id + "': " + *error;
-      out->status = CalibrateStatus::kBadInput;
-      return false;
-    }
     IntrinsicsCalibration intrinsics;
-    if (!CalibrateIntrinsicsIfMissing(&single, records, &intrinsics, error)) {
+    int relabelled = 0;
+    bool undetermined = false;
+    if (!PrepareCameraViews(options.dataset_path,
+                            options.show_detection_progress, nullptr, &single,
+                            &records, &intrinsics, &relabelled, &undetermined,
+                            error)) {
       *error = "camera '" + id + "': " + *error;
-      out->status = CalibrateStatus::kUndetermined;
+      out->status = undetermined ? CalibrateStatus::kUndetermined
+                                 : CalibrateStatus::kBadInput;
       return false;
     }
     rig.cameras[k].model = *single.camera;
-    ComputeViewPoses(single, &records);
-    int relabelled = 0;
-    if (!UnifyTargetLabels(&single, &records, &relabelled, error)) {
-      *error = "camera '" + id + "': " + *error;
-      out->status = CalibrateStatus::kBadInput;
-      return false;
-    }
     // The detected (and relabelled) corners back into the rig's views; the
     // views set aside leave the joint refinement too.
     size_t next = 0;

@@ -235,6 +235,24 @@ int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records) {
   return relabelled;
 }
 
+bool PrepareCameraViews(const std::string& dataset_path, bool show_progress,
+                        ImageStore* keep, Dataset* dataset,
+                        std::vector<ViewRecord>* records,
+                        IntrinsicsCalibration* intrinsics, int* relabelled,
+                        bool* undetermined, std::string* error) {
+  *undetermined = false;
+  if (!DetectCorners(dataset_path, dataset, records, show_progress, error,
+                     keep)) {
+    return false;
+  }
+  if (!CalibrateIntrinsicsIfMissing(dataset, *records, intrinsics, error)) {
+    *undetermined = true;
+    return false;
+  }
+  ComputeViewPoses(*dataset, records);
+  return UnifyTargetLabels(dataset, records, relabelled, error);
+}
+
 std::vector<ClosedFormRun> RunClosedForms(Setup setup,
                                           const std::vector<ViewRecord>& records,
                                           ClosedFormMethod chosen) {

@@ -88,6 +88,16 @@ bool UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records,
 // relabelled (0 when refused).
 int UnifyTargetLabels(Dataset* dataset, std::vector<ViewRecord>* records);
 
+// One camera's observations, the four steps above in order: DetectCorners,
+// CalibrateIntrinsicsIfMissing, ComputeViewPoses, UnifyTargetLabels. False
+// with *error and *undetermined (true: the data cannot determine the
+// intrinsics, exit code 3; false: unusable input, exit code 2).
+bool PrepareCameraViews(const std::string& dataset_path, bool show_progress,
+                        ImageStore* keep, Dataset* dataset,
+                        std::vector<ViewRecord>* records,
+                        IntrinsicsCalibration* intrinsics, int* relabelled,
+                        bool* undetermined, std::string* error);
+
 struct ClosedFormRun {
   ClosedFormMethod method = ClosedFormMethod::kDqTwoStep;
   bool ok = false;

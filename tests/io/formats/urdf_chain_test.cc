@@ -18,27 +18,14 @@
 namespace handeye {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
+// The gantry with limits on its three axes and its base 0.6 m up.
 RobotModel Gantry() {
-  RobotModel robot;
-  robot.name = "gantry";
-  DhJoint z;
-  z.type = JointType::kPrismatic;
-  z.d = 0.2;
-  z.has_limits = true;
-  z.lower = -0.1;
-  z.upper = 0.9;
-  DhJoint y = z;
-  y.alpha = -90 * kDeg;
-  DhJoint x = z;
-  x.alpha = 90 * kDeg;
-  x.theta = 90 * kDeg;
-  DhJoint wrist;
-  wrist.a = 0.03;
-  wrist.alpha = 30 * kDeg;
-  wrist.d = 0.07;
-  robot.joints = {z, y, x, wrist};
+  RobotModel robot = testing::DhGantry();
+  for (int i = 0; i < 3; ++i) {
+    robot.joints[i].has_limits = true;
+    robot.joints[i].lower = -0.1;
+    robot.joints[i].upper = 0.9;
+  }
   robot.base_from_link0 =
       Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, 0.6));
   return robot;
