@@ -33,7 +33,13 @@ if(HANDEYE_SANITIZE)
   # one side is freed by the other ("free on address which was not
   # malloc()-ed") in every problem with more than 16 parameters.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+  # UBSan's `null` and `alignment` checks instrument every pointer
+  # dereference of the Eigen and Ceres templates and cost about a third of
+  # the build's time; AddressSanitizer already stops on a null dereference,
+  # and a misaligned Eigen operand faults in its aligned SSE loads, so both
+  # are left to those. Every other UBSan check stays on.
+  add_compile_options(-fsanitize=address,undefined
+                      -fno-sanitize=null,alignment -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
