@@ -1,9 +1,11 @@
 #include "refine/rig_refinement.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <algorithm>
 #include <memory>
+#include <utility>
 
 #include <ceres/ceres.h>
 
@@ -16,10 +18,25 @@
 #include "refine/internal/rig_problem.h"
 
 namespace handeye {
+namespace {
 
-bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
-               const RefineOptions& options, RigRefineResult* result,
-               RigRefineSummary* summary) {
+// What one run computes for robot_noise auto besides its answer: the score
+// statistic of the pose component at zero (a pixel-only run), -2 log(L_none
+// / L_pose) (a pose-model run); score_value -1 and lr_formed false when
+// not asked for or not formed.
+struct RigRunStatistics {
+  bool score = false;
+  bool likelihood_ratio = false;
+  double score_value = -1.0;
+  bool lr_formed = false;
+  double lr_value = 0.0;
+};
+
+// One run of the rig refinement for the noise model of `options`
+// (robot_noise none or pose, or the fixed pose correction priors).
+bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
+                    const RefineOptions& options, RigRefineResult* result,
+                    RigRefineSummary* summary, RigRunStatistics* statistics) {
   const auto start = std::chrono::steady_clock::now();
   *summary = RigRefineSummary();
   *result = RigRefineResult();
@@ -29,16 +46,6 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
     summary->message = message;
     return false;
   };
-  if (!options.IsValid(&error)) return refuse(error);
-  if (options.refine_robot) {
-    return refuse("refine_robot is not available for a camera rig");
-  }
-  if (options.robot_noise == RobotNoise::kJoints ||
-      options.joint_correction_sigma_rad > 0.0) {
-    return refuse(
-        "joint-noise estimation (robot_noise joints, joint corrections) is "
-        "not available for a camera rig (robot_noise pose or none)");
-  }
   internal::RigProblem rp(dataset, options);
   if (!rp.Initialize(initial, &error)) return refuse(error);
   {
@@ -125,6 +132,14 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
               robot);
     component("robot_translation", rp.sigma_translation(), 2, 1e3, "mm",
               robot);
+    double null_value = 0.0;
+    if (statistics->likelihood_ratio &&
+        internal::RigPixelOnlyLikelihood(rp, &null_value)) {
+      const double sigma[3] = {rp.sigma_px(), rp.sigma_rotation(),
+                               rp.sigma_translation()};
+      statistics->lr_value = null_value - groups.MinusTwoLogLikelihood(sigma);
+      statistics->lr_formed = true;
+    }
   }
   double cost = 0.0;
   problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
@@ -149,6 +164,12 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
     summary->final_rms_px = Rms(norms);
     summary->median_px = Median(norms);
     summary->p95_px = Quantile(norms, 0.95);
+  }
+  if (statistics->score && !rp.corrections()) {
+    double score = 0.0;
+    if (internal::RigPoseNoiseScore(rp, summary->sigma_px, &score)) {
+      statistics->score_value = score;
+    }
   }
   rp.Fill(result, summary);
   for (size_t a = 0; a < dataset.cameras.size(); ++a) {
@@ -187,6 +208,110 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
                          .count();
   return summary->status == RefineStatus::kOk ||
          summary->status == RefineStatus::kNoConvergence;
+}
+
+}  // namespace
+
+bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
+               const RefineOptions& options, RigRefineResult* result,
+               RigRefineSummary* summary) {
+  *summary = RigRefineSummary();
+  *result = RigRefineResult();
+  std::string error;
+  auto refuse = [&](const std::string& message) {
+    summary->status = RefineStatus::kInvalidInput;
+    summary->message = message;
+    return false;
+  };
+  if (!options.IsValid(&error)) return refuse(error);
+  if (options.refine_robot) {
+    return refuse("refine_robot is not available for a camera rig");
+  }
+  if (options.robot_noise == RobotNoise::kJoints ||
+      options.joint_correction_sigma_rad > 0.0) {
+    return refuse(
+        "joint-noise estimation (robot_noise joints, joint corrections) is "
+        "not available for a camera rig (robot_noise pose or none)");
+  }
+  RigRunStatistics none_statistics;
+  const bool fixed_priors = options.pose_correction_sigma_rad > 0.0 ||
+                            options.pose_correction_sigma_m > 0.0;
+  if (fixed_priors || options.robot_noise != RobotNoise::kAuto) {
+    const bool ok = RefineRigModel(dataset, initial, options, result, summary,
+                                   &none_statistics);
+    summary->noise_reason =
+        fixed_priors ? "robot component fixed by the options"
+        : options.robot_noise == RobotNoise::kPose
+            ? "robot component 'pose' estimated as asked (robot_noise)"
+            : "robot poses taken as exact (robot_noise none)";
+    return ok;
+  }
+  // robot_noise auto: the pixel-only rig first, with the score test of the
+  // pose component at zero; when that does not rule it out the pose model
+  // is fitted and the likelihood-ratio test decides.
+  bool pose_only = false;
+  for (const Sample& s : dataset.samples) {
+    for (const CameraView& v : s.views) {
+      pose_only |= v.corners.empty() && v.camera_from_target.has_value();
+    }
+  }
+  RefineOptions none = options;
+  none.robot_noise = RobotNoise::kNone;
+  none_statistics.score = !pose_only;
+  const bool none_ok = RefineRigModel(dataset, initial, none, result, summary,
+                                      &none_statistics);
+  char buffer[320];
+  if (pose_only) {
+    summary->noise_reason =
+        "no robot component: a view gives a target pose only, and the "
+        "robot-pose corrections of a rig need corners in every view";
+    return none_ok;
+  }
+  const double score = none_statistics.score_value;
+  if (none_ok && score >= 0.0 && score <= kRobotNoiseScoreThreshold) {
+    std::snprintf(buffer, sizeof(buffer),
+                  "no robot noise detected: the score statistic of the pose "
+                  "component at zero is %.3g <= %.3g, the robot poses are "
+                  "taken as exact",
+                  score, kRobotNoiseScoreThreshold);
+    summary->noise_reason = buffer;
+    summary->robot_noise_score = score;
+    return true;
+  }
+  RefineOptions pose = options;
+  pose.robot_noise = RobotNoise::kPose;
+  RigRunStatistics pose_statistics;
+  pose_statistics.likelihood_ratio = true;
+  RigRefineResult pose_result;
+  RigRefineSummary pose_summary;
+  const bool pose_ok = RefineRigModel(dataset, initial, pose, &pose_result,
+                                      &pose_summary, &pose_statistics);
+  const double lr = pose_statistics.lr_value;
+  const bool keep = pose_ok && pose_statistics.lr_formed &&
+                    lr > kRobotNoiseLrThreshold;
+  if (keep) {
+    *result = std::move(pose_result);
+    *summary = std::move(pose_summary);
+    std::snprintf(buffer, sizeof(buffer),
+                  "robot noise detected: -2 log(L_none / L_pose) = %.3g > "
+                  "%.3g (false alarm 1e-3)",
+                  lr, kRobotNoiseLrThreshold);
+  } else if (pose_ok && pose_statistics.lr_formed) {
+    std::snprintf(buffer, sizeof(buffer),
+                  "no robot noise detected: -2 log(L_none / L_pose) = %.3g "
+                  "<= %.3g, the robot poses are taken as exact",
+                  lr, kRobotNoiseLrThreshold);
+  } else {
+    std::snprintf(buffer, sizeof(buffer),
+                  "the pose model could not be fitted (%s); the robot poses "
+                  "are taken as exact",
+                  pose_ok ? "its likelihood could not be formed"
+                          : pose_summary.message.c_str());
+  }
+  summary->noise_reason = buffer;
+  summary->robot_noise_score = std::max(score, 0.0);
+  summary->robot_noise_lr = lr;
+  return keep || none_ok;
 }
 
 }  // namespace handeye

@@ -32,11 +32,18 @@
 // (refine/internal/rig_noise.h) and the covariance is that of the whitened
 // problem. Pose-only views are refused under corrections.
 //
+// robot_noise kAuto chooses as the single-camera refinement does
+// (refine/noise_model.h): the score statistic of the pose component at zero
+// from the pixel-only solution, each sample's views sharing one
+// correction; above kRobotNoiseScoreThreshold the pose model is fitted and
+// kept when -2 log(L_none / L_pose) > kRobotNoiseLrThreshold
+// (refine/internal/rig_noise.h). A rig with a pose-only view has no robot
+// candidate (kNone). summary.noise_reason says what decided.
+//
 // Left out against the single-camera path (refused with kInvalidInput when
 // asked for): joint-noise estimation (robot_noise joints, joint correction
-// priors), refine_robot. robot_noise kAuto is left to the caller (it runs
-// as kNone here: no likelihood-ratio choice on a rig). Pose-only views are
-// weighed by the options' fixed pose sigmas.
+// priors), refine_robot. Pose-only views are weighed by the options' fixed
+// pose sigmas.
 #ifndef HANDEYE_REFINE_RIG_REFINEMENT_H_
 #define HANDEYE_REFINE_RIG_REFINEMENT_H_
 
@@ -100,6 +107,10 @@ struct RigRefineSummary {
   RobotNoise noise_model = RobotNoise::kNone;
   int variance_iterations = 0;
   std::vector<NoiseComponent> noise;
+  // Why this model: the options, or robot_noise auto's test and its value.
+  std::string noise_reason;
+  double robot_noise_score = 0.0;  // the score statistic (auto), else 0
+  double robot_noise_lr = 0.0;     // -2 log(L_none / L_pose) when fitted
 };
 
 struct RigRefineResult {

@@ -1,13 +1,26 @@
 #include "refine/internal/rig_noise.h"
 
+#include <cmath>
+#include <set>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "refine/internal/refinement_problem.h"
+#include "refine/internal/robot_noise_score.h"
+
 namespace handeye {
 namespace internal {
 
-bool RigGroupStatistics(const RigProblem& rp, ceres::Problem* problem,
+double RigGroups::MinusTwoLogLikelihood(const double sigma[3]) const {
+  double value = log_det_nuisance;
+  for (int g = 0; g < 3; ++g) {
+    if (rows[g] > 0) value += rows[g] * std::log(sigma[g] * sigma[g]) + ss[g];
+  }
+  return value;
+}
+
+bool RigGroupStatistics(RigProblem& rp, ceres::Problem* problem,
                         RigGroups* groups) {
   *groups = RigGroups();
   ceres::Problem::EvaluateOptions evaluate;
@@ -22,9 +35,16 @@ bool RigGroupStatistics(const RigProblem& rp, ceres::Problem* problem,
   }
   std::vector<double*> blocks;
   problem->GetParameterBlocks(&blocks);
+  const std::vector<double*> sample_list = rp.SampleBlocks();
+  const std::set<double*> samples(sample_list.begin(), sample_list.end());
+  std::vector<std::pair<int, int>> sample_columns;  // start, size
+  int column = 0;
   for (double* b : blocks) {
     if (!problem->IsParameterBlockConstant(b)) {
       evaluate.parameter_blocks.push_back(b);
+      const int size = problem->ParameterBlockTangentSize(b);
+      if (samples.count(b)) sample_columns.push_back({column, size});
+      column += size;
     }
   }
   std::vector<double> residuals;
@@ -58,6 +78,60 @@ bool RigGroupStatistics(const RigProblem& rp, ceres::Problem* problem,
     groups->redundancy[g] =
         groups->rows[g] - inverse.cwiseProduct(n_group[g]).sum();
   }
+  for (const auto& [start, size] : sample_columns) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(
+        normal.block(start, start, size, size));
+    if (llt.info() != Eigen::Success) return false;
+    for (int i = 0; i < size; ++i) {
+      groups->log_det_nuisance += 2.0 * std::log(llt.matrixL()(i, i));
+    }
+  }
+  return true;
+}
+
+bool RigPoseNoiseScore(const RigProblem& solved, double pixel_sigma,
+                       double* statistic) {
+  *statistic = 0.0;
+  if (!(pixel_sigma > 0.0) || solved.corrections() ||
+      solved.has_pose_only()) {
+    return false;
+  }
+  // The corrections free at zero with unit priors (the statistic does not
+  // depend on the priors' scale).
+  RigProblem rp = solved;
+  rp.SetCorrections(true, 1.0, 1.0);
+  rp.SetWhitening(pixel_sigma, 1.0, 1.0);
+  ceres::Problem problem;
+  rp.Build(/*robust=*/false, &problem);
+  ScoreRows rows;
+  for (const auto& [id, tag] : rp.tags()) {
+    rows.residual_blocks.push_back(id);
+    if (tag == 0) {
+      rows.row_group.insert(rows.row_group.end(), 2, kPixelGroup);
+      rows.row_prior.insert(rows.row_prior.end(), 2, false);
+    } else {
+      rows.row_group.insert(rows.row_group.end(), 3, kRobotRotationGroup);
+      rows.row_group.insert(rows.row_group.end(), 3, kRobotTranslationGroup);
+      rows.row_prior.insert(rows.row_prior.end(), 6, true);
+    }
+  }
+  return CorrectionScore(&problem, rp.SampleBlocks(), rows, statistic);
+}
+
+bool RigPixelOnlyLikelihood(const RigProblem& rp, double* value) {
+  RigProblem null_model = rp;
+  null_model.SetCorrections(false, 0.0, 0.0);
+  null_model.SetWhitening(rp.sigma_px(), 0.0, 0.0);
+  ceres::Problem problem;
+  null_model.Build(/*robust=*/false, &problem);
+  RigRefineSummary scratch;
+  if (!null_model.Solve(&problem, &scratch)) return false;
+  const std::vector<double> norms = null_model.KeptCornerNorms();
+  double ss = 0.0;
+  for (double r : norms) ss += r * r;
+  const double n = 2.0 * static_cast<double>(norms.size());
+  if (!(n > 0.0) || !(ss > 0.0)) return false;
+  *value = n * std::log(ss / n) + n;
   return true;
 }
 

@@ -1,5 +1,6 @@
 // Internal to the rig refinement: the variance components of a rig with
-// robot-pose corrections (refine/internal/rig_problem.h corrections()).
+// robot-pose corrections (refine/internal/rig_problem.h corrections()), and
+// the model choice of robot_noise auto on a rig.
 //
 // Groups: the corners (px), the priors' rotation rows and their
 // translation rows. At the current solution, per group, the whitened sum of
@@ -7,6 +8,19 @@
 // the free parameters (Foerstner's estimate, as the single-camera
 // refinement's variance-component estimation): sigma_k <- sigma_k
 // sqrt(ss_k / r_k).
+//
+// The choice (the single-camera refinement's, refine/noise_model.h): the
+// score statistic of the pose component at zero from the pixel-only
+// solution (refine/internal/robot_noise_score.h, a "view" there being every
+// camera's view of one sample, which share one correction); above
+// kRobotNoiseScoreThreshold the pose model is fitted and kept when
+// -2 log(L_none / L_pose) > kRobotNoiseLrThreshold. -2 log L of the pose
+// model is log det of the samples' correction blocks of N plus, per group,
+// n_k log sigma_k^2 + ss_k (the corrections integrated out); that of the
+// pixel-only model on the same observations n log(SS / n) + n, SS the
+// corners' sum of squares in px^2 over their n coordinates (the limit of
+// the pose model's value as the robot sigmas go to zero, the pixel sigma
+// at its maximum-likelihood value).
 #ifndef HANDEYE_REFINE_INTERNAL_RIG_NOISE_H_
 #define HANDEYE_REFINE_INTERNAL_RIG_NOISE_H_
 
@@ -21,11 +35,26 @@ struct RigGroups {
   double ss[3] = {};          // pixel, robot rotation, robot translation
   double redundancy[3] = {};
   int rows[3] = {};
+  double log_det_nuisance = 0.0;  // log det of the sample blocks of N
+  // -2 log L at the whitening sigmas (px, rad, m).
+  double MinusTwoLogLikelihood(const double sigma[3]) const;
 };
 
 // False when the Jacobian cannot be evaluated or N is singular.
-bool RigGroupStatistics(const RigProblem& rp, ceres::Problem* problem,
+bool RigGroupStatistics(RigProblem& rp, ceres::Problem* problem,
                         RigGroups* groups);
+
+// The score statistic of the pose component at zero, from `solved` (the
+// pixel-only rig at its solution) with the corners whitened by
+// `pixel_sigma` (px, its a-posteriori sigma). False when it cannot be
+// formed.
+bool RigPoseNoiseScore(const RigProblem& solved, double pixel_sigma,
+                       double* statistic);
+
+// -2 log L of the pixel-only model on rp's kept observations, refitted
+// from rp's solution with the robot poses as measured (rp is left
+// unchanged). False on a solver failure.
+bool RigPixelOnlyLikelihood(const RigProblem& rp, double* value);
 
 }  // namespace internal
 }  // namespace handeye

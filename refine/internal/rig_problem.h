@@ -69,6 +69,32 @@ class RigProblem {
   // PoseCorrectionPrior(measured, sigma_rotation, sigma_translation), one
   // correction shared by every camera's view of that sample.
   bool corrections() const { return corrections_; }
+  // Frees (or holds at the measured poses) the samples' base_from_flange
+  // with priors of these sigmas (rad, m) from the next Build on, every
+  // correction back at zero: the score test of the pixel-only solution and
+  // the pixel-only refit of a correction model's observations (robot_noise
+  // auto).
+  void SetCorrections(bool on, double rotation, double translation) {
+    corrections_ = on;
+    sigma_rotation_ = rotation;
+    sigma_translation_ = translation;
+    for (size_t i = 0; i < sample_poses_.size(); ++i) {
+      Rigid3ToParameters(measured_poses_[i], sample_poses_[i].data());
+    }
+  }
+  // Each sample's base_from_flange block (the corrections when freed).
+  std::vector<double*> SampleBlocks() {
+    std::vector<double*> blocks;
+    for (auto& pose : sample_poses_) blocks.push_back(pose.data());
+    return blocks;
+  }
+  // Any view with a target pose instead of corners.
+  bool has_pose_only() const {
+    for (const RigView& v : views_) {
+      if (v.pose_only) return true;
+    }
+    return false;
+  }
   // The whitening of the corners (px) and of the priors (rad, m).
   void SetWhitening(double pixel, double rotation, double translation) {
     sigma_px_ = pixel;

@@ -31,56 +31,32 @@ struct ViewTerms {
 
 }  // namespace
 
-bool RobotNoiseScore(const Dataset& dataset, const RefineOptions& options,
-                     const RefinementProblem& solved, double pixel_sigma,
-                     RobotNoise robot, double* statistic) {
+bool CorrectionScore(ceres::Problem* problem,
+                     const std::vector<double*>& corrections,
+                     const ScoreRows& rows, double* statistic) {
   *statistic = 0.0;
-  RefinementProblem rp(dataset, options);
-  if (robot == RobotNoise::kJoints) {
-    rp.set_sigma(kRobotJointGroup, 1.0);
-  } else {
-    rp.set_sigma(kRobotRotationGroup, 1.0);
-    rp.set_sigma(kRobotTranslationGroup, 1.0);
-  }
-  RefineSummary scratch;
-  std::string error;
-  RefineResult at;
-  solved.FillResult(&at);
-  if (!rp.Initialize({at.robot_side, at.world_side}, &scratch,
-                     &error) ||
-      !rp.AdoptState(solved)) {
-    return false;
-  }
-  if (rp.has_corners()) {
-    if (!(pixel_sigma > 0.0)) return false;
-    rp.set_corner_sigma(pixel_sigma);
-  }
-  ceres::Problem problem;
-  rp.Build(/*robust=*/false, &problem);
-
-  const std::vector<double*> nuisance_list = rp.NuisanceBlocks();
-  std::map<double*, int> nuisance_index;
   ceres::Problem::EvaluateOptions evaluate;
   std::vector<double*> blocks;
-  problem.GetParameterBlocks(&blocks);
+  problem->GetParameterBlocks(&blocks);
   std::vector<double*> nuisance_free;
-  for (double* b : nuisance_list) {
-    if (problem.HasParameterBlock(b) && !problem.IsParameterBlockConstant(b)) {
+  for (double* b : corrections) {
+    if (problem->HasParameterBlock(b) &&
+        !problem->IsParameterBlockConstant(b)) {
       nuisance_free.push_back(b);
     }
   }
   const std::set<double*> nuisance(nuisance_free.begin(),
                                    nuisance_free.end());
   for (double* b : blocks) {
-    if (problem.IsParameterBlockConstant(b) ||
-        problem.ParameterBlockTangentSize(b) == 0 || nuisance.count(b)) {
+    if (problem->IsParameterBlockConstant(b) ||
+        problem->ParameterBlockTangentSize(b) == 0 || nuisance.count(b)) {
       continue;
     }
     evaluate.parameter_blocks.push_back(b);
   }
   int p = 0;
   for (double* b : evaluate.parameter_blocks) {
-    p += problem.ParameterBlockTangentSize(b);
+    p += problem->ParameterBlockTangentSize(b);
   }
   // Column ranges of the nuisance blocks.
   std::vector<int> start, size;
@@ -88,43 +64,18 @@ bool RobotNoiseScore(const Dataset& dataset, const RefineOptions& options,
   for (double* b : nuisance_free) {
     evaluate.parameter_blocks.push_back(b);
     start.push_back(columns);
-    size.push_back(problem.ParameterBlockTangentSize(b));
+    size.push_back(problem->ParameterBlockTangentSize(b));
     columns += size.back();
   }
   if (nuisance_free.empty() || p == 0) return false;
 
-  // Per row: the observation group, or the robot group of a prior row.
-  std::vector<int> row_group;
-  std::vector<bool> row_prior;
-  for (const BlockTag& tag : rp.block_tags()) {
-    evaluate.residual_blocks.push_back(tag.id);
-    const int n =
-        problem.GetCostFunctionForResidualBlock(tag.id)->num_residuals();
-    switch (tag.kind) {
-      case kCornerBlock:
-        row_group.insert(row_group.end(), n, kPixelGroup);
-        row_prior.insert(row_prior.end(), n, false);
-        break;
-      case kJointPriorBlock:
-        row_group.insert(row_group.end(), n, kRobotJointGroup);
-        row_prior.insert(row_prior.end(), n, true);
-        break;
-      case kPosePriorBlock:
-        row_group.insert(row_group.end(), 3, kRobotRotationGroup);
-        row_group.insert(row_group.end(), 3, kRobotTranslationGroup);
-        row_prior.insert(row_prior.end(), 6, true);
-        break;
-      case kPoseObservationBlock:
-        row_group.insert(row_group.end(), 3, kPoseRotationGroup);
-        row_group.insert(row_group.end(), 3, kPoseTranslationGroup);
-        row_prior.insert(row_prior.end(), 6, false);
-        break;
-    }
-  }
+  evaluate.residual_blocks = rows.residual_blocks;
+  const std::vector<int>& row_group = rows.row_group;
+  const std::vector<bool>& row_prior = rows.row_prior;
   double cost = 0.0;
   std::vector<double> residuals;
   ceres::CRSMatrix crs;
-  if (!problem.Evaluate(evaluate, &cost, &residuals, nullptr, &crs) ||
+  if (!problem->Evaluate(evaluate, &cost, &residuals, nullptr, &crs) ||
       residuals.size() != row_group.size()) {
     return false;
   }
@@ -245,6 +196,66 @@ bool RobotNoiseScore(const Dataset& dataset, const RefineOptions& options,
     if (z > 0.0) *statistic += z * z;
   }
   return std::isfinite(*statistic);
+}
+
+
+bool RobotNoiseScore(const Dataset& dataset, const RefineOptions& options,
+                     const RefinementProblem& solved, double pixel_sigma,
+                     RobotNoise robot, double* statistic) {
+  *statistic = 0.0;
+  RefinementProblem rp(dataset, options);
+  if (robot == RobotNoise::kJoints) {
+    rp.set_sigma(kRobotJointGroup, 1.0);
+  } else {
+    rp.set_sigma(kRobotRotationGroup, 1.0);
+    rp.set_sigma(kRobotTranslationGroup, 1.0);
+  }
+  RefineSummary scratch;
+  std::string error;
+  RefineResult at;
+  solved.FillResult(&at);
+  if (!rp.Initialize({at.robot_side, at.world_side}, &scratch,
+                     &error) ||
+      !rp.AdoptState(solved)) {
+    return false;
+  }
+  if (rp.has_corners()) {
+    if (!(pixel_sigma > 0.0)) return false;
+    rp.set_corner_sigma(pixel_sigma);
+  }
+  ceres::Problem problem;
+  rp.Build(/*robust=*/false, &problem);
+
+  // Per row: the observation group, or the robot group of a prior row.
+  ScoreRows rows;
+  for (const BlockTag& tag : rp.block_tags()) {
+    rows.residual_blocks.push_back(tag.id);
+    const int n =
+        problem.GetCostFunctionForResidualBlock(tag.id)->num_residuals();
+    std::vector<int>& row_group = rows.row_group;
+    std::vector<bool>& row_prior = rows.row_prior;
+    switch (tag.kind) {
+      case kCornerBlock:
+        row_group.insert(row_group.end(), n, kPixelGroup);
+        row_prior.insert(row_prior.end(), n, false);
+        break;
+      case kJointPriorBlock:
+        row_group.insert(row_group.end(), n, kRobotJointGroup);
+        row_prior.insert(row_prior.end(), n, true);
+        break;
+      case kPosePriorBlock:
+        row_group.insert(row_group.end(), 3, kRobotRotationGroup);
+        row_group.insert(row_group.end(), 3, kRobotTranslationGroup);
+        row_prior.insert(row_prior.end(), 6, true);
+        break;
+      case kPoseObservationBlock:
+        row_group.insert(row_group.end(), 3, kPoseRotationGroup);
+        row_group.insert(row_group.end(), 3, kPoseTranslationGroup);
+        row_prior.insert(row_prior.end(), 6, false);
+        break;
+    }
+  }
+  return CorrectionScore(&problem, rp.NuisanceBlocks(), rows, statistic);
 }
 
 }  // namespace internal

@@ -15,6 +15,7 @@
 #include "refine/pose_manifold.h"
 #include "refine/rig_refinement.h"
 #include "tests/refine/refine_test_util.h"
+#include "tests/stat_windows.h"
 #include "tests/test_util.h"
 
 namespace handeye {
@@ -30,26 +31,30 @@ struct Scene {
   Rigid3d shared;
 };
 
-// A wrist stereo pair whose recorded robot poses carry the pose errors.
-Scene NoisyRobotScene(uint64_t seed) {
+// A wrist stereo pair of `views` robot poses whose recorded poses carry
+// errors of these sigmas per axis (none at zero), the pixel noise drawn
+// from `noise_seed`.
+Scene NoisyRobotScene(uint64_t seed, double rotation_deg = kRotationSigmaDeg,
+                      double translation_mm = kTranslationSigmaMm,
+                      int views = 18, uint64_t noise_seed = 0) {
   RigSceneOptions o;
   o.pixel_noise = kPixelSigma;
-  o.num_views = 18;
+  o.num_views = views;
   o.geometry_seed = seed;
-  o.noise_seed = seed + 1;
+  o.noise_seed = noise_seed != 0 ? noise_seed : seed + 1;
   Scene s;
   s.dataset = MakeRigScene(o);
   for (const auto& [id, pose] : s.dataset.ground_truth->cameras) {
     s.cameras.push_back(pose);
   }
   s.shared = s.dataset.ground_truth->world_side;
+  if (rotation_deg == 0.0 && translation_mm == 0.0) return s;
   for (Sample& sample : s.dataset.samples) {
     const Rigid3d truth = *sample.base_from_flange;
     sample.base_from_flange = Rigid3d::FromRotationTranslation(
         truth.RotationMatrix() *
-            ExpSO3(testing::GaussianVector(kRotationSigmaDeg * kDegToRad)),
-        truth.translation +
-            testing::GaussianVector(kTranslationSigmaMm * 1e-3));
+            ExpSO3(testing::GaussianVector(rotation_deg * kDegToRad)),
+        truth.translation + testing::GaussianVector(translation_mm * 1e-3));
   }
   return s;
 }
@@ -112,6 +117,74 @@ TEST(RigNoiseTest, TakingNoisyPosesAsExactUnderstatesTheCovariance) {
       << summary.message;
   EXPECT_EQ(summary.noise_model, RobotNoise::kNone);
   EXPECT_GT(Nees(result, s), 42.3);
+}
+
+
+// robot_noise auto on a rig without robot error (exact recorded poses,
+// 0.3 px): the score statistic of the pose component at zero, formed with
+// each sample's views sharing one correction, follows its null
+// distribution, S = sum_k max(z_k, 0)^2 over the rotation and translation
+// components with z_k ~ N(0, 1). The two z_k are correlated here (a small
+// rotation of the flange moves the images much as a translation does), so
+// only what holds for any correlation is used: E S = 1, var S <= 5 (the
+// fully correlated case; 5/2 when independent), and P(S > 4) <= 2 P(z >
+// sqrt 2) = 15.7% (the pose model is fitted in at most that share of the
+// runs). The pose model is kept only as a false alarm of the
+// likelihood-ratio test (1e-3 per run).
+TEST(RigNoiseTest, AutoTakesExactRobotPosesAsExact) {
+  const int trials = testing::UnderSanitizer() ? 4
+                     : testing::LongTests()    ? 100
+                                               : 16;
+  double sum = 0.0;
+  int fitted = 0, kept = 0;
+  for (int t = 0; t < trials; ++t) {
+    const Scene s = NoisyRobotScene(41, 0.0, 0.0, 15, 1000 + t);
+    RefineOptions options;
+    options.robot_noise = RobotNoise::kAuto;
+    RigRefineResult result;
+    RigRefineSummary summary;
+    ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
+        << summary.message;
+    EXPECT_THAT(summary.noise_reason, ::testing::HasSubstr("robot noise"))
+        << summary.noise_reason;
+    sum += summary.robot_noise_score;
+    fitted += summary.robot_noise_score > kRobotNoiseScoreThreshold ? 1 : 0;
+    kept += summary.noise_model == RobotNoise::kPose ? 1 : 0;
+  }
+  const double z =
+      testing::NormalQuantile(1.0 - 0.5 * testing::kFalseAlarmRate);
+  EXPECT_NEAR(sum / trials, 1.0, z * std::sqrt(5.0 / trials));
+  EXPECT_LE(fitted, testing::BinomialCountWindow(trials, 0.157).hi);
+  EXPECT_LE(kept, testing::BinomialCountWindow(trials, 1e-3).hi);
+}
+
+// robot_noise auto on a rig whose recorded poses carry 0.05 deg / 0.5 mm
+// per axis (15 poses, 0.3 px): the score passes it on, the likelihood-ratio
+// test keeps the pose model, and its covariance covers the error of the
+// 18 unknowns (mean NEES in the chi-square window of the trials run).
+TEST(RigNoiseTest, AutoDetectsTheRobotPoseError) {
+  const int trials = testing::UnderSanitizer() ? 2
+                     : testing::LongTests()    ? 40
+                                               : 6;
+  double nees = 0.0;
+  for (int t = 0; t < trials; ++t) {
+    const Scene s = NoisyRobotScene(43, 0.05, 0.5, 15, 2000 + t);
+    RefineOptions options;
+    options.robot_noise = RobotNoise::kAuto;
+    RigRefineResult result;
+    RigRefineSummary summary;
+    ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
+        << summary.message;
+    ASSERT_EQ(summary.noise_model, RobotNoise::kPose) << summary.noise_reason;
+    EXPECT_THAT(summary.noise_reason,
+                ::testing::HasSubstr("robot noise detected"));
+    EXPECT_GT(summary.robot_noise_score, kRobotNoiseScoreThreshold);
+    EXPECT_GT(summary.robot_noise_lr, kRobotNoiseLrThreshold);
+    nees += Nees(result, s);
+  }
+  const testing::Window window = testing::MeanChiSquareWindow(18, trials);
+  EXPECT_TRUE(window.Contains(nees / trials))
+      << "mean NEES " << nees / trials << " not in " << window;
 }
 
 }  // namespace

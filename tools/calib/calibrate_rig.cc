@@ -230,9 +230,6 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   }
 
   RefineOptions refine_options = ro;
-  if (refine_options.robot_noise == RobotNoise::kAuto) {
-    refine_options.robot_noise = RobotNoise::kNone;
-  }
   RigRefineResult refined;
   RigRefineSummary summary;
   if (!RefineRig(rig, start, refine_options, &refined, &summary)) {
@@ -294,26 +291,23 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   const bool by_flag = ro.pose_correction_sigma_rad > 0.0 ||
                        ro.pose_correction_sigma_m > 0.0 ||
                        ro.robot_noise != RobotNoise::kAuto;
+  noise.chosen_by = by_flag ? std::string("flag") : summary.noise_reason;
   if (summary.noise_model == RobotNoise::kPose) {
     noise.model = "pose";
-    noise.chosen_by = "flag";
     for (const NoiseComponent& c : summary.noise) {
       noise.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
                                   c.unit, c.estimated});
     }
   } else {
     noise.model = "none";
-    noise.chosen_by =
-        by_flag ? std::string("flag")
-                : "camera rig: --robot_noise auto takes the robot poses as "
-                  "exact (no likelihood-ratio choice on a rig; --robot_noise "
-                  "pose estimates one pose error per sample)";
     const int dof = summary.num_residuals - summary.num_parameters;
     noise.components.push_back(
         {"pixel", summary.sigma_px,
          dof > 0 ? summary.sigma_px / std::sqrt(2.0 * dof) : 0.0, "px",
          true});
   }
+  // The held-out refits use the model chosen here.
+  refine_options.robot_noise = summary.noise_model;
   result.noise = noise;
   std::string noise_line = "  noise model: " + noise.model + " (" +
                            noise.chosen_by + ")";

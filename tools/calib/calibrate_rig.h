@@ -18,7 +18,9 @@
 // The noise model: robot_noise pose (or --pose_sigma_deg/_mm) estimates one
 // robot-pose error per sample, shared by every camera of it
 // (refine/rig_refinement.h), result.noise "pose"; none takes the poses as
-// exact; auto resolves to none on a rig and says so in result.noise.
+// exact; auto chooses between them by the single-camera path's score and
+// likelihood-ratio tests, result.noise.chosen_by naming the test and its
+// value. Leave-one-out refits every fold with the chosen model.
 //
 // Left out against the single-camera path, refused with kBadInput when
 // asked for: refine_robot, joint-noise estimation (robot_noise joints,

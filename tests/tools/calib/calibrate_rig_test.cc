@@ -199,7 +199,8 @@ TEST(CalibrateRigTest, RefinesTheIntrinsicsOfEachCamera) {
 // --robot_noise pose on a rig whose recorded robot poses carry errors of
 // 0.1 deg and 0.5 mm per axis (one per sample, shared by both cameras):
 // result.noise is "pose" with the robot components near those sigmas, the
-// QA verdict checks them, and auto takes the poses as exact and says so.
+// QA verdict checks them, and auto detects the robot error (the
+// likelihood-ratio test named in chosen_by) and picks the same model.
 TEST(CalibrateRigTest, PoseNoiseModelOnARig) {
   Dataset d = Scene(Setup::kEyeInHand, 18, 13);
   for (Sample& sample : d.samples) {
@@ -236,8 +237,9 @@ TEST(CalibrateRigTest, PoseNoiseModelOnARig) {
   EXPECT_TRUE(robot_check);
   CalibrateOutput automatic;
   ASSERT_TRUE(Calibrate(Options(false), d, &automatic, &error)) << error;
-  EXPECT_EQ(automatic.result.noise->model, "none");
-  EXPECT_THAT(automatic.result.noise->chosen_by, HasSubstr("camera rig"));
+  EXPECT_EQ(automatic.result.noise->model, "pose");
+  EXPECT_THAT(automatic.result.noise->chosen_by,
+              HasSubstr("robot noise detected: -2 log(L_none / L_pose)"));
 }
 
 }  // namespace
