@@ -21,11 +21,11 @@ namespace handeye {
 namespace {
 
 // What one run computes for robot_noise auto besides its answer: the score
-// statistic of the pose component at zero (a pixel-only run), -2 log(L_none
-// / L_pose) (a pose-model run); score_value -1 and lr_formed false when
-// not asked for or not formed.
+// statistic of the score_model component at zero (a pixel-only run),
+// -2 log(L_none / L_model) (a correction-model run); score_value -1 and
+// lr_formed false when not asked for or not formed.
 struct RigRunStatistics {
-  bool score = false;
+  RobotNoise score_model = RobotNoise::kNone;
   bool likelihood_ratio = false;
   double score_value = -1.0;
   bool lr_formed = false;
@@ -33,7 +33,7 @@ struct RigRunStatistics {
 };
 
 // One run of the rig refinement for the noise model of `options`
-// (robot_noise none or pose, or the fixed pose correction priors).
+// (robot_noise none, pose or joints, or the fixed correction priors).
 bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
                     const RefineOptions& options, RigRefineResult* result,
                     RigRefineSummary* summary, RigRunStatistics* statistics) {
@@ -76,9 +76,13 @@ bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
   }
   internal::RigGroups groups;
   if (rp.corrections()) {
-    const bool robot = options.robot_noise == RobotNoise::kPose &&
-                       !(options.pose_correction_sigma_rad > 0.0) &&
-                       !(options.pose_correction_sigma_m > 0.0);
+    const bool joints = rp.correction_model() == RobotNoise::kJoints;
+    // The robot groups are estimated unless a correction prior fixes them.
+    const bool robot =
+        joints ? !(options.joint_correction_sigma_rad > 0.0)
+               : options.robot_noise == RobotNoise::kPose &&
+                     !(options.pose_correction_sigma_rad > 0.0) &&
+                     !(options.pose_correction_sigma_m > 0.0);
     const double floor_px = options.min_pixel_sigma;
     for (int it = 0;; ++it) {
       if (!internal::RigGroupStatistics(rp, problem.get(), &groups)) {
@@ -86,10 +90,11 @@ bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
         summary->message = "the rig's noise model cannot be estimated";
         return false;
       }
-      double s[3] = {rp.sigma_px(), rp.sigma_rotation(),
-                     rp.sigma_translation()};
+      double s[internal::kRigGroups] = {rp.sigma_px(), rp.sigma_rotation(),
+                                        rp.sigma_translation(),
+                                        rp.sigma_joint()};
       double change = 0.0;
-      for (int g = 0; g < 3; ++g) {
+      for (int g = 0; g < internal::kRigGroups; ++g) {
         const bool estimate = g == 0 ? options.estimate_pixel_sigma : robot;
         if (!estimate || !(groups.redundancy[g] > 0.0) ||
             !(groups.ss[g] > 0.0)) {
@@ -102,7 +107,7 @@ bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
       }
       ++summary->variance_iterations;
       if (change < 0.01 || it + 1 >= options.max_variance_iterations) break;
-      rp.SetWhitening(s[0], s[1], s[2]);
+      rp.SetWhitening(s[0], s[1], s[2], s[3]);
       problem = std::make_unique<ceres::Problem>();
       rp.Build(false, problem.get());
       if (!rp.Solve(problem.get(), summary)) {
@@ -111,7 +116,7 @@ bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
         return false;
       }
     }
-    summary->noise_model = RobotNoise::kPose;
+    summary->noise_model = rp.correction_model();
     auto component = [&](const char* name, double sigma, int g,
                          double to_unit, const char* unit, bool estimated) {
       NoiseComponent c;
@@ -128,15 +133,22 @@ bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
     };
     component("pixel", rp.sigma_px(), 0, 1.0, "px",
               options.estimate_pixel_sigma);
-    component("robot_rotation", rp.sigma_rotation(), 1, kRadToDeg, "deg",
-              robot);
-    component("robot_translation", rp.sigma_translation(), 2, 1e3, "mm",
-              robot);
+    if (joints) {
+      // One sigma shared by every joint, in deg (the same number in mm for
+      // a prismatic joint: rad -> deg as m -> mm x 180 / (pi 1000)).
+      component("robot_joint", rp.sigma_joint(), 3, kRadToDeg, "deg", robot);
+    } else {
+      component("robot_rotation", rp.sigma_rotation(), 1, kRadToDeg, "deg",
+                robot);
+      component("robot_translation", rp.sigma_translation(), 2, 1e3, "mm",
+                robot);
+    }
     double null_value = 0.0;
     if (statistics->likelihood_ratio &&
         internal::RigPixelOnlyLikelihood(rp, &null_value)) {
-      const double sigma[3] = {rp.sigma_px(), rp.sigma_rotation(),
-                               rp.sigma_translation()};
+      const double sigma[internal::kRigGroups] = {
+          rp.sigma_px(), rp.sigma_rotation(), rp.sigma_translation(),
+          rp.sigma_joint()};
       statistics->lr_value = null_value - groups.MinusTwoLogLikelihood(sigma);
       statistics->lr_formed = true;
     }
@@ -165,9 +177,10 @@ bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
     summary->median_px = Median(norms);
     summary->p95_px = Quantile(norms, 0.95);
   }
-  if (statistics->score && !rp.corrections()) {
+  if (statistics->score_model != RobotNoise::kNone && !rp.corrections()) {
     double score = 0.0;
-    if (internal::RigPoseNoiseScore(rp, summary->sigma_px, &score)) {
+    if (internal::RigRobotNoiseScore(rp, statistics->score_model,
+                                     summary->sigma_px, &score)) {
       statistics->score_value = score;
     }
   }
@@ -227,86 +240,92 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
   if (options.refine_robot) {
     return refuse("refine_robot is not available for a camera rig");
   }
-  if (options.robot_noise == RobotNoise::kJoints ||
-      options.joint_correction_sigma_rad > 0.0) {
-    return refuse(
-        "joint-noise estimation (robot_noise joints, joint corrections) is "
-        "not available for a camera rig (robot_noise pose or none)");
-  }
   RigRunStatistics none_statistics;
   const bool fixed_priors = options.pose_correction_sigma_rad > 0.0 ||
-                            options.pose_correction_sigma_m > 0.0;
+                            options.pose_correction_sigma_m > 0.0 ||
+                            options.joint_correction_sigma_rad > 0.0;
   if (fixed_priors || options.robot_noise != RobotNoise::kAuto) {
     const bool ok = RefineRigModel(dataset, initial, options, result, summary,
                                    &none_statistics);
     summary->noise_reason =
         fixed_priors ? "robot component fixed by the options"
-        : options.robot_noise == RobotNoise::kPose
-            ? "robot component 'pose' estimated as asked (robot_noise)"
-            : "robot poses taken as exact (robot_noise none)";
+        : options.robot_noise == RobotNoise::kNone
+            ? "robot poses taken as exact (robot_noise none)"
+            : std::string("robot component '") +
+                  RobotNoiseName(options.robot_noise) +
+                  "' estimated as asked (robot_noise)";
     return ok;
   }
-  // robot_noise auto: the pixel-only rig first, with the score test of the
-  // pose component at zero; when that does not rule it out the pose model
-  // is fitted and the likelihood-ratio test decides.
+  // robot_noise auto: the candidate is the joint model when every sample
+  // has the robot's joints, else the pose model; the pixel-only rig first,
+  // with the score test of the candidate at zero; when that does not rule
+  // it out the candidate is fitted and the likelihood-ratio test decides.
   bool pose_only = false;
+  const int num_joints =
+      dataset.robot.has_value() ? dataset.robot->NumJoints() : 0;
+  bool joints = num_joints > 0;
   for (const Sample& s : dataset.samples) {
     for (const CameraView& v : s.views) {
       pose_only |= v.corners.empty() && v.camera_from_target.has_value();
     }
+    joints &= s.joints.has_value() &&
+              static_cast<int>(s.joints->size()) == num_joints;
   }
+  const RobotNoise candidate = joints ? RobotNoise::kJoints : RobotNoise::kPose;
+  const char* name = RobotNoiseName(candidate);
   RefineOptions none = options;
   none.robot_noise = RobotNoise::kNone;
-  none_statistics.score = !pose_only;
+  none_statistics.score_model = pose_only ? RobotNoise::kNone : candidate;
   const bool none_ok = RefineRigModel(dataset, initial, none, result, summary,
                                       &none_statistics);
   char buffer[320];
   if (pose_only) {
     summary->noise_reason =
         "no robot component: a view gives a target pose only, and the "
-        "robot-pose corrections of a rig need corners in every view";
+        "robot corrections of a rig need corners in every view";
     return none_ok;
   }
   const double score = none_statistics.score_value;
   if (none_ok && score >= 0.0 && score <= kRobotNoiseScoreThreshold) {
     std::snprintf(buffer, sizeof(buffer),
-                  "no robot noise detected: the score statistic of the pose "
+                  "no robot noise detected: the score statistic of the %s "
                   "component at zero is %.3g <= %.3g, the robot poses are "
                   "taken as exact",
-                  score, kRobotNoiseScoreThreshold);
+                  name, score, kRobotNoiseScoreThreshold);
     summary->noise_reason = buffer;
     summary->robot_noise_score = score;
     return true;
   }
-  RefineOptions pose = options;
-  pose.robot_noise = RobotNoise::kPose;
-  RigRunStatistics pose_statistics;
-  pose_statistics.likelihood_ratio = true;
-  RigRefineResult pose_result;
-  RigRefineSummary pose_summary;
-  const bool pose_ok = RefineRigModel(dataset, initial, pose, &pose_result,
-                                      &pose_summary, &pose_statistics);
-  const double lr = pose_statistics.lr_value;
-  const bool keep = pose_ok && pose_statistics.lr_formed &&
+  RefineOptions model = options;
+  model.robot_noise = candidate;
+  RigRunStatistics model_statistics;
+  model_statistics.likelihood_ratio = true;
+  RigRefineResult model_result;
+  RigRefineSummary model_summary;
+  const bool model_ok = RefineRigModel(dataset, initial, model, &model_result,
+                                       &model_summary, &model_statistics);
+  const double lr = model_statistics.lr_value;
+  const bool keep = model_ok && model_statistics.lr_formed &&
                     lr > kRobotNoiseLrThreshold;
   if (keep) {
-    *result = std::move(pose_result);
-    *summary = std::move(pose_summary);
+    *result = std::move(model_result);
+    *summary = std::move(model_summary);
     std::snprintf(buffer, sizeof(buffer),
-                  "robot noise detected: -2 log(L_none / L_pose) = %.3g > "
+                  "robot noise detected: -2 log(L_none / L_%s) = %.3g > "
                   "%.3g (false alarm 1e-3)",
-                  lr, kRobotNoiseLrThreshold);
-  } else if (pose_ok && pose_statistics.lr_formed) {
+                  name, lr, kRobotNoiseLrThreshold);
+  } else if (model_ok && model_statistics.lr_formed) {
     std::snprintf(buffer, sizeof(buffer),
-                  "no robot noise detected: -2 log(L_none / L_pose) = %.3g "
+                  "no robot noise detected: -2 log(L_none / L_%s) = %.3g "
                   "<= %.3g, the robot poses are taken as exact",
-                  lr, kRobotNoiseLrThreshold);
+                  name, lr, kRobotNoiseLrThreshold);
   } else {
     std::snprintf(buffer, sizeof(buffer),
-                  "the pose model could not be fitted (%s); the robot poses "
+                  "the %s model could not be fitted (%s); the robot poses "
                   "are taken as exact",
-                  pose_ok ? "its likelihood could not be formed"
-                          : pose_summary.message.c_str());
+                  name,
+                  model_ok ? "its likelihood could not be formed"
+                           : model_summary.message.c_str());
   }
   summary->noise_reason = buffer;
   summary->robot_noise_score = std::max(score, 0.0);

@@ -27,23 +27,27 @@
 // The noise model: robot_noise kPose (or the pose correction priors fixed
 // by pose_correction_sigma_*) frees each sample's base_from_flange with a
 // prior, one correction shared by every camera's view of the sample (the
-// robot's error is the sample's, not the camera's); the pixel and robot
-// sigmas are estimated by iterated variance components
+// robot's error is the sample's, not the camera's); robot_noise kJoints
+// (or joint_correction_sigma_rad; needs dataset.robot and its joints in
+// every sample) frees each sample's joint correction dq instead, with
+// base_from_flange = FK(q + dq) and one sigma shared by every joint (the
+// single-camera joint model, refine/kinematic_corner_cost.h). The pixel
+// and robot sigmas are estimated by iterated variance components
 // (refine/internal/rig_noise.h) and the covariance is that of the whitened
 // problem. Pose-only views are refused under corrections.
 //
 // robot_noise kAuto chooses as the single-camera refinement does
-// (refine/noise_model.h): the score statistic of the pose component at zero
-// from the pixel-only solution, each sample's views sharing one
-// correction; above kRobotNoiseScoreThreshold the pose model is fitted and
-// kept when -2 log(L_none / L_pose) > kRobotNoiseLrThreshold
+// (refine/noise_model.h): the candidate is kJoints when every sample has
+// the robot's joints, else kPose; the score statistic of its component(s)
+// at zero from the pixel-only solution, each sample's views sharing one
+// correction; above kRobotNoiseScoreThreshold the candidate is fitted and
+// kept when -2 log(L_none / L_model) > kRobotNoiseLrThreshold
 // (refine/internal/rig_noise.h). A rig with a pose-only view has no robot
 // candidate (kNone). summary.noise_reason says what decided.
 //
 // Left out against the single-camera path (refused with kInvalidInput when
-// asked for): joint-noise estimation (robot_noise joints, joint correction
-// priors), refine_robot. Pose-only views are weighed by the options' fixed
-// pose sigmas.
+// asked for): refine_robot. Pose-only views are weighed by the options'
+// fixed pose sigmas.
 #ifndef HANDEYE_REFINE_RIG_REFINEMENT_H_
 #define HANDEYE_REFINE_RIG_REFINEMENT_H_
 
@@ -102,15 +106,16 @@ struct RigRefineSummary {
   std::vector<RejectedCorner> rejected_corners;
   std::vector<RejectedView> rejected_views;
   std::vector<RigViewResidual> views;
-  // The noise model: kNone (pixels only), or kPose with the components
-  // (pixel, robot_rotation, robot_translation; refine/noise_model.h).
+  // The noise model: kNone (pixels only), kPose with the components
+  // (pixel, robot_rotation, robot_translation; refine/noise_model.h) or
+  // kJoints (pixel, robot_joint).
   RobotNoise noise_model = RobotNoise::kNone;
   int variance_iterations = 0;
   std::vector<NoiseComponent> noise;
   // Why this model: the options, or robot_noise auto's test and its value.
   std::string noise_reason;
   double robot_noise_score = 0.0;  // the score statistic (auto), else 0
-  double robot_noise_lr = 0.0;     // -2 log(L_none / L_pose) when fitted
+  double robot_noise_lr = 0.0;     // -2 log(L_none / L_model) when fitted
 };
 
 struct RigRefineResult {

@@ -12,9 +12,10 @@
 namespace handeye {
 namespace internal {
 
-double RigGroups::MinusTwoLogLikelihood(const double sigma[3]) const {
+double RigGroups::MinusTwoLogLikelihood(
+    const double sigma[kRigGroups]) const {
   double value = log_det_nuisance;
-  for (int g = 0; g < 3; ++g) {
+  for (int g = 0; g < kRigGroups; ++g) {
     if (rows[g] > 0) value += rows[g] * std::log(sigma[g] * sigma[g]) + ss[g];
   }
   return value;
@@ -29,8 +30,12 @@ bool RigGroupStatistics(RigProblem& rp, ceres::Problem* problem,
     evaluate.residual_blocks.push_back(id);
     if (tag == 0) {
       row_group.insert(row_group.end(), {0, 0});
-    } else {
+    } else if (tag == 1) {
       row_group.insert(row_group.end(), {1, 1, 1, 2, 2, 2});
+    } else {
+      row_group.insert(
+          row_group.end(),
+          problem->GetCostFunctionForResidualBlock(id)->num_residuals(), 3);
     }
   }
   std::vector<double*> blocks;
@@ -56,7 +61,7 @@ bool RigGroupStatistics(RigProblem& rp, ceres::Problem* problem,
   // N_g = J_g^T J_g from the sparse rows (a corner row touches a few
   // blocks), N = sum N_g, and tr(N^-1 N_g) = sum_ij (N^-1)_ij (N_g)_ij.
   const int n = crs.num_cols;
-  Eigen::MatrixXd n_group[3];
+  Eigen::MatrixXd n_group[kRigGroups];
   for (Eigen::MatrixXd& m : n_group) m = Eigen::MatrixXd::Zero(n, n);
   for (int r = 0; r < crs.num_rows; ++r) {
     const int g = row_group[r];
@@ -69,12 +74,13 @@ bool RigGroupStatistics(RigProblem& rp, ceres::Problem* problem,
       }
     }
   }
-  const Eigen::MatrixXd normal = n_group[0] + n_group[1] + n_group[2];
+  Eigen::MatrixXd normal = n_group[0];
+  for (int g = 1; g < kRigGroups; ++g) normal += n_group[g];
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
   if (ldlt.info() != Eigen::Success) return false;
   const Eigen::MatrixXd inverse =
       ldlt.solve(Eigen::MatrixXd::Identity(n, n));
-  for (int g = 0; g < 3; ++g) {
+  for (int g = 0; g < kRigGroups; ++g) {
     groups->redundancy[g] =
         groups->rows[g] - inverse.cwiseProduct(n_group[g]).sum();
   }
@@ -89,18 +95,20 @@ bool RigGroupStatistics(RigProblem& rp, ceres::Problem* problem,
   return true;
 }
 
-bool RigPoseNoiseScore(const RigProblem& solved, double pixel_sigma,
-                       double* statistic) {
+bool RigRobotNoiseScore(const RigProblem& solved, RobotNoise model,
+                        double pixel_sigma, double* statistic) {
   *statistic = 0.0;
   if (!(pixel_sigma > 0.0) || solved.corrections() ||
-      solved.has_pose_only()) {
+      solved.has_pose_only() ||
+      (model == RobotNoise::kJoints && !solved.joints_available()) ||
+      (model != RobotNoise::kJoints && model != RobotNoise::kPose)) {
     return false;
   }
   // The corrections free at zero with unit priors (the statistic does not
   // depend on the priors' scale).
   RigProblem rp = solved;
-  rp.SetCorrections(true, 1.0, 1.0);
-  rp.SetWhitening(pixel_sigma, 1.0, 1.0);
+  rp.SetCorrections(model, 1.0, 1.0);
+  rp.SetWhitening(pixel_sigma, 1.0, 1.0, 1.0);
   ceres::Problem problem;
   rp.Build(/*robust=*/false, &problem);
   ScoreRows rows;
@@ -109,10 +117,15 @@ bool RigPoseNoiseScore(const RigProblem& solved, double pixel_sigma,
     if (tag == 0) {
       rows.row_group.insert(rows.row_group.end(), 2, kPixelGroup);
       rows.row_prior.insert(rows.row_prior.end(), 2, false);
-    } else {
+    } else if (tag == 1) {
       rows.row_group.insert(rows.row_group.end(), 3, kRobotRotationGroup);
       rows.row_group.insert(rows.row_group.end(), 3, kRobotTranslationGroup);
       rows.row_prior.insert(rows.row_prior.end(), 6, true);
+    } else {
+      const int n =
+          problem.GetCostFunctionForResidualBlock(id)->num_residuals();
+      rows.row_group.insert(rows.row_group.end(), n, kRobotJointGroup);
+      rows.row_prior.insert(rows.row_prior.end(), n, true);
     }
   }
   return CorrectionScore(&problem, rp.SampleBlocks(), rows, statistic);
@@ -120,8 +133,8 @@ bool RigPoseNoiseScore(const RigProblem& solved, double pixel_sigma,
 
 bool RigPixelOnlyLikelihood(const RigProblem& rp, double* value) {
   RigProblem null_model = rp;
-  null_model.SetCorrections(false, 0.0, 0.0);
-  null_model.SetWhitening(rp.sigma_px(), 0.0, 0.0);
+  null_model.SetCorrections(RobotNoise::kNone, 0.0, 0.0);
+  null_model.SetWhitening(rp.sigma_px(), 0.0, 0.0, 0.0);
   ceres::Problem problem;
   null_model.Build(/*robust=*/false, &problem);
   RigRefineSummary scratch;

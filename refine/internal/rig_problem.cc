@@ -1,6 +1,7 @@
 // The rig refinement's problem (refine/internal/rig_problem.h).
 #include "refine/internal/rig_problem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -58,16 +59,50 @@ bool RigProblem::Initialize(const RigRefineInput& initial,
     in_target = CornersInTarget(*dataset_.target);
   }
   sigma_px_ = options_.pixel_sigma;
-  if (options_.robot_noise == RobotNoise::kPose ||
-      options_.pose_correction_sigma_rad > 0.0 ||
-      options_.pose_correction_sigma_m > 0.0) {
-    corrections_ = true;
+  const bool joints = options_.robot_noise == RobotNoise::kJoints ||
+                      options_.joint_correction_sigma_rad > 0.0;
+  if (joints) {
+    model_ = RobotNoise::kJoints;
+    sigma_joint_ = options_.joint_correction_sigma_rad > 0.0
+                       ? options_.joint_correction_sigma_rad
+                       : options_.robot_joint_sigma_start_rad;
+  } else if (options_.robot_noise == RobotNoise::kPose ||
+             options_.pose_correction_sigma_rad > 0.0 ||
+             options_.pose_correction_sigma_m > 0.0) {
+    model_ = RobotNoise::kPose;
     sigma_rotation_ = options_.pose_correction_sigma_rad > 0.0
                           ? options_.pose_correction_sigma_rad
                           : options_.robot_rotation_sigma_start_rad;
     sigma_translation_ = options_.pose_correction_sigma_m > 0.0
                              ? options_.pose_correction_sigma_m
                              : options_.robot_translation_sigma_start_m;
+  }
+  // The joints of every sample through the dataset's robot (joint
+  // corrections, or the score test of the joint component).
+  const int num_joints =
+      dataset_.robot.has_value() ? dataset_.robot->NumJoints() : 0;
+  bool with_joints = num_joints > 0;
+  for (const Sample& sample : dataset_.samples) {
+    const bool ok = sample.joints.has_value() &&
+                    static_cast<int>(sample.joints->size()) == num_joints;
+    if (!ok && joints) {
+      *error = "sample \"" + sample.id + "\": joint-noise estimation needs " +
+               (num_joints > 0 ? std::to_string(num_joints) +
+                                     " joint readings (the robot's joints)"
+                               : std::string("a robot model and joint "
+                                             "readings"));
+      return false;
+    }
+    with_joints &= ok;
+  }
+  if (with_joints) {
+    auto robot = std::make_shared<const RobotModel>(*dataset_.robot);
+    for (const Sample& sample : dataset_.samples) {
+      kinematics_.push_back(
+          std::make_shared<const ViewKinematics>(robot, *sample.joints));
+      joint_corrections_.emplace_back(num_joints, 0.0);
+    }
+    kinematic_offsets_.assign(kinematics_.front()->dh_size(), 0.0);
   }
   sample_poses_.resize(dataset_.samples.size());
   for (size_t i = 0; i < dataset_.samples.size(); ++i) {
@@ -99,10 +134,10 @@ bool RigProblem::Initialize(const RigRefineInput& initial,
       }
       if (view.corners.empty()) {
         if (!v.camera_from_target.has_value()) continue;
-        if (corrections_) {
+        if (corrections()) {
           *error = "sample \"" + sample.id + "\", camera '" + v.camera +
-                   "': robot-pose corrections on a rig need corners in "
-                   "every view (this one gives a target pose only)";
+                   "': robot corrections on a rig need corners in every "
+                   "view (this one gives a target pose only)";
           return false;
         }
         view.pose_only = true;
@@ -161,11 +196,29 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
     double* robot = robot_block(view.camera);
     double* world = world_block(view.camera);
     double* pose = sample_poses_[view.sample].data();
-    if ((view.pose_only || !fixed_cameras()) &&
+    double* dq = model_ == RobotNoise::kJoints
+                     ? joint_corrections_[view.sample].data()
+                     : nullptr;
+    if (dq != nullptr && !problem->HasParameterBlock(dq)) {
+      const int n = static_cast<int>(joint_corrections_[view.sample].size());
+      problem->AddParameterBlock(dq, n);
+      tags_.push_back(
+          {problem->AddResidualBlock(
+               new JointCorrectionPriorN(std::vector<double>(n, sigma_joint_)),
+               nullptr, dq),
+           2});
+      if (!problem->HasParameterBlock(kinematic_offsets_.data())) {
+        problem->AddParameterBlock(
+            kinematic_offsets_.data(),
+            static_cast<int>(kinematic_offsets_.size()));
+        problem->SetParameterBlockConstant(kinematic_offsets_.data());
+      }
+    }
+    if (dq == nullptr && (view.pose_only || !fixed_cameras()) &&
         !problem->HasParameterBlock(pose)) {
       problem->AddParameterBlock(pose, kPoseParameterSize,
                                  new RigidRightManifold);
-      if (corrections_) {
+      if (model_ == RobotNoise::kPose) {
         tags_.push_back(
             {problem->AddResidualBlock(
                  PoseCorrectionPrior::Create(measured_poses_[view.sample],
@@ -194,7 +247,14 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
           robust ? MakeLoss(options_.loss, options_.loss_scale_px / sigma)
                  : nullptr;
       ceres::ResidualBlockId id;
-      if (fixed_cameras()) {
+      if (dq != nullptr) {
+        id = problem->AddResidualBlock(
+            new KinematicCornerCost(dataset_.setup, kinematics_[view.sample],
+                                    /*with_correction=*/true, c.in_target,
+                                    c.uv, sigma),
+            loss, robot, world, intrinsics_[view.camera].data(),
+            distortion_[view.camera].data(), kinematic_offsets_.data(), dq);
+      } else if (fixed_cameras()) {
         id = problem->AddResidualBlock(
             new AnalyticFixedCameraCornerCost(
                 dataset_.setup, measured, intrinsics_[view.camera].data(),
@@ -219,18 +279,16 @@ bool RigProblem::Solve(ceres::Problem* problem, RigRefineSummary* summary) {
   solver_options.gradient_tolerance = options_.gradient_tolerance;
   solver_options.logging_type = ceres::SILENT;
   solver_options.linear_solver_type = ceres::DENSE_QR;
-  if (corrections_) {
-    // Each residual touches one sample's pose: eliminated by the Schur
-    // complement sample by sample.
+  if (corrections()) {
+    // Each residual touches one sample's pose (or joint correction):
+    // eliminated by the Schur complement sample by sample.
     solver_options.linear_solver_type = ceres::DENSE_SCHUR;
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     std::vector<double*> blocks;
     problem->GetParameterBlocks(&blocks);
     for (double* b : blocks) ordering->AddElementToGroup(b, 1);
-    for (auto& pose : sample_poses_) {
-      if (problem->HasParameterBlock(pose.data())) {
-        ordering->AddElementToGroup(pose.data(), 0);
-      }
+    for (double* b : SampleBlocks()) {
+      if (problem->HasParameterBlock(b)) ordering->AddElementToGroup(b, 0);
     }
     solver_options.linear_solver_ordering = ordering;
   }
@@ -241,6 +299,35 @@ bool RigProblem::Solve(ceres::Problem* problem, RigRefineSummary* summary) {
   summary->termination = ceres::TerminationTypeToString(s.termination_type);
   return s.termination_type == ceres::CONVERGENCE ||
          s.termination_type == ceres::NO_CONVERGENCE;
+}
+
+void RigProblem::SetCorrections(RobotNoise model, double first,
+                                double second) {
+  model_ = model;
+  if (model == RobotNoise::kJoints) {
+    sigma_joint_ = first;
+  } else if (model == RobotNoise::kPose) {
+    sigma_rotation_ = first;
+    sigma_translation_ = second;
+  }
+  for (size_t i = 0; i < sample_poses_.size(); ++i) {
+    Rigid3ToParameters(measured_poses_[i], sample_poses_[i].data());
+  }
+  for (std::vector<double>& dq : joint_corrections_) {
+    std::fill(dq.begin(), dq.end(), 0.0);
+  }
+}
+
+Rigid3d RigProblem::SamplePose(int sample) const {
+  if (model_ != RobotNoise::kJoints) {
+    return ParametersToRigid3(sample_poses_[sample].data());
+  }
+  ViewKinematics::Pose pose;
+  kinematics_[sample]->Evaluate(kinematic_offsets_.data(),
+                                joint_corrections_[sample].data(), &pose,
+                                nullptr);
+  const Eigen::Map<const Eigen::Matrix<double, 3, 4>> m(pose.data());
+  return Rigid3d::FromRotationTranslation(m.block<3, 3>(0, 0), m.col(3));
 }
 
 double RigProblem::CornerResidualPx(const RigView& view,

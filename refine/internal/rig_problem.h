@@ -5,13 +5,16 @@
 // refine_intrinsics each camera's [fx fy cx cy] and distortion (as the
 // single-camera refinement: intrinsics_mask, distortion_mask, the
 // coefficients the model has); each sample's base_from_flange, held at the
-// measured pose. A corner of camera c in sample i depends on camera c's
-// unknown, the shared one, and (when not fixed) camera c's intrinsics and
-// sample i's pose, which every camera of the sample shares.
+// measured pose, or (joint corrections) each sample's joint correction,
+// its base_from_flange FK(q + dq) of the dataset's robot. A corner of
+// camera c in sample i depends on camera c's unknown, the shared one, and
+// (when not fixed) camera c's intrinsics and sample i's pose or joint
+// correction, which every camera of the sample shares.
 #ifndef HANDEYE_REFINE_INTERNAL_RIG_PROBLEM_H_
 #define HANDEYE_REFINE_INTERNAL_RIG_PROBLEM_H_
 
 #include <array>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,6 +22,7 @@
 #include <ceres/ceres.h>
 
 #include "core/dataset.h"
+#include "refine/kinematic_corner_cost.h"
 #include "refine/parameter_labels.h"
 #include "refine/pose_manifold.h"
 #include "refine/rig_refinement.h"
@@ -67,25 +71,30 @@ class RigProblem {
   // Robot-pose corrections (robot_noise kPose or the pose correction
   // priors): each sample's base_from_flange is freed with the prior
   // PoseCorrectionPrior(measured, sigma_rotation, sigma_translation), one
-  // correction shared by every camera's view of that sample.
-  bool corrections() const { return corrections_; }
-  // Frees (or holds at the measured poses) the samples' base_from_flange
-  // with priors of these sigmas (rad, m) from the next Build on, every
+  // correction shared by every camera's view of that sample. Joint
+  // corrections (robot_noise kJoints or the joint correction prior): each
+  // sample's joint correction dq is freed with the prior dq / sigma_joint
+  // per joint, base_from_flange = FK(q + dq).
+  bool corrections() const { return model_ != RobotNoise::kNone; }
+  RobotNoise correction_model() const { return model_; }
+  // Frees (kPose, kJoints) or holds at the measured poses (kNone) the
+  // samples' robot poses with priors of sigma `first` (rad, rotation or
+  // joint) and `second` (m, translation) from the next Build on, every
   // correction back at zero: the score test of the pixel-only solution and
   // the pixel-only refit of a correction model's observations (robot_noise
-  // auto).
-  void SetCorrections(bool on, double rotation, double translation) {
-    corrections_ = on;
-    sigma_rotation_ = rotation;
-    sigma_translation_ = translation;
-    for (size_t i = 0; i < sample_poses_.size(); ++i) {
-      Rigid3ToParameters(measured_poses_[i], sample_poses_[i].data());
-    }
-  }
-  // Each sample's base_from_flange block (the corrections when freed).
+  // auto). kJoints needs the joints (Initialize with joints in the model or
+  // `joints_available`).
+  void SetCorrections(RobotNoise model, double first, double second);
+  bool joints_available() const { return !kinematics_.empty(); }
+  // Each sample's correction block: base_from_flange (kPose, kNone) or the
+  // joint correction (kJoints).
   std::vector<double*> SampleBlocks() {
     std::vector<double*> blocks;
-    for (auto& pose : sample_poses_) blocks.push_back(pose.data());
+    if (model_ == RobotNoise::kJoints) {
+      for (auto& dq : joint_corrections_) blocks.push_back(dq.data());
+    } else {
+      for (auto& pose : sample_poses_) blocks.push_back(pose.data());
+    }
     return blocks;
   }
   // Any view with a target pose instead of corners.
@@ -95,16 +104,21 @@ class RigProblem {
     }
     return false;
   }
-  // The whitening of the corners (px) and of the priors (rad, m).
-  void SetWhitening(double pixel, double rotation, double translation) {
+  // The whitening of the corners (px) and of the priors (rad, m; the joint
+  // prior rad, or m for a prismatic joint).
+  void SetWhitening(double pixel, double rotation, double translation,
+                    double joint = 0.0) {
     sigma_px_ = pixel;
     sigma_rotation_ = rotation;
     sigma_translation_ = translation;
+    sigma_joint_ = joint;
   }
   double sigma_px() const { return sigma_px_; }
   double sigma_rotation() const { return sigma_rotation_; }
   double sigma_translation() const { return sigma_translation_; }
-  // The residual blocks of the last Build: 0 a corner, 1 a prior.
+  double sigma_joint() const { return sigma_joint_; }
+  // The residual blocks of the last Build: 0 a corner, 1 a pose prior, 2 a
+  // joint prior (one row per joint).
   const std::vector<std::pair<ceres::ResidualBlockId, int>>& tags() const {
     return tags_;
   }
@@ -120,11 +134,10 @@ class RigProblem {
 
  private:
   bool fixed_cameras() const {
-    return !options_.refine_intrinsics && !corrections_;
+    return !options_.refine_intrinsics && !corrections();
   }
-  Rigid3d SamplePose(int sample) const {
-    return ParametersToRigid3(sample_poses_[sample].data());
-  }
+  // base_from_flange of a sample at its current correction.
+  Rigid3d SamplePose(int sample) const;
 
   const Dataset& dataset_;
   const RefineOptions& options_;
@@ -138,10 +151,16 @@ class RigProblem {
   std::vector<std::array<double, kPoseParameterSize>> sample_poses_;
   std::vector<RigView> views_;
   std::vector<Rigid3d> measured_poses_;
-  bool corrections_ = false;
+  // With the joints: each sample's kinematics and joint correction, and the
+  // (zero, constant) kinematic offsets the corner cost takes.
+  std::vector<std::shared_ptr<const ViewKinematics>> kinematics_;
+  std::vector<std::vector<double>> joint_corrections_;
+  std::vector<double> kinematic_offsets_;
+  RobotNoise model_ = RobotNoise::kNone;
   double sigma_px_ = 1.0;
   double sigma_rotation_ = 0.0;
   double sigma_translation_ = 0.0;
+  double sigma_joint_ = 0.0;
   std::vector<std::pair<ceres::ResidualBlockId, int>> tags_;
 };
 

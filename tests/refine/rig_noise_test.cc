@@ -11,7 +11,10 @@
 
 #include "core/rig.h"
 #include "core/rotation.h"
+#include "core/kinematics.h"
+#include "core/sim/inverse_kinematics.h"
 #include "core/sim/synthetic_rig.h"
+#include "core/sim/synthetic_scene.h"
 #include "refine/pose_manifold.h"
 #include "refine/rig_refinement.h"
 #include "tests/refine/refine_test_util.h"
@@ -185,6 +188,110 @@ TEST(RigNoiseTest, AutoDetectsTheRobotPoseError) {
   const testing::Window window = testing::MeanChiSquareWindow(18, trials);
   EXPECT_TRUE(window.Contains(nees / trials))
       << "mean NEES " << nees / trials << " not in " << window;
+}
+
+
+// The wrist stereo pair of NoisyRobotScene (exact poses) on the paper
+// robot: the cell moved so that the first robot pose is the robot's home,
+// every pose recorded as its joints (inverse kinematics from the home),
+// with N(0, joint_deg^2) reading errors on every joint. False when a pose
+// is out of the robot's reach.
+bool JointScene(uint64_t seed, double joint_deg, uint64_t noise_seed,
+                Scene* s) {
+  *s = NoisyRobotScene(seed, 0.0, 0.0, 15, noise_seed);
+  const RobotModel robot = PaperRobot();
+  const std::vector<double> home = DefaultHomeJoints(Setup::kEyeInHand, robot);
+  const Rigid3d cell = ForwardKinematics(robot, home) *
+                       s->dataset.samples.front().base_from_flange->Inverse();
+  s->shared = cell * s->shared;
+  s->dataset.robot = robot;
+  for (Sample& sample : s->dataset.samples) {
+    std::vector<double> q;
+    if (!SolveInverseKinematics(robot, cell * *sample.base_from_flange, home,
+                                &q)) {
+      return false;
+    }
+    for (double& v : q) v += testing::Gaussian(joint_deg * kDegToRad);
+    sample.joints = q;
+    sample.base_from_flange.reset();
+  }
+  return true;
+}
+
+// Joint reading errors of 0.02 deg per joint (one per sample, shared by
+// both cameras): robot_noise joints estimates that sigma and the pixel
+// sigma, and its covariance covers the error of the 18 unknowns (mean NEES
+// in the chi-square window of the trials run); robot_noise auto picks the
+// joint model (every sample has the joints) on the likelihood-ratio test.
+TEST(RigNoiseTest, JointModelEstimatesTheJointErrorSharedByTheCameras) {
+  constexpr double kJointDeg = 0.02;
+  const int trials = testing::UnderSanitizer() ? 1
+                     : testing::LongTests()    ? 30
+                                               : 3;
+  double nees = 0.0;
+  for (int t = 0; t < trials; ++t) {
+    Scene s;
+    ASSERT_TRUE(JointScene(47, kJointDeg, 3000 + t, &s));
+    RefineOptions options;
+    options.robot_noise = RobotNoise::kJoints;
+    RigRefineResult result;
+    RigRefineSummary summary;
+    ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
+        << summary.message;
+    ASSERT_EQ(summary.noise_model, RobotNoise::kJoints);
+    ASSERT_EQ(summary.noise.size(), 2u);
+    // 15 samples x 6 joints: 90 prior rows, redundancy ~70; sigma-hat
+    // scatters by ~1/sqrt(2 r) (8.5%); the window is ~4 of those.
+    EXPECT_NEAR(summary.noise[1].sigma / kJointDeg, 1.0, 0.35)
+        << summary.noise[1].name;
+    EXPECT_NEAR(summary.noise[0].sigma / kPixelSigma, 1.0, 0.1);
+    nees += Nees(result, s);
+    if (t > 0) continue;
+    RefineOptions automatic;
+    automatic.robot_noise = RobotNoise::kAuto;
+    RigRefineResult auto_result;
+    RigRefineSummary auto_summary;
+    ASSERT_TRUE(RefineRig(s.dataset, Start(s), automatic, &auto_result,
+                          &auto_summary));
+    EXPECT_EQ(auto_summary.noise_model, RobotNoise::kJoints)
+        << auto_summary.noise_reason;
+    EXPECT_THAT(auto_summary.noise_reason,
+                ::testing::HasSubstr("L_none / L_joints"));
+  }
+  const testing::Window window = testing::MeanChiSquareWindow(18, trials);
+  EXPECT_TRUE(window.Contains(nees / trials))
+      << "mean NEES " << nees / trials << " not in " << window;
+}
+
+
+// Exact joint readings: auto's candidate is the joint model, whose score
+// statistic (one component, S = max(z, 0)^2) has mean 1/2 and variance
+// 5/4 under the null; the joint model is kept only as a false alarm of the
+// likelihood-ratio test (1e-3 per run).
+TEST(RigNoiseTest, AutoTakesExactJointReadingsAsExact) {
+  const int trials = testing::UnderSanitizer() ? 3
+                     : testing::LongTests()    ? 100
+                                               : 12;
+  double sum = 0.0;
+  int kept = 0;
+  for (int t = 0; t < trials; ++t) {
+    Scene s;
+    ASSERT_TRUE(JointScene(47, 0.0, 4000 + t, &s));
+    RefineOptions options;
+    options.robot_noise = RobotNoise::kAuto;
+    RigRefineResult result;
+    RigRefineSummary summary;
+    ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
+        << summary.message;
+    EXPECT_THAT(summary.noise_reason, ::testing::HasSubstr("joints"))
+        << summary.noise_reason;
+    sum += summary.robot_noise_score;
+    kept += summary.noise_model == RobotNoise::kJoints ? 1 : 0;
+  }
+  const double z =
+      testing::NormalQuantile(1.0 - 0.5 * testing::kFalseAlarmRate);
+  EXPECT_NEAR(sum / trials, 0.5, z * std::sqrt(1.25 / trials));
+  EXPECT_LE(kept, testing::BinomialCountWindow(trials, 1e-3).hi);
 }
 
 }  // namespace

@@ -37,10 +37,18 @@ NoiseModelInfo ToNoiseModelInfo(const RefineSummary& summary,
             : summary.noise_model == RobotNoise::kPose ? "pose"
                                                        : "none";
   n.chosen_by = chosen_by_flag ? "flag" : summary.noise_reason;
-  for (const NoiseComponent& c : summary.noise) {
+  n.components = ToResultComponents(summary.noise, dataset, robot);
+  return n;
+}
+
+std::vector<ResultNoiseComponent> ToResultComponents(
+    const std::vector<NoiseComponent>& noise, const Dataset& dataset,
+    const RobotModel* robot) {
+  std::vector<ResultNoiseComponent> components;
+  for (const NoiseComponent& c : noise) {
     if (c.name != "robot_joint") {
-      n.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
-                              c.unit, c.estimated});
+      components.push_back({ResultComponentName(c.name), c.sigma, c.std,
+                            c.unit, c.estimated});
       continue;
     }
     size_t joints = robot != nullptr ? robot->joints.size() : 0;
@@ -58,14 +66,14 @@ NoiseModelInfo ToNoiseModelInfo(const RefineSummary& summary,
     for (size_t j = 0; j < joints; ++j) {
       const bool prismatic = robot != nullptr &&
                              robot->joints[j].type == JointType::kPrismatic;
-      n.components.push_back(
+      components.push_back(
           {"robot.joint" + std::to_string(j + 1),
            prismatic ? c.sigma * deg_to_mm : c.sigma,
            prismatic ? c.std * deg_to_mm : c.std, prismatic ? "mm" : "deg",
            c.estimated});
     }
   }
-  return n;
+  return components;
 }
 
 std::string NoiseModelText(const RefineSummary& summary) {

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "io/formats/result_io.h"
 #include "refine/covariance.h"
@@ -29,6 +30,12 @@ std::string ResultComponentName(const std::string& name);
 NoiseModelInfo ToNoiseModelInfo(const RefineSummary& summary,
                                 bool chosen_by_flag, const Dataset& dataset,
                                 const RobotModel* robot);
+
+// The components of ToNoiseModelInfo alone (formats.md's names and units),
+// for any run's components (a camera rig's too).
+std::vector<ResultNoiseComponent> ToResultComponents(
+    const std::vector<NoiseComponent>& noise, const Dataset& dataset,
+    const RobotModel* robot);
 
 // Console text, lines ending in '\n': the model and why, then every
 // component's sigma-hat with its standard deviation in its own unit.

@@ -90,13 +90,6 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
     return Refuse(out, error, CalibrateStatus::kBadInput,
                   "--refine_robot is not available for a camera rig");
   }
-  if (ro.joint_correction_sigma_rad > 0.0 ||
-      ro.robot_noise == RobotNoise::kJoints) {
-    return Refuse(out, error, CalibrateStatus::kBadInput,
-                  "joint-noise estimation (--robot_noise joints, "
-                  "--joint_sigma_deg) is not available for a camera rig "
-                  "(--robot_noise pose or none)");
-  }
   const Setup setup = rig.setup;
   const bool eih = setup == Setup::kEyeInHand;
   const std::string& source = options.dataset_path.empty()
@@ -290,14 +283,13 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   NoiseModelInfo noise;
   const bool by_flag = ro.pose_correction_sigma_rad > 0.0 ||
                        ro.pose_correction_sigma_m > 0.0 ||
+                       ro.joint_correction_sigma_rad > 0.0 ||
                        ro.robot_noise != RobotNoise::kAuto;
   noise.chosen_by = by_flag ? std::string("flag") : summary.noise_reason;
-  if (summary.noise_model == RobotNoise::kPose) {
-    noise.model = "pose";
-    for (const NoiseComponent& c : summary.noise) {
-      noise.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
-                                  c.unit, c.estimated});
-    }
+  if (summary.noise_model != RobotNoise::kNone) {
+    noise.model = RobotNoiseName(summary.noise_model);
+    noise.components = ToResultComponents(
+        summary.noise, rig, rig.robot.has_value() ? &*rig.robot : nullptr);
   } else {
     noise.model = "none";
     const int dof = summary.num_residuals - summary.num_parameters;

@@ -16,15 +16,17 @@
 // refine_intrinsics refines each camera's intrinsics in the joint problem
 // (rows "<camera id>.fx" ..); out->dataset then carries the refined models.
 // The noise model: robot_noise pose (or --pose_sigma_deg/_mm) estimates one
-// robot-pose error per sample, shared by every camera of it
-// (refine/rig_refinement.h), result.noise "pose"; none takes the poses as
-// exact; auto chooses between them by the single-camera path's score and
-// likelihood-ratio tests, result.noise.chosen_by naming the test and its
-// value. Leave-one-out refits every fold with the chosen model.
+// robot-pose error per sample, shared by every camera of it, joints (or
+// --joint_sigma_deg, with the robot's joints in every sample) one
+// joint-reading error per sample (refine/rig_refinement.h), result.noise
+// "pose" / "joints"; none takes the poses as exact; auto chooses as the
+// single-camera path does (the joint model when every sample has the
+// joints, else the pose model, by the score and likelihood-ratio tests),
+// result.noise.chosen_by naming the test and its value. Leave-one-out
+// refits every fold with the chosen model.
 //
 // Left out against the single-camera path, refused with kBadInput when
-// asked for: refine_robot, joint-noise estimation (robot_noise joints,
-// the joint correction prior).
+// asked for: refine_robot.
 #ifndef HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 #define HANDEYE_TOOLS_CALIB_CALIBRATE_RIG_H_
 
