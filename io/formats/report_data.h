@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -159,6 +160,9 @@ struct ReportData {
   std::string target_description;   // e.g. "chessboard 9x6, 25.0 mm"
   int views_total = 0;
   ReportCamera camera;
+  // A camera rig's cameras (id, model as used by the answer), in the
+  // dataset's order; empty for one camera. Key `cameras`.
+  std::vector<std::pair<std::string, CameraModel>> cameras;
   std::vector<MethodComparison> methods;  // five closed forms, then refined
   std::vector<CornerResidual> corners;
   MotionDiversity motion;

@@ -107,6 +107,16 @@ void WriteReportData(const char* key,
     w->Close();
   }
   w->Close();
+  if (!report.cameras.empty()) {
+    w->Open("cameras");
+    for (const auto& [id, model] : report.cameras) {
+      w->OpenItem();
+      w->Field("id", QuoteString(id));
+      WriteCamera("model", model, w);
+      w->CloseItem();
+    }
+    w->Close();
+  }
 
   WriteMethods(setup, report.methods, w);
   if (!report.corners.empty()) {
@@ -197,6 +207,7 @@ class ReportParser {
                   "target",
                   "views_total",
                   "camera",
+                  "cameras",
                   "methods",
                   "corners",
                   "motion",
@@ -215,6 +226,13 @@ class ReportParser {
     if (YamlReader::Has(node, "camera")) {
       d.camera = Camera(node["camera"], JoinKey(path, "camera"));
     }
+    ForEach(node, path, "cameras", [&](const YAML::Node& n,
+                                       const std::string& k) {
+      r_.ExpectMap(n, k, {"id", "model"});
+      d.cameras.emplace_back(
+          r_.String(r_.Required(n, k, "id"), JoinKey(k, "id")),
+          r_.Camera(r_.Required(n, k, "model"), JoinKey(k, "model")));
+    });
     ForEach(node, path, "methods", [&](const YAML::Node& n,
                                        const std::string& k) {
       d.methods.push_back(Method(n, k));

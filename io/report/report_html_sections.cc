@@ -221,9 +221,26 @@ std::string ResidualsSection(const CalibrationResult& result) {
     return Section("residuals", "Residuals", body);
   }
   const ReportData& r = *result.report;
-  body +=
-      "<h3>Over the image</h3>\n" +
-      CoverageFigure(r.corners, r.camera.camera.width, r.camera.camera.height);
+  if (r.cameras.empty()) {
+    body += "<h3>Over the image</h3>\n" +
+            CoverageFigure(r.corners, r.camera.camera.width,
+                           r.camera.camera.height);
+  }
+  // A camera rig: each camera's corners (ids "<sample>/<camera>") over its
+  // own image.
+  for (const auto& [id, model] : r.cameras) {
+    std::vector<CornerResidual> own;
+    const std::string suffix = "/" + id;
+    for (const CornerResidual& c : r.corners) {
+      if (c.sample_id.size() > suffix.size() &&
+          c.sample_id.compare(c.sample_id.size() - suffix.size(),
+                              suffix.size(), suffix) == 0) {
+        own.push_back(c);
+      }
+    }
+    body += "<h3>Over the image of camera " + Escape(id) + "</h3>\n" +
+            CoverageFigure(own, model.width, model.height);
+  }
   double sigma = 0.0;
   std::string source;
   if (result.uncertainty.has_value() && result.uncertainty->sigma_px > 0.0) {
@@ -289,8 +306,12 @@ std::string LeaveOneOutSection(const CalibrationResult& result) {
   for (const LeaveOneOutRow& r : result.report->leave_one_out) {
     (r.pose ? pose_rows : rows).push_back(r);
   }
+  // A camera rig holds out a robot pose (sample) with all its views.
+  const bool rig = result.rig.has_value();
   std::string body;
-  if (!rows.empty() || pose_rows.empty()) body += LeaveOneOutFigure(rows);
+  if (!rows.empty() || pose_rows.empty()) {
+    body += LeaveOneOutFigure(rows, rig);
+  }
   if (!rows.empty()) {
     std::vector<std::vector<std::string>> table;
     for (const LeaveOneOutRow& r : rows) {
@@ -300,7 +321,9 @@ std::string LeaveOneOutSection(const CalibrationResult& result) {
     }
     body +=
         "<details><summary>the numbers</summary>\n" +
-        Table({"held-out view", "closed form (px)", "refined (px)"}, table) +
+        Table({rig ? "held-out robot pose / camera" : "held-out view",
+               "closed form (px)", "refined (px)"},
+              table) +
         "</details>\n";
   }
   if (!pose_rows.empty()) {
@@ -323,7 +346,9 @@ std::string LeaveOneOutSection(const CalibrationResult& result) {
                    "closed form (mm)", "refined (deg)", "refined (mm)"},
                   table);
   }
-  return Section("leave-one-out", "Leave-one-view-out", body);
+  return Section("leave-one-out",
+                 rig ? "Leave-one-robot-pose-out" : "Leave-one-view-out",
+                 body);
 }
 
 }  // namespace report_html

@@ -88,9 +88,11 @@ std::string ViewBars(const std::vector<std::string>& ids,
 
 }  // namespace
 
-std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows) {
+std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows,
+                              bool robot_poses) {
+  const std::string unit = robot_poses ? "robot-pose" : "view";
   if (rows.empty()) {
-    return NotAvailable("leave-one-view-out was not computed");
+    return NotAvailable("leave-one-" + unit + "-out was not computed");
   }
   const int n = static_cast<int>(rows.size());
   bool any_refined = false;
@@ -155,15 +157,22 @@ std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows) {
     }
     if (i % label_every == 0) ViewIdLabel(&plot, plot.X(i + 0.5), r.id);
   }
-  ViewAxisTitle(&plot, label_room, "held-out view id");
+  ViewAxisTitle(&plot, label_room,
+                robot_poses ? "held-out robot pose / camera" : "held-out view id");
   plot.Frame();
   plot.LegendEntry(plot.left() + 10,
                    24,
                    Swatch(kClosedFormColour),
                    "closed form (mean " + Px(sum_cf / n) + " px)");
   std::string caption =
-      "Reprojection RMS in pixels of each used view when the calibration is "
-      "solved without it and then predicts it: the closed form (orange)";
+      robot_poses
+          ? "Reprojection RMS in pixels of each camera's view of a robot "
+            "pose (sample) when the calibration is solved without that robot "
+            "pose, every camera's view of it held out together, and then "
+            "predicts it: the closed form (orange)"
+          : "Reprojection RMS in pixels of each used view when the "
+            "calibration is solved without it and then predicts it: the "
+            "closed form (orange)";
   if (any_refined) {
     plot.LegendEntry(plot.left() + 260,
                      24,
@@ -173,16 +182,19 @@ std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows) {
   } else {
     caption += " (the refinement was off)";
   }
-  caption +=
-      ". A view that stands far above the others is poorly predicted by the "
-      "rest of the data: a suspect view, or one that alone excites a "
-      "direction.";
+  caption += robot_poses
+                 ? ". A robot pose that stands far above the others is poorly "
+                   "predicted by the rest of the data: a suspect robot pose, "
+                   "or one that alone excites a direction."
+                 : ". A view that stands far above the others is poorly "
+                   "predicted by the rest of the data: a suspect view, or one "
+                   "that alone excites a direction.";
   if (cut > 0) {
     caption += " " + std::to_string(cut) + " bar" +
                (cut == 1 ? " rises" : "s rise") + " above " + Px(y_max) +
                " px: cut at the top, with the value written on it.";
   }
-  return Figure(plot.Svg("leave-one-view-out RMS"), caption);
+  return Figure(plot.Svg("leave-one-" + unit + "-out RMS"), caption);
 }
 
 std::string CorrectionsFigure(const std::vector<ViewCorrection>& corrections,

@@ -344,6 +344,9 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   for (const RejectedCorner& c : summary.rejected_corners) {
     rejected.push_back(c.sample_id + "/" + std::to_string(c.corner_id));
   }
+  for (const RigCamera& camera : rig.cameras) {
+    report.cameras.emplace_back(camera.id, camera.model);
+  }
   const std::vector<Dataset> views = RigViewDatasets(rig);
   for (size_t k = 0; k < views.size(); ++k) {
     ChainEstimate chain = eih ? EstimateOf(refined.cameras[k], refined.shared)

@@ -108,8 +108,9 @@ DEFINE_bool(overlays, false,
             "write DIR/overlays/<id>.png for every view with an image: "
             "detected and reprojected corners, residuals magnified");
 DEFINE_bool(loo, true,
-            "leave-one-view-out: solve without each used view in turn and "
-            "report its reprojection RMS");
+            "leave-one-view-out: solve without each used view (on a camera "
+            "rig: each robot pose, with all its views) in turn and report "
+            "its reprojection RMS");
 
 namespace handeye {
 
@@ -329,10 +330,13 @@ int RunCalibrate() {
   ImageStore images;
   if (FLAGS_overlays) options.keep_images = &images;
   // The leave-one-out line, shown once the stage has run for 2 s.
+  // A rig holds out robot poses (every view of a sample), one camera views.
   auto loo_line = std::make_shared<std::unique_ptr<ProgressLine>>();
-  options.leave_one_out_progress = [loo_line](int done, int total, double) {
+  auto loo_unit = std::make_shared<std::string>("views");
+  options.leave_one_out_progress = [loo_line, loo_unit](int done, int total,
+                                                        double) {
     if (!*loo_line) {
-      *loo_line = std::make_unique<ProgressLine>("leave-one-out", "views",
+      *loo_line = std::make_unique<ProgressLine>("leave-one-out", *loo_unit,
                                                  total);
     }
     (*loo_line)->Update(done);
@@ -361,6 +365,7 @@ int RunCalibrate() {
 
 
   CalibrateOutput out;
+  if (IsRig(dataset)) *loo_unit = "robot poses";
   const bool ok = Calibrate(options, dataset, &out, &error);
   PrintLines(out.lines);
   if (!ok) {

@@ -79,7 +79,10 @@ void ViewAxisTitle(SvgPlot* plot, double label_room, const std::string& title);
 // io/report/report_html_view_plots.cc
 
 // Per-view held-out RMS (px), closed form and refined side by side.
-std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows);
+// `robot_poses`: a camera rig, whose folds hold out a robot pose with every
+// camera's view of it (rows "<sample>/<camera>").
+std::string LeaveOneOutFigure(const std::vector<LeaveOneOutRow>& rows,
+                              bool robot_poses);
 
 // Per-view corrections of the robot measurement: rotation (deg) and
 // translation (mm) bars, a dashed line at each median.

@@ -94,6 +94,21 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
   EXPECT_THAT(html, HasSubstr("Camera right"));
   EXPECT_THAT(html, HasSubstr("id=\"rig\""));
   EXPECT_THAT(html, HasSubstr("left_from_right"));
+  // Each camera's residuals over its own 1280 x 1024 image, and the
+  // leave-one-out section named for what it holds out (a robot pose).
+  for (const char* id : {"left", "right"}) {
+    const std::string heading =
+        std::string("Over the image of camera ") + id + "</h3>";
+    const size_t at = html.find(heading);
+    ASSERT_NE(at, std::string::npos) << heading;
+    const std::string figure = html.substr(at, html.find("</figure>", at) - at);
+    EXPECT_THAT(figure, HasSubstr("1280 × 1024 px image"));
+    EXPECT_THAT(figure, HasSubstr("540 kept corners"));  // 10 poses x 54
+  }
+  EXPECT_THAT(html, ::testing::Not(HasSubstr("image size is not known")));
+  EXPECT_THAT(html, HasSubstr("Leave-one-robot-pose-out"));
+  EXPECT_THAT(html, HasSubstr("held-out robot pose / camera"));
+  EXPECT_THAT(html, ::testing::Not(HasSubstr("Leave-one-view-out")));
   // Navigation: every link of the rig page's <nav> has its section.
   const size_t nav = html.find("<nav>");
   ASSERT_NE(nav, std::string::npos);
@@ -123,6 +138,8 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
   const std::string again = ReadAll(Path("again.html"));
   EXPECT_THAT(again, HasSubstr("Camera right"));
   EXPECT_THAT(again, HasSubstr("id=\"rig\""));
+  EXPECT_THAT(again, HasSubstr("Over the image of camera right</h3>"));
+  EXPECT_THAT(again, ::testing::Not(HasSubstr("image size is not known")));
 }
 
 // Rendering ten 1280x1024 images and detecting them takes seconds: in the
