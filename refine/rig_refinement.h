@@ -51,6 +51,7 @@
 #ifndef HANDEYE_REFINE_RIG_REFINEMENT_H_
 #define HANDEYE_REFINE_RIG_REFINEMENT_H_
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,9 @@ struct RigRefineResult {
   // Each camera's model (intrinsics and distortion refined when
   // refine_intrinsics), in dataset.cameras' order.
   std::vector<CameraModel> camera_models;
+  // With robot corrections (robot_noise pose or joints): each sample's
+  // corrected base_from_flange by sample id, shared by its cameras.
+  std::map<std::string, Rigid3d> corrected_base_from_flange;
   // Labels: each camera's unknown, the shared one, then each derived
   // transform (its rows propagated, so its correlations with the unknowns
   // are in `correlation`).

@@ -129,6 +129,13 @@ void RigProblem::Fill(RigRefineResult* result,
     }
     result->camera_models.push_back(model);
   }
+  result->corrected_base_from_flange.clear();
+  if (corrections()) {
+    for (size_t i = 0; i < dataset_.samples.size(); ++i) {
+      result->corrected_base_from_flange[dataset_.samples[i].id] =
+          SamplePose(static_cast<int>(i));
+    }
+  }
   summary->views.clear();
   for (const RigView& view : views_) {
     RigViewResidual r;

@@ -351,6 +351,11 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   for (size_t k = 0; k < views.size(); ++k) {
     ChainEstimate chain = eih ? EstimateOf(refined.cameras[k], refined.shared)
                               : EstimateOf(refined.shared, refined.cameras[k]);
+    // The residuals at the corrected robot poses (views[k]'s sample ids are
+    // "<sample>/<camera>").
+    for (const auto& [id, pose] : refined.corrected_base_from_flange) {
+      chain.corrected_base_from_flange[id + "/" + rig.cameras[k].id] = pose;
+    }
     const std::vector<CornerResidual> corners =
         ComputeCornerResiduals(views[k], chain, rejected);
     report.corners.insert(report.corners.end(), corners.begin(),

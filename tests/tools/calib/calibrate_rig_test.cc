@@ -16,6 +16,7 @@
 #include "refine/pose_manifold.h"
 #include "tests/test_util.h"
 #include "tools/calib/calibrate.h"
+#include "tools/calib/report_builder.h"
 
 namespace handeye {
 namespace {
@@ -230,6 +231,11 @@ TEST(CalibrateRigTest, PoseNoiseModelOnARig) {
     }
   }
   EXPECT_EQ(robot, 2);
+  // The page's per-corner residuals are those of the answer: at the
+  // corrected robot poses, so their RMS is the refinement's.
+  ASSERT_TRUE(out.result.report.has_value());
+  EXPECT_NEAR(ResidualRms(out.result.report->corners, /*kept_only=*/true),
+              out.result.residuals.rms_px, 1e-3 * out.result.residuals.rms_px);
   bool robot_check = false;
   for (const QaCheck& c : out.result.report->qa.checks) {
     robot_check |= c.name == "robot error rotation" && c.applies;
