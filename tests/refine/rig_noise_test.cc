@@ -71,6 +71,20 @@ RigRefineInput Start(const Scene& s) {
   return start;
 }
 
+// One rig refinement of `s` from Start(s) under robot_noise `noise`.
+struct RigRun {
+  bool ok = false;
+  RigRefineResult result;
+  RigRefineSummary summary;
+};
+RigRun Refined(const Scene& s, RobotNoise noise) {
+  RigRun run;
+  RefineOptions options;
+  options.robot_noise = noise;
+  run.ok = RefineRig(s.dataset, Start(s), options, &run.result, &run.summary);
+  return run;
+}
+
 // e^T C^-1 e of the stacked unknowns [camera 0, camera 1, shared].
 double Nees(const RigRefineResult& r, const Scene& s) {
   Eigen::VectorXd e(18);
@@ -83,12 +97,10 @@ double Nees(const RigRefineResult& r, const Scene& s) {
 
 TEST(RigNoiseTest, PoseModelEstimatesTheRobotErrorSharedByTheCameras) {
   const Scene s = NoisyRobotScene(31);
-  RefineOptions options;
-  options.robot_noise = RobotNoise::kPose;
-  RigRefineResult result;
-  RigRefineSummary summary;
-  ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
-      << summary.message;
+  const RigRun run = Refined(s, RobotNoise::kPose);
+  ASSERT_TRUE(run.ok) << run.summary.message;
+  const RigRefineResult& result = run.result;
+  const RigRefineSummary& summary = run.summary;
   EXPECT_EQ(summary.noise_model, RobotNoise::kPose);
   ASSERT_EQ(summary.noise.size(), 3u);
   const double truth[3] = {kPixelSigma, kRotationSigmaDeg,
@@ -112,16 +124,48 @@ TEST(RigNoiseTest, PoseModelEstimatesTheRobotErrorSharedByTheCameras) {
 // the chi-square bound), which the pose model fixes (above).
 TEST(RigNoiseTest, TakingNoisyPosesAsExactUnderstatesTheCovariance) {
   const Scene s = NoisyRobotScene(31);
-  RefineOptions options;
-  options.robot_noise = RobotNoise::kNone;
-  RigRefineResult result;
-  RigRefineSummary summary;
-  ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
-      << summary.message;
+  const RigRun run = Refined(s, RobotNoise::kNone);
+  ASSERT_TRUE(run.ok) << run.summary.message;
+  const RigRefineResult& result = run.result;
+  const RigRefineSummary& summary = run.summary;
   EXPECT_EQ(summary.noise_model, RobotNoise::kNone);
   EXPECT_GT(Nees(result, s), 42.3);
 }
 
+
+// robot_noise auto on exact robot data, counted over the runs: the score
+// statistic's sum, the runs that fitted the candidate (S above the screen's
+// threshold) and those that kept it.
+struct NullCounts {
+  int runs = 0;
+  double score_sum = 0.0;
+  int fitted = 0;
+  int kept = 0;
+};
+void AddAutoRun(const Scene& s, RobotNoise candidate, NullCounts* counts) {
+  const RigRun run = Refined(s, RobotNoise::kAuto);
+  ASSERT_TRUE(run.ok) << run.summary.message;
+  const RigRefineSummary& summary = run.summary;
+  EXPECT_THAT(summary.noise_reason,
+              ::testing::HasSubstr(RobotNoiseName(candidate)))
+      << summary.noise_reason;
+  ++counts->runs;
+  counts->score_sum += summary.robot_noise_score;
+  counts->fitted += summary.robot_noise_score > kRobotNoiseScoreThreshold;
+  counts->kept += summary.noise_model == candidate ? 1 : 0;
+}
+// The mean score within its two-sided window at the test's level (`mean`,
+// `variance` of S under the null), at most the count of fitted runs that
+// `p_fitted` allows, and at most the likelihood-ratio test's false alarms.
+void ExpectNullWindows(const NullCounts& c, double mean, double variance,
+                       double p_fitted) {
+  ASSERT_GT(c.runs, 0);
+  const double z =
+      testing::NormalQuantile(1.0 - 0.5 * testing::kFalseAlarmRate);
+  EXPECT_NEAR(c.score_sum / c.runs, mean, z * std::sqrt(variance / c.runs));
+  EXPECT_LE(c.fitted, testing::BinomialCountWindow(c.runs, p_fitted).hi);
+  EXPECT_LE(c.kept, testing::BinomialCountWindow(c.runs, 1e-3).hi);
+}
 
 // robot_noise auto on a rig without robot error (exact recorded poses,
 // 0.3 px): the score statistic of the pose component at zero, formed with
@@ -138,27 +182,12 @@ TEST(RigNoiseTest, AutoTakesExactRobotPosesAsExact) {
   const int trials = testing::UnderSanitizer() ? 4
                      : testing::LongTests()    ? 100
                                                : 16;
-  double sum = 0.0;
-  int fitted = 0, kept = 0;
+  NullCounts counts;
   for (int t = 0; t < trials; ++t) {
-    const Scene s = NoisyRobotScene(41, 0.0, 0.0, 15, 1000 + t);
-    RefineOptions options;
-    options.robot_noise = RobotNoise::kAuto;
-    RigRefineResult result;
-    RigRefineSummary summary;
-    ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
-        << summary.message;
-    EXPECT_THAT(summary.noise_reason, ::testing::HasSubstr("robot noise"))
-        << summary.noise_reason;
-    sum += summary.robot_noise_score;
-    fitted += summary.robot_noise_score > kRobotNoiseScoreThreshold ? 1 : 0;
-    kept += summary.noise_model == RobotNoise::kPose ? 1 : 0;
+    AddAutoRun(NoisyRobotScene(41, 0.0, 0.0, 15, 1000 + t), RobotNoise::kPose,
+               &counts);
   }
-  const double z =
-      testing::NormalQuantile(1.0 - 0.5 * testing::kFalseAlarmRate);
-  EXPECT_NEAR(sum / trials, 1.0, z * std::sqrt(5.0 / trials));
-  EXPECT_LE(fitted, testing::BinomialCountWindow(trials, 0.157).hi);
-  EXPECT_LE(kept, testing::BinomialCountWindow(trials, 1e-3).hi);
+  ExpectNullWindows(counts, 1.0, 5.0, 0.157);
 }
 
 // robot_noise auto on a rig whose recorded poses carry 0.05 deg / 0.5 mm
@@ -172,12 +201,10 @@ TEST(RigNoiseTest, AutoDetectsTheRobotPoseError) {
   double nees = 0.0;
   for (int t = 0; t < trials; ++t) {
     const Scene s = NoisyRobotScene(43, 0.05, 0.5, 15, 2000 + t);
-    RefineOptions options;
-    options.robot_noise = RobotNoise::kAuto;
-    RigRefineResult result;
-    RigRefineSummary summary;
-    ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
-        << summary.message;
+    const RigRun run = Refined(s, RobotNoise::kAuto);
+    ASSERT_TRUE(run.ok) << run.summary.message;
+    const RigRefineResult& result = run.result;
+    const RigRefineSummary& summary = run.summary;
     ASSERT_EQ(summary.noise_model, RobotNoise::kPose) << summary.noise_reason;
     EXPECT_THAT(summary.noise_reason,
                 ::testing::HasSubstr("robot noise detected"));
@@ -232,12 +259,10 @@ TEST(RigNoiseTest, JointModelEstimatesTheJointErrorSharedByTheCameras) {
   for (int t = 0; t < trials; ++t) {
     Scene s;
     ASSERT_TRUE(JointScene(47, kJointDeg, 3000 + t, &s));
-    RefineOptions options;
-    options.robot_noise = RobotNoise::kJoints;
-    RigRefineResult result;
-    RigRefineSummary summary;
-    ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
-        << summary.message;
+    const RigRun run = Refined(s, RobotNoise::kJoints);
+    ASSERT_TRUE(run.ok) << run.summary.message;
+    const RigRefineResult& result = run.result;
+    const RigRefineSummary& summary = run.summary;
     ASSERT_EQ(summary.noise_model, RobotNoise::kJoints);
     ASSERT_EQ(summary.noise.size(), 2u);
     // 15 samples x 6 joints: 90 prior rows, redundancy ~70; sigma-hat
@@ -247,12 +272,9 @@ TEST(RigNoiseTest, JointModelEstimatesTheJointErrorSharedByTheCameras) {
     EXPECT_NEAR(summary.noise[0].sigma / kPixelSigma, 1.0, 0.1);
     nees += Nees(result, s);
     if (t > 0) continue;
-    RefineOptions automatic;
-    automatic.robot_noise = RobotNoise::kAuto;
-    RigRefineResult auto_result;
-    RigRefineSummary auto_summary;
-    ASSERT_TRUE(RefineRig(s.dataset, Start(s), automatic, &auto_result,
-                          &auto_summary));
+    const RigRun automatic = Refined(s, RobotNoise::kAuto);
+    ASSERT_TRUE(automatic.ok) << automatic.summary.message;
+    const RigRefineSummary& auto_summary = automatic.summary;
     EXPECT_EQ(auto_summary.noise_model, RobotNoise::kJoints)
         << auto_summary.noise_reason;
     EXPECT_THAT(auto_summary.noise_reason,
@@ -272,26 +294,14 @@ TEST(RigNoiseTest, AutoTakesExactJointReadingsAsExact) {
   const int trials = testing::UnderSanitizer() ? 3
                      : testing::LongTests()    ? 100
                                                : 12;
-  double sum = 0.0;
-  int kept = 0;
+  NullCounts counts;
   for (int t = 0; t < trials; ++t) {
     Scene s;
     ASSERT_TRUE(JointScene(47, 0.0, 4000 + t, &s));
-    RefineOptions options;
-    options.robot_noise = RobotNoise::kAuto;
-    RigRefineResult result;
-    RigRefineSummary summary;
-    ASSERT_TRUE(RefineRig(s.dataset, Start(s), options, &result, &summary))
-        << summary.message;
-    EXPECT_THAT(summary.noise_reason, ::testing::HasSubstr("joints"))
-        << summary.noise_reason;
-    sum += summary.robot_noise_score;
-    kept += summary.noise_model == RobotNoise::kJoints ? 1 : 0;
+    AddAutoRun(s, RobotNoise::kJoints, &counts);
   }
-  const double z =
-      testing::NormalQuantile(1.0 - 0.5 * testing::kFalseAlarmRate);
-  EXPECT_NEAR(sum / trials, 0.5, z * std::sqrt(1.25 / trials));
-  EXPECT_LE(kept, testing::BinomialCountWindow(trials, 1e-3).hi);
+  // P(S > 4) = P(z > 2) = 2.3% for the one component.
+  ExpectNullWindows(counts, 0.5, 1.25, 0.023);
 }
 
 }  // namespace
