@@ -90,13 +90,6 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
     return Refuse(out, error, CalibrateStatus::kBadInput,
                   "--refine_robot is not available for a camera rig");
   }
-  if (ro.joint_correction_sigma_rad > 0.0 ||
-      ro.robot_noise == RobotNoise::kJoints) {
-    return Refuse(out, error, CalibrateStatus::kBadInput,
-                  "joint-noise estimation (--robot_noise joints, "
-                  "--joint_sigma_deg) is not available for a camera rig "
-                  "(--robot_noise pose or none)");
-  }
   const Setup setup = rig.setup;
   const bool eih = setup == Setup::kEyeInHand;
   const std::string& source = options.dataset_path.empty()
@@ -230,9 +223,6 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   }
 
   RefineOptions refine_options = ro;
-  if (refine_options.robot_noise == RobotNoise::kAuto) {
-    refine_options.robot_noise = RobotNoise::kNone;
-  }
   RigRefineResult refined;
   RigRefineSummary summary;
   if (!RefineRig(rig, start, refine_options, &refined, &summary)) {
@@ -293,27 +283,23 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   NoiseModelInfo noise;
   const bool by_flag = ro.pose_correction_sigma_rad > 0.0 ||
                        ro.pose_correction_sigma_m > 0.0 ||
+                       ro.joint_correction_sigma_rad > 0.0 ||
                        ro.robot_noise != RobotNoise::kAuto;
-  if (summary.noise_model == RobotNoise::kPose) {
-    noise.model = "pose";
-    noise.chosen_by = "flag";
-    for (const NoiseComponent& c : summary.noise) {
-      noise.components.push_back({ResultComponentName(c.name), c.sigma, c.std,
-                                  c.unit, c.estimated});
-    }
+  noise.chosen_by = by_flag ? std::string("flag") : summary.noise_reason;
+  if (summary.noise_model != RobotNoise::kNone) {
+    noise.model = RobotNoiseName(summary.noise_model);
+    noise.components = ToResultComponents(
+        summary.noise, rig, rig.robot.has_value() ? &*rig.robot : nullptr);
   } else {
     noise.model = "none";
-    noise.chosen_by =
-        by_flag ? std::string("flag")
-                : "camera rig: --robot_noise auto takes the robot poses as "
-                  "exact (no likelihood-ratio choice on a rig; --robot_noise "
-                  "pose estimates one pose error per sample)";
     const int dof = summary.num_residuals - summary.num_parameters;
     noise.components.push_back(
         {"pixel", summary.sigma_px,
          dof > 0 ? summary.sigma_px / std::sqrt(2.0 * dof) : 0.0, "px",
          true});
   }
+  // The held-out refits use the model chosen here.
+  refine_options.robot_noise = summary.noise_model;
   result.noise = noise;
   std::string noise_line = "  noise model: " + noise.model + " (" +
                            noise.chosen_by + ")";
@@ -358,10 +344,18 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   for (const RejectedCorner& c : summary.rejected_corners) {
     rejected.push_back(c.sample_id + "/" + std::to_string(c.corner_id));
   }
+  for (const RigCamera& camera : rig.cameras) {
+    report.cameras.emplace_back(camera.id, camera.model);
+  }
   const std::vector<Dataset> views = RigViewDatasets(rig);
   for (size_t k = 0; k < views.size(); ++k) {
     ChainEstimate chain = eih ? EstimateOf(refined.cameras[k], refined.shared)
                               : EstimateOf(refined.shared, refined.cameras[k]);
+    // The residuals at the corrected robot poses (views[k]'s sample ids are
+    // "<sample>/<camera>").
+    for (const auto& [id, pose] : refined.corrected_base_from_flange) {
+      chain.corrected_base_from_flange[id + "/" + rig.cameras[k].id] = pose;
+    }
     const std::vector<CornerResidual> corners =
         ComputeCornerResiduals(views[k], chain, rejected);
     report.corners.insert(report.corners.end(), corners.begin(),

@@ -16,6 +16,7 @@
 #include "refine/pose_manifold.h"
 #include "tests/test_util.h"
 #include "tools/calib/calibrate.h"
+#include "tools/calib/report_builder.h"
 
 namespace handeye {
 namespace {
@@ -199,7 +200,8 @@ TEST(CalibrateRigTest, RefinesTheIntrinsicsOfEachCamera) {
 // --robot_noise pose on a rig whose recorded robot poses carry errors of
 // 0.1 deg and 0.5 mm per axis (one per sample, shared by both cameras):
 // result.noise is "pose" with the robot components near those sigmas, the
-// QA verdict checks them, and auto takes the poses as exact and says so.
+// QA verdict checks them, and auto detects the robot error (the
+// likelihood-ratio test named in chosen_by) and picks the same model.
 TEST(CalibrateRigTest, PoseNoiseModelOnARig) {
   Dataset d = Scene(Setup::kEyeInHand, 18, 13);
   for (Sample& sample : d.samples) {
@@ -229,6 +231,11 @@ TEST(CalibrateRigTest, PoseNoiseModelOnARig) {
     }
   }
   EXPECT_EQ(robot, 2);
+  // The page's per-corner residuals are those of the answer: at the
+  // corrected robot poses, so their RMS is the refinement's.
+  ASSERT_TRUE(out.result.report.has_value());
+  EXPECT_NEAR(ResidualRms(out.result.report->corners, /*kept_only=*/true),
+              out.result.residuals.rms_px, 1e-3 * out.result.residuals.rms_px);
   bool robot_check = false;
   for (const QaCheck& c : out.result.report->qa.checks) {
     robot_check |= c.name == "robot error rotation" && c.applies;
@@ -236,8 +243,9 @@ TEST(CalibrateRigTest, PoseNoiseModelOnARig) {
   EXPECT_TRUE(robot_check);
   CalibrateOutput automatic;
   ASSERT_TRUE(Calibrate(Options(false), d, &automatic, &error)) << error;
-  EXPECT_EQ(automatic.result.noise->model, "none");
-  EXPECT_THAT(automatic.result.noise->chosen_by, HasSubstr("camera rig"));
+  EXPECT_EQ(automatic.result.noise->model, "pose");
+  EXPECT_THAT(automatic.result.noise->chosen_by,
+              HasSubstr("robot noise detected: -2 log(L_none / L_pose)"));
 }
 
 }  // namespace

@@ -94,6 +94,21 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
   EXPECT_THAT(html, HasSubstr("Camera right"));
   EXPECT_THAT(html, HasSubstr("id=\"rig\""));
   EXPECT_THAT(html, HasSubstr("left_from_right"));
+  // Each camera's residuals over its own 1280 x 1024 image, and the
+  // leave-one-out section named for what it holds out (a robot pose).
+  for (const char* id : {"left", "right"}) {
+    const std::string heading =
+        std::string("Over the image of camera ") + id + "</h3>";
+    const size_t at = html.find(heading);
+    ASSERT_NE(at, std::string::npos) << heading;
+    const std::string figure = html.substr(at, html.find("</figure>", at) - at);
+    EXPECT_THAT(figure, HasSubstr("1280 × 1024 px image"));
+    EXPECT_THAT(figure, HasSubstr("540 kept corners"));  // 10 poses x 54
+  }
+  EXPECT_THAT(html, ::testing::Not(HasSubstr("image size is not known")));
+  EXPECT_THAT(html, HasSubstr("Leave-one-robot-pose-out"));
+  EXPECT_THAT(html, HasSubstr("held-out robot pose / camera"));
+  EXPECT_THAT(html, ::testing::Not(HasSubstr("Leave-one-view-out")));
   // Navigation: every link of the rig page's <nav> has its section.
   const size_t nav = html.find("<nav>");
   ASSERT_NE(nav, std::string::npos);
@@ -123,6 +138,8 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
   const std::string again = ReadAll(Path("again.html"));
   EXPECT_THAT(again, HasSubstr("Camera right"));
   EXPECT_THAT(again, HasSubstr("id=\"rig\""));
+  EXPECT_THAT(again, HasSubstr("Over the image of camera right</h3>"));
+  EXPECT_THAT(again, ::testing::Not(HasSubstr("image size is not known")));
 }
 
 // Rendering ten 1280x1024 images and detecting them takes seconds: in the
@@ -166,9 +183,13 @@ TEST_F(RigCli, RefusesBadRigsAndLeftOutFeaturesWithExitCode2) {
 
   r = RunHandeye(dir_, "calibrate --robot_noise=joints --dataset=" +
                            Path("sim/dataset.yaml") + " --out=" + Path("cal"));
+  // The simulated rig records poses, not joints: joint noise has nothing
+  // to correct, said with the first sample.
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--robot_noise joints"));
-  EXPECT_THAT(r.err, HasSubstr("not available for a camera rig"));
+  EXPECT_THAT(r.err, HasSubstr("joint-noise estimation needs a robot model "
+                               "and joint readings"));
+  EXPECT_THAT(r.err, HasSubstr("sample \"001\""));
+  EXPECT_FALSE(std::filesystem::exists(Path("cal/result.yaml")));
   r = RunHandeye(dir_, "simulate --cameras=2 --board=circles --out=" +
                            Path("sim2"));
   EXPECT_EQ(r.exit_code, 2);
