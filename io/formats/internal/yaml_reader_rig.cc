@@ -134,8 +134,9 @@ void ReadRigViews(const YamlReader& reader, const YAML::Node& node,
           ResolveDatasetPath(dataset_path, view.image);
       std::error_code ec;
       if (!std::filesystem::is_regular_file(resolved, ec)) {
-        const std::string what = "file '" + view.image +
-                                 "' not found (looked for '" + resolved +
+        const std::string what = "file '" + view.image + "' of view \"" +
+                                 sample->id + "/" + view.camera +
+                                 "\" not found (looked for '" + resolved +
                                  "'; image paths are relative to the "
                                  "dataset file)";
         if (other) {
