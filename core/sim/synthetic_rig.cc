@@ -86,13 +86,22 @@ Dataset MakeRigScene(const RigSceneOptions& options) {
           : Rigid3d::FromRotationTranslation(
                 ExpSO3(Eigen::Vector3d(M_PI * 0.9, 0.2, 0.1)),
                 Eigen::Vector3d(0.9, 0.1, 1.2));
+  // The board's z axis points away from the cameras (into the board as
+  // they see it): OpenCV's convention, so that a detector labels the
+  // rendered images as the truth does. The scene is stated in the frame
+  // "towards" (z towards the cameras); towards_from_board is a half-turn
+  // about the board's middle row, which maps the corners onto each other.
+  const Rigid3d towards_from_board(
+      Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())),
+      Eigen::Vector3d(0.0, (target.rows - 1) * target.square, 0.0));
   const Rigid3d shared =
-      eih ? Rigid3d::FromRotationTranslation(
-                ExpSO3(Eigen::Vector3d(0.05, 0.1, 1.0)),
-                Eigen::Vector3d(0.8, 0.1, -0.05))
-          : Rigid3d::FromRotationTranslation(
-                ExpSO3(Eigen::Vector3d(0.2, -0.1, 0.4)),
-                Eigen::Vector3d(-0.08, 0.05, 0.1));
+      (eih ? Rigid3d::FromRotationTranslation(
+                 ExpSO3(Eigen::Vector3d(0.05, 0.1, 1.0)),
+                 Eigen::Vector3d(0.8, 0.1, -0.05))
+           : Rigid3d::FromRotationTranslation(
+                 ExpSO3(Eigen::Vector3d(0.2, -0.1, 0.4)),
+                 Eigen::Vector3d(-0.08, 0.05, 0.1))) *
+      towards_from_board;
   GroundTruth truth;
   for (int k = 0; k < n; ++k) {
     truth.cameras.emplace_back(d.cameras[k].id,
@@ -111,7 +120,8 @@ Dataset MakeRigScene(const RigSceneOptions& options) {
        made < options.num_views && attempt < 100 * options.num_views;
        ++attempt) {
     // The rig's centre looks at the board's centre from `distance_m`, its
-    // direction tilted up to max_tilt from the normal, rolled at random.
+    // direction tilted up to max_tilt from the normal, rolled at random:
+    // stated in the frame with z towards the cameras, then in the board's.
     Eigen::Vector3d w = UniformInBall(&geometry) * max_tilt;
     w.z() = 0.0;
     const double roll = (unit(geometry) - 0.5) * M_PI;
@@ -119,8 +129,9 @@ Dataset MakeRigScene(const RigSceneOptions& options) {
         options.distance_m * (0.85 + 0.3 * unit(geometry));
     const Eigen::Matrix3d r = ExpSO3(w) * flip *
                               ExpSO3(Eigen::Vector3d(0.0, 0.0, roll));
-    const Rigid3d target_from_centre = Rigid3d::FromRotationTranslation(
-        r, board_centre - distance * r.col(2));
+    const Rigid3d target_from_centre =
+        towards_from_board.Inverse() * Rigid3d::FromRotationTranslation(
+                             r, board_centre - distance * r.col(2));
     const Rigid3d centre_from_target = target_from_centre.Inverse();
     const Rigid3d base_from_flange =
         eih ? shared * target_from_centre * parent_from_centre.Inverse()
