@@ -2,7 +2,8 @@
 // --cameras=2` (corners, and rendered images), `handeye calibrate` on it
 // (result.yaml with every camera's transform, the shared one and the
 // derived camera-to-camera transform; report.html with a section per
-// camera and the rig), and the refusals with exit code 2.
+// camera and the rig), `handeye detect` on its rendered images, and the
+// refusals with exit code 2.
 #include <unistd.h>
 
 #include <cmath>
@@ -14,8 +15,10 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "core/camera.h"
 #include "core/rig.h"
 #include "core/rotation.h"
+#include "core/target.h"
 #include "io/formats/dataset_io.h"
 #include "tests/stat_windows.h"
 #include "tests/tools/cli/cli_test_util.h"
@@ -163,6 +166,174 @@ TEST_F(RigCli, DetectsTheCornersOfRenderedImagesPerCamera) {
   EXPECT_THAT(text, HasSubstr("flange_from_target:"));
   const YAML::Node result = YAML::Load(text);
   EXPECT_LT(result["residuals"]["rms_px"].as<double>(), 1.0);
+}
+
+// The corners of camera `k`'s view in `sample` of an eye-in-hand rig as the
+// simulator rendered them: the ground-truth chain projected through the
+// camera, indexed by corner id.
+std::vector<Eigen::Vector2d> TrueCorners(const Dataset& d, const Sample& s,
+                                         int k) {
+  const Rigid3d camera_from_target =
+      d.ground_truth->cameras[k].second.Inverse() *
+      s.base_from_flange->Inverse() * d.ground_truth->world_side;
+  std::vector<Eigen::Vector2d> out;
+  for (const Eigen::Vector3d& p : CornersInTarget(*d.target)) {
+    Eigen::Vector2d uv(NAN, NAN);
+    Project(d.cameras[k].model, camera_from_target * p, &uv);
+    out.push_back(uv);
+  }
+  return out;
+}
+
+// The pose a refined unknown of result.yaml gives.
+Rigid3d RefinedPose(const YAML::Node& result, const std::string& name) {
+  const YAML::Node node = result["refined"][name];
+  const std::vector<double> q = node["q_wxyz"].as<std::vector<double>>();
+  const std::vector<double> t = node["t"].as<std::vector<double>>();
+  return Rigid3d(Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(),
+                 Eigen::Vector3d(t[0], t[1], t[2]));
+}
+
+// Render -> detect -> calibrate on a small stereo rig (4 robot poses): each
+// view's detected corners against the projected truth, and the refined
+// unknowns against the simulated ones within their standard deviations.
+TEST_F(RigCli, DetectWritesEachViewsCornersAndCalibrateRecoversTheTruth) {
+  const RunResult sim = RunHandeye(
+      dir_, "simulate --cameras=2 --views=4 --seed=4 --render --out=" +
+                Path("sim"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const RunResult det = RunHandeye(
+      dir_, "detect --dataset=" + Path("sim/dataset.yaml") +
+                " --out=" + Path("det"));
+  ASSERT_EQ(det.exit_code, 0) << det.out << det.err;
+  EXPECT_THAT(det.out, HasSubstr("a rig of 2 cameras"));
+  EXPECT_THAT(det.out, HasSubstr("camera 'left': target found in 4 of 4 "
+                                 "images, 216 corners"));
+  EXPECT_THAT(det.out, HasSubstr("camera 'right': target found in 4 of 4 "
+                                 "images, 216 corners"));
+  Dataset truth, detected;
+  std::string error;
+  ASSERT_TRUE(ReadDataset(Path("sim/dataset.yaml"), &truth, nullptr, &error))
+      << error;
+  ASSERT_TRUE(ReadDataset(Path("det/dataset.yaml"), &detected, nullptr,
+                          &error))
+      << error;
+  ASSERT_EQ(detected.cameras.size(), 2u);
+  ASSERT_EQ(detected.samples.size(), truth.samples.size());
+  ASSERT_TRUE(detected.ground_truth.has_value());  // kept
+
+  // A 9x6 board seen half-turned is labelled from the other end: corner i
+  // at the position of corner N-1-i, the board turned by pi about its
+  // centre (checked here on the board's own points).
+  const std::vector<Eigen::Vector3d> points = CornersInTarget(*truth.target);
+  const int n = static_cast<int>(points.size());
+  ASSERT_EQ(n, 54);
+  const Eigen::Vector3d centre = 0.5 * (points.front() + points.back());
+  const Rigid3d turned(
+      Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())),
+      Eigen::Vector3d(2.0 * centre.x(), 2.0 * centre.y(), 0.0));
+  for (int i = 0; i < n; ++i) {
+    ASSERT_LT((turned * points[i] - points[n - 1 - i]).norm(), 1e-12);
+  }
+  double worst_px = 0.0;
+  for (size_t s = 0; s < truth.samples.size(); ++s) {
+    const Sample& sample = detected.samples[s];
+    ASSERT_EQ(sample.views.size(), 2u) << sample.id;
+    for (const CameraView& view : sample.views) {
+      const int k = RigCameraIndex(detected, view.camera);
+      ASSERT_GE(k, 0);
+      EXPECT_EQ(view.image, "../sim/images/" + sample.id + "_" +
+                                view.camera + ".png");
+      ASSERT_EQ(view.corners.size(), 54u) << sample.id << "/" << view.camera;
+      const std::vector<Eigen::Vector2d> projected =
+          TrueCorners(truth, truth.samples[s], k);
+      double as_labelled = 0.0, half_turned = 0.0;
+      for (const CornerObservation& c : view.corners) {
+        as_labelled =
+            std::max(as_labelled, (c.uv - projected[c.id]).norm());
+        half_turned =
+            std::max(half_turned, (c.uv - projected[n - 1 - c.id]).norm());
+      }
+      const double error_px = std::min(as_labelled, half_turned);
+      EXPECT_LT(error_px, 0.1) << sample.id << "/" << view.camera;
+      worst_px = std::max(worst_px, error_px);
+    }
+  }
+  RecordProperty("worst_corner_error_px", std::to_string(worst_px));
+
+  const RunResult cal = RunHandeye(
+      dir_, "calibrate --loo=false --dataset=" + Path("det/dataset.yaml") +
+                " --out=" + Path("cal"));
+  ASSERT_EQ(cal.exit_code, 0) << cal.out << cal.err;
+  const YAML::Node result = YAML::Load(ReadAll(Path("cal/result.yaml")));
+  // 3 unknowns x 6 components, each within its two-sided window.
+  const double z =
+      testing::NormalQuantile(1.0 - testing::kFalseAlarmRate / (2.0 * 18));
+  const GroundTruth& gt = *truth.ground_truth;
+  // The shared target pose in the labelling calibrate settled on.
+  const Rigid3d estimated_target = RefinedPose(result, "base_from_target");
+  const Rigid3d target_turned = gt.world_side * turned;
+  const bool turned_labels =
+      RotationDistance(estimated_target.RotationMatrix(),
+                       target_turned.RotationMatrix()) <
+      RotationDistance(estimated_target.RotationMatrix(),
+                       gt.world_side.RotationMatrix());
+  std::vector<std::pair<std::string, Rigid3d>> unknowns = {
+      {"flange_from_left", gt.cameras[0].second},
+      {"flange_from_right", gt.cameras[1].second},
+      {"base_from_target", turned_labels ? target_turned : gt.world_side}};
+  for (const auto& [name, expected] : unknowns) {
+    const Rigid3d estimate = RefinedPose(result, name);
+    // The covariance tangent: R <- R Exp(r), t <- t + dt.
+    const Eigen::Vector3d r = LogSO3(expected.RotationMatrix().transpose() *
+                                     estimate.RotationMatrix());
+    const Eigen::Vector3d dt = estimate.translation - expected.translation;
+    for (int i = 0; i < 3; ++i) {
+      const std::string axis(1, "xyz"[i]);
+      const double r_std = StdOf(result, name + ".r" + axis) * kDegToRad;
+      const double t_std = StdOf(result, name + ".t" + axis) * 1e-3;
+      ASSERT_GT(r_std, 0.0) << name << ".r" << axis;
+      ASSERT_GT(t_std, 0.0) << name << ".t" << axis;
+      EXPECT_LT(std::abs(r[i]), z * r_std) << name << ".r" << axis;
+      EXPECT_LT(std::abs(dt[i]), z * t_std) << name << ".t" << axis;
+    }
+  }
+
+  // Without intrinsics, each camera's are calibrated from its own views.
+  std::string text = ReadAll(Path("sim/dataset.yaml"));
+  for (size_t at = text.find("    intrinsics:"); at != std::string::npos;
+       at = text.find("    intrinsics:")) {
+    text.erase(at, text.find('\n', at) + 1 - at);
+  }
+  std::ofstream(Path("sim/no_intrinsics.yaml")) << text;
+  const RunResult own = RunHandeye(
+      dir_, "detect --dataset=" + Path("sim/no_intrinsics.yaml") +
+                " --out=" + Path("own"));
+  ASSERT_EQ(own.exit_code, 0) << own.out << own.err;
+  Dataset calibrated;
+  ASSERT_TRUE(ReadDataset(Path("own/dataset.yaml"), &calibrated, nullptr,
+                          &error))
+      << error;
+  for (size_t k = 0; k < 2; ++k) {
+    const CameraModel& m = calibrated.cameras[k].model;
+    const CameraModel& t = truth.cameras[k].model;
+    ASSERT_TRUE(m.HasIntrinsics()) << calibrated.cameras[k].id;
+    EXPECT_NEAR(m.fx, t.fx, 3.0) << calibrated.cameras[k].id;
+    EXPECT_NEAR(m.fy, t.fy, 3.0) << calibrated.cameras[k].id;
+    EXPECT_NEAR(m.cx, t.cx, 1.0) << calibrated.cameras[k].id;
+    EXPECT_NEAR(m.cy, t.cy, 1.0) << calibrated.cameras[k].id;
+  }
+
+  // A view's image missing: refused naming the view and the path, nothing
+  // written.
+  std::filesystem::remove(Path("sim/images/003_right.png"));
+  const RunResult missing = RunHandeye(
+      dir_, "detect --dataset=" + Path("sim/dataset.yaml") +
+                " --out=" + Path("none"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("\"003/right\""));
+  EXPECT_THAT(missing.err, HasSubstr("images/003_right.png"));
+  EXPECT_FALSE(std::filesystem::exists(Path("none/dataset.yaml")));
 }
 
 TEST_F(RigCli, RefusesBadRigsAndLeftOutFeaturesWithExitCode2) {
