@@ -20,6 +20,7 @@
 #include "core/rotation.h"
 #include "core/target.h"
 #include "io/formats/dataset_io.h"
+#include "io/vision/render.h"
 #include "tests/stat_windows.h"
 #include "tests/tools/cli/cli_test_util.h"
 
@@ -323,6 +324,35 @@ TEST_F(RigCli, DetectWritesEachViewsCornersAndCalibrateRecoversTheTruth) {
     EXPECT_NEAR(m.cx, t.cx, 1.0) << calibrated.cameras[k].id;
     EXPECT_NEAR(m.cy, t.cy, 1.0) << calibrated.cameras[k].id;
   }
+
+  // A view whose image shows no board (rendered behind the camera) is
+  // listed as <sample>/<camera> with the reason and keeps no corners; the
+  // other camera's view of that robot pose keeps its own.
+  std::string png;
+  ASSERT_TRUE(RenderTargetPng(truth.cameras[1].model, *truth.target,
+                              Rigid3d(Eigen::Quaterniond::Identity(),
+                                      Eigen::Vector3d(0.0, 0.0, -1.0)),
+                              RenderOptions(), &png, &error))
+      << error;
+  std::ofstream(Path("sim/images/002_right.png"), std::ios::binary) << png;
+  const RunResult blank = RunHandeye(
+      dir_, "detect --dataset=" + Path("sim/dataset.yaml") +
+                " --out=" + Path("blank"));
+  ASSERT_EQ(blank.exit_code, 0) << blank.out << blank.err;
+  EXPECT_THAT(blank.out, HasSubstr("camera 'right': target found in 3 of 4 "
+                                   "images, 162 corners"));
+  EXPECT_THAT(blank.out, HasSubstr("no target in \"002/right\": no "
+                                   "chessboard found in images/002_right.png"));
+  Dataset partial;
+  ASSERT_TRUE(ReadDataset(Path("blank/dataset.yaml"), &partial, nullptr,
+                          &error))
+      << error;
+  const Sample& second = partial.samples[1];
+  ASSERT_EQ(second.id, "002");
+  ASSERT_EQ(second.views.size(), 2u);
+  EXPECT_EQ(second.views[0].corners.size(), 54u);
+  EXPECT_TRUE(second.views[1].corners.empty());
+  EXPECT_EQ(second.views[1].image, "../sim/images/002_right.png");
 
   // A view's image missing: refused naming the view and the path, nothing
   // written.
