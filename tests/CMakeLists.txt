@@ -169,8 +169,11 @@ handeye_add_test(tools_calib_plan_test SOURCES tools/calib/plan_test.cc LIBS han
 handeye_add_test(tools_calib_calibrate_rig_test
                  SOURCES tools/calib/calibrate_rig_test.cc LIBS handeye::calib)
 
-# tools/bench/: the OpenCV adapter's convention.
+# tools/bench/: the OpenCV adapter's convention, the progress lines.
 handeye_add_test(tools_bench_opencv_test SOURCES tools/bench/bench_opencv_test.cc
+                 LIBS handeye::bench)
+handeye_add_test(tools_bench_progress_test
+                 SOURCES tools/bench/bench_progress_test.cc
                  LIBS handeye::bench)
 
 # tools/cli/: the handeye command, run as a user runs it.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -19,6 +18,7 @@
 #include "refine/crlb.h"
 #include "refine/pose_manifold.h"
 #include "tools/bench/bench_trial.h"
+#include "tools/calib/progress.h"
 
 namespace handeye {
 
@@ -144,6 +144,18 @@ bool RunAccuracy(const AccuracyOptions& options, std::vector<AccuracyRow>* rows,
           : std::max(1u, std::thread::hardware_concurrency());
   rows->clear();
   int config = 0;
+  int total_trials = 0;
+  for (bool robot_error : options.robot_error) {
+    total_trials += static_cast<int>(options.setups.size() *
+                                     options.views.size() *
+                                     options.pixel_noise.size()) *
+                    (robot_error ? options.robot_error_trials
+                                 : options.trials);
+  }
+  ProgressLine line("accuracy", "trials", total_trials,
+                    options.progress.enabled, options.progress.after_seconds,
+                    options.progress.out);
+  std::atomic<int> trials_done{0};
   for (Setup setup : options.setups) {
     for (bool robot_error : options.robot_error) {
       for (int views : options.views) {
@@ -243,7 +255,6 @@ bool RunAccuracy(const AccuracyOptions& options, std::vector<AccuracyRow>* rows,
           }
         }
         for (double noise : options.pixel_noise) {
-          const auto start = std::chrono::steady_clock::now();
           const int trials =
               robot_error ? options.robot_error_trials : options.trials;
           std::vector<std::array<BenchOutcome, kBenchNumEstimators>> outcomes(trials);
@@ -253,6 +264,7 @@ bool RunAccuracy(const AccuracyOptions& options, std::vector<AccuracyRow>* rows,
             for (int t = next++; t < trials; t = next++) {
               RunBenchTrial(scene, noise, robot_error, options,
                        MixSeed(config_seed + t), &outcomes[t]);
+              line.Update(++trials_done);
             }
           };
           std::vector<std::thread> pool;
@@ -318,14 +330,6 @@ bool RunAccuracy(const AccuracyOptions& options, std::vector<AccuracyRow>* rows,
             r.views = views;
             r.pixel_noise = noise;
             r.robot_error = robot_error;
-          }
-          if (options.progress) {
-            std::fprintf(
-                stderr, "accuracy: %s, %d views, %.2g px, robot error %s: %.1f s\n",
-                SetupName(setup), views, noise, robot_error ? "on" : "off",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                              start)
-                    .count());
           }
         }
       }

@@ -30,6 +30,7 @@
 #include "core/dataset.h"
 #include "core/sim/synthetic_scene.h"
 #include "refine/refinement.h"
+#include "tools/bench/bench_progress.h"
 
 namespace handeye {
 
@@ -54,7 +55,8 @@ struct AccuracyOptions {
   // refined_dh takes the joints as exact.
   bool dh_joint_prior = true;
   int threads = 0;  // 0: all cores
-  bool progress = false;  // a line per configuration on stderr
+  // A line counting the trials done over the whole grid.
+  BenchProgress progress;
 
   bool IsValid(std::string* error) const;
 };

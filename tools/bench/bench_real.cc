@@ -15,6 +15,7 @@
 #include "tools/bench/bench_trial.h"
 #include "tools/calib/leave_one_out.h"
 #include "tools/calib/pipeline.h"
+#include "tools/calib/progress.h"
 
 namespace handeye {
 
@@ -72,12 +73,50 @@ struct Estimate {
   Rigid3d world_side;
 };
 
-// Every estimator on the views `records` marks used (`used`: those
-// samples). cv_camera_from_target holds OpenCV's PnP per sample (empty where
-// it failed).
+// OpenCV's solvers (AllOpenCvMethods order) on the views `records` marks
+// used; cv_camera_from_target holds OpenCV's PnP per sample (empty where it
+// failed: then no OpenCV answer at all).
+std::vector<std::optional<Estimate>> SolveOpenCv(
+    Setup setup, const std::vector<ViewRecord>& records,
+    const std::vector<std::optional<Rigid3d>>& cv_camera_from_target) {
+  std::vector<std::optional<Estimate>> out(kNumOpenCv);
+  std::vector<Rigid3d> a, b;
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (!records[i].used) continue;
+    if (!cv_camera_from_target[i].has_value()) return out;
+    a.push_back(AxybA(setup, records[i].base_from_flange));
+    b.push_back(AxybB(*cv_camera_from_target[i]));
+  }
+  const OpenCvAxybInput input = ToOpenCv(a, b);
+  for (int k = 0; k < kNumOpenCv; ++k) {
+    Rigid3d x, y;
+    std::string error;
+    if (!SolveAxybOpenCv(input, AllOpenCvMethods()[k], &x, &y, &error)) {
+      continue;
+    }
+    Estimate e;
+    AxybToNamed(setup, x, y, &e.robot_side, &e.world_side);
+    out[k] = e;
+  }
+  return out;
+}
+
+// The refinement's options here and in the folds (RunLeaveOneOut keeps the
+// loss and turns the covariance off too).
+RefineOptions BenchRefineOptions() {
+  RefineOptions options;
+  options.compute_covariance = false;
+  options.leave_one_out_steps = true;
+  return options;
+}
+
+// Every estimator on all used views (`used`: those samples); the refined
+// result (with its one-step leave-one-out estimates) in *refined when it
+// answered.
 std::vector<std::optional<Estimate>> SolveAll(
     Setup setup, const Dataset& used, const std::vector<ViewRecord>& records,
-    const std::vector<std::optional<Rigid3d>>& cv_camera_from_target) {
+    const std::vector<std::optional<Rigid3d>>& cv_camera_from_target,
+    std::optional<RefineResult>* refined) {
   std::vector<std::optional<Estimate>> out(kNumEstimators);
   const std::vector<ClosedFormRun> runs =
       RunClosedForms(setup, records, ClosedFormMethod::kDqTwoStep);
@@ -88,39 +127,25 @@ std::vector<std::optional<Estimate>> SolveAll(
         std::find(methods.begin(), methods.end(), run.method) - methods.begin());
     out[index] = Estimate{run.robot_side, run.world_side};
   }
-  std::vector<Rigid3d> a, b;
-  bool cv_ok = true;
-  for (size_t i = 0; i < records.size(); ++i) {
-    if (!records[i].used) continue;
-    cv_ok = cv_ok && cv_camera_from_target[i].has_value();
-    if (!cv_ok) break;
-    a.push_back(AxybA(setup, records[i].base_from_flange));
-    b.push_back(AxybB(*cv_camera_from_target[i]));
-  }
-  if (cv_ok) {
-    const OpenCvAxybInput input = ToOpenCv(a, b);
-    for (int k = 0; k < kNumOpenCv; ++k) {
-      Rigid3d x, y;
-      std::string error;
-      if (!SolveAxybOpenCv(input, AllOpenCvMethods()[k], &x, &y, &error)) {
-        continue;
-      }
-      Estimate e;
-      AxybToNamed(setup, x, y, &e.robot_side, &e.world_side);
-      out[kNumClosedForms + k] = e;
-    }
-  }
+  const auto cv = SolveOpenCv(setup, records, cv_camera_from_target);
+  std::copy(cv.begin(), cv.end(), out.begin() + kNumClosedForms);
   if (out[0].has_value()) {
     RefineResult result;
     RefineSummary summary;
-    RefineOptions options;
-    options.compute_covariance = false;
-    if (Refine(used, {out[0]->robot_side, out[0]->world_side}, options, &result,
-               &summary)) {
+    if (Refine(used, {out[0]->robot_side, out[0]->world_side},
+               BenchRefineOptions(), &result, &summary)) {
       out[kRefined] = Estimate{result.robot_side, result.world_side};
+      *refined = std::move(result);
     }
   }
   return out;
+}
+
+// The method name of estimator `e` in RunLeaveOneOut's figures.
+std::string FoldMethodName(int e) {
+  return e < kNumClosedForms
+             ? ClosedFormMethodName(AllClosedFormMethods()[e])
+             : BenchEstimatorName(e);
 }
 
 void RunOne(const Found& found, const std::string& label,
@@ -164,38 +189,44 @@ void RunOne(const Found& found, const std::string& label,
     }
   }
   const Dataset all = UsedSamples(dataset, records);
-  const auto fit = SolveAll(dataset.setup, all, records, cv_pose);
-  // Leave-one-view-out (tools/calib/leave_one_out.h): the RMS pooled over
-  // the corners of the held-out views.
+  std::optional<RefineResult> refined;
+  const auto fit = SolveAll(dataset.setup, all, records, cv_pose, &refined);
+  // Leave-one-view-out (tools/calib/leave_one_out.h, the report's): the
+  // closed forms and OpenCV solved on every fold, the refinement's folds
+  // from the full fit's one-step estimates where they hold.
   std::vector<std::string> held_out;
   for (size_t k : used) held_out.push_back(dataset.samples[k].id);
-  const FoldSolver solve = [&](const Dataset& fold_used,
-                               const std::vector<ViewRecord>& fold) {
-    const auto estimates = SolveAll(dataset.setup, fold_used, fold, cv_pose);
+  const FoldSolver opencv = [&](const Dataset&,
+                                const std::vector<ViewRecord>& fold) {
+    const auto estimates = SolveOpenCv(dataset.setup, fold, cv_pose);
     std::vector<FoldEstimate> out;
-    for (int e = 0; e < kNumEstimators; ++e) {
+    for (int k = 0; k < kNumOpenCv; ++k) {
       FoldEstimate f;
-      f.method = BenchEstimatorName(e);
-      f.ok = estimates[e].has_value();
+      f.method = FoldMethodName(kNumClosedForms + k);
+      f.ok = estimates[k].has_value();
       if (f.ok) {
-        f.estimate = EstimateOf(estimates[e]->robot_side,
-                                estimates[e]->world_side);
+        f.estimate =
+            EstimateOf(estimates[k]->robot_side, estimates[k]->world_side);
       }
       out.push_back(f);
     }
     return out;
   };
-  const LeaveOneOutFigures loo =
-      LeaveOneViewOut(dataset, records, held_out, solve);
+  const RefineOptions refine_options = BenchRefineOptions();
+  const LeaveOneOutResult loo = RunLeaveOneOut(
+      dataset, records, held_out, ClosedFormMethod::kDqTwoStep,
+      &refine_options, {}, refined ? &refined->leave_one_out : nullptr,
+      &opencv);
   for (int e = 0; e < kNumEstimators; ++e) {
     RealRow row;
     row.dataset = label;
     row.name = BenchEstimatorName(e);
     row.setup = SetupName(dataset.setup);
     row.views = static_cast<int>(used.size());
-    const auto answered = loo.answered_folds.find(row.name);
+    const std::string method = FoldMethodName(e);
+    const auto answered = loo.answered_folds.find(method);
     row.folds = answered != loo.answered_folds.end() ? answered->second : 0;
-    const auto pooled = loo.pooled_rms_px.find(row.name);
+    const auto pooled = loo.pooled_rms_px.find(method);
     row.loo_rms_px = pooled != loo.pooled_rms_px.end()
                          ? pooled->second
                          : std::numeric_limits<double>::quiet_NaN();
@@ -213,14 +244,19 @@ void RunOne(const Found& found, const std::string& label,
 
 }  // namespace
 
-bool RunRealData(const std::string& dir, std::vector<RealRow>* rows,
-                 std::vector<std::string>* notes, std::string* error) {
+bool RunRealData(const std::string& dir, const BenchProgress& progress,
+                 std::vector<RealRow>* rows, std::vector<std::string>* notes,
+                 std::string* error) {
   rows->clear();
   const std::vector<Found> found = FindDatasets(dir, error);
   if (!error->empty()) return false;
   if (found.empty()) {
     notes->push_back(dir + ": no visp or industrial_calibration dataset found");
   }
+  ProgressLine line("real data", "datasets",
+                    static_cast<int>(found.size()), progress.enabled,
+                    progress.after_seconds, progress.out);
+  int done = 0;
   for (const Found& f : found) {
     std::string label =
         fs::path(f.path).lexically_relative(fs::path(dir)).string();
@@ -228,6 +264,7 @@ bool RunRealData(const std::string& dir, std::vector<RealRow>* rows,
       label = fs::path(label).parent_path().string();
     }
     RunOne(f, label, rows, notes);
+    line.Update(++done);
   }
   return true;
 }

@@ -3,8 +3,12 @@
 // scored by leave-one-view-out reprojection: solve on all views but one,
 // predict the left-out view's corners through the chain robot pose ->
 // (robot side, world side) -> camera, and take the RMS over every corner of
-// every left-out view (pixels; tools/calib/leave_one_out.h, the figure the
-// QA report gives too). The in-sample RMS on all views is given too.
+// every left-out view (pixels; tools/calib/leave_one_out.h, RunLeaveOneOut,
+// the leave-one-out of the QA report: the refinement's folds are the full
+// fit's one-step estimates except for the influential views, which are
+// refitted). A method that failed on some fold has no pooled figure (NaN),
+// only its count of answered folds. The in-sample RMS on all views is given
+// too.
 //
 // DIR is searched (three levels deep) for layouts io/import/importers.h reads:
 // ViSP hand-eye folders (*pose_rPe_*.yaml) and ROS-Industrial
@@ -16,6 +20,8 @@
 
 #include <string>
 #include <vector>
+
+#include "tools/bench/bench_progress.h"
 
 namespace handeye {
 
@@ -30,10 +36,11 @@ struct RealRow {
 };
 
 // Fills rows for every dataset found under `dir`; `notes` says what was
-// found, skipped and why. Returns false with *error only when `dir` cannot
-// be listed.
-bool RunRealData(const std::string& dir, std::vector<RealRow>* rows,
-                 std::vector<std::string>* notes, std::string* error);
+// found, skipped and why; `progress`: a line counting the datasets done.
+// Returns false with *error only when `dir` cannot be listed.
+bool RunRealData(const std::string& dir, const BenchProgress& progress,
+                 std::vector<RealRow>* rows, std::vector<std::string>* notes,
+                 std::string* error);
 
 std::string RealTable(const std::vector<RealRow>& rows);
 std::vector<std::string> RealJson(const std::vector<RealRow>& rows);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <limits>
 
 #include <opencv2/core.hpp>
@@ -18,6 +19,7 @@
 #include "refine/refinement.h"
 #include "tools/bench/bench_opencv.h"
 #include "tools/calib/pipeline.h"
+#include "tools/calib/progress.h"
 
 namespace handeye {
 
@@ -30,7 +32,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 bool Measure(const SpeedOptions& options, const std::string& name,
              const std::string& size_key, int size,
              const std::function<double()>& run, std::vector<SpeedRow>* rows,
-             std::string* error) {
+             ProgressLine* line, std::string* error) {
   std::vector<double> us;
   double total = 0.0;
   for (int k = 0; k < options.repeats; ++k) {
@@ -55,6 +57,7 @@ bool Measure(const SpeedOptions& options, const std::string& name,
   row.max_us = *std::max_element(us.begin(), us.end());
   row.speedup_vs_opencv_shah = kNaN;
   rows->push_back(row);
+  line->Update(static_cast<int>(rows->size()));
   return true;
 }
 
@@ -69,7 +72,7 @@ double Microseconds(F&& f) {
 }
 
 bool SolverSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
-                 std::string* error) {
+                 ProgressLine* line, std::string* error) {
   for (int n : options.sizes) {
     AxybProblemOptions problem_options;
     problem_options.poses = n;
@@ -92,7 +95,7 @@ bool SolverSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
                                         &summary);
                      });
                    },
-                   rows, error)) {
+                   rows, line, error)) {
         return false;
       }
     }
@@ -108,7 +111,7 @@ bool SolverSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
                        return SolveAxybOpenCv(input, method, &x, &y, &message);
                      });
                    },
-                   rows, error)) {
+                   rows, line, error)) {
         return false;
       }
       if (method == OpenCvMethod::kShah) shah = rows->back().median_us;
@@ -144,8 +147,20 @@ bool SceneAndStart(int views, uint64_t seed, Dataset* dataset,
   return true;
 }
 
+// The refinement rows of one view count, the covariance row after them.
+struct RefineVariant {
+  const char* name;
+  bool robot, intrinsics, noise;
+};
+constexpr RefineVariant kRefineVariants[] = {
+    {"refine/xy", false, false, false},
+    {"refine/xy_noise", false, false, true},
+    {"refine/xy_dh", true, false, false},
+    {"refine/xy_intrinsics", false, true, false}};
+constexpr int kRefineRows = std::size(kRefineVariants) + 1;
+
 bool RefineSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
-                 std::string* error) {
+                 ProgressLine* line, std::string* error) {
   for (int views : options.refine_views) {
     Dataset dataset, noisy;
     RefineInput start, noisy_start;
@@ -169,19 +184,12 @@ bool RefineSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
                      : Refine(dataset, start, o, &result, &summary);
       });
     };
-    const struct {
-      const char* name;
-      bool robot, intrinsics, noise;
-    } variants[] = {{"refine/xy", false, false, false},
-                    {"refine/xy_noise", false, false, true},
-                    {"refine/xy_dh", true, false, false},
-                    {"refine/xy_intrinsics", false, true, false}};
-    for (const auto& v : variants) {
+    for (const RefineVariant& v : kRefineVariants) {
       if (!Measure(options, v.name, "views", views,
                    [&]() {
                      return refine(v.robot, v.intrinsics, false, v.noise);
                    },
-                   rows, error)) {
+                   rows, line, error)) {
         return false;
       }
     }
@@ -193,7 +201,7 @@ bool RefineSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
                    if (with < 0.0 || without < 0.0) return -1.0;
                    return std::max(0.0, with - without);
                  },
-                 rows, error)) {
+                 rows, line, error)) {
       return false;
     }
   }
@@ -201,7 +209,7 @@ bool RefineSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
 }
 
 bool DetectionSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
-                    std::string* error) {
+                    ProgressLine* line, std::string* error) {
   const CameraModel camera = DefaultSceneCamera(false);
   const TargetSpec target = DefaultSceneTarget();
   // The board centre 0.6 m straight ahead, tilted 25 deg, rolled 10 deg.
@@ -237,12 +245,12 @@ bool DetectionSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
                                          &message);
                    });
                  },
-                 rows, error);
+                 rows, line, error);
 }
 
 // simulate + PnP + every closed form + refinement + covariance.
 bool PipelineSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
-                   std::string* error) {
+                   ProgressLine* line, std::string* error) {
   return Measure(
       options, "calibrate/total", "views", options.pipeline_views,
       [&]() {
@@ -269,7 +277,7 @@ bool PipelineSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
                  result.covariance.ok();
         });
       },
-      rows, error);
+      rows, line, error);
 }
 
 }  // namespace
@@ -302,10 +310,21 @@ bool RunSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
               std::string* error) {
   if (!options.IsValid(error)) return false;
   rows->clear();
-  if (!SolverSpeed(options, rows, error)) return false;
-  if (!RefineSpeed(options, rows, error)) return false;
-  if (options.detection && !DetectionSpeed(options, rows, error)) return false;
-  if (options.pipeline && !PipelineSpeed(options, rows, error)) return false;
+  const int cases =
+      static_cast<int>(options.sizes.size() * (AllClosedFormMethods().size() +
+                                               AllOpenCvMethods().size()) +
+                       options.refine_views.size() * kRefineRows) +
+      (options.detection ? 1 : 0) + (options.pipeline ? 1 : 0);
+  ProgressLine line("speed", "cases", cases, options.progress.enabled,
+                    options.progress.after_seconds, options.progress.out);
+  if (!SolverSpeed(options, rows, &line, error)) return false;
+  if (!RefineSpeed(options, rows, &line, error)) return false;
+  if (options.detection && !DetectionSpeed(options, rows, &line, error)) {
+    return false;
+  }
+  if (options.pipeline && !PipelineSpeed(options, rows, &line, error)) {
+    return false;
+  }
   return true;
 }
 

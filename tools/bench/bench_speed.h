@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "tools/bench/bench_progress.h"
+
 namespace handeye {
 
 struct SpeedOptions {
@@ -26,6 +28,8 @@ struct SpeedOptions {
   bool pipeline = true;
   int pipeline_views = 20;
   uint64_t seed = 1;
+  // A line counting the cases (rows) done.
+  BenchProgress progress;
 
   bool IsValid(std::string* error) const;
 };

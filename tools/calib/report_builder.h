@@ -73,38 +73,6 @@ std::vector<ViewCorrection> ComputeViewCorrections(
 using LeaveOneOutProgress =
     std::function<void(int done, int total, double elapsed_s)>;
 
-// The report's leave-one-view-out (tools/calib/leave_one_out.h, the one
-// definition): each view in `held_out` (sample ids with corners) removed in
-// turn, every closed form solved on the remaining used views and, when
-// `refine_options` is given, the refinement seeded by the `chosen` closed
-// form (covariance off, Huber loss); the held-out view's reprojection RMS
-// through each chain with its measured robot pose. With `steps` (the full
-// refinement's RefineResult::leave_one_out), a fold's refined answer is
-// the one-step estimate of its view instead of a refit, unless the step
-// was not formed or marks the view influential (refine/refinement.h,
-// LeaveOneOutStep): those views, and views without a step, are refitted.
-struct LeaveOneOutResult {
-  std::vector<LeaveOneOutRow> rows;
-  // By method name ("refined" too): the RMS pooled over the corners of all
-  // held-out views; a method that failed on some fold is left out.
-  std::map<std::string, double> pooled_rms_px;
-  // The refined answer of every fold, when the refinement answered them
-  // all (empty otherwise): the jackknife's sample.
-  std::vector<ChainEstimate> refined_folds;
-  // The folds whose refined answer came from a full refit, and from a
-  // one-step estimate.
-  std::vector<std::string> refitted;
-  int one_step = 0;
-};
-LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
-                                 const std::vector<ViewRecord>& records,
-                                 const std::vector<std::string>& held_out,
-                                 ClosedFormMethod chosen,
-                                 const RefineOptions* refine_options,
-                                 const LeaveOneOutProgress& progress = {},
-                                 const std::vector<LeaveOneOutStep>* steps =
-                                     nullptr);
-
 // "chessboard 9x6, 25 mm" and the like.
 std::string DescribeTarget(const TargetSpec& target);
 

@@ -1,7 +1,8 @@
-// Leave-one-view-out for the QA report (tools/calib/report_builder.h) on
-// the one fold loop of tools/calib/leave_one_out.h.
+// Leave-one-view-out for the QA report and the bench
+// (tools/calib/leave_one_out.h, RunLeaveOneOut) on its one fold loop.
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tools/calib/leave_one_out.h"
@@ -15,12 +16,15 @@ LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
                                  ClosedFormMethod chosen,
                                  const RefineOptions* refine_options,
                                  const LeaveOneOutProgress& progress,
-                                 const std::vector<LeaveOneOutStep>* steps) {
+                                 const std::vector<LeaveOneOutStep>* steps,
+                                 const FoldSolver* more) {
   RefineOptions options;
   if (refine_options != nullptr) {
-    // Only the estimate is needed: no covariance, a convex loss.
+    // Only the estimate is needed: no covariance, no steps of its own, a
+    // convex loss.
     options = *refine_options;
     options.compute_covariance = false;
+    options.leave_one_out_steps = false;
     if (options.loss != LossType::kNone) options.loss = LossType::kHuber;
   }
   // The one-step estimates by held-out sample id.
@@ -74,6 +78,11 @@ LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
       }
       estimates.push_back(e);
     }
+    if (more != nullptr) {
+      for (FoldEstimate& e : (*more)(used, fold)) {
+        estimates.push_back(std::move(e));
+      }
+    }
     return estimates;
   };
   const LeaveOneOutFigures figures =
@@ -81,6 +90,7 @@ LeaveOneOutResult RunLeaveOneOut(const Dataset& dataset,
   LeaveOneOutResult result;
   result.refitted = refitted;
   result.one_step = one_step;
+  result.answered_folds = figures.answered_folds;
   const std::string chosen_name = ClosedFormMethodName(chosen);
   for (const LeaveOneOutFold& fold : figures.folds) {
     LeaveOneOutRow row;

@@ -198,7 +198,12 @@ int RunBench() {
   const bool run_speed = all || FLAGS_speed;
   const bool run_real =
       !FLAGS_real_data.empty() && (all || Explicit("real_data"));
-  accuracy.progress = !FLAGS_json;
+  // The stages' progress lines on stderr (stdout holds the tables or the
+  // JSON).
+  BenchProgress progress;
+  progress.enabled = true;
+  accuracy.progress = progress;
+  speed.progress = progress;
 
   std::vector<std::string> rows, notes;
   std::string tables;
@@ -239,7 +244,7 @@ int RunBench() {
                       ") not found: skipped");
     } else {
       std::vector<RealRow> real_rows;
-      if (!RunRealData(dir.string(), &real_rows, &notes, &error)) {
+      if (!RunRealData(dir.string(), progress, &real_rows, &notes, &error)) {
         PrintError("bench", "real data: " + error);
         return kExitFailure;
       }

@@ -157,6 +157,49 @@ TEST(LeaveOneOut, FoldsHoldOutOneViewAndPoolOverCorners) {
   EXPECT_EQ(figures.folds[2].rms_px.at("flaky"), -1.0);
 }
 
+// Further estimators (the bench's OpenCV solvers) through the report's
+// leave-one-out: solved on every fold and scored as the closed forms, by
+// their own names; one that fails on a fold keeps its count of answered
+// folds but no pooled figure.
+TEST(LeaveOneOut, FurtherEstimatorsAreScoredOnEveryFold) {
+  const Dataset dataset = SimulatedDataset(6, 0.5, 23);
+  std::vector<ViewRecord> records;
+  ComputeViewPoses(dataset, &records);
+  const GroundTruth truth = *dataset.ground_truth;
+  std::vector<std::string> held_out;
+  for (const Sample& s : dataset.samples) held_out.push_back(s.id);
+  int calls = 0;
+  const FoldSolver more = [&](const Dataset& used,
+                              const std::vector<ViewRecord>& fold) {
+    ++calls;
+    EXPECT_EQ(used.samples.size(), 5u);
+    FoldEstimate good{"truth", true, EstimateOf(truth.robot_side,
+                                                truth.world_side)};
+    FoldEstimate flaky{"flaky", fold[2].used, good.estimate};
+    return std::vector<FoldEstimate>{good, flaky};
+  };
+  const LeaveOneOutResult result =
+      RunLeaveOneOut(dataset, records, held_out, ClosedFormMethod::kDqTwoStep,
+                     nullptr, {}, nullptr, &more);
+  EXPECT_EQ(calls, 6);
+  ASSERT_EQ(result.rows.size(), 6u);
+  double sum = 0.0;
+  int corners = 0;
+  for (const Sample& s : dataset.samples) {
+    int n = 0;
+    sum += HandSumSquares(dataset, s, truth.robot_side, truth.world_side, &n);
+    corners += n;
+  }
+  ASSERT_EQ(result.pooled_rms_px.count("truth"), 1u);
+  EXPECT_NEAR(result.pooled_rms_px.at("truth"), std::sqrt(sum / corners),
+              1e-3);
+  EXPECT_EQ(result.pooled_rms_px.count("flaky"), 0u);
+  EXPECT_EQ(result.answered_folds.at("truth"), 6);
+  EXPECT_EQ(result.answered_folds.at("flaky"), 5);
+  EXPECT_EQ(result.answered_folds.at("dq_two_step"), 6);
+  EXPECT_EQ(result.answered_folds.count("refined"), 0u);
+}
+
 // The jackknife on folds made by hand: each fold is the full solution moved
 // by a known right-perturbation, so the scatter follows from the numbers.
 // rx of the robot side: +a, -a, +a, -a (mean 0) -> sqrt(3/4 * 4 a^2) =
