@@ -7,11 +7,13 @@
 // differentiated exactly as it is evaluated, with Eigen's quaternion-vector
 // product q * v = v + 2 w (u x v) + 2 u x (u x v) (q = [u, w], valid for any
 // q, not only unit ones) and the pinhole + distortion projection
-// differentiated with Jets of 3 (the corner in the camera frame only).
+// differentiated by hand too (ProjectCorner).
 // tests/refine/cost_functions_test.cc checks it against the autodiff
 // functor and by GradientChecker.
 #ifndef HANDEYE_REFINE_ANALYTIC_CORNER_COST_H_
 #define HANDEYE_REFINE_ANALYTIC_CORNER_COST_H_
+
+#include <memory>
 
 #include <Eigen/Core>
 #include <ceres/jet.h>
@@ -29,11 +31,20 @@ namespace handeye {
 
 namespace internal {
 
-// The linear map v -> q * v of Eigen's formula, q = [u, w].
+// The linear map v -> q * v of Eigen's formula, q = [u, w]:
+// I + 2 w Hat(u) + 2 Hat(u)^2, written out entry by entry (each entry of
+// Hat(u)^2 is one product, or the negated sum of two squares on the
+// diagonal, so the numbers are those of the matrix expression).
 inline Eigen::Matrix3d QuaternionProductMatrix(const Eigen::Vector3d& u,
                                                double w) {
-  const Eigen::Matrix3d h = Hat(u);
-  return Eigen::Matrix3d::Identity() + 2.0 * w * h + 2.0 * h * h;
+  const double c = 2.0 * w;
+  const double x = u.x(), y = u.y(), z = u.z();
+  const double xy = 2.0 * (x * y), xz = 2.0 * (x * z), yz = 2.0 * (y * z);
+  Eigen::Matrix3d m;
+  m << 1.0 - 2.0 * (z * z + y * y), -(c * z) + xy, c * y + xz,
+      c * z + xy, 1.0 - 2.0 * (z * z + x * x), -(c * x) + yz,
+      -(c * y) + xz, c * x + yz, 1.0 - 2.0 * (y * y + x * x);
+  return m;
 }
 
 // d(q * v) / d[x y z w] (3 x 4) of the same formula.
@@ -131,33 +142,43 @@ inline Eigen::Vector3d CornerInCamera(Setup setup, const double* robot,
 
 // The whitened residual of the corner at `in_camera` through the camera
 // (intrinsics 4, distortion 8, fixed) and, when `d_uv` is not null, its
-// derivative with respect to in_camera (2 x 3, by Jets of 3). False behind
-// the camera.
+// derivative with respect to in_camera (2 x 3): ProjectPoint's pinhole and
+// rational + tangential distortion differentiated by hand (the residual is
+// ProjectPoint<double>'s). False behind the camera.
 inline bool ProjectCorner(const double* intrinsics, const double* distortion,
                           const Eigen::Vector3d& in_camera,
                           const ObservedCorner& corner, double* residuals,
                           Eigen::Matrix<double, 2, 3>* d_uv) {
-  if (d_uv == nullptr) {
-    double uv[2];
-    if (!ProjectPoint<double>(intrinsics, distortion, in_camera, uv)) {
-      return false;
-    }
-    residuals[0] = (uv[0] - corner.observed_uv.x()) * corner.inv_sigma;
-    residuals[1] = (uv[1] - corner.observed_uv.y()) * corner.inv_sigma;
-    return true;
+  double uv[2];
+  if (!ProjectPoint<double>(intrinsics, distortion, in_camera, uv)) {
+    return false;
   }
-  using Jet = ceres::Jet<double, 3>;
-  Jet k[kIntrinsicsSize], dist[kDistortionSize];
-  for (int i = 0; i < kIntrinsicsSize; ++i) k[i] = Jet(intrinsics[i]);
-  for (int i = 0; i < kDistortionSize; ++i) dist[i] = Jet(distortion[i]);
-  const Vector3<Jet> point(Jet(in_camera.x(), 0), Jet(in_camera.y(), 1),
-                           Jet(in_camera.z(), 2));
-  Jet uv[2];
-  if (!ProjectPoint<Jet>(k, dist, point, uv)) return false;
-  residuals[0] = (uv[0].a - corner.observed_uv.x()) * corner.inv_sigma;
-  residuals[1] = (uv[1].a - corner.observed_uv.y()) * corner.inv_sigma;
-  d_uv->row(0) = uv[0].v.transpose() * corner.inv_sigma;
-  d_uv->row(1) = uv[1].v.transpose() * corner.inv_sigma;
+  residuals[0] = (uv[0] - corner.observed_uv.x()) * corner.inv_sigma;
+  residuals[1] = (uv[1] - corner.observed_uv.y()) * corner.inv_sigma;
+  if (d_uv == nullptr) return true;
+  const double* k = distortion;  // k1 k2 p1 p2 k3 k4 k5 k6
+  const double inv_z = 1.0 / in_camera.z();
+  const double x = in_camera.x() * inv_z, y = in_camera.y() * inv_z;
+  const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+  const double num = 1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6;
+  const double den = 1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6;
+  const double radial = num / den;
+  // d radial / d r2.
+  const double d_num = k[0] + 2.0 * k[1] * r2 + 3.0 * k[4] * r4;
+  const double d_den = k[5] + 2.0 * k[6] * r2 + 3.0 * k[7] * r4;
+  const double d_radial = (d_num - radial * d_den) / den;
+  // d(xd, yd) / d(x, y).
+  const double xx = radial + 2.0 * x * x * d_radial + 2.0 * k[2] * y +
+                    6.0 * k[3] * x;
+  const double xy = 2.0 * x * y * d_radial + 2.0 * k[2] * x + 2.0 * k[3] * y;
+  const double yy = radial + 2.0 * y * y * d_radial + 6.0 * k[2] * y +
+                    2.0 * k[3] * x;
+  // d(u, v) / d(x, y), whitened; (x, y) = (X / Z, Y / Z).
+  const double s = corner.inv_sigma;
+  const double ux = intrinsics[0] * xx * s, uy = intrinsics[0] * xy * s;
+  const double vx = intrinsics[1] * xy * s, vy = intrinsics[1] * yy * s;
+  *d_uv << ux * inv_z, uy * inv_z, -(ux * x + uy * y) * inv_z,
+      vx * inv_z, vy * inv_z, -(vx * x + vy * y) * inv_z;
   return true;
 }
 
@@ -218,6 +239,79 @@ class AnalyticFixedCameraCornerCost
  private:
   internal::ObservedCorner corner_;
   internal::FixedRobotAndCamera fixed_;
+};
+
+// PoseCornerCost (cost_functions.h) with hand-derived Jacobians of the
+// unknowns and of the view's base_from_flange (a free pose block: the
+// per-view pose corrections), for a fixed camera (the refinement uses the
+// autodiff functor when it refines the intrinsics; asked for the camera's
+// Jacobians anyway, this cost lets the functor answer). Blocks: robot_side 7, world_side 7,
+// base_from_flange 7, intrinsics 4, distortion 8. Residuals: 2, whitened
+// by pixel_sigma. Returns false behind the camera.
+class AnalyticPoseCornerCost
+    : public ceres::SizedCostFunction<2, kPoseParameterSize,
+                                      kPoseParameterSize, kPoseParameterSize,
+                                      kIntrinsicsSize, kDistortionSize> {
+ public:
+  AnalyticPoseCornerCost(Setup setup, const Eigen::Vector3d& corner_in_target,
+                         const Eigen::Vector2d& observed_uv,
+                         double pixel_sigma)
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma),
+        autodiff_(PoseCornerCost::Create(setup, corner_in_target, observed_uv,
+                                         pixel_sigma)) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    if (jacobians != nullptr &&
+        (jacobians[3] != nullptr || jacobians[4] != nullptr)) {
+      return autodiff_->Evaluate(parameters, residuals, jacobians);
+    }
+    const Rigid3d bf = RigidFromParameters(parameters[2]);
+    const Eigen::Matrix3d r_bf = bf.RotationMatrix();
+    const bool with_flange = jacobians != nullptr && jacobians[2] != nullptr;
+    internal::CornerInCameraJacobian d;
+    const Eigen::Vector3d in_camera = internal::CornerInCamera(
+        corner_.setup, parameters[0], parameters[1], r_bf, bf.translation,
+        corner_.corner_in_target, with_flange,
+        jacobians != nullptr ? &d : nullptr);
+    Eigen::Matrix<double, 2, 3> d_uv;
+    if (!internal::ProjectCorner(parameters[3], parameters[4], in_camera,
+                                 corner_, residuals,
+                                 jacobians != nullptr ? &d_uv : nullptr)) {
+      return false;
+    }
+    if (jacobians == nullptr) return true;
+    internal::WritePoseJacobian(d_uv, d.dq_r, d.dt_r, jacobians[0]);
+    internal::WritePoseJacobian(d_uv, d.dq_w, d.dt_w, jacobians[1]);
+    if (with_flange) {
+      internal::WritePoseJacobian(
+          d_uv, d.d_rotation * RotationMatrixJacobian(parameters[2]),
+          d.d_translation, jacobians[2]);
+    }
+    return true;
+  }
+
+  // d vec(R) / d[x y z w] (9 x 4, R column-major) of Eigen's
+  // Quaternion::toRotationMatrix at the block's quaternion.
+  static Eigen::Matrix<double, 9, 4> RotationMatrixJacobian(const double* q) {
+    const double x = 2.0 * q[0], y = 2.0 * q[1], z = 2.0 * q[2],
+                 w = 2.0 * q[3];
+    Eigen::Matrix<double, 9, 4> j;
+    j << 0.0, -2.0 * y, -2.0 * z, 0.0,  // R00
+        y, x, w, z,                      // R10
+        z, -w, x, -y,                    // R20
+        y, x, -w, -z,                    // R01
+        -2.0 * x, 0.0, -2.0 * z, 0.0,    // R11
+        w, z, y, x,                      // R21
+        z, w, x, y,                      // R02
+        -w, z, y, -x,                    // R12
+        -2.0 * x, -2.0 * y, 0.0, 0.0;    // R22
+    return j;
+  }
+
+ private:
+  internal::ObservedCorner corner_;
+  std::unique_ptr<ceres::CostFunction> autodiff_;
 };
 
 }  // namespace handeye

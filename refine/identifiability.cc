@@ -39,8 +39,10 @@ bool FindUnidentifiableParameters(ceres::Problem* problem,
   CHECK(out != nullptr);
   out->clear();
 
-  // The evaluated blocks and the coordinate behind each Jacobian column.
+  // The evaluated blocks and the coordinate behind each Jacobian column;
+  // the residuals' own Jacobian, without a robust loss the problem has.
   ceres::Problem::EvaluateOptions evaluate_options;
+  evaluate_options.apply_loss_function = false;
   std::vector<Column> columns;
   for (int b = 0; b < static_cast<int>(blocks.size()); ++b) {
     const LabeledBlock& block = blocks[b];

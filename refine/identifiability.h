@@ -40,10 +40,10 @@ struct UnidentifiableParameter {
 };
 
 // Evaluates `problem` (its residuals at the current parameter values,
-// including any loss) with respect to the free coordinates of `blocks` only
-// (other blocks count as constant), and lists the coordinates that the data
-// cannot separate. Blocks that are constant in the problem are skipped.
-// Returns false (with `error`) only when the evaluation fails.
+// without any robust loss it has) with respect to the free coordinates of
+// `blocks` only (other blocks count as constant), and lists the coordinates
+// that the data cannot separate. Blocks that are constant in the problem
+// are skipped. Returns false (with `error`) only when the evaluation fails.
 bool FindUnidentifiableParameters(ceres::Problem* problem,
                                   const std::vector<LabeledBlock>& blocks,
                                   const IdentifiabilityOptions& options,

@@ -308,13 +308,15 @@ class KinematicCornerCost : public ceres::CostFunction {
     if (!kinematic_jacobian) return true;
     const int dh_size = view_->dh_size();
     const int n = view_->num_joints();
-    const Eigen::Matrix<double, 2, Eigen::Dynamic> chain = d_pose * kinematics;
+    // Only the blocks asked for (the offsets are constant unless refined).
     using RowMajor = Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>;
     if (jacobians[4] != nullptr) {
-      Eigen::Map<RowMajor>(jacobians[4], 2, dh_size) = chain.leftCols(dh_size);
+      Eigen::Map<RowMajor>(jacobians[4], 2, dh_size).noalias() =
+          d_pose * kinematics.leftCols(dh_size);
     }
     if (with_correction_ && jacobians[5] != nullptr) {
-      Eigen::Map<RowMajor>(jacobians[5], 2, n) = chain.rightCols(n);
+      Eigen::Map<RowMajor>(jacobians[5], 2, n).noalias() =
+          d_pose * kinematics.rightCols(n);
     }
     return true;
   }

@@ -167,6 +167,30 @@ double EstimateCornerSigma(const RefinementProblem& rp,
   return std::sqrt(sum_px2 / redundancy);
 }
 
+// ComputeGroupStatistics without the Jacobian for a problem whose rows are
+// all corners and that has no free per-view block, solved, `cost` its
+// cost: the leverages of a full-rank Jacobian sum to its columns, so the
+// corners' redundancy is rows - free parameters (the identifiability check
+// has fixed what the data leave free). False for any other problem.
+bool CornerOnlyStatistics(RefinementProblem* rp, ceres::Problem* problem,
+                          double cost, GroupStatistics* statistics) {
+  for (const BlockTag& tag : rp->block_tags()) {
+    if (tag.kind != kCornerBlock) return false;
+  }
+  for (double* b : rp->NuisanceBlocks()) {
+    if (problem->HasParameterBlock(b) &&
+        !problem->IsParameterBlockConstant(b)) {
+      return false;
+    }
+  }
+  *statistics = GroupStatistics();
+  const int rows = problem->NumResiduals();
+  statistics->ss[kPixelGroup] = 2.0 * cost;
+  statistics->rows[kPixelGroup] = rows;
+  statistics->redundancy[kPixelGroup] = rows - NumFreeParameters(*problem);
+  return rows > 0;
+}
+
 // The robot groups' sigma that stands for "no robot noise" in the null
 // model of the likelihood-ratio test (rad, m): far below any encoder.
 constexpr double kNullRobotSigma = 1e-7;
@@ -217,15 +241,21 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
   // Initial RMS over every corner, at the start.
   summary->initial_rms_px = rp.CornerRms(nullptr);
 
+  // The problem of the first (robust) solve; the identifiability check
+  // evaluates its Jacobian without the loss, which is that of the plain
+  // problem, and it is built again only when the check fixes a coordinate.
+  const bool robust = options.loss != LossType::kNone;
+  const bool reject = options.outlier_k > 0.0;
+  auto first = std::make_unique<ceres::Problem>();
+  rp.Build(robust, first.get());
+
   // Identifiability at the start.
   if (options.check_identifiability) {
-    ceres::Problem problem;
-    rp.Build(/*robust=*/false, &problem);
     IdentifiabilityOptions identifiability;
     identifiability.tolerance = options.identifiability_tolerance;
     std::vector<UnidentifiableParameter> unidentifiable;
     const std::vector<LabeledBlock> blocks = rp.Labels();
-    if (!FindUnidentifiableParameters(&problem, blocks, identifiability,
+    if (!FindUnidentifiableParameters(first.get(), blocks, identifiability,
                                       &unidentifiable, &error)) {
       return Fail(RefineStatus::kFailed, error, summary);
     }
@@ -238,6 +268,10 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
       }
       rp.FixCoordinate(blocks[p.block], p.coordinate);
       summary->fixed.push_back({p.name, p.reason});
+    }
+    if (!unidentifiable.empty()) {
+      first = std::make_unique<ceres::Problem>();
+      rp.Build(robust, first.get());
     }
   }
 
@@ -263,8 +297,6 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
     return Solve(options, problem, rp.NuisanceBlocks(), summary,
                  &termination);
   };
-  const bool robust = options.loss != LossType::kNone;
-  const bool reject = options.outlier_k > 0.0;
   // With prior terms the corners' whitening sigma sets their weight against
   // the priors, so it must be their actual noise: the known one, or the
   // estimate below.
@@ -272,20 +304,20 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
   const bool estimate_sigma = weigh_corners &&
                               options.known_pixel_sigma <= 0.0 &&
                               options.estimate_pixel_sigma;
-  if (weigh_corners && options.known_pixel_sigma > 0.0) {
+  if (weigh_corners && options.known_pixel_sigma > 0.0 &&
+      rp.corner_sigma() != options.known_pixel_sigma) {
     rp.set_corner_sigma(options.known_pixel_sigma);
+    first = std::make_unique<ceres::Problem>();
+    rp.Build(robust, first.get());
   }
-  {
-    ceres::Problem problem;
-    rp.Build(robust, &problem);
-    if (!solve(&problem)) {
-      return Fail(RefineStatus::kFailed, "the solver failed: " + termination,
-                  summary);
-    }
-    if (reject) {
-      RejectOutliers(options, &rp, summary);
-      RejectPoseOutliers(options, &rp, summary);
-    }
+  if (!solve(first.get())) {
+    return Fail(RefineStatus::kFailed, "the solver failed: " + termination,
+                summary);
+  }
+  first.reset();
+  if (reject) {
+    RejectOutliers(options, &rp, summary);
+    RejectPoseOutliers(options, &rp, summary);
   }
   if (rp.NumKeptViews() < 3) {
     return Fail(RefineStatus::kDegenerate,
@@ -393,7 +425,11 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
       summary->sigma_px =
           dof > 0 ? rp.corner_sigma() * std::sqrt(2.0 * cost / dof) : 0.0;
     }
-    if (ComputeGroupStatistics(&rp, problem.get(), &statistics)) {
+    const bool corners_only =
+        options.check_identifiability &&
+        CornerOnlyStatistics(&rp, problem.get(), cost, &statistics);
+    if (corners_only ||
+        ComputeGroupStatistics(&rp, problem.get(), &statistics)) {
       summary->noise = Components(rp, noise, statistics);
       for (NoiseComponent& c : summary->noise) {
         if (c.name != "pixel" || !rp.has_corners()) continue;

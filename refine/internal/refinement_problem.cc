@@ -269,7 +269,12 @@ ceres::CostFunction* RefinementProblem::MakeCornerCost(
         c.in_target, c.uv, sigma);
   }
   if (!use_fk_) {
-    return PoseCornerCost::Create(setup, c.in_target, c.uv, sigma);
+    // The flange free (pose corrections): by hand unless the camera is
+    // refined too.
+    if (options_.refine_intrinsics) {
+      return PoseCornerCost::Create(setup, c.in_target, c.uv, sigma);
+    }
+    return new AnalyticPoseCornerCost(setup, c.in_target, c.uv, sigma);
   }
   // JointsCornerCost / CorrectedJointsCornerCost with the view's kinematics
   // computed once for all its corners.
@@ -394,6 +399,22 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
 
 double RefinementProblem::CornerResidualPx(const View& view,
                                            const CornerTerm& c) const {
+  if (fixed_camera_) {
+    // AnalyticFixedCameraCornerCost's residual, without making the cost.
+    const ObservedCorner corner(dataset_.setup, c.in_target, c.uv,
+                                sigma_[kPixelGroup]);
+    const FixedRobotAndCamera fixed(view.measured_base_from_flange,
+                                    intrinsics_, distortion_);
+    const Eigen::Vector3d in_camera =
+        CornerInCamera(dataset_.setup, robot_side_, world_side_, fixed.r_bf,
+                       fixed.t_bf, c.in_target, false, nullptr);
+    double r[2];
+    if (!ProjectCorner(fixed.intrinsics, fixed.distortion, in_camera, corner,
+                       r, nullptr)) {
+      return std::numeric_limits<double>::infinity();
+    }
+    return std::hypot(r[0], r[1]) * sigma_[kPixelGroup];
+  }
   std::unique_ptr<ceres::CostFunction> cost(MakeCornerCost(view, c));
   const std::vector<double*> blocks =
       const_cast<RefinementProblem*>(this)->CornerBlocks(

@@ -1,5 +1,6 @@
 #include "refine/cost_functions.h"
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -203,6 +204,93 @@ TEST_P(CornerCostTest, AnalyticFixedCameraCornerCostAgreesWithAutodiff) {
     ASSERT_TRUE(analytic.Evaluate(p, r_analytic, only_world));
     ASSERT_TRUE(analytic.Evaluate(p, r_analytic, nullptr));
     for (int i = 0; i < 2; ++i) EXPECT_NEAR(r_analytic[i], r_auto[i], 1e-9);
+  }
+}
+
+// ProjectCorner's hand-made derivative of the projection against Jets of
+// ProjectPoint (the independent derivation), with every distortion term of
+// the rational model non-zero, at points across the image.
+TEST(CornerCostTest, ProjectCornerDerivativeMatchesJets) {
+  const double intrinsics[4] = {1400.0, 1390.0, 799.5, 599.5};
+  const double distortion[8] = {-0.12, 0.05, 4e-4, -3e-4,
+                                0.01,  0.02, -0.004, 0.003};
+  const internal::ObservedCorner corner(Setup::kEyeInHand,
+                                        Eigen::Vector3d::Zero(),
+                                        Eigen::Vector2d(700.0, 500.0), 0.5);
+  using Jet = ceres::Jet<double, 3>;
+  Jet k[4], d[8];
+  for (int i = 0; i < 4; ++i) k[i] = Jet(intrinsics[i]);
+  for (int i = 0; i < 8; ++i) d[i] = Jet(distortion[i]);
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0.01, -0.02, 0.5), Eigen::Vector3d(-0.2, 0.15, 0.6),
+        Eigen::Vector3d(0.3, 0.25, 0.7), Eigen::Vector3d(-0.25, -0.3, 0.9)}) {
+    double residuals[2];
+    Eigen::Matrix<double, 2, 3> d_uv;
+    ASSERT_TRUE(internal::ProjectCorner(intrinsics, distortion, p, corner,
+                                        residuals, &d_uv));
+    const Eigen::Matrix<Jet, 3, 1> point(Jet(p.x(), 0), Jet(p.y(), 1),
+                                         Jet(p.z(), 2));
+    Jet uv[2];
+    ASSERT_TRUE(ProjectPoint<Jet>(k, d, point, uv));
+    for (int r = 0; r < 2; ++r) {
+      EXPECT_NEAR(residuals[r],
+                  (uv[r].a - corner.observed_uv[r]) * corner.inv_sigma, 1e-9);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(d_uv(r, c), uv[r].v[c] * corner.inv_sigma,
+                    1e-9 * std::abs(uv[r].v[c] * corner.inv_sigma))
+            << r << ", " << c;
+      }
+    }
+  }
+}
+
+// The pose-correction corner by hand against the autodiff PoseCornerCost:
+// residual and ambient Jacobians of the two unknowns and of the free
+// base_from_flange, at the truth and at moved poses; the camera's Jacobians
+// still those of the functor.
+TEST_P(CornerCostTest, AnalyticPoseCornerCostAgreesWithAutodiff) {
+  OneCorner s = MakeCorner(GetParam());
+  const RigidRightManifold pose;
+  const Eigen::Vector2d uv = s.uv + Eigen::Vector2d(-2.0, 4.0);
+  std::unique_ptr<ceres::CostFunction> autodiff(
+      PoseCornerCost::Create(s.setup, s.corner_in_target, uv, 0.5));
+  const AnalyticPoseCornerCost analytic(s.setup, s.corner_in_target, uv, 0.5);
+  double moved[3][7];
+  const double delta[3][6] = {{1e-2, -2e-2, 5e-3, 3e-3, -1e-3, 2e-3},
+                              {-1e-2, 1e-2, 2e-2, -2e-3, 1e-3, 4e-3},
+                              {2e-2, 1e-2, -1e-2, 1e-3, 2e-3, -3e-3}};
+  pose.Plus(s.robot_side, delta[0], moved[0]);
+  pose.Plus(s.world_side, delta[1], moved[1]);
+  pose.Plus(s.base_from_flange, delta[2], moved[2]);
+  for (const bool at_moved : {false, true}) {
+    const double* p[] = {at_moved ? moved[0] : s.robot_side,
+                         at_moved ? moved[1] : s.world_side,
+                         at_moved ? moved[2] : s.base_from_flange,
+                         s.intrinsics, s.distortion};
+    double r_auto[2], r_analytic[2], j_auto[3][14], j_analytic[3][14];
+    double* jac_auto[] = {j_auto[0], j_auto[1], j_auto[2], nullptr, nullptr};
+    double* jac_analytic[] = {j_analytic[0], j_analytic[1], j_analytic[2],
+                              nullptr, nullptr};
+    ASSERT_TRUE(autodiff->Evaluate(p, r_auto, jac_auto));
+    ASSERT_TRUE(analytic.Evaluate(p, r_analytic, jac_analytic));
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(r_analytic[i], r_auto[i], 1e-9);
+    for (int b = 0; b < 3; ++b) {
+      for (int k = 0; k < 14; ++k) {
+        EXPECT_NEAR(j_analytic[b][k], j_auto[b][k],
+                    1e-9 * (1.0 + std::abs(j_auto[b][k])))
+            << "block " << b << " entry " << k;
+      }
+    }
+    ASSERT_TRUE(analytic.Evaluate(p, r_analytic, nullptr));
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(r_analytic[i], r_auto[i], 1e-9);
+    // Asked for the intrinsics' Jacobian: the functor's numbers.
+    double j_k[2][8], j_k_auto[2][8];
+    double* with_camera[] = {nullptr, nullptr, nullptr, j_k[0], j_k[1]};
+    double* with_camera_auto[] = {nullptr, nullptr, nullptr, j_k_auto[0],
+                                  j_k_auto[1]};
+    ASSERT_TRUE(analytic.Evaluate(p, r_analytic, with_camera));
+    ASSERT_TRUE(autodiff->Evaluate(p, r_auto, with_camera_auto));
+    for (int k = 0; k < 8; ++k) EXPECT_EQ(j_k[0][k], j_k_auto[0][k]);
   }
 }
 
