@@ -13,7 +13,7 @@
 #ifndef HANDEYE_REFINE_ANALYTIC_CORNER_COST_H_
 #define HANDEYE_REFINE_ANALYTIC_CORNER_COST_H_
 
-#include <memory>
+#include <algorithm>
 
 #include <Eigen/Core>
 #include <ceres/jet.h>
@@ -148,14 +148,18 @@ inline Eigen::Vector3d CornerInCamera(Setup setup, const double* robot,
 inline bool ProjectCorner(const double* intrinsics, const double* distortion,
                           const Eigen::Vector3d& in_camera,
                           const ObservedCorner& corner, double* residuals,
-                          Eigen::Matrix<double, 2, 3>* d_uv) {
+                          Eigen::Matrix<double, 2, 3>* d_uv,
+                          double* d_intrinsics = nullptr,
+                          double* d_distortion = nullptr) {
   double uv[2];
   if (!ProjectPoint<double>(intrinsics, distortion, in_camera, uv)) {
     return false;
   }
   residuals[0] = (uv[0] - corner.observed_uv.x()) * corner.inv_sigma;
   residuals[1] = (uv[1] - corner.observed_uv.y()) * corner.inv_sigma;
-  if (d_uv == nullptr) return true;
+  if (d_uv == nullptr && d_intrinsics == nullptr && d_distortion == nullptr) {
+    return true;
+  }
   const double* k = distortion;  // k1 k2 p1 p2 k3 k4 k5 k6
   const double inv_z = 1.0 / in_camera.z();
   const double x = in_camera.x() * inv_z, y = in_camera.y() * inv_z;
@@ -163,6 +167,36 @@ inline bool ProjectCorner(const double* intrinsics, const double* distortion,
   const double num = 1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6;
   const double den = 1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6;
   const double radial = num / den;
+  const double s = corner.inv_sigma;
+  if (d_intrinsics != nullptr || d_distortion != nullptr) {
+    // Row-major 2 x 4 and 2 x 8 (the blocks' layouts), whitened.
+    const double xd = x * radial + 2.0 * k[2] * x * y +
+                      k[3] * (r2 + 2.0 * x * x);
+    const double yd = y * radial + k[2] * (r2 + 2.0 * y * y) +
+                      2.0 * k[3] * x * y;
+    if (d_intrinsics != nullptr) {
+      const double j[8] = {xd * s, 0.0, s, 0.0, 0.0, yd * s, 0.0, s};
+      std::copy(j, j + 8, d_intrinsics);
+    }
+    if (d_distortion != nullptr) {
+      const double fu = intrinsics[0] * s, fv = intrinsics[1] * s;
+      // d radial / d(k1 k2 k3) and d(k4 k5 k6).
+      const double powers[3] = {r2, r4, r6};
+      const int numerator[3] = {0, 1, 4}, denominator[3] = {5, 6, 7};
+      for (int i = 0; i < 3; ++i) {
+        const double up = powers[i] / den, down = -radial * powers[i] / den;
+        d_distortion[numerator[i]] = fu * x * up;
+        d_distortion[8 + numerator[i]] = fv * y * up;
+        d_distortion[denominator[i]] = fu * x * down;
+        d_distortion[8 + denominator[i]] = fv * y * down;
+      }
+      d_distortion[2] = fu * 2.0 * x * y;
+      d_distortion[8 + 2] = fv * (r2 + 2.0 * y * y);
+      d_distortion[3] = fu * (r2 + 2.0 * x * x);
+      d_distortion[8 + 3] = fv * 2.0 * x * y;
+    }
+    if (d_uv == nullptr) return true;
+  }
   // d radial / d r2.
   const double d_num = k[0] + 2.0 * k[1] * r2 + 3.0 * k[4] * r4;
   const double d_den = k[5] + 2.0 * k[6] * r2 + 3.0 * k[7] * r4;
@@ -174,7 +208,6 @@ inline bool ProjectCorner(const double* intrinsics, const double* distortion,
   const double yy = radial + 2.0 * y * y * d_radial + 6.0 * k[2] * y +
                     2.0 * k[3] * x;
   // d(u, v) / d(x, y), whitened; (x, y) = (X / Z, Y / Z).
-  const double s = corner.inv_sigma;
   const double ux = intrinsics[0] * xx * s, uy = intrinsics[0] * xy * s;
   const double vx = intrinsics[1] * xy * s, vy = intrinsics[1] * yy * s;
   *d_uv << ux * inv_z, uy * inv_z, -(ux * x + uy * y) * inv_z,
@@ -242,10 +275,9 @@ class AnalyticFixedCameraCornerCost
 };
 
 // PoseCornerCost (cost_functions.h) with hand-derived Jacobians of the
-// unknowns and of the view's base_from_flange (a free pose block: the
-// per-view pose corrections), for a fixed camera (the refinement uses the
-// autodiff functor when it refines the intrinsics; asked for the camera's
-// Jacobians anyway, this cost lets the functor answer). Blocks: robot_side 7, world_side 7,
+// unknowns, of the view's base_from_flange (a free pose block: the per-view
+// pose corrections) and of the intrinsics and distortion (refined, e.g. by
+// the camera-model check). Blocks: robot_side 7, world_side 7,
 // base_from_flange 7, intrinsics 4, distortion 8. Residuals: 2, whitened
 // by pixel_sigma. Returns false behind the camera.
 class AnalyticPoseCornerCost
@@ -256,16 +288,10 @@ class AnalyticPoseCornerCost
   AnalyticPoseCornerCost(Setup setup, const Eigen::Vector3d& corner_in_target,
                          const Eigen::Vector2d& observed_uv,
                          double pixel_sigma)
-      : corner_(setup, corner_in_target, observed_uv, pixel_sigma),
-        autodiff_(PoseCornerCost::Create(setup, corner_in_target, observed_uv,
-                                         pixel_sigma)) {}
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma) {}
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    if (jacobians != nullptr &&
-        (jacobians[3] != nullptr || jacobians[4] != nullptr)) {
-      return autodiff_->Evaluate(parameters, residuals, jacobians);
-    }
     const Rigid3d bf = RigidFromParameters(parameters[2]);
     const Eigen::Matrix3d r_bf = bf.RotationMatrix();
     const bool with_flange = jacobians != nullptr && jacobians[2] != nullptr;
@@ -277,7 +303,10 @@ class AnalyticPoseCornerCost
     Eigen::Matrix<double, 2, 3> d_uv;
     if (!internal::ProjectCorner(parameters[3], parameters[4], in_camera,
                                  corner_, residuals,
-                                 jacobians != nullptr ? &d_uv : nullptr)) {
+                                 jacobians != nullptr ? &d_uv : nullptr,
+                                 jacobians != nullptr ? jacobians[3] : nullptr,
+                                 jacobians != nullptr ? jacobians[4]
+                                                      : nullptr)) {
       return false;
     }
     if (jacobians == nullptr) return true;
@@ -311,7 +340,6 @@ class AnalyticPoseCornerCost
 
  private:
   internal::ObservedCorner corner_;
-  std::unique_ptr<ceres::CostFunction> autodiff_;
 };
 
 }  // namespace handeye

@@ -4,7 +4,9 @@
 #define HANDEYE_TESTS_TEST_UTIL_H_
 
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -65,6 +67,20 @@ MATCHER_P3(Rigid3Near, expected, rot_tol, trans_tol, "") {
   *result_listener << "rotation error " << rot << " rad, translation error "
                    << trans;
   return rot <= rot_tol && trans <= trans_tol;
+}
+
+// Everything written to `file` so far (e.g. a std::tmpfile a progress line
+// wrote to).
+inline std::string FileContents(std::FILE* file) {
+  std::fflush(file);
+  std::rewind(file);
+  std::string text;
+  char buffer[256];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), file)) > 0) {
+    text.append(buffer, n);
+  }
+  return text;
 }
 
 }  // namespace testing

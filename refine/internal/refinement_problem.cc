@@ -269,11 +269,7 @@ ceres::CostFunction* RefinementProblem::MakeCornerCost(
         c.in_target, c.uv, sigma);
   }
   if (!use_fk_) {
-    // The flange free (pose corrections): by hand unless the camera is
-    // refined too.
-    if (options_.refine_intrinsics) {
-      return PoseCornerCost::Create(setup, c.in_target, c.uv, sigma);
-    }
+    // PoseCornerCost with hand-derived Jacobians.
     return new AnalyticPoseCornerCost(setup, c.in_target, c.uv, sigma);
   }
   // JointsCornerCost / CorrectedJointsCornerCost with the view's kinematics

@@ -246,10 +246,14 @@ TEST(CornerCostTest, ProjectCornerDerivativeMatchesJets) {
 
 // The pose-correction corner by hand against the autodiff PoseCornerCost:
 // residual and ambient Jacobians of the two unknowns and of the free
-// base_from_flange, at the truth and at moved poses; the camera's Jacobians
-// still those of the functor.
+// base_from_flange, at the truth and at moved poses, and of the intrinsics
+// and the distortion.
 TEST_P(CornerCostTest, AnalyticPoseCornerCostAgreesWithAutodiff) {
   OneCorner s = MakeCorner(GetParam());
+  // The rational model's denominator too.
+  s.distortion[5] = 0.02;
+  s.distortion[6] = -0.004;
+  s.distortion[7] = 0.003;
   const RigidRightManifold pose;
   const Eigen::Vector2d uv = s.uv + Eigen::Vector2d(-2.0, 4.0);
   std::unique_ptr<ceres::CostFunction> autodiff(
@@ -283,14 +287,21 @@ TEST_P(CornerCostTest, AnalyticPoseCornerCostAgreesWithAutodiff) {
     }
     ASSERT_TRUE(analytic.Evaluate(p, r_analytic, nullptr));
     for (int i = 0; i < 2; ++i) EXPECT_NEAR(r_analytic[i], r_auto[i], 1e-9);
-    // Asked for the intrinsics' Jacobian: the functor's numbers.
-    double j_k[2][8], j_k_auto[2][8];
-    double* with_camera[] = {nullptr, nullptr, nullptr, j_k[0], j_k[1]};
-    double* with_camera_auto[] = {nullptr, nullptr, nullptr, j_k_auto[0],
-                                  j_k_auto[1]};
+    // The camera's Jacobians (2 x 4 intrinsics, 2 x 8 distortion).
+    double j_k[8], j_k_auto[8], j_d[16], j_d_auto[16];
+    double* with_camera[] = {nullptr, nullptr, nullptr, j_k, j_d};
+    double* with_camera_auto[] = {nullptr, nullptr, nullptr, j_k_auto,
+                                  j_d_auto};
     ASSERT_TRUE(analytic.Evaluate(p, r_analytic, with_camera));
     ASSERT_TRUE(autodiff->Evaluate(p, r_auto, with_camera_auto));
-    for (int k = 0; k < 8; ++k) EXPECT_EQ(j_k[0][k], j_k_auto[0][k]);
+    for (int k = 0; k < 8; ++k) {
+      EXPECT_NEAR(j_k[k], j_k_auto[k], 1e-9 * (1.0 + std::abs(j_k_auto[k])))
+          << "intrinsics entry " << k;
+    }
+    for (int k = 0; k < 16; ++k) {
+      EXPECT_NEAR(j_d[k], j_d_auto[k], 1e-9 * (1.0 + std::abs(j_d_auto[k])))
+          << "distortion entry " << k;
+    }
   }
 }
 

@@ -9,24 +9,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
 #include "tools/bench/bench_accuracy.h"
 #include "tools/bench/bench_speed.h"
 
 namespace handeye {
 namespace {
 
-// Everything written to `file`.
-std::string Contents(std::FILE* file) {
-  std::fflush(file);
-  std::rewind(file);
-  std::string text;
-  char buffer[256];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), file)) > 0) {
-    text.append(buffer, n);
-  }
-  return text;
-}
+using testing::FileContents;
 
 int Count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -35,6 +25,21 @@ int Count(const std::string& text, const std::string& what) {
     ++n;
   }
   return n;
+}
+
+// `text` is one progress line rewritten `updates` times, ending (with its
+// only newline) at "<label>: total/total <unit> (".
+void ExpectLineEndsAtTotal(const std::string& text, const std::string& label,
+                           const std::string& unit, int updates, int total) {
+  EXPECT_EQ(Count(text, "\r" + label + ": "), updates) << text;
+  const std::string end = std::to_string(total);
+  EXPECT_NE(text.find("\r" + label + ": " + end + "/" + end + " " + unit +
+                      " ("),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(Count(text, "\n"), 1);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
 }
 
 BenchProgress Immediate(std::FILE* file) {
@@ -61,14 +66,8 @@ TEST(BenchProgress, SpeedLineCountsEveryRowAndEndsAtItsTotal) {
   // 5 closed forms + 7 OpenCV solvers at n = 10, 4 refinements and the
   // covariance at 6 views, the pipeline.
   ASSERT_EQ(rows.size(), 18u);
-  const std::string text = Contents(file);
-  const std::string total = std::to_string(rows.size());
-  EXPECT_EQ(Count(text, "\rspeed: "), static_cast<int>(rows.size())) << text;
-  EXPECT_NE(text.find("\rspeed: " + total + "/" + total + " cases ("),
-            std::string::npos)
-      << text;
-  EXPECT_EQ(Count(text, "\n"), 1);
-  EXPECT_EQ(text.back(), '\n');
+  const int total = static_cast<int>(rows.size());
+  ExpectLineEndsAtTotal(FileContents(file), "speed", "cases", total, total);
   std::fclose(file);
 }
 
@@ -88,11 +87,7 @@ TEST(BenchProgress, AccuracyLineCountsTheTrialsOfEveryConfiguration) {
   std::string error;
   ASSERT_TRUE(RunAccuracy(options, &rows, &error)) << error;
   // 2 trials without robot error, 1 with.
-  const std::string text = Contents(file);
-  EXPECT_EQ(Count(text, "\raccuracy: "), 3) << text;
-  EXPECT_NE(text.find("\raccuracy: 3/3 trials ("), std::string::npos) << text;
-  EXPECT_EQ(Count(text, "\n"), 1);
-  EXPECT_EQ(text.back(), '\n');
+  ExpectLineEndsAtTotal(FileContents(file), "accuracy", "trials", 3, 3);
   std::fclose(file);
 }
 
@@ -110,7 +105,7 @@ TEST(BenchProgress, QuietWhenDisabled) {
   std::vector<SpeedRow> rows;
   std::string error;
   ASSERT_TRUE(RunSpeed(options, &rows, &error)) << error;
-  EXPECT_EQ(Contents(file), "");
+  EXPECT_EQ(FileContents(file), "");
   std::fclose(file);
 }
 

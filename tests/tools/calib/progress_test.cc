@@ -8,21 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 namespace handeye {
 namespace {
 
-// Everything written to `file` so far.
-std::string Contents(std::FILE* file) {
-  std::fflush(file);
-  std::rewind(file);
-  std::string text;
-  char buffer[256];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), file)) > 0) {
-    text.append(buffer, n);
-  }
-  return text;
-}
+using testing::FileContents;
 
 TEST(ProgressLine, RewritesOneLineAndEndsItAtTheTotal) {
   std::FILE* file = std::tmpfile();
@@ -34,7 +25,7 @@ TEST(ProgressLine, RewritesOneLineAndEndsItAtTheTotal) {
     line.Update(2);  // late, from another thread: not shown
     EXPECT_TRUE(line.shown());
   }
-  EXPECT_EQ(Contents(file),
+  EXPECT_EQ(FileContents(file),
             "\rdetect: 1/3 views (0 s)\rdetect: 3/3 views (0 s)\n");
   std::fclose(file);
 }
@@ -51,7 +42,7 @@ TEST(ProgressLine, QuietBeforeItsDelayAndWhenDisabled) {
     off.Update(2);
     EXPECT_FALSE(off.shown());
   }
-  EXPECT_EQ(Contents(file), "");
+  EXPECT_EQ(FileContents(file), "");
   std::fclose(file);
 }
 
@@ -64,7 +55,7 @@ TEST(ProgressLine, AnUnfinishedLineIsEndedOnce) {
     line.Finish();
     line.Update(4);  // after Finish: nothing more
   }
-  EXPECT_EQ(Contents(file), "\rdetect: 2/5 views (0 s)\n");
+  EXPECT_EQ(FileContents(file), "\rdetect: 2/5 views (0 s)\n");
   std::fclose(file);
 }
 
@@ -82,7 +73,7 @@ TEST(ProgressLine, UpdatesFromSeveralThreadsNeverGoBack) {
     }
     for (std::thread& t : threads) t.join();
   }
-  const std::string text = Contents(file);
+  const std::string text = FileContents(file);
   int last = 0;
   size_t pos = 0;
   while ((pos = text.find("\rdetect: ", pos)) != std::string::npos) {
