@@ -50,9 +50,8 @@ BenchProgress Immediate(std::FILE* file) {
   return progress;
 }
 
-TEST(BenchProgress, SpeedLineCountsEveryRowAndEndsAtItsTotal) {
-  std::FILE* file = std::tmpfile();
-  ASSERT_NE(file, nullptr);
+// A small speed run: n = 10, 6 views, one repeat, no detection.
+SpeedOptions SmallSpeed(std::FILE* file) {
   SpeedOptions options;
   options.sizes = {10};
   options.refine_views = {6};
@@ -60,6 +59,13 @@ TEST(BenchProgress, SpeedLineCountsEveryRowAndEndsAtItsTotal) {
   options.detection = false;
   options.pipeline_views = 6;
   options.progress = Immediate(file);
+  return options;
+}
+
+TEST(BenchProgress, SpeedLineCountsEveryRowAndEndsAtItsTotal) {
+  std::FILE* file = std::tmpfile();
+  ASSERT_NE(file, nullptr);
+  const SpeedOptions options = SmallSpeed(file);
   std::vector<SpeedRow> rows;
   std::string error;
   ASSERT_TRUE(RunSpeed(options, &rows, &error)) << error;
@@ -94,13 +100,8 @@ TEST(BenchProgress, AccuracyLineCountsTheTrialsOfEveryConfiguration) {
 TEST(BenchProgress, QuietWhenDisabled) {
   std::FILE* file = std::tmpfile();
   ASSERT_NE(file, nullptr);
-  SpeedOptions options;
-  options.sizes = {10};
-  options.refine_views = {6};
-  options.repeats = 1;
-  options.detection = false;
+  SpeedOptions options = SmallSpeed(file);
   options.pipeline = false;
-  options.progress = Immediate(file);
   options.progress.enabled = false;
   std::vector<SpeedRow> rows;
   std::string error;
