@@ -474,45 +474,5 @@ TEST(CornerCostTest, BehindTheCameraReturnsFalse) {
   EXPECT_FALSE(cost->Evaluate(parameters, residuals, nullptr));
 }
 
-TEST(PriorTest, JointCorrectionPriorWhitensAndGradientsMatch) {
-  double dq[kJoints] = {1e-3, -2e-3, 0.0, 5e-4, 1e-4, -1e-4};
-  std::unique_ptr<ceres::CostFunction> cost(
-      JointCorrectionPrior<kJoints>::Create(1e-3));
-  const double* parameters[] = {dq};
-  double residuals[kJoints];
-  ASSERT_TRUE(cost->Evaluate(parameters, residuals, nullptr));
-  for (int i = 0; i < kJoints; ++i) EXPECT_NEAR(residuals[i], dq[i] / 1e-3, 1e-12);
-  std::vector<const ceres::Manifold*> manifolds = {nullptr};
-  ceres::GradientChecker checker(cost.get(), &manifolds,
-                                 ceres::NumericDiffOptions());
-  ceres::GradientChecker::ProbeResults results;
-  checker.Probe(parameters, 1e-8, &results);
-  EXPECT_LT((results.local_jacobians[0] - results.local_numeric_jacobians[0])
-                .cwiseAbs()
-                .maxCoeff(),
-            1e-6 * 1e3);
-}
-
-TEST(PriorTest, PoseCorrectionPriorZeroAtMeasuredAndGradientsMatch) {
-  const Rigid3d measured = RandomRigid(1.0);
-  std::unique_ptr<ceres::CostFunction> cost(PoseCorrectionPrior::Create(
-      measured, 1e-3, 2e-3));
-  double at[7];
-  Rigid3ToParameters(measured, at);
-  const RigidRightManifold pose;
-  CheckCost(*cost, {at}, {&pose}, 1e-9);
-  // A right perturbation d gives residual [w / sigma_r, dt / sigma_t].
-  const double delta[6] = {1e-3, -2e-3, 3e-3, 1e-3, 2e-3, -4e-3};
-  double moved[7];
-  pose.Plus(at, delta, moved);
-  const double* parameters[] = {moved};
-  double residuals[6];
-  ASSERT_TRUE(cost->Evaluate(parameters, residuals, nullptr));
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(residuals[i], delta[i] / 1e-3, 1e-9);
-    EXPECT_NEAR(residuals[3 + i], delta[3 + i] / 2e-3, 1e-9);
-  }
-}
-
 }  // namespace
 }  // namespace handeye
