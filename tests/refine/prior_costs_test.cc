@@ -4,12 +4,12 @@
 #include <memory>
 #include <vector>
 
-#include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
 #include "core/rigid3.h"
 #include "refine/cost_functions.h"
 #include "refine/pose_manifold.h"
+#include "tests/refine/kinematic_test_util.h"
 #include "tests/test_util.h"
 
 namespace handeye {
@@ -27,15 +27,7 @@ TEST(PriorTest, JointCorrectionPriorWhitensAndGradientsMatch) {
   double residuals[kJoints];
   ASSERT_TRUE(cost->Evaluate(parameters, residuals, nullptr));
   for (int i = 0; i < kJoints; ++i) EXPECT_NEAR(residuals[i], dq[i] / 1e-3, 1e-12);
-  std::vector<const ceres::Manifold*> manifolds = {nullptr};
-  ceres::GradientChecker checker(cost.get(), &manifolds,
-                                 ceres::NumericDiffOptions());
-  ceres::GradientChecker::ProbeResults results;
-  checker.Probe(parameters, 1e-8, &results);
-  EXPECT_LT((results.local_jacobians[0] - results.local_numeric_jacobians[0])
-                .cwiseAbs()
-                .maxCoeff(),
-            1e-6 * 1e3);
+  EXPECT_LT(testing::MaxJacobianError(*cost, {dq}, {nullptr}), 1e-6);
 }
 
 TEST(PriorTest, PoseCorrectionPriorZeroAtMeasuredAndGradientsMatch) {
@@ -50,15 +42,7 @@ TEST(PriorTest, PoseCorrectionPriorZeroAtMeasuredAndGradientsMatch) {
     double residuals[6];
     ASSERT_TRUE(cost->Evaluate(parameters, residuals, nullptr));
     for (double r : residuals) EXPECT_NEAR(r, 0.0, 1e-9);
-    std::vector<const ceres::Manifold*> manifolds = {&pose};
-    ceres::GradientChecker checker(cost.get(), &manifolds,
-                                   ceres::NumericDiffOptions());
-    ceres::GradientChecker::ProbeResults results;
-    checker.Probe(parameters, 1e-7, &results);
-    EXPECT_LT((results.local_jacobians[0] - results.local_numeric_jacobians[0])
-                  .cwiseAbs()
-                  .maxCoeff(),
-              1e-6 * 1e3);
+    EXPECT_LT(testing::MaxJacobianError(*cost, {at}, {&pose}), 1e-6);
   }
   // A right perturbation d gives residual [w / sigma_r, dt / sigma_t].
   const double delta[6] = {1e-3, -2e-3, 3e-3, 1e-3, 2e-3, -4e-3};
