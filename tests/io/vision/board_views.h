@@ -40,6 +40,20 @@ inline CameraModel TestCamera() {
   return camera;
 }
 
+// A 1600 x 1200 camera (the size of the ROS-I ChArUco set's images), for
+// the detectors' large-image paths.
+inline CameraModel LargeTestCamera() {
+  CameraModel camera = TestCamera();
+  camera.width = 1600;
+  camera.height = 1200;
+  camera.fx = 1400.0;
+  camera.fy = 1398.0;
+  camera.cx = 799.3;
+  camera.cy = 601.1;
+  camera.distortion = {-0.08, 0.03, 2e-4, -1e-4, 0.0};
+  return camera;
+}
+
 inline TargetSpec TestTarget(TargetType type) {
   TargetSpec target;
   target.type = type;

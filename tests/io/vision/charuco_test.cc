@@ -21,6 +21,7 @@ using testing::IdentityIds;
 using testing::Realistic;
 using testing::RenderAndDetect;
 using testing::RmsError;
+using testing::LargeTestCamera;
 using testing::TestCamera;
 using testing::TrueCorners;
 using testing::ViewPose;
@@ -129,14 +130,7 @@ TEST(Charuco, RealisticNoiseWithinTwoTenthsOfAPixel) {
 // image: a search at half size, its corners refined in the full image, is
 // 25-40 % less accurate on these views.
 TEST(Charuco, LargeImageWithinTheAccuracyOfSmallOnes) {
-  CameraModel camera = TestCamera();
-  camera.width = 1600;
-  camera.height = 1200;
-  camera.fx = 1400.0;
-  camera.fy = 1398.0;
-  camera.cx = 799.3;
-  camera.cy = 601.1;
-  camera.distortion = {-0.08, 0.03, 2e-4, -1e-4, 0.0};
+  const CameraModel camera = LargeTestCamera();
   const TargetSpec target = Charuco();
   std::uint64_t seed = 31;
   for (const double tilt : {0.1, 0.5, 0.8}) {

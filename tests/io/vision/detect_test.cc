@@ -23,6 +23,7 @@ using testing::IdentityIds;
 using testing::Realistic;
 using testing::RenderAndDetect;
 using testing::RmsError;
+using testing::LargeTestCamera;
 using testing::TestCamera;
 using testing::TestTarget;
 using testing::TrueCorners;
@@ -200,14 +201,7 @@ TEST(DetectTarget, RefusesWhatItCannotDetect) {
 // views above (0.05 px clean, 0.2 px realistic; the full-size search gets
 // 0.017-0.029 px on such views, the shrunk one the same to 1e-4 px).
 TEST(DetectTarget, LargeImageSearchedShrunkWithFullSizeAccuracy) {
-  CameraModel camera = TestCamera();
-  camera.width = 1600;
-  camera.height = 1200;
-  camera.fx = 1400.0;
-  camera.fy = 1398.0;
-  camera.cx = 799.3;
-  camera.cy = 601.1;
-  camera.distortion = {-0.08, 0.03, 2e-4, -1e-4, 0.0};
+  const CameraModel camera = LargeTestCamera();
   const TargetSpec target = TestTarget(TargetType::kChessboard);
   struct LargeView {
     double tilt, roll, distance;
