@@ -67,6 +67,15 @@ inline constexpr double kRobotNoiseLrThreshold = 9.55;
 // The score screen's threshold (see above).
 inline constexpr double kRobotNoiseScoreThreshold = 4.0;
 
+// robot_noise auto's reasons (RefineSummary::noise_reason), for one camera
+// and a rig alike: the score statistic of `model`'s component at zero was
+// at most kRobotNoiseScoreThreshold; the likelihood ratio `lr` decided
+// (kept above kRobotNoiseLrThreshold); the model could not be fitted, for
+// `why`.
+std::string ScoreScreenReason(RobotNoise model, double score);
+std::string LikelihoodRatioReason(RobotNoise model, double lr);
+std::string NotFittedReason(RobotNoise model, const std::string& why);
+
 struct NoiseComponent {
   std::string name;   // "pixel", "robot_joint", "robot_rotation", ...
   double sigma = 0.0;  // in `unit`

@@ -165,6 +165,38 @@ const char* RobotNoiseName(RobotNoise noise) {
   return "auto";
 }
 
+std::string ScoreScreenReason(RobotNoise model, double score) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof(buffer),
+                "no robot noise detected: the score statistic of the %s "
+                "component at zero is %.3g <= %.3g, the robot poses are "
+                "taken as exact",
+                RobotNoiseName(model), score, kRobotNoiseScoreThreshold);
+  return buffer;
+}
+
+std::string LikelihoodRatioReason(RobotNoise model, double lr) {
+  char buffer[256];
+  if (lr > kRobotNoiseLrThreshold) {
+    std::snprintf(buffer, sizeof(buffer),
+                  "robot noise detected: -2 log(L_none / L_%s) = %.3g > "
+                  "%.3g (false alarm 1e-3)",
+                  RobotNoiseName(model), lr, kRobotNoiseLrThreshold);
+  } else {
+    std::snprintf(buffer, sizeof(buffer),
+                  "no robot noise detected: -2 log(L_none / L_%s) = %.3g <= "
+                  "%.3g, the robot poses are taken as exact",
+                  RobotNoiseName(model), lr, kRobotNoiseLrThreshold);
+  }
+  return buffer;
+}
+
+std::string NotFittedReason(RobotNoise model, const std::string& why) {
+  return std::string("the ") + RobotNoiseName(model) +
+         " model could not be fitted (" + why +
+         "); the robot poses are taken as exact";
+}
+
 bool ParseRobotNoise(const std::string& name, RobotNoise* noise) {
   CHECK(noise != nullptr);
   for (RobotNoise n : {RobotNoise::kAuto, RobotNoise::kNone,
@@ -245,14 +277,8 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
     if (none_ok && score >= 0.0 && score <= kRobotNoiseScoreThreshold) {
       *result = std::move(none_result);
       *summary = std::move(none_summary);
-      char buffer[256];
-      std::snprintf(buffer, sizeof(buffer),
-                    "no robot noise detected: the score statistic of the %s "
-                    "component at zero is %.3g <= %.3g, the robot poses are "
-                    "taken as exact",
-                    RobotNoiseName(model), score, kRobotNoiseScoreThreshold);
       summary->noise_model = RobotNoise::kNone;
-      summary->noise_reason = buffer;
+      summary->noise_reason = ScoreScreenReason(model, score);
       summary->robot_noise_score = score;
       return finish(true);
     }
@@ -274,28 +300,13 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
     return finish(ok);
   }
   const double lr = ok ? summary->robot_noise_lr : 0.0;
-  char buffer[256];
   if (ok && lr > kRobotNoiseLrThreshold) {
-    std::snprintf(buffer, sizeof(buffer),
-                  "robot noise detected: -2 log(L_none / L_%s) = %.3g > "
-                  "%.3g (false alarm 1e-3)",
-                  RobotNoiseName(model), lr, kRobotNoiseLrThreshold);
-    summary->noise_reason = buffer;
+    summary->noise_reason = LikelihoodRatioReason(model, lr);
     summary->robot_noise_score = std::max(score, 0.0);
     return finish(true);
   }
-  if (ok) {
-    std::snprintf(buffer, sizeof(buffer),
-                  "no robot noise detected: -2 log(L_none / L_%s) = %.3g <= "
-                  "%.3g, the robot poses are taken as exact",
-                  RobotNoiseName(model), lr, kRobotNoiseLrThreshold);
-  } else {
-    std::snprintf(buffer, sizeof(buffer),
-                  "the %s model could not be fitted (%s); the robot poses "
-                  "are taken as exact",
-                  RobotNoiseName(model), summary->message.c_str());
-  }
-  const std::string reason = buffer;
+  const std::string reason = ok ? LikelihoodRatioReason(model, lr)
+                                : NotFittedReason(model, summary->message);
   if (none_ok) {
     // The pixel-only run above is that answer.
     *result = std::move(none_result);

@@ -1,7 +1,6 @@
 #include "refine/rig_refinement.h"
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
 #include <algorithm>
 #include <memory>
@@ -272,13 +271,11 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
               static_cast<int>(s.joints->size()) == num_joints;
   }
   const RobotNoise candidate = joints ? RobotNoise::kJoints : RobotNoise::kPose;
-  const char* name = RobotNoiseName(candidate);
   RefineOptions none = options;
   none.robot_noise = RobotNoise::kNone;
   none_statistics.score_model = pose_only ? RobotNoise::kNone : candidate;
   const bool none_ok = RefineRigModel(dataset, initial, none, result, summary,
                                       &none_statistics);
-  char buffer[320];
   if (pose_only) {
     summary->noise_reason =
         "no robot component: a view gives a target pose only, and the "
@@ -287,12 +284,7 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
   }
   const double score = none_statistics.score_value;
   if (none_ok && score >= 0.0 && score <= kRobotNoiseScoreThreshold) {
-    std::snprintf(buffer, sizeof(buffer),
-                  "no robot noise detected: the score statistic of the %s "
-                  "component at zero is %.3g <= %.3g, the robot poses are "
-                  "taken as exact",
-                  name, score, kRobotNoiseScoreThreshold);
-    summary->noise_reason = buffer;
+    summary->noise_reason = ScoreScreenReason(candidate, score);
     summary->robot_noise_score = score;
     return true;
   }
@@ -310,24 +302,13 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
   if (keep) {
     *result = std::move(model_result);
     *summary = std::move(model_summary);
-    std::snprintf(buffer, sizeof(buffer),
-                  "robot noise detected: -2 log(L_none / L_%s) = %.3g > "
-                  "%.3g (false alarm 1e-3)",
-                  name, lr, kRobotNoiseLrThreshold);
-  } else if (model_ok && model_statistics.lr_formed) {
-    std::snprintf(buffer, sizeof(buffer),
-                  "no robot noise detected: -2 log(L_none / L_%s) = %.3g "
-                  "<= %.3g, the robot poses are taken as exact",
-                  name, lr, kRobotNoiseLrThreshold);
-  } else {
-    std::snprintf(buffer, sizeof(buffer),
-                  "the %s model could not be fitted (%s); the robot poses "
-                  "are taken as exact",
-                  name,
-                  model_ok ? "its likelihood could not be formed"
-                           : model_summary.message.c_str());
   }
-  summary->noise_reason = buffer;
+  summary->noise_reason =
+      model_ok && model_statistics.lr_formed
+          ? LikelihoodRatioReason(candidate, lr)
+          : NotFittedReason(candidate,
+                            model_ok ? "its likelihood could not be formed"
+                                     : model_summary.message);
   summary->robot_noise_score = std::max(score, 0.0);
   summary->robot_noise_lr = lr;
   return keep || none_ok;
