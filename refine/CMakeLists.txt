@@ -3,6 +3,7 @@
 # io/.
 handeye_add_library(refine EXPORT refine SOURCES
   pose_manifold.h pose_manifold.cc
+  stacked_cost.h
   cost_functions.h pose_costs.h kinematic_corner_cost.h
   analytic_corner_cost.h
   parameter_labels.h

@@ -216,7 +216,10 @@ bool ComputeGroupStatistics(RefinementProblem* rp, ceres::Problem* problem,
     evaluate.residual_blocks.push_back(tag.id);
     switch (tag.kind) {
       case kCornerBlock:
-        row_group.insert(row_group.end(), 2, kPixelGroup);
+        row_group.insert(
+            row_group.end(),
+            problem->GetCostFunctionForResidualBlock(tag.id)->num_residuals(),
+            kPixelGroup);
         break;
       case kJointPriorBlock:
         row_group.insert(

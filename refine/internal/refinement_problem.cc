@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <utility>
 
 #include <ceres/ceres.h>
 #include <glog/logging.h>
@@ -10,6 +12,7 @@
 #include "core/target.h"
 #include "refine/analytic_corner_cost.h"
 #include "refine/cost_functions.h"
+#include "refine/stacked_cost.h"
 
 namespace handeye {
 namespace internal {
@@ -381,6 +384,20 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
     }
     if (joint_corrections_) add_joint_prior(&view, index);
     const std::vector<double*> blocks = CornerBlocks(&view);
+    if (loss == nullptr) {
+      // Without a loss, the view's corners are one residual block.
+      std::vector<std::unique_ptr<ceres::CostFunction>> parts;
+      for (const CornerTerm& c : view.corners) {
+        if (c.kept) parts.emplace_back(MakeCornerCost(view, c));
+      }
+      if (!parts.empty()) {
+        block_tags_.push_back(
+            {problem->AddResidualBlock(new StackedCost(std::move(parts)),
+                                       nullptr, blocks),
+             kCornerBlock, index});
+      }
+      continue;
+    }
     for (const CornerTerm& c : view.corners) {
       if (!c.kept) continue;
       block_tags_.push_back(

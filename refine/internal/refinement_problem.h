@@ -36,8 +36,10 @@ enum Group {
 };
 
 // A residual block of the last Build and what it whitens: kCornerBlock (2
-// rows, pixel), kJointPriorBlock (one row per joint), kPosePriorBlock and
-// kPoseObservationBlock (3 rotation rows, then 3 translation rows).
+// rows per corner, pixel: one corner under a robust loss, else all of a
+// view's kept corners in order, refine/stacked_cost.h), kJointPriorBlock
+// (one row per joint), kPosePriorBlock and kPoseObservationBlock (3
+// rotation rows, then 3 translation rows).
 enum BlockKind {
   kCornerBlock,
   kJointPriorBlock,

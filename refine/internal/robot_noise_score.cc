@@ -80,6 +80,16 @@ bool CorrectionScore(ceres::Problem* problem,
     return false;
   }
 
+  // The column of every nuisance entry: its view and offset there.
+  std::vector<int> column_view(columns - p), column_offset(columns - p);
+  int max_t = 0;
+  for (size_t v = 0; v < start.size(); ++v) {
+    for (int i = 0; i < size[v]; ++i) {
+      column_view[start[v] - p + i] = static_cast<int>(v);
+      column_offset[start[v] - p + i] = i;
+    }
+    max_t = std::max(max_t, size[v]);
+  }
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(p, p);
   std::vector<ViewTerms> views(nuisance_free.size());
   for (size_t v = 0; v < views.size(); ++v) {
@@ -91,8 +101,10 @@ bool CorrectionScore(ceres::Problem* problem,
     views[v].prior = Eigen::MatrixXd::Zero(t, t);
   }
   std::map<int, int> group_rows;
-  Eigen::VectorXd a(p);
-  Eigen::VectorXd c;
+  // One row's shared part `a` and correction part `c` (the buffers are
+  // reused: a row is a handful of entries).
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(p);
+  Eigen::VectorXd c_buffer = Eigen::VectorXd::Zero(max_t);
   for (int r = 0; r < crs.num_rows; ++r) {
     a.setZero();
     int view = -1;
@@ -102,38 +114,45 @@ bool CorrectionScore(ceres::Problem* problem,
         a[col] = crs.values[k];
         continue;
       }
-      const int v = static_cast<int>(
-          std::upper_bound(start.begin(), start.end(), col) - start.begin() -
-          1);
+      const int v = column_view[col - p];
       if (view >= 0 && view != v) return false;  // two nuisance blocks
       if (view < 0) {
         view = v;
-        c = Eigen::VectorXd::Zero(size[v]);
+        c_buffer.head(size[v]).setZero();
       }
-      c[col - start[v]] = crs.values[k];
+      c_buffer[column_offset[col - p]] = crs.values[k];
     }
     const int g = row_group[r];
     if (row_prior[r]) {
       if (view < 0) return false;
       ViewTerms& terms = views[view];
       if (terms.prior_rows >= terms.t) return false;
-      terms.prior.row(terms.prior_rows++) = c.transpose();
+      terms.prior.row(terms.prior_rows++) = c_buffer.head(terms.t).transpose();
       terms.component.push_back(g);
       continue;
     }
-    normal.noalias() += a * a.transpose();
+    normal.selfadjointView<Eigen::Lower>().rankUpdate(a);
     ++group_rows[g];
     if (view < 0) continue;
     ViewTerms& terms = views[view];
+    const auto c = c_buffer.head(terms.t);
     terms.shared_cross.noalias() += a * c.transpose();
     terms.cross_e += c * residuals[r];
-    const Eigen::MatrixXd cc = c * c.transpose();
-    terms.gram += cc;
+    terms.gram.selfadjointView<Eigen::Lower>().rankUpdate(c);
     auto it = terms.gram_by_group.find(g);
     if (it == terms.gram_by_group.end()) {
-      terms.gram_by_group.emplace(g, cc);
-    } else {
-      it->second += cc;
+      it = terms.gram_by_group
+               .emplace(g, Eigen::MatrixXd::Zero(terms.t, terms.t))
+               .first;
+    }
+    it->second.selfadjointView<Eigen::Lower>().rankUpdate(c);
+  }
+  // The rank updates filled the lower triangles.
+  normal = normal.selfadjointView<Eigen::Lower>();
+  for (ViewTerms& terms : views) {
+    terms.gram = terms.gram.selfadjointView<Eigen::Lower>();
+    for (auto& [g, gram_g] : terms.gram_by_group) {
+      gram_g = gram_g.selfadjointView<Eigen::Lower>();
     }
   }
 
