@@ -72,22 +72,65 @@ class ViewKinematics {
   // `joint_correction` may be null (zero). `jacobian` may be null.
   void Evaluate(const double* dh_offsets, const double* joint_correction,
                 Pose* pose, Jacobian* jacobian) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Update(dh_offsets, joint_correction, jacobian != nullptr);
+    *pose = pose_;
+    if (jacobian != nullptr) *jacobian = jacobian_;
+  }
+
+  // The pose alone. `with_jacobian`: ChainRule at the same point follows,
+  // so the Jacobian is computed along (one pass of the chain).
+  void EvaluatePose(const double* dh_offsets, const double* joint_correction,
+                    bool with_jacobian, Pose* pose) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Update(dh_offsets, joint_correction, with_jacobian);
+    *pose = pose_;
+  }
+
+  // The chain rule through the kinematics without copying its Jacobian:
+  // `d_pose` (kRows x 12, row-major: a residual's derivative with respect
+  // to the 12 pose entries) times the Jacobian's offset columns into
+  // `d_dh` (kRows x 4N) and its correction columns into `d_correction`
+  // (kRows x N), both row-major, each may be null.
+  template <int kRows>
+  void ChainRule(const double* dh_offsets, const double* joint_correction,
+                 const Eigen::Matrix<double, kRows, 12, Eigen::RowMajor>& d_pose,
+                 double* d_dh, double* d_correction) const {
+    using RowMajor =
+        Eigen::Matrix<double, kRows, Eigen::Dynamic, Eigen::RowMajor>;
+    std::lock_guard<std::mutex> lock(mutex_);
+    Update(dh_offsets, joint_correction, /*with_jacobian=*/true);
+    if (d_dh != nullptr) {
+      Eigen::Map<RowMajor>(d_dh, kRows, dh_size_).noalias() =
+          d_pose * jacobian_.leftCols(dh_size_);
+    }
+    if (d_correction != nullptr) {
+      Eigen::Map<RowMajor>(d_correction, kRows, num_joints_).noalias() =
+          d_pose * jacobian_.rightCols(num_joints_);
+    }
+  }
+
+ private:
+  // Recomputes the cache unless it holds this parameter point (with the
+  // Jacobian when asked). Called with the mutex held.
+  void Update(const double* dh_offsets, const double* joint_correction,
+              bool with_jacobian) const {
+    bool hit = valid_ && (has_jacobian_ || !with_jacobian) &&
+               std::equal(dh_offsets, dh_offsets + dh_size_, key_.begin());
+    for (int i = 0; hit && i < num_joints_; ++i) {
+      hit = key_[dh_size_ + i] ==
+            (joint_correction != nullptr ? joint_correction[i] : 0.0);
+    }
+    if (hit) return;
     std::vector<double> key(dh_offsets, dh_offsets + dh_size_);
     key.resize(dh_size_ + num_joints_, 0.0);
     if (joint_correction != nullptr) {
       std::copy(joint_correction, joint_correction + num_joints_,
                 key.begin() + dh_size_);
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    const bool hit = valid_ && key == key_;
-    if (!hit || (jacobian != nullptr && !has_jacobian_)) {
-      Compute(key, jacobian != nullptr);
-    }
-    *pose = pose_;
-    if (jacobian != nullptr) *jacobian = jacobian_;
+    Compute(key, with_jacobian);
   }
 
- private:
   void Compute(const std::vector<double>& key, bool with_jacobian) const {
     std::vector<double> q(num_joints_);
     for (int i = 0; i < num_joints_; ++i) q[i] = joints_[i] + key[dh_size_ + i];
@@ -275,9 +318,7 @@ class KinematicCornerCost : public ceres::CostFunction {
         (jacobians[4] != nullptr ||
          (with_correction_ && jacobians[5] != nullptr));
     Kinematics::Pose pose;
-    Kinematics::Jacobian kinematics;
-    view_->Evaluate(parameters[4], correction, &pose,
-                    kinematic_jacobian ? &kinematics : nullptr);
+    view_->EvaluatePose(parameters[4], correction, kinematic_jacobian, &pose);
     if (jacobians == nullptr) {
       const Eigen::Matrix3d r = Eigen::Map<const Eigen::Matrix<double, 3, 4>>(
                                     pose.data())
@@ -306,18 +347,9 @@ class KinematicCornerCost : public ceres::CostFunction {
                   nullptr, d_pose_ptr);
     if (!ok) return false;
     if (!kinematic_jacobian) return true;
-    const int dh_size = view_->dh_size();
-    const int n = view_->num_joints();
     // Only the blocks asked for (the offsets are constant unless refined).
-    using RowMajor = Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>;
-    if (jacobians[4] != nullptr) {
-      Eigen::Map<RowMajor>(jacobians[4], 2, dh_size).noalias() =
-          d_pose * kinematics.leftCols(dh_size);
-    }
-    if (with_correction_ && jacobians[5] != nullptr) {
-      Eigen::Map<RowMajor>(jacobians[5], 2, n).noalias() =
-          d_pose * kinematics.rightCols(n);
-    }
+    view_->ChainRule<2>(parameters[4], correction, d_pose, jacobians[4],
+                        with_correction_ ? jacobians[5] : nullptr);
     return true;
   }
 
@@ -361,9 +393,7 @@ class KinematicPoseCost : public ceres::CostFunction {
         (jacobians[2] != nullptr ||
          (with_correction_ && jacobians[3] != nullptr));
     ViewKinematics::Pose pose;
-    ViewKinematics::Jacobian kinematics;
-    view_->Evaluate(parameters[2], correction, &pose,
-                    kinematic_jacobian ? &kinematics : nullptr);
+    view_->EvaluatePose(parameters[2], correction, kinematic_jacobian, &pose);
     Jet robot[kPoseParameterSize], world[kPoseParameterSize], m[12];
     for (int i = 0; i < kPoseParameterSize; ++i) {
       robot[i] = Jet(parameters[0][i], i);
@@ -396,16 +426,8 @@ class KinematicPoseCost : public ceres::CostFunction {
       }
     }
     if (!kinematic_jacobian) return true;
-    const int dh_size = view_->dh_size();
-    const int n = view_->num_joints();
-    const Eigen::Matrix<double, 6, Eigen::Dynamic> chain = d_pose * kinematics;
-    using RowMajor = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>;
-    if (jacobians[2] != nullptr) {
-      Eigen::Map<RowMajor>(jacobians[2], 6, dh_size) = chain.leftCols(dh_size);
-    }
-    if (with_correction_ && jacobians[3] != nullptr) {
-      Eigen::Map<RowMajor>(jacobians[3], 6, n) = chain.rightCols(n);
-    }
+    view_->ChainRule<6>(parameters[2], correction, d_pose, jacobians[2],
+                        with_correction_ ? jacobians[3] : nullptr);
     return true;
   }
 

@@ -191,6 +191,9 @@ bool CornerOnlyStatistics(RefinementProblem* rp, ceres::Problem* problem,
   return rows > 0;
 }
 
+// The relative cost change at which the first (robust) solve stops.
+constexpr double kRobustFunctionTolerance = 1e-6;
+
 // The robot groups' sigma that stands for "no robot noise" in the null
 // model of the likelihood-ratio test (rad, m): far below any encoder.
 constexpr double kNullRobotSigma = 1e-7;
@@ -241,21 +244,19 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
   // Initial RMS over every corner, at the start.
   summary->initial_rms_px = rp.CornerRms(nullptr);
 
-  // The problem of the first (robust) solve; the identifiability check
-  // evaluates its Jacobian without the loss, which is that of the plain
-  // problem, and it is built again only when the check fixes a coordinate.
   const bool robust = options.loss != LossType::kNone;
   const bool reject = options.outlier_k > 0.0;
-  auto first = std::make_unique<ceres::Problem>();
-  rp.Build(robust, first.get());
 
-  // Identifiability at the start.
+  // Identifiability at the start, on the problem without its loss (a view's
+  // corners are one residual block, so building it costs little).
   if (options.check_identifiability) {
+    ceres::Problem plain;
+    rp.Build(/*robust=*/false, &plain);
     IdentifiabilityOptions identifiability;
     identifiability.tolerance = options.identifiability_tolerance;
     std::vector<UnidentifiableParameter> unidentifiable;
     const std::vector<LabeledBlock> blocks = rp.Labels();
-    if (!FindUnidentifiableParameters(first.get(), blocks, identifiability,
+    if (!FindUnidentifiableParameters(&plain, blocks, identifiability,
                                       &unidentifiable, &error)) {
       return Fail(RefineStatus::kFailed, error, summary);
     }
@@ -269,11 +270,10 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
       rp.FixCoordinate(blocks[p.block], p.coordinate);
       summary->fixed.push_back({p.name, p.reason});
     }
-    if (!unidentifiable.empty()) {
-      first = std::make_unique<ceres::Problem>();
-      rp.Build(robust, first.get());
-    }
   }
+  // The problem of the first (robust) solve.
+  auto first = std::make_unique<ceres::Problem>();
+  rp.Build(robust, first.get());
 
   // The estimated groups: the robot's when asked, the pose-only samples'
   // unless fixed by the options, and the corners' along with them.
@@ -310,7 +310,19 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
     first = std::make_unique<ceres::Problem>();
     rp.Build(robust, first.get());
   }
-  if (!solve(first.get())) {
+  // When a plain solve follows (robust || reject), this one only finds the
+  // outliers and the start of that solve, which brings the answer to the
+  // options' tolerance: it stops at a relative cost change of
+  // kRobustFunctionTolerance. Not with variance components: their
+  // iteration stops at its own tolerance, so its answer would move with
+  // the start (by ~1e-3 in leave-one-out folds).
+  RefineOptions first_options = options;
+  if ((robust || reject) && !vce) {
+    first_options.function_tolerance =
+        std::max(options.function_tolerance, kRobustFunctionTolerance);
+  }
+  if (!Solve(first_options, first.get(),
+             rp.NuisanceBlocks(), summary, &termination)) {
     return Fail(RefineStatus::kFailed, "the solver failed: " + termination,
                 summary);
   }

@@ -412,28 +412,38 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
 
 double RefinementProblem::CornerResidualPx(const View& view,
                                            const CornerTerm& c) const {
+  // The corner costs' residual (MakeCornerCost), without making a cost:
+  // base_from_flange as measured, as freed, or through the kinematics.
+  Eigen::Matrix3d r_bf;
+  Eigen::Vector3d t_bf;
   if (fixed_camera_) {
-    // AnalyticFixedCameraCornerCost's residual, without making the cost.
-    const ObservedCorner corner(dataset_.setup, c.in_target, c.uv,
-                                sigma_[kPixelGroup]);
     const FixedRobotAndCamera fixed(view.measured_base_from_flange,
                                     intrinsics_, distortion_);
-    const Eigen::Vector3d in_camera =
-        CornerInCamera(dataset_.setup, robot_side_, world_side_, fixed.r_bf,
-                       fixed.t_bf, c.in_target, false, nullptr);
-    double r[2];
-    if (!ProjectCorner(fixed.intrinsics, fixed.distortion, in_camera, corner,
-                       r, nullptr)) {
-      return std::numeric_limits<double>::infinity();
-    }
-    return std::hypot(r[0], r[1]) * sigma_[kPixelGroup];
+    r_bf = fixed.r_bf;
+    t_bf = fixed.t_bf;
+  } else if (!use_fk_) {
+    // The freed pose, read as AnalyticPoseCornerCost reads it.
+    const Rigid3d bf = RigidFromParameters(view.base_from_flange);
+    r_bf = bf.RotationMatrix();
+    t_bf = bf.translation;
+  } else {
+    ViewKinematics::Pose pose;
+    view.kinematics->EvaluatePose(
+        dh_.data(),
+        joint_corrections_ ? view.joint_correction.data() : nullptr,
+        /*with_jacobian=*/false, &pose);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 4>> m(pose.data());
+    r_bf = m.leftCols<3>();
+    t_bf = m.col(3);
   }
-  std::unique_ptr<ceres::CostFunction> cost(MakeCornerCost(view, c));
-  const std::vector<double*> blocks =
-      const_cast<RefinementProblem*>(this)->CornerBlocks(
-          const_cast<View*>(&view));
+  const ObservedCorner corner(dataset_.setup, c.in_target, c.uv,
+                              sigma_[kPixelGroup]);
+  const Eigen::Vector3d in_camera =
+      CornerInCamera(dataset_.setup, robot_side_, world_side_, r_bf, t_bf,
+                     c.in_target, false, nullptr);
   double r[2];
-  if (!cost->Evaluate(blocks.data(), r, nullptr)) {
+  if (!ProjectCorner(intrinsics_, distortion_, in_camera, corner, r,
+                     nullptr)) {
     return std::numeric_limits<double>::infinity();
   }
   return std::hypot(r[0], r[1]) * sigma_[kPixelGroup];
