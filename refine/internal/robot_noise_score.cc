@@ -35,7 +35,8 @@ bool CorrectionScore(ceres::Problem* problem,
                      const std::vector<double*>& corrections,
                      const ScoreRows& rows, double* statistic) {
   *statistic = 0.0;
-  ceres::Problem::EvaluateOptions evaluate;
+  // The free blocks: the shared ones, then the corrections.
+  std::vector<double*> free_blocks;
   std::vector<double*> blocks;
   problem->GetParameterBlocks(&blocks);
   std::vector<double*> nuisance_free;
@@ -52,44 +53,38 @@ bool CorrectionScore(ceres::Problem* problem,
         problem->ParameterBlockTangentSize(b) == 0 || nuisance.count(b)) {
       continue;
     }
-    evaluate.parameter_blocks.push_back(b);
+    free_blocks.push_back(b);
   }
   int p = 0;
-  for (double* b : evaluate.parameter_blocks) {
+  for (double* b : free_blocks) {
     p += problem->ParameterBlockTangentSize(b);
   }
-  // Column ranges of the nuisance blocks.
-  std::vector<int> start, size;
-  int columns = p;
+  // The corrections' tangent sizes.
+  std::vector<int> size;
   for (double* b : nuisance_free) {
-    evaluate.parameter_blocks.push_back(b);
-    start.push_back(columns);
+    free_blocks.push_back(b);
     size.push_back(problem->ParameterBlockTangentSize(b));
-    columns += size.back();
   }
   if (nuisance_free.empty() || p == 0) return false;
 
-  evaluate.residual_blocks = rows.residual_blocks;
   const std::vector<int>& row_group = rows.row_group;
   const std::vector<bool>& row_prior = rows.row_prior;
-  double cost = 0.0;
-  std::vector<double> residuals;
-  ceres::CRSMatrix crs;
-  if (!problem->Evaluate(evaluate, &cost, &residuals, nullptr, &crs) ||
-      residuals.size() != row_group.size()) {
-    return false;
+  // Where each free block's tangent columns go: the shared columns of A at
+  // an offset, or the correction block of a view.
+  std::map<const double*, int> shared_offset, correction_view;
+  {
+    int offset = 0;
+    for (size_t i = 0; i < free_blocks.size(); ++i) {
+      double* block = free_blocks[i];
+      if (nuisance.count(block)) {
+        correction_view[block] = static_cast<int>(correction_view.size());
+      } else {
+        shared_offset[block] = offset;
+        offset += problem->ParameterBlockTangentSize(block);
+      }
+    }
   }
 
-  // The column of every nuisance entry: its view and offset there.
-  std::vector<int> column_view(columns - p), column_offset(columns - p);
-  int max_t = 0;
-  for (size_t v = 0; v < start.size(); ++v) {
-    for (int i = 0; i < size[v]; ++i) {
-      column_view[start[v] - p + i] = static_cast<int>(v);
-      column_offset[start[v] - p + i] = i;
-    }
-    max_t = std::max(max_t, size[v]);
-  }
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(p, p);
   std::vector<ViewTerms> views(nuisance_free.size());
   for (size_t v = 0; v < views.size(); ++v) {
@@ -101,52 +96,107 @@ bool CorrectionScore(ceres::Problem* problem,
     views[v].prior = Eigen::MatrixXd::Zero(t, t);
   }
   std::map<int, int> group_rows;
-  // One row's shared part `a` and correction part `c` (the buffers are
-  // reused: a row is a handful of entries).
-  Eigen::VectorXd a = Eigen::VectorXd::Zero(p);
-  Eigen::VectorXd c_buffer = Eigen::VectorXd::Zero(max_t);
-  for (int r = 0; r < crs.num_rows; ++r) {
-    a.setZero();
+
+  // Block by block: the cost functions' Jacobians in the tangent spaces
+  // (each manifold's PlusJacobian applied here), a block's rows as the
+  // dense A (shared columns) and C (its correction's columns), so that the
+  // sums below are matrix products.
+  using RowMajor =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  std::vector<RowMajor> ambient;
+  std::vector<double*> jacobian_ptrs;
+  std::vector<double*> parameters;
+  Eigen::VectorXd e;
+  RowMajor a_rows, c_rows, plus;
+  int row = 0;
+  for (ceres::ResidualBlockId id : rows.residual_blocks) {
+    const ceres::CostFunction* cost =
+        problem->GetCostFunctionForResidualBlock(id);
+    problem->GetParameterBlocksForResidualBlock(id, &parameters);
+    const int m = cost->num_residuals();
+    if (row + m > static_cast<int>(row_group.size())) return false;
+    const int n_blocks = static_cast<int>(parameters.size());
+    ambient.resize(n_blocks);
+    jacobian_ptrs.assign(n_blocks, nullptr);
     int view = -1;
-    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) {
-      const int col = crs.cols[k];
-      if (col < p) {
-        a[col] = crs.values[k];
-        continue;
+    for (int j = 0; j < n_blocks; ++j) {
+      const bool is_shared = shared_offset.count(parameters[j]) > 0;
+      const auto c = correction_view.find(parameters[j]);
+      if (c != correction_view.end()) {
+        if (view >= 0 && view != c->second) return false;  // two corrections
+        view = c->second;
+      } else if (!is_shared) {
+        continue;  // constant
       }
-      const int v = column_view[col - p];
-      if (view >= 0 && view != v) return false;  // two nuisance blocks
-      if (view < 0) {
-        view = v;
-        c_buffer.head(size[v]).setZero();
-      }
-      c_buffer[column_offset[col - p]] = crs.values[k];
+      ambient[j].resize(m, problem->ParameterBlockSize(parameters[j]));
+      jacobian_ptrs[j] = ambient[j].data();
     }
-    const int g = row_group[r];
-    if (row_prior[r]) {
+    e.resize(m);
+    if (!cost->Evaluate(parameters.data(), e.data(), jacobian_ptrs.data())) {
+      return false;
+    }
+    a_rows.setZero(m, p);
+    if (view >= 0) c_rows.setZero(m, size[view]);
+    for (int j = 0; j < n_blocks; ++j) {
+      if (jacobian_ptrs[j] == nullptr) continue;
+      const int tangent = problem->ParameterBlockTangentSize(parameters[j]);
+      const ceres::Manifold* manifold = problem->GetManifold(parameters[j]);
+      RowMajor in_tangent;
+      if (manifold != nullptr) {
+        plus.resize(ambient[j].cols(), tangent);
+        if (!manifold->PlusJacobian(parameters[j], plus.data())) return false;
+        in_tangent.noalias() = ambient[j] * plus;
+      } else {
+        in_tangent = ambient[j];
+      }
+      const auto s = shared_offset.find(parameters[j]);
+      if (s != shared_offset.end()) {
+        a_rows.middleCols(s->second, tangent) += in_tangent;
+      } else {
+        c_rows += in_tangent;
+      }
+    }
+    if (row_prior[row]) {
       if (view < 0) return false;
       ViewTerms& terms = views[view];
-      if (terms.prior_rows >= terms.t) return false;
-      terms.prior.row(terms.prior_rows++) = c_buffer.head(terms.t).transpose();
-      terms.component.push_back(g);
+      for (int i = 0; i < m; ++i) {
+        if (!row_prior[row + i] || terms.prior_rows >= terms.t) return false;
+        terms.prior.row(terms.prior_rows++) = c_rows.row(i);
+        terms.component.push_back(row_group[row + i]);
+      }
+      row += m;
       continue;
     }
-    normal.selfadjointView<Eigen::Lower>().rankUpdate(a);
-    ++group_rows[g];
-    if (view < 0) continue;
-    ViewTerms& terms = views[view];
-    const auto c = c_buffer.head(terms.t);
-    terms.shared_cross.noalias() += a * c.transpose();
-    terms.cross_e += c * residuals[r];
-    terms.gram.selfadjointView<Eigen::Lower>().rankUpdate(c);
-    auto it = terms.gram_by_group.find(g);
-    if (it == terms.gram_by_group.end()) {
-      it = terms.gram_by_group
-               .emplace(g, Eigen::MatrixXd::Zero(terms.t, terms.t))
-               .first;
+    normal.selfadjointView<Eigen::Lower>().rankUpdate(a_rows.transpose());
+    if (view >= 0) {
+      ViewTerms& terms = views[view];
+      terms.shared_cross.noalias() += a_rows.transpose() * c_rows;
+      terms.cross_e.noalias() += c_rows.transpose() * e;
+      terms.gram.selfadjointView<Eigen::Lower>().rankUpdate(
+          c_rows.transpose());
     }
-    it->second.selfadjointView<Eigen::Lower>().rankUpdate(c);
+    // The block's rows by group (a pose observation has two).
+    for (int i = 0; i < m;) {
+      const int g = row_group[row + i];
+      int end = i;
+      while (end < m && row_group[row + end] == g) ++end;
+      group_rows[g] += end - i;
+      if (view >= 0) {
+        ViewTerms& terms = views[view];
+        auto it = terms.gram_by_group.find(g);
+        if (it == terms.gram_by_group.end()) {
+          it = terms.gram_by_group
+                   .emplace(g, Eigen::MatrixXd::Zero(terms.t, terms.t))
+                   .first;
+        }
+        it->second.selfadjointView<Eigen::Lower>().rankUpdate(
+            c_rows.middleRows(i, end - i).transpose());
+      }
+      i = end;
+    }
+    row += m;
   }
+  if (row != static_cast<int>(row_group.size())) return false;
   // The rank updates filled the lower triangles.
   normal = normal.selfadjointView<Eigen::Lower>();
   for (ViewTerms& terms : views) {
