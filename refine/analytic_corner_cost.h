@@ -14,6 +14,7 @@
 #define HANDEYE_REFINE_ANALYTIC_CORNER_COST_H_
 
 #include <algorithm>
+#include <vector>
 
 #include <Eigen/Core>
 #include <ceres/jet.h>
@@ -81,6 +82,90 @@ struct CornerInCameraJacobian {
   Eigen::Matrix3d d_translation;
 };
 
+// CornerInCamera's chain at one parameter point: what is the same for
+// every corner of a view (the two sides' rotations and their products
+// with base_from_flange) is computed once, at construction.
+class CornerChain {
+ public:
+  CornerChain(Setup setup, const double* robot, const double* world,
+              const Eigen::Matrix3d& r_bf, const Eigen::Vector3d& t_bf)
+      : setup_(setup),
+        u_r_(robot[0], robot[1], robot[2]),
+        t_r_(robot[4], robot[5], robot[6]),
+        u_w_(world[0], world[1], world[2]),
+        t_w_(world[4], world[5], world[6]),
+        w_r_(robot[3]),
+        w_w_(world[3]),
+        r_bf_(r_bf),
+        t_bf_(t_bf) {
+    if (setup_ == Setup::kEyeInHand) {
+      // robot = flange_from_camera, world = base_from_target:
+      // camera = conj(q_r) * (R_bf^T (q_w * p + t_w - t_bf) - t_r).
+      inner_ = QuaternionProductMatrix(u_w_, w_w_);
+      outer_ = QuaternionProductMatrix(-u_r_, w_r_);
+      dt_inner_ = outer_ * r_bf_.transpose();  // d/dt_w
+    } else {
+      // robot = flange_from_target, world = base_from_camera:
+      // camera = conj(q_w) * (R_bf (q_r * p + t_r) + t_bf - t_w).
+      inner_ = QuaternionProductMatrix(u_r_, w_r_);
+      outer_ = QuaternionProductMatrix(-u_w_, w_w_);
+      dt_inner_ = outer_ * r_bf_;  // d/dt_r
+    }
+  }
+
+  // The corner `p` (target frame) in the camera frame and, when `d` is not
+  // null, CornerInCamera's derivatives.
+  Eigen::Vector3d Corner(const Eigen::Vector3d& p, bool with_flange,
+                         CornerInCameraJacobian* d) const {
+    if (setup_ == Setup::kEyeInHand) {
+      const Eigen::Vector3d s = inner_ * p + t_w_ - t_bf_;
+      const Eigen::Vector3d v = r_bf_.transpose() * s - t_r_;
+      if (d != nullptr) {
+        d->dq_r = ConjugateProductJacobian(u_r_, w_r_, v);
+        d->dt_r = -outer_;
+        d->dt_w = dt_inner_;
+        d->dq_w = dt_inner_ * QuaternionProductJacobian(u_w_, w_w_, p);
+        if (with_flange) {
+          // (R^T s)_c = sum_r R(r, c) s_r.
+          for (int c = 0; c < 3; ++c) {
+            for (int r = 0; r < 3; ++r) {
+              d->d_rotation.col(3 * c + r) = outer_.col(c) * s[r];
+            }
+          }
+          d->d_translation = -dt_inner_;
+        }
+      }
+      return outer_ * v;
+    }
+    const Eigen::Vector3d a = inner_ * p + t_r_;
+    const Eigen::Vector3d v = r_bf_ * a + t_bf_ - t_w_;
+    if (d != nullptr) {
+      d->dq_w = ConjugateProductJacobian(u_w_, w_w_, v);
+      d->dt_w = -outer_;
+      d->dt_r = dt_inner_;
+      d->dq_r = dt_inner_ * QuaternionProductJacobian(u_r_, w_r_, p);
+      if (with_flange) {
+        // (R a)_r = sum_c R(r, c) a_c.
+        for (int c = 0; c < 3; ++c) {
+          for (int r = 0; r < 3; ++r) {
+            d->d_rotation.col(3 * c + r) = outer_.col(r) * a[c];
+          }
+        }
+        d->d_translation = outer_;
+      }
+    }
+    return outer_ * v;
+  }
+
+ private:
+  Setup setup_;
+  Eigen::Vector3d u_r_, t_r_, u_w_, t_w_;
+  double w_r_, w_w_;
+  Eigen::Matrix3d r_bf_;
+  Eigen::Vector3d t_bf_;
+  Eigen::Matrix3d inner_, outer_, dt_inner_;
+};
+
 inline Eigen::Vector3d CornerInCamera(Setup setup, const double* robot,
                                       const double* world,
                                       const Eigen::Matrix3d& r_bf,
@@ -88,56 +173,8 @@ inline Eigen::Vector3d CornerInCamera(Setup setup, const double* robot,
                                       const Eigen::Vector3d& p,
                                       bool with_flange,
                                       CornerInCameraJacobian* d) {
-  const Eigen::Vector3d u_r(robot[0], robot[1], robot[2]);
-  const Eigen::Vector3d t_r(robot[4], robot[5], robot[6]);
-  const Eigen::Vector3d u_w(world[0], world[1], world[2]);
-  const Eigen::Vector3d t_w(world[4], world[5], world[6]);
-  const double w_r = robot[3], w_w = world[3];
-  if (setup == Setup::kEyeInHand) {
-    // robot = flange_from_camera, world = base_from_target:
-    // camera = conj(q_r) * (R_bf^T (q_w * p + t_w - t_bf) - t_r).
-    const Eigen::Vector3d s =
-        QuaternionProductMatrix(u_w, w_w) * p + t_w - t_bf;
-    const Eigen::Vector3d v = r_bf.transpose() * s - t_r;
-    const Eigen::Matrix3d m_r = QuaternionProductMatrix(-u_r, w_r);
-    if (d != nullptr) {
-      d->dq_r = ConjugateProductJacobian(u_r, w_r, v);
-      d->dt_r = -m_r;
-      d->dt_w = m_r * r_bf.transpose();
-      d->dq_w = d->dt_w * QuaternionProductJacobian(u_w, w_w, p);
-      if (with_flange) {
-        // (R^T s)_c = sum_r R(r, c) s_r.
-        for (int c = 0; c < 3; ++c) {
-          for (int r = 0; r < 3; ++r) {
-            d->d_rotation.col(3 * c + r) = m_r.col(c) * s[r];
-          }
-        }
-        d->d_translation = -d->dt_w;
-      }
-    }
-    return m_r * v;
-  }
-  // robot = flange_from_target, world = base_from_camera:
-  // camera = conj(q_w) * (R_bf (q_r * p + t_r) + t_bf - t_w).
-  const Eigen::Vector3d a = QuaternionProductMatrix(u_r, w_r) * p + t_r;
-  const Eigen::Vector3d v = r_bf * a + t_bf - t_w;
-  const Eigen::Matrix3d m_w = QuaternionProductMatrix(-u_w, w_w);
-  if (d != nullptr) {
-    d->dq_w = ConjugateProductJacobian(u_w, w_w, v);
-    d->dt_w = -m_w;
-    d->dt_r = m_w * r_bf;
-    d->dq_r = d->dt_r * QuaternionProductJacobian(u_r, w_r, p);
-    if (with_flange) {
-      // (R a)_r = sum_c R(r, c) a_c.
-      for (int c = 0; c < 3; ++c) {
-        for (int r = 0; r < 3; ++r) {
-          d->d_rotation.col(3 * c + r) = m_w.col(r) * a[c];
-        }
-      }
-      d->d_translation = m_w;
-    }
-  }
-  return m_w * v;
+  return CornerChain(setup, robot, world, r_bf, t_bf)
+      .Corner(p, with_flange, d);
 }
 
 // The whitened residual of the corner at `in_camera` through the camera
@@ -272,6 +309,71 @@ class AnalyticFixedCameraCornerCost
  private:
   internal::ObservedCorner corner_;
   internal::FixedRobotAndCamera fixed_;
+};
+
+// Every kept corner of one view as one residual block: residuals 2K (the
+// corners' AnalyticFixedCameraCornerCost residuals in order), blocks
+// robot_side 7, world_side 7. The chain's per-view part (CornerChain) is
+// computed once per evaluation instead of once per corner. Returns false
+// when any corner is behind the camera. Without a robust loss only: Ceres
+// applies a loss to a block's whole norm.
+class ViewFixedCameraCornersCost : public ceres::CostFunction {
+ public:
+  // `intrinsics` (4) and `distortion` (8) are copied; `corners_in_target`
+  // and `observed_uv` pair up.
+  ViewFixedCameraCornersCost(Setup setup, const Rigid3d& base_from_flange,
+                             const double* intrinsics,
+                             const double* distortion,
+                             const std::vector<Eigen::Vector3d>& corners_in_target,
+                             const std::vector<Eigen::Vector2d>& observed_uv,
+                             double pixel_sigma)
+      : setup_(setup), fixed_(base_from_flange, intrinsics, distortion) {
+    CHECK_GT(pixel_sigma, 0.0);
+    CHECK_EQ(corners_in_target.size(), observed_uv.size());
+    CHECK(!corners_in_target.empty());
+    for (size_t k = 0; k < corners_in_target.size(); ++k) {
+      corners_.emplace_back(setup, corners_in_target[k], observed_uv[k],
+                            pixel_sigma);
+    }
+    set_num_residuals(2 * static_cast<int>(corners_.size()));
+    *mutable_parameter_block_sizes() = {kPoseParameterSize,
+                                        kPoseParameterSize};
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const internal::CornerChain chain(setup_, parameters[0], parameters[1],
+                                      fixed_.r_bf, fixed_.t_bf);
+    internal::CornerInCameraJacobian d;
+    Eigen::Matrix<double, 2, 3> d_uv;
+    for (size_t k = 0; k < corners_.size(); ++k) {
+      const internal::ObservedCorner& corner = corners_[k];
+      double* r = residuals + 2 * k;
+      const Eigen::Vector3d in_camera = chain.Corner(
+          corner.corner_in_target, false, jacobians != nullptr ? &d : nullptr);
+      if (!internal::ProjectCorner(fixed_.intrinsics, fixed_.distortion,
+                                   in_camera, corner, r,
+                                   jacobians != nullptr ? &d_uv : nullptr)) {
+        return false;
+      }
+      if (jacobians == nullptr) continue;
+      const size_t offset = 2 * kPoseParameterSize * k;
+      if (jacobians[0] != nullptr) {
+        internal::WritePoseJacobian(d_uv, d.dq_r, d.dt_r,
+                                    jacobians[0] + offset);
+      }
+      if (jacobians[1] != nullptr) {
+        internal::WritePoseJacobian(d_uv, d.dq_w, d.dt_w,
+                                    jacobians[1] + offset);
+      }
+    }
+    return true;
+  }
+
+ private:
+  Setup setup_;
+  internal::FixedRobotAndCamera fixed_;
+  std::vector<internal::ObservedCorner> corners_;
 };
 
 // PoseCornerCost (cost_functions.h) with hand-derived Jacobians of the

@@ -64,7 +64,8 @@ handeye_add_test(core_closed_form_opencv_test
                  LIBS handeye_opencv::calib3d handeye_opencv::core)
 
 # refine/
-foreach(test pose_manifold cost_functions prior_costs identifiability refinement
+foreach(test pose_manifold cost_functions view_costs prior_costs identifiability
+             refinement
              covariance crlb dh_refinement joint_noise efficiency)
   handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
                    LIBS handeye::refine)

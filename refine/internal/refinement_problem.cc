@@ -385,17 +385,30 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
     if (joint_corrections_) add_joint_prior(&view, index);
     const std::vector<double*> blocks = CornerBlocks(&view);
     if (loss == nullptr) {
-      // Without a loss, the view's corners are one residual block.
+      // Without a loss, the view's corners are one residual block: with
+      // the camera fixed, one cost for the view (its chain computed once
+      // per evaluation), otherwise the corners' costs stacked.
+      std::vector<Eigen::Vector3d> in_target;
+      std::vector<Eigen::Vector2d> uv;
       std::vector<std::unique_ptr<ceres::CostFunction>> parts;
       for (const CornerTerm& c : view.corners) {
-        if (c.kept) parts.emplace_back(MakeCornerCost(view, c));
+        if (!c.kept) continue;
+        in_target.push_back(c.in_target);
+        uv.push_back(c.uv);
+        if (!fixed_camera_) parts.emplace_back(MakeCornerCost(view, c));
       }
-      if (!parts.empty()) {
-        block_tags_.push_back(
-            {problem->AddResidualBlock(new StackedCost(std::move(parts)),
-                                       nullptr, blocks),
-             kCornerBlock, index});
-      }
+      if (in_target.empty()) continue;
+      ceres::CostFunction* cost =
+          fixed_camera_
+              ? static_cast<ceres::CostFunction*>(
+                    new ViewFixedCameraCornersCost(
+                        dataset_.setup, view.measured_base_from_flange,
+                        intrinsics_, distortion_, in_target, uv,
+                        sigma_[kPixelGroup]))
+              : new StackedCost(std::move(parts));
+      block_tags_.push_back(
+          {problem->AddResidualBlock(cost, nullptr, blocks), kCornerBlock,
+           index});
       continue;
     }
     for (const CornerTerm& c : view.corners) {
