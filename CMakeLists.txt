@@ -58,7 +58,12 @@ find_package(urdfdom REQUIRED)
 # Only the OpenCV modules the project uses (Debian ships no CMake config
 # without the full libopencv-dev meta package).
 include(HandeyeOpenCV)
-handeye_find_opencv(core imgproc calib3d imgcodecs aruco)
+handeye_find_opencv(core imgproc calib3d aruco)
+# Image files (io/vision/image_file): libpng and libjpeg-turbo, not OpenCV's
+# imgcodecs (which brings in GDAL, GDCM, poppler and a hundred more shared
+# libraries to load at every start).
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 
 include(HandeyeLibrary)
 add_subdirectory(core)

@@ -137,14 +137,18 @@ foreach(test render detect pnp charuco marker modified_circle_grid intrinsics)
                    LIBS handeye::vision)
 endforeach()
 target_link_libraries(io_vision_charuco_test PRIVATE handeye_opencv::aruco)
+# Writes its PNG and JPEG test files with libpng and libjpeg directly.
+handeye_add_test(io_vision_image_file_test
+                 SOURCES io/vision/image_file_test.cc
+                 LIBS handeye::vision PNG::PNG JPEG::JPEG)
 
 # io/report/
-# The headless-browser screenshot test reads the PNG back with OpenCV.
+# The headless-browser screenshot test reads the PNG back with
+# io/vision/image_file.
 foreach(test report_html report_plots report_noise)
   handeye_add_test(io_report_${test}_test SOURCES io/report/${test}_test.cc
                    LIBS handeye::report)
-  target_link_libraries(io_report_${test}_test PRIVATE
-                        handeye_opencv::core handeye_opencv::imgcodecs)
+  target_link_libraries(io_report_${test}_test PRIVATE handeye::vision)
   target_compile_definitions(io_report_${test}_test PRIVATE
     HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
@@ -186,8 +190,6 @@ foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
     HANDEYE_BINARY="$<TARGET_FILE:handeye>")
   add_dependencies(tools_cli_${test}_test handeye)
 endforeach()
-target_link_libraries(tools_cli_import_chain_test PRIVATE
-                      handeye_opencv::imgcodecs)
 # The bound that the simulate -> calibrate sigmas are checked against.
 target_link_libraries(tools_cli_calibrate_e2e_test PRIVATE handeye::refine)
 handeye_add_test(tools_cli_import_streams_cli_test

@@ -11,9 +11,11 @@ handeye_add_library(vision EXPORT vision SOURCES
   marker_edges.h marker_edges.cc
   intrinsics.h intrinsics.cc
   overlay.h overlay.cc
+  image_file.h image_file.cc
   image_store.h
 )
 target_link_libraries(handeye_vision PUBLIC handeye::core handeye::formats
                       handeye_opencv::core handeye_opencv::imgproc
-                      handeye_opencv::calib3d handeye_opencv::imgcodecs
-                      PRIVATE handeye_opencv::aruco glog::glog)
+                      handeye_opencv::calib3d
+                      PRIVATE handeye_opencv::aruco glog::glog PNG::PNG
+                              JPEG::JPEG)

@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "io/vision/image_file.h"
 
 namespace handeye {
 namespace {
@@ -376,38 +375,11 @@ bool DetectTarget(const cv::Mat& image,
 }
 
 bool LoadImageGray(const std::string& path, cv::Mat* gray, std::string* error) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    if (error != nullptr) {
-      *error = "cannot read image '" + path + "': " +
-               (std::filesystem::exists(path, ec) ? "not a regular file"
-                                                  : "no such file");
-    }
+  std::string message;
+  if (!ReadImageFile(path, ImageChannels::kGray, gray, &message)) {
+    if (error != nullptr) *error = message;
     return false;
   }
-  if (!std::ifstream(path, std::ios::binary).good()) {
-    if (error != nullptr) {
-      *error = "cannot read image '" + path + "': cannot open the file";
-    }
-    return false;
-  }
-  cv::Mat image;
-  try {
-    image = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception& e) {
-    if (error != nullptr) {
-      *error = "cannot decode image '" + path + "': " + e.what();
-    }
-    return false;
-  }
-  if (image.empty() || image.type() != CV_8UC1) {
-    if (error != nullptr) {
-      *error = "cannot decode image '" + path +
-               "': corrupt, truncated or not an image format OpenCV reads";
-    }
-    return false;
-  }
-  *gray = image;
   return true;
 }
 

@@ -98,10 +98,10 @@ bool DetectTarget(const cv::Mat& gray,
                   std::vector<CornerObservation>* corners,
                   std::string* error);
 
-// Reads an image file as 8-bit grey. Fails with a message naming `path`
-// when the file is missing, not a regular file, unreadable, or cannot be
-// decoded (a corrupt or truncated file: cv::imread returns an empty image
-// for those, and its exceptions are caught here).
+// Reads a PNG or JPEG file as 8-bit grey (io/vision/image_file.h: the
+// pixels cv::imread's IMREAD_GRAYSCALE gives). Fails with a message naming
+// `path` when the file is missing, not a regular file, unreadable, in
+// another format, or cannot be decoded (corrupt or truncated).
 bool LoadImageGray(const std::string& path, cv::Mat* gray, std::string* error);
 
 namespace internal {

@@ -4,12 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/statistics.h"
-#include "io/formats/atomic_file.h"
 #include "io/vision/detect.h"
+#include "io/vision/image_file.h"
 
 namespace handeye {
 namespace {
@@ -142,22 +141,12 @@ bool WriteResidualOverlay(const cv::Mat& gray,
   if (magnification_used != nullptr) *magnification_used = magnification;
   const cv::Mat overlay =
       DrawResidualOverlay(gray, sample_id, corners, magnification);
-  std::vector<unsigned char> png;
-  try {
-    if (!cv::imencode(".png", overlay, png)) {
-      if (error != nullptr) {
-        *error = "cannot write '" + out_path + "': PNG encoding failed";
-      }
-      return false;
-    }
-  } catch (const cv::Exception& e) {
-    if (error != nullptr) {
-      *error = "cannot write '" + out_path + "': " + e.what();
-    }
+  std::string message;
+  if (!WritePngFile(out_path, overlay, &message)) {
+    if (error != nullptr) *error = message;
     return false;
   }
-  return WriteFileAtomically(
-      out_path, std::string(png.begin(), png.end()), error);
+  return true;
 }
 
 }  // namespace handeye

@@ -2,8 +2,7 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-
+#include "io/vision/image_file.h"
 #include "io/vision/render.h"
 
 namespace handeye {
@@ -19,13 +18,7 @@ bool RenderTargetPng(const CameraModel& camera,
                     error)) {
     return false;
   }
-  std::vector<uchar> bytes;
-  if (!cv::imencode(".png", image, bytes)) {
-    *error = "PNG encoding failed";
-    return false;
-  }
-  png->assign(bytes.begin(), bytes.end());
-  return true;
+  return EncodePng(image, png, error);
 }
 
 }  // namespace handeye

@@ -10,13 +10,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "io/report/internal/report_html_plots.h"
 #include "io/report/internal/report_svg.h"
+#include "io/vision/image_file.h"
 #include "tests/test_util.h"
 #include "tests/io/report/report_test_util.h"
 
@@ -170,8 +170,8 @@ TEST(ReportHtmlTest, HeadlessBrowserScreenshot) {
                               "/report.html' '" + png + "' 3000 2>'" + dir +
                               "/log.txt'";
   ASSERT_EQ(std::system(command.c_str()), 0) << "see " << dir << "/log.txt";
-  const cv::Mat image = cv::imread(png, cv::IMREAD_COLOR);
-  ASSERT_FALSE(image.empty()) << png;
+  cv::Mat image;
+  ASSERT_TRUE(ReadImageFile(png, ImageChannels::kBgr, &image, &error)) << error;
   EXPECT_EQ(image.cols, 1280);
   EXPECT_EQ(image.rows, 3000);
   int drawn = 0, green = 0;

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "io/vision/image_file.h"
 #include "io/vision/render.h"
 #include "tests/io/vision/board_views.h"
 
@@ -290,9 +290,9 @@ TEST_F(LoadImageGrayTest, ReadsAValidImage) {
   cv::Mat image(48, 64, CV_8UC1);
   cv::randu(image, 0, 255);
   const std::string path = (dir_ / "ok.png").string();
-  ASSERT_TRUE(cv::imwrite(path, image));
-  cv::Mat loaded;
   std::string error;
+  ASSERT_TRUE(WritePngFile(path, image, &error)) << error;
+  cv::Mat loaded;
   ASSERT_TRUE(LoadImageGray(path, &loaded, &error)) << error;
   EXPECT_EQ(cv::norm(loaded, image, cv::NORM_INF), 0.0);
 }

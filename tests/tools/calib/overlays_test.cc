@@ -8,8 +8,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
+#include "io/vision/image_file.h"
 #include "io/vision/image_store.h"
 #include "tools/calib/calibrate_outputs.h"
 
@@ -65,8 +65,11 @@ TEST(WriteOverlays, DrawsOnTheKeptImageWithoutReadingTheFile) {
                           &store),
             1);
   EXPECT_TRUE(warnings.empty());
-  const cv::Mat drawn = cv::imread((fs::path(out) / "v0.png").string());
-  ASSERT_FALSE(drawn.empty());
+  cv::Mat drawn;
+  std::string error;
+  ASSERT_TRUE(ReadImageFile((fs::path(out) / "v0.png").string(),
+                            ImageChannels::kBgr, &drawn, &error))
+      << error;
   EXPECT_EQ(drawn.cols, 64);
   EXPECT_EQ(drawn.rows, 48);
   fs::remove_all(dir);

@@ -10,9 +10,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "io/formats/dataset_io.h"
+#include "io/vision/image_file.h"
 #include "tests/tools/cli/cli_test_util.h"
 
 namespace handeye {
@@ -82,8 +82,10 @@ TEST_F(DetectCli, WritesCornersWithImagePathsValidFromTheNewPlace) {
 }
 
 TEST_F(DetectCli, ViewWithoutABoardIsKeptAndReportedById) {
-  ASSERT_TRUE(cv::imwrite(Path("in/images/003.png"),
-                          cv::Mat(480, 640, CV_8UC1, cv::Scalar(90))));
+  std::string error;
+  ASSERT_TRUE(WritePngFile(Path("in/images/003.png"),
+                           cv::Mat(480, 640, CV_8UC1, cv::Scalar(90)), &error))
+      << error;
   const RunResult r = Detect();
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("target found in 7 of 8 images"));
@@ -123,6 +125,41 @@ TEST_F(DetectCli, CorruptImageIsRefusedWithItsPathAndNothingIsWritten) {
   EXPECT_THAT(r.err, HasSubstr("sample \"002\""));
   EXPECT_THAT(r.err, HasSubstr("002.png"));
   EXPECT_FALSE(fs::exists(Path("out/dataset.yaml")));
+}
+
+// Broken image files, as a user meets them: detect and calibrate (which
+// detects first) both stop with exit code 2, the line naming the sample,
+// the file and what is wrong, and write nothing.
+TEST_F(DetectCli, BrokenImagesStopDetectAndCalibrateAndNothingIsWritten) {
+  const fs::path image = dir() / "in" / "images" / "002.png";
+  const std::string png = ReadAll(image);
+  struct Case {
+    const char* name;
+    std::string bytes;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"truncated PNG", png.substr(0, png.size() / 2), "PNG: file truncated"},
+      {"truncated JPEG", std::string("\xff\xd8\xff\xe0\x00\x10JFIF\x00", 11),
+       "JPEG: Premature end of JPEG file"},
+      {"BMP", std::string("BM\x36\x10\0\0", 6) + std::string(58, '\0'),
+       "a BMP file; the formats read are PNG and JPEG"},
+      {"empty", "", "empty file"},
+  };
+  int n = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    std::ofstream(image, std::ios::binary | std::ios::trunc) << c.bytes;
+    const std::string out = Path("out" + std::to_string(++n));
+    for (const std::string command : {"detect", "calibrate --loo=false"}) {
+      const RunResult r = Run(command + " --dataset=" +
+                              Path("in/dataset.yaml") + " --out=" + out);
+      EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
+      EXPECT_THAT(r.err, HasSubstr("sample \"002\": cannot decode image '"));
+      EXPECT_THAT(r.err, HasSubstr("002.png': " + std::string(c.says)));
+      EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out)) << command;
+    }
+  }
 }
 
 TEST_F(DetectCli, RequiresItsFlags) {

@@ -16,11 +16,11 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/rotation.h"
 #include "io/formats/dataset_io.h"
 #include "io/formats/result_io.h"
+#include "io/vision/image_file.h"
 #include "io/vision/render.h"
 #include "tests/tools/cli/cli_test_util.h"
 
@@ -120,7 +120,7 @@ void WriteImage(const Scene& s, int i, const std::string& path) {
                            options, &image, &error))
       << error;
   fs::create_directories(fs::path(path).parent_path());
-  ASSERT_TRUE(cv::imwrite(path, image)) << path;
+  ASSERT_TRUE(WritePngFile(path, image, &error)) << error;
 }
 
 std::string Number(double v) {

@@ -1,0 +1,45 @@
+// Image files without OpenCV's imgcodecs: PNG (libpng) and JPEG
+// (libjpeg-turbo) read to 8-bit grey or BGR, 8-bit grey / BGR written as
+// PNG. The format is told by the file's first bytes, never its name.
+//
+// Grey is what cv::imread(path, IMREAD_GRAYSCALE) gives for the same file:
+// for PNG the same libpng transforms (16 bits stripped to 8, alpha dropped
+// without compositing, palette expanded, RGB to grey with libpng's
+// 0.299 / 0.587 / 0.114 weights), for JPEG libjpeg's own luma (the Y
+// channel of a YCbCr file). No function here throws or lets libpng's or
+// libjpeg's error jumps cross a C++ frame.
+#ifndef HANDEYE_IO_VISION_IMAGE_FILE_H_
+#define HANDEYE_IO_VISION_IMAGE_FILE_H_
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace handeye {
+
+enum class ImageChannels { kGray, kBgr };
+
+// Decodes a PNG or JPEG held in memory to CV_8UC1 (kGray) or CV_8UC3 BGR
+// (kBgr). Fails (false, *error = the reason, without a file name) for an
+// empty buffer, any other format (the reason says which formats are read),
+// a corrupt or truncated file, a CMYK JPEG, or an image above 2^28 pixels.
+bool DecodeImage(const std::string& bytes, ImageChannels channels,
+                 cv::Mat* image, std::string* error);
+
+// DecodeImage on the file at `path`; *error names the file.
+bool ReadImageFile(const std::string& path, ImageChannels channels,
+                   cv::Mat* image, std::string* error);
+
+// Encodes a CV_8UC1 (grey) or CV_8UC3 (BGR) image as PNG at zlib's fastest
+// level with the Sub filter and the RLE strategy (cv::imencode's default
+// settings). Fails for an empty image or another type.
+bool EncodePng(const cv::Mat& image, std::string* png, std::string* error);
+
+// EncodePng, then the bytes to `path` atomically (io/formats/atomic_file.h);
+// *error names the file.
+bool WritePngFile(const std::string& path, const cv::Mat& image,
+                  std::string* error);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_IO_VISION_IMAGE_FILE_H_
