@@ -18,9 +18,13 @@ PACKAGES=(
   liburdfdom-dev
   # Only the OpenCV modules the project links.
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
-  libopencv-imgcodecs-dev
-  # ChArUco and ArUco / AprilTag markers: the contrib `aruco` module.
+  # ChArUco and ArUco / AprilTag markers: the contrib `aruco` module (the
+  # package pulls in every OpenCV module's headers, imgcodecs among them;
+  # the project links only the four above and aruco).
   libopencv-contrib-dev
+  # PNG and JPEG image files (io/vision/image_file), read and written
+  # without OpenCV's imgcodecs and the hundred libraries it loads.
+  libpng-dev libjpeg62-turbo-dev
 )
 
 if [ -z "${HANDEYE_NO_INSTALL:-}" ]; then
