@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +22,8 @@
 #include <gtest/gtest.h>
 #include <jpeglib.h>
 #include <png.h>
+
+#include "tests/stat_windows.h"
 
 namespace handeye {
 namespace {
@@ -41,6 +44,7 @@ double Luma(double r, double g, double b) {
 // ---- A PNG writer on libpng: any colour type, depth, interlace ----------
 
 struct PngFile {
+  int width = kWidth, height = kHeight;
   int color_type = PNG_COLOR_TYPE_RGB;
   int bit_depth = 8;
   bool interlaced = false;
@@ -58,18 +62,19 @@ void AppendBytes(png_structp png, png_bytep data, png_size_t n) {
 // One row of `file` in the file's packed form.
 std::vector<png_byte> PackRow(const PngFile& file, int channels, int y) {
   std::vector<png_byte> row;
-  const int* s = file.samples.data() + static_cast<size_t>(y) * kWidth * channels;
+  const int width = file.width;
+  const int* s = file.samples.data() + static_cast<size_t>(y) * width * channels;
   if (file.bit_depth == 16) {
-    for (int i = 0; i < kWidth * channels; ++i) {
+    for (int i = 0; i < width * channels; ++i) {
       row.push_back(static_cast<png_byte>(s[i] >> 8));
       row.push_back(static_cast<png_byte>(s[i] & 0xff));
     }
   } else if (file.bit_depth == 8) {
-    for (int i = 0; i < kWidth * channels; ++i) row.push_back(s[i]);
+    for (int i = 0; i < width * channels; ++i) row.push_back(s[i]);
   } else {  // 1, 2 or 4 bits of one channel, most significant first
     const int per_byte = 8 / file.bit_depth;
-    row.assign((kWidth + per_byte - 1) / per_byte, 0);
-    for (int x = 0; x < kWidth; ++x) {
+    row.assign((width + per_byte - 1) / per_byte, 0);
+    for (int x = 0; x < width; ++x) {
       const int shift = 8 - file.bit_depth * (x % per_byte + 1);
       row[x / per_byte] |= static_cast<png_byte>(s[x] << shift);
     }
@@ -87,12 +92,15 @@ std::string WritePng(const PngFile& file) {
                        : file.color_type == PNG_COLOR_TYPE_GRAY_ALPHA ? 2
                                                                       : 1;
   std::vector<std::vector<png_byte>> rows;
-  for (int y = 0; y < kHeight; ++y) rows.push_back(PackRow(file, channels, y));
+  for (int y = 0; y < file.height; ++y) {
+    rows.push_back(PackRow(file, channels, y));
+  }
   std::vector<png_bytep> pointers;
   for (auto& row : rows) pointers.push_back(row.data());
   if (setjmp(png_jmpbuf(png)) == 0) {
     png_set_write_fn(png, &bytes, AppendBytes, nullptr);
-    png_set_IHDR(png, info, kWidth, kHeight, file.bit_depth, file.color_type,
+    png_set_IHDR(png, info, file.width, file.height, file.bit_depth,
+                 file.color_type,
                  file.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
     if (!file.palette.empty()) {
@@ -242,6 +250,69 @@ TEST(ImageFile, RgbPngsOfEveryFormReadAsTheirLuma) {
     }
     EXPECT_EQ(wrong, 0);
   }
+}
+
+struct Reader {
+  const std::string* bytes;
+  size_t at;
+};
+
+void ReadBytes(png_structp png, png_bytep out, png_size_t n) {
+  auto* reader = static_cast<Reader*>(png_get_io_ptr(png));
+  std::memcpy(out, reader->bytes->data() + reader->at, n);
+  reader->at += n;
+}
+
+// What cv::imread(IMREAD_GRAYSCALE) does to an 8-bit RGB PNG: libpng's own
+// conversion, png_set_rgb_to_gray(1, 0.299, 0.587).
+std::vector<unsigned char> LibpngGrey(const std::string& bytes) {
+  std::vector<unsigned char> grey;
+  Reader reader{&bytes, 0};
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png)) == 0) {
+    png_set_read_fn(png, &reader, ReadBytes);
+    png_read_info(png, info);
+    png_set_rgb_to_gray(png, 1, 0.299, 0.587);
+    png_read_update_info(png, info);
+    const png_uint_32 width = png_get_image_width(png, info);
+    grey.resize(static_cast<size_t>(width) * png_get_image_height(png, info));
+    for (size_t at = 0; at < grey.size(); at += width) {
+      png_read_row(png, grey.data() + at, nullptr);
+    }
+  } else {
+    grey.clear();
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  return grey;
+}
+
+// The grey of a plain 8-bit RGB PNG is computed here, not by libpng (a
+// quarter of its time): it must be libpng's to the pixel, as main's
+// cv::imread gave. 65536 colours spread over the cube; HANDEYE_LONG_TESTS=1:
+// all 2^24.
+TEST(ImageFile, RgbPngGreyIsLibpngsOnEveryColourTried) {
+  const bool all = handeye::testing::LongTests();
+  PngFile file;
+  file.width = file.height = all ? 4096 : 256;
+  const std::uint32_t n = static_cast<std::uint32_t>(file.width) * file.height;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    // all: every colour once; else an odd multiple walks the whole cube.
+    const std::uint32_t c = all ? i : (i * 0x9E3779u + 12345u) & 0xFFFFFFu;
+    for (int shift : {16, 8, 0}) file.samples.push_back((c >> shift) & 0xFF);
+  }
+  const std::string bytes = WritePng(file);
+  const std::vector<unsigned char> expected = LibpngGrey(bytes);
+  ASSERT_EQ(expected.size(), n);
+  cv::Mat grey;
+  std::string error;
+  ASSERT_TRUE(DecodeImage(bytes, ImageChannels::kGray, &grey, &error)) << error;
+  ASSERT_EQ(grey.total(), size_t{n});
+  ASSERT_TRUE(grey.isContinuous());
+  size_t differ = 0;
+  for (std::uint32_t i = 0; i < n; ++i) differ += grey.data[i] != expected[i];
+  EXPECT_EQ(differ, 0u) << "of " << n;
 }
 
 TEST(ImageFile, PalettePngReadsAsTheLumaOfItsColours) {
@@ -413,7 +484,8 @@ TEST_F(ImageFileOnDisk, TheFormatIsToldByContentNotName) {
 
 TEST_F(ImageFileOnDisk, BrokenFilesAreRefusedWithTheirPath) {
   const std::string png = SomePng(), jpeg = SomeJpeg();
-  EXPECT_NE(Refusal("cut.png", png.substr(0, png.size() / 2)).find("PNG"),
+  EXPECT_NE(Refusal("cut.png", png.substr(0, png.size() / 2))
+                .find("PNG: file truncated"),
             std::string::npos);
   EXPECT_NE(Refusal("cut.jpg", jpeg.substr(0, jpeg.size() / 2))
                 .find("Premature end of JPEG file"),

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -127,9 +128,10 @@ TEST_F(DetectCli, CorruptImageIsRefusedWithItsPathAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(Path("out/dataset.yaml")));
 }
 
-// Broken image files, as a user meets them: detect and calibrate (which
-// detects first) both stop with exit code 2, the line naming the sample,
-// the file and what is wrong, and write nothing.
+// Broken image files, as a user meets them: detect (and calibrate, which
+// detects first, on the first of them: the same loader) stop with exit
+// code 2, the line naming the sample, the file and what is wrong, and write
+// nothing.
 TEST_F(DetectCli, BrokenImagesStopDetectAndCalibrateAndNothingIsWritten) {
   const fs::path image = dir() / "in" / "images" / "002.png";
   const std::string png = ReadAll(image);
@@ -151,7 +153,9 @@ TEST_F(DetectCli, BrokenImagesStopDetectAndCalibrateAndNothingIsWritten) {
     SCOPED_TRACE(c.name);
     std::ofstream(image, std::ios::binary | std::ios::trunc) << c.bytes;
     const std::string out = Path("out" + std::to_string(++n));
-    for (const std::string command : {"detect", "calibrate --loo=false"}) {
+    std::vector<std::string> commands = {"detect"};
+    if (n == 1) commands.push_back("calibrate --loo=false");
+    for (const std::string& command : commands) {
       const RunResult r = Run(command + " --dataset=" +
                               Path("in/dataset.yaml") + " --out=" + out);
       EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
