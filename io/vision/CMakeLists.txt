@@ -11,7 +11,8 @@ handeye_add_library(vision EXPORT vision SOURCES
   marker_edges.h marker_edges.cc
   intrinsics.h intrinsics.cc
   overlay.h overlay.cc
-  image_file.h image_file.cc
+  image_file.h image_file.cc image_png.cc image_jpeg.cc
+  internal/image_codecs.h
   image_store.h
 )
 target_link_libraries(handeye_vision PUBLIC handeye::core handeye::formats

@@ -1,29 +1,15 @@
 #include "io/vision/image_file.h"
 
-#include <csetjmp>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <vector>
-
-// jpeglib.h needs <cstdio> (above) first.
-#include <jerror.h>
-#include <jpeglib.h>
-#include <png.h>
-#include <zlib.h>
 
 #include "io/formats/atomic_file.h"
-
-// libpng and libjpeg report errors by longjmp. Every function below that
-// calls setjmp holds only trivially destructible locals, and the callbacks
-// libpng and libjpeg call hold no C++ object across a jump: a jump lands in
-// the function that set it, with no C++ frame in between. The images and row
-// tables are allocated by the callers, between the jumping phases.
+#include "io/vision/internal/image_codecs.h"
 
 namespace handeye {
-namespace {
+namespace image_codecs {
 
 constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 28;
 
@@ -33,6 +19,10 @@ bool TooLarge(std::uint64_t width, std::uint64_t height, std::string* error) {
            " pixels, more than the " + std::to_string(kMaxPixels) + " read";
   return true;
 }
+
+}  // namespace image_codecs
+
+namespace {
 
 bool StartsWith(const std::string& bytes, const char* magic, size_t n,
                 size_t at = 0) {
@@ -59,286 +49,6 @@ std::string UnsupportedFormat(const std::string& bytes) {
   return std::string(name) + "; the formats read are PNG and JPEG";
 }
 
-// ---- PNG reading ---------------------------------------------------------
-
-struct PngSource {
-  const unsigned char* data;
-  size_t size;
-  size_t at;
-  char message[256];
-};
-
-void PngError(png_structp png, png_const_charp message) {
-  auto* source = static_cast<PngSource*>(png_get_error_ptr(png));
-  std::snprintf(source->message, sizeof(source->message), "%s", message);
-  png_longjmp(png, 1);
-}
-
-void PngWarning(png_structp, png_const_charp) {}
-
-void PngRead(png_structp png, png_bytep out, png_size_t n) {
-  auto* source = static_cast<PngSource*>(png_get_io_ptr(png));
-  if (n > source->size - source->at) png_error(png, "file truncated");
-  std::memcpy(out, source->data + source->at, n);
-  source->at += n;
-}
-
-// libpng's grey of 8-bit RGB without gamma (png_do_rgb_to_gray after
-// png_set_rgb_to_gray(png, 1, 0.299, 0.587)): the weights in 15 bits,
-// truncated as png_set_rgb_to_gray_fixed does (29900 * 32768 / 100000 =
-// 9797, 19234, blue the rest), the sum shifted down without rounding.
-// Equal to libpng's on all 2^24 colours; in a loop the compiler vectorises.
-void LumaRow(const png_byte* rgb, png_byte* gray, png_uint_32 width) {
-  for (png_uint_32 x = 0; x < width; ++x, rgb += 3) {
-    gray[x] = static_cast<png_byte>(
-        (9797u * rgb[0] + 19234u * rgb[1] + 3737u * rgb[2]) >> 15);
-  }
-}
-
-// Reads the header and sets cv::imread's transforms for 8-bit grey or BGR.
-// On success *channels and *rowbytes are those of the rows libpng will give;
-// *luma says that they are RGB rows for LumaRow (grey of a plain 8-bit RGB
-// file: the same pixels as libpng's conversion, in a quarter of its time).
-bool PngStart(png_structp png, png_infop info, bool gray, png_uint_32* width,
-              png_uint_32* height, int* channels, size_t* rowbytes,
-              bool* luma) {
-  if (setjmp(png_jmpbuf(png))) return false;
-  png_read_info(png, info);
-  int bit_depth = 0, color_type = 0, interlace = 0;
-  png_get_IHDR(png, info, width, height, &bit_depth, &color_type, &interlace,
-               nullptr, nullptr);
-  // The data's integrity is the chunks' CRCs; zlib's Adler-32 of the same
-  // bytes again would cost a tenth of the decoding.
-  png_set_option(png, PNG_IGNORE_ADLER32, PNG_OPTION_ON);
-  *luma = gray && color_type == PNG_COLOR_TYPE_RGB && bit_depth == 8 &&
-          interlace == PNG_INTERLACE_NONE &&
-          png_get_valid(png, info,
-                        PNG_INFO_tRNS | PNG_INFO_gAMA | PNG_INFO_sRGB |
-                            PNG_INFO_iCCP | PNG_INFO_cHRM) == 0;
-  if (*luma) {
-    png_read_update_info(png, info);
-    *channels = png_get_channels(png, info);
-    *rowbytes = png_get_rowbytes(png, info);
-    return true;
-  }
-  if (bit_depth == 16) png_set_strip_16(png);
-  png_set_strip_alpha(png);
-  if (color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
-  if ((color_type & PNG_COLOR_MASK_COLOR) == 0 && bit_depth < 8) {
-    png_set_expand_gray_1_2_4_to_8(png);
-  }
-  if (gray) {
-    png_set_rgb_to_gray(png, 1, 0.299, 0.587);
-  } else if (color_type & PNG_COLOR_MASK_COLOR) {
-    png_set_bgr(png);
-  } else {
-    png_set_gray_to_rgb(png);
-  }
-  png_set_interlace_handling(png);
-  png_read_update_info(png, info);
-  *channels = png_get_channels(png, info);
-  *rowbytes = png_get_rowbytes(png, info);
-  return true;
-}
-
-bool PngFinish(png_structp png, png_infop info, png_bytepp rows) {
-  if (setjmp(png_jmpbuf(png))) return false;
-  png_read_image(png, rows);
-  png_read_end(png, info);
-  return true;
-}
-
-// The rows of a *luma file (PngStart) one by one through `rgb`, each to
-// its grey row.
-bool PngFinishLuma(png_structp png, png_infop info, png_bytep rgb,
-                   png_bytepp rows, png_uint_32 width, png_uint_32 height) {
-  if (setjmp(png_jmpbuf(png))) return false;
-  for (png_uint_32 y = 0; y < height; ++y) {
-    png_read_row(png, rgb, nullptr);
-    LumaRow(rgb, rows[y], width);
-  }
-  png_read_end(png, info);
-  return true;
-}
-
-bool DecodePng(const std::string& bytes, bool gray, cv::Mat* image,
-               std::string* error) {
-  PngSource source{reinterpret_cast<const unsigned char*>(bytes.data()),
-                   bytes.size(), 0, {0}};
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &source,
-                                           PngError, PngWarning);
-  png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
-  struct Release {
-    png_structp* png;
-    png_infop* info;
-    ~Release() {
-      if (*png != nullptr) png_destroy_read_struct(png, info, nullptr);
-    }
-  } release{&png, &info};
-  if (info == nullptr) {
-    *error = "PNG: out of memory";
-    return false;
-  }
-  png_set_read_fn(png, &source, PngRead);
-  png_uint_32 width = 0, height = 0;
-  int channels = 0;
-  size_t rowbytes = 0;
-  bool luma = false;
-  if (!PngStart(png, info, gray, &width, &height, &channels, &rowbytes,
-                &luma)) {
-    *error = std::string("PNG: ") + source.message;
-    return false;
-  }
-  if (TooLarge(width, height, error)) return false;
-  const int want = gray && !luma ? 1 : 3;
-  if (channels != want || rowbytes != static_cast<size_t>(width) * want) {
-    *error = "PNG: unexpected row layout (" + std::to_string(channels) +
-             " channels, " + std::to_string(rowbytes) + " bytes a row)";
-    return false;
-  }
-  cv::Mat out(static_cast<int>(height), static_cast<int>(width),
-              gray ? CV_8UC1 : CV_8UC3);
-  std::vector<png_bytep> rows(height);
-  for (png_uint_32 y = 0; y < height; ++y) rows[y] = out.ptr<png_byte>(y);
-  std::vector<png_byte> rgb(luma ? rowbytes : 0);
-  if (luma ? !PngFinishLuma(png, info, rgb.data(), rows.data(), width, height)
-           : !PngFinish(png, info, rows.data())) {
-    *error = std::string("PNG: ") + source.message;
-    return false;
-  }
-  *image = out;
-  return true;
-}
-
-// ---- JPEG reading --------------------------------------------------------
-
-struct JpegErrors {
-  jpeg_error_mgr manager;  // first: libjpeg sees a jpeg_error_mgr*
-  std::jmp_buf jump;
-  char message[JMSG_LENGTH_MAX];
-};
-
-void JpegErrorExit(j_common_ptr cinfo) {
-  auto* errors = reinterpret_cast<JpegErrors*>(cinfo->err);
-  (*cinfo->err->format_message)(cinfo, errors->message);
-  std::longjmp(errors->jump, 1);
-}
-
-// Warnings are ignored, as cv::imread does, except the end of the data
-// before the image's end: libjpeg would fill the rest with grey.
-void JpegMessage(j_common_ptr cinfo, int level) {
-  if (level < 0 && cinfo->err->msg_code == JWRN_JPEG_EOF) {
-    JpegErrorExit(cinfo);
-  }
-}
-
-bool JpegStart(jpeg_decompress_struct* cinfo, JpegErrors* errors,
-               const std::string* bytes, bool gray, bool* cmyk) {
-  if (setjmp(errors->jump)) return false;
-  jpeg_mem_src(cinfo, reinterpret_cast<const unsigned char*>(bytes->data()),
-               static_cast<unsigned long>(bytes->size()));
-  jpeg_read_header(cinfo, TRUE);
-  if (cinfo->jpeg_color_space == JCS_CMYK ||
-      cinfo->jpeg_color_space == JCS_YCCK) {
-    *cmyk = true;
-    return false;
-  }
-  cinfo->out_color_space = gray ? JCS_GRAYSCALE : JCS_EXT_BGR;
-  jpeg_start_decompress(cinfo);
-  return true;
-}
-
-bool JpegFinish(jpeg_decompress_struct* cinfo, JpegErrors* errors,
-                unsigned char* data, size_t step) {
-  if (setjmp(errors->jump)) return false;
-  while (cinfo->output_scanline < cinfo->output_height) {
-    JSAMPROW row = data + cinfo->output_scanline * step;
-    jpeg_read_scanlines(cinfo, &row, 1);
-  }
-  jpeg_finish_decompress(cinfo);
-  return true;
-}
-
-bool DecodeJpeg(const std::string& bytes, bool gray, cv::Mat* image,
-                std::string* error) {
-  jpeg_decompress_struct cinfo;
-  JpegErrors errors;
-  std::memset(&cinfo, 0, sizeof(cinfo));
-  errors.message[0] = '\0';
-  cinfo.err = jpeg_std_error(&errors.manager);
-  errors.manager.error_exit = JpegErrorExit;
-  errors.manager.emit_message = JpegMessage;
-  jpeg_create_decompress(&cinfo);
-  struct Release {
-    jpeg_decompress_struct* cinfo;
-    ~Release() { jpeg_destroy_decompress(cinfo); }
-  } release{&cinfo};
-  bool cmyk = false;
-  if (!JpegStart(&cinfo, &errors, &bytes, gray, &cmyk)) {
-    *error = cmyk ? std::string("JPEG: a CMYK image, not read")
-                  : std::string("JPEG: ") + errors.message;
-    return false;
-  }
-  const int want = gray ? 1 : 3;
-  if (TooLarge(cinfo.output_width, cinfo.output_height, error)) return false;
-  if (cinfo.output_components != want) {
-    *error = "JPEG: " + std::to_string(cinfo.output_components) +
-             " output components";
-    return false;
-  }
-  cv::Mat out(static_cast<int>(cinfo.output_height),
-              static_cast<int>(cinfo.output_width), gray ? CV_8UC1 : CV_8UC3);
-  if (!JpegFinish(&cinfo, &errors, out.data, out.step[0])) {
-    *error = std::string("JPEG: ") + errors.message;
-    return false;
-  }
-  *image = out;
-  return true;
-}
-
-// ---- PNG writing ---------------------------------------------------------
-
-struct PngSink {
-  std::string* out;
-  char message[256];
-};
-
-void PngSinkError(png_structp png, png_const_charp message) {
-  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
-  std::snprintf(sink->message, sizeof(sink->message), "%s", message);
-  png_longjmp(png, 1);
-}
-
-void PngWrite(png_structp png, png_bytep data, png_size_t n) {
-  auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
-  bool appended = true;
-  try {
-    sink->out->append(reinterpret_cast<const char*>(data), n);
-  } catch (...) {
-    appended = false;
-  }
-  if (!appended) png_error(png, "out of memory");
-}
-
-void PngFlush(png_structp) {}
-
-bool PngEncodeRows(png_structp png, png_infop info, png_uint_32 width,
-                   png_uint_32 height, bool gray, png_bytepp rows) {
-  if (setjmp(png_jmpbuf(png))) return false;
-  png_set_IHDR(png, info, width, height, 8,
-               gray ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE,
-               PNG_FILTER_TYPE_BASE);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-  png_set_compression_level(png, Z_BEST_SPEED);
-  png_set_compression_strategy(png, Z_RLE);
-  png_write_info(png, info);
-  if (!gray) png_set_bgr(png);
-  png_write_image(png, rows);
-  png_write_end(png, info);
-  return true;
-}
-
 }  // namespace
 
 bool DecodeImage(const std::string& bytes, ImageChannels channels,
@@ -349,10 +59,10 @@ bool DecodeImage(const std::string& bytes, ImageChannels channels,
     return false;
   }
   if (StartsWith(bytes, "\x89PNG\r\n\x1a\n", 8)) {
-    return DecodePng(bytes, gray, image, error);
+    return image_codecs::DecodePng(bytes, gray, image, error);
   }
   if (StartsWith(bytes, "\xff\xd8\xff", 3)) {
-    return DecodeJpeg(bytes, gray, image, error);
+    return image_codecs::DecodeJpeg(bytes, gray, image, error);
   }
   *error = UnsupportedFormat(bytes);
   return false;
@@ -389,42 +99,6 @@ bool ReadImageFile(const std::string& path, ImageChannels channels,
     *error = "cannot decode image '" + path + "': " + reason;
     return false;
   }
-  return true;
-}
-
-bool EncodePng(const cv::Mat& image, std::string* png, std::string* error) {
-  if (image.empty() ||
-      (image.type() != CV_8UC1 && image.type() != CV_8UC3)) {
-    *error = "PNG encoding takes a non-empty 8-bit grey or BGR image";
-    return false;
-  }
-  std::string bytes;
-  PngSink sink{&bytes, {0}};
-  png_structp write = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink,
-                                              PngSinkError, PngWarning);
-  png_infop info = write != nullptr ? png_create_info_struct(write) : nullptr;
-  struct Release {
-    png_structp* png;
-    png_infop* info;
-    ~Release() {
-      if (*png != nullptr) png_destroy_write_struct(png, info);
-    }
-  } release{&write, &info};
-  if (info == nullptr) {
-    *error = "PNG encoding: out of memory";
-    return false;
-  }
-  png_set_write_fn(write, &sink, PngWrite, PngFlush);
-  std::vector<png_bytep> rows(image.rows);
-  for (int y = 0; y < image.rows; ++y) {
-    rows[y] = const_cast<png_bytep>(image.ptr<png_byte>(y));
-  }
-  if (!PngEncodeRows(write, info, image.cols, image.rows,
-                     image.channels() == 1, rows.data())) {
-    *error = std::string("PNG encoding: ") + sink.message;
-    return false;
-  }
-  *png = std::move(bytes);
   return true;
 }
 

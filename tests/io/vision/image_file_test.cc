@@ -10,9 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <csetjmp>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -20,15 +17,18 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <jpeglib.h>
 #include <png.h>
 
+#include "tests/io/vision/image_writers.h"
 #include "tests/stat_windows.h"
 
 namespace handeye {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::LibpngGrey;
+using testing::PngFile;
+using testing::WritePng;
 
 constexpr int kWidth = 67, kHeight = 43;
 
@@ -41,112 +41,6 @@ double Luma(double r, double g, double b) {
   return 0.299 * r + 0.587 * g + 0.114 * b;
 }
 
-// ---- A PNG writer on libpng: any colour type, depth, interlace ----------
-
-struct PngFile {
-  int width = kWidth, height = kHeight;
-  int color_type = PNG_COLOR_TYPE_RGB;
-  int bit_depth = 8;
-  bool interlaced = false;
-  std::vector<png_color> palette;  // PNG_COLOR_TYPE_PALETTE
-  // Samples row by row, channel by channel, of the colour type's channels;
-  // 16-bit samples as values up to 65535.
-  std::vector<int> samples;
-};
-
-void AppendBytes(png_structp png, png_bytep data, png_size_t n) {
-  static_cast<std::string*>(png_get_io_ptr(png))
-      ->append(reinterpret_cast<const char*>(data), n);
-}
-
-// One row of `file` in the file's packed form.
-std::vector<png_byte> PackRow(const PngFile& file, int channels, int y) {
-  std::vector<png_byte> row;
-  const int width = file.width;
-  const int* s = file.samples.data() + static_cast<size_t>(y) * width * channels;
-  if (file.bit_depth == 16) {
-    for (int i = 0; i < width * channels; ++i) {
-      row.push_back(static_cast<png_byte>(s[i] >> 8));
-      row.push_back(static_cast<png_byte>(s[i] & 0xff));
-    }
-  } else if (file.bit_depth == 8) {
-    for (int i = 0; i < width * channels; ++i) row.push_back(s[i]);
-  } else {  // 1, 2 or 4 bits of one channel, most significant first
-    const int per_byte = 8 / file.bit_depth;
-    row.assign((width + per_byte - 1) / per_byte, 0);
-    for (int x = 0; x < width; ++x) {
-      const int shift = 8 - file.bit_depth * (x % per_byte + 1);
-      row[x / per_byte] |= static_cast<png_byte>(s[x] << shift);
-    }
-  }
-  return row;
-}
-
-std::string WritePng(const PngFile& file) {
-  std::string bytes;
-  png_structp png =
-      png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png_create_info_struct(png);
-  const int channels = file.color_type == PNG_COLOR_TYPE_RGB         ? 3
-                       : file.color_type == PNG_COLOR_TYPE_RGB_ALPHA  ? 4
-                       : file.color_type == PNG_COLOR_TYPE_GRAY_ALPHA ? 2
-                                                                      : 1;
-  std::vector<std::vector<png_byte>> rows;
-  for (int y = 0; y < file.height; ++y) {
-    rows.push_back(PackRow(file, channels, y));
-  }
-  std::vector<png_bytep> pointers;
-  for (auto& row : rows) pointers.push_back(row.data());
-  if (setjmp(png_jmpbuf(png)) == 0) {
-    png_set_write_fn(png, &bytes, AppendBytes, nullptr);
-    png_set_IHDR(png, info, file.width, file.height, file.bit_depth,
-                 file.color_type,
-                 file.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
-    if (!file.palette.empty()) {
-      png_set_PLTE(png, info, file.palette.data(),
-                   static_cast<int>(file.palette.size()));
-    }
-    png_write_info(png, info);
-    png_write_image(png, pointers.data());
-    png_write_end(png, info);
-  } else {
-    bytes.clear();
-  }
-  png_destroy_write_struct(&png, &info);
-  return bytes;
-}
-
-// ---- A JPEG writer on libjpeg --------------------------------------------
-
-std::string WriteJpeg(const std::vector<unsigned char>& samples,
-                      int components, bool progressive) {
-  jpeg_compress_struct cinfo;
-  jpeg_error_mgr errors;
-  cinfo.err = jpeg_std_error(&errors);
-  jpeg_create_compress(&cinfo);
-  unsigned char* out = nullptr;
-  unsigned long size = 0;
-  jpeg_mem_dest(&cinfo, &out, &size);
-  cinfo.image_width = kWidth;
-  cinfo.image_height = kHeight;
-  cinfo.input_components = components;
-  cinfo.in_color_space = components == 3 ? JCS_RGB : JCS_GRAYSCALE;
-  jpeg_set_defaults(&cinfo);
-  jpeg_set_quality(&cinfo, 95, TRUE);
-  if (progressive) jpeg_simple_progression(&cinfo);
-  jpeg_start_compress(&cinfo, TRUE);
-  while (cinfo.next_scanline < cinfo.image_height) {
-    JSAMPROW row = const_cast<unsigned char*>(samples.data()) +
-                   static_cast<size_t>(cinfo.next_scanline) * kWidth * components;
-    jpeg_write_scanlines(&cinfo, &row, 1);
-  }
-  jpeg_finish_compress(&cinfo);
-  jpeg_destroy_compress(&cinfo);
-  std::string bytes(reinterpret_cast<const char*>(out), size);
-  std::free(out);
-  return bytes;
-}
 
 // A smooth pattern (JPEG keeps it within a few grey levels at quality 95).
 int Smooth(int x, int y, int phase) {
@@ -195,8 +89,15 @@ void ExpectTruncatedLuma(const Span& span) {
   EXPECT_LT(span.hi, 0.01);
 }
 
-PngFile RgbFile(int bit_depth, bool alpha, bool interlaced) {
+PngFile Sized() {
   PngFile file;
+  file.width = kWidth;
+  file.height = kHeight;
+  return file;
+}
+
+PngFile RgbFile(int bit_depth, bool alpha, bool interlaced) {
+  PngFile file = Sized();
   file.color_type = alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB;
   file.bit_depth = bit_depth;
   file.interlaced = interlaced;
@@ -252,41 +153,6 @@ TEST(ImageFile, RgbPngsOfEveryFormReadAsTheirLuma) {
   }
 }
 
-struct Reader {
-  const std::string* bytes;
-  size_t at;
-};
-
-void ReadBytes(png_structp png, png_bytep out, png_size_t n) {
-  auto* reader = static_cast<Reader*>(png_get_io_ptr(png));
-  std::memcpy(out, reader->bytes->data() + reader->at, n);
-  reader->at += n;
-}
-
-// What cv::imread(IMREAD_GRAYSCALE) does to an 8-bit RGB PNG: libpng's own
-// conversion, png_set_rgb_to_gray(1, 0.299, 0.587).
-std::vector<unsigned char> LibpngGrey(const std::string& bytes) {
-  std::vector<unsigned char> grey;
-  Reader reader{&bytes, 0};
-  png_structp png =
-      png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png_create_info_struct(png);
-  if (setjmp(png_jmpbuf(png)) == 0) {
-    png_set_read_fn(png, &reader, ReadBytes);
-    png_read_info(png, info);
-    png_set_rgb_to_gray(png, 1, 0.299, 0.587);
-    png_read_update_info(png, info);
-    const png_uint_32 width = png_get_image_width(png, info);
-    grey.resize(static_cast<size_t>(width) * png_get_image_height(png, info));
-    for (size_t at = 0; at < grey.size(); at += width) {
-      png_read_row(png, grey.data() + at, nullptr);
-    }
-  } else {
-    grey.clear();
-  }
-  png_destroy_read_struct(&png, &info, nullptr);
-  return grey;
-}
 
 // The grey of a plain 8-bit RGB PNG is computed here, not by libpng (a
 // quarter of its time): it must be libpng's to the pixel, as main's
@@ -294,7 +160,7 @@ std::vector<unsigned char> LibpngGrey(const std::string& bytes) {
 // all 2^24.
 TEST(ImageFile, RgbPngGreyIsLibpngsOnEveryColourTried) {
   const bool all = handeye::testing::LongTests();
-  PngFile file;
+  PngFile file = Sized();
   file.width = file.height = all ? 4096 : 256;
   const std::uint32_t n = static_cast<std::uint32_t>(file.width) * file.height;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -316,7 +182,7 @@ TEST(ImageFile, RgbPngGreyIsLibpngsOnEveryColourTried) {
 }
 
 TEST(ImageFile, PalettePngReadsAsTheLumaOfItsColours) {
-  PngFile file;
+  PngFile file = Sized();
   file.color_type = PNG_COLOR_TYPE_PALETTE;
   for (int i = 0; i < 256; ++i) {
     file.palette.push_back({static_cast<png_byte>(Red(i, 5)),
@@ -341,7 +207,7 @@ TEST(ImageFile, GreyPngsOfEveryDepthReadExactly) {
                         Case{PNG_COLOR_TYPE_GRAY, 1}, Case{PNG_COLOR_TYPE_GRAY, 16},
                         Case{PNG_COLOR_TYPE_GRAY_ALPHA, 8}}) {
     SCOPED_TRACE(std::to_string(c.color_type) + "/" + std::to_string(c.bit_depth));
-    PngFile file;
+    PngFile file = Sized();
     file.color_type = c.color_type;
     file.bit_depth = c.bit_depth;
     const int levels = (1 << c.bit_depth) - 1;
@@ -403,11 +269,11 @@ TEST(ImageFile, JpegsDecodeWithinJpegTolerance) {
   }
   for (bool progressive : {false, true}) {
     SCOPED_TRACE(progressive ? "progressive" : "baseline");
-    EXPECT_LE(MaxError(Decode(WriteJpeg(gray, 1, progressive),
+    EXPECT_LE(MaxError(Decode(testing::WriteJpeg(gray, kWidth, kHeight, 1, progressive),
                               ImageChannels::kGray),
                        [&](int x, int y) { return gray[y * kWidth + x]; }),
               4.0);
-    EXPECT_LE(MaxError(Decode(WriteJpeg(rgb, 3, progressive),
+    EXPECT_LE(MaxError(Decode(testing::WriteJpeg(rgb, kWidth, kHeight, 3, progressive),
                               ImageChannels::kGray),
                        [&](int x, int y) {
                          const unsigned char* p = &rgb[(y * kWidth + x) * 3];
@@ -415,7 +281,7 @@ TEST(ImageFile, JpegsDecodeWithinJpegTolerance) {
                        }),
               4.0);
     const cv::Mat bgr =
-        Decode(WriteJpeg(rgb, 3, progressive), ImageChannels::kBgr);
+        Decode(testing::WriteJpeg(rgb, kWidth, kHeight, 3, progressive), ImageChannels::kBgr);
     ASSERT_EQ(bgr.type(), CV_8UC3);
     double worst = 0.0;
     for (int y = 0; y < kHeight; ++y) {
@@ -467,7 +333,7 @@ std::string SomePng() {
 std::string SomeJpeg() {
   std::vector<unsigned char> gray;
   for (int i = 0; i < kWidth * kHeight; ++i) gray.push_back(Smooth(i % kWidth, i / kWidth, 0));
-  return WriteJpeg(gray, 1, false);
+  return testing::WriteJpeg(gray, kWidth, kHeight, 1, false);
 }
 
 TEST_F(ImageFileOnDisk, TheFormatIsToldByContentNotName) {

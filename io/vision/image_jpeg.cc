@@ -1,0 +1,110 @@
+// JPEG reading on libjpeg-turbo (io/vision/image_file.h).
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+
+// jpeglib.h needs <cstdio> (above) first.
+#include <jerror.h>
+#include <jpeglib.h>
+
+#include "io/vision/internal/image_codecs.h"
+
+// libjpeg reports errors through error_exit, here a longjmp. Every function
+// below that calls setjmp holds only trivially destructible locals, and the
+// callbacks libjpeg calls hold no C++ object across a jump. The image is
+// allocated by the caller, between the jumping phases.
+
+namespace handeye {
+namespace image_codecs {
+namespace {
+
+// ---- JPEG reading --------------------------------------------------------
+
+struct JpegErrors {
+  jpeg_error_mgr manager;  // first: libjpeg sees a jpeg_error_mgr*
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX];
+};
+
+void JpegErrorExit(j_common_ptr cinfo) {
+  auto* errors = reinterpret_cast<JpegErrors*>(cinfo->err);
+  (*cinfo->err->format_message)(cinfo, errors->message);
+  std::longjmp(errors->jump, 1);
+}
+
+// Warnings are ignored, as cv::imread does, except the end of the data
+// before the image's end: libjpeg would fill the rest with grey.
+void JpegMessage(j_common_ptr cinfo, int level) {
+  if (level < 0 && cinfo->err->msg_code == JWRN_JPEG_EOF) {
+    JpegErrorExit(cinfo);
+  }
+}
+
+bool JpegStart(jpeg_decompress_struct* cinfo, JpegErrors* errors,
+               const std::string* bytes, bool gray, bool* cmyk) {
+  if (setjmp(errors->jump)) return false;
+  jpeg_mem_src(cinfo, reinterpret_cast<const unsigned char*>(bytes->data()),
+               static_cast<unsigned long>(bytes->size()));
+  jpeg_read_header(cinfo, TRUE);
+  if (cinfo->jpeg_color_space == JCS_CMYK ||
+      cinfo->jpeg_color_space == JCS_YCCK) {
+    *cmyk = true;
+    return false;
+  }
+  cinfo->out_color_space = gray ? JCS_GRAYSCALE : JCS_EXT_BGR;
+  jpeg_start_decompress(cinfo);
+  return true;
+}
+
+bool JpegFinish(jpeg_decompress_struct* cinfo, JpegErrors* errors,
+                unsigned char* data, size_t step) {
+  if (setjmp(errors->jump)) return false;
+  while (cinfo->output_scanline < cinfo->output_height) {
+    JSAMPROW row = data + cinfo->output_scanline * step;
+    jpeg_read_scanlines(cinfo, &row, 1);
+  }
+  jpeg_finish_decompress(cinfo);
+  return true;
+}
+
+}  // namespace
+
+bool DecodeJpeg(const std::string& bytes, bool gray, cv::Mat* image,
+                std::string* error) {
+  jpeg_decompress_struct cinfo;
+  JpegErrors errors;
+  std::memset(&cinfo, 0, sizeof(cinfo));
+  errors.message[0] = '\0';
+  cinfo.err = jpeg_std_error(&errors.manager);
+  errors.manager.error_exit = JpegErrorExit;
+  errors.manager.emit_message = JpegMessage;
+  jpeg_create_decompress(&cinfo);
+  struct Release {
+    jpeg_decompress_struct* cinfo;
+    ~Release() { jpeg_destroy_decompress(cinfo); }
+  } release{&cinfo};
+  bool cmyk = false;
+  if (!JpegStart(&cinfo, &errors, &bytes, gray, &cmyk)) {
+    *error = cmyk ? std::string("JPEG: a CMYK image, not read")
+                  : std::string("JPEG: ") + errors.message;
+    return false;
+  }
+  const int want = gray ? 1 : 3;
+  if (TooLarge(cinfo.output_width, cinfo.output_height, error)) return false;
+  if (cinfo.output_components != want) {
+    *error = "JPEG: " + std::to_string(cinfo.output_components) +
+             " output components";
+    return false;
+  }
+  cv::Mat out(static_cast<int>(cinfo.output_height),
+              static_cast<int>(cinfo.output_width), gray ? CV_8UC1 : CV_8UC3);
+  if (!JpegFinish(&cinfo, &errors, out.data, out.step[0])) {
+    *error = std::string("JPEG: ") + errors.message;
+    return false;
+  }
+  *image = out;
+  return true;
+}
+
+}  // namespace image_codecs
+}  // namespace handeye
