@@ -20,6 +20,42 @@ bool TooLarge(std::uint64_t width, std::uint64_t height, std::string* error) {
   return true;
 }
 
+int ExifOrientation(const unsigned char* tiff, size_t size) {
+  if (size < 8) return 1;
+  const bool intel = std::memcmp(tiff, "II*\0", 4) == 0;
+  if (!intel && std::memcmp(tiff, "MM\0*", 4) != 0) return 1;
+  auto u16 = [&](size_t at) -> unsigned {
+    return intel ? tiff[at] | tiff[at + 1] << 8 : tiff[at] << 8 | tiff[at + 1];
+  };
+  auto u32 = [&](size_t at) -> std::uint32_t {
+    return intel ? u16(at) | std::uint32_t{u16(at + 2)} << 16
+                 : std::uint32_t{u16(at)} << 16 | u16(at + 2);
+  };
+  const std::uint32_t ifd = u32(4);
+  if (ifd > size - 2) return 1;
+  const unsigned entries = u16(ifd);
+  for (unsigned k = 0; k < entries; ++k) {
+    const size_t at = ifd + 2 + size_t{12} * k;
+    if (at + 12 > size) break;
+    // Tag 0x0112, one SHORT (type 3) held in the entry itself.
+    if (u16(at) == 0x0112 && u16(at + 2) == 3 && u32(at + 4) == 1) {
+      const unsigned value = u16(at + 8);
+      return value >= 1 && value <= 8 ? static_cast<int>(value) : 1;
+    }
+  }
+  return 1;
+}
+
+void ApplyExifOrientation(int orientation, cv::Mat* image) {
+  if (orientation >= 5) cv::transpose(*image, *image);
+  switch (orientation) {
+    case 2: case 6: cv::flip(*image, *image, 1); break;   // about the vertical
+    case 3: case 7: cv::flip(*image, *image, -1); break;  // half turn
+    case 4: case 8: cv::flip(*image, *image, 0); break;   // about the horizontal
+    default: break;
+  }
+}
+
 }  // namespace image_codecs
 
 namespace {

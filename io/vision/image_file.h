@@ -6,7 +6,9 @@
 // for PNG the same libpng transforms (16 bits stripped to 8, alpha dropped
 // without compositing, palette expanded, RGB to grey with libpng's
 // 0.299 / 0.587 / 0.114 weights), for JPEG libjpeg's own luma (the Y
-// channel of a YCbCr file). No function here throws or lets libpng's or
+// channel of a YCbCr file). An EXIF orientation (a JPEG's APP1, a PNG's
+// eXIf chunk) turns the image upright, as cv::imread does. No function here
+// throws or lets libpng's or
 // libjpeg's error jumps cross a C++ frame.
 #ifndef HANDEYE_IO_VISION_IMAGE_FILE_H_
 #define HANDEYE_IO_VISION_IMAGE_FILE_H_

@@ -45,6 +45,7 @@ bool JpegStart(jpeg_decompress_struct* cinfo, JpegErrors* errors,
   if (setjmp(errors->jump)) return false;
   jpeg_mem_src(cinfo, reinterpret_cast<const unsigned char*>(bytes->data()),
                static_cast<unsigned long>(bytes->size()));
+  jpeg_save_markers(cinfo, JPEG_APP0 + 1, 0xFFFF);  // EXIF
   jpeg_read_header(cinfo, TRUE);
   if (cinfo->jpeg_color_space == JCS_CMYK ||
       cinfo->jpeg_color_space == JCS_YCCK) {
@@ -96,12 +97,22 @@ bool DecodeJpeg(const std::string& bytes, bool gray, cv::Mat* image,
              " output components";
     return false;
   }
+  // The saved markers live until jpeg_finish_decompress.
+  int orientation = 1;
+  for (jpeg_saved_marker_ptr m = cinfo.marker_list; m != nullptr; m = m->next) {
+    if (m->marker == JPEG_APP0 + 1 && m->data_length > 6 &&
+        std::memcmp(m->data, "Exif\0\0", 6) == 0) {
+      orientation = ExifOrientation(m->data + 6, m->data_length - 6);
+      break;
+    }
+  }
   cv::Mat out(static_cast<int>(cinfo.output_height),
               static_cast<int>(cinfo.output_width), gray ? CV_8UC1 : CV_8UC3);
   if (!JpegFinish(&cinfo, &errors, out.data, out.step[0])) {
     *error = std::string("JPEG: ") + errors.message;
     return false;
   }
+  ApplyExifOrientation(orientation, &out);
   *image = out;
   return true;
 }

@@ -169,6 +169,11 @@ bool DecodePng(const std::string& bytes, bool gray, cv::Mat* image,
     *error = std::string("PNG: ") + source.message;
     return false;
   }
+  png_uint_32 exif_size = 0;
+  png_bytep exif = nullptr;
+  if (png_get_eXIf_1(png, info, &exif_size, &exif) != 0 && exif != nullptr) {
+    ApplyExifOrientation(ExifOrientation(exif, exif_size), &out);
+  }
   *image = out;
   return true;
 }

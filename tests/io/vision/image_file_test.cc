@@ -297,6 +297,66 @@ TEST(ImageFile, JpegsDecodeWithinJpegTolerance) {
   }
 }
 
+// The largest |got(r, c) - expected(r, c)| of a rows x cols grey image.
+template <typename Expected>
+double WorstOf(const cv::Mat& got, int rows, int cols, Expected expected) {
+  if (got.rows != rows || got.cols != cols || got.type() != CV_8UC1) {
+    ADD_FAILURE() << "a " << got.cols << " x " << got.rows << " image, not "
+                  << cols << " x " << rows;
+    return 1e9;
+  }
+  double worst = 0.0;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      worst = std::max(worst, std::abs(double(got.at<uchar>(r, c)) -
+                                       double(expected(r, c))));
+    }
+  }
+  return worst;
+}
+
+// EXIF orientation (as cv::imread applies it): the stored image is turned
+// so that its displayed form comes out; 6 is a quarter turn clockwise, 8
+// anticlockwise, 3 a half turn, 2 a mirror about the vertical; 1 and an
+// invalid 9 leave it. Both byte orders of the TIFF structure.
+TEST(ImageFile, ExifOrientationTurnsTheImageUpright) {
+  std::vector<unsigned char> smooth;
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) smooth.push_back(Smooth(x, y, 0));
+  }
+  auto at = [&](int y, int x) { return smooth[y * kWidth + x]; };
+  using testing::ExifOrientationTiff;
+  auto jpeg = [&](int orientation, bool little_endian) {
+    return Decode(testing::WriteJpeg(smooth, kWidth, kHeight, 1, false,
+                                     ExifOrientationTiff(orientation,
+                                                         little_endian)),
+                  ImageChannels::kGray);
+  };
+  EXPECT_LE(WorstOf(jpeg(6, true), kWidth, kHeight,
+                    [&](int r, int c) { return at(kHeight - 1 - c, r); }),
+            4.0);
+  EXPECT_LE(WorstOf(jpeg(8, false), kWidth, kHeight,
+                    [&](int r, int c) { return at(c, kWidth - 1 - r); }),
+            4.0);
+  EXPECT_LE(WorstOf(jpeg(9, true), kHeight, kWidth, at), 4.0);
+  auto png = [&](int orientation, bool little_endian) {
+    PngFile file = Sized();
+    file.color_type = PNG_COLOR_TYPE_GRAY;
+    file.samples.assign(smooth.begin(), smooth.end());
+    file.exif = ExifOrientationTiff(orientation, little_endian);
+    return Decode(WritePng(file), ImageChannels::kGray);
+  };
+  EXPECT_EQ(WorstOf(png(3, false), kHeight, kWidth,
+                    [&](int r, int c) {
+                      return at(kHeight - 1 - r, kWidth - 1 - c);
+                    }),
+            0.0);
+  EXPECT_EQ(WorstOf(png(2, true), kHeight, kWidth,
+                    [&](int r, int c) { return at(r, kWidth - 1 - c); }),
+            0.0);
+  EXPECT_EQ(WorstOf(png(1, true), kHeight, kWidth, at), 0.0);
+}
+
 class ImageFileOnDisk : public ::testing::Test {
  protected:
   void SetUp() override {

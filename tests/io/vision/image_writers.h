@@ -29,6 +29,7 @@ struct PngFile {
   // Samples row by row, channel by channel, of the colour type's channels;
   // 16-bit samples as values up to 65535.
   std::vector<int> samples;
+  std::string exif;  // an eXIf chunk's TIFF bytes, when not empty
 };
 
 inline void AppendBytes(png_structp png, png_bytep data, png_size_t n) {
@@ -84,6 +85,11 @@ inline std::string WritePng(const PngFile& file) {
       png_set_PLTE(png, info, file.palette.data(),
                    static_cast<int>(file.palette.size()));
     }
+    if (!file.exif.empty()) {
+      png_set_eXIf_1(png, info, static_cast<png_uint_32>(file.exif.size()),
+                     reinterpret_cast<png_bytep>(
+                         const_cast<char*>(file.exif.data())));
+    }
     png_write_info(png, info);
     png_write_image(png, pointers.data());
     png_write_end(png, info);
@@ -96,8 +102,10 @@ inline std::string WritePng(const PngFile& file) {
 
 // ---- A JPEG writer on libjpeg --------------------------------------------
 
-inline std::string WriteJpeg(const std::vector<unsigned char>& samples, int width,
-                      int height, int components, bool progressive) {
+// `exif`, when not empty: TIFF bytes written as the APP1 "Exif" marker.
+inline std::string WriteJpeg(const std::vector<unsigned char>& samples,
+                             int width, int height, int components,
+                             bool progressive, const std::string& exif = "") {
   jpeg_compress_struct cinfo;
   jpeg_error_mgr errors;
   cinfo.err = jpeg_std_error(&errors);
@@ -113,6 +121,12 @@ inline std::string WriteJpeg(const std::vector<unsigned char>& samples, int widt
   jpeg_set_quality(&cinfo, 95, TRUE);
   if (progressive) jpeg_simple_progression(&cinfo);
   jpeg_start_compress(&cinfo, TRUE);
+  if (!exif.empty()) {
+    const std::string app1 = std::string("Exif\0\0", 6) + exif;
+    jpeg_write_marker(&cinfo, JPEG_APP0 + 1,
+                      reinterpret_cast<const JOCTET*>(app1.data()),
+                      static_cast<unsigned>(app1.size()));
+  }
   while (cinfo.next_scanline < cinfo.image_height) {
     JSAMPROW row = const_cast<unsigned char*>(samples.data()) +
                    static_cast<size_t>(cinfo.next_scanline) * width * components;
@@ -123,6 +137,36 @@ inline std::string WriteJpeg(const std::vector<unsigned char>& samples, int widt
   std::string bytes(reinterpret_cast<const char*>(out), size);
   std::free(out);
   return bytes;
+}
+
+// A TIFF structure with one IFD holding the EXIF orientation tag (0x0112,
+// one SHORT), little-endian ("II") or big-endian ("MM"), after an unrelated
+// tag so that the reader must walk the entries.
+inline std::string ExifOrientationTiff(int orientation, bool little_endian) {
+  std::string t;
+  auto u16 = [&](unsigned v) {
+    const char lo = static_cast<char>(v & 0xff), hi = static_cast<char>(v >> 8);
+    t += little_endian ? std::string{lo, hi} : std::string{hi, lo};
+  };
+  auto u32 = [&](unsigned v) {
+    u16(little_endian ? v & 0xffff : v >> 16);
+    u16(little_endian ? v >> 16 : v & 0xffff);
+  };
+  t += little_endian ? "II" : "MM";
+  u16(42);
+  u32(8);  // IFD0 at 8
+  u16(2);  // two entries
+  u16(0x010f);  // Make, 4 ASCII bytes held in the entry
+  u16(2);
+  u32(4);
+  t += "ACME";
+  u16(0x0112);  // Orientation, one SHORT
+  u16(3);
+  u32(1);
+  u16(orientation);
+  u16(0);
+  u32(0);  // no next IFD
+  return t;
 }
 
 // ---- libpng's grey -------------------------------------------------------
