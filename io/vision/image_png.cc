@@ -18,22 +18,53 @@
 namespace handeye {
 namespace {
 
+// libpng's error message (the error pointer of a read or write struct).
+struct PngErrorText {
+  char message[256] = {0};
+};
+
+void PngError(png_structp png, png_const_charp message) {
+  auto* text = static_cast<PngErrorText*>(png_get_error_ptr(png));
+  std::snprintf(text->message, sizeof(text->message), "%s", message);
+  png_longjmp(png, 1);
+}
+
+void PngWarning(png_structp, png_const_charp) {}
+
+// A libpng read or write struct with its info and error text, freed at the
+// end of the scope; info is null when libpng could not allocate them.
+struct PngHandle {
+  explicit PngHandle(bool writing) : write(writing) {
+    png = write ? png_create_write_struct(PNG_LIBPNG_VER_STRING, &text,
+                                          PngError, PngWarning)
+                : png_create_read_struct(PNG_LIBPNG_VER_STRING, &text,
+                                         PngError, PngWarning);
+    info = png != nullptr ? png_create_info_struct(png) : nullptr;
+  }
+  ~PngHandle() {
+    if (png == nullptr) return;
+    if (write) {
+      png_destroy_write_struct(&png, &info);
+    } else {
+      png_destroy_read_struct(&png, &info, nullptr);
+    }
+  }
+  PngHandle(const PngHandle&) = delete;
+  PngHandle& operator=(const PngHandle&) = delete;
+
+  PngErrorText text;  // first: libpng is given its address
+  bool write;
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+};
+
 // ---- PNG reading ---------------------------------------------------------
 
 struct PngSource {
   const unsigned char* data;
   size_t size;
   size_t at;
-  char message[256];
 };
-
-void PngError(png_structp png, png_const_charp message) {
-  auto* source = static_cast<PngSource*>(png_get_error_ptr(png));
-  std::snprintf(source->message, sizeof(source->message), "%s", message);
-  png_longjmp(png, 1);
-}
-
-void PngWarning(png_structp, png_const_charp) {}
 
 void PngRead(png_structp png, png_bytep out, png_size_t n) {
   auto* source = static_cast<PngSource*>(png_get_io_ptr(png));
@@ -127,17 +158,10 @@ namespace image_codecs {
 bool DecodePng(const std::string& bytes, bool gray, cv::Mat* image,
                std::string* error) {
   PngSource source{reinterpret_cast<const unsigned char*>(bytes.data()),
-                   bytes.size(), 0, {0}};
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &source,
-                                           PngError, PngWarning);
-  png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
-  struct Release {
-    png_structp* png;
-    png_infop* info;
-    ~Release() {
-      if (*png != nullptr) png_destroy_read_struct(png, info, nullptr);
-    }
-  } release{&png, &info};
+                   bytes.size(), 0};
+  PngHandle handle(false);
+  png_structp png = handle.png;
+  png_infop info = handle.info;
   if (info == nullptr) {
     *error = "PNG: out of memory";
     return false;
@@ -149,7 +173,7 @@ bool DecodePng(const std::string& bytes, bool gray, cv::Mat* image,
   bool luma = false;
   if (!PngStart(png, info, gray, &width, &height, &channels, &rowbytes,
                 &luma)) {
-    *error = std::string("PNG: ") + source.message;
+    *error = std::string("PNG: ") + handle.text.message;
     return false;
   }
   if (TooLarge(width, height, error)) return false;
@@ -166,7 +190,7 @@ bool DecodePng(const std::string& bytes, bool gray, cv::Mat* image,
   std::vector<png_byte> rgb(luma ? rowbytes : 0);
   if (luma ? !PngFinishLuma(png, info, rgb.data(), rows.data(), width, height)
            : !PngFinish(png, info, rows.data())) {
-    *error = std::string("PNG: ") + source.message;
+    *error = std::string("PNG: ") + handle.text.message;
     return false;
   }
   png_uint_32 exif_size = 0;
@@ -186,14 +210,7 @@ namespace {
 
 struct PngSink {
   std::string* out;
-  char message[256];
 };
-
-void PngSinkError(png_structp png, png_const_charp message) {
-  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
-  std::snprintf(sink->message, sizeof(sink->message), "%s", message);
-  png_longjmp(png, 1);
-}
 
 void PngWrite(png_structp png, png_bytep data, png_size_t n) {
   auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
@@ -234,17 +251,10 @@ bool EncodePng(const cv::Mat& image, std::string* png, std::string* error) {
     return false;
   }
   std::string bytes;
-  PngSink sink{&bytes, {0}};
-  png_structp write = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink,
-                                              PngSinkError, PngWarning);
-  png_infop info = write != nullptr ? png_create_info_struct(write) : nullptr;
-  struct Release {
-    png_structp* png;
-    png_infop* info;
-    ~Release() {
-      if (*png != nullptr) png_destroy_write_struct(png, info);
-    }
-  } release{&write, &info};
+  PngSink sink{&bytes};
+  PngHandle handle(true);
+  png_structp write = handle.png;
+  png_infop info = handle.info;
   if (info == nullptr) {
     *error = "PNG encoding: out of memory";
     return false;
@@ -256,7 +266,7 @@ bool EncodePng(const cv::Mat& image, std::string* png, std::string* error) {
   }
   if (!PngEncodeRows(write, info, image.cols, image.rows,
                      image.channels() == 1, rows.data())) {
-    *error = std::string("PNG encoding: ") + sink.message;
+    *error = std::string("PNG encoding: ") + handle.text.message;
     return false;
   }
   *png = std::move(bytes);
