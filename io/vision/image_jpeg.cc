@@ -20,6 +20,10 @@ namespace {
 
 // ---- JPEG reading --------------------------------------------------------
 
+// The most memory libjpeg may take for its own buffers (512 MiB: a
+// progressive colour file of up to ~170 M pixels at 4:2:0).
+constexpr long kMaxJpegMemory = 1L << 29;
+
 struct JpegErrors {
   jpeg_error_mgr manager;  // first: libjpeg sees a jpeg_error_mgr*
   std::jmp_buf jump;
@@ -33,15 +37,17 @@ void JpegErrorExit(j_common_ptr cinfo) {
 }
 
 // Warnings are ignored, as cv::imread does, except the end of the data
-// before the image's end: libjpeg would fill the rest with grey.
+// before the image's end, of the file or of a scan (a marker where data
+// should be): libjpeg would fill the rest with grey.
 void JpegMessage(j_common_ptr cinfo, int level) {
-  if (level < 0 && cinfo->err->msg_code == JWRN_JPEG_EOF) {
+  if (level < 0 && (cinfo->err->msg_code == JWRN_JPEG_EOF ||
+                    cinfo->err->msg_code == JWRN_HIT_MARKER)) {
     JpegErrorExit(cinfo);
   }
 }
 
-bool JpegStart(jpeg_decompress_struct* cinfo, JpegErrors* errors,
-               const std::string* bytes, bool gray, bool* cmyk) {
+bool JpegHeader(jpeg_decompress_struct* cinfo, JpegErrors* errors,
+                const std::string* bytes, bool* cmyk) {
   if (setjmp(errors->jump)) return false;
   jpeg_mem_src(cinfo, reinterpret_cast<const unsigned char*>(bytes->data()),
                static_cast<unsigned long>(bytes->size()));
@@ -52,6 +58,13 @@ bool JpegStart(jpeg_decompress_struct* cinfo, JpegErrors* errors,
     *cmyk = true;
     return false;
   }
+  return true;
+}
+
+// After the size check: a progressive file's start reads it whole into
+// coefficient buffers of the image's size.
+bool JpegStart(jpeg_decompress_struct* cinfo, JpegErrors* errors, bool gray) {
+  if (setjmp(errors->jump)) return false;
   cinfo->out_color_space = gray ? JCS_GRAYSCALE : JCS_EXT_BGR;
   jpeg_start_decompress(cinfo);
   return true;
@@ -84,14 +97,30 @@ bool DecodeJpeg(const std::string& bytes, bool gray, cv::Mat* image,
     jpeg_decompress_struct* cinfo;
     ~Release() { jpeg_destroy_decompress(cinfo); }
   } release{&cinfo};
+  // libjpeg's own buffers (a progressive file's coefficients: 2 bytes per
+  // pixel and component) are bounded too: beyond, libjpeg refuses the file
+  // (JERR_NO_BACKING_STORE).
+  cinfo.mem->max_memory_to_use = kMaxJpegMemory;
   bool cmyk = false;
-  if (!JpegStart(&cinfo, &errors, &bytes, gray, &cmyk)) {
+  if (!JpegHeader(&cinfo, &errors, &bytes, &cmyk)) {
     *error = cmyk ? std::string("JPEG: a CMYK image, not read")
                   : std::string("JPEG: ") + errors.message;
     return false;
   }
+  if (TooLarge(cinfo.image_width, cinfo.image_height, error)) {
+    *error = "JPEG: " + *error;
+    return false;
+  }
+  if (!JpegStart(&cinfo, &errors, gray)) {
+    *error = errors.manager.msg_code == JERR_NO_BACKING_STORE
+                 ? "JPEG: decoding this " + std::to_string(cinfo.image_width) +
+                       " x " + std::to_string(cinfo.image_height) +
+                       " progressive image needs more than the " +
+                       std::to_string(kMaxJpegMemory >> 20) + " MiB allowed"
+                 : std::string("JPEG: ") + errors.message;
+    return false;
+  }
   const int want = gray ? 1 : 3;
-  if (TooLarge(cinfo.output_width, cinfo.output_height, error)) return false;
   if (cinfo.output_components != want) {
     *error = "JPEG: " + std::to_string(cinfo.output_components) +
              " output components";

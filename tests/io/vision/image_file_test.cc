@@ -396,6 +396,43 @@ std::string SomeJpeg() {
   return testing::WriteJpeg(gray, kWidth, kHeight, 1, false);
 }
 
+// A progressive JPEG's start reads the whole file into coefficient
+// buffers of the declared size: a header declaring a huge image is refused
+// before they are made, by the pixel limit or by libjpeg's memory bound.
+std::string WithFrameSize(std::string jpeg, int width, int height) {
+  const size_t sof = jpeg.find("\xff\xc2");  // progressive frame header
+  EXPECT_NE(sof, std::string::npos);
+  jpeg[sof + 5] = static_cast<char>(height >> 8);
+  jpeg[sof + 6] = static_cast<char>(height & 0xff);
+  jpeg[sof + 7] = static_cast<char>(width >> 8);
+  jpeg[sof + 8] = static_cast<char>(width & 0xff);
+  return jpeg;
+}
+
+TEST(ImageFile, AJpegDeclaringAHugeImageIsRefusedBeforeItsBuffers) {
+  std::vector<unsigned char> rgb(16 * 16 * 3, 128);
+  const std::string jpeg = testing::WriteJpeg(rgb, 16, 16, 3, true);
+  cv::Mat image;
+  std::string error;
+  // 4.3 G pixels: above the 2^28 pixels read.
+  EXPECT_FALSE(DecodeImage(WithFrameSize(jpeg, 65466, 65279),
+                           ImageChannels::kGray, &image, &error));
+  EXPECT_NE(error.find("65466 x 65279 pixels"), std::string::npos) << error;
+  // 2.6e8 pixels, under the limit, but 768 MB of coefficients (4:2:0).
+  error.clear();
+  EXPECT_FALSE(DecodeImage(WithFrameSize(jpeg, 16000, 16000),
+                           ImageChannels::kBgr, &image, &error));
+  EXPECT_NE(error.find("16000 x 16000 progressive image needs more than"),
+            std::string::npos)
+      << error;
+  // 64 x 64 declared, 16 x 16 coded: the scans end early.
+  error.clear();
+  EXPECT_FALSE(DecodeImage(WithFrameSize(jpeg, 64, 64), ImageChannels::kGray,
+                           &image, &error));
+  EXPECT_NE(error.find("premature end of data segment"), std::string::npos)
+      << error;
+}
+
 TEST_F(ImageFileOnDisk, TheFormatIsToldByContentNotName) {
   cv::Mat image;
   std::string error;
