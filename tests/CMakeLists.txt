@@ -110,7 +110,7 @@ handeye_add_test(io_formats_dataset_time_offset_test
 
 # The fuzzers' seeds, replayed through the readers and importers.
 handeye_add_test(io_formats_fuzz_seeds_test SOURCES io/formats/fuzz_seeds_test.cc
-                 LIBS handeye::formats handeye::import)
+                 LIBS handeye::formats handeye::import handeye::vision)
 target_compile_definitions(io_formats_fuzz_seeds_test PRIVATE
   HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -1,6 +1,6 @@
 // Replays the fuzzers' seeds (tests/fuzz/seeds/<target>/) through the same
-// readers and the same file layout as the libFuzzer targets (tests/fuzz/), so
-// the normal suite checks that each seed still reaches the reader's
+// readers (and the image decoder) and the same file layout as the
+// libFuzzer targets (tests/fuzz/), so the normal suite checks that each seed still reaches the reader's
 // accepting path and that the harness's folder layout still matches what
 // the importers look for.
 #include <gmock/gmock.h>
@@ -17,6 +17,7 @@
 #include "io/formats/result_io.h"
 #include "io/import/import_streams.h"
 #include "io/import/importers.h"
+#include "io/vision/image_file.h"
 #include "tests/fuzz/fuzz_files.h"
 
 namespace handeye {
@@ -173,6 +174,29 @@ TEST(FuzzSeeds, StreamSeedsPairWithTheOffsetFixed) {
     }
   }
   EXPECT_GE(paired, 2);
+}
+
+// The image decoder's seeds: every PNG and JPEG decodes, to grey and to
+// BGR, at the size its writer gave it (16 x 16 JPEGs, 8 x 8 PNGs but the
+// 4 x 4 16-bit RGBA one).
+TEST(FuzzSeeds, ImageSeedsDecode) {
+  const auto seeds = Seeds("image");
+  ASSERT_GE(seeds.size(), 6u);
+  for (const auto& [name, bytes] : seeds) {
+    const bool jpeg = name.size() > 4 && name.substr(name.size() - 4) == ".jpg";
+    const int side = jpeg ? 16 : (name == "rgba16.png" ? 4 : 8);
+    for (const ImageChannels channels :
+         {ImageChannels::kGray, ImageChannels::kBgr}) {
+      cv::Mat image;
+      std::string error;
+      ASSERT_TRUE(DecodeImage(bytes, channels, &image, &error))
+          << name << ": " << error;
+      EXPECT_EQ(image.cols, side) << name;
+      EXPECT_EQ(image.rows, side) << name;
+      EXPECT_EQ(image.channels(), channels == ImageChannels::kGray ? 1 : 3)
+          << name;
+    }
+  }
 }
 
 }  // namespace
