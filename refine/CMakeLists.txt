@@ -19,6 +19,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/refinement_pipeline.h internal/refinement_pipeline.cc
   internal/robot_noise_score.h internal/robot_noise_score.cc
   internal/outlier_thresholds.h internal/outlier_thresholds.cc
+  internal/outlier_rejection.h internal/outlier_rejection.cc
   internal/problem_size.h
   internal/rig_derived.h internal/rig_derived.cc
   internal/rig_problem.h internal/rig_problem.cc

@@ -69,17 +69,9 @@ class ViewKinematics {
   int dh_size() const { return dh_size_; }
   int num_derivatives() const { return dh_size_ + num_joints_; }
 
-  // `joint_correction` may be null (zero). `jacobian` may be null.
-  void Evaluate(const double* dh_offsets, const double* joint_correction,
-                Pose* pose, Jacobian* jacobian) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Update(dh_offsets, joint_correction, jacobian != nullptr);
-    *pose = pose_;
-    if (jacobian != nullptr) *jacobian = jacobian_;
-  }
-
-  // The pose alone. `with_jacobian`: ChainRule at the same point follows,
-  // so the Jacobian is computed along (one pass of the chain).
+  // The pose; `joint_correction` may be null (zero). `with_jacobian`:
+  // ChainRule at the same point follows, so the Jacobian is computed along
+  // (one pass of the chain).
   void EvaluatePose(const double* dh_offsets, const double* joint_correction,
                     bool with_jacobian, Pose* pose) const {
     std::lock_guard<std::mutex> lock(mutex_);

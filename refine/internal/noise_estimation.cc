@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <set>
 
 #include <Eigen/Dense>
@@ -325,55 +324,6 @@ std::vector<NoiseComponent> Components(const RefinementProblem& rp,
     out.push_back(c);
   }
   return out;
-}
-
-void RejectPoseOutliers(const RefineOptions& options, RefinementProblem* rp,
-                        RefineSummary* summary) {
-  const double k = options.outlier_k;
-  std::vector<int> index;
-  std::vector<double> rotations, translations;
-  for (size_t v = 0; v < rp->views().size(); ++v) {
-    const View& view = rp->views()[v];
-    if (!view.kept || !view.pose_only) continue;
-    double rotation = 0.0, translation = 0.0;
-    rp->PoseResidual(view, &rotation, &translation);
-    index.push_back(static_cast<int>(v));
-    rotations.push_back(rotation * kRadToDeg);
-    translations.push_back(translation * 1e3);
-  }
-  if (index.size() < 3) return;
-  // The median norm of a 3-D Gaussian residual with sigma s per axis is
-  // 1.538 s; as for the corners, the limit is k sqrt(3) s.
-  auto threshold = [&](const std::vector<double>& x, double floor,
-                       double* sigma) {
-    *sigma = Median(x) / 1.538;
-    return std::max(k * std::sqrt(3.0) * *sigma, floor);
-  };
-  double rs = 0, ts = 0;
-  const double rotation_limit =
-      threshold(rotations, options.min_rejection_deg, &rs);
-  const double translation_limit =
-      threshold(translations, options.min_rejection_mm, &ts);
-  for (size_t i = 0; i < index.size(); ++i) {
-    char buffer[192];
-    if (rotations[i] > rotation_limit) {
-      std::snprintf(buffer, sizeof(buffer),
-                    "outlier pose pair: rotation residual %.3g deg > %.3g "
-                    "deg (k %.3g x sigma %.3g x sqrt 3)",
-                    rotations[i], rotation_limit, k, rs);
-    } else if (translations[i] > translation_limit) {
-      std::snprintf(buffer, sizeof(buffer),
-                    "outlier pose pair: translation residual %.3g mm > %.3g "
-                    "mm (k %.3g x sigma %.3g x sqrt 3)",
-                    translations[i], translation_limit, k, ts);
-    } else {
-      continue;
-    }
-    View& view = rp->mutable_views()[index[i]];
-    view.kept = false;
-    view.reason = buffer;
-    summary->rejected_views.push_back({view.id, buffer});
-  }
 }
 
 }  // namespace internal

@@ -62,12 +62,6 @@ std::vector<NoiseComponent> Components(const RefinementProblem& rp,
                                        const NoiseConfig& config,
                                        const GroupStatistics& statistics);
 
-// After the robust solve: pose-only samples whose rotation or translation
-// residual is an outlier among pose-only samples (median + k * spread) are
-// rejected, each listed in summary->rejected_views with its reason.
-void RejectPoseOutliers(const RefineOptions& options, RefinementProblem* rp,
-                        RefineSummary* summary);
-
 }  // namespace internal
 }  // namespace handeye
 

@@ -15,7 +15,7 @@
 #include "refine/identifiability.h"
 #include "refine/internal/leave_one_out_steps.h"
 #include "refine/internal/noise_estimation.h"
-#include "refine/internal/outlier_thresholds.h"
+#include "refine/internal/outlier_rejection.h"
 #include "refine/internal/problem_size.h"
 #include "refine/internal/robot_noise_score.h"
 
@@ -84,63 +84,6 @@ bool Solve(const RefineOptions& options, ceres::Problem* problem,
   *termination = ceres::TerminationTypeToString(solver_summary.termination_type);
   return solver_summary.termination_type == ceres::CONVERGENCE ||
          solver_summary.termination_type == ceres::NO_CONVERGENCE;
-}
-
-// Corner outliers and view outliers after the robust solve (see header).
-void RejectOutliers(const RefineOptions& options, RefinementProblem* rp,
-                    RefineSummary* summary) {
-  const double k = options.outlier_k;
-  std::vector<double> all;
-  std::vector<std::vector<double>> per_view(rp->views().size());
-  for (size_t v = 0; v < rp->views().size(); ++v) {
-    const View& view = rp->views()[v];
-    if (!view.kept || view.pose_only) continue;
-    for (const CornerTerm& c : view.corners) {
-      if (!c.kept) continue;
-      const double r = rp->CornerResidualPx(view, c);
-      per_view[v].push_back(r);
-      all.push_back(r);
-    }
-  }
-  if (all.empty()) return;
-  const CornerThreshold corner = CornerOutlierThreshold(
-      all, k, options.min_rejection_px);
-  std::vector<double> view_medians;
-  for (const auto& r : per_view) {
-    if (!r.empty()) view_medians.push_back(Median(r));
-  }
-  const ViewThreshold view_threshold =
-      ViewOutlierThreshold(view_medians, k, options.min_rejection_px);
-
-  for (size_t v = 0; v < rp->views().size(); ++v) {
-    View& view = rp->mutable_views()[v];
-    if (!view.kept || view.pose_only || per_view[v].empty()) continue;
-    const double median = Median(per_view[v]);
-    if (median > view_threshold.threshold) {
-      view.kept = false;
-      view.reason = ViewOutlierReason(median, k, view_threshold);
-      summary->rejected_views.push_back({view.id, view.reason});
-      continue;
-    }
-    int kept = 0;
-    size_t i = 0;
-    for (CornerTerm& c : view.corners) {
-      if (!c.kept) continue;
-      const double r = per_view[v][i++];
-      if (r > corner.threshold) {
-        c.kept = false;
-        summary->rejected_corners.push_back(
-            {view.id, c.id, r, CornerOutlierReason(r, k, corner)});
-      } else {
-        ++kept;
-      }
-    }
-    if (kept < options.min_corners_per_view) {
-      view.kept = false;
-      view.reason = "too few corners left after outlier rejection";
-      summary->rejected_views.push_back({view.id, view.reason});
-    }
-  }
 }
 
 // sigma_hat of a corner coordinate (pixels) at the current estimate, with
@@ -328,7 +271,7 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
   }
   first.reset();
   if (reject) {
-    RejectOutliers(options, &rp, summary);
+    RejectCornerOutliers(options, &rp, summary);
     RejectPoseOutliers(options, &rp, summary);
   }
   if (rp.NumKeptViews() < 3) {

@@ -323,9 +323,9 @@ Rigid3d RigProblem::SamplePose(int sample) const {
     return ParametersToRigid3(sample_poses_[sample].data());
   }
   ViewKinematics::Pose pose;
-  kinematics_[sample]->Evaluate(kinematic_offsets_.data(),
-                                joint_corrections_[sample].data(), &pose,
-                                nullptr);
+  kinematics_[sample]->EvaluatePose(kinematic_offsets_.data(),
+                                    joint_corrections_[sample].data(),
+                                    /*with_jacobian=*/false, &pose);
   const Eigen::Map<const Eigen::Matrix<double, 3, 4>> m(pose.data());
   return Rigid3d::FromRotationTranslation(m.block<3, 3>(0, 0), m.col(3));
 }

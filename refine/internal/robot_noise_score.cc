@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
 #include <memory>
 #include <vector>
 
@@ -35,58 +34,35 @@ bool CorrectionScore(ceres::Problem* problem,
                      const std::vector<double*>& corrections,
                      const ScoreRows& rows, double* statistic) {
   *statistic = 0.0;
-  // The free blocks: the shared ones, then the corrections.
-  std::vector<double*> free_blocks;
-  std::vector<double*> blocks;
-  problem->GetParameterBlocks(&blocks);
-  std::vector<double*> nuisance_free;
+  // Where each free block's tangent columns go: the correction block of a
+  // view (and its tangent size), or the shared columns of A at an offset.
+  std::map<const double*, int> correction_view, shared_offset;
+  std::vector<int> size;
   for (double* b : corrections) {
     if (problem->HasParameterBlock(b) &&
         !problem->IsParameterBlockConstant(b)) {
-      nuisance_free.push_back(b);
+      correction_view[b] = static_cast<int>(size.size());
+      size.push_back(problem->ParameterBlockTangentSize(b));
     }
   }
-  const std::set<double*> nuisance(nuisance_free.begin(),
-                                   nuisance_free.end());
+  std::vector<double*> blocks;
+  problem->GetParameterBlocks(&blocks);
+  int p = 0;
   for (double* b : blocks) {
     if (problem->IsParameterBlockConstant(b) ||
-        problem->ParameterBlockTangentSize(b) == 0 || nuisance.count(b)) {
+        problem->ParameterBlockTangentSize(b) == 0 ||
+        correction_view.count(b)) {
       continue;
     }
-    free_blocks.push_back(b);
-  }
-  int p = 0;
-  for (double* b : free_blocks) {
+    shared_offset[b] = p;
     p += problem->ParameterBlockTangentSize(b);
   }
-  // The corrections' tangent sizes.
-  std::vector<int> size;
-  for (double* b : nuisance_free) {
-    free_blocks.push_back(b);
-    size.push_back(problem->ParameterBlockTangentSize(b));
-  }
-  if (nuisance_free.empty() || p == 0) return false;
+  if (size.empty() || p == 0) return false;
 
   const std::vector<int>& row_group = rows.row_group;
   const std::vector<bool>& row_prior = rows.row_prior;
-  // Where each free block's tangent columns go: the shared columns of A at
-  // an offset, or the correction block of a view.
-  std::map<const double*, int> shared_offset, correction_view;
-  {
-    int offset = 0;
-    for (size_t i = 0; i < free_blocks.size(); ++i) {
-      double* block = free_blocks[i];
-      if (nuisance.count(block)) {
-        correction_view[block] = static_cast<int>(correction_view.size());
-      } else {
-        shared_offset[block] = offset;
-        offset += problem->ParameterBlockTangentSize(block);
-      }
-    }
-  }
-
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(p, p);
-  std::vector<ViewTerms> views(nuisance_free.size());
+  std::vector<ViewTerms> views(size.size());
   for (size_t v = 0; v < views.size(); ++v) {
     const int t = size[v];
     views[v].t = t;

@@ -1,0 +1,29 @@
+// Internal to the refinement: the rejection between the robust and the
+// plain solve of one camera's problem (refine/internal/refinement_pipeline.cc),
+// with the thresholds of refine/internal/outlier_thresholds.h.
+#ifndef HANDEYE_REFINE_INTERNAL_OUTLIER_REJECTION_H_
+#define HANDEYE_REFINE_INTERNAL_OUTLIER_REJECTION_H_
+
+#include "refine/internal/refinement_problem.h"
+#include "refine/refinement.h"
+
+namespace handeye {
+namespace internal {
+
+// Corners above the corner threshold are dropped, and views whose median
+// corner residual is above the view threshold (or that keep fewer than
+// options.min_corners_per_view corners) are rejected; each is listed in
+// summary with its reason.
+void RejectCornerOutliers(const RefineOptions& options, RefinementProblem* rp,
+                          RefineSummary* summary);
+
+// Pose-only samples whose rotation or translation residual is an outlier
+// among pose-only samples (median + k * spread) are rejected, each listed
+// in summary->rejected_views with its reason.
+void RejectPoseOutliers(const RefineOptions& options, RefinementProblem* rp,
+                        RefineSummary* summary);
+
+}  // namespace internal
+}  // namespace handeye
+
+#endif  // HANDEYE_REFINE_INTERNAL_OUTLIER_REJECTION_H_
