@@ -184,7 +184,7 @@ handeye_add_test(tools_bench_progress_test
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
              import_chain relabel_guard cli_table rig_cli
-             robot_models_cli)
+             robot_models_cli hostile_input_cli jackknife_cli)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE
@@ -202,7 +202,8 @@ add_dependencies(tools_cli_import_streams_cli_test handeye)
 
 # tools/calib/: the pipeline as a library, without the command.
 foreach(test calibrate calibrate_nees leave_one_out qa_verdict
-             motion_diversity result_files result_numbers pose_only
+             motion_diversity result_files result_files_interrupt
+             result_numbers pose_only pose_only_mc
              report_next_views camera_model_check progress overlays)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc

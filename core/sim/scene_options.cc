@@ -7,6 +7,7 @@
 #include <glog/logging.h>
 
 #include "core/rotation.h"
+#include "core/limits.h"
 #include "core/sim/synthetic_scene.h"
 
 namespace handeye {
@@ -137,7 +138,8 @@ bool SceneOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = message;
     return false;
   };
-  if (views < 1) return fail("views must be at least 1");
+  if (views < 1 || views > kMaxViews)
+    return fail("views must be in [1, " + std::to_string(kMaxViews) + "]");
   if (!(pixel_noise >= 0.0)) return fail("pixel_noise must be >= 0");
   if (!(joint_noise >= 0.0)) return fail("joint_noise must be >= 0");
   if (!(dh_noise_length >= 0.0) || !(dh_noise_angle >= 0.0))
@@ -154,6 +156,16 @@ bool SceneOptions::IsValid(std::string* error) const {
     return fail("home_joints must be given for a robot that is not 6-joint");
   if (camera.width <= 0 || camera.height <= 0 || !camera.HasIntrinsics())
     return fail("camera needs a positive size and fx, fy");
+  if (camera.width > kMaxImageSidePx || camera.height > kMaxImageSidePx)
+    return fail("camera width and height must be at most " +
+                std::to_string(kMaxImageSidePx) + " pixels");
+  if (target.type != TargetType::kPoints &&
+      target.type != TargetType::kMarker &&
+      (target.cols > kMaxTargetSide || target.rows > kMaxTargetSide))
+    return fail("target cols and rows must be at most " +
+                std::to_string(kMaxTargetSide) + ", got " +
+                std::to_string(target.cols) + "x" +
+                std::to_string(target.rows));
   const size_t nd = camera.distortion.size();
   if (nd != 0 && nd != 4 && nd != 5 && nd != 8)
     return fail("camera distortion must have 0, 4, 5 or 8 values");

@@ -3,6 +3,9 @@
 # models, YAML/JSON reading and writing, atomic writes, SHA-256.
 handeye_add_library(formats EXPORT formats SOURCES
   atomic_file.h atomic_file.cc
+  input_file.h input_file.cc
+  temp_files.h temp_files.cc
+  internal/read_input.cc internal/yaml_reader_checks.cc
   sha256.h sha256.cc
   json_writer.h json_writer.cc
   internal/yaml_writer.h internal/yaml_writer.cc
@@ -17,6 +20,7 @@ handeye_add_library(formats EXPORT formats SOURCES
   candidates_io.h candidates_io.cc
   plan_io.h plan_io.cc
   urdf_chain.h urdf_chain.cc
+  internal/urdf_diagnose.h internal/urdf_diagnose.cc
 )
 target_link_libraries(handeye_formats PUBLIC handeye::core
                       PRIVATE yaml-cpp OpenSSL::Crypto urdfdom::urdfdom_model

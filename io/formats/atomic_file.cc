@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <random>
 
+#include "io/formats/temp_files.h"
+
 namespace handeye {
 namespace {
 
@@ -88,6 +90,9 @@ bool WriteFileAtomicallyWithFault(const std::string& path,
   if (fd < 0) {
     return fail("cannot create a temporary file in '" + dir + "'", errno);
   }
+  // Removed by the handler should SIGINT / SIGTERM stop the process before
+  // the rename.
+  TempFileGuard guard(temp);
   // From here on every failure removes the temporary file.
   auto abandon = [&](const std::string& what, int err) {
     if (fd >= 0) ::close(fd);

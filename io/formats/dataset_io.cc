@@ -1,11 +1,13 @@
 #include "io/formats/dataset_io.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
 
+#include "core/limits.h"
 #include "core/rig.h"
 #include "io/formats/internal/yaml_reader.h"
 #include "io/formats/internal/yaml_reader_rig.h"
@@ -144,10 +146,21 @@ TimeOffset DatasetParser::ParseTimeOffset(const YAML::Node& node) {
   offset.value_s = reader_.Number(
       reader_.Required(node, "time_offset", "value_s", "seconds"),
       "time_offset.value_s");
+  const std::string bound = "at most " +
+                            internal::FormatNumber(kMaxTimeOffsetS) +
+                            " s in size (a clock offset), got ";
+  if (std::abs(offset.value_s) > kMaxTimeOffsetS) {
+    reader_.Fail(node["value_s"], "time_offset.value_s",
+                 "must be " + bound + internal::FormatNumber(offset.value_s));
+  }
   if (YamlReader::Has(node, "std_s")) {
     offset.std_s = reader_.Number(node["std_s"], "time_offset.std_s");
     if (offset.std_s < 0.0) {
       reader_.Fail(node["std_s"], "time_offset.std_s", "must not be negative");
+    }
+    if (offset.std_s > kMaxTimeOffsetS) {
+      reader_.Fail(node["std_s"], "time_offset.std_s",
+                   "must be " + bound + internal::FormatNumber(offset.std_s));
     }
   }
   if (YamlReader::Has(node, "method")) {
@@ -203,6 +216,12 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
                      std::to_string(first->second) + ")");
   }
 
+  if (YamlReader::Has(node, "base_from_flange") &&
+      YamlReader::Has(node, "joints")) {
+    reader_.Fail(node["joints"], "joints",
+                 "give either 'base_from_flange' (a pose) or 'joints', not "
+                 "both (the pose would be used and the joints ignored)");
+  }
   if (YamlReader::Has(node, "base_from_flange")) {
     sample.base_from_flange =
         reader_.Pose(node["base_from_flange"], "base_from_flange");
@@ -253,6 +272,7 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
                  "file");
   }
   bool image_found = false;
+  const char* image_kind = "not found";
   YAML::Node image_node;
   if (YamlReader::Has(node, "image")) {
     image_node = node["image"];
@@ -264,8 +284,13 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
                    "level of the file");
     }
     std::error_code ec;
-    image_found = std::filesystem::is_regular_file(
-        ResolveDatasetPath(path_, sample.image), ec);
+    const auto status =
+        std::filesystem::status(ResolveDatasetPath(path_, sample.image), ec);
+    image_found = std::filesystem::is_regular_file(status);
+    image_kind = std::filesystem::is_directory(status) ? "is a directory"
+                 : std::filesystem::exists(status)
+                     ? "is not a regular file (a FIFO, socket or device)"
+                     : "not found";
   }
   if (YamlReader::Has(node, "corners")) {
     ParseCorners(node["corners"], dataset, &sample);
@@ -277,8 +302,8 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
   const bool has_other_observation =
       YamlReader::Has(node, "corners") || sample.camera_from_target.has_value();
   if (!sample.image.empty() && !image_found) {
-    const std::string what = "file '" + sample.image +
-                             "' not found (looked for '" +
+    const std::string what = "file '" + sample.image + "' " + image_kind +
+                             " (looked for '" +
                              ResolveDatasetPath(path_, sample.image) +
                              "'; image paths are relative to the dataset file)";
     if (has_other_observation) {

@@ -12,6 +12,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "io/formats/atomic_file.h"
+#include "io/formats/internal/urdf_diagnose.h"
 
 namespace handeye {
 
@@ -52,6 +53,10 @@ bool LoadUrdfChain(const std::string& file, const std::string& base_link,
   if (!std::filesystem::is_regular_file(file, ec)) {
     return fail("no such file (or not a regular file)");
   }
+  // urdfdom says only that it failed (and may accept a NaN origin): the
+  // fault, naming its joint or link, first.
+  const std::string fault = internal::DiagnoseUrdf(file);
+  if (!fault.empty()) return fail("not a usable URDF: " + fault);
   const urdf::ModelInterfaceSharedPtr urdf = ParseQuietly(file);
   if (urdf == nullptr) {
     return fail("not a readable URDF (missing file or malformed XML/URDF)");

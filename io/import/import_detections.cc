@@ -22,6 +22,7 @@
 // corners; translations and object points scaled to metres.
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <set>
 
 #include "core/rotation.h"
@@ -185,6 +186,14 @@ bool ImportDetections(const std::string& in_path,
       Eigen::MatrixXd k3 = m;
       k3.resize(3, 3);
       for (int i = 0; i < 9; ++i) k3(i / 3, i % 3) = m(i / m.cols(), i % m.cols());
+      if (std::abs(k3(1, 0)) > 1e-9 || std::abs(k3(2, 0)) > 1e-9 ||
+          std::abs(k3(2, 1)) > 1e-9 || std::abs(k3(2, 2) - 1.0) > 1e-9 ||
+          std::abs(k3(0, 1)) > 1e-9 * std::abs(k3(0, 0))) {
+        *error = reader.At(k, key) + ": not a pinhole camera matrix: expected "
+                 "[[fx, 0, cx], [0, fy, cy], [0, 0, 1]] (no skew, last row "
+                 "[0, 0, 1])";
+        return false;
+      }
       camera.fx = k3(0, 0), camera.fy = k3(1, 1);
       camera.cx = k3(0, 2), camera.cy = k3(1, 2);
     } else if (Lookup(root, {"intrinsics"}, &key, &in)) {
@@ -260,6 +269,16 @@ bool ImportDetections(const std::string& in_path,
       YAML::Node pose, image_points;
       bool found =
           Lookup(view, {"base_from_flange", "gripper2base"}, &key, &pose);
+      std::string other_key;
+      YAML::Node other;
+      if (found &&
+          Lookup(view, {"flange_from_base", "base2gripper"}, &other_key,
+                 &other)) {
+        *error = reader.At(view, vkey) + ": both '" + key + "' and '" +
+                 other_key + "' (the two directions of the hand pose): give "
+                 "one";
+        return false;
+      }
       if (!found) {
         found = Lookup(view, {"flange_from_base", "base2gripper"}, &key, &pose);
         invert = true;

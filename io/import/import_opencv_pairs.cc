@@ -212,6 +212,17 @@ bool ImportOpenCvPairs(const std::string& in_path,
         return false;
       }
     }
+    // A pair count the file states must be the pairs it holds.
+    for (const char* count_key : {"frameCount", "frame_count", "count"}) {
+      if (!root[count_key] || !root[count_key].IsScalar()) continue;
+      const std::string stated = root[count_key].Scalar();
+      if (stated != std::to_string(hands.matrices.size())) {
+        *error = Where(file, LineOf(root[count_key])) + ": '" + count_key +
+                 ": " + stated + "' but the file holds " +
+                 std::to_string(hands.matrices.size()) + " pairs";
+        return false;
+      }
+    }
     const double metres_per_unit = options.metres_per_unit.value_or(1.0);
     const bool invert_hand = options.opencv_hand == "base2gripper";
     const bool invert_camera = options.opencv_camera == "cam2target";

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
+#include <vector>
 
+#include "core/limits.h"
 #include "core/rotation.h"
 #include "io/formats/dataset_io.h"
 #include "io/import/importers.h"
@@ -30,6 +33,35 @@ std::string Ms(double t) {
   char buffer[48];
   std::snprintf(buffer, sizeof(buffer), "%.2f ms", t * 1e3);
   return buffer;
+}
+
+// The robot stream is interpolated between its rows: a median step above
+// --max_gap_s leaves nothing to interpolate. Steps of 1 to 1000 "seconds"
+// (100 Hz in ms is 10) are stamps in milliseconds, and so on.
+bool CheckRobotStep(const PoseStream& robot, double max_gap_s,
+                    std::string* error) {
+  if (robot.t.size() < 2) return true;
+  std::vector<double> steps;
+  for (size_t i = 1; i < robot.t.size(); ++i) {
+    steps.push_back(robot.t[i] - robot.t[i - 1]);
+  }
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2,
+                   steps.end());
+  const double median = steps[steps.size() / 2];
+  if (median <= max_gap_s) return true;
+  const char* unit = median >= 1e6   ? "nanoseconds (divide by 1e9)"
+                     : median >= 1e3 ? "microseconds (divide by 1e6)"
+                     : median >= 1.0 ? "milliseconds (divide by 1e3)"
+                                     : nullptr;
+  *error = "robot stream " + robot.file + ": the median step between stamps "
+           "is " + Seconds(median) + ", more than --max_gap_s " +
+           Seconds(max_gap_s) +
+           (unit != nullptr
+                ? std::string("; the stamps look like ") + unit +
+                      ", the column t is seconds"
+                : std::string(": the robot stream is too sparse to "
+                              "interpolate"));
+  return false;
 }
 
 bool ReadStream(const std::string& path, double metres_per_unit,
@@ -86,8 +118,10 @@ std::string SampleId(size_t camera_row, size_t num_rows) {
 }  // namespace
 
 bool StreamImportOptions::IsValid(std::string* error) const {
-  if (time_offset_s.has_value() && !std::isfinite(*time_offset_s)) {
-    *error = "import: --time_offset_s must be a finite number of seconds";
+  if (time_offset_s.has_value() &&
+      !(std::abs(*time_offset_s) <= kMaxTimeOffsetS)) {
+    *error = "import: --time_offset_s must be a number of seconds of at "
+             "most " + Seconds(kMaxTimeOffsetS) + " in size";
     return false;
   }
   if (!(std::isfinite(max_time_offset_s) && max_time_offset_s > 0.0 &&
@@ -99,8 +133,9 @@ bool StreamImportOptions::IsValid(std::string* error) const {
     *error = "import: --max_gap_s must be a positive number of seconds";
     return false;
   }
-  if (max_samples < 3) {
-    *error = "import: --max_samples must be at least 3";
+  if (max_samples < 3 || max_samples > kMaxViews) {
+    *error = "import: --max_samples must be in [3, " +
+             std::to_string(kMaxViews) + "]";
     return false;
   }
   if (!(std::isfinite(metres_per_unit) && metres_per_unit > 0.0)) {
@@ -145,7 +180,8 @@ bool ImportStreams(const std::string& robot_csv,
   if (!options.IsValid(error)) return false;
   PoseStream robot, camera;
   if (!ReadStream(robot_csv, options.metres_per_unit, &robot, error) ||
-      !ReadStream(camera_csv, options.metres_per_unit, &camera, error)) {
+      !ReadStream(camera_csv, options.metres_per_unit, &camera, error) ||
+      !CheckRobotStep(robot, options.max_gap_s, error)) {
     return false;
   }
   summary->robot_rows = int(robot.t.size());

@@ -11,6 +11,7 @@
 #include "core/rotation.h"
 #include "refine/refinement.h"
 #include "tests/refine/refine_test_util.h"
+#include "tests/stat_windows.h"
 
 namespace handeye {
 namespace {
@@ -37,7 +38,7 @@ TEST(NoiseModelScoreTest, CleanDataFollowTheNullDistribution) {
     RefineOptions none;
     none.robot_noise = RobotNoise::kNone;
     double sum = 0.0;
-    int fitted = 0;
+    int fitted = 0, positive = 0;
     for (int t = 0; t < trials; ++t) {
       Dataset dataset = truth_dataset;
       AddPixelNoise(0.3, &dataset);
@@ -50,6 +51,7 @@ TEST(NoiseModelScoreTest, CleanDataFollowTheNullDistribution) {
           << automatic_summary.noise_reason;
       EXPECT_GE(automatic_summary.robot_noise_score, 0.0);
       sum += automatic_summary.robot_noise_score;
+      if (automatic_summary.robot_noise_score > 0.0) ++positive;
       if (automatic_summary.robot_noise_lr != 0.0) ++fitted;
       if (t >= 4) continue;
       // The answer and sigma are exactly those of robot_noise none.
@@ -61,6 +63,21 @@ TEST(NoiseModelScoreTest, CleanDataFollowTheNullDistribution) {
     const double variance = use_joints ? 1.25 : 2.5;
     const double half = 3.29 * std::sqrt(variance / trials);
     EXPECT_NEAR(sum / trials, mean, half) << (use_joints ? "joints" : "pose");
+    // That window's lower end is below 0; two-sided in what it leaves out:
+    // S > 0 in half the trials (joints: z > 0) or three quarters (pose:
+    // either z > 0), a binomial count; and for one component the sum of
+    // the positive scores is chi2(their count). A score stuck at 0, always
+    // positive, or z scaled by 2 falls outside.
+    const testing::Window count =
+        testing::BinomialCountWindow(trials, use_joints ? 0.5 : 0.75);
+    EXPECT_TRUE(count.Contains(positive)) << positive << " " << count;
+    if (use_joints && positive > 0) {
+      const testing::Window chi2 = {
+          testing::ChiSquareQuantile(0.5 * testing::kFalseAlarmRate, positive),
+          testing::ChiSquareQuantile(1.0 - 0.5 * testing::kFalseAlarmRate,
+                                     positive)};
+      EXPECT_TRUE(chi2.Contains(sum)) << sum << " " << chi2;
+    }
     // P(S > 4) is 2.3% (joints) / 4.5% (pose): the robot model is fitted in
     // few runs (4 of 16 is a 1e-3 event at 4.5%).
     EXPECT_LE(fitted, std::max(2, trials / 4));

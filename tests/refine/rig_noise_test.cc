@@ -108,15 +108,25 @@ TEST(RigNoiseTest, PoseModelEstimatesTheRobotErrorSharedByTheCameras) {
   for (int g = 0; g < 3; ++g) {
     const NoiseComponent& c = summary.noise[g];
     EXPECT_TRUE(c.estimated) << c.name;
-    // 18 samples: each robot component rests on 54 rows (redundancy ~35),
-    // sigma-hat scatters by ~1/sqrt(2 r) (about 12%); the window is ~3.7
-    // of those. The pixel component rests on thousands of rows.
-    EXPECT_NEAR(c.sigma / truth[g], 1.0, g == 0 ? 0.1 : 0.45) << c.name;
+    // 18 samples: each robot component rests on 54 rows (redundancy r
+    // ~35), sigma-hat scatters by ~1/sqrt(2 r) (about 12%); the window is
+    // the two-sided point of that normal at the false-alarm rate shared by
+    // the two robot components (about +-0.4: a sigma 2x off fails). The
+    // pixel component rests on thousands of rows.
+    const double z =
+        testing::NormalQuantile(1.0 - 0.25 * testing::kFalseAlarmRate);
+    EXPECT_NEAR(c.sigma / truth[g], 1.0,
+                g == 0 ? 0.1 : z / std::sqrt(2.0 * c.redundancy))
+        << c.name;
     EXPECT_GT(c.redundancy, 0.0) << c.name;
   }
-  // The covariance covers the error: NEES of 18 unknowns below the
-  // chi-square 99.9% quantile (42.3).
-  EXPECT_LT(Nees(result, s), 42.3);
+  // The covariance covers the error: the NEES of 18 unknowns, one draw of
+  // chi2(18), in its two-sided window (a covariance 4x too large fails).
+  const testing::Window window = {
+      testing::ChiSquareQuantile(0.5 * testing::kFalseAlarmRate, 18),
+      testing::ChiSquareQuantile(1.0 - 0.5 * testing::kFalseAlarmRate, 18)};
+  EXPECT_TRUE(window.Contains(Nees(result, s)))
+      << Nees(result, s) << " not in " << window;
 }
 
 // The same data with the poses taken as exact: the pixel-only covariance
@@ -141,6 +151,7 @@ struct NullCounts {
   double score_sum = 0.0;
   int fitted = 0;
   int kept = 0;
+  int positive = 0;  // runs with S > 0
 };
 void AddAutoRun(const Scene& s, RobotNoise candidate, NullCounts* counts) {
   const RigRun run = Refined(s, RobotNoise::kAuto);
@@ -151,6 +162,7 @@ void AddAutoRun(const Scene& s, RobotNoise candidate, NullCounts* counts) {
       << summary.noise_reason;
   ++counts->runs;
   counts->score_sum += summary.robot_noise_score;
+  counts->positive += summary.robot_noise_score > 0.0 ? 1 : 0;
   counts->fitted += summary.robot_noise_score > kRobotNoiseScoreThreshold;
   counts->kept += summary.noise_model == candidate ? 1 : 0;
 }
@@ -163,6 +175,14 @@ void ExpectNullWindows(const NullCounts& c, double mean, double variance,
   const double z =
       testing::NormalQuantile(1.0 - 0.5 * testing::kFalseAlarmRate);
   EXPECT_NEAR(c.score_sum / c.runs, mean, z * std::sqrt(variance / c.runs));
+  // That window reaches below 0 for few runs; what it cannot see, a score
+  // stuck at 0 or always positive: S > 0 when some z_k > 0, in half the runs
+  // for one component (mean 0.5), between half and three quarters for two
+  // however correlated.
+  const bool two = mean > 0.75;
+  EXPECT_GE(c.positive, testing::BinomialCountWindow(c.runs, 0.5).lo);
+  EXPECT_LE(c.positive,
+            testing::BinomialCountWindow(c.runs, two ? 0.75 : 0.5).hi);
   EXPECT_LE(c.fitted, testing::BinomialCountWindow(c.runs, p_fitted).hi);
   EXPECT_LE(c.kept, testing::BinomialCountWindow(c.runs, 1e-3).hi);
 }

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <new>
 #include <thread>
 
 #include "core/axyb_mapping.h"
 #include "core/camera.h"
+#include "core/limits.h"
 #include "core/rotation.h"
 #include "core/sim/synthetic_scene.h"
 #include "core/target.h"
@@ -20,6 +23,13 @@
 #include "tools/calib/progress.h"
 
 namespace handeye {
+
+unsigned ImagesWithinBudget(int width, int height) {
+  const std::int64_t bytes = std::int64_t{std::max(width, 1)} *
+                             std::max(height, 1) * kImageBytesPerPixel;
+  return static_cast<unsigned>(
+      std::clamp<std::int64_t>(kImageMemoryBudgetBytes / bytes, 1, 1024));
+}
 
 bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
                    std::vector<ViewRecord>* records, bool show_progress,
@@ -41,6 +51,8 @@ bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
     return false;
   }
   const TargetSpec target = *dataset->target;
+  const CameraModel* camera =
+      dataset->camera.has_value() ? &*dataset->camera : nullptr;
   DetectOptions options;
   std::atomic<size_t> next{0}, done{0};
   // Per image, so that the error reported is that of the first image in
@@ -48,33 +60,61 @@ bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
   std::vector<std::string> errors(todo.size());
   ProgressLine progress("detect", "views", static_cast<int>(todo.size()),
                         show_progress);
+  // One image: decoded, its size checked against the camera's, detected.
+  // The error for a sample that cannot be used, else "".
+  auto one = [&](size_t k) -> std::string {
+    Sample& sample = dataset->samples[todo[k]];
+    const std::string path = ResolveDatasetPath(dataset_path, sample.image);
+    cv::Mat gray;
+    std::string message;
+    if (!LoadImageGray(path, &gray, &message)) {
+      return "sample \"" + sample.id + "\": " + message;
+    }
+    if (camera != nullptr &&
+        (gray.cols != camera->width || gray.rows != camera->height)) {
+      return "sample \"" + sample.id + "\": image '" + path + "' is " +
+             std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+             " pixels, the camera is " + std::to_string(camera->width) + "x" +
+             std::to_string(camera->height) +
+             " (camera.width and camera.height must be the size of every "
+             "image)";
+    }
+    std::vector<CornerObservation> corners;
+    ViewRecord& record = (*records)[todo[k]];
+    if (DetectTarget(gray, target, options, &corners, &message)) {
+      sample.corners = std::move(corners);
+      record.detected = true;
+      if (keep != nullptr) keep->Put(sample.id, gray);
+    } else {
+      record.reason = "no " + std::string(TargetTypeName(target.type)) +
+                      " found in " + sample.image + ": " + message;
+    }
+    return "";
+  };
   auto worker = [&]() {
     for (size_t k = next++; k < todo.size(); k = next++) {
-      Sample& sample = dataset->samples[todo[k]];
-      const std::string path = ResolveDatasetPath(dataset_path, sample.image);
-      cv::Mat gray;
-      std::string message;
-      if (!LoadImageGray(path, &gray, &message)) {
-        errors[k] = "sample \"" + sample.id + "\": " + message;
-        progress.Update(static_cast<int>(++done));
-        continue;
-      }
-      std::vector<CornerObservation> corners;
-      ViewRecord& record = (*records)[todo[k]];
-      if (DetectTarget(gray, target, options, &corners, &message)) {
-        sample.corners = std::move(corners);
-        record.detected = true;
-        if (keep != nullptr) keep->Put(sample.id, gray);
-      } else {
-        record.reason = "no " + std::string(TargetTypeName(target.type)) +
-                        " found in " + sample.image + ": " + message;
+      // A worker thread must not let an allocation failure escape (that
+      // would abort the process): it is this sample's error.
+      try {
+        errors[k] = one(k);
+      } catch (const std::bad_alloc&) {
+        errors[k] = "sample \"" + dataset->samples[todo[k]].id +
+                    "\": out of memory decoding or detecting its image";
+      } catch (const cv::Exception& e) {
+        errors[k] = "sample \"" + dataset->samples[todo[k]].id +
+                    "\": detection failed: " + e.what();
       }
       progress.Update(static_cast<int>(++done));
     }
   };
-  const unsigned threads =
-      std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(),
-                                      static_cast<unsigned>(todo.size())));
+  // Images in flight at once: as many as the image memory budget holds at
+  // kImageBytesPerPixel for the camera's size (at least one).
+  const unsigned threads = std::max(
+      1u, std::min<unsigned>(
+              {std::thread::hardware_concurrency(),
+               static_cast<unsigned>(todo.size()),
+               ImagesWithinBudget(camera != nullptr ? camera->width : 0,
+                                  camera != nullptr ? camera->height : 0)}));
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();

@@ -42,9 +42,16 @@ struct ViewRecord {
 // images cannot be used (no target).
 // With `keep`, the decoded images of the views detected are kept there by
 // sample id (within its budget) for a later stage of the run.
+// The camera's size must be that of every image (else false, naming the
+// sample, both sizes). Images are decoded and detected at most
+// ImagesWithinBudget(width, height) at a time.
 bool DetectCorners(const std::string& dataset_path, Dataset* dataset,
                    std::vector<ViewRecord>* records, bool show_progress,
                    std::string* error, ImageStore* keep = nullptr);
+
+// How many images of width x height fit kImageMemoryBudgetBytes at
+// kImageBytesPerPixel (core/limits.h): at least 1.
+unsigned ImagesWithinBudget(int width, int height);
 
 // Intrinsics calibrated by this run from the dataset's own views (io/
 // intrinsics.h), for a dataset that gives none.

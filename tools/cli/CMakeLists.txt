@@ -6,6 +6,7 @@ add_executable(handeye
   command_flags.h command_flags.cc
   common_flags.cc
   exit_codes.h
+  stage.h stage.cc
   simulate_flags.h
   command_simulate.cc simulate_rig.cc
   command_calibrate.cc

@@ -28,6 +28,7 @@
 #include "tools/calib/result_files.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/stage.h"
 #include "tools/cli/simulate_flags.h"
 
 DECLARE_string(out);
@@ -350,6 +351,7 @@ int RunCalibrate() {
 
   Dataset dataset;
   int exit_code = kExitFailure;
+  SetStage("reading the dataset");
   if (!LoadOrSimulate(&dataset, &options.source_description, &error,
                       &exit_code)) {
     PrintError("calibrate", error);
@@ -366,6 +368,7 @@ int RunCalibrate() {
 
   CalibrateOutput out;
   if (IsRig(dataset)) *loo_unit = "robot poses";
+  SetStage("calibrating (detection, closed forms, refinement)");
   const bool ok = Calibrate(options, dataset, &out, &error);
   PrintLines(out.lines);
   if (!ok) {
@@ -374,9 +377,10 @@ int RunCalibrate() {
   }
 
   std::string path, html;
+  SetStage("writing result.yaml and report.html");
   if (!WriteResultFiles(out.result, FLAGS_out, &path, &html, &error)) {
     PrintError("calibrate", error);
-    return kExitFailure;
+    return kExitBadInput;
   }
   std::printf("\n  wrote %s\n  wrote %s\n", path.c_str(), html.c_str());
   if (!FLAGS_export_urdf.empty()) {
@@ -386,13 +390,14 @@ int RunCalibrate() {
     }
     if (!ExportUrdf(*out.refine_result.robot, FLAGS_export_urdf, &error)) {
       PrintError("calibrate", error);
-      return kExitFailure;
+      return kExitBadInput;
     }
     std::printf("  wrote %s\n", FLAGS_export_urdf.c_str());
   }
   if (!out.result.report.has_value()) return kExitOk;
   const ReportData& report = *out.result.report;
   if (FLAGS_overlays) {
+    SetStage("writing the overlays");
     std::vector<std::string> warnings;
     std::string dir;
     // A camera rig: every camera's views, "<sample>_<camera>.png". The

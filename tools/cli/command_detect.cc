@@ -15,6 +15,7 @@
 #include "tools/calib/pipeline.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/stage.h"
 
 DECLARE_string(out);
 DECLARE_string(dataset);
@@ -141,6 +142,7 @@ int RunDetect() {
   Dataset dataset;
   std::vector<std::string> warnings;
   std::string error;
+  SetStage("reading the dataset");
   if (!ReadDataset(FLAGS_dataset, &dataset, &warnings, &error)) {
     PrintError("detect", error);
     return kExitBadInput;
@@ -148,6 +150,7 @@ int RunDetect() {
   for (const std::string& w : warnings) {
     std::fprintf(stderr, "warning: %s\n", w.c_str());
   }
+  SetStage("detecting the target in the images");
   if (IsRig(dataset)) {
     if (!DetectRig(FLAGS_dataset, &dataset, &error)) {
       PrintError("detect", error);
@@ -161,11 +164,12 @@ int RunDetect() {
     }
   }
 
+  SetStage("writing the dataset");
   std::error_code ec;
   fs::create_directories(FLAGS_out, ec);
   if (ec) {
     PrintError("detect", "cannot create " + FLAGS_out + ": " + ec.message());
-    return kExitFailure;
+    return kExitBadInput;
   }
   const fs::path out_dir = fs::absolute(FLAGS_out, ec).lexically_normal();
   for (Sample& sample : dataset.samples) {
@@ -177,7 +181,7 @@ int RunDetect() {
   const std::string path = (fs::path(FLAGS_out) / "dataset.yaml").string();
   if (!WriteDataset(dataset, path, &error)) {
     PrintError("detect", error);
-    return kExitFailure;
+    return kExitBadInput;
   }
   std::printf("wrote %s\n", path.c_str());
   return kExitOk;

@@ -11,12 +11,14 @@
 #include <gflags/gflags.h>
 
 #include "core/camera.h"
+#include "core/limits.h"
 #include "core/target.h"
 #include "io/formats/dataset_io.h"
 #include "io/import/import_streams.h"
 #include "io/import/importers.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/stage.h"
 
 DECLARE_string(out);
 DECLARE_string(setup);
@@ -114,6 +116,7 @@ int RunStreams(Setup setup, bool setup_given) {
   }
   StreamImportSummary summary;
   std::vector<std::string> notes;
+  SetStage("importing the streams");
   if (!ImportStreamsAndWrite(FLAGS_robot, FLAGS_camera, options, FLAGS_out,
                              &summary, &notes, &error)) {
     PrintError("import", error);
@@ -167,8 +170,10 @@ bool TargetFromFlags(std::optional<TargetSpec>* target, std::string* error) {
              "dataset)";
     return false;
   }
-  if (FLAGS_board_cols < 2 || FLAGS_board_rows < 2) {
-    *error = "flags --board_cols and --board_rows: must be >= 2";
+  if (FLAGS_board_cols < 2 || FLAGS_board_rows < 2 ||
+      FLAGS_board_cols > kMaxTargetSide || FLAGS_board_rows > kMaxTargetSide) {
+    *error = "flags --board_cols and --board_rows: must be in [2, " +
+             std::to_string(kMaxTargetSide) + "]";
     return false;
   }
   if (!(std::isfinite(FLAGS_square_mm) && FLAGS_square_mm > 0.0)) {
@@ -279,6 +284,7 @@ int RunImport() {
     return kExitBadInput;
   }
   std::vector<std::string> notes;
+  SetStage("importing");
   if (!ImportAndWrite(FLAGS_from, FLAGS_in, options, FLAGS_out, &notes,
                       &error)) {
     PrintError("import", error);

@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gflags/gflags.h>
 
 #include "core/closed_form.h"
+#include "core/limits.h"
 #include "io/formats/candidates_io.h"
 #include "io/formats/dataset_io.h"
 #include "io/formats/plan_io.h"
@@ -22,6 +24,7 @@
 #include "tools/calib/plan.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/stage.h"
 
 DECLARE_string(out);
 DECLARE_string(dataset);
@@ -182,9 +185,20 @@ int RunPlan() {
                           std::to_string(FLAGS_samples));
     return kExitBadInput;
   }
+  const std::pair<const char*, int> bounded[] = {{"samples", FLAGS_samples},
+                                                 {"count", FLAGS_count}};
+  for (const auto& [flag, value] : bounded) {
+    if (value > kMaxViews) {
+      PrintError(kName, std::string("flag --") + flag + ": must be at most " +
+                            std::to_string(kMaxViews) + ", got " +
+                            std::to_string(value));
+      return kExitBadInput;
+    }
+  }
 
   Dataset dataset;
   std::vector<std::string> warnings;
+  SetStage("reading the dataset and the candidates");
   if (!ReadDataset(FLAGS_dataset, &dataset, &warnings, &error)) {
     PrintError(kName, error);
     return kExitBadInput;
@@ -218,6 +232,7 @@ int RunPlan() {
     std::fprintf(stderr, "warning: %s\n", w.c_str());
   }
 
+  SetStage("calibrating and planning");
   Calibrated calibrated;
   const int code = CalibrateDataset(dataset, &calibrated);
   if (code != kExitOk) return code;
@@ -265,13 +280,14 @@ int RunPlan() {
   std::filesystem::create_directories(FLAGS_out, ec);
   if (ec) {
     PrintError(kName, "cannot create " + FLAGS_out + ": " + ec.message());
-    return kExitFailure;
+    return kExitBadInput;
   }
   const std::string path =
       (std::filesystem::path(FLAGS_out) / "plan.yaml").string();
+  SetStage("writing plan.yaml");
   if (!WritePlan(file, path, &error)) {
     PrintError(kName, error);
-    return kExitFailure;
+    return kExitBadInput;
   }
   std::printf("\n  wrote %s\n", path.c_str());
   return kExitOk;

@@ -13,6 +13,7 @@
 #include "io/report/report_html.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/stage.h"
 
 DECLARE_string(out);
 
@@ -29,6 +30,7 @@ int RunReport() {
   CalibrationResult result;
   std::vector<std::string> warnings;
   std::string error;
+  SetStage("reading the result");
   if (!ReadResult(FLAGS_result, &result, &warnings, &error)) {
     PrintError("report", error);
     return kExitBadInput;
@@ -41,9 +43,10 @@ int RunReport() {
           ? FLAGS_out
           : (std::filesystem::path(FLAGS_result).parent_path() / "report.html")
                 .string();
+  SetStage("writing the report");
   if (!WriteReportHtml(result, out, &error)) {
     PrintError("report", error);
-    return kExitFailure;
+    return kExitBadInput;
   }
   std::printf("handeye report: %s%s\n  wrote %s\n", FLAGS_result.c_str(),
               result.report.has_value()

@@ -14,6 +14,7 @@
 #include "io/vision/render.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/stage.h"
 #include "tools/cli/simulate_flags.h"
 
 DECLARE_string(out);
@@ -197,17 +198,17 @@ int RunSimulateRig() {
   std::filesystem::create_directories(FLAGS_out, ec);
   if (ec) {
     PrintError("simulate", "cannot create " + FLAGS_out + ": " + ec.message());
-    return kExitFailure;
+    return kExitBadInput;
   }
   if (FLAGS_render && !RenderRigImages(FLAGS_out, &dataset, &error)) {
     PrintError("simulate", error);
-    return kExitFailure;
+    return kExitBadInput;
   }
   const std::string path =
       (std::filesystem::path(FLAGS_out) / "dataset.yaml").string();
   if (!WriteDataset(dataset, path, &error)) {
     PrintError("simulate", error);
-    return kExitFailure;
+    return kExitBadInput;
   }
   std::printf("wrote %s: %s, a rig of %zu cameras %.0f mm apart, %zu views, "
               "%s\n",
@@ -231,6 +232,7 @@ int RunSimulate() {
   }
   Dataset dataset;
   SceneTruth truth;
+  SetStage("simulating the scene");
   if (!SynthesizeScene(options, &dataset, &truth, &error)) {
     PrintError("simulate", error);
     return kExitUndetermined;
@@ -239,17 +241,17 @@ int RunSimulate() {
   std::filesystem::create_directories(FLAGS_out, ec);
   if (ec) {
     PrintError("simulate", "cannot create " + FLAGS_out + ": " + ec.message());
-    return kExitFailure;
+    return kExitBadInput;
   }
   if (FLAGS_render && !RenderImages(truth, FLAGS_out, &dataset, &error)) {
     PrintError("simulate", error);
-    return kExitFailure;
+    return kExitBadInput;
   }
   const std::string path =
       (std::filesystem::path(FLAGS_out) / "dataset.yaml").string();
   if (!WriteDataset(dataset, path, &error)) {
     PrintError("simulate", error);
-    return kExitFailure;
+    return kExitBadInput;
   }
   std::printf("wrote %s: %s, %zu views (%d candidates tried), %s\n",
               path.c_str(), SetupName(dataset.setup), dataset.samples.size(),

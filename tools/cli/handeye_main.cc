@@ -1,6 +1,7 @@
 // handeye <command> [--flags]: robot-world hand-eye calibration.
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "tools/cli/command_flags.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/stage.h"
 
 namespace handeye {
 
@@ -59,7 +61,16 @@ int main(int argc, char** argv) {
                   command->summary, DescribeFlags(command->flags).c_str());
       return kExitOk;
     }
-    return command->run();
+    // An allocation that fails anywhere in the command is unusable input
+    // (a size no bound caught), never an abort.
+    try {
+      SetStage("starting");
+      return command->run();
+    } catch (const std::bad_alloc&) {
+      PrintError(name, std::string("out of memory while ") + CurrentStage() +
+                           ": the input is too large for this machine");
+      return kExitBadInput;
+    }
   }
   std::fprintf(stderr, "handeye: unknown command '%s'\n", name.c_str());
   PrintUsage(stderr);

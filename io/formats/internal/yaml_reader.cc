@@ -64,6 +64,7 @@ std::string NodeText(const YAML::Node& node) {
 YAML::Node LoadYaml(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
+    CheckYamlSize(text, file);
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     const std::string where =
@@ -89,21 +90,6 @@ YAML::Node LoadYaml(const std::string& text, const std::string& file) {
     throw YamlInputError{file + ": the file is empty"};
   }
   return root;
-}
-
-std::string ReadWholeFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw YamlInputError{path + ": cannot read: is a directory"};
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw YamlInputError{path + ": cannot read: " + std::strerror(errno)};
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw YamlInputError{path + ": cannot read: read error"};
-  return text.str();
 }
 
 std::string JoinKey(const std::string& path, const std::string& key) {
@@ -240,6 +226,7 @@ std::string YamlReader::String(const YAML::Node& node,
   if (!node.IsScalar()) {
     Fail(node, key, "expected a string, got " + NodeText(node));
   }
+  CheckUtf8(node, key, node.Scalar());
   return node.Scalar();
 }
 
@@ -492,7 +479,7 @@ Rigid3d YamlReader::Pose(const YAML::Node& node,
                " rad, " + FormatNumber(translation) + " m");
     }
   }
-  return poses[0].second;
+  return CheckTranslation(node, key, poses[0].second);
 }
 
 }  // namespace internal

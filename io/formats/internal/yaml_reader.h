@@ -44,8 +44,15 @@ inline constexpr double kRotationRefuseDeviation = 1e-3;
 // Loads `text` (YAML or JSON). Throws YamlInputError naming `file` and the
 // line of a syntax error, or an empty document.
 YAML::Node LoadYaml(const std::string& text, const std::string& file);
-// Reads a whole file. Throws YamlInputError when it cannot.
+// Reads a whole file (io/formats/internal/read_input.cc). Throws
+// YamlInputError when it cannot, when `path` is not a regular file (a
+// directory, a FIFO, a device: refused without reading) or when it holds more
+// than kMaxInputFileBytes (core/limits.h).
 std::string ReadWholeFile(const std::string& path);
+// Throws YamlInputError naming `file` (and the line) when `text` holds more
+// than kMaxYamlNodes nodes or a syntax error: an event pass that builds no
+// node tree, run by LoadYaml before it builds one.
+void CheckYamlSize(const std::string& text, const std::string& file);
 
 // The io/ entry points' exception boundary: runs body(); false with *error
 // (may be null) set to the one-line message when it throws, so that no
@@ -147,6 +154,18 @@ class YamlReader {
   RobotModel UrdfRobot(const YAML::Node& node, const std::string& key) const;
   CameraModel Camera(const YAML::Node& node, const std::string& key) const;
   TargetSpec Target(const YAML::Node& node, const std::string& key) const;
+
+  // Plausibility (yaml_reader_checks.cc, the bounds of core/limits.h):
+  // fails naming the key when the principal point lies more than
+  // kMaxPrincipalPointOffset image sizes from the image's centre, when a
+  // translation exceeds kMaxTranslationM, or when a string is not UTF-8.
+  void CheckPrincipalPoint(const YAML::Node& node, const std::string& key,
+                           const CameraModel& camera) const;
+  const Rigid3d& CheckTranslation(const YAML::Node& node,
+                                  const std::string& key,
+                                  const Rigid3d& pose) const;
+  void CheckUtf8(const YAML::Node& node, const std::string& key,
+                 const std::string& text) const;
 
  private:
   Eigen::Quaterniond Quaternion(const YAML::Node& node,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/limits.h"
 #include "io/formats/internal/yaml_reader.h"
 #include "io/formats/internal/yaml_writer.h"
 
@@ -205,10 +206,13 @@ CameraModel YamlReader::Camera(const YAML::Node& node,
   for (const char* name : {"width", "height"}) {
     const YAML::Node value = Required(node, key, name, "image size in pixels");
     const int pixels = Integer(value, JoinKey(key, name));
-    if (pixels <= 0) {
+    if (pixels <= 0 || pixels > kMaxImageSidePx) {
       Fail(value,
            JoinKey(key, name),
-           "must be positive, got " + std::to_string(pixels));
+           (pixels <= 0 ? std::string("must be positive, got ")
+                        : "must be at most " + std::to_string(kMaxImageSidePx) +
+                              " pixels, got ") +
+               std::to_string(pixels));
     }
     (std::string(name) == "width" ? camera.width : camera.height) = pixels;
   }
@@ -240,6 +244,7 @@ CameraModel YamlReader::Camera(const YAML::Node& node,
     camera.fy = k[1];
     camera.cx = k[2];
     camera.cy = k[3];
+    CheckPrincipalPoint(node["intrinsics"], path, camera);
   }
   if (has_distortion) {
     const std::string path = JoinKey(key, "distortion");
@@ -353,6 +358,11 @@ TargetSpec YamlReader::Target(const YAML::Node& node,
            JoinKey(key, "points"),
            "expected a non-empty list of [x, y, z]");
     }
+    if (list.size() > static_cast<size_t>(kMaxTargetPoints)) {
+      Fail(list, JoinKey(key, "points"),
+           "expected at most " + std::to_string(kMaxTargetPoints) +
+               " points, got " + std::to_string(list.size()));
+    }
     for (size_t i = 0; i < list.size(); ++i) {
       const std::vector<double> p = Numbers(
           list[i], JoinKey(key, "points") + "[" + std::to_string(i) + "]", 3);
@@ -382,11 +392,12 @@ TargetSpec YamlReader::Target(const YAML::Node& node,
     const YAML::Node value =
         Required(node, key, name, std::string("number of ") + what);
     const int count = Integer(value, JoinKey(key, name));
-    if (count < 2) {
+    if (count < 2 || count > kMaxTargetSide) {
       Fail(value,
            JoinKey(key, name),
-           std::string("expected at least 2 ") + what + ", got " +
-               std::to_string(count));
+           std::string(count < 2 ? "expected at least 2 " : "expected at most ") +
+               (count < 2 ? "" : std::to_string(kMaxTargetSide) + " ") + what +
+               ", got " + std::to_string(count));
     }
     (std::string(name) == "cols" ? target.cols : target.rows) = count;
   }

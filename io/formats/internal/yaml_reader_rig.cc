@@ -136,7 +136,11 @@ void ReadRigViews(const YamlReader& reader, const YAML::Node& node,
       if (!std::filesystem::is_regular_file(resolved, ec)) {
         const std::string what = "file '" + view.image + "' of view \"" +
                                  sample->id + "/" + view.camera +
-                                 "\" not found (looked for '" + resolved +
+                                 "\" " +
+                                 (std::filesystem::is_directory(resolved, ec)
+                                      ? "is a directory"
+                                      : "not found") +
+                                 " (looked for '" + resolved +
                                  "'; image paths are relative to the "
                                  "dataset file)";
         if (other) {

@@ -12,6 +12,9 @@
 #include <sstream>
 #include <system_error>
 
+#include "core/limits.h"
+#include "io/formats/input_file.h"
+
 namespace handeye {
 namespace internal {
 
@@ -27,19 +30,9 @@ bool ReadTextFile(const std::string& path,
     *error = path + ": is a folder, expected a file";
     return false;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open (" + std::strerror(errno) + ")";
-    return false;
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
-    *error = path + ": read error";
-    return false;
-  }
-  *text = buffer.str();
-  return true;
+  // A regular file within the input size bound (a FIFO or device is
+  // refused without blocking on it).
+  return ReadInputFile(path, kMaxInputFileBytes, text, error);
 }
 
 bool IsRegularFile(const std::string& path) {

@@ -72,12 +72,29 @@ TEST(DatasetTimeOffsetTest, Refusals) {
                          "time_offset: {value_s: 0, std_s: -1}\n" + kSamples,
                      &d, &error));
   EXPECT_THAT(error, HasSubstr("negative"));
-  // An unknown key is reported like every other one.
+  // An unknown key is reported like every other one: a warning, and the
+  // file is read.
   std::vector<std::string> warnings;
-  ParseDataset(std::string(kHead) + "time_offset: {value_s: 0, sigma: 1}\n" +
-                   kSamples,
-               "/tmp/d.yaml", &d, &warnings, &error);
-  EXPECT_THAT(::testing::PrintToString(warnings) + error, HasSubstr("sigma"));
+  ASSERT_TRUE(ParseDataset(std::string(kHead) +
+                               "time_offset: {value_s: 0, sigma: 1}\n" +
+                               kSamples,
+                           "/tmp/d.yaml", &d, &warnings, &error))
+      << error;
+  ASSERT_EQ(warnings.size(), 1u) << ::testing::PrintToString(warnings);
+  EXPECT_THAT(warnings[0], HasSubstr("unknown key 'time_offset.sigma'"));
+  ASSERT_TRUE(d.time_offset.has_value());
+  EXPECT_EQ(d.time_offset->value_s, 0.0);
+  // Beyond the bound of core/limits.h (a clock offset, not 1e300 s).
+  EXPECT_FALSE(Parse(std::string(kHead) + "time_offset: {value_s: 1e300}\n" +
+                         kSamples,
+                     &d, &error));
+  EXPECT_THAT(error, HasSubstr("key 'time_offset.value_s': must be at most "
+                               "1e+06 s in size (a clock offset), got "
+                               "1e+300"));
+  EXPECT_FALSE(Parse(std::string(kHead) +
+                         "time_offset: {value_s: 0, std_s: 2e6}\n" + kSamples,
+                     &d, &error));
+  EXPECT_THAT(error, HasSubstr("key 'time_offset.std_s': must be at most"));
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "io/formats/dataset_io.h"
 #include "io/formats/result_io.h"
+#include "io/formats/urdf_chain.h"
 #include "io/import/import_streams.h"
 #include "io/import/importers.h"
 #include "io/vision/image_file.h"
@@ -196,6 +197,24 @@ TEST(FuzzSeeds, ImageSeedsDecode) {
       EXPECT_EQ(image.channels(), channels == ImageChannels::kGray ? 1 : 3)
           << name;
     }
+  }
+}
+
+// The URDF fuzzer's seeds are chains from `base` to `tool0` (two movable
+// joints; one continuous joint between fixed ones).
+TEST(FuzzSeeds, UrdfSeedsAreValidChains) {
+  const auto seeds = Seeds("urdf");
+  ASSERT_GE(seeds.size(), 2u);
+  for (const auto& [name, text] : seeds) {
+    const fs::path file = fs::temp_directory_path() /
+                          ("handeye_fuzz_seed_" + name);
+    std::ofstream(file, std::ios::binary) << text;
+    RobotModel model;
+    std::string error;
+    EXPECT_TRUE(LoadUrdfChain(file.string(), "base", "tool0", &model, &error))
+        << name << ": " << error;
+    EXPECT_GE(model.NumJoints(), 1) << name;
+    fs::remove(file);
   }
 }
 

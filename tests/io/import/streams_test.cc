@@ -301,10 +301,11 @@ TEST(ImportStreamsTest, NoRotationLeavesTheOffsetUndetermined) {
 
 // The reported std against the scatter of the estimate: the mean of
 // ((estimate - truth) / std)^2 over independent noise draws is a mean of
-// chi2(1) draws. HANDEYE_LONG_TESTS=1 runs 40 trials, the default 6.
+// chi2(1) draws. 24 trials (HANDEYE_LONG_TESTS=1: 60): the window of
+// their mean, [0.34, 2.13] at the false-alarm rate, leaves out a std 2x
+// too large (mean 0.25) or 2x too small (mean 4).
 TEST(ImportStreamsTest, TheOffsetStdMatchesItsScatter) {
-  const char* long_tests = std::getenv("HANDEYE_LONG_TESTS");
-  const int trials = long_tests && std::string(long_tests) == "1" ? 40 : 6;
+  const int trials = testing::LongTests() ? 60 : 24;
   double sum = 0.0;
   for (int trial = 0; trial < trials; ++trial) {
     TempDir tmp;

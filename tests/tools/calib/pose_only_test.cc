@@ -13,6 +13,7 @@
 #include "core/rotation.h"
 #include "io/formats/result_io.h"
 #include "refine/pose_manifold.h"
+#include "tests/stat_windows.h"
 #include "tests/test_util.h"
 #include "core/sim/synthetic_scene.h"
 #include "tools/calib/calibrate.h"
@@ -145,12 +146,30 @@ TEST(PoseOnly, LeaveOneOutScoresTheHeldOutPose) {
   ASSERT_TRUE(out.result.report.has_value());
   const std::vector<LeaveOneOutRow>& rows = out.result.report->leave_one_out;
   ASSERT_EQ(rows.size(), dataset.samples.size());
-  // Every pose row in deg / mm, none in px.
+  // Every pose row in deg / mm, none in px, and of the noise's size: a
+  // held-out residual is the pair's own noise (0.1 deg, 1 mm per axis) plus
+  // the fold's prediction error (11 pairs for 12 unknowns: about 12/11 of
+  // it again at most), so sum_k (residual_k / sigma)^2 over the 12 rows is
+  // between chi2(36) and 2x that: its window, lower end of the one and
+  // upper end of the other, leaves out a noise 2x off either way.
+  double rot2 = 0.0, trans2 = 0.0, cf_rot2 = 0.0;
   for (const LeaveOneOutRow& r : rows) {
     EXPECT_TRUE(r.pose) << r.id;
-    EXPECT_GE(r.closed_form_rot_deg, 0.0) << r.id;
-    EXPECT_GE(r.refined_rot_deg, 0.0) << r.id;
+    ASSERT_GE(r.closed_form_rot_deg, 0.0) << r.id;
+    ASSERT_GE(r.refined_rot_deg, 0.0) << r.id;
+    rot2 += std::pow(r.refined_rot_deg / 0.1, 2);
+    trans2 += std::pow(r.refined_trans_mm / 1.0, 2);
+    cf_rot2 += std::pow(r.closed_form_rot_deg / 0.1, 2);
   }
+  const int n = static_cast<int>(rows.size());
+  const testing::Window chi2 = testing::MeanChiSquareWindow(3, n);
+  const testing::Window window = {chi2.lo, 2.0 * chi2.hi};
+  EXPECT_TRUE(window.Contains(rot2 / (3 * n))) << rot2 / (3 * n) << window;
+  EXPECT_TRUE(window.Contains(trans2 / (3 * n))) << trans2 / (3 * n)
+                                                 << window;
+  // The closed form predicts no better than the refinement.
+  EXPECT_TRUE(window.Contains(cf_rot2 / (3 * n))) << cf_rot2 / (3 * n)
+                                                  << window;
   // Fold 3 again, by hand.
   const size_t k = 3;
   Dataset without = dataset;
@@ -180,13 +199,29 @@ TEST(PoseOnly, LeaveOneOutScoresTheHeldOutPose) {
   EXPECT_GT(rows[k].refined_trans_mm, 0.0);
   EXPECT_LT(rows[k].refined_rot_deg, 1.0);
   EXPECT_LT(rows[k].refined_trans_mm, 10.0);
-  // The jackknife scatter comes with pose-only data too.
+  // The jackknife scatter comes with pose-only data too, and it measures
+  // what the reported std says: over n = 12 folds the jackknife variance
+  // scatters about the true one as chi2(n - 1) / (n - 1) does, so std over
+  // jackknife_std lies in the square root of that window (the 12
+  // components sharing the false-alarm rate): [0.38, 1.9], a std 2x too
+  // large (or a jackknife 2x too small) fails.
   ASSERT_TRUE(out.result.uncertainty.has_value());
+  const double alpha = testing::kFalseAlarmRate / 12;
+  const testing::Window ratio = {
+      std::sqrt((n - 1) / testing::ChiSquareQuantile(1 - 0.5 * alpha, n - 1)),
+      std::sqrt((n - 1) / testing::ChiSquareQuantile(0.5 * alpha, n - 1))};
+  int compared = 0;
   for (const ResultParameter& p : out.result.uncertainty->parameters) {
     if (p.unit == "deg" || p.unit == "mm") {
-      EXPECT_TRUE(p.jackknife_std.has_value()) << p.name;
+      ASSERT_TRUE(p.jackknife_std.has_value()) << p.name;
+      ASSERT_GT(*p.jackknife_std, 0.0) << p.name;
+      EXPECT_TRUE(ratio.Contains(p.stddev / *p.jackknife_std))
+          << p.name << ": " << p.stddev / *p.jackknife_std << " not in "
+          << ratio;
+      ++compared;
     }
   }
+  EXPECT_EQ(compared, 12);
 }
 
 }  // namespace

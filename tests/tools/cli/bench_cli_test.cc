@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "tests/stat_windows.h"
 #include "tests/tools/cli/cli_test_util.h"
 
 namespace handeye {
@@ -101,9 +102,14 @@ TEST_F(BenchCli, AccuracyRowsNoiseFreeExactAndRefinementNearTheBound) {
         EXPECT_GT(ratio, 1.0 / 3.0) << setup << " " << key;
         EXPECT_LT(ratio, 3.0) << setup << " " << key;
       }
+      // The mean of 3 trials' 12-dof NEES: 3 * mean is chi2(36) when the
+      // covariance is right; the two setups' rows share the false-alarm
+      // rate. A sigma 2x too small (NEES x4) or too large (/4) is outside.
       const double nees = row["nees_mean"].as<double>();
-      EXPECT_GT(nees, 1.0);
-      EXPECT_LT(nees, 60.0);
+      const testing::Window window =
+          testing::MeanChiSquareWindow(12, 3, testing::kFalseAlarmRate / 2);
+      EXPECT_TRUE(window.Contains(nees)) << setup << ": " << nees << " not in "
+                                         << window;
     }
     if (name == "crlb" && noise > 0.0) {
       EXPECT_GT(row["rmse"]["x_trans_mm"].as<double>(), 0.0);

@@ -206,6 +206,26 @@ TEST_F(RobotModelsCli, UrdfRobotRefinedAndExported) {
     const Rigid3d b = ForwardKinematics(exported, *s.joints);
     EXPECT_LT((a.translation - b.translation).norm(), 1e-9);
   }
+  // And the truth's: with the refined unknowns, the exported chain
+  // predicts every view's true camera_from_target to 0.15 mm RMS per axis
+  // (the 0.3 px noise), where the nominal chain (DH off by 0.5 mm / 0.1 deg)
+  // is off by more than that: the comparison can tell the two apart.
+  const auto rms_against_truth = [&](const RobotModel& robot) {
+    double sum2 = 0.0;
+    for (size_t i = 0; i < dataset_.samples.size(); ++i) {
+      const Rigid3d predicted = SceneCameraFromTarget(
+          Setup::kEyeToHand, result.refined->robot_side,
+          result.refined->world_side,
+          ForwardKinematics(robot, *dataset_.samples[i].joints));
+      sum2 += (predicted.translation - TrueCameraFromTarget(i).translation)
+                  .squaredNorm();
+    }
+    return 1e3 * std::sqrt(sum2 / (3.0 * dataset_.samples.size()));
+  };
+  const double exported_mm = rms_against_truth(exported);
+  const double nominal_mm = rms_against_truth(nominal);
+  EXPECT_LT(exported_mm, 0.15) << "nominal " << nominal_mm << " mm";
+  EXPECT_GT(nominal_mm, 0.15) << "exported " << exported_mm << " mm";
   // The refusals: no --refine_robot; a DH robot; a bad link name.
   r = Run("calibrate --dataset=" + Path("sim/urdf.yaml") + " --out=" +
           Path("x") + " --export_urdf=" + Path("x.urdf"));
