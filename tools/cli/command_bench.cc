@@ -8,11 +8,13 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <thread>
 #include <vector>
 
 #include <gflags/gflags.h>
 
+#include "core/limits.h"
 #include "tools/bench/bench_accuracy.h"
 #include "io/formats/json_writer.h"
 #include "tools/bench/bench_real.h"
@@ -91,6 +93,11 @@ bool ParseList(const std::string& flag, const std::string& value,
       *error = "invalid value '" + item + "' in flag --" + flag;
       return false;
     }
+    if (v > static_cast<T>(kMaxViews)) {
+      *error = "flag --" + flag + ": values must be at most " +
+               std::to_string(kMaxViews) + ", got " + item;
+      return false;
+    }
     out->push_back(v);
   }
   if (out->empty()) {
@@ -114,6 +121,18 @@ bool OptionsFromFlags(AccuracyOptions* accuracy, SpeedOptions* speed,
     if (!Explicit("trials")) trials = 8;
     if (!Explicit("robot_error_trials")) robot_error_trials = 4;
     if (!Explicit("repeats")) repeats = 11;
+  }
+  const std::pair<const char*, int> counts[] = {
+      {"trials", trials},
+      {"robot_error_trials", robot_error_trials},
+      {"repeats", repeats},
+      {"threads", FLAGS_threads}};
+  for (const auto& [flag, value] : counts) {
+    if (value > kMaxViews) {
+      *error = std::string("flag --") + flag + ": must be at most " +
+               std::to_string(kMaxViews) + ", got " + std::to_string(value);
+      return false;
+    }
   }
   accuracy->trials = trials;
   accuracy->robot_error_trials = robot_error_trials;

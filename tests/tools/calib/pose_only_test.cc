@@ -148,10 +148,11 @@ TEST(PoseOnly, LeaveOneOutScoresTheHeldOutPose) {
   ASSERT_EQ(rows.size(), dataset.samples.size());
   // Every pose row in deg / mm, none in px, and of the noise's size: a
   // held-out residual is the pair's own noise (0.1 deg, 1 mm per axis) plus
-  // the fold's prediction error (11 pairs for 12 unknowns: about 12/11 of
-  // it again at most), so sum_k (residual_k / sigma)^2 over the 12 rows is
-  // between chi2(36) and 2x that: its window, lower end of the one and
-  // upper end of the other, leaves out a noise 2x off either way.
+  // the fold's prediction error (12 unknowns fitted to the 66 residuals of
+  // 11 pairs: a variance of about 12/66 of the noise's, 25% allowed), so
+  // sum_k (residual_k / sigma)^2 / 36 over the 12 rows is chi2(36) / 36
+  // inflated by at most 1.25: the window [0.40, 2.45] leaves out a noise
+  // 2x off either way (0.23 or 3.7).
   double rot2 = 0.0, trans2 = 0.0, cf_rot2 = 0.0;
   for (const LeaveOneOutRow& r : rows) {
     EXPECT_TRUE(r.pose) << r.id;
@@ -163,7 +164,7 @@ TEST(PoseOnly, LeaveOneOutScoresTheHeldOutPose) {
   }
   const int n = static_cast<int>(rows.size());
   const testing::Window chi2 = testing::MeanChiSquareWindow(3, n);
-  const testing::Window window = {chi2.lo, 2.0 * chi2.hi};
+  const testing::Window window = {chi2.lo / 3.0, 1.25 * chi2.hi / 3.0};
   EXPECT_TRUE(window.Contains(rot2 / (3 * n))) << rot2 / (3 * n) << window;
   EXPECT_TRUE(window.Contains(trans2 / (3 * n))) << trans2 / (3 * n)
                                                  << window;

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -138,6 +139,19 @@ TEST_F(HostileInput, PlanFlagsAboveTheirBoundAreRefused) {
                            " --out=" + Path("out"));
     EXPECT_EQ(r.exit_code, 2) << flag << r.err;
     EXPECT_THAT(r.err, HasSubstr("must be at most 100000, got 10000000"));
+  }
+}
+
+TEST_F(HostileInput, CountFlagsAboveTheirBoundAreRefused) {
+  for (const std::string& args : std::vector<std::string>{
+           "bench --accuracy --trials=10000000",
+           "bench --speed --sizes=10,10000000",
+        "simulate --views=10000000 --out=" + Path("sim"),
+        "import --from=streams --robot=r.csv --camera=c.csv "
+        "--max_samples=10000000 --out=" + Path("o")}) {
+    const auto r = Handeye(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr("100000")) << args;
   }
 }
 
