@@ -64,6 +64,10 @@ handeye_find_opencv(core imgproc calib3d aruco)
 # libraries to load at every start).
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
+# TIFF (libtiff), WebP (libwebp), BMP (stb_image) and PNM (libnetpbm).
+find_package(TIFF REQUIRED)
+include(HandeyeImageLibs)
+handeye_find_image_libs()
 
 include(HandeyeLibrary)
 add_subdirectory(core)
@@ -97,4 +101,5 @@ write_basic_package_version_file(
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/handeyeConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/handeyeConfigVersion.cmake
               cmake/HandeyeOpenCV.cmake
+              cmake/HandeyeImageLibs.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handeye)

@@ -2,7 +2,8 @@
 # Fuzzes every reader with libFuzzer for SECONDS (default 600) per target:
 # the dataset and result readers (io/formats) and the ViSP,
 # industrial_calibration, CSV, time-stamped streams and OpenCV FileStorage
-# pairs importers (io/import) and the PNG / JPEG decoder (io/vision). Each target is seeded
+# pairs importers (io/import), the image decoder through its dispatch (image)
+# and its TIFF, WebP, BMP and PNM decoders one by one (io/vision). Each target is seeded
 # with tests/fuzz/seeds/<target>/ (the dataset target also with a simulated
 # dataset). The targets run one after another unless JOBS (default 1) says
 # how many may run at once. Exits non-zero on any crash, hang (> TIMEOUT s,
@@ -15,7 +16,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_TO_RUN="${1:-600}"
-TARGETS="${TARGETS:-dataset result visp industrial csv streams opencv_pairs image}"
+TARGETS="${TARGETS:-dataset result visp industrial csv streams opencv_pairs image tiff webp bmp pnm}"
 JOBS="${JOBS:-1}"
 TIMEOUT="${TIMEOUT:-10}"
 if [ -z "${HANDEYE_NO_INSTALL:-}" ]; then

@@ -25,6 +25,8 @@ PACKAGES=(
   # PNG and JPEG image files (io/vision/image_file), read and written
   # without OpenCV's imgcodecs and the hundred libraries it loads.
   libpng-dev libjpeg62-turbo-dev
+  # TIFF, WebP, BMP (stb_image) and PBM / PGM / PPM (libnetpbm) image files.
+  libtiff-dev libwebp-dev libstb-dev libnetpbm-dev
 )
 
 if [ -z "${HANDEYE_NO_INSTALL:-}" ]; then

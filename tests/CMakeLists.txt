@@ -142,6 +142,13 @@ target_link_libraries(io_vision_charuco_test PRIVATE handeye_opencv::aruco)
 handeye_add_test(io_vision_image_file_test
                  SOURCES io/vision/image_file_test.cc
                  LIBS handeye::vision PNG::PNG JPEG::JPEG)
+# Writes its TIFF, WebP, PNM and BMP test files with libtiff, libwebp,
+# libnetpbm and stb_image_write directly.
+handeye_add_test(io_vision_image_formats_test
+                 SOURCES io/vision/image_formats_test.cc
+                 LIBS handeye::vision PNG::PNG JPEG::JPEG TIFF::TIFF
+                      handeye_image::webp handeye_image::stb
+                      handeye_image::netpbm)
 
 # io/report/
 # The headless-browser screenshot test reads the PNG back with

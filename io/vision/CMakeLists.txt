@@ -12,6 +12,7 @@ handeye_add_library(vision EXPORT vision SOURCES
   intrinsics.h intrinsics.cc
   overlay.h overlay.cc
   image_file.h image_file.cc image_png.cc image_jpeg.cc
+  image_tiff.cc image_webp.cc image_bmp.cc image_pnm.cc
   internal/image_codecs.h
   image_store.h
 )
@@ -19,4 +20,5 @@ target_link_libraries(handeye_vision PUBLIC handeye::core handeye::formats
                       handeye_opencv::core handeye_opencv::imgproc
                       handeye_opencv::calib3d
                       PRIVATE handeye_opencv::aruco glog::glog PNG::PNG
-                              JPEG::JPEG)
+                              JPEG::JPEG TIFF::TIFF handeye_image::webp
+                              handeye_image::stb handeye_image::netpbm)

@@ -20,6 +20,26 @@ bool TooLarge(std::uint64_t width, std::uint64_t height, std::string* error) {
   return true;
 }
 
+// libpng's grey of 8-bit RGB without gamma (png_do_rgb_to_gray after
+// png_set_rgb_to_gray(png, 1, 0.299, 0.587)): the weights in 15 bits,
+// truncated as png_set_rgb_to_gray_fixed does (29900 * 32768 / 100000 =
+// 9797, 19234, blue the rest), the sum shifted down without rounding.
+// Equal to libpng's on all 2^24 colours; in a loop the compiler vectorises.
+void LumaRow(const unsigned char* rgb, unsigned char* gray,
+             std::uint32_t width) {
+  for (std::uint32_t x = 0; x < width; ++x, rgb += 3) {
+    gray[x] = static_cast<unsigned char>(
+        (9797u * rgb[0] + 19234u * rgb[1] + 3737u * rgb[2]) >> 15);
+  }
+}
+
+SixteenToEight::SixteenToEight(std::uint32_t max_sample) {
+  int bits = 8;
+  while (bits < 16 && (max_sample >> bits) != 0) ++bits;
+  range_ = (std::uint32_t{1} << bits) - 1;
+  half_ = range_ / 2;
+}
+
 int ExifOrientation(const unsigned char* tiff, size_t size) {
   if (size < 8) return 1;
   const bool intel = std::memcmp(tiff, "II*\0", 4) == 0;
@@ -66,23 +86,34 @@ bool StartsWith(const std::string& bytes, const char* magic, size_t n,
          std::memcmp(bytes.data() + at, magic, n) == 0;
 }
 
-// The reason for a file that is neither PNG nor JPEG, naming the format when
+// The formats read, for the refusal of any other.
+constexpr const char* kFormatsRead =
+    "the formats read are PNG, JPEG, TIFF, WebP, BMP and PNM (PBM/PGM/PPM)";
+
+// The reason for a file of no format read here, naming the format when
 // its first bytes are those of a common one.
 std::string UnsupportedFormat(const std::string& bytes) {
   const char* name = "not an image format read here";
-  if (StartsWith(bytes, "BM", 2)) {
-    name = "a BMP file";
-  } else if (StartsWith(bytes, "II*\0", 4) || StartsWith(bytes, "MM\0*", 4)) {
-    name = "a TIFF file";
-  } else if (StartsWith(bytes, "GIF8", 4)) {
+  if (StartsWith(bytes, "GIF8", 4)) {
     name = "a GIF file";
-  } else if (StartsWith(bytes, "RIFF", 4) && StartsWith(bytes, "WEBP", 4, 8)) {
-    name = "a WebP file";
-  } else if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' &&
-             bytes[1] <= '6') {
-    name = "a PNM (PBM/PGM/PPM) file";
+  } else if (StartsWith(bytes, "P7", 2)) {
+    name = "a PAM (P7) file";
+  } else if (StartsWith(bytes, "\0\0\0\x0cjP  ", 8) ||
+             StartsWith(bytes, "\xff\x4f\xff\x51", 4)) {
+    name = "a JPEG 2000 file";
+  } else if (StartsWith(bytes, "ftyp", 4, 4)) {
+    name = "an ISO media file (HEIF/AVIF?)";
+  } else if (StartsWith(bytes, "RIFF", 4)) {
+    name = "a RIFF file that is not WebP";
   }
-  return std::string(name) + "; the formats read are PNG and JPEG";
+  return std::string(name) + "; " + kFormatsRead;
+}
+
+// A netpbm file: P1 .. P6 then white space.
+bool IsPnm(const std::string& bytes) {
+  return bytes.size() >= 3 && bytes[0] == 'P' && bytes[1] >= '1' &&
+         bytes[1] <= '6' &&
+         std::strchr(" \t\r\n#", bytes[2]) != nullptr && bytes[2] != '\0';
 }
 
 }  // namespace
@@ -100,6 +131,18 @@ bool DecodeImage(const std::string& bytes, ImageChannels channels,
   if (StartsWith(bytes, "\xff\xd8\xff", 3)) {
     return image_codecs::DecodeJpeg(bytes, gray, image, error);
   }
+  // Classic and BigTIFF, either byte order.
+  if (StartsWith(bytes, "II*\0", 4) || StartsWith(bytes, "MM\0*", 4) ||
+      StartsWith(bytes, "II+\0", 4) || StartsWith(bytes, "MM\0+", 4)) {
+    return image_codecs::DecodeTiff(bytes, gray, image, error);
+  }
+  if (StartsWith(bytes, "RIFF", 4) && StartsWith(bytes, "WEBP", 4, 8)) {
+    return image_codecs::DecodeWebp(bytes, gray, image, error);
+  }
+  if (StartsWith(bytes, "BM", 2)) {
+    return image_codecs::DecodeBmp(bytes, gray, image, error);
+  }
+  if (IsPnm(bytes)) return image_codecs::DecodePnm(bytes, gray, image, error);
   *error = UnsupportedFormat(bytes);
   return false;
 }

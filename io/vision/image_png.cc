@@ -73,18 +73,6 @@ void PngRead(png_structp png, png_bytep out, png_size_t n) {
   source->at += n;
 }
 
-// libpng's grey of 8-bit RGB without gamma (png_do_rgb_to_gray after
-// png_set_rgb_to_gray(png, 1, 0.299, 0.587)): the weights in 15 bits,
-// truncated as png_set_rgb_to_gray_fixed does (29900 * 32768 / 100000 =
-// 9797, 19234, blue the rest), the sum shifted down without rounding.
-// Equal to libpng's on all 2^24 colours; in a loop the compiler vectorises.
-void LumaRow(const png_byte* rgb, png_byte* gray, png_uint_32 width) {
-  for (png_uint_32 x = 0; x < width; ++x, rgb += 3) {
-    gray[x] = static_cast<png_byte>(
-        (9797u * rgb[0] + 19234u * rgb[1] + 3737u * rgb[2]) >> 15);
-  }
-}
-
 // Reads the header and sets cv::imread's transforms for 8-bit grey or BGR.
 // On success *channels and *rowbytes are those of the rows libpng will give;
 // *luma says that they are RGB rows for LumaRow (grey of a plain 8-bit RGB
@@ -145,7 +133,7 @@ bool PngFinishLuma(png_structp png, png_infop info, png_bytep rgb,
   if (setjmp(png_jmpbuf(png))) return false;
   for (png_uint_32 y = 0; y < height; ++y) {
     png_read_row(png, rgb, nullptr);
-    LumaRow(rgb, rows[y], width);
+    image_codecs::LumaRow(rgb, rows[y], width);
   }
   png_read_end(png, info);
   return true;

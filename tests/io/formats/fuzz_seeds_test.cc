@@ -176,12 +176,12 @@ TEST(FuzzSeeds, StreamSeedsPairWithTheOffsetFixed) {
   EXPECT_GE(paired, 2);
 }
 
-// The image decoder's seeds: every PNG and JPEG decodes, to grey and to
-// BGR, at the size its writer gave it (16 x 16 JPEGs, 8 x 8 PNGs but the
-// 4 x 4 16-bit RGBA one).
+// The image decoder's seeds: every file decodes, to grey and to BGR, at
+// the size its writer gave it (16 x 16 JPEGs, 8 x 8 PNGs but the 4 x 4
+// 16-bit RGBA one, 8 x 8 TIFF, WebP, BMP and PNM files).
 TEST(FuzzSeeds, ImageSeedsDecode) {
   const auto seeds = Seeds("image");
-  ASSERT_GE(seeds.size(), 6u);
+  ASSERT_GE(seeds.size(), 10u);
   for (const auto& [name, bytes] : seeds) {
     const bool jpeg = name.size() > 4 && name.substr(name.size() - 4) == ".jpg";
     const int side = jpeg ? 16 : (name == "rgba16.png" ? 4 : 8);
@@ -195,6 +195,27 @@ TEST(FuzzSeeds, ImageSeedsDecode) {
       EXPECT_EQ(image.rows, side) << name;
       EXPECT_EQ(image.channels(), channels == ImageChannels::kGray ? 1 : 3)
           << name;
+    }
+  }
+}
+
+// The per-format image targets' seeds (tiff, webp, bmp, pnm): every file
+// decodes, to grey and to BGR, at its 8 x 8.
+TEST(FuzzSeeds, ImageFormatSeedsDecode) {
+  for (const char* target : {"tiff", "webp", "bmp", "pnm"}) {
+    const auto seeds = Seeds(target);
+    EXPECT_GE(seeds.size(), 2u) << target;
+    for (const auto& [name, bytes] : seeds) {
+      for (const ImageChannels channels :
+           {ImageChannels::kGray, ImageChannels::kBgr}) {
+        cv::Mat image;
+        std::string error;
+        ASSERT_TRUE(DecodeImage(bytes, channels, &image, &error))
+            << target << "/" << name << ": " << error;
+        EXPECT_EQ(image.size(), cv::Size(8, 8)) << target << "/" << name;
+        EXPECT_EQ(image.channels(), channels == ImageChannels::kGray ? 1 : 3)
+            << target << "/" << name;
+      }
     }
   }
 }

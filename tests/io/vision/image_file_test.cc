@@ -458,12 +458,14 @@ TEST_F(ImageFileOnDisk, BrokenFilesAreRefusedWithTheirPath) {
   std::string flipped = png;
   flipped[flipped.size() / 2] ^= 0x40;  // inside IDAT: its CRC fails
   EXPECT_NE(Refusal("flipped.png", flipped).find("PNG"), std::string::npos);
+  // A BMP signature without a BMP header: refused by the BMP reader.
   const std::string bmp = Refusal("a.bmp", std::string("BM\x36\x10\0\0", 6) +
                                                 std::string(64, '\0'));
-  EXPECT_NE(bmp.find("BMP"), std::string::npos) << bmp;
-  EXPECT_NE(bmp.find("PNG and JPEG"), std::string::npos) << bmp;
+  EXPECT_NE(bmp.find("BMP: an unknown header of 0 bytes"), std::string::npos)
+      << bmp;
   EXPECT_NE(Refusal("empty.png", "").find("empty file"), std::string::npos);
-  EXPECT_NE(Refusal("text.png", "hello").find("PNG and JPEG"),
+  EXPECT_NE(Refusal("text.png", "hello")
+                .find("the formats read are PNG, JPEG, TIFF, WebP, BMP and PNM"),
             std::string::npos);
 }
 

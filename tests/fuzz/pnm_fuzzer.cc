@@ -1,0 +1,12 @@
+// libFuzzer target for the PBM / PGM / PPM (libnetpbm) decoder of
+// io/vision/image_file.h: inputs with its signature, decoded to grey and to BGR
+// (tests/fuzz/image_fuzz.h); seeds in tests/fuzz/seeds/pnm/.
+#include "tests/fuzz/image_fuzz.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (handeye::fuzzing::StartsWithAny(
+          data, size, {"P1", "P2", "P3", "P4", "P5", "P6"}, 2)) {
+    handeye::fuzzing::DecodeBothWays(data, size);
+  }
+  return 0;
+}
