@@ -64,6 +64,11 @@ bool CheckHeader(const std::string& bytes, std::string* error) {
     *error = "BMP: an unknown header of " + std::to_string(header) + " bytes";
     return false;
   }
+  if (width == 0 || height == 0) {
+    *error = "BMP: an image of " + std::to_string(width) + " x " +
+             std::to_string(height) + " pixels";
+    return false;
+  }
   if (TooLarge(width, height, error)) {
     *error = "BMP: " + *error;
     return false;

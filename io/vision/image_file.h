@@ -1,6 +1,12 @@
-// Image files without OpenCV's imgcodecs: PNG (libpng) and JPEG
-// (libjpeg-turbo) read to 8-bit grey or BGR, 8-bit grey / BGR written as
-// PNG. The format is told by the file's first bytes, never its name.
+// Image files without OpenCV's imgcodecs: PNG (libpng), JPEG
+// (libjpeg-turbo), TIFF (libtiff), WebP (libwebp), BMP (stb_image) and
+// PBM / PGM / PPM (libnetpbm) read to 8-bit grey or BGR, 8-bit grey / BGR
+// written as PNG. The format is told by the file's first bytes, never its
+// name. Every reader checks the image's size from its header (at most
+// 2^28 pixels) before allocating it, and turns an RGB image grey with the
+// same weights (PNG's, below) but JPEG (libjpeg's luma); 16-bit samples of
+// TIFF and PNM become 8 bits to nearest over their significant bits
+// (image_codecs::SixteenToEight, PNM's maxval).
 //
 // Grey is what cv::imread(path, IMREAD_GRAYSCALE) gives for the same file:
 // for PNG the same libpng transforms (16 bits stripped to 8, alpha dropped
@@ -21,10 +27,12 @@ namespace handeye {
 
 enum class ImageChannels { kGray, kBgr };
 
-// Decodes a PNG or JPEG held in memory to CV_8UC1 (kGray) or CV_8UC3 BGR
-// (kBgr). Fails (false, *error = the reason, without a file name) for an
-// empty buffer, any other format (the reason says which formats are read),
-// a corrupt or truncated file, a CMYK JPEG, or an image above 2^28 pixels.
+// Decodes an image file held in memory (any format above) to CV_8UC1
+// (kGray) or CV_8UC3 BGR (kBgr). Fails (false, *error = the reason, prefixed
+// by the format's name, without a file name) for an empty buffer, any other
+// format (the reason says which formats are read), a corrupt or truncated
+// file, a CMYK JPEG, an animated WebP, an RLE BMP, or an image above 2^28
+// pixels.
 bool DecodeImage(const std::string& bytes, ImageChannels channels,
                  cv::Mat* image, std::string* error);
 

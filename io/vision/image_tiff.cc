@@ -43,6 +43,7 @@ tmsize_t TiffRead(thandle_t handle, void* out, tmsize_t n) {
   if (n < 0) return -1;
   const toff_t left = source->at < source->size ? source->size - source->at : 0;
   const toff_t take = std::min<toff_t>(static_cast<toff_t>(n), left);
+  if (take == 0) return 0;
   std::memcpy(out, source->data + source->at, static_cast<size_t>(take));
   source->at += take;
   return static_cast<tmsize_t>(take);

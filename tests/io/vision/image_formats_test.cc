@@ -401,6 +401,9 @@ TEST_F(ImageFormatsOnDisk, BrokenFilesAreRefusedWithTheirPath) {
   refused("anim.webp", animated, "WebP: an animated file");
   const std::string bmp = testing::WriteBmp(rgb, 24, false);
   refused("cut.bmp", bmp.substr(0, bmp.size() - 10), "BMP: file truncated");
+  Samples none = rgb;  // 67 x 0 (a fuzzer's find: stb_image gave an empty image)
+  none.height = 0;
+  refused("empty.bmp", testing::WriteBmp(none, 24, false), "BMP: an image of 67 x 0 pixels");
   refused("rle.bmp", testing::WriteBmp(grey, 8, false, 1), "BMP: RLE-compressed (BI_RLE8)");
   refused("rle4.bmp", testing::WriteBmp(grey, 8, false, 2), "BMP: RLE-compressed (BI_RLE4)");
   const std::string pgm = testing::WritePnm(grey, 255, false);
