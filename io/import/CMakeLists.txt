@@ -14,6 +14,8 @@ handeye_add_library(import EXPORT import SOURCES
   import_opencv_pairs.cc import_detections.cc
   internal/pose_stream.h internal/pose_stream.cc
   internal/clock_offset.h internal/clock_offset.cc
+  import_folder.cc internal/pose_layout.h internal/pose_layout.cc
+  import_ros_samples.cc import_industrial_kinematic.cc
 )
 target_link_libraries(handeye_import PUBLIC handeye::formats
                       PRIVATE yaml-cpp tinyxml2::tinyxml2 glog::glog)

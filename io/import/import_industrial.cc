@@ -225,10 +225,20 @@ bool ImportIndustrialCalibration(const std::string& in_path,
   std::string file = in_path;
   if (internal::IsDirectory(in_path)) {
     file = JoinPath(in_path, "cal_data.yaml");
+    const std::string kinematic = JoinPath(in_path, "measurements.yaml");
+    if (!internal::IsRegularFile(file) && internal::IsRegularFile(kinematic)) {
+      return internal::ImportIndustrialKinematic(
+          internal::AbsolutePath(kinematic), options, dataset, notes, error);
+    }
     if (!internal::IsRegularFile(file)) {
-      *error = in_path + ": no cal_data.yaml in this folder";
+      *error = in_path +
+               ": no cal_data.yaml (extrinsic hand-eye) nor measurements.yaml "
+               "(kinematic calibration) in this folder";
       return false;
     }
+  } else if (internal::Stem(in_path) == "measurements") {
+    return internal::ImportIndustrialKinematic(internal::AbsolutePath(in_path),
+                                               options, dataset, notes, error);
   }
   file = internal::AbsolutePath(file);
   const std::string dir = internal::ParentPath(file);

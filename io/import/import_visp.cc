@@ -29,6 +29,7 @@
 //    camera_from_target = cMo * visp_tag_from_marker.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <map>
 #include <regex>
 #include <string>
@@ -217,12 +218,47 @@ bool ImportVisp(const std::string& in_path,
         "from the images");
   }
 
-  // Target.
+  // Target. An AprilTag's id, which ViSP's files do not record, from the
+  // first image of a sample in which the command's detector sees tags of
+  // the family: the one id seen, or a refusal naming them.
+  internal::MarkerIdFinder find_id;
+  if (options.marker_ids_in_image) {
+    find_id = [&](const std::string& dictionary, int* id, std::string* source,
+                  std::string* why) {
+      for (const auto& [index, name] : found.images) {
+        if (!found.poses.count(index)) continue;
+        std::vector<int> ids;
+        std::string read_error;
+        if (!options.marker_ids_in_image(JoinPath(dir, name), dictionary, &ids,
+                                         &read_error) ||
+            ids.empty()) {
+          continue;
+        }
+        std::sort(ids.begin(), ids.end());
+        ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+        if (ids.size() > 1) {
+          std::string list;
+          for (int i : ids) list += (list.empty() ? "" : ", ") + std::to_string(i);
+          *why = "the tag id is not in ViSP's files and " + name +
+                 " shows several tags of " + dictionary + " (ids " + list +
+                 "): give the target's with --marker_id=N";
+          return false;
+        }
+        *id = ids.front();
+        *source = "the only tag of " + dictionary + " seen in " + name +
+                  ", the first image; ViSP's files do not record it; "
+                  "override with --marker_id";
+        return true;
+      }
+      return false;
+    };
+  }
   for (const std::string& name : target_files) {
     TargetSpec target;
     bool found_target = false;
     if (!internal::ParseVispTarget(JoinPath(dir, name), options.marker_id,
-                                   &target, notes, &found_target, error)) {
+                                   find_id, &target, notes, &found_target,
+                                   error)) {
       return false;
     }
     if (found_target) {

@@ -6,6 +6,7 @@
 
 #include "io/formats/dataset_io.h"
 #include "io/import/internal/import_util.h"
+#include "io/import/internal/pose_layout.h"
 
 namespace handeye {
 
@@ -25,6 +26,29 @@ bool ImportOptions::IsValid(std::string* error) const {
              opencv_camera + "'";
     return false;
   }
+  if (!robot_pose.empty() && robot_pose != "base_from_flange" &&
+      robot_pose != "flange_from_base") {
+    *error = "import: --robot_pose must be base_from_flange or "
+             "flange_from_base, got '" + robot_pose + "'";
+    return false;
+  }
+  if (!quaternion_order.empty() && quaternion_order != "xyzw" &&
+      quaternion_order != "wxyz") {
+    *error = "import: --quaternion_order must be xyzw or wxyz, got '" +
+             quaternion_order + "'";
+    return false;
+  }
+  if (!rotation.empty() && !internal::IsRotationName(rotation)) {
+    *error = "import: --rotation must be rotvec or euler_ and three axes "
+             "(euler_xyz about the fixed axes, euler_ZYX about the moving "
+             "ones, ...), got '" + rotation + "'";
+    return false;
+  }
+  if (!angle_unit.empty() && angle_unit != "rad" && angle_unit != "deg") {
+    *error = "import: --angle_unit must be rad or deg, got '" + angle_unit +
+             "'";
+    return false;
+  }
   if (marker_id.has_value() && *marker_id < 0) {
     *error = "import: marker_id must be 0 or more";
     return false;
@@ -33,8 +57,9 @@ bool ImportOptions::IsValid(std::string* error) const {
 }
 
 std::vector<std::string> ImportKinds() {
-  return {"visp", "industrial_calibration", "tabb", "csv", "opencv_pairs",
-          "detections"};
+  return {"visp",         "industrial_calibration", "tabb",
+          "csv",          "opencv_pairs",           "detections",
+          "folder",       "moveit",                 "easy_handeye"};
 }
 
 bool ImportDataset(const std::string& kind,
@@ -70,6 +95,12 @@ bool ImportDatasetWithOrigins(const std::string& kind,
     ok = ImportOpenCvPairs(in_path, options, dataset, notes, error);
   } else if (kind == "detections") {
     ok = ImportDetections(in_path, options, dataset, notes, error);
+  } else if (kind == "folder") {
+    ok = ImportFolder(in_path, options, dataset, notes, error);
+  } else if (kind == "moveit") {
+    ok = ImportMoveit(in_path, options, dataset, notes, error);
+  } else if (kind == "easy_handeye") {
+    ok = ImportEasyHandeye(in_path, options, dataset, notes, error);
   } else {
     std::string kinds;
     for (const std::string& k : ImportKinds()) {

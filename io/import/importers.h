@@ -51,6 +51,7 @@
 #ifndef HANDEYE_IO_IMPORT_IMPORTERS_H_
 #define HANDEYE_IO_IMPORT_IMPORTERS_H_
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -82,6 +83,28 @@ struct ImportOptions {
   // matrices: "target2cam" (= camera_from_target) or "cam2target".
   std::string opencv_hand = "gripper2base";
   std::string opencv_camera = "target2cam";
+  // folder: the pose file, or a folder of one pose file per image, and a
+  // glob of the images, both relative to the input folder ("" = found in
+  // the folder, import_folder.cc).
+  std::string poses;
+  std::string images;
+  // folder (robot_pose also moveit and easy_handeye): the conventions the
+  // numbers cannot state; "" = decided from the data. robot_pose:
+  // base_from_flange | flange_from_base; quaternion_order: xyzw | wxyz;
+  // rotation: rotvec | euler_<axes> (SciPy's names: lower case about the
+  // fixed axes, upper case about the moving ones); angle_unit: rad | deg.
+  std::string robot_pose;
+  std::string quaternion_order;
+  std::string rotation;
+  std::string angle_unit;
+  // visp, AprilTag target without an id in its files nor marker_id: the
+  // ids of `dictionary` seen in an image, for the importer to take the one
+  // tag the images show (the command sets it to io/vision's detector;
+  // unset, id 0 is assumed). False with `error` when the image cannot be
+  // read.
+  std::function<bool(const std::string& image, const std::string& dictionary,
+                     std::vector<int>* ids, std::string* error)>
+      marker_ids_in_image;
 
   bool IsValid(std::string* error) const;
 };
@@ -168,6 +191,15 @@ bool ImportDetections(const std::string& in_path,
                       Dataset* dataset,
                       std::vector<std::string>* notes,
                       std::string* error);
+bool ImportFolder(const std::string& in_path, const ImportOptions& options,
+                  Dataset* dataset, std::vector<std::string>* notes,
+                  std::string* error);
+bool ImportMoveit(const std::string& in_path, const ImportOptions& options,
+                  Dataset* dataset, std::vector<std::string>* notes,
+                  std::string* error);
+bool ImportEasyHandeye(const std::string& in_path,
+                       const ImportOptions& options, Dataset* dataset,
+                       std::vector<std::string>* notes, std::string* error);
 
 }  // namespace handeye
 

@@ -344,6 +344,24 @@ bool DetectCharuco(const cv::Mat& gray,
   return true;
 }
 
+bool MarkerIdsInImage(const cv::Mat& gray, const std::string& dictionary,
+                      std::vector<int>* ids, std::string* error) {
+  const cv::Ptr<cv::aruco::Dictionary> dict = Dictionary(dictionary, error);
+  if (!dict) return false;
+  std::vector<std::vector<cv::Point2f>> marker_corners;
+  ids->clear();
+  try {
+    cv::aruco::detectMarkers(gray, dict, marker_corners, *ids,
+                             cv::aruco::DetectorParameters::create());
+  } catch (const cv::Exception& e) {
+    if (error != nullptr) {
+      *error = std::string("marker detection failed in OpenCV: ") + e.what();
+    }
+    return false;
+  }
+  return true;
+}
+
 bool DetectMarker(const cv::Mat& gray,
                   const TargetSpec& target,
                   const ArucoOptions& options,

@@ -78,6 +78,12 @@ bool DetectMarker(const cv::Mat& gray,
                   std::vector<CornerObservation>* corners,
                   std::string* error);
 
+// The ids of the markers of `dictionary` (an OpenCV name) in an 8-bit grey
+// image, as detectMarkers finds them (a marker seen twice is listed twice).
+// Fails for an unknown dictionary or an OpenCV error.
+bool MarkerIdsInImage(const cv::Mat& gray, const std::string& dictionary,
+                      std::vector<int>* ids, std::string* error);
+
 // The bits of marker `id` of dictionary `dictionary` with its one-bit black
 // border: an (n+2) x (n+2) CV_8UC1 of 0 (black) and 1 (white), row 0 at the
 // top of the printed marker. Fails for an unknown name or an id outside the

@@ -274,6 +274,24 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   const Dataset& dataset = out->dataset;
   const std::vector<ViewRecord>& records = out->records;
 
+  // Too few views left to solve: say why they were set aside rather than
+  // what the closed form makes of the few that are left.
+  int usable = 0;
+  const ViewRecord* first_aside = nullptr;
+  for (const ViewRecord& r : records) {
+    usable += r.used;
+    if (!r.used && first_aside == nullptr) first_aside = &r;
+  }
+  if (usable < 3 && first_aside != nullptr) {
+    *error = std::to_string(usable) + " of " + std::to_string(records.size()) +
+             " views usable, at least 3 are needed; " +
+             std::to_string(records.size() - usable) +
+             " set aside, the first (\"" + first_aside->id +
+             "\") because: " + first_aside->reason;
+    out->status = CalibrateStatus::kUndetermined;
+    return false;
+  }
+
   out->runs = RunClosedForms(dataset.setup, records, options.method);
   const std::vector<ClosedFormRun>& runs = out->runs;
   const ClosedFormRun& chosen = runs.front();

@@ -15,6 +15,8 @@
 #include "io/formats/dataset_io.h"
 #include "io/import/import_streams.h"
 #include "io/import/importers.h"
+#include "io/vision/aruco.h"
+#include "io/vision/image_file.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
 
@@ -32,7 +34,8 @@ DECLARE_int32(camera_height);
 
 DEFINE_string(from, "",
               "input layout: visp | industrial_calibration | tabb | csv | "
-              "opencv_pairs | detections | streams");
+              "opencv_pairs | detections | folder | moveit | easy_handeye | "
+              "streams");
 DEFINE_string(in, "",
               "input folder (or file, for industrial_calibration, csv, "
               "opencv_pairs, detections)");
@@ -53,8 +56,24 @@ DEFINE_string(camera_pose, "camera_from_target",
               "streams: the camera stream's poses, camera_from_target | "
               "target_from_camera");
 DEFINE_string(robot_pose, "base_from_flange",
-              "streams: the robot stream's poses, base_from_flange | "
-              "flange_from_base");
+              "streams, folder, moveit, easy_handeye: the robot poses in the "
+              "input, base_from_flange | flange_from_base (folder: decided "
+              "from the poses unless given)");
+DEFINE_string(poses, "",
+              "folder: the pose file (one pose per line) or a folder of one "
+              "pose file per image, relative to --in (default: found there)");
+DEFINE_string(images, "",
+              "folder: a glob of the images relative to --in, e.g. "
+              "'cam0/*.bmp' (default: the images in --in or --in/images)");
+DEFINE_string(quaternion_order, "",
+              "folder, 7 numbers per pose: xyzw | wxyz (default: xyzw after "
+              "the position, wxyz before it)");
+DEFINE_string(rotation, "",
+              "folder, 6 numbers per pose: rotvec | euler_xyz | euler_ZYX | "
+              "... (SciPy's axis names; default: decided from the angles)");
+DEFINE_string(angle_unit, "",
+              "folder, 6 numbers per pose: rad | deg (default: deg when an "
+              "angle exceeds 2 pi)");
 DEFINE_double(time_offset_s, 0.0,
               "streams: when given, fixes the clock offset (a camera stamp t "
               "pairs with robot time t + offset) instead of estimating it");
@@ -259,6 +278,36 @@ int RunImport() {
   if (setup_given) options.setup = setup;
   if (FLAGS_metres_per_unit > 0.0) options.metres_per_unit = FLAGS_metres_per_unit;
   if (FLAGS_marker_id >= 0) options.marker_id = FLAGS_marker_id;
+  if (FLAGS_from != "folder" &&
+      (IsGiven("poses") || IsGiven("images") || IsGiven("quaternion_order") ||
+       IsGiven("rotation") || IsGiven("angle_unit"))) {
+    PrintError("import", "flags --poses, --images, --quaternion_order, "
+                         "--rotation and --angle_unit go with --from=folder");
+    return kExitBadInput;
+  }
+  options.poses = FLAGS_poses;
+  options.images = FLAGS_images;
+  options.quaternion_order = FLAGS_quaternion_order;
+  options.rotation = FLAGS_rotation;
+  options.angle_unit = FLAGS_angle_unit;
+  if (IsGiven("robot_pose")) {
+    if (FLAGS_from != "folder" && FLAGS_from != "moveit" &&
+        FLAGS_from != "easy_handeye") {
+      PrintError("import", "flag --robot_pose goes with --from=streams, "
+                           "folder, moveit or easy_handeye");
+      return kExitBadInput;
+    }
+    options.robot_pose = FLAGS_robot_pose;
+  }
+  // ViSP's AprilTag folders do not record the tag's id: the importer asks
+  // the images.
+  options.marker_ids_in_image = [](const std::string& image,
+                                   const std::string& dictionary,
+                                   std::vector<int>* ids, std::string* why) {
+    cv::Mat gray;
+    return ReadImageFile(image, ImageChannels::kGray, &gray, why) &&
+           MarkerIdsInImage(gray, dictionary, ids, why);
+  };
   if (FLAGS_from == "opencv_pairs") {
     options.opencv_hand = FLAGS_hand;
     if (!FLAGS_camera.empty()) options.opencv_camera = FLAGS_camera;
@@ -295,13 +344,15 @@ const Command& ImportCommand() {
   static const Command command = {
       "import",
       "convert a public layout (visp, industrial_calibration, tabb, csv, "
-      "opencv_pairs, detections) or two time-stamped pose streams "
+      "opencv_pairs, detections, folder, moveit, easy_handeye) or two "
+      "time-stamped pose streams "
       "(--from=streams --robot=R.csv --camera=C.csv) to DIR/dataset.yaml",
       {"from", "in", "out", "setup", "metres_per_unit", "marker_id", "robot",
        "camera", "hand", "camera_pose", "robot_pose", "time_offset_s",
        "max_time_offset_s", "max_gap_s", "max_samples", "board", "board_cols",
        "board_rows", "square_mm", "intrinsics", "distortion_coeffs",
-       "camera_width", "camera_height"},
+       "camera_width", "camera_height", "poses", "images",
+       "quaternion_order", "rotation", "angle_unit"},
       &RunImport};
   return command;
 }

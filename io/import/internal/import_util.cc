@@ -96,7 +96,8 @@ std::string Stem(const std::string& name) {
 
 bool IsImageExtension(const std::string& extension) {
   static const char* const kImageExtensions[] = {
-      "png", "jpg", "jpeg", "bmp", "tif", "tiff", "pgm", "ppm", "pnm"};
+      "png", "jpg", "jpeg", "bmp", "tif", "tiff", "pgm", "ppm", "pnm",
+      "webp"};
   const std::string ext = ToLower(extension);
   for (const char* e : kImageExtensions) {
     if (ext == e) return true;

@@ -67,6 +67,13 @@ bool ImportCsvRows(const std::string& in_path, const ImportOptions& options,
                    Dataset* dataset, std::vector<std::string>* notes,
                    SampleOrigins* origins, std::string* error);
 
+// industrial_calibration's kinematic-calibration layout: `file` is its
+// measurements.yaml (import_industrial_kinematic.cc).
+bool ImportIndustrialKinematic(const std::string& file,
+                               const ImportOptions& options, Dataset* dataset,
+                               std::vector<std::string>* notes,
+                               std::string* error);
+
 }  // namespace internal
 }  // namespace handeye
 

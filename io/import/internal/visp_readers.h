@@ -5,6 +5,7 @@
 #ifndef HANDEYE_IO_IMPORT_INTERNAL_VISP_READERS_H_
 #define HANDEYE_IO_IMPORT_INTERNAL_VISP_READERS_H_
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,8 +34,16 @@ bool ParseVispCamera(const std::string& path,
 // file states ("id: 10"), else 0 (ViSP's files do not record it). Returns
 // false with `error` for a file that names a target but cannot be read;
 // `found` tells whether the file described a target at all.
+// `find_id`, when set, is asked for the id (given the dictionary) when
+// neither `marker_id` nor the file gives one: true with the id and where it
+// came from, false with `error` set to refuse, false with `error` empty to
+// fall back to 0.
+using MarkerIdFinder = std::function<bool(
+    const std::string& dictionary, int* id, std::string* source,
+    std::string* error)>;
 bool ParseVispTarget(const std::string& path,
                      std::optional<int> marker_id,
+                     const MarkerIdFinder& find_id,
                      TargetSpec* target,
                      std::vector<std::string>* notes,
                      bool* found,

@@ -39,6 +39,7 @@ Rigid3d VispTagFromMarker() {
 
 bool ParseVispTarget(const std::string& path,
                      std::optional<int> marker_id,
+                     const MarkerIdFinder& find_id,
                      TargetSpec* target,
                      std::vector<std::string>* notes,
                      bool* found,
@@ -114,9 +115,21 @@ bool ParseVispTarget(const std::string& path,
       id = std::stoi(m_id[1].str());
       id_source = "from the file";
     } else {
-      id_source =
-          "not recorded in ViSP's files (its apps take the first tag they "
-          "detect): 0 assumed, give the real one with --marker_id";
+      std::string find_error;
+      if (find_id && find_id(dictionary, &id, &id_source, &find_error)) {
+        // id and id_source set by the images.
+      } else if (!find_error.empty()) {
+        *error = path + ": " + find_error;
+        return false;
+      } else {
+        id = 0;
+        id_source =
+            "not recorded in ViSP's files (its apps take the first tag they "
+            "detect)" +
+            std::string(find_id ? " and no tag of the family seen in the images"
+                                : "") +
+            ": 0 assumed, give the real one with --marker_id";
+      }
     }
     const int count = ArucoDictionarySize(dictionary);
     if (id < 0 || id >= count) {

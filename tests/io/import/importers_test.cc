@@ -30,7 +30,7 @@ TEST(ImportDatasetTest, UnknownKindIsRefused) {
   EXPECT_FALSE(ImportDataset("kalibr", "/nonexistent", &d, &notes, &error));
   EXPECT_THAT(error, HasSubstr("kalibr"));
   EXPECT_THAT(error, HasSubstr("visp"));
-  EXPECT_EQ(ImportKinds().size(), 6u);
+  EXPECT_EQ(ImportKinds().size(), 9u);
 }
 
 TEST(ImportDatasetTest, BadOptionsAreRefused) {
