@@ -115,7 +115,7 @@ target_compile_definitions(io_formats_fuzz_seeds_test PRIVATE
   HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # io/import/
-foreach(test importers visp industrial tabb csv streams)
+foreach(test importers visp industrial tabb csv streams folder)
   handeye_add_test(io_import_${test}_test SOURCES io/import/${test}_test.cc
                    LIBS handeye::import)
 endforeach()
