@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "core/rotation.h"
@@ -49,6 +51,42 @@ double Spread(const std::vector<Rigid3d>& poses) {
   double sum = 0.0;
   for (const Rigid3d& p : poses) sum += (p.translation - mean).squaredNorm();
   return std::sqrt(sum / poses.size());
+}
+
+// How well the poses look at one spot: the smallest RMS distance of a
+// point from the lines through each pose's origin along one direction fixed
+// in the pose's frame, over directions on a Fibonacci sphere (~3 deg
+// apart). A calibration's flange carries a camera aimed at the target (or
+// a target shown to the camera), so base_from_flange passes this test and
+// its inverse does not. Infinity when the lines are all parallel.
+double LookAtResidual(const std::vector<Rigid3d>& poses) {
+  const int directions = 4000;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < directions; ++k) {
+    const double z = 1.0 - 2.0 * (k + 0.5) / directions;
+    const double r = std::sqrt(1.0 - z * z);
+    const double phi = k * M_PI * (3.0 - std::sqrt(5.0));
+    const Eigen::Vector3d d(r * std::cos(phi), r * std::sin(phi), z);
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (const Rigid3d& p : poses) {
+      const Eigen::Vector3d u = p.RotationMatrix() * d;
+      const Eigen::Matrix3d q = Eigen::Matrix3d::Identity() - u * u.transpose();
+      a += q;
+      b += q * p.translation;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
+    if (eig.eigenvalues()[0] < 1e-3 * poses.size()) continue;
+    const Eigen::Vector3d x = a.ldlt().solve(b);
+    double sum = 0.0;
+    for (const Rigid3d& p : poses) {
+      const Eigen::Vector3d u = p.RotationMatrix() * d;
+      const Eigen::Vector3d off = x - p.translation;
+      sum += (off - u * u.dot(off)).squaredNorm();
+    }
+    best = std::min(best, std::sqrt(sum / poses.size()));
+  }
+  return best;
 }
 
 // A 4x4 (or 3x4) row-major block, or the transpose of a 4x4 when
@@ -388,20 +426,38 @@ bool PosesFromNumbers(const std::vector<PoseNumbers>& poses,
   std::string direction = given.robot_pose;
   std::string why = "given";
   if (direction.empty()) {
-    const double ratio = 1.5;
-    direction = spread_given * ratio < spread_inverted ? "base_from_flange"
-                : spread_inverted * ratio < spread_given
-                    ? "flange_from_base"
-                    : "";
     std::ostringstream s;
     s.precision(3);
-    s << "the translations spread " << 1e3 * spread_given << " mm as given, "
-      << 1e3 * spread_inverted << " mm inverted";
-    if (direction.empty()) {
-      direction = "base_from_flange";
-      s << ": too close to tell, taken as given";
+    // First test: which reading aims one axis of the flange at one spot.
+    const double aim_given = poses.size() >= 4 ? LookAtResidual(as_read) : 0.0;
+    const double aim_inverted =
+        poses.size() >= 4 ? LookAtResidual(inverted) : 0.0;
+    const double aim_ratio = 2.0;
+    if (std::isfinite(aim_given) && std::isfinite(aim_inverted) &&
+        (aim_given * aim_ratio < aim_inverted ||
+         aim_inverted * aim_ratio < aim_given)) {
+      direction = aim_given < aim_inverted ? "base_from_flange"
+                                           : "flange_from_base";
+      s << "an axis of the flange points at one spot within "
+        << 1e3 * std::min(aim_given, aim_inverted) << " mm RMS read so, "
+        << 1e3 * std::max(aim_given, aim_inverted)
+        << " mm read the other way: a calibration aims the camera at the "
+           "target";
     } else {
-      s << "; a flange turning in a small region is base_from_flange";
+      // Second: the flange turns within a small region.
+      const double ratio = 1.5;
+      direction = spread_given * ratio < spread_inverted ? "base_from_flange"
+                  : spread_inverted * ratio < spread_given
+                      ? "flange_from_base"
+                      : "";
+      s << "the translations spread " << 1e3 * spread_given
+        << " mm as given, " << 1e3 * spread_inverted << " mm inverted";
+      if (direction.empty()) {
+        direction = "base_from_flange";
+        s << ": too close to tell, taken as given";
+      } else {
+        s << "; a flange turning in a small region is base_from_flange";
+      }
     }
     s << "; override with --robot_pose="
       << (direction == "base_from_flange" ? "flange_from_base"

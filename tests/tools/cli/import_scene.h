@@ -141,6 +141,7 @@ class ImportChainFixture : public testing::CliTest {
     CalibrationResult result;
     const testing::RunResult import =
         Run("import " + import_args + " --out=" + Path("imported"));
+    import_run = import;
     EXPECT_EQ(import.exit_code, 0) << import.err << import.out;
     if (import.exit_code != 0) return result;
     const testing::RunResult detect =
@@ -159,6 +160,9 @@ class ImportChainFixture : public testing::CliTest {
         << error;
     return result;
   }
+
+  // The import step of the last Chain (its notes are on stdout).
+  testing::RunResult import_run;
 };
 
 inline double StdOf(const CalibrationResult& result, const std::string& name) {
