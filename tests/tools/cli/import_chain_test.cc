@@ -177,6 +177,81 @@ TEST_F(ImportChainTest, VispEyeToHandAprilTag) {
   ExpectScene(Chain("--from=visp --marker_id=10 --in=" + in), s, 0.02, 0.2);
 }
 
+TargetSpec AprilTag(int id) {
+  TargetSpec tag;
+  tag.type = TargetType::kMarker;
+  tag.dictionary = "DICT_APRILTAG_36h11";
+  tag.marker = 0.08;
+  tag.marker_id = id;
+  return tag;
+}
+
+// Without --marker_id the importer takes the one tag id the first image
+// shows, and says so.
+TEST_F(ImportChainTest, VispEyeToHandAprilTagIdFromTheImages) {
+  const Scene s = MakeScene(Setup::kEyeToHand, AprilTag(10), 12, 0.5);
+  const std::string in = Path("data-eye-to-hand");
+  WriteVisp(s, in, "36h11 Apriltag\nsize: 0.08 m\n");
+  ExpectScene(Chain("--from=visp --in=" + in), s, 0.02, 0.2);
+  EXPECT_THAT(import_run.out,
+              ::testing::HasSubstr("id 10 (the only tag of "
+                                   "DICT_APRILTAG_36h11 seen in "
+                                   "franka_image-1.png"));
+}
+
+// Two tags in the images: which one is the target is not guessed.
+TEST_F(ImportChainTest, VispAprilTagSeveralIdsRefused) {
+  const Scene s = MakeScene(Setup::kEyeToHand, AprilTag(10), 3, 0.3);
+  const std::string in = Path("data-eye-to-hand");
+  WriteVisp(s, in, "36h11 Apriltag\nsize: 0.08 m\n");
+  // Image 1 shows tag 3 too, beside tag 10 (the render's background is
+  // white, so the darker of the two renders shows both).
+  cv::Mat first, second;
+  std::string error;
+  RenderOptions options;
+  ASSERT_TRUE(RenderTarget(s.camera, s.target, s.camera_from_target[0],
+                           options, &first, &error))
+      << error;
+  const Rigid3d beside =
+      s.camera_from_target[0] *
+      Pose({0.0, 0.0, 0.0}, {0.12, 0.0, 0.0});
+  ASSERT_TRUE(RenderTarget(s.camera, AprilTag(3), beside, options, &second,
+                           &error))
+      << error;
+  ASSERT_TRUE(WritePngFile(in + "/franka_image-1.png", cv::min(first, second),
+                           &error))
+      << error;
+  const testing::RunResult r =
+      Run("import --from=visp --in=" + in + " --out=" + Path("out"));
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_THAT(r.err, ::testing::HasSubstr(
+                         "franka_image-1.png shows several tags of "
+                         "DICT_APRILTAG_36h11 (ids 3, 10)"));
+  EXPECT_THAT(r.err, ::testing::HasSubstr("--marker_id=N"));
+  EXPECT_FALSE(fs::exists(Path("out/dataset.yaml")));
+}
+
+// Every view set aside (the wrong tag id): calibrate names the cause, not
+// what the closed form makes of no views.
+TEST_F(ImportChainTest, VispWrongTagIdSaysWhyTheViewsWereSetAside) {
+  const Scene s = MakeScene(Setup::kEyeToHand, AprilTag(10), 4, 0.5);
+  const std::string in = Path("data-eye-to-hand");
+  WriteVisp(s, in, "36h11 Apriltag\nsize: 0.08 m\n");
+  ASSERT_EQ(Run("import --from=visp --marker_id=3 --in=" + in +
+                " --out=" + Path("imported"))
+                .exit_code,
+            0);
+  const testing::RunResult r =
+      Run("calibrate --dataset=" + Path("imported/dataset.yaml") +
+          " --out=" + Path("calibrated") + " --noloo");
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_THAT(r.err, ::testing::HasSubstr("0 of 4 views usable"));
+  EXPECT_THAT(r.err, ::testing::HasSubstr(
+                         "marker 3 of DICT_APRILTAG_36h11 not found "
+                         "(markers seen: 10)"));
+  EXPECT_THAT(r.err, ::testing::Not(::testing::HasSubstr("degenerate")));
+}
+
 TEST_F(ImportChainTest, TabbChessboardWithoutIntrinsics) {
   const Scene s = MakeScene(Setup::kEyeInHand, Chessboard(), 12, 0.6);
   const std::string in = Path("tabb");
