@@ -273,7 +273,10 @@ std::string CameraSection(const CalibrationResult& result) {
                    : "pinhole (no distortion)");
   body += Row2(
       "image size",
-      std::to_string(cam.width) + " × " + std::to_string(cam.height) + " px");
+      cam.width > 0 && cam.height > 0
+          ? std::to_string(cam.width) + " × " + std::to_string(cam.height) +
+                " px"
+          : std::string("not known (no images: pose-only samples)"));
   if (cam.HasIntrinsics()) {
     body += Row2("fx, fy (px)", Px(cam.fx) + ", " + Px(cam.fy));
     body += Row2("cx, cy (px)", Px(cam.cx) + ", " + Px(cam.cy));

@@ -201,12 +201,23 @@ std::string AnswerSection(const CalibrationResult& result) {
   if (!result.uncertainty.has_value()) {
     body += NotAvailable("standard deviations: the result has no covariance");
   } else {
-    body +=
-        "<p>σ: one standard deviation, scaled by the measured residual "
-        "(σ̂ = " +
-        Px(result.uncertainty->sigma_px) +
-        " px per image axis); rotation σ are about the transform's own "
-        "axes.</p>\n";
+    // Pose-only data have no pixel component: their σ̂ are an angle and a
+    // length.
+    std::string sigmas;
+    bool pixels = !result.noise.has_value();
+    if (result.noise.has_value()) {
+      for (const ResultNoiseComponent& c : result.noise->components) {
+        pixels |= c.unit == "px";
+        sigmas += (sigmas.empty() ? "" : ", ") + FormatInUnit(c.sigma, c.unit) +
+                  " " + Escape(c.unit) + " (" + Escape(c.name) + ")";
+      }
+    }
+    body += "<p>σ: one standard deviation, scaled by the measured residual "
+            "(σ̂ = " +
+            (pixels || sigmas.empty()
+                 ? Px(result.uncertainty->sigma_px) + " px per image axis"
+                 : sigmas) +
+            "); rotation σ are about the transform's own axes.</p>\n";
   }
   body +=
       "<div class=\"two\"><div>\n" +

@@ -274,20 +274,9 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   const Dataset& dataset = out->dataset;
   const std::vector<ViewRecord>& records = out->records;
 
-  // Too few views left to solve: say why they were set aside rather than
-  // what the closed form makes of the few that are left.
-  int usable = 0;
-  const ViewRecord* first_aside = nullptr;
-  for (const ViewRecord& r : records) {
-    usable += r.used;
-    if (!r.used && first_aside == nullptr) first_aside = &r;
-  }
-  if (usable < 3 && first_aside != nullptr) {
-    *error = std::to_string(usable) + " of " + std::to_string(records.size()) +
-             " views usable, at least 3 are needed; " +
-             std::to_string(records.size() - usable) +
-             " set aside, the first (\"" + first_aside->id +
-             "\") because: " + first_aside->reason;
+  const std::string too_few = TooFewViewsMessage(records);
+  if (!too_few.empty()) {
+    *error = too_few;
     out->status = CalibrateStatus::kUndetermined;
     return false;
   }
@@ -310,7 +299,10 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   const char* robot_name = RobotSideName(dataset.setup);
   const char* world_name = WorldSideName(dataset.setup);
 
-  console->Printf("\n  %-14s %-6s %9s", "method", "status", "reproj px");
+  // Pose-only data: residuals in deg / mm, not a reprojection in px.
+  const bool pose_only = IsPoseOnly(used_dataset);
+  console->Printf("\n  %-14s %-6s %9s", "method", "status",
+                  pose_only ? "pose residual RMS" : "reproj px");
   if (truth) {
     console->Printf("   %-23s   %-23s",
                     (std::string(robot_name) + " error").c_str(),
@@ -324,9 +316,12 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
       console->Printf(" %9s\n", "-");
       continue;
     }
-    console->Printf(" %9.3f", ChainReprojectionRms(used_dataset,
-                                                   run.robot_side,
-                                                   run.world_side, nullptr));
+    const double run_px = ChainReprojectionRms(used_dataset, run.robot_side,
+                                               run.world_side, nullptr);
+    console->Printf(" %9s", ResidualText(used_dataset,
+                                         EstimateOf(run.robot_side,
+                                                    run.world_side),
+                                         run_px).c_str());
     if (truth) {
       console->Printf("   %s   %s",
                       FormatError(run.robot_side, truth->robot_side).c_str(),
@@ -367,8 +362,10 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
       return false;
     }
     out->refined = true;
-    console->Printf("  %-14s %-6s %9.3f", "refined",
-                    RefineStatusName(summary.status), summary.final_rms_px);
+    console->Printf("  %-14s %-6s %9s", "refined",
+                    RefineStatusName(summary.status),
+                    ResidualText(used_dataset, EstimateOf(refined),
+                                 summary.final_rms_px).c_str());
     if (truth) {
       console->Printf(
           "   %s   %s",
@@ -425,10 +422,18 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
     console->Printf("  motion: %s\n", report.motion.advice.c_str());
   }
 
-  console->Printf("\n  summary\n  reprojection RMS: closed form (%s) %.3f px",
-                  ClosedFormMethodName(chosen.method), closed_rms);
+  console->Printf("\n  summary\n  %s: closed form (%s) %s%s",
+                  pose_only ? "pose residual RMS" : "reprojection RMS",
+                  ClosedFormMethodName(chosen.method),
+                  ResidualText(used_dataset,
+                               EstimateOf(chosen.robot_side, chosen.world_side),
+                               closed_rms).c_str(),
+                  pose_only ? "" : " px");
   if (options.refine) {
-    console->Printf(", refined %.3f px", out->refine_summary.final_rms_px);
+    console->Printf(", refined %s%s",
+                    ResidualText(used_dataset, EstimateOf(out->refine_result),
+                                 out->refine_summary.final_rms_px).c_str(),
+                    pose_only ? "" : " px");
   }
   console->Printf(
       "\n  %s: %s\n  %s: %s\n", robot_name,

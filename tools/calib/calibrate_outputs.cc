@@ -10,6 +10,7 @@
 #include "io/formats/dataset_io.h"
 #include "io/vision/image_store.h"
 #include "io/vision/overlay.h"
+#include "tools/calib/leave_one_out.h"
 
 namespace handeye {
 namespace {
@@ -104,6 +105,36 @@ int WriteOverlays(const Dataset& dataset,
     ++written;
   }
   return written;
+}
+
+bool IsPoseOnly(const Dataset& used) {
+  for (const Sample& s : used.samples) {
+    if (!s.corners.empty() || !s.views.empty()) return false;
+  }
+  return !used.samples.empty();
+}
+
+std::string ResidualText(const Dataset& used, const ChainEstimate& chain,
+                         double rms_px) {
+  double rot = 0.0, trans = 0.0;
+  int n = 0;
+  if (IsPoseOnly(used)) {
+    for (const Sample& s : used.samples) {
+      double r = 0.0, t = 0.0;
+      if (!HeldOutPoseResidual(used, s, chain, &r, &t)) continue;
+      rot += r * r;
+      trans += t * t;
+      ++n;
+    }
+  }
+  char text[64];
+  if (n == 0) {
+    std::snprintf(text, sizeof(text), "%.3f", rms_px);
+  } else {
+    std::snprintf(text, sizeof(text), "%.3f deg / %.2f mm",
+                  std::sqrt(rot / n), std::sqrt(trans / n));
+  }
+  return text;
 }
 
 }  // namespace handeye

@@ -12,6 +12,7 @@
 #include "core/rigid3.h"
 #include "io/formats/report_data.h"
 #include "io/formats/result_io.h"
+#include "tools/calib/report_builder.h"
 
 namespace handeye {
 
@@ -24,6 +25,15 @@ class ImageStore;  // io/vision/image_store.h
 std::string FormatWithStd(const CalibrationResult& result,
                           const std::string& name,
                           const Rigid3d& transform);
+
+// Pose-only data: no sample of `used` has corners (nor a rig's views).
+bool IsPoseOnly(const Dataset& used);
+// A chain's residual as the console prints it: for pose-only data the RMS
+// rotation angle and translation between each measured camera_from_target
+// and the one `chain` predicts ("0.031 deg / 0.27 mm"), else `rms_px`
+// ("0.412", pixels).
+std::string ResidualText(const Dataset& used, const ChainEstimate& chain,
+                         double rms_px);
 
 // A sample id as a file name: anything but letters, digits, '.', '-' and
 // '_' becomes '_' ("." and ".." get a leading '_').

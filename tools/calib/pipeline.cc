@@ -346,4 +346,19 @@ ClosedFormSolution ToSolution(const ClosedFormRun& run) {
   return solution;
 }
 
+std::string TooFewViewsMessage(const std::vector<ViewRecord>& records) {
+  int usable = 0;
+  const ViewRecord* first_aside = nullptr;
+  for (const ViewRecord& r : records) {
+    usable += r.used;
+    if (!r.used && first_aside == nullptr) first_aside = &r;
+  }
+  if (usable >= 3 || first_aside == nullptr) return "";
+  return std::to_string(usable) + " of " + std::to_string(records.size()) +
+         " views usable, at least 3 are needed; " +
+         std::to_string(records.size() - usable) +
+         " set aside, the first (\"" + first_aside->id +
+         "\") because: " + first_aside->reason;
+}
+
 }  // namespace handeye

@@ -111,6 +111,12 @@ std::vector<ClosedFormRun> RunClosedForms(Setup setup,
                                           const std::vector<ViewRecord>& records,
                                           ClosedFormMethod chosen);
 
+// When fewer than 3 views are usable (a closed form needs 3): the counts
+// and the reason the first view set aside gave, so that the message names
+// the cause (a target not found, ...) rather than what the closed form
+// makes of the views left; "" otherwise.
+std::string TooFewViewsMessage(const std::vector<ViewRecord>& records);
+
 // Per-corner Euclidean reprojection RMS (pixels) of the samples' corners
 // through the chain robot pose -> (robot_side, world_side) -> camera, and
 // per sample (indexed as dataset.samples; 0 for samples without corners).

@@ -124,9 +124,7 @@ bool LoadOrSimulate(Dataset* dataset, std::string* source, std::string* error,
       *exit_code = kExitBadInput;
       return false;
     }
-    for (const std::string& w : warnings) {
-      std::fprintf(stderr, "warning: %s\n", w.c_str());
-    }
+    PrintWarnings(warnings);
     if (dataset->time_offset.has_value()) {
       std::printf("  time offset (camera stamp t = robot time t + offset): "
                   "%s\n", TimeOffsetText(*dataset->time_offset).c_str());
@@ -406,9 +404,7 @@ int RunCalibrate() {
       written += WriteOverlays(d, FLAGS_dataset, report, FLAGS_out, &warnings,
                                &dir, rig ? nullptr : &images);
     }
-    for (const std::string& w : warnings) {
-      std::fprintf(stderr, "warning: %s\n", w.c_str());
-    }
+    PrintWarnings(warnings);
     if (written > 0) {
       std::printf("  wrote %d overlays in %s (residuals magnified, the factor "
                   "is printed in each image)\n", written, dir.c_str());

@@ -145,9 +145,7 @@ int RunDetect() {
     PrintError("detect", error);
     return kExitBadInput;
   }
-  for (const std::string& w : warnings) {
-    std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
+  PrintWarnings(warnings);
   if (IsRig(dataset)) {
     if (!DetectRig(FLAGS_dataset, &dataset, &error)) {
       PrintError("detect", error);

@@ -1,6 +1,8 @@
 #include "tools/cli/command_flags.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include <gflags/gflags.h>
@@ -75,13 +77,33 @@ bool ParseCommandFlags(int argc, char** argv, int first,
   return true;
 }
 
+namespace {
+
+// A double flag's default as it is written in the source (gflags prints
+// 17 significant digits: 0.10000000000000001): the shortest of %.15g ..
+// %.17g that reads back to the same double.
+std::string DefaultText(const gflags::CommandLineFlagInfo& info) {
+  if (info.default_value.empty()) return "\"\"";
+  if (info.type != "double") return info.default_value;
+  char* end = nullptr;
+  const double v = std::strtod(info.default_value.c_str(), &end);
+  if (end == info.default_value.c_str()) return info.default_value;
+  for (int digits = 15; digits <= 17; ++digits) {
+    char text[64];
+    std::snprintf(text, sizeof(text), "%.*g", digits, v);
+    if (std::strtod(text, nullptr) == v) return text;
+  }
+  return info.default_value;
+}
+
+}  // namespace
+
 std::string DescribeFlags(const std::vector<std::string>& allowed) {
   std::ostringstream out;
   for (const std::string& name : allowed) {
     gflags::CommandLineFlagInfo info;
     if (!gflags::GetCommandLineFlagInfo(name.c_str(), &info)) continue;
-    out << "  --" << name << " (default: "
-        << (info.default_value.empty() ? "\"\"" : info.default_value)
+    out << "  --" << name << " (default: " << DefaultText(info)
         << ")\n      " << info.description << "\n";
   }
   return out.str();

@@ -214,9 +214,7 @@ int RunPlan() {
       }
     }
   }
-  for (const std::string& w : warnings) {
-    std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
+  PrintWarnings(warnings);
 
   Calibrated calibrated;
   const int code = CalibrateDataset(dataset, &calibrated);

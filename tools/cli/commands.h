@@ -26,6 +26,11 @@ const Command& PlanCommand();
 // One line "handeye <command>: <message>" on stderr.
 void PrintError(const std::string& command, const std::string& message);
 
+// "warning: <message>" lines on stderr, one per cause: messages differing
+// only in their location and parenthesised numbers are printed once with
+// "(and N more like it)" (print_warnings.cc).
+void PrintWarnings(const std::vector<std::string>& warnings);
+
 }  // namespace handeye
 
 #endif  // HANDEYE_TOOLS_CLI_COMMANDS_H_
