@@ -138,9 +138,20 @@ int RunStreams(Setup setup, bool setup_given) {
     PrintError("import", error);
     return summary.undetermined ? kExitUndetermined : kExitBadInput;
   }
-  for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());
-  if (!setup_given) {
-    std::printf("note: setup eye_in_hand assumed (--setup)\n");
+  for (const std::string& note : notes) {
+    // The importer names the setup; whether it was given is known here.
+    const bool setup_note = note.rfind("setup: ", 0) == 0;
+    std::printf("note: %s%s\n", note.c_str(),
+                !setup_note ? ""
+                : setup_given ? " (given)"
+                              : " (assumed; override with --setup)");
+  }
+  if (FLAGS_metres_per_unit > 0.0) {
+    std::printf("note: units: stream translations scaled by %g m per unit "
+                "(given)\n", FLAGS_metres_per_unit);
+  } else {
+    std::printf("note: units: stream translations in metres (assumed; "
+                "override with --metres_per_unit)\n");
   }
   std::printf("time offset: %s\n", TimeOffsetText(summary.time_offset).c_str());
   std::printf("wrote %s/dataset.yaml\n", FLAGS_out.c_str());

@@ -5,7 +5,9 @@
 // simulated truth; `handeye import` (one command) then `calibrate` must
 // give that truth within five reported standard deviations.
 #include <cmath>
+#include <iomanip>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -62,17 +64,19 @@ class ImportLayoutsTest : public ImportChainFixture {
     import_run = Run("import " + import_args + " --out=" + Path("imported"));
     EXPECT_EQ(import_run.exit_code, 0) << import_run.err << import_run.out;
     if (import_run.exit_code != 0) return result;
-    const testing::RunResult calibrate =
-        Run("calibrate --dataset=" + Path("imported/dataset.yaml") +
-            " --out=" + Path("calibrated") + " --noloo");
-    EXPECT_EQ(calibrate.exit_code, 0) << calibrate.err << calibrate.out;
-    if (calibrate.exit_code != 0) return result;
+    calibrate_run = Run("calibrate --dataset=" + Path("imported/dataset.yaml") +
+                        " --out=" + Path("calibrated") + " --noloo");
+    EXPECT_EQ(calibrate_run.exit_code, 0)
+        << calibrate_run.err << calibrate_run.out;
+    if (calibrate_run.exit_code != 0) return result;
     std::string error;
     EXPECT_TRUE(ReadResult(Path("calibrated/result.yaml"), &result, nullptr,
                            &error))
         << error;
     return result;
   }
+
+  testing::RunResult calibrate_run;
 };
 
 // Pose-only results: the truth within 5 sigma; at most one pair set aside.
@@ -178,6 +182,54 @@ TEST_F(ImportLayoutsTest, MoveitSamples) {
                  Setup::kEyeInHand, s.robot_side, s.world_side, 12);
   EXPECT_THAT(import_run.out, HasSubstr("base_from_flange, taken as is"));
   EXPECT_THAT(import_run.out, HasSubstr("--setup=eye_to_hand"));
+  // Pose-only: the residuals in degrees and millimetres, no pixels.
+  EXPECT_THAT(calibrate_run.out, HasSubstr("pose residual RMS: closed form"));
+  EXPECT_THAT(calibrate_run.out, ::testing::Not(HasSubstr(" px")));
+  const std::string report = testing::ReadAll(Path("calibrated/report.html"));
+  EXPECT_THAT(report, ::testing::Not(HasSubstr("0.000 px")));
+  EXPECT_THAT(report, ::testing::Not(HasSubstr("0 × 0 px")));
+  EXPECT_THAT(report, HasSubstr("pose residual RMS of the"));
+}
+
+// A dataset of rotations written with five digits: the reader's warning
+// is printed once with the count of the others, not once per pose.
+TEST_F(ImportLayoutsTest, OneWarningPerCause) {
+  const Scene s = MakeScene(Setup::kEyeInHand, Chessboard(), 8, 0.5);
+  std::string yaml = "format: handeye-dataset/1\nsetup: eye_in_hand\nsamples:\n";
+  auto matrix = [](const Rigid3d& p, int digits) {
+    const Eigen::Matrix4d m = p.Matrix();
+    std::ostringstream out;
+    out << std::setprecision(digits) << "{matrix: [";
+    for (int r = 0; r < 4; ++r) {
+      out << (r ? ", [" : "[");
+      for (int c = 0; c < 4; ++c) out << (c ? ", " : "") << m(r, c);
+      out << "]";
+    }
+    out << "]}";
+    return out.str();
+  };
+  for (size_t i = 0; i < s.base_from_flange.size(); ++i) {
+    yaml += "  - {id: \"" + std::to_string(i) + "\", base_from_flange: " +
+            matrix(s.base_from_flange[i], 17) + ", camera_from_target: " +
+            matrix(Measured(s.camera_from_target[i], int(i)), 5) + "}\n";
+  }
+  WriteText(Path("d/dataset.yaml"), yaml);
+  const testing::RunResult r = Run("calibrate --dataset=" +
+                                   Path("d/dataset.yaml") + " --out=" +
+                                   Path("c") + " --noloo");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const size_t first = r.err.find("rotation re-orthonormalised");
+  ASSERT_NE(first, std::string::npos) << r.err;
+  EXPECT_EQ(first, r.err.rfind("rotation re-orthonormalised")) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("(and 7 more like it)"));
+}
+
+// --help prints a double's default as the source writes it.
+TEST_F(ImportLayoutsTest, HelpDefaultsAsWritten) {
+  const testing::RunResult r = Run("calibrate --help");
+  const std::string text = r.out + r.err;
+  EXPECT_THAT(text, HasSubstr("--qa_max_rotation_std_deg (default: 0.1)"));
+  EXPECT_THAT(text, ::testing::Not(HasSubstr("0.10000000000000001")));
 }
 
 // easy_handeye2's .samples of an eye_on_base calibration: its sampler

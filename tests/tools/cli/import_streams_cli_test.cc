@@ -52,6 +52,13 @@ TEST_F(ImportStreamsCliTest, ImportThenCalibrate) {
   ASSERT_EQ(import.exit_code, 0) << import.err << import.out;
   EXPECT_NEAR(OffsetMsAfter(import.out, "\ntime offset: "), 37.0, 3.0)
       << import.out;
+  // Every choice echoed once: the setup (given) and the unit.
+  EXPECT_THAT(import.out, HasSubstr("note: setup: eye_in_hand (given)\n"));
+  EXPECT_EQ(import.out.find("setup"), import.out.rfind("setup"))
+      << import.out;
+  EXPECT_THAT(import.out,
+              HasSubstr("stream translations in metres (assumed; override "
+                        "with --metres_per_unit)"));
   const testing::RunResult calibrate =
       Run("calibrate --dataset=" + Path("imported/dataset.yaml") +
           " --out=" + Path("calibrated") + " --noloo");
