@@ -43,6 +43,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -330,7 +331,12 @@ bool ImportFolder(const std::string& in_path, const ImportOptions& options,
   for (size_t k = 0; k < images.size(); ++k) {
     Sample sample;
     const std::string stem = internal::Stem(images[k]);
-    sample.id = stems[stem] > 1 ? images[k].substr(dir.size() + 1) : stem;
+    // Two images of one stem (img1.png, img1.bmp) keep their file names.
+    const std::string relative =
+        std::filesystem::path(images[k]).lexically_relative(dir).generic_string();
+    sample.id = stems[stem] == 1 ? stem
+                : relative.empty() ? images[k]
+                                   : relative;
     sample.image = images[k];
     sample.base_from_flange = poses[k];
     if (width == 0) internal::ReadImageSize(images[k], &width, &height);

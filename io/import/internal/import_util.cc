@@ -175,10 +175,63 @@ bool PnmSize(std::istream& in, int* width, int* height) {
 
 }  // namespace
 
+namespace {
+
+// TIFF: the first IFD's ImageWidth (256) and ImageLength (257), SHORT or
+// LONG, in the file's byte order ("II" little, "MM" big endian).
+bool TiffSize(std::ifstream& in, bool little, int* width, int* height) {
+  auto get = [&](const unsigned char* b, int n) {
+    uint32_t v = 0;
+    for (int k = 0; k < n; ++k) {
+      v |= uint32_t(b[little ? k : n - 1 - k]) << (8 * k);
+    }
+    return v;
+  };
+  unsigned char b[12];
+  in.seekg(4);
+  if (!in.read(reinterpret_cast<char*>(b), 4)) return false;
+  in.seekg(get(b, 4));
+  if (!in.read(reinterpret_cast<char*>(b), 2)) return false;
+  const uint32_t entries = get(b, 2);
+  *width = *height = 0;
+  for (uint32_t e = 0; e < entries && e < 4096; ++e) {
+    if (!in.read(reinterpret_cast<char*>(b), 12)) return false;
+    const uint32_t tag = get(b, 2), type = get(b + 2, 2);
+    if ((tag != 256 && tag != 257) || (type != 3 && type != 4)) continue;
+    const int v = int(type == 3 ? get(b + 8, 2) : get(b + 8, 4));
+    (tag == 256 ? *width : *height) = v;
+  }
+  return *width > 0 && *height > 0;
+}
+
+// WebP: the size in the VP8 (lossy), VP8L (lossless) or VP8X (extended)
+// chunk that follows "RIFF....WEBP".
+bool WebpSize(const unsigned char* h, std::streamsize got, int* width,
+              int* height) {
+  if (got < 30) return false;
+  if (std::memcmp(h + 12, "VP8 ", 4) == 0 && h[23] == 0x9D && h[24] == 0x01 &&
+      h[25] == 0x2A) {
+    *width = (h[26] | (h[27] << 8)) & 0x3FFF;
+    *height = (h[28] | (h[29] << 8)) & 0x3FFF;
+  } else if (std::memcmp(h + 12, "VP8L", 4) == 0 && h[20] == 0x2F) {
+    const uint32_t bits = LittleEndian32(h + 21);
+    *width = int(bits & 0x3FFF) + 1;
+    *height = int((bits >> 14) & 0x3FFF) + 1;
+  } else if (std::memcmp(h + 12, "VP8X", 4) == 0) {
+    *width = (h[24] | (h[25] << 8) | (h[26] << 16)) + 1;
+    *height = (h[27] | (h[28] << 8) | (h[29] << 16)) + 1;
+  } else {
+    return false;
+  }
+  return *width > 0 && *height > 0;
+}
+
+}  // namespace
+
 bool ReadImageSize(const std::string& path, int* width, int* height) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
-  unsigned char header[26] = {0};
+  unsigned char header[30] = {0};
   in.read(reinterpret_cast<char*>(header), sizeof(header));
   const std::streamsize got = in.gcount();
   in.clear();
@@ -200,6 +253,16 @@ bool ReadImageSize(const std::string& path, int* width, int* height) {
   }
   if (got >= 3 && header[0] == 'P' && header[1] >= '1' && header[1] <= '6') {
     return PnmSize(in, width, height);
+  }
+  if (got >= 8 && ((header[0] == 'I' && header[1] == 'I' && header[2] == 42 &&
+                    header[3] == 0) ||
+                   (header[0] == 'M' && header[1] == 'M' && header[2] == 0 &&
+                    header[3] == 42))) {
+    return TiffSize(in, header[0] == 'I', width, height);
+  }
+  if (got >= 16 && std::memcmp(header, "RIFF", 4) == 0 &&
+      std::memcmp(header + 8, "WEBP", 4) == 0) {
+    return WebpSize(header, got, width, height);
   }
   return false;
 }

@@ -33,7 +33,8 @@ std::string Extension(const std::string& name);
 std::string Stem(const std::string& name);
 bool IsImageExtension(const std::string& extension);
 
-// Width and height from the header of a PNG, JPEG, BMP or binary PNM file,
+// Width and height from the header of a PNG, JPEG, BMP, binary PNM, TIFF
+// (the first image) or WebP file,
 // without decoding it. False for other formats or a truncated header.
 bool ReadImageSize(const std::string& path, int* width, int* height);
 

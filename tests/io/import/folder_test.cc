@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/import/internal/import_util.h"
 #include "tests/io/import/import_test_util.h"
 #include "tests/test_util.h"
 
@@ -334,6 +335,58 @@ TEST(ImportFolderTest, MissingOrAmbiguousPoseFilesRefused) {
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("--rotation"));
+}
+
+// The image size from the headers of the formats a folder may hold beyond
+// PNG and JPEG: TIFF in both byte orders (SHORT and LONG fields) and WebP's
+// three chunk kinds, bytes laid out here from the formats' specifications.
+TEST(ImportFolderTest, ImageSizeFromTiffAndWebpHeaders) {
+  TempDir tmp;
+  auto le16 = [](int v) { return std::string{char(v & 255), char(v >> 8)}; };
+  auto le32 = [&](uint32_t v) { return le16(v & 0xFFFF) + le16(v >> 16); };
+  auto be16 = [](int v) { return std::string{char(v >> 8), char(v & 255)}; };
+  auto be32 = [&](uint32_t v) { return be16(v >> 16) + be16(v & 0xFFFF); };
+  // II*: IFD at 8 with 3 entries: 254 (skipped), 256 SHORT 640, 257 LONG 480.
+  std::string tiff_le = std::string("II") + le16(42) + le32(8) + le16(3) +
+                        le16(254) + le16(4) + le32(1) + le32(0) + le16(256) +
+                        le16(3) + le32(1) + le16(640) + le16(0) + le16(257) +
+                        le16(4) + le32(1) + le32(480) + le32(0);
+  std::string tiff_be = std::string("MM") + be16(42) + be32(8) + be16(2) +
+                        be16(256) + be16(4) + be32(1) + be32(1600) +
+                        be16(257) + be16(3) + be32(1) + be16(1200) + be16(0) +
+                        be32(0);
+  const std::string riff = "RIFF" + le32(100) + "WEBP";
+  // VP8L: signature 0x2f, then 14 bits width - 1, 14 bits height - 1.
+  const uint32_t bits = (320 - 1) | ((240 - 1) << 14);
+  std::string lossless = riff + "VP8L" + le32(50) + char(0x2F) + le32(bits) +
+                         std::string(8, '\0');
+  // VP8: 3-byte frame tag, start code 9d 01 2a, 14-bit width and height.
+  std::string lossy = riff + "VP8 " + le32(50) + std::string(3, '\0') +
+                      "\x9d\x01\x2a" + le16(1280) + le16(720) +
+                      std::string(4, '\0');
+  // VP8X: flags and 3 reserved bytes, then 24-bit width - 1, height - 1.
+  std::string extended = riff + "VP8X" + le32(10) + std::string(4, '\0') +
+                         le16(2047) + char(0) + le16(1023) + char(0) +
+                         std::string(4, '\0');
+  const struct {
+    std::string name, bytes;
+    int width, height;
+  } cases[] = {{"le.tif", tiff_le, 640, 480},
+               {"be.tiff", tiff_be, 1600, 1200},
+               {"lossless.webp", lossless, 320, 240},
+               {"lossy.webp", lossy, 1280, 720},
+               {"extended.webp", extended, 2048, 1024}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    WriteFile(tmp.Sub(c.name), c.bytes);
+    int w = 0, h = 0;
+    EXPECT_TRUE(internal::ReadImageSize(tmp.Sub(c.name), &w, &h));
+    EXPECT_EQ(w, c.width);
+    EXPECT_EQ(h, c.height);
+  }
+  WriteFile(tmp.Sub("short.tif"), tiff_le.substr(0, 14));
+  int w = 0, h = 0;
+  EXPECT_FALSE(internal::ReadImageSize(tmp.Sub("short.tif"), &w, &h));
 }
 
 }  // namespace
