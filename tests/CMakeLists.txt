@@ -115,7 +115,7 @@ target_compile_definitions(io_formats_fuzz_seeds_test PRIVATE
   HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # io/import/
-foreach(test importers visp industrial tabb csv streams)
+foreach(test importers visp industrial tabb csv streams folder)
   handeye_add_test(io_import_${test}_test SOURCES io/import/${test}_test.cc
                    LIBS handeye::import)
 endforeach()
@@ -190,7 +190,7 @@ handeye_add_test(tools_bench_progress_test
 
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
-             import_chain relabel_guard cli_table rig_cli
+             import_chain relabel_guard cli_table rig_cli import_layouts
              robot_models_cli hostile_input_cli jackknife_cli)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)

@@ -147,9 +147,7 @@ int RunDetect() {
     PrintError("detect", error);
     return kExitBadInput;
   }
-  for (const std::string& w : warnings) {
-    std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
+  PrintWarnings(warnings);
   SetStage("detecting the target in the images");
   if (IsRig(dataset)) {
     if (!DetectRig(FLAGS_dataset, &dataset, &error)) {

@@ -228,9 +228,7 @@ int RunPlan() {
       }
     }
   }
-  for (const std::string& w : warnings) {
-    std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
+  PrintWarnings(warnings);
 
   SetStage("calibrating and planning");
   Calibrated calibrated;

@@ -33,7 +33,8 @@ std::string Extension(const std::string& name);
 std::string Stem(const std::string& name);
 bool IsImageExtension(const std::string& extension);
 
-// Width and height from the header of a PNG, JPEG, BMP or binary PNM file,
+// Width and height from the header of a PNG, JPEG, BMP, binary PNM, TIFF
+// (the first image) or WebP file,
 // without decoding it. False for other formats or a truncated header.
 bool ReadImageSize(const std::string& path, int* width, int* height);
 
@@ -66,6 +67,13 @@ using SampleOrigins = std::map<std::string, std::string>;
 bool ImportCsvRows(const std::string& in_path, const ImportOptions& options,
                    Dataset* dataset, std::vector<std::string>* notes,
                    SampleOrigins* origins, std::string* error);
+
+// industrial_calibration's kinematic-calibration layout: `file` is its
+// measurements.yaml (import_industrial_kinematic.cc).
+bool ImportIndustrialKinematic(const std::string& file,
+                               const ImportOptions& options, Dataset* dataset,
+                               std::vector<std::string>* notes,
+                               std::string* error);
 
 }  // namespace internal
 }  // namespace handeye
