@@ -14,6 +14,7 @@ handeye_add_library(core EXPORT core SOURCES
   statistics.h statistics.cc
   target_symmetry.h target_symmetry.cc
   closed_form.h closed_form.cc
+  diagnosis.h diagnosis.cc
   internal/closed_form_internal.h internal/closed_form_internal.cc
   sim/synthetic_axyb.h sim/synthetic_axyb.cc
   sim/synthetic_scene.h sim/synthetic_scene.cc sim/scene_options.cc

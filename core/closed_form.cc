@@ -58,6 +58,36 @@ bool GapIsDegenerate(double gap,
   return g < options.exact_degenerate_gap || rho < options.degenerate_rho;
 }
 
+// The translation limit of ClosedFormOptions::check_translation.
+double TranslationLimit(const internal::AxybInput& problem, const Rigid3d& x,
+                        const ClosedFormSummary& summary,
+                        const ClosedFormOptions& options) {
+  const int n = problem.NumPoses();
+  Eigen::Vector3d mean_a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_b = Eigen::Vector3d::Zero();
+  double b_norm2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    mean_a += problem.translation_a[i];
+    mean_b += problem.translation_b[i];
+    b_norm2 += problem.translation_b[i].squaredNorm();
+  }
+  mean_a /= n;
+  mean_b /= n;
+  double spread2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    spread2 += (problem.translation_a[i] - mean_a).squaredNorm() +
+               (problem.translation_b[i] - mean_b).squaredNorm();
+  }
+  const double spread = std::sqrt(spread2 / n);
+  const double lever =
+      std::sqrt(x.translation.squaredNorm() + b_norm2 / n);
+  const double phi = std::max(summary.rotation_noise_rms,
+                              options.expected_rotation_noise);
+  return std::max(
+      5.0 * std::hypot(options.expected_translation_noise, phi * lever),
+      options.inconsistent_translation_fraction * spread);
+}
+
 }  // namespace
 
 const char* ClosedFormMethodName(ClosedFormMethod method) {
@@ -125,6 +155,14 @@ bool ClosedFormOptions::IsValid(std::string* error) const {
   }
   if (!std::isfinite(expected_rotation_noise) || expected_rotation_noise < 0) {
     return fail("expected_rotation_noise must be finite and >= 0");
+  }
+  if (!std::isfinite(expected_translation_noise) ||
+      expected_translation_noise < 0) {
+    return fail("expected_translation_noise must be finite and >= 0");
+  }
+  if (!std::isfinite(inconsistent_translation_fraction) ||
+      inconsistent_translation_fraction < 0) {
+    return fail("inconsistent_translation_fraction must be finite and >= 0");
   }
   const struct {
     const char* name;
@@ -195,14 +233,13 @@ bool SolveAxyb(const std::vector<Rigid3d>& a,
   if (!(summary->rotation_noise_rms <= inconsistent_limit)) {
     summary->status = ClosedFormStatus::kInconsistent;
     summary->message =
-        "inconsistent: is a pose inverted? The rotation residual phi_rms = " +
+        "inconsistent: the rotation residual phi_rms = " +
         FormatDouble("%.2f", summary->rotation_noise_rms * kRadToDeg) +
         " deg is far above the expected noise (limit " +
         FormatDouble("%.2f", inconsistent_limit * kRadToDeg) +
-        " deg). Check that every A_i and B_i follows the documented "
-        "convention (e.g. B_i = target_from_camera, the inverse of the PnP "
-        "camera_from_target), that robot and camera poses are paired in the "
-        "same order, and that there are no outlier poses";
+        " deg): the poses do not follow one convention (an inverted robot "
+        "or camera pose, the other setup), are paired in different orders, "
+        "or include outliers";
     return false;
   }
 
@@ -245,6 +282,24 @@ bool SolveAxyb(const std::vector<Rigid3d>& a,
                           y_solution,
                           &summary->mean_rotation_residual,
                           &summary->mean_translation_residual);
+
+  // Translation consistency (ClosedFormOptions::check_translation).
+  if (options.check_translation) {
+    const double limit = TranslationLimit(problem, x_solution, *summary,
+                                          options);
+    if (!(summary->mean_translation_residual <= limit)) {
+      summary->status = ClosedFormStatus::kInconsistent;
+      summary->message =
+          "inconsistent: the translation residual " +
+          FormatDouble("%.4g", summary->mean_translation_residual) +
+          " (input length unit) is far above what the rotation residual "
+          "explains (limit " +
+          FormatDouble("%.4g", limit) +
+          "): the rotations agree but the lengths do not (a length unit, "
+          "an inverted pose, the other setup, mispaired poses)";
+      return false;
+    }
+  }
 
   // 4. Weak excitation: solved, but the user should know.
   if (summary->rho < options.weak_rho || summary->gap < options.weak_gap) {

@@ -67,6 +67,20 @@ struct ClosedFormOptions {
   // ROS-Industrial 10x10 circle-grid set: 2.2-2.7 deg), hence 5 deg.
   double expected_rotation_noise = 0.0;
   double inconsistent_rotation_rms = 5.0 * M_PI / 180.0;
+  // Translation consistency (after the solve): the mean translation
+  // residual |R_Ai t_X + t_Ai - R_Y t_Bi - t_Y| is "inconsistent" above
+  //   max(5 * hypot(expected_translation_noise, phi * lever),
+  //       inconsistent_translation_fraction * L),
+  // phi = max(phi_rms, expected_rotation_noise), lever =
+  // sqrt(|t_X|^2 + mean |t_Bi|^2) (the arms the rotation noise acts on),
+  // L = the RMS spread of the A and B translations about their means (the
+  // data's own length scale, so the test is unit-free). Rotations that
+  // agree with lengths that do not (mm for m, an inverted robot pose with
+  // little rotation spread) fail here. expected_translation_noise is in the
+  // input's length unit; 0 when unknown.
+  bool check_translation = true;
+  double expected_translation_noise = 0.0;
+  double inconsistent_translation_fraction = 0.05;
   // Degeneracy thresholds on the gap g = (s1 - s2) / n and the
   // noise-relative gap rho = (s1 - s2) / (n - s1).
   double exact_degenerate_gap = 1e-9;
@@ -109,8 +123,9 @@ struct ClosedFormSummary {
 // Solves A_i X = Y B_i with options.method. Returns true and fills x, y when
 // the status is ok or weak; returns false with summary->status degenerate
 // (fewer than 3 poses, parallel relative rotation axes, pure translation) or
-// inconsistent (rotation residual far above the noise: an inverted pose, a
-// mismatched ordering, outliers), with a message that names the problem and
+// inconsistent (rotation or translation residual far above the noise: an
+// inverted pose, lengths in another unit, a mismatched ordering, outliers),
+// with a message that names the problem and
 // the motion that would fix it. a.size() must equal b.size().
 bool SolveAxyb(const std::vector<Rigid3d>& a,
                const std::vector<Rigid3d>& b,

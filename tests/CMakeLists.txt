@@ -55,6 +55,7 @@ handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
 handeye_add_test(core_sim_scene_noise_test SOURCES core/sim/scene_noise_test.cc)
 handeye_add_test(core_axyb_mapping_test SOURCES core/axyb_mapping_test.cc)
+handeye_add_test(core_diagnosis_test SOURCES core/diagnosis_test.cc)
 handeye_add_test(core_closed_form_accuracy_test
                  SOURCES core/closed_form_accuracy_test.cc)
 # Li and Shah against OpenCV's calibrateRobotWorldHandEye (the test alone
@@ -184,7 +185,7 @@ handeye_add_test(tools_bench_progress_test
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
              import_chain relabel_guard cli_table rig_cli
-             robot_models_cli)
+             robot_models_cli diagnose_cli)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE
@@ -203,7 +204,8 @@ add_dependencies(tools_cli_import_streams_cli_test handeye)
 # tools/calib/: the pipeline as a library, without the command.
 foreach(test calibrate calibrate_nees leave_one_out qa_verdict
              motion_diversity result_files result_numbers pose_only
-             report_next_views camera_model_check progress overlays)
+             report_next_views camera_model_check progress overlays
+             diagnose calibrate_conventions plausibility)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h

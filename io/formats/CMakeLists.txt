@@ -10,6 +10,8 @@ handeye_add_library(formats EXPORT formats SOURCES
   internal/yaml_reader_models.cc internal/yaml_reader_urdf.cc
   internal/yaml_reader_rig.h internal/yaml_reader_rig.cc
   dataset_io.h dataset_io.cc dataset_write.cc
+  dataset_angle_unit.h dataset_angle_unit.cc
+  diagnose_io.h diagnose_io.cc
   result_io.h result_writer.cc result_reader.cc result_reader_rig.cc
   internal/result_parser.h
   report_data.h report_data_io.h report_data_io.cc

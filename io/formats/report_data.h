@@ -126,6 +126,10 @@ struct QaCheck {
   bool applies = true;
 };
 
+// The QA check that a robot noise component is one a robot can have
+// (tools/calib/plausibility.h); the report's robot sentence reads it.
+inline constexpr char kPlausibleRobotNoiseCheck[] = "plausible robot noise";
+
 struct QaVerdict {
   bool pass = true;
   std::vector<QaCheck> checks;

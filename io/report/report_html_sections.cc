@@ -365,24 +365,37 @@ std::string RobotErrorSentence(const CalibrationResult& result) {
     }
   }
   const bool suspect = CameraModelSuspect(result);
+  bool implausible = false;
+  if (result.report.has_value()) {
+    for (const QaCheck& c : result.report->qa.checks) {
+      implausible |= c.name == kPlausibleRobotNoiseCheck && c.applies &&
+                     !c.pass;
+    }
+  }
   const std::string tail =
-      suspect ? ", but the camera model has no lens distortion, and " +
+      implausible
+          ? std::string(": more than any robot scatters, so the data's "
+                        "conventions (inverted poses, a length unit, the "
+                        "setup: run handeye diagnose), not the robot, are "
+                        "the likelier cause")
+      : suspect ? ", but the camera model has no lens distortion, and " +
                     result.report->camera.distortion_check +
                     ": an unmodelled distortion, not the robot, is the "
                     "likelier cause (omit the intrinsics so that calibrate "
                     "fits them with distortion from the views)"
               : std::string(": that, not the camera, limits this calibration");
-  const std::string head = suspect ? "the residuals look like " : "";
+  const std::string head =
+      suspect || implausible ? "the residuals look like " : "";
   if (rotation >= 0.0 && translation >= 0.0) {
     return head +
-           (suspect ? "a scatter of the robot's poses by about "
+           (suspect || implausible ? "a scatter of the robot's poses by about "
                     : "the robot's poses scatter by about ") +
            report_html::General(rotation, 2) + "° / " +
            report_html::General(translation, 2) + " mm" + tail;
   }
   if (joints >= 0.0) {
     return head +
-           (suspect ? "a scatter of the robot's joints by about "
+           (suspect || implausible ? "a scatter of the robot's joints by about "
                     : "the robot's joints scatter by about ") +
            report_html::General(joints, 2) + "°" + tail;
   }

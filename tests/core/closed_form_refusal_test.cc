@@ -151,7 +151,7 @@ TEST(ClosedFormRefusal, InvertedPosesAreInconsistent) {
         EXPECT_FALSE(SolveAxyb(p.a, p.b, options, &x, &y, &summary));
         EXPECT_EQ(summary.status, ClosedFormStatus::kInconsistent);
         EXPECT_THAT(summary.message,
-                    StartsWith("inconsistent: is a pose inverted?"));
+                    StartsWith("inconsistent: the rotation residual"));
         EXPECT_THAT(summary.message, HasSubstr("phi_rms = "));
         EXPECT_THAT(summary.message, HasSubstr("order"));
         EXPECT_THAT(summary.message, HasSubstr("outlier"));

@@ -18,6 +18,7 @@
 #include "io/vision/render.h"
 #include "refine/refinement.h"
 #include "tools/bench/bench_opencv.h"
+#include "tools/calib/diagnose.h"
 #include "tools/calib/pipeline.h"
 #include "tools/calib/progress.h"
 
@@ -280,6 +281,30 @@ bool PipelineSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
       rows, line, error);
 }
 
+// PnP on every view, then the closed form under every interpretation of
+// the conventions (tools/calib/diagnose.h), on one simulated scene.
+bool DiagnoseSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
+                   ProgressLine* line, std::string* error) {
+  SceneOptions scene;
+  scene.views = options.diagnose_views;
+  scene.use_joints = false;
+  scene.seed = options.seed;
+  Dataset dataset;
+  if (!SynthesizeScene(scene, &dataset, nullptr, error)) return false;
+  return Measure(
+      options, "diagnose/total", "views", options.diagnose_views,
+      [&]() {
+        return Microseconds([&]() {
+          std::vector<ViewRecord> records;
+          ComputeViewPoses(dataset, &records);
+          const DatasetDiagnosis d =
+              DiagnoseViews(DiagnoseOptions(), dataset, records);
+          return !d.file.diagnosis.ranked.empty();
+        });
+      },
+      rows, line, error);
+}
+
 }  // namespace
 
 bool SpeedOptions::IsValid(std::string* error) const {
@@ -314,7 +339,7 @@ bool RunSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
       static_cast<int>(options.sizes.size() * (AllClosedFormMethods().size() +
                                                AllOpenCvMethods().size()) +
                        options.refine_views.size() * kRefineRows) +
-      (options.detection ? 1 : 0) + (options.pipeline ? 1 : 0);
+      (options.detection ? 1 : 0) + (options.pipeline ? 2 : 0);
   ProgressLine line("speed", "cases", cases, options.progress.enabled,
                     options.progress.after_seconds, options.progress.out);
   if (!SolverSpeed(options, rows, &line, error)) return false;
@@ -322,7 +347,8 @@ bool RunSpeed(const SpeedOptions& options, std::vector<SpeedRow>* rows,
   if (options.detection && !DetectionSpeed(options, rows, &line, error)) {
     return false;
   }
-  if (options.pipeline && !PipelineSpeed(options, rows, &line, error)) {
+  if (options.pipeline && (!PipelineSpeed(options, rows, &line, error) ||
+                           !DiagnoseSpeed(options, rows, &line, error))) {
     return false;
   }
   return true;

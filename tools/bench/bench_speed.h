@@ -27,6 +27,9 @@ struct SpeedOptions {
   bool detection = true;
   bool pipeline = true;
   int pipeline_views = 20;
+  // With `pipeline`: PnP and `handeye diagnose`'s closed forms on a scene
+  // of this many views (row diagnose/total).
+  int diagnose_views = 500;
   uint64_t seed = 1;
   // A line counting the cases (rows) done.
   BenchProgress progress;
@@ -36,7 +39,7 @@ struct SpeedOptions {
 
 struct SpeedRow {
   // closed_form/<method>, opencv/<method>, refine/{xy,xy_dh,xy_intrinsics},
-  // covariance, detect/image, calibrate/total.
+  // covariance, detect/image, calibrate/total, diagnose/total.
   std::string name;
   std::string size_key;  // "n" (poses), "views", or "" (detect/image)
   int size = 0;

@@ -6,11 +6,13 @@ handeye_add_library(calib EXPORT calib SOURCES
   pipeline.h pipeline.cc
   calibrate.h calibrate.cc calibrate_noise.h calibrate_noise.cc
   calibrate_rig.h calibrate_rig.cc
+  calibrate_conventions.h calibrate_conventions.cc
   internal/rig_labels.h internal/rig_labels.cc
   internal/rig_leave_one_out.h internal/rig_leave_one_out.cc
   leave_one_out.h leave_one_out.cc
   motion_diversity.h motion_diversity.cc
-  qa_verdict.h qa_verdict.cc
+  diagnose.h diagnose.cc diagnose_text.cc
+  qa_verdict.h qa_verdict.cc plausibility.h plausibility.cc
   report_builder.h report_builder.cc report_loo.cc report_assemble.cc
   report_next_views.cc
   calibrate_outputs.h calibrate_outputs.cc

@@ -15,10 +15,12 @@
 #include "io/formats/dataset_io.h"
 #include "io/formats/sha256.h"
 #include "io/report/report_html.h"
+#include "tools/calib/calibrate_conventions.h"
 #include "tools/calib/calibrate_noise.h"
 #include "tools/calib/calibrate_outputs.h"
 #include "tools/calib/calibrate_rig.h"
 #include "tools/calib/leave_one_out.h"
+#include "tools/calib/plausibility.h"
 
 namespace handeye {
 namespace {
@@ -277,6 +279,11 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   out->runs = RunClosedForms(dataset.setup, records, options.method);
   const std::vector<ClosedFormRun>& runs = out->runs;
   const ClosedFormRun& chosen = runs.front();
+  if (!ConventionsHold(options.dataset_path, dataset, records, chosen,
+                       error)) {
+    out->status = CalibrateStatus::kUndetermined;
+    return false;
+  }
   if (!chosen.ok) {
     *error = std::string(ClosedFormMethodName(options.method)) + ": " +
              chosen.summary.message;
@@ -387,7 +394,11 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
     ApplyJackknife(jackknife, &*result.uncertainty);
   }
   // Again with the report's data (the jackknife, the camera's source).
-  result.report->qa = EvaluateQa(result, options.qa);
+  const PlausibilityFacts facts = ComputePlausibilityFacts(
+      dataset, records, result.RobotSide(), result.WorldSide());
+  result.report->qa = EvaluateQa(result, options.qa, &facts);
+  out->conventions_fix = ConventionsFix(result.report->qa,
+                                        options.dataset_path, dataset, records);
   const ReportData& report = *result.report;
   if (out->refined && out->refine_result.covariance.ok()) {
     console->Printf("%s", ParameterTableText(out->refine_result.covariance,

@@ -69,6 +69,10 @@ struct CalibrateOutput {
   RefineSummary refine_summary;
   // result.yaml, with its `report:` section (the ReportData).
   CalibrationResult result;
+  // Non-empty when a plausibility check (tools/calib/plausibility.h) of
+  // the QA verdict failed: the fix the diagnosis names (the command then
+  // exits with code 3 after writing the files).
+  std::string conventions_fix;
 };
 
 // Runs the pipeline on `dataset`. Returns false with *error (one line) and

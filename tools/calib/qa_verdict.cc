@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/report/report_html.h"
+#include "tools/calib/plausibility.h"
 
 namespace handeye {
 namespace {
@@ -208,6 +209,7 @@ void AddRobotChecks(const CalibrationResult& result, const QaLimits& limits,
 // and a sigma below the jackknife scatter point at the camera model first.
 const char* CauseOf(const QaCheck& c, bool camera_suspect) {
   const std::string& n = c.name;
+  if (IsPlausibilityCheck(n)) return kConventionsCause;
   if (camera_suspect &&
       (n.rfind("robot error", 0) == 0 || n == kSigmaRatioCheck)) {
     return "camera model (no lens distortion)";
@@ -277,7 +279,8 @@ void AddRigReprojectionChecks(const CalibrationResult& result,
 
 }  // namespace
 
-QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
+QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits,
+                     const PlausibilityFacts* facts) {
   QaVerdict qa;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (result.rig.has_value()) {
@@ -335,6 +338,7 @@ QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
   qa.checks.push_back(SigmaRatioCheck(result, frames, limits.min_sigma_ratio));
   AddPoseChecks(result, limits, &qa.checks);
   AddRobotChecks(result, limits, &qa.checks);
+  AddPlausibilityChecks(result, facts, limits, &qa.checks);
   int passed = 0;
   int not_applicable = 0;
   std::string failures;
@@ -360,6 +364,10 @@ QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits) {
       std::snprintf(buffer, sizeof(buffer), "%s %.3g < %s, %s",
                     c.name.c_str(), c.value, FormatLimit(c.limit).c_str(),
                     c.note.c_str());
+    } else if (IsPlausibilityCheck(c.name) && c.note.empty()) {
+      std::snprintf(buffer, sizeof(buffer), "%s %.3g %s (limit %s %s)",
+                    c.name.c_str(), c.value, c.unit.c_str(),
+                    FormatLimit(c.limit).c_str(), c.unit.c_str());
     } else if (!c.note.empty()) {
       std::snprintf(buffer, sizeof(buffer), "%s not available (%s)",
                     c.name.c_str(), c.note.c_str());

@@ -26,7 +26,21 @@ struct QaLimits {
   double max_robot_rotation_deg = 0.5;
   double max_robot_translation_mm = 5.0;
   double max_robot_joint_deg = 0.1;
+  // Plausibility (tools/calib/plausibility.h; cause "the data's
+  // conventions"): the largest robot noise any robot has
+  // (`--qa_max_robot_deg`, `--qa_max_robot_mm`); a flange turning at least
+  // plausible_turn_deg must move at least min_plausible_travel_mm; PnP's
+  // camera-target distances within a factor max_distance_ratio of the
+  // answer's; cameras and targets within max_distance_from_base_m.
+  double max_plausible_robot_deg = 1.0;
+  double max_plausible_robot_mm = 10.0;
+  double plausible_turn_deg = 20.0;
+  double min_plausible_travel_mm = 3.0;
+  double max_distance_ratio = 2.0;
+  double max_distance_from_base_m = 20.0;
 };
+
+struct PlausibilityFacts;  // tools/calib/plausibility.h
 
 // Checks the final reprojection RMS, and the largest rotation (deg) and
 // translation (mm) standard deviation over the components (<frame>.rx ..
@@ -53,7 +67,10 @@ struct QaLimits {
 // its used views "<sample>/<id>"), and the stds and the sigma ratio over
 // every camera's unknown, the shared one and every derived
 // camera-to-camera transform (6 rows each).
-QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits);
+// The plausibility checks (tools/calib/plausibility.h) are appended: the
+// robot noise one from the result, the others from `facts` (n/a when null).
+QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits,
+                     const PlausibilityFacts* facts = nullptr);
 
 }  // namespace handeye
 

@@ -14,6 +14,7 @@ add_executable(handeye
   command_bench.cc
   command_report.cc
   command_plan.cc
+  command_diagnose.cc
 )
 target_link_libraries(handeye PRIVATE handeye::calib handeye::bench gflags
                       glog::glog)

@@ -101,6 +101,13 @@ DEFINE_double(qa_max_robot_translation_mm, 5.0,
 DEFINE_double(qa_max_robot_joint_deg, 0.1,
               "QA: largest acceptable estimated joint error of the robot, "
               "degrees");
+DEFINE_double(qa_max_robot_deg, 1.0,
+              "QA plausibility: an estimated robot rotation (or joint) noise "
+              "above this, degrees, is more than any robot has: the data's "
+              "conventions are the likelier cause");
+DEFINE_double(qa_max_robot_mm, 10.0,
+              "QA plausibility: an estimated robot translation noise above "
+              "this, mm, is more than any robot has");
 DEFINE_bool(qa_strict, false,
             "exit with code 4 when the QA verdict fails (after writing "
             "result.yaml and report.html)");
@@ -256,7 +263,7 @@ bool QaLimitsFromFlags(QaLimits* limits, std::string* error) {
   const struct {
     const char* flag;
     double value;
-  } flags[9] = {
+  } flags[11] = {
       {"qa_max_rms_px", FLAGS_qa_max_rms_px},
       {"qa_max_rotation_std_deg", FLAGS_qa_max_rotation_std_deg},
       {"qa_max_translation_std_mm", FLAGS_qa_max_translation_std_mm},
@@ -265,7 +272,9 @@ bool QaLimitsFromFlags(QaLimits* limits, std::string* error) {
       {"qa_max_pose_translation_mm", FLAGS_qa_max_pose_translation_mm},
       {"qa_max_robot_rotation_deg", FLAGS_qa_max_robot_rotation_deg},
       {"qa_max_robot_translation_mm", FLAGS_qa_max_robot_translation_mm},
-      {"qa_max_robot_joint_deg", FLAGS_qa_max_robot_joint_deg}};
+      {"qa_max_robot_joint_deg", FLAGS_qa_max_robot_joint_deg},
+      {"qa_max_robot_deg", FLAGS_qa_max_robot_deg},
+      {"qa_max_robot_mm", FLAGS_qa_max_robot_mm}};
   for (const auto& f : flags) {
     if (!(f.value >= 0.0) || !std::isfinite(f.value)) {
       *error = std::string("flag --") + f.flag +
@@ -282,6 +291,8 @@ bool QaLimitsFromFlags(QaLimits* limits, std::string* error) {
   limits->max_robot_rotation_deg = FLAGS_qa_max_robot_rotation_deg;
   limits->max_robot_translation_mm = FLAGS_qa_max_robot_translation_mm;
   limits->max_robot_joint_deg = FLAGS_qa_max_robot_joint_deg;
+  limits->max_plausible_robot_deg = FLAGS_qa_max_robot_deg;
+  limits->max_plausible_robot_mm = FLAGS_qa_max_robot_mm;
   return true;
 }
 
@@ -414,6 +425,12 @@ int RunCalibrate() {
                   "is printed in each image)\n", written, dir.c_str());
     }
   }
+  if (!out.conventions_fix.empty()) {
+    PrintError("calibrate", "refused: the answer is implausible, the data's "
+                            "conventions are the likelier cause: " +
+                                out.conventions_fix);
+    return kExitUndetermined;
+  }
   if (FLAGS_qa_strict && !report.qa.pass) {
     PrintError("calibrate", "QA failed (--qa_strict): " + report.qa.summary);
     return kExitQaFailed;
@@ -443,6 +460,7 @@ const Command& CalibrateCommand() {
        "qa_min_sigma_ratio", "qa_max_pose_rotation_deg",
        "qa_max_pose_translation_mm", "qa_max_robot_rotation_deg",
        "qa_max_robot_translation_mm", "qa_max_robot_joint_deg", "qa_strict",
+       "qa_max_robot_deg", "qa_max_robot_mm",
        "overlays", "loo", "cameras", "baseline_mm"},
       &RunCalibrate};
   return command;

@@ -21,15 +21,13 @@ DECLARE_string(dataset);
 
 namespace handeye {
 
-namespace {
-
 namespace fs = std::filesystem;
 
 // The image path of a sample, rewritten to be valid next to `out_file`:
 // relative to its directory when both are on one tree, else absolute.
 std::string RebaseImagePath(const std::string& dataset_path,
                             const std::string& image,
-                            const fs::path& out_dir) {
+                            const std::filesystem::path& out_dir) {
   if (image.empty()) return image;
   std::error_code ec;
   const fs::path source =
@@ -40,6 +38,8 @@ std::string RebaseImagePath(const std::string& dataset_path,
   if (relative.empty()) return source.string();
   return relative.generic_string();
 }
+
+namespace {
 
 // Detection, the intrinsics (calibrated from the views when the camera has
 // none) and the per-view PnP lines of one camera's dataset, printed as

@@ -3,6 +3,7 @@
 #ifndef HANDEYE_TOOLS_CLI_COMMANDS_H_
 #define HANDEYE_TOOLS_CLI_COMMANDS_H_
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,14 @@ const Command& DetectCommand();
 const Command& BenchCommand();
 const Command& ReportCommand();
 const Command& PlanCommand();
+const Command& DiagnoseCommand();
+
+// The image path of a sample of `dataset_path`, rewritten to be valid in
+// a dataset written to `out_dir`: relative to it when both are on one tree,
+// else absolute (tools/cli/command_detect.cc).
+std::string RebaseImagePath(const std::string& dataset_path,
+                            const std::string& image,
+                            const std::filesystem::path& out_dir);
 
 // One line "handeye <command>: <message>" on stderr.
 void PrintError(const std::string& command, const std::string& message);

@@ -21,7 +21,8 @@ namespace {
 
 std::vector<const Command*> AllCommands() {
   return {&CalibrateCommand(), &SimulateCommand(), &DetectCommand(), &ImportCommand(),
-          &ReportCommand(), &BenchCommand(), &PlanCommand()};
+          &ReportCommand(), &BenchCommand(), &PlanCommand(),
+          &DiagnoseCommand()};
 }
 
 void PrintUsage(FILE* out) {

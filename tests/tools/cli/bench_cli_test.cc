@@ -195,7 +195,8 @@ TEST_F(BenchCli, SpeedRowsAndAbsentRealDataIsANote) {
   for (const char* m : kOpenCv) expected.insert(std::string("opencv/") + m);
   for (const char* m : {"refine/xy", "refine/xy_noise", "refine/xy_dh",
                         "refine/xy_intrinsics",
-                        "covariance", "detect/image", "calibrate/total"}) {
+                        "covariance", "detect/image", "calibrate/total",
+                        "diagnose/total"}) {
     expected.insert(m);
   }
   std::set<std::string> seen;
