@@ -78,17 +78,19 @@ TEST(PlausibilityTest, FactsOfAConventionMistake) {
   facts.farthest_m = 1.2;
   facts.farthest = "the camera";
   QaVerdict qa = EvaluateQa(r, QaLimits(), &facts);
-  EXPECT_TRUE(qa.pass) << qa.summary;
   for (const char* name :
        {"plausible flange motion", "plausible camera-target distance",
-        "plausible distance from the base"}) {
+        "plausible distance from the base", kPlausibleRobotNoiseCheck}) {
     ASSERT_NE(Find(qa, name), nullptr) << name;
+    EXPECT_TRUE(Find(qa, name)->pass) << name;
   }
+  EXPECT_THAT(qa.summary, Not(HasSubstr("conventions")));
   PlausibilityFacts turn = facts;
   turn.flange_travel_m = 0.4e-3;  // m read as mm
   qa = EvaluateQa(r, QaLimits(), &turn);
   EXPECT_FALSE(Find(qa, "plausible flange motion")->pass);
-  EXPECT_THAT(qa.summary, HasSubstr("cause: the data's conventions"));
+  EXPECT_THAT(qa.summary, HasSubstr("the data's conventions"));
+  EXPECT_THAT(qa.summary, HasSubstr("plausible flange motion 0.4 mm"));
   PlausibilityFacts distance = facts;
   distance.pnp_distance_ratio = 1e-3;
   EXPECT_FALSE(Find(EvaluateQa(r, QaLimits(), &distance),
