@@ -374,10 +374,10 @@ std::string RobotErrorSentence(const CalibrationResult& result) {
   }
   const std::string tail =
       implausible
-          ? std::string(": more than any robot scatters, so the data's "
-                        "conventions (inverted poses, a length unit, the "
-                        "setup: run handeye diagnose), not the robot, are "
-                        "the likelier cause")
+          ? std::string(": more than any robot scatters, so not the "
+                        "robot: the data's conventions (inverted poses, a "
+                        "length unit, the setup; handeye diagnose tells) or "
+                        "the camera model are the likelier cause")
       : suspect ? ", but the camera model has no lens distortion, and " +
                     result.report->camera.distortion_check +
                     ": an unmodelled distortion, not the robot, is the "

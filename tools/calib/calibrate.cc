@@ -279,8 +279,9 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   out->runs = RunClosedForms(dataset.setup, records, options.method);
   const std::vector<ClosedFormRun>& runs = out->runs;
   const ClosedFormRun& chosen = runs.front();
+  DatasetDiagnosis diagnosis;
   if (!ConventionsHold(options.dataset_path, dataset, records, chosen,
-                       error)) {
+                       &diagnosis, error)) {
     out->status = CalibrateStatus::kUndetermined;
     return false;
   }
@@ -394,11 +395,11 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
     ApplyJackknife(jackknife, &*result.uncertainty);
   }
   // Again with the report's data (the jackknife, the camera's source).
-  const PlausibilityFacts facts = ComputePlausibilityFacts(
+  PlausibilityFacts facts = ComputePlausibilityFacts(
       dataset, records, result.RobotSide(), result.WorldSide());
+  facts.conventions_fit = AsGivenFitsBest(diagnosis);
   result.report->qa = EvaluateQa(result, options.qa, &facts);
-  out->conventions_fix = ConventionsFix(result.report->qa,
-                                        options.dataset_path, dataset, records);
+  out->conventions_fix = ConventionsFix(result.report->qa, diagnosis);
   const ReportData& report = *result.report;
   if (out->refined && out->refine_result.covariance.ok()) {
     console->Printf("%s", ParameterTableText(out->refine_result.covariance,

@@ -10,6 +10,7 @@
 
 #include "core/dataset.h"
 #include "io/formats/report_data.h"
+#include "tools/calib/diagnose.h"
 #include "tools/calib/pipeline.h"
 
 namespace handeye {
@@ -20,16 +21,20 @@ namespace handeye {
 // has the same plausibility. Otherwise false with *refusal: one line with
 // the closed form's finding and the winning interpretation's fix (or that
 // no interpretation fits, and the likely causes).
+// *diagnosis gets the diagnosis (empty when the closed form is degenerate).
 bool ConventionsHold(const std::string& dataset_path, const Dataset& dataset,
                      const std::vector<ViewRecord>& records,
-                     const ClosedFormRun& chosen, std::string* refusal);
+                     const ClosedFormRun& chosen, DatasetDiagnosis* diagnosis,
+                     std::string* refusal);
 
-// "" when no plausibility check of `qa` fails (tools/calib/plausibility.h);
-// else the diagnosis's fix, or that no interpretation fits better.
+// True when the diagnosis ranks the file as given first.
+bool AsGivenFitsBest(const DatasetDiagnosis& diagnosis);
+
+// "" when no plausibility check of `qa` fails (tools/calib/plausibility.h)
+// or the diagnosis ranks the file as given first (the conventions are not
+// the cause then); else the check and the diagnosis's fix.
 std::string ConventionsFix(const QaVerdict& qa,
-                           const std::string& dataset_path,
-                           const Dataset& dataset,
-                           const std::vector<ViewRecord>& records);
+                           const DatasetDiagnosis& diagnosis);
 
 }  // namespace handeye
 

@@ -106,12 +106,16 @@ std::string FixSentence(const Diagnosis& d, Setup declared, bool images,
            "; the likely causes are robot and camera poses paired in the "
            "wrong order, outlier views or a wrong robot model";
   }
-  // An equivalent interpretation with other pose directions or setup (a
-  // uniform rescale alone is not an alternative the user would act on).
+  // An equivalent interpretation with other pose directions or setup and
+  // no more changes (a uniform rescale alone is not an alternative the
+  // user would act on).
   std::string alternative;
   for (int k : best.equivalent) {
     const Interpretation& e = d.ranked[k].interpretation;
     if (!d.ranked[k].implausible.empty()) continue;
+    // Only as simple an explanation as the best (not the best's changes
+    // with an inverted pair on top).
+    if (e.Changes(declared) > best.interpretation.Changes(declared)) continue;
     if (e.robot_inverted == best.interpretation.robot_inverted &&
         e.camera_inverted == best.interpretation.camera_inverted &&
         e.setup == best.interpretation.setup) {
@@ -125,11 +129,7 @@ std::string FixSentence(const Diagnosis& d, Setup declared, bool images,
       ChangesSentence(best.interpretation, declared, images, joints);
   if (changes.empty()) {
     return std::string("none: the data fit the file as given (") + residual +
-           ")" +
-           (alternative.empty()
-                ? ""
-                : "; equally well, by the data alone: " + alternative +
-                      " (the lengths favour the file as given)");
+           ")";
   }
   return changes + " (then " + residual + ")" +
          (alternative.empty()

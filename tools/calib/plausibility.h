@@ -28,6 +28,10 @@ struct ViewRecord;  // tools/calib/pipeline.h
 struct QaLimits;    // tools/calib/qa_verdict.h
 
 inline constexpr char kConventionsCause[] = "data's conventions";
+// The cause of a failing guard when the diagnosis clears the conventions.
+inline constexpr char kConventionsClearedCause[] =
+    "camera model or detection (the file's conventions fit best: not the "
+    "robot, not the conventions)";
 
 // What the guards need beyond result.yaml, from the run's views.
 struct PlausibilityFacts {
@@ -39,6 +43,10 @@ struct PlausibilityFacts {
   double pnp_distance_ratio = 0.0;
   double farthest_m = 0.0;       // camera or target from the base
   std::string farthest;          // "the camera" | "the target"
+  // The diagnosis (tools/calib/diagnose.h) ranks the file as given first:
+  // a failing guard is then not the conventions' doing, and its cause
+  // says so.
+  bool conventions_fit = false;
 };
 
 // The facts of the used views under the answer (robot_side, world_side as

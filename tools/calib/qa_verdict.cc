@@ -207,9 +207,12 @@ void AddRobotChecks(const CalibrationResult& result, const QaLimits& limits,
 // What a failing check says about the cause. With a camera model that
 // has no lens distortion (CameraModelSuspect), the estimated robot error
 // and a sigma below the jackknife scatter point at the camera model first.
-const char* CauseOf(const QaCheck& c, bool camera_suspect) {
+const char* CauseOf(const QaCheck& c, bool camera_suspect,
+                    bool conventions_fit) {
   const std::string& n = c.name;
-  if (IsPlausibilityCheck(n)) return kConventionsCause;
+  if (IsPlausibilityCheck(n)) {
+    return conventions_fit ? kConventionsClearedCause : kConventionsCause;
+  }
   if (camera_suspect &&
       (n.rfind("robot error", 0) == 0 || n == kSigmaRatioCheck)) {
     return "camera model (no lens distortion)";
@@ -355,7 +358,8 @@ QaVerdict EvaluateQa(const CalibrationResult& result, const QaLimits& limits,
       ++passed;
       continue;
     }
-    const char* cause = CauseOf(c, camera_suspect);
+    const char* cause =
+        CauseOf(c, camera_suspect, facts != nullptr && facts->conventions_fit);
     if (std::find(causes.begin(), causes.end(), cause) == causes.end()) {
       causes.push_back(cause);
     }
