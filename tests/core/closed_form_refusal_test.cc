@@ -175,6 +175,36 @@ TEST(ClosedFormRefusal, ExpectedNoiseRaisesTheConsistencyLimit) {
   EXPECT_TRUE(summary.Usable());
 }
 
+// Lengths in another unit on one side: the rotations agree, the
+// translations do not. Every method refuses it as inconsistent; the same
+// problem with consistent lengths and noise passes (no false alarm), and
+// the test can be switched off.
+TEST(ClosedFormRefusal, LengthsInAnotherUnitAreInconsistent) {
+  for (const double scale : {1000.0, 0.001}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      Problem p = MakeProblem(12, 40.0 * kDeg);
+      AddNoise(0.05 * kDeg, 0.0005, &p);
+      const Problem clean = p;
+      for (Rigid3d& a : p.a) a.translation *= scale;
+      for (const ClosedFormOptions& options : AllOptions()) {
+        SCOPED_TRACE(Describe(options) + " x" + std::to_string(scale));
+        Rigid3d x, y;
+        ClosedFormSummary summary;
+        EXPECT_TRUE(SolveAxyb(clean.a, clean.b, options, &x, &y, &summary))
+            << summary.message;
+        EXPECT_FALSE(SolveAxyb(p.a, p.b, options, &x, &y, &summary));
+        EXPECT_EQ(summary.status, ClosedFormStatus::kInconsistent);
+        EXPECT_THAT(summary.message,
+                    StartsWith("inconsistent: the translation residual"));
+        EXPECT_LT(summary.rotation_noise_rms, 1.0 * kDeg);
+        ClosedFormOptions off = options;
+        off.check_translation = false;
+        EXPECT_TRUE(SolveAxyb(p.a, p.b, off, &x, &y, &summary));
+      }
+    }
+  }
+}
+
 TEST(ClosedFormRefusal, NonFiniteInputIsRejected) {
   Problem p = MakeProblem(5, 40.0 * kDeg);
   p.b[3].translation.x() = std::nan("");
