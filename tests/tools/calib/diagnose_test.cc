@@ -122,6 +122,9 @@ TEST(DiagnoseTest, CornerDatasetsWithRobotPoses) {
       const DatasetDiagnosis t = Diagnose(target);
       EXPECT_TRUE(Undoes(t.file.diagnosis, camera)) << "target x" << s;
       EXPECT_THAT(t.file.fix, HasSubstr("target.square"));
+      const Dataset fixed_target = ApplyInterpretationToDataset(
+          target, t.file.diagnosis.Best().interpretation);
+      EXPECT_NEAR(fixed_target.target->square, clean.target->square, 1e-12);
     }
 
     Dataset swapped = clean;
