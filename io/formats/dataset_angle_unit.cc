@@ -35,10 +35,17 @@ bool ReadDatasetWithOtherAngleUnit(const std::string& path,
   *out = OtherAngleUnitReading();
   std::string text;
   YAML::Node root;
-  if (!internal::CatchInputErrors(path, error, [&] {
-        text = internal::ReadWholeFile(path);
-        root = internal::LoadYaml(text, path);
-      })) {
+  if (!internal::CatchInputErrors(
+          path, error, [&] { text = internal::ReadWholeFile(path); })) {
+    return false;
+  }
+  // Neither word in the text: no key either (and no YAML to parse again).
+  if (text.find("rotvec") == std::string::npos &&
+      text.find("joints") == std::string::npos) {
+    return true;
+  }
+  if (!internal::CatchInputErrors(
+          path, error, [&] { root = internal::LoadYaml(text, path); })) {
     return false;
   }
   if (!root.IsMap() || !root["samples"] || !HasAngleKeys(root["samples"])) {

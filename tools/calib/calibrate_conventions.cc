@@ -36,8 +36,13 @@ bool ConventionsHold(const std::string& dataset_path, const Dataset& dataset,
                 std::string(ClosedFormMethodName(chosen.method)) +
                 ": the residuals of the file as given, " + residual +
                 ", are far above the noise)"
-          : "the data fit another reading of the file's conventions far "
-            "better than the file as given (" + std::string(residual) + ")";
+          : as_given.consistent
+                ? "the file as given fits, but " + as_given.implausible +
+                      "; another reading of its conventions fits as well "
+                      "with plausible lengths"
+                : "the data fit another reading of the file's conventions "
+                  "far better than the file as given (" +
+                      std::string(residual) + ")";
   *refusal = head + "; handeye diagnose: " + diagnosis->file.fix;
   return false;
 }
