@@ -16,6 +16,7 @@ add_executable(handeye
   command_report.cc
   command_plan.cc
   print_warnings.cc
+  command_diagnose.cc
 )
 target_link_libraries(handeye PRIVATE handeye::calib handeye::bench gflags
                       glog::glog)
