@@ -14,6 +14,8 @@ option(HANDEYE_BUILD_TOOLS "Build tools/: the pipeline library, the bench, the h
 option(HANDEYE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(HANDEYE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(HANDEYE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(HANDEYE_BUILD_PYTHON
+       "Build the Python module into build/python/handeye (not with HANDEYE_SANITIZE or HANDEYE_FUZZ)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -71,6 +73,12 @@ add_subdirectory(refine)
 add_subdirectory(io)
 if(HANDEYE_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+# The Python module (python/): not in a sanitizer build, whose instrumented
+# extension an uninstrumented interpreter cannot load without LD_PRELOAD.
+if(HANDEYE_BUILD_PYTHON AND HANDEYE_BUILD_TOOLS AND NOT HANDEYE_SANITIZE
+   AND NOT HANDEYE_FUZZ)
+  add_subdirectory(python)
 endif()
 if(HANDEYE_BUILD_TESTS)
   enable_testing()

@@ -25,6 +25,10 @@ PACKAGES=(
   # PNG and JPEG image files (io/vision/image_file), read and written
   # without OpenCV's imgcodecs and the hundred libraries it loads.
   libpng-dev libjpeg62-turbo-dev
+  # The Python module (build/python/handeye) and its tests, which compare
+  # with OpenCV's Python bindings and read result.yaml with PyYAML.
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml
+  python3-opencv
 )
 
 if [ -z "${HANDEYE_NO_INSTALL:-}" ]; then

@@ -216,3 +216,18 @@ handeye_add_test(tools_cli_plan_cli_test SOURCES tools/cli/plan_cli_test.cc
 target_compile_definitions(tools_cli_plan_cli_test PRIVATE
   HANDEYE_BINARY="$<TARGET_FILE:handeye>")
 add_dependencies(tools_cli_plan_cli_test handeye)
+
+# python/: the module's pytest files, run by the interpreter it is built for
+# (python/CMakeLists.txt), with the package and the built command.
+if(TARGET handeye_python)
+  foreach(test drop_in pipeline errors refcount readme)
+    add_test(NAME python_${test}
+             COMMAND ${HANDEYE_PYTHON_EXECUTABLE} -m pytest -q
+                     -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${test}.py
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_${test} PROPERTIES
+      TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HANDEYE_CLI=$<TARGET_FILE:handeye>;HANDEYE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

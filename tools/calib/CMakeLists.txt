@@ -15,6 +15,7 @@ handeye_add_library(calib EXPORT calib SOURCES
   report_next_views.cc
   calibrate_outputs.h calibrate_outputs.cc
   result_files.h result_files.cc
+  calibrate_settings.h calibrate_settings.cc
   plan.h plan.cc plan_sampling.cc
   progress.h progress.cc
 )

@@ -5,10 +5,8 @@
 // --overlays, DIR/overlays/<id>.png per view with an image (a camera rig:
 // <sample id>_<camera id>.png).
 // Without --dataset it runs on a built-in simulated dataset.
-#include <cmath>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +22,7 @@
 #include "tools/calib/calibrate.h"
 #include "tools/calib/calibrate_outputs.h"
 #include "tools/calib/calibrate_rig.h"
+#include "tools/calib/calibrate_settings.h"
 #include "tools/calib/progress.h"
 #include "tools/calib/result_files.h"
 #include "tools/cli/commands.h"
@@ -162,127 +161,33 @@ bool LoadOrSimulate(Dataset* dataset, std::string* source, std::string* error,
   return true;
 }
 
-// A flag's value as the user typed it ("-1", "0.25", "inf").
-std::string FlagNumber(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-// One line naming the flag when a value is not a finite number >= 0 (or
-// > 0 with `positive`).
-bool CheckFlagValue(const char* flag, double value, bool positive,
-                    std::string* error) {
-  if (std::isfinite(value) && (positive ? value > 0.0 : value >= 0.0)) {
-    return true;
-  }
-  *error = std::string("flag --") + flag + ": must be " +
-           (positive ? "> 0" : ">= 0") + ", got " + FlagNumber(value);
-  return false;
-}
-
-// The noise-model flags, checked here so that the messages name the flags
-// (RefineOptions::IsValid names its own fields).
-bool CheckNoiseFlags(RobotNoise model, std::string* error) {
-  if (!CheckFlagValue("joint_sigma_deg", FLAGS_joint_sigma_deg, false,
-                      error) ||
-      !CheckFlagValue("pose_sigma_deg", FLAGS_pose_sigma_deg, false, error) ||
-      !CheckFlagValue("pose_sigma_mm", FLAGS_pose_sigma_mm, false, error) ||
-      !CheckFlagValue("pose_loss_scale_deg", FLAGS_pose_loss_scale_deg, true,
-                      error) ||
-      !CheckFlagValue("pose_loss_scale_mm", FLAGS_pose_loss_scale_mm, true,
-                      error) ||
-      !CheckFlagValue("loss_scale_px", FLAGS_loss_scale_px,
-                      FLAGS_loss != "none", error)) {
-    return false;
-  }
-  const bool joint = FLAGS_joint_sigma_deg > 0.0;
-  const bool pose = FLAGS_pose_sigma_deg > 0.0 || FLAGS_pose_sigma_mm > 0.0;
-  if ((FLAGS_pose_sigma_deg > 0.0) != (FLAGS_pose_sigma_mm > 0.0)) {
-    *error = "flags --pose_sigma_deg and --pose_sigma_mm go together";
-    return false;
-  }
-  if (joint && pose) {
-    *error = "flags --joint_sigma_deg and --pose_sigma_* exclude each other "
-             "(one robot component)";
-    return false;
-  }
-  if (FLAGS_refine_robot && pose) {
-    *error = "--pose_sigma_* apply to measured robot poses; with "
-             "--refine_robot use --joint_sigma_deg";
-    return false;
-  }
-  if (FLAGS_refine_robot && model == RobotNoise::kPose) {
-    *error = "--robot_noise=pose applies to measured robot poses; with "
-             "--refine_robot use --robot_noise=joints";
-    return false;
-  }
-  if ((joint || pose) && model != RobotNoise::kAuto &&
-      model != (joint ? RobotNoise::kJoints : RobotNoise::kPose)) {
-    *error = std::string("flag --robot_noise=") + RobotNoiseName(model) +
-             " contradicts --" +
-             (joint ? "joint_sigma_deg" : "pose_sigma_deg/--pose_sigma_mm") +
-             ", which fix" + (joint ? "es the joints" : " the pose") +
-             " component";
-    return false;
-  }
-  return true;
-}
-
-bool RefineOptionsFromFlags(RefineOptions* options, std::string* error) {
-  if (!ParseLossType(FLAGS_loss, &options->loss)) {
-    *error = "flag --loss: unknown loss '" + FLAGS_loss +
-             "' (none | huber | cauchy | soft_l1 | tukey)";
-    return false;
-  }
-  if (!ParseRobotNoise(FLAGS_robot_noise, &options->robot_noise)) {
-    *error = "flag --robot_noise: unknown model '" + FLAGS_robot_noise +
-             "' (auto | none | joints | pose)";
-    return false;
-  }
-  if (!CheckNoiseFlags(options->robot_noise, error)) return false;
-  options->loss_scale_px = FLAGS_loss_scale_px;
-  options->refine_robot = FLAGS_refine_robot;
-  options->refine_intrinsics = FLAGS_refine_intrinsics;
-  options->joint_correction_sigma_rad = FLAGS_joint_sigma_deg * M_PI / 180.0;
-  options->pose_correction_sigma_rad = FLAGS_pose_sigma_deg * M_PI / 180.0;
-  options->pose_correction_sigma_m = FLAGS_pose_sigma_mm * 1e-3;
-  options->pose_loss_scale_deg = FLAGS_pose_loss_scale_deg;
-  options->pose_loss_scale_mm = FLAGS_pose_loss_scale_mm;
-  return options->IsValid(error);
-}
-
-bool QaLimitsFromFlags(QaLimits* limits, std::string* error) {
-  const struct {
-    const char* flag;
-    double value;
-  } flags[9] = {
-      {"qa_max_rms_px", FLAGS_qa_max_rms_px},
-      {"qa_max_rotation_std_deg", FLAGS_qa_max_rotation_std_deg},
-      {"qa_max_translation_std_mm", FLAGS_qa_max_translation_std_mm},
-      {"qa_min_sigma_ratio", FLAGS_qa_min_sigma_ratio},
-      {"qa_max_pose_rotation_deg", FLAGS_qa_max_pose_rotation_deg},
-      {"qa_max_pose_translation_mm", FLAGS_qa_max_pose_translation_mm},
-      {"qa_max_robot_rotation_deg", FLAGS_qa_max_robot_rotation_deg},
-      {"qa_max_robot_translation_mm", FLAGS_qa_max_robot_translation_mm},
-      {"qa_max_robot_joint_deg", FLAGS_qa_max_robot_joint_deg}};
-  for (const auto& f : flags) {
-    if (!(f.value >= 0.0) || !std::isfinite(f.value)) {
-      *error = std::string("flag --") + f.flag +
-               ": must be a finite number >= 0, got " + FlagNumber(f.value);
-      return false;
-    }
-  }
-  limits->max_rms_px = FLAGS_qa_max_rms_px;
-  limits->max_rotation_std_deg = FLAGS_qa_max_rotation_std_deg;
-  limits->max_translation_std_mm = FLAGS_qa_max_translation_std_mm;
-  limits->min_sigma_ratio = FLAGS_qa_min_sigma_ratio;
-  limits->max_pose_rotation_deg = FLAGS_qa_max_pose_rotation_deg;
-  limits->max_pose_translation_mm = FLAGS_qa_max_pose_translation_mm;
-  limits->max_robot_rotation_deg = FLAGS_qa_max_robot_rotation_deg;
-  limits->max_robot_translation_mm = FLAGS_qa_max_robot_translation_mm;
-  limits->max_robot_joint_deg = FLAGS_qa_max_robot_joint_deg;
-  return true;
+// The calibrate flags as the settings CalibrateOptionsFromSettings checks
+// (tools/calib/calibrate_settings.h; the Python module builds the same).
+CalibrateSettings SettingsFromFlags() {
+  CalibrateSettings s;
+  s.method = FLAGS_method;
+  s.refine = FLAGS_refine;
+  s.refine_robot = FLAGS_refine_robot;
+  s.refine_intrinsics = FLAGS_refine_intrinsics;
+  s.loss = FLAGS_loss;
+  s.loss_scale_px = FLAGS_loss_scale_px;
+  s.joint_sigma_deg = FLAGS_joint_sigma_deg;
+  s.pose_sigma_deg = FLAGS_pose_sigma_deg;
+  s.pose_sigma_mm = FLAGS_pose_sigma_mm;
+  s.robot_noise = FLAGS_robot_noise;
+  s.pose_loss_scale_deg = FLAGS_pose_loss_scale_deg;
+  s.pose_loss_scale_mm = FLAGS_pose_loss_scale_mm;
+  s.qa_max_rms_px = FLAGS_qa_max_rms_px;
+  s.qa_max_rotation_std_deg = FLAGS_qa_max_rotation_std_deg;
+  s.qa_max_translation_std_mm = FLAGS_qa_max_translation_std_mm;
+  s.qa_min_sigma_ratio = FLAGS_qa_min_sigma_ratio;
+  s.qa_max_pose_rotation_deg = FLAGS_qa_max_pose_rotation_deg;
+  s.qa_max_pose_translation_mm = FLAGS_qa_max_pose_translation_mm;
+  s.qa_max_robot_rotation_deg = FLAGS_qa_max_robot_rotation_deg;
+  s.qa_max_robot_translation_mm = FLAGS_qa_max_robot_translation_mm;
+  s.qa_max_robot_joint_deg = FLAGS_qa_max_robot_joint_deg;
+  s.loo = FLAGS_loo;
+  return s;
 }
 
 int ExitCodeOf(CalibrateStatus status) {
@@ -309,20 +214,12 @@ int RunCalibrate() {
     return kExitBadInput;
   }
   CalibrateOptions options;
-  if (!ParseClosedFormMethod(FLAGS_method, &options.method)) {
-    PrintError("calibrate", "flag --method: unknown method '" + FLAGS_method +
-                                "' (dq_two_step | quat_two_step | dq_one_step "
-                                "| li | shah)");
-    return kExitBadInput;
-  }
   std::string error;
-  if (!RefineOptionsFromFlags(&options.refine_options, &error) ||
-      !QaLimitsFromFlags(&options.qa, &error)) {
+  if (!CalibrateOptionsFromSettings(SettingsFromFlags(), OptionStyle(),
+                                    &options, &error)) {
     PrintError("calibrate", error);
     return kExitBadInput;
   }
-  options.refine = FLAGS_refine;
-  options.leave_one_out = FLAGS_loo;
   options.dataset_path = FLAGS_dataset;
   options.show_detection_progress = true;
   // With --overlays, the images detection decodes are drawn on afterwards
