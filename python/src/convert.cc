@@ -87,11 +87,13 @@ void CheckFinite(const double* data, py::ssize_t n, const std::string& what) {
   }
 }
 
+// The rotation `m` is, or the nearest one when it is off by more than
+// rounding (an SVD, skipped for the exact rotations most callers pass).
 Eigen::Matrix3d CheckedRotation(const Eigen::Matrix3d& m,
                                 const std::string& what) {
-  double deviation = 0.0;
-  bool reflection = false;
-  const Eigen::Matrix3d r = Orthonormalize(m, &deviation, &reflection);
+  const double deviation =
+      (m.transpose() * m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const bool reflection = m.determinant() < 0.0;
   if (reflection) {
     throw Error(what + ": a reflection (determinant " +
                 Number(m.determinant()) + "), not a rotation");
@@ -101,7 +103,7 @@ Eigen::Matrix3d CheckedRotation(const Eigen::Matrix3d& m,
                 Number(deviation) + " > " + Number(kMaxRotationDeviation) +
                 ")");
   }
-  return r;
+  return deviation > 1e-12 ? Orthonormalize(m) : m;
 }
 
 }  // namespace
