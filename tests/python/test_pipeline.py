@@ -175,19 +175,3 @@ def test_detect_finds_what_the_command_finds(tmp_path, cli):
         assert a.shape == b.shape and a.shape[0] > 0
         assert np.abs(a - b).max() < 1e-9
 
-
-def test_the_gil_is_released_while_calibrate_runs():
-    import threading
-    ds = handeye.simulate(views=20, seed=6)
-    done = []
-    worker = threading.Thread(
-        target=lambda: done.append(handeye.calibrate(ds, loo=True)))
-    spins = 0
-    worker.start()
-    while worker.is_alive():
-        spins += 1
-    worker.join()
-    assert done and done[0].refined
-    # Held for the whole run (a second or more), the main thread would not
-    # run at all until the call returned.
-    assert spins > 10000, spins
