@@ -1,12 +1,13 @@
 """handeye.calibrate_hand_eye against cv2.calibrateHandEye in one process,
-on the same 20 (or N) noisy poses: the median over many timeit repeats of
-one call, per method.
+on the same 20 (or N) noisy poses: per method the median CPU time of one call
+over many rounds, the methods timed in turn within each round.
 
-    PYTHONPATH=build/python /usr/bin/python3 benchmarks/python_drop_in.py [N]
+    PYTHONPATH=build/python /usr/bin/python3 benchmarks/python_drop_in.py [N [ROUNDS]]
 """
 
 import statistics
 import sys
+import time
 import timeit
 
 import cv2
@@ -44,33 +45,46 @@ def scene(n, seed=1):
     return Rg, tg, Rc, tc
 
 
-def median_us(fn, repeat=200, number=50):
-    times = timeit.repeat(fn, repeat=repeat, number=number)
-    return 1e6 * statistics.median(times) / number
+def interleaved_us(fns, rounds, number):
+    """Median microseconds of CPU time (the process's) per call of each of
+    `fns`, timed in turn within every round: on a loaded machine wall time
+    would charge the longer calls with other processes' time slices."""
+    times = [[] for _ in fns]
+    for _ in range(rounds):
+        for k, fn in enumerate(fns):
+            timer = timeit.Timer(fn, timer=time.process_time)
+            times[k].append(timer.timeit(number=number) / number)
+    return [1e6 * statistics.median(t) for t in times]
 
 
 def main():
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 20
+    rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 200
     args = scene(n)
-    rows = []
+    names, fns = [], []
     for name in handeye.METHODS:
-        rows.append(("handeye " + name, median_us(
-            lambda: handeye.calibrate_hand_eye(*args, method=name))))
-    rows.append(("handeye dq_two_step refine=True", median_us(
-        lambda: handeye.calibrate_hand_eye(*args, refine=True),
-        repeat=20, number=5)))
+        names.append("handeye " + name)
+        fns.append(lambda name=name: handeye.calibrate_hand_eye(
+            *args, method=name))
     for name in ("TSAI", "PARK", "HORAUD", "ANDREFF", "DANIILIDIS"):
         flag = getattr(cv2, "CALIB_HAND_EYE_" + name)
-        rows.append(("cv2 " + name, median_us(
-            lambda: cv2.calibrateHandEye(*args, method=flag))))
-    ours = dict(rows)["handeye dq_two_step"]
-    theirs = dict(rows)["cv2 TSAI"]
-    print("n = %d poses, median of 200 repeats x 50 calls (CPU wall, one "
-          "process)" % n)
-    for name, us in rows:
-        print("  %-34s %9.1f us" % (name, us))
+        names.append("cv2 " + name)
+        fns.append(lambda flag=flag: cv2.calibrateHandEye(*args, method=flag))
+    us = dict(zip(names, interleaved_us(fns, rounds, 20)))
+    refine = interleaved_us(
+        [lambda: handeye.calibrate_hand_eye(*args, refine=True),
+         lambda: handeye.calibrate_hand_eye(*args, refine=True,
+                                            return_covariance=True)],
+        max(5, rounds // 20), 2)
+    us["handeye dq_two_step refine=True"] = refine[0]
+    us["handeye ... return_covariance=True"] = refine[1]
+    print("n = %d poses; median over %d interleaved rounds of the time per "
+          "call (CPU time, one process)" % (n, rounds))
+    for name, t in us.items():
+        print("  %-36s %9.1f us" % (name, t))
     print("cv2.calibrateHandEye (default TSAI) / handeye.calibrate_hand_eye "
-          "(default dq_two_step): %.2f" % (theirs / ours))
+          "(default dq_two_step): %.1f" %
+          (us["cv2 TSAI"] / us["handeye dq_two_step"]))
 
 
 if __name__ == "__main__":
