@@ -27,6 +27,10 @@ PACKAGES=(
   libpng-dev libjpeg62-turbo-dev
   # TIFF, WebP, BMP (stb_image) and PBM / PGM / PPM (libnetpbm) image files.
   libtiff-dev libwebp-dev libstb-dev libnetpbm-dev
+  # The Python module (build/python/handeye) and its tests, which compare
+  # with OpenCV's Python bindings and read result.yaml with PyYAML.
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml
+  python3-opencv
 )
 
 if [ -z "${HANDEYE_NO_INSTALL:-}" ]; then
