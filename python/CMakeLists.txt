@@ -16,7 +16,12 @@ set(HANDEYE_PYTHON "${handeye_default_python}" CACHE FILEPATH
 if(HANDEYE_PYTHON)
   set(Python_EXECUTABLE "${HANDEYE_PYTHON}")
 endif()
-find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(Python 3.8 COMPONENTS Interpreter Development.Module)
+if(NOT Python_Development.Module_FOUND)
+  message(FATAL_ERROR "the Python module needs Python's headers for "
+          "${Python_EXECUTABLE} (Debian: python3-dev); or configure with "
+          "-DHANDEYE_BUILD_PYTHON=OFF")
+endif()
 execute_process(COMMAND "${Python_EXECUTABLE}" -c "import numpy"
                 RESULT_VARIABLE handeye_numpy_missing OUTPUT_QUIET ERROR_QUIET)
 if(handeye_numpy_missing)
@@ -24,7 +29,11 @@ if(handeye_numpy_missing)
           "(Debian: python3-numpy); or configure with -DHANDEYE_BUILD_PYTHON=OFF")
 endif()
 set(PYBIND11_FINDPYTHON ON)
-find_package(pybind11 2.6 CONFIG REQUIRED)
+find_package(pybind11 2.6 CONFIG)
+if(NOT pybind11_FOUND)
+  message(FATAL_ERROR "the Python module needs pybind11 (Debian: "
+          "pybind11-dev); or configure with -DHANDEYE_BUILD_PYTHON=OFF")
+endif()
 message(STATUS "handeye Python module for ${Python_EXECUTABLE} "
         "(${Python_VERSION}), pybind11 ${pybind11_VERSION}")
 
