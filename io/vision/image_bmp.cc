@@ -4,12 +4,12 @@
 // RGB to grey by LumaRow as for PNG. RLE and embedded JPEG / PNG are
 // refused by name. stb_image reads missing bytes as zeros, so the file
 // must hold every row the header declares (checked here first).
+#include <stb/stb_image.h>
+
 #include <climits>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
-
-#include <stb/stb_image.h>
 
 #include "io/vision/internal/image_codecs.h"
 
@@ -19,9 +19,12 @@ namespace {
 
 std::uint32_t U32(const std::string& b, size_t at) {
   return static_cast<std::uint32_t>(static_cast<unsigned char>(b[at])) |
-         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 1])) << 8 |
-         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 2])) << 16 |
-         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 3])) << 24;
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 1]))
+             << 8 |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 2]))
+             << 16 |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 3]))
+             << 24;
 }
 unsigned U16(const std::string& b, size_t at) {
   return static_cast<unsigned char>(b[at]) |
@@ -47,8 +50,10 @@ bool CheckHeader(const std::string& bytes, std::string* error) {
     height = h < 0 ? -static_cast<std::int64_t>(h) : h;
     bits = U16(bytes, 28);
     const std::uint32_t compression = U32(bytes, 30);
-    const char* named[] = {nullptr, "RLE-compressed (BI_RLE8)",
-                           "RLE-compressed (BI_RLE4)", nullptr,
+    const char* named[] = {nullptr,
+                           "RLE-compressed (BI_RLE8)",
+                           "RLE-compressed (BI_RLE4)",
+                           nullptr,
                            "JPEG-compressed (BI_JPEG)",
                            "PNG-compressed (BI_PNG)"};
     if (compression < 6 && named[compression] != nullptr) {
@@ -94,7 +99,9 @@ std::string Reason() {
 
 }  // namespace
 
-bool DecodeBmp(const std::string& bytes, bool gray, cv::Mat* image,
+bool DecodeBmp(const std::string& bytes,
+               bool gray,
+               cv::Mat* image,
                std::string* error) {
   if (!CheckHeader(bytes, error)) return false;
   if (bytes.size() > static_cast<size_t>(INT_MAX)) {

@@ -8,14 +8,14 @@
 // libnetpbm reports errors by longjmp to one process-wide jump buffer and
 // message function, so its calls are serialised here (a PNM file's
 // decoding is a copy of its samples: a few ms even for a large file).
+#include <netpbm/pnm.h>
+
 #include <algorithm>
 #include <csetjmp>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
-
-#include <netpbm/pnm.h>
 
 #include "io/vision/internal/image_codecs.h"
 
@@ -45,8 +45,8 @@ bool ReadHeader(FILE* file, PnmHeader* header) {
     return false;
   }
   pm_setjmpbuf(&jump);
-  pnm_readpnminit(file, &header->cols, &header->rows, &header->maxval,
-                  &header->format);
+  pnm_readpnminit(
+      file, &header->cols, &header->rows, &header->maxval, &header->format);
   pm_setjmpbuf(nullptr);
   return true;
 }
@@ -71,12 +71,18 @@ std::uint64_t LeastDataBytes(const PnmHeader& h) {
   const std::uint64_t pixels = std::uint64_t(h.cols) * std::uint64_t(h.rows);
   const std::uint64_t bytes = h.maxval > 255 ? 2 : 1;
   switch (h.format) {
-    case RPBM_FORMAT: return std::uint64_t(h.rows) * ((h.cols + 7u) / 8u);
-    case RPGM_FORMAT: return pixels * bytes;
-    case RPPM_FORMAT: return pixels * bytes * 3;
-    case PBM_FORMAT: return pixels;
-    case PGM_FORMAT: return pixels * 2 - 1;
-    default: return pixels * 6 - 1;  // PPM_FORMAT
+    case RPBM_FORMAT:
+      return std::uint64_t(h.rows) * ((h.cols + 7u) / 8u);
+    case RPGM_FORMAT:
+      return pixels * bytes;
+    case RPPM_FORMAT:
+      return pixels * bytes * 3;
+    case PBM_FORMAT:
+      return pixels;
+    case PGM_FORMAT:
+      return pixels * 2 - 1;
+    default:
+      return pixels * 6 - 1;  // PPM_FORMAT
   }
 }
 
@@ -89,7 +95,9 @@ struct PnmFile {
   }
 };
 
-bool DecodeLocked(const std::string& bytes, bool gray, cv::Mat* image,
+bool DecodeLocked(const std::string& bytes,
+                  bool gray,
+                  cv::Mat* image,
                   std::string* error) {
   static bool initialised = false;
   if (!initialised) {
@@ -113,21 +121,22 @@ bool DecodeLocked(const std::string& bytes, bool gray, cv::Mat* image,
     return fail("no image size in the header");
   }
   if (TooLarge(static_cast<std::uint64_t>(header.cols),
-               static_cast<std::uint64_t>(header.rows), error)) {
+               static_cast<std::uint64_t>(header.rows),
+               error)) {
     *error = "PNM: " + *error;
     return false;
   }
   const long at = std::ftell(pnm.file);
-  const std::uint64_t left = at >= 0 ? bytes.size() - static_cast<size_t>(at)
-                                     : 0;
+  const std::uint64_t left =
+      at >= 0 ? bytes.size() - static_cast<size_t>(at) : 0;
   const std::uint64_t need = LeastDataBytes(header);
   if (left < need) {
     *error = "PNM: file truncated (" + std::to_string(left) +
              " bytes of pixel data, the header declares " +
-             std::to_string(need) + (header.format == PGM_FORMAT ||
-                                             header.format == PPM_FORMAT
-                                         ? " or more)"
-                                         : ")");
+             std::to_string(need) +
+             (header.format == PGM_FORMAT || header.format == PPM_FORMAT
+                  ? " or more)"
+                  : ")");
     return false;
   }
   pnm.row = pnm_allocrow(static_cast<unsigned>(header.cols));
@@ -163,7 +172,8 @@ bool DecodeLocked(const std::string& bytes, bool gray, cv::Mat* image,
       dst[2] = gray ? b : r;
     }
     if (gray) {
-      LumaRow(rgb.ptr<unsigned char>(0), to,
+      LumaRow(rgb.ptr<unsigned char>(0),
+              to,
               static_cast<std::uint32_t>(header.cols));
     }
   }
@@ -173,7 +183,9 @@ bool DecodeLocked(const std::string& bytes, bool gray, cv::Mat* image,
 
 }  // namespace
 
-bool DecodePnm(const std::string& bytes, bool gray, cv::Mat* image,
+bool DecodePnm(const std::string& bytes,
+               bool gray,
+               cv::Mat* image,
                std::string* error) {
   std::lock_guard<std::mutex> lock(netpbm_mutex);
   return DecodeLocked(bytes, gray, image, error);

@@ -81,15 +81,21 @@ void TiffUnmap(thandle_t, void*, toff_t) {}
 
 // libtiff's error for this file: the first one is kept (later ones are
 // usually its consequences).
-int TiffError(TIFF*, void* user_data, const char* module, const char* format,
+int TiffError(TIFF*,
+              void* user_data,
+              const char* module,
+              const char* format,
               va_list args) {
   auto* source = static_cast<TiffSource*>(user_data);
   if (source->message[0] == '\0') {
     char text[448];
     std::vsnprintf(text, sizeof(text), format, args);
-    std::snprintf(source->message, sizeof(source->message), "%s%s%s",
+    std::snprintf(source->message,
+                  sizeof(source->message),
+                  "%s%s%s",
                   module != nullptr ? module : "",
-                  module != nullptr ? ": " : "", text);
+                  module != nullptr ? ": " : "",
+                  text);
   }
   return 1;  // handled: libtiff's global handler (stderr) is not called
 }
@@ -125,9 +131,14 @@ struct Layout {
 // (x0, y0), `stride` samples a row, into out (CV_8UC(keep) or
 // CV_16UC(keep)).
 template <typename T>
-void CopyBlock(const Layout& l, const T* block, std::uint32_t x0,
-               std::uint32_t y0, std::uint32_t cols, std::uint32_t rows,
-               size_t stride, cv::Mat* out) {
+void CopyBlock(const Layout& l,
+               const T* block,
+               std::uint32_t x0,
+               std::uint32_t y0,
+               std::uint32_t cols,
+               std::uint32_t rows,
+               size_t stride,
+               cv::Mat* out) {
   for (std::uint32_t r = 0; r < rows; ++r) {
     const T* in = block + r * stride;
     T* to = out->ptr<T>(static_cast<int>(y0 + r)) + size_t{x0} * l.keep;
@@ -140,8 +151,7 @@ void CopyBlock(const Layout& l, const T* block, std::uint32_t x0,
 // Every strip or tile decoded into out. False with libtiff's message in
 // source->message (or one of its own) on a decoding error.
 template <typename T>
-bool ReadSamples(TIFF* tif, const Layout& l, TiffSource* source,
-                 cv::Mat* out) {
+bool ReadSamples(TIFF* tif, const Layout& l, TiffSource* source, cv::Mat* out) {
   const size_t pixel_bytes = size_t{l.samples} * sizeof(T);
   std::vector<T> buffer;
   if (TIFFIsTiled(tif)) {
@@ -151,8 +161,11 @@ bool ReadSamples(TIFF* tif, const Layout& l, TiffSource* source,
     const tmsize_t size = TIFFTileSize(tif);
     if (tw == 0 || th == 0 || size > kMaxTiffAllocation ||
         size != static_cast<tmsize_t>(size_t{tw} * th * pixel_bytes)) {
-      std::snprintf(source->message, sizeof(source->message),
-                    "unexpected tile layout (%u x %u, %lld bytes)", tw, th,
+      std::snprintf(source->message,
+                    sizeof(source->message),
+                    "unexpected tile layout (%u x %u, %lld bytes)",
+                    tw,
+                    th,
                     static_cast<long long>(size));
       return false;
     }
@@ -160,8 +173,14 @@ bool ReadSamples(TIFF* tif, const Layout& l, TiffSource* source,
     for (std::uint32_t y = 0; y < l.height; y += th) {
       for (std::uint32_t x = 0; x < l.width; x += tw) {
         if (TIFFReadTile(tif, buffer.data(), x, y, 0, 0) < 0) return false;
-        CopyBlock(l, buffer.data(), x, y, std::min(tw, l.width - x),
-                  std::min(th, l.height - y), size_t{tw} * l.samples, out);
+        CopyBlock(l,
+                  buffer.data(),
+                  x,
+                  y,
+                  std::min(tw, l.width - x),
+                  std::min(th, l.height - y),
+                  size_t{tw} * l.samples,
+                  out);
       }
     }
     return true;
@@ -171,7 +190,8 @@ bool ReadSamples(TIFF* tif, const Layout& l, TiffSource* source,
   buffer.resize(size_t{l.width} * l.samples);
   const tmsize_t row_bytes = TIFFScanlineSize(tif);
   if (row_bytes != static_cast<tmsize_t>(size_t{l.width} * pixel_bytes)) {
-    std::snprintf(source->message, sizeof(source->message),
+    std::snprintf(source->message,
+                  sizeof(source->message),
                   "unexpected row layout (%lld bytes a row)",
                   static_cast<long long>(row_bytes));
     return false;
@@ -202,17 +222,19 @@ void ToOutput(const cv::Mat& samples, bool gray, cv::Mat* out) {
   }
   cv::Mat grey(samples.rows, samples.cols, CV_8UC1);
   for (int y = 0; y < samples.rows; ++y) {
-    LumaRow(samples.ptr<unsigned char>(y), grey.ptr<unsigned char>(y),
+    LumaRow(samples.ptr<unsigned char>(y),
+            grey.ptr<unsigned char>(y),
             static_cast<std::uint32_t>(samples.cols));
   }
   *out = grey;
 }
 
 // The sample-by-sample path (Layout::keep > 0).
-bool ReadDirect(TIFF* tif, const Layout& l, bool gray, TiffSource* source,
-                cv::Mat* out) {
+bool ReadDirect(
+    TIFF* tif, const Layout& l, bool gray, TiffSource* source, cv::Mat* out) {
   const bool sixteen = l.bits == 16;
-  cv::Mat samples(static_cast<int>(l.height), static_cast<int>(l.width),
+  cv::Mat samples(static_cast<int>(l.height),
+                  static_cast<int>(l.width),
                   CV_MAKETYPE(sixteen ? CV_16U : CV_8U, l.keep));
   if (!(sixteen ? ReadSamples<std::uint16_t>(tif, l, source, &samples)
                 : ReadSamples<std::uint8_t>(tif, l, source, &samples))) {
@@ -239,8 +261,12 @@ bool ReadDirect(TIFF* tif, const Layout& l, bool gray, TiffSource* source,
 
 // libtiff's RGBA conversion (any layout it knows), in the file's stored
 // row order (the orientation is applied by the caller).
-bool ReadRgba(TIFF* tif, const Layout& l, std::uint16_t orientation,
-              bool gray, TiffSource* source, cv::Mat* out) {
+bool ReadRgba(TIFF* tif,
+              const Layout& l,
+              std::uint16_t orientation,
+              bool gray,
+              TiffSource* source,
+              cv::Mat* out) {
   char message[1024] = {0};
   TIFFRGBAImage img;
   if (!TIFFRGBAImageOK(tif, message) ||
@@ -251,8 +277,8 @@ bool ReadRgba(TIFF* tif, const Layout& l, std::uint16_t orientation,
     return false;
   }
   img.req_orientation = orientation;
-  cv::Mat raster(static_cast<int>(l.height), static_cast<int>(l.width),
-                 CV_32SC1);
+  cv::Mat raster(
+      static_cast<int>(l.height), static_cast<int>(l.width), CV_32SC1);
   const int ok = TIFFRGBAImageGet(
       &img, reinterpret_cast<std::uint32_t*>(raster.data), l.width, l.height);
   TIFFRGBAImageEnd(&img);
@@ -298,11 +324,15 @@ Layout ReadLayout(TIFF* tif) {
 
 }  // namespace
 
-bool DecodeTiff(const std::string& bytes, bool gray, cv::Mat* image,
+bool DecodeTiff(const std::string& bytes,
+                bool gray,
+                cv::Mat* image,
                 std::string* error) {
   SilenceGlobalHandlers();
   TiffSource source{reinterpret_cast<const unsigned char*>(bytes.data()),
-                    static_cast<toff_t>(bytes.size()), 0, {0}};
+                    static_cast<toff_t>(bytes.size()),
+                    0,
+                    {0}};
   TIFFOpenOptions* options = TIFFOpenOptionsAlloc();
   if (options == nullptr) {
     *error = "TIFF: out of memory";
@@ -312,9 +342,17 @@ bool DecodeTiff(const std::string& bytes, bool gray, cv::Mat* image,
   TIFFOpenOptionsSetErrorHandlerExtR(options, TiffError, &source);
   TIFFOpenOptionsSetWarningHandlerExtR(options, TiffWarning, &source);
   TiffHandle handle;
-  handle.tif = TIFFClientOpenExt("image", "r", &source, TiffRead, TiffWrite,
-                                 TiffSeek, TiffClose, TiffSize, TiffMap,
-                                 TiffUnmap, options);
+  handle.tif = TIFFClientOpenExt("image",
+                                 "r",
+                                 &source,
+                                 TiffRead,
+                                 TiffWrite,
+                                 TiffSeek,
+                                 TiffClose,
+                                 TiffSize,
+                                 TiffMap,
+                                 TiffUnmap,
+                                 options);
   TIFFOpenOptionsFree(options);
   auto fail = [&](const char* fallback) {
     *error = std::string("TIFF: ") +

@@ -1,9 +1,9 @@
 // WebP reading on libwebp (io/vision/image_file.h): lossy and lossless
 // still images, alpha dropped without compositing, RGB to grey by LumaRow
 // as for PNG. An animated file is refused.
-#include <cstdint>
-
 #include <webp/decode.h>
+
+#include <cstdint>
 
 #include "io/vision/internal/image_codecs.h"
 
@@ -13,20 +13,30 @@ namespace {
 
 const char* StatusText(VP8StatusCode status) {
   switch (status) {
-    case VP8_STATUS_OUT_OF_MEMORY: return "out of memory";
-    case VP8_STATUS_INVALID_PARAM: return "invalid parameter";
-    case VP8_STATUS_BITSTREAM_ERROR: return "corrupt bitstream";
-    case VP8_STATUS_UNSUPPORTED_FEATURE: return "a feature libwebp does not read";
-    case VP8_STATUS_SUSPENDED: return "decoding suspended";
-    case VP8_STATUS_USER_ABORT: return "decoding aborted";
-    case VP8_STATUS_NOT_ENOUGH_DATA: return "file truncated";
-    default: return "cannot decode";
+    case VP8_STATUS_OUT_OF_MEMORY:
+      return "out of memory";
+    case VP8_STATUS_INVALID_PARAM:
+      return "invalid parameter";
+    case VP8_STATUS_BITSTREAM_ERROR:
+      return "corrupt bitstream";
+    case VP8_STATUS_UNSUPPORTED_FEATURE:
+      return "a feature libwebp does not read";
+    case VP8_STATUS_SUSPENDED:
+      return "decoding suspended";
+    case VP8_STATUS_USER_ABORT:
+      return "decoding aborted";
+    case VP8_STATUS_NOT_ENOUGH_DATA:
+      return "file truncated";
+    default:
+      return "cannot decode";
   }
 }
 
 }  // namespace
 
-bool DecodeWebp(const std::string& bytes, bool gray, cv::Mat* image,
+bool DecodeWebp(const std::string& bytes,
+                bool gray,
+                cv::Mat* image,
                 std::string* error) {
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
   WebPDecoderConfig config;
@@ -45,7 +55,8 @@ bool DecodeWebp(const std::string& bytes, bool gray, cv::Mat* image,
     return false;
   }
   if (TooLarge(static_cast<std::uint64_t>(config.input.width),
-               static_cast<std::uint64_t>(config.input.height), error)) {
+               static_cast<std::uint64_t>(config.input.height),
+               error)) {
     *error = "WebP: " + *error;
     return false;
   }
@@ -68,7 +79,8 @@ bool DecodeWebp(const std::string& bytes, bool gray, cv::Mat* image,
   }
   cv::Mat grey(out.rows, out.cols, CV_8UC1);
   for (int y = 0; y < out.rows; ++y) {
-    LumaRow(out.ptr<unsigned char>(y), grey.ptr<unsigned char>(y),
+    LumaRow(out.ptr<unsigned char>(y),
+            grey.ptr<unsigned char>(y),
             static_cast<std::uint32_t>(out.cols));
   }
   *image = grey;

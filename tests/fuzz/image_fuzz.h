@@ -9,9 +9,8 @@
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "io/vision/image_file.h"
 
@@ -35,7 +34,8 @@ inline void DecodeBothWays(const uint8_t* data, size_t size) {
 
 // For a per-format target: the input starts with one of the format's
 // signatures (else it is skipped, so mutations stay in the decoder).
-inline bool StartsWithAny(const uint8_t* data, size_t size,
+inline bool StartsWithAny(const uint8_t* data,
+                          size_t size,
                           std::initializer_list<const char*> magics,
                           size_t n) {
   if (size < n) return false;

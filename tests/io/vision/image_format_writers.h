@@ -8,6 +8,11 @@
 #ifndef HANDEYE_TESTS_IO_VISION_IMAGE_FORMAT_WRITERS_H_
 #define HANDEYE_TESTS_IO_VISION_IMAGE_FORMAT_WRITERS_H_
 
+#include <netpbm/pnm.h>
+#include <stb/stb_image_write.h>
+#include <tiffio.h>
+#include <webp/encode.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -15,11 +20,6 @@
 #include <cstring>
 #include <string>
 #include <vector>
-
-#include <netpbm/pnm.h>
-#include <stb/stb_image_write.h>
-#include <tiffio.h>
-#include <webp/encode.h>
 
 namespace handeye {
 namespace testing {
@@ -58,21 +58,27 @@ inline tmsize_t TiffSinkWrite(thandle_t h, void* data, tmsize_t n) {
 }
 inline toff_t TiffSinkSeek(thandle_t h, toff_t off, int whence) {
   auto* s = static_cast<TiffSink*>(h);
-  s->at = (whence == SEEK_SET ? 0 : whence == SEEK_CUR ? s->at : s->bytes.size()) + off;
+  s->at = (whence == SEEK_SET   ? 0
+           : whence == SEEK_CUR ? s->at
+                                : s->bytes.size()) +
+          off;
   return s->at;
 }
 inline int TiffSinkClose(thandle_t) { return 0; }
-inline toff_t TiffSinkSize(thandle_t h) { return static_cast<TiffSink*>(h)->bytes.size(); }
+inline toff_t TiffSinkSize(thandle_t h) {
+  return static_cast<TiffSink*>(h)->bytes.size();
+}
 inline int TiffSinkMap(thandle_t, void**, toff_t*) { return 0; }
 inline void TiffSinkUnmap(thandle_t, void*, toff_t) {}
 
 struct TiffOptions {
   int bits = 8;
-  int compression = COMPRESSION_NONE;  // COMPRESSION_LZW, _ADOBE_DEFLATE, _PACKBITS
-  bool predictor = false;              // horizontal differencing
-  int tile = 0;                        // tile side (multiple of 16); 0: strips
+  int compression =
+      COMPRESSION_NONE;    // COMPRESSION_LZW, _ADOBE_DEFLATE, _PACKBITS
+  bool predictor = false;  // horizontal differencing
+  int tile = 0;            // tile side (multiple of 16); 0: strips
   int rows_per_strip = 7;
-  int orientation = 0;                 // 0: no tag
+  int orientation = 0;  // 0: no tag
   bool big_endian = false;
 };
 
@@ -80,16 +86,23 @@ struct TiffOptions {
 // failure.
 inline std::string WriteTiff(const Samples& s, const TiffOptions& o) {
   TiffSink sink;
-  TIFF* tif = TIFFClientOpen("test", o.big_endian ? "wb" : "wl", &sink,
-                             TiffSinkRead, TiffSinkWrite, TiffSinkSeek,
-                             TiffSinkClose, TiffSinkSize, TiffSinkMap,
+  TIFF* tif = TIFFClientOpen("test",
+                             o.big_endian ? "wb" : "wl",
+                             &sink,
+                             TiffSinkRead,
+                             TiffSinkWrite,
+                             TiffSinkSeek,
+                             TiffSinkClose,
+                             TiffSinkSize,
+                             TiffSinkMap,
                              TiffSinkUnmap);
   if (tif == nullptr) return "";
   TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, s.width);
   TIFFSetField(tif, TIFFTAG_IMAGELENGTH, s.height);
   TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, o.bits);
   TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, s.channels);
-  TIFFSetField(tif, TIFFTAG_PHOTOMETRIC,
+  TIFFSetField(tif,
+               TIFFTAG_PHOTOMETRIC,
                s.channels >= 3 ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK);
   TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
   TIFFSetField(tif, TIFFTAG_COMPRESSION, o.compression);
@@ -120,7 +133,8 @@ inline std::string WriteTiff(const Samples& s, const TiffOptions& o) {
         for (int y = ty; y < std::min(ty + o.tile, s.height); ++y) {
           for (int x = tx; x < std::min(tx + o.tile, s.width); ++x) {
             for (int c = 0; c < s.channels; ++c) {
-              put(&buf[((y - ty) * o.tile + (x - tx)) * pixel + c * bytes], s.at(x, y, c));
+              put(&buf[((y - ty) * o.tile + (x - tx)) * pixel + c * bytes],
+                  s.at(x, y, c));
             }
           }
         }
@@ -132,7 +146,8 @@ inline std::string WriteTiff(const Samples& s, const TiffOptions& o) {
     std::vector<unsigned char> row(s.width * pixel);
     for (int y = 0; y < s.height && ok; ++y) {
       for (int x = 0; x < s.width; ++x) {
-        for (int c = 0; c < s.channels; ++c) put(&row[x * pixel + c * bytes], s.at(x, y, c));
+        for (int c = 0; c < s.channels; ++c)
+          put(&row[x * pixel + c * bytes], s.at(x, y, c));
       }
       ok = TIFFWriteScanline(tif, row.data(), y, 0) >= 0;
     }
@@ -144,12 +159,16 @@ inline std::string WriteTiff(const Samples& s, const TiffOptions& o) {
 // ---- WebP on libwebp ------------------------------------------------------
 
 // RGB samples (s.channels 3) as a lossless WebP, or lossy at `quality`.
-inline std::string WriteWebp(const Samples& s, bool lossless, float quality = 90) {
+inline std::string WriteWebp(const Samples& s,
+                             bool lossless,
+                             float quality = 90) {
   std::vector<std::uint8_t> rgb(s.v.begin(), s.v.end());
   std::uint8_t* out = nullptr;
   const size_t size =
-      lossless ? WebPEncodeLosslessRGB(rgb.data(), s.width, s.height, s.width * 3, &out)
-               : WebPEncodeRGB(rgb.data(), s.width, s.height, s.width * 3, quality, &out);
+      lossless ? WebPEncodeLosslessRGB(
+                     rgb.data(), s.width, s.height, s.width * 3, &out)
+               : WebPEncodeRGB(
+                     rgb.data(), s.width, s.height, s.width * 3, quality, &out);
   std::string bytes(reinterpret_cast<const char*>(out), size);
   WebPFree(out);
   return bytes;
@@ -163,7 +182,9 @@ inline std::string WritePnm(const Samples& s, int maxval, bool plain) {
   char* data = nullptr;
   size_t size = 0;
   FILE* f = open_memstream(&data, &size);
-  const int format = s.channels == 3 ? PPM_FORMAT : maxval == 1 ? PBM_FORMAT : PGM_FORMAT;
+  const int format = s.channels == 3 ? PPM_FORMAT
+                     : maxval == 1   ? PBM_FORMAT
+                                     : PGM_FORMAT;
   pnm_writepnminit(f, s.width, s.height, maxval, format, plain ? 1 : 0);
   xel* row = pnm_allocrow(s.width);
   for (int y = 0; y < s.height; ++y) {
@@ -186,7 +207,8 @@ inline std::string WritePnm(const Samples& s, int maxval, bool plain) {
 // ---- BMP ------------------------------------------------------------------
 
 inline void StbAppend(void* context, void* data, int size) {
-  static_cast<std::string*>(context)->append(static_cast<const char*>(data), size);
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                             size);
 }
 
 // RGB samples as stb_image_write's BMP (24-bit, bottom-up).
@@ -198,14 +220,17 @@ inline std::string WriteStbBmp(const Samples& s) {
 }
 
 inline void PutLe(std::string* b, std::uint32_t v, int n) {
-  for (int i = 0; i < n; ++i) b->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  for (int i = 0; i < n; ++i)
+    b->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
 }
 
 // A BITMAPINFOHEADER file by hand: `bits` 8 (grey samples through a grey
 // palette, or RGB samples through `palette` indices given as samples), 24
 // or 32 (BGRA, alpha 255); top-down when `top_down`; `compression` written
 // as given (1, 2: RLE headers, for refusals).
-inline std::string WriteBmp(const Samples& s, int bits, bool top_down,
+inline std::string WriteBmp(const Samples& s,
+                            int bits,
+                            bool top_down,
                             int compression = 0,
                             const std::vector<std::uint32_t>& palette = {}) {
   const int row = (s.width * bits + 31) / 32 * 4;
@@ -227,7 +252,9 @@ inline std::string WriteBmp(const Samples& s, int bits, bool top_down,
   PutLe(&b, colours, 4);
   PutLe(&b, 0, 4);
   for (int i = 0; i < colours; ++i) {
-    PutLe(&b, palette.empty() ? (i | i << 8 | i << 16) : palette[i], 4);  // B, G, R, 0
+    PutLe(&b,
+          palette.empty() ? (i | i << 8 | i << 16) : palette[i],
+          4);  // B, G, R, 0
   }
   for (int k = 0; k < s.height; ++k) {
     const int y = top_down ? k : s.height - 1 - k;
@@ -236,7 +263,8 @@ inline std::string WriteBmp(const Samples& s, int bits, bool top_down,
       if (bits == 8) {
         r.push_back(static_cast<char>(s.at(x, y, 0)));
       } else {
-        for (int c : {2, 1, 0}) r.push_back(static_cast<char>(s.at(x, y, s.channels == 3 ? c : 0)));
+        for (int c : {2, 1, 0})
+          r.push_back(static_cast<char>(s.at(x, y, s.channels == 3 ? c : 0)));
         if (bits == 32) r.push_back('\xff');
       }
     }

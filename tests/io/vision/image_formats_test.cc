@@ -5,6 +5,8 @@
 // through the PNG reader); the 16-bit mappings against their formula;
 // rendered boards saved in every format detected to the same corners as
 // from PNG; broken files refused with their path.
+#include <gtest/gtest.h>
+#include <png.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -12,9 +14,6 @@
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <png.h>
 
 #include "io/vision/detect.h"
 #include "io/vision/image_file.h"
@@ -39,8 +38,10 @@ Samples Pattern(int channels, int scale = 1, int offset = 0) {
   s.channels = channels;
   for (int y = 0; y < kHeight; ++y) {
     for (int x = 0; x < kWidth; ++x) {
-      const int rgb[] = {(x * 7 + y * 3) % 256, (x * 2 + y * 11 + 40) % 256,
-                         255 - (x * 5 + y) % 256, (x * 40) % 256};
+      const int rgb[] = {(x * 7 + y * 3) % 256,
+                         (x * 2 + y * 11 + 40) % 256,
+                         255 - (x * 5 + y) % 256,
+                         (x * 40) % 256};
       for (int c = 0; c < channels; ++c) s.v.push_back(rgb[c] * scale + offset);
     }
   }
@@ -59,7 +60,8 @@ cv::Mat Decode(const std::string& bytes, ImageChannels channels) {
 template <typename To8>
 int WrongBgr(const cv::Mat& bgr, const Samples& s, To8 to8) {
   if (bgr.type() != CV_8UC3 || bgr.cols != s.width || bgr.rows != s.height) {
-    ADD_FAILURE() << "a " << bgr.cols << " x " << bgr.rows << " image of type " << bgr.type();
+    ADD_FAILURE() << "a " << bgr.cols << " x " << bgr.rows << " image of type "
+                  << bgr.type();
     return -1;
   }
   int wrong = 0;
@@ -86,7 +88,8 @@ cv::Mat PngGrey(const Samples& s8) {
   file.color_type = s8.channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB;
   for (int y = 0; y < s8.height; ++y) {
     for (int x = 0; x < s8.width; ++x) {
-      for (int c = 0; c < std::min(s8.channels, 3); ++c) file.samples.push_back(s8.at(x, y, c));
+      for (int c = 0; c < std::min(s8.channels, 3); ++c)
+        file.samples.push_back(s8.at(x, y, c));
     }
   }
   return Decode(testing::WritePng(file), ImageChannels::kGray);
@@ -105,13 +108,15 @@ TEST(ImageFormats, TiffsOfEveryLayoutReadExactly) {
     int tile;
     bool big_endian;
   };
-  for (const Case& c : {Case{"grey", 1, COMPRESSION_NONE, false, 0, false},
-                        Case{"RGB LZW", 3, COMPRESSION_LZW, false, 0, false},
-                        Case{"RGB LZW predictor", 3, COMPRESSION_LZW, true, 0, true},
-                        Case{"RGB deflate", 3, COMPRESSION_ADOBE_DEFLATE, false, 0, false},
-                        Case{"grey deflate tiles", 1, COMPRESSION_ADOBE_DEFLATE, true, 16, true},
-                        Case{"RGBA PackBits", 4, COMPRESSION_PACKBITS, false, 0, false},
-                        Case{"RGB tiles", 3, COMPRESSION_NONE, false, 32, false}}) {
+  for (const Case& c :
+       {Case{"grey", 1, COMPRESSION_NONE, false, 0, false},
+        Case{"RGB LZW", 3, COMPRESSION_LZW, false, 0, false},
+        Case{"RGB LZW predictor", 3, COMPRESSION_LZW, true, 0, true},
+        Case{"RGB deflate", 3, COMPRESSION_ADOBE_DEFLATE, false, 0, false},
+        Case{
+            "grey deflate tiles", 1, COMPRESSION_ADOBE_DEFLATE, true, 16, true},
+        Case{"RGBA PackBits", 4, COMPRESSION_PACKBITS, false, 0, false},
+        Case{"RGB tiles", 3, COMPRESSION_NONE, false, 32, false}}) {
     SCOPED_TRACE(c.name);
     const Samples s = Pattern(c.channels);
     testing::TiffOptions o;
@@ -136,24 +141,35 @@ TEST(ImageFormats, SixteenBitTiffsMapToEightBitsByTheirSignificantBits) {
     o.compression = COMPRESSION_LZW;
     const Samples full = Pattern(channels, 257);
     const std::string tiff = testing::WriteTiff(full, o);
-    EXPECT_EQ(WrongBgr(Decode(tiff, ImageChannels::kBgr), full,
+    EXPECT_EQ(WrongBgr(Decode(tiff, ImageChannels::kBgr),
+                       full,
                        [](int v) { return v / 257; }),
               0);
-    EXPECT_EQ(Worst(Decode(tiff, ImageChannels::kGray), PngGrey(Pattern(channels))), 0.0);
+    EXPECT_EQ(
+        Worst(Decode(tiff, ImageChannels::kGray), PngGrey(Pattern(channels))),
+        0.0);
     // +-100 around v * 257 still rounds to v.
     Samples noisy = full;
     for (size_t i = 0; i < noisy.v.size(); ++i) {
-      noisy.v[i] = std::clamp(noisy.v[i] + static_cast<int>(i % 201) - 100, 0, 65535);
+      noisy.v[i] =
+          std::clamp(noisy.v[i] + static_cast<int>(i % 201) - 100, 0, 65535);
     }
     noisy.v[0] = 65535;
-    EXPECT_EQ(WrongBgr(Decode(testing::WriteTiff(noisy, o), ImageChannels::kBgr), noisy,
-                       [](int v) { return static_cast<int>(std::lround(v / 257.0)); }),
-              0);
+    EXPECT_EQ(
+        WrongBgr(
+            Decode(testing::WriteTiff(noisy, o), ImageChannels::kBgr),
+            noisy,
+            [](int v) { return static_cast<int>(std::lround(v / 257.0)); }),
+        0);
     Samples twelve = Pattern(channels, 16, 3);  // 3 .. 4083
     twelve.v[0] = 4095;
-    EXPECT_EQ(WrongBgr(Decode(testing::WriteTiff(twelve, o), ImageChannels::kBgr), twelve,
-                       [](int v) { return static_cast<int>(std::lround(v * 255.0 / 4095.0)); }),
-              0);
+    EXPECT_EQ(
+        WrongBgr(Decode(testing::WriteTiff(twelve, o), ImageChannels::kBgr),
+                 twelve,
+                 [](int v) {
+                   return static_cast<int>(std::lround(v * 255.0 / 4095.0));
+                 }),
+        0);
   }
 }
 
@@ -168,7 +184,8 @@ TEST(ImageFormats, TiffOrientationTurnsTheImageUpright) {
   ASSERT_EQ(gray.cols, kHeight);
   int wrong = 0;
   for (int r = 0; r < kWidth; ++r) {
-    for (int c = 0; c < kHeight; ++c) wrong += gray.at<uchar>(r, c) != s.at(r, kHeight - 1 - c, 0);
+    for (int c = 0; c < kHeight; ++c)
+      wrong += gray.at<uchar>(r, c) != s.at(r, kHeight - 1 - c, 0);
   }
   EXPECT_EQ(wrong, 0);
 }
@@ -190,20 +207,23 @@ TEST(ImageFormats, WebpLosslessReadsExactlyAndLossyClosely) {
 
 TEST(ImageFormats, BmpsOfEveryLayoutReadExactly) {
   const Samples rgb = Pattern(3), grey = Pattern(1);
-  EXPECT_EQ(WrongBgr(Decode(testing::WriteStbBmp(rgb), ImageChannels::kBgr), rgb), 0);
+  EXPECT_EQ(
+      WrongBgr(Decode(testing::WriteStbBmp(rgb), ImageChannels::kBgr), rgb), 0);
   for (bool top_down : {false, true}) {
     SCOPED_TRACE(top_down ? "top-down" : "bottom-up");
     for (int bits : {24, 32}) {
       const std::string bmp = testing::WriteBmp(rgb, bits, top_down);
       EXPECT_EQ(WrongBgr(Decode(bmp, ImageChannels::kBgr), rgb), 0) << bits;
-      EXPECT_EQ(Worst(Decode(bmp, ImageChannels::kGray), PngGrey(rgb)), 0.0) << bits;
+      EXPECT_EQ(Worst(Decode(bmp, ImageChannels::kGray), PngGrey(rgb)), 0.0)
+          << bits;
     }
     const std::string palette = testing::WriteBmp(grey, 8, top_down);
     EXPECT_EQ(Worst(Decode(palette, ImageChannels::kGray), PngGrey(grey)), 0.0);
   }
   // A colour palette: index i is (R, G, B) = (i, 255 - i, i / 2).
   std::vector<std::uint32_t> colours;
-  for (std::uint32_t i = 0; i < 256; ++i) colours.push_back((i / 2) | (255 - i) << 8 | i << 16);
+  for (std::uint32_t i = 0; i < 256; ++i)
+    colours.push_back((i / 2) | (255 - i) << 8 | i << 16);
   Samples expected = rgb;
   for (int y = 0; y < kHeight; ++y) {
     for (int x = 0; x < kWidth; ++x) {
@@ -214,7 +234,8 @@ TEST(ImageFormats, BmpsOfEveryLayoutReadExactly) {
       p[2] = i / 2;
     }
   }
-  EXPECT_EQ(WrongBgr(Decode(testing::WriteBmp(grey, 8, false, 0, colours), ImageChannels::kBgr),
+  EXPECT_EQ(WrongBgr(Decode(testing::WriteBmp(grey, 8, false, 0, colours),
+                            ImageChannels::kBgr),
                      expected),
             0);
 }
@@ -232,17 +253,27 @@ TEST(ImageFormats, PnmsOfEveryKindReadExactly) {
     // 16 bits (maxval 65535): v * 257 comes back as v; maxval 1023 scales
     // by 255 / 1023 to nearest.
     const Samples wide = Pattern(3, 257);
-    EXPECT_EQ(WrongBgr(Decode(testing::WritePnm(wide, 65535, plain), ImageChannels::kBgr), rgb), 0);
-    Samples ten = Pattern(1, 4, 3);
-    EXPECT_EQ(WrongBgr(Decode(testing::WritePnm(ten, 1023, plain), ImageChannels::kBgr), ten,
-                       [](int v) { return static_cast<int>(std::lround(v * 255.0 / 1023.0)); }),
+    EXPECT_EQ(WrongBgr(Decode(testing::WritePnm(wide, 65535, plain),
+                              ImageChannels::kBgr),
+                       rgb),
               0);
+    Samples ten = Pattern(1, 4, 3);
+    EXPECT_EQ(
+        WrongBgr(
+            Decode(testing::WritePnm(ten, 1023, plain), ImageChannels::kBgr),
+            ten,
+            [](int v) {
+              return static_cast<int>(std::lround(v * 255.0 / 1023.0));
+            }),
+        0);
     // PBM: 0 black, 1 white.
     Samples bits = grey;
     for (int& v : bits.v) v = v > 127;
-    EXPECT_EQ(WrongBgr(Decode(testing::WritePnm(bits, 1, plain), ImageChannels::kBgr), bits,
-                       [](int v) { return v * 255; }),
-              0);
+    EXPECT_EQ(
+        WrongBgr(Decode(testing::WritePnm(bits, 1, plain), ImageChannels::kBgr),
+                 bits,
+                 [](int v) { return v * 255; }),
+        0);
   }
 }
 
@@ -260,7 +291,8 @@ Samples FromMat(const cv::Mat& gray, int channels, int scale = 1) {
   s.channels = channels;
   for (int y = 0; y < gray.rows; ++y) {
     for (int x = 0; x < gray.cols; ++x) {
-      for (int c = 0; c < channels; ++c) s.v.push_back(gray.at<uchar>(y, x) * scale);
+      for (int c = 0; c < channels; ++c)
+        s.v.push_back(gray.at<uchar>(y, x) * scale);
     }
   }
   return s;
@@ -276,8 +308,10 @@ std::string Tiff(const Samples& s, int bits, int compression) {
 
 // Every lossless format, each from the 8-bit grey view (grey, or R = G =
 // B, or 16-bit v * 257).
-std::vector<std::pair<std::string, std::string>> LosslessFiles(const cv::Mat& gray) {
-  const Samples g = FromMat(gray, 1), rgb = FromMat(gray, 3), wide = FromMat(gray, 1, 257);
+std::vector<std::pair<std::string, std::string>> LosslessFiles(
+    const cv::Mat& gray) {
+  const Samples g = FromMat(gray, 1), rgb = FromMat(gray, 3),
+                wide = FromMat(gray, 1, 257);
   std::string png, error;
   EXPECT_TRUE(EncodePng(gray, &png, &error)) << error;
   return {{"png", png},
@@ -309,7 +343,8 @@ class ImageFormatsOnDisk : public ::testing::Test {
     const std::string path = Put(name, bytes);
     cv::Mat image;
     std::string error;
-    EXPECT_FALSE(ReadImageFile(path, ImageChannels::kGray, &image, &error)) << name;
+    EXPECT_FALSE(ReadImageFile(path, ImageChannels::kGray, &image, &error))
+        << name;
     EXPECT_NE(error.find("'" + path + "'"), std::string::npos) << error;
     return error;
   }
@@ -330,13 +365,17 @@ TEST_F(ImageFormatsOnDisk, EveryFormatGivesTheSameCorners) {
   charuco.marker = 0.022;
   charuco.dictionary = "DICT_6X6_250";
   int views = 0;
-  for (const TargetSpec& target : {testing::TestTarget(TargetType::kChessboard), charuco}) {
-    for (const auto& [tilt, roll] : {std::pair{0.3, 0.2}, {0.5, -0.6}, {0.15, 1.2}}) {
-      SCOPED_TRACE(std::string(TargetTypeName(target.type)) + " tilt " + std::to_string(tilt));
+  for (const TargetSpec& target :
+       {testing::TestTarget(TargetType::kChessboard), charuco}) {
+    for (const auto& [tilt, roll] :
+         {std::pair{0.3, 0.2}, {0.5, -0.6}, {0.15, 1.2}}) {
+      SCOPED_TRACE(std::string(TargetTypeName(target.type)) + " tilt " +
+                   std::to_string(tilt));
       const Rigid3d pose = testing::ViewPose(target, tilt, roll);
       cv::Mat view;
       std::string error;
-      ASSERT_TRUE(RenderTarget(camera, target, pose, testing::Realistic(views + 5), &view, &error))
+      ASSERT_TRUE(RenderTarget(
+          camera, target, pose, testing::Realistic(views + 5), &view, &error))
           << error;
       ++views;
       std::vector<CornerObservation> reference;
@@ -344,11 +383,14 @@ TEST_F(ImageFormatsOnDisk, EveryFormatGivesTheSameCorners) {
         SCOPED_TRACE(name);
         ASSERT_FALSE(bytes.empty());
         cv::Mat gray;
-        ASSERT_TRUE(ReadImageFile(Put("view", bytes), ImageChannels::kGray, &gray, &error))
+        ASSERT_TRUE(ReadImageFile(
+            Put("view", bytes), ImageChannels::kGray, &gray, &error))
             << error;
         EXPECT_EQ(Worst(gray, view), 0.0);
         std::vector<CornerObservation> corners;
-        ASSERT_TRUE(DetectTarget(gray, target, DetectOptions(), &corners, &error)) << error;
+        ASSERT_TRUE(
+            DetectTarget(gray, target, DetectOptions(), &corners, &error))
+            << error;
         if (reference.empty()) {
           reference = corners;
           ASSERT_GE(reference.size(), 20u);
@@ -365,13 +407,19 @@ TEST_F(ImageFormatsOnDisk, EveryFormatGivesTheSameCorners) {
       // JPEG: every view found, every corner, close to the truth.
       const std::vector<unsigned char> grey(view.datastart, view.dataend);
       cv::Mat gray;
-      ASSERT_TRUE(ReadImageFile(Put("view.jpg", testing::WriteJpeg(grey, view.cols, view.rows, 1, false)),
-                                ImageChannels::kGray, &gray, &error))
+      ASSERT_TRUE(ReadImageFile(
+          Put("view.jpg",
+              testing::WriteJpeg(grey, view.cols, view.rows, 1, false)),
+          ImageChannels::kGray,
+          &gray,
+          &error))
           << error;
       std::vector<CornerObservation> corners;
-      ASSERT_TRUE(DetectTarget(gray, target, DetectOptions(), &corners, &error)) << error;
+      ASSERT_TRUE(DetectTarget(gray, target, DetectOptions(), &corners, &error))
+          << error;
       EXPECT_EQ(corners.size(), reference.size());
-      EXPECT_LT(testing::RmsError(corners, testing::TrueCorners(camera, target, pose),
+      EXPECT_LT(testing::RmsError(corners,
+                                  testing::TrueCorners(camera, target, pose),
                                   testing::IdentityIds(target)),
                 0.1);
     }
@@ -380,7 +428,9 @@ TEST_F(ImageFormatsOnDisk, EveryFormatGivesTheSameCorners) {
 
 TEST_F(ImageFormatsOnDisk, BrokenFilesAreRefusedWithTheirPath) {
   const Samples rgb = Pattern(3), grey = Pattern(1);
-  auto refused = [&](const std::string& name, const std::string& bytes, const std::string& why) {
+  auto refused = [&](const std::string& name,
+                     const std::string& bytes,
+                     const std::string& why) {
     const std::string error = Refusal(name, bytes);
     EXPECT_NE(error.find(why), std::string::npos) << name << ": " << error;
   };
@@ -391,28 +441,40 @@ TEST_F(ImageFormatsOnDisk, BrokenFilesAreRefusedWithTheirPath) {
   lzw.compression = COMPRESSION_LZW;
   const std::string packed = testing::WriteTiff(rgb, lzw);
   std::string scrambled = packed;
-  for (size_t i = 8; i < scrambled.size() / 2; ++i) scrambled[i] = static_cast<char>(i * 37);
+  for (size_t i = 8; i < scrambled.size() / 2; ++i)
+    scrambled[i] = static_cast<char>(i * 37);
   refused("scrambled.tif", scrambled, "TIFF: ");
   const std::string webp = testing::WriteWebp(rgb, true);
   refused("cut.webp", webp.substr(0, webp.size() / 2), "WebP: ");
   // A VP8X header whose flags say animation (bit 1).
-  std::string animated = std::string("RIFF\x16\0\0\0WEBPVP8X\x0a\0\0\0\x02\0\0\0", 24);
+  std::string animated =
+      std::string("RIFF\x16\0\0\0WEBPVP8X\x0a\0\0\0\x02\0\0\0", 24);
   animated += std::string("\x0f\0\0\x0f\0\0", 6);
   refused("anim.webp", animated, "WebP: an animated file");
   const std::string bmp = testing::WriteBmp(rgb, 24, false);
   refused("cut.bmp", bmp.substr(0, bmp.size() - 10), "BMP: file truncated");
-  Samples none = rgb;  // 67 x 0 (a fuzzer's find: stb_image gave an empty image)
+  Samples none =
+      rgb;  // 67 x 0 (a fuzzer's find: stb_image gave an empty image)
   none.height = 0;
-  refused("empty.bmp", testing::WriteBmp(none, 24, false), "BMP: an image of 67 x 0 pixels");
-  refused("rle.bmp", testing::WriteBmp(grey, 8, false, 1), "BMP: RLE-compressed (BI_RLE8)");
-  refused("rle4.bmp", testing::WriteBmp(grey, 8, false, 2), "BMP: RLE-compressed (BI_RLE4)");
+  refused("empty.bmp",
+          testing::WriteBmp(none, 24, false),
+          "BMP: an image of 67 x 0 pixels");
+  refused("rle.bmp",
+          testing::WriteBmp(grey, 8, false, 1),
+          "BMP: RLE-compressed (BI_RLE8)");
+  refused("rle4.bmp",
+          testing::WriteBmp(grey, 8, false, 2),
+          "BMP: RLE-compressed (BI_RLE4)");
   const std::string pgm = testing::WritePnm(grey, 255, false);
   refused("cut.pgm", pgm.substr(0, pgm.size() - 1), "PNM: file truncated");
   const std::string plain = testing::WritePnm(grey, 255, true);
   refused("cut_plain.pgm", plain.substr(0, plain.size() / 2), "PNM: ");
   refused("bad.pgm", "P5\n3 2\n0\n\0\0\0\0\0\0", "PNM: ");
-  refused("huge.pgm", "P5\n100000 100000\n255\n", "PNM: 100000 x 100000 pixels");
-  refused("anim.gif", "GIF89a\x01\0\x01\0", "a GIF file; the formats read are PNG, JPEG, TIFF");
+  refused(
+      "huge.pgm", "P5\n100000 100000\n255\n", "PNM: 100000 x 100000 pixels");
+  refused("anim.gif",
+          "GIF89a\x01\0\x01\0",
+          "a GIF file; the formats read are PNG, JPEG, TIFF");
 }
 
 }  // namespace

@@ -144,8 +144,11 @@ TEST_F(DetectCli, BrokenImagesStopDetectAndCalibrateAndNothingIsWritten) {
       {"truncated PNG", png.substr(0, png.size() / 2), "PNG: file truncated"},
       {"truncated JPEG", std::string("\xff\xd8\xff\xe0\x00\x10JFIF\x00", 11),
        "JPEG: Premature end of JPEG file"},
-      {"BMP", std::string("BM\x36\x10\0\0", 6) + std::string(58, '\0'),
-       "a BMP file; the formats read are PNG and JPEG"},
+      {"BMP without its header",
+       std::string("BM\x36\x10\0\0", 6) + std::string(58, '\0'),
+       "BMP: an unknown header of 0 bytes"},
+      {"GIF", std::string("GIF89a\x01\0\x01\0", 10) + std::string(58, '\0'),
+       "a GIF file; the formats read are PNG, JPEG, TIFF, WebP, BMP and PNM"},
       {"empty", "", "empty file"},
   };
   int n = 0;
