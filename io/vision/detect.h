@@ -98,8 +98,9 @@ bool DetectTarget(const cv::Mat& gray,
                   std::vector<CornerObservation>* corners,
                   std::string* error);
 
-// Reads a PNG or JPEG file as 8-bit grey (io/vision/image_file.h: the
-// pixels cv::imread's IMREAD_GRAYSCALE gives). Fails with a message naming
+// Reads an image file (PNG, JPEG, TIFF, WebP, BMP, PNM) as 8-bit grey
+// (io/vision/image_file.h; for PNG and JPEG the pixels cv::imread's
+// IMREAD_GRAYSCALE gives). Fails with a message naming
 // `path` when the file is missing, not a regular file, unreadable, in
 // another format, or cannot be decoded (corrupt or truncated).
 bool LoadImageGray(const std::string& path, cv::Mat* gray, std::string* error);
