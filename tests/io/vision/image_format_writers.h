@@ -80,6 +80,9 @@ struct TiffOptions {
   int rows_per_strip = 7;
   int orientation = 0;  // 0: no tag
   bool big_endian = false;
+  // Non-empty: a palette file (3 x 256 16-bit entries, red then green then
+  // blue) whose one 8-bit sample is the index.
+  std::vector<std::uint16_t> colormap;
 };
 
 // `s.channels` 1 (grey), 3 (RGB) or 4 (RGB + unassociated alpha). Empty on
@@ -103,7 +106,16 @@ inline std::string WriteTiff(const Samples& s, const TiffOptions& o) {
   TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, s.channels);
   TIFFSetField(tif,
                TIFFTAG_PHOTOMETRIC,
-               s.channels >= 3 ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK);
+               !o.colormap.empty() ? PHOTOMETRIC_PALETTE
+               : s.channels >= 3   ? PHOTOMETRIC_RGB
+                                   : PHOTOMETRIC_MINISBLACK);
+  if (!o.colormap.empty()) {
+    TIFFSetField(tif,
+                 TIFFTAG_COLORMAP,
+                 o.colormap.data(),
+                 o.colormap.data() + 256,
+                 o.colormap.data() + 512);
+  }
   TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
   TIFFSetField(tif, TIFFTAG_COMPRESSION, o.compression);
   if (o.predictor) TIFFSetField(tif, TIFFTAG_PREDICTOR, PREDICTOR_HORIZONTAL);

@@ -1,10 +1,8 @@
 // io/vision/image_file beyond PNG and JPEG: TIFF, WebP, BMP and PNM files
-// written here with libtiff, libwebp, libnetpbm, stb_image_write and by
-// hand (tests/io/vision/image_format_writers.h), read back against the
-// samples written (BGR exactly, grey against libpng's grey of the same RGB
-// through the PNG reader); the 16-bit mappings against their formula;
-// rendered boards saved in every format detected to the same corners as
-// from PNG; broken files refused with their path.
+// written with the libraries (image_format_writers.h) read back as written
+// (BGR exactly, grey as libpng's grey of the same RGB); the 16-bit mappings
+// against their formula; rendered boards in every format detected to the
+// same corners as from PNG; broken files refused with their path.
 #include <gtest/gtest.h>
 #include <png.h>
 #include <unistd.h>
@@ -46,6 +44,18 @@ Samples Pattern(int channels, int scale = 1, int offset = 0) {
     }
   }
   return s;
+}
+
+// The palette tests' colours: index i is (R, G, B) = (i, 255 - i, i / 2).
+int PaletteColour(int i, int c) {
+  return c == 0 ? i : c == 1 ? 255 - i : i / 2;
+}
+Samples PaletteImage(const Samples& index) {
+  Samples rgb = Pattern(3);
+  for (size_t k = 0; k < index.v.size(); ++k) {
+    for (int c = 0; c < 3; ++c) rgb.v[3 * k + c] = PaletteColour(index.v[k], c);
+  }
+  return rgb;
 }
 
 cv::Mat Decode(const std::string& bytes, ImageChannels channels) {
@@ -129,6 +139,23 @@ TEST(ImageFormats, TiffsOfEveryLayoutReadExactly) {
     EXPECT_EQ(WrongBgr(Decode(tiff, ImageChannels::kBgr), s), 0);
     EXPECT_EQ(Worst(Decode(tiff, ImageChannels::kGray), PngGrey(s)), 0.0);
   }
+}
+
+// A layout the sample-by-sample path leaves to libtiff's RGBA conversion:
+// an 8-bit palette (16-bit entries v * 257) reads as its colours.
+TEST(ImageFormats, PaletteTiffReadsAsItsColours) {
+  const Samples index = Pattern(1);
+  testing::TiffOptions o;
+  o.compression = COMPRESSION_LZW;
+  for (int c = 0; c < 3; ++c) {
+    for (int i = 0; i < 256; ++i)
+      o.colormap.push_back(PaletteColour(i, c) * 257);
+  }
+  const Samples expected = PaletteImage(index);
+  const std::string tiff = testing::WriteTiff(index, o);
+  ASSERT_FALSE(tiff.empty());
+  EXPECT_EQ(WrongBgr(Decode(tiff, ImageChannels::kBgr), expected), 0);
+  EXPECT_EQ(Worst(Decode(tiff, ImageChannels::kGray), PngGrey(expected)), 0.0);
 }
 
 // 16 bits: full-range samples v * 257 + low come back as v (rounding by
@@ -220,20 +247,12 @@ TEST(ImageFormats, BmpsOfEveryLayoutReadExactly) {
     const std::string palette = testing::WriteBmp(grey, 8, top_down);
     EXPECT_EQ(Worst(Decode(palette, ImageChannels::kGray), PngGrey(grey)), 0.0);
   }
-  // A colour palette: index i is (R, G, B) = (i, 255 - i, i / 2).
-  std::vector<std::uint32_t> colours;
-  for (std::uint32_t i = 0; i < 256; ++i)
-    colours.push_back((i / 2) | (255 - i) << 8 | i << 16);
-  Samples expected = rgb;
-  for (int y = 0; y < kHeight; ++y) {
-    for (int x = 0; x < kWidth; ++x) {
-      const int i = grey.at(x, y, 0);
-      int* p = &expected.v[(y * kWidth + x) * 3];
-      p[0] = i;
-      p[1] = 255 - i;
-      p[2] = i / 2;
-    }
+  // A colour palette.
+  std::vector<std::uint32_t> colours;  // B, G, R, 0
+  for (int i = 0; i < 256; ++i) {
+    colours.push_back(PaletteColour(i, 2) | PaletteColour(i, 1) << 8 | i << 16);
   }
+  const Samples expected = PaletteImage(grey);
   EXPECT_EQ(WrongBgr(Decode(testing::WriteBmp(grey, 8, false, 0, colours),
                             ImageChannels::kBgr),
                      expected),
