@@ -236,9 +236,15 @@ std::string DataSection(const CalibrationResult& result) {
   body += "<p><b>" + std::to_string(used) + " of " + std::to_string(total) +
           " views used</b> (" + std::to_string(corners) +
           " corners in the used views); " + std::to_string(aside.size()) +
-          " set aside. Reprojection residual over the used views: RMS " +
-          Px(result.residuals.rms_px) + " px, median " + Px(median) +
-          " px, 95th percentile " + Px(p95) + " px" + derived + ".</p>\n";
+          " set aside. " +
+          (PoseOnlyResidualText(result).empty()
+               ? "Reprojection residual over the used views: RMS " +
+                     Px(result.residuals.rms_px) + " px, median " +
+                     Px(median) + " px, 95th percentile " + Px(p95) + " px" +
+                     derived
+               : "Pose-only samples, no reprojection: the pose residual " +
+                     PoseOnlyResidualText(result)) +
+          ".</p>\n";
   if (aside.empty()) {
     body += "<p>No view was set aside.</p>\n";
   } else {

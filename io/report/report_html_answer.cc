@@ -171,6 +171,28 @@ double ToReportUnit(double value, std::string* unit) {
   return value;
 }
 
+std::string PoseOnlyResidualText(const CalibrationResult& result) {
+  const std::vector<ResultSampleResidual>& samples = result.residuals.samples;
+  if (samples.empty() ||
+      !std::all_of(samples.begin(), samples.end(),
+                   [](const ResultSampleResidual& s) { return s.pose; })) {
+    return "";
+  }
+  double rot = 0.0, trans = 0.0;
+  int used = 0;
+  for (const ResultSampleResidual& s : samples) {
+    if (s.status != "used") continue;
+    rot += s.rot_deg * s.rot_deg;
+    trans += s.trans_mm * s.trans_mm;
+    ++used;
+  }
+  char text[128];
+  std::snprintf(text, sizeof(text), "RMS %.3f deg and %.2f mm over the %d "
+                "used pairs", used ? std::sqrt(rot / used) : 0.0,
+                used ? std::sqrt(trans / used) : 0.0, used);
+  return text;
+}
+
 std::string FormatInUnit(double value, const std::string& unit) {
   std::string u = unit;
   const double v = ToReportUnit(value, &u);
@@ -267,9 +289,10 @@ std::string MethodsSection(const CalibrationResult& result) {
   };
   std::vector<std::vector<std::string>> rows;
   for (const MethodComparison& m : methods) {
+    const bool pixels = PoseOnlyResidualText(result).empty();
     rows.push_back({name_of(m),
                     Escape(m.status),
-                    m.ok ? Px(m.rms_px) : "—",
+                    m.ok && pixels ? Px(m.rms_px) : "—",
                     m.ok && m.loo_rms_px >= 0.0 ? Px(m.loo_rms_px) : "—",
                     Escape(m.message)});
   }
@@ -279,7 +302,13 @@ std::string MethodsSection(const CalibrationResult& result) {
       Escape(result.closed_form.method) +
       "</code>. Residual RMS: per-corner reprojection error on the used "
       "views; leave-one-out RMS: the mean held-out RMS when each view is "
-      "left out in turn (— where not computed).</p>\n";
+      "left out in turn (— where not computed" +
+      std::string(PoseOnlyResidualText(result).empty()
+                      ? ""
+                      : "; pose-only samples have no reprojection: the "
+                        "final fit's pose residual is " +
+                            PoseOnlyResidualText(result)) +
+      ").</p>\n";
   body += Table({"method",
                  "status",
                  "residual RMS (px)",

@@ -274,9 +274,7 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   const Dataset& dataset = out->dataset;
   const std::vector<ViewRecord>& records = out->records;
 
-  const std::string too_few = TooFewViewsMessage(records);
-  if (!too_few.empty()) {
-    *error = too_few;
+  if (!(*error = TooFewViewsMessage(records)).empty()) {
     out->status = CalibrateStatus::kUndetermined;
     return false;
   }
@@ -365,7 +363,8 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
     console->Printf("  %-14s %-6s %9s", "refined",
                     RefineStatusName(summary.status),
                     ResidualText(used_dataset, EstimateOf(refined),
-                                 summary.final_rms_px).c_str());
+                                 summary.final_rms_px,
+                                 summary.rejected_views).c_str());
     if (truth) {
       console->Printf(
           "   %s   %s",
@@ -432,7 +431,8 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   if (options.refine) {
     console->Printf(", refined %s%s",
                     ResidualText(used_dataset, EstimateOf(out->refine_result),
-                                 out->refine_summary.final_rms_px).c_str(),
+                                 out->refine_summary.final_rms_px,
+                                 out->refine_summary.rejected_views).c_str(),
                     pose_only ? "" : " px");
   }
   console->Printf(

@@ -1,5 +1,6 @@
 #include "tools/calib/calibrate_outputs.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -115,11 +116,18 @@ bool IsPoseOnly(const Dataset& used) {
 }
 
 std::string ResidualText(const Dataset& used, const ChainEstimate& chain,
-                         double rms_px) {
+                         double rms_px,
+                         const std::vector<RejectedView>& rejected) {
   double rot = 0.0, trans = 0.0;
   int n = 0;
   if (IsPoseOnly(used)) {
     for (const Sample& s : used.samples) {
+      if (std::any_of(rejected.begin(), rejected.end(),
+                      [&](const RejectedView& v) {
+                        return v.sample_id == s.id;
+                      })) {
+        continue;
+      }
       double r = 0.0, t = 0.0;
       if (!HeldOutPoseResidual(used, s, chain, &r, &t)) continue;
       rot += r * r;

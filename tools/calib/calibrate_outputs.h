@@ -12,6 +12,7 @@
 #include "core/rigid3.h"
 #include "io/formats/report_data.h"
 #include "io/formats/result_io.h"
+#include "refine/refinement.h"
 #include "tools/calib/report_builder.h"
 
 namespace handeye {
@@ -31,9 +32,11 @@ bool IsPoseOnly(const Dataset& used);
 // A chain's residual as the console prints it: for pose-only data the RMS
 // rotation angle and translation between each measured camera_from_target
 // and the one `chain` predicts ("0.031 deg / 0.27 mm"), else `rms_px`
-// ("0.412", pixels).
+// ("0.412", pixels). Views named in `rejected` (the refinement's outliers)
+// are left out, as the refinement's own RMS leaves them out.
 std::string ResidualText(const Dataset& used, const ChainEstimate& chain,
-                         double rms_px);
+                         double rms_px,
+                         const std::vector<RejectedView>& rejected = {});
 
 // A sample id as a file name: anything but letters, digits, '.', '-' and
 // '_' becomes '_' ("." and ".." get a leading '_').

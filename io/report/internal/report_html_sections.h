@@ -62,6 +62,12 @@ double ToReportUnit(double value, std::string* unit);
 // significant digits.
 std::string FormatInUnit(double value, const std::string& unit);
 
+// Pose-only results (every residual row a camera_from_target pair, no
+// corners): "RMS 0.053 deg and 0.46 mm over the N used pairs", the
+// residual the report gives instead of pixels; "" for results with
+// corners.
+std::string PoseOnlyResidualText(const CalibrationResult& result);
+
 }  // namespace report_html
 }  // namespace handeye
 
