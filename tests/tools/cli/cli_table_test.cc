@@ -115,7 +115,7 @@ const Row kRows[] = {
     {"import_layout", "import --from=nonsense --in={D}/sim --out={D}/imp", 2,
      "handeye import: flag --from: unknown layout 'nonsense' (visp | "
      "industrial_calibration | tabb | csv | opencv_pairs | detections | "
-     "streams)", true},
+     "folder | moveit | easy_handeye | streams)", true},
     {"import_tabb_files", "import --from=tabb --in={D}/sim --out={D}/imp", 2,
      "handeye import: {D}/sim: no robot_cali.txt", true},
     // bench
