@@ -264,8 +264,15 @@ TEST_F(CalibrateEndToEnd, ResultCarriesTheReportSection) {
   EXPECT_EQ(report.motion.rotations.size(), 7u);
   EXPECT_TRUE(report.has_target_origin);
   // RMS, the two stds, sigma vs leave-one-out (applies: leave-one-out
-  // ran), and the pose-only and robot checks (n/a on these data).
-  ASSERT_EQ(report.qa.checks.size(), 8u);
+  // ran), the pose-only and robot checks (n/a on these data), and the
+  // plausibility checks of flange motion, PnP distance and distance from
+  // the base (tools/calib/plausibility.h; no robot component: no robot
+  // noise check).
+  ASSERT_EQ(report.qa.checks.size(), 11u);
+  for (size_t k = 8; k < 11; ++k) {
+    EXPECT_TRUE(report.qa.checks[k].pass) << report.qa.checks[k].name;
+    EXPECT_EQ(report.qa.checks[k].name.rfind("plausible ", 0), 0u);
+  }
   EXPECT_TRUE(report.qa.checks[3].applies);
   EXPECT_EQ(report.qa.checks[3].name, "sigma vs leave-one-out scatter");
   EXPECT_THAT(calibrate_->out, HasSubstr("QA " + report.qa.summary));

@@ -46,7 +46,7 @@ TEST_F(ReportCli, CalibrateWritesBothFilesAndReportRebuildsThePage) {
   EXPECT_THAT(r.out, HasSubstr(", refined "));
   EXPECT_THAT(r.out, HasSubstr("flange_from_camera: t = ["));
   EXPECT_THAT(r.out, HasSubstr(" ± "));
-  EXPECT_THAT(r.out, HasSubstr("QA PASS: 4 of 4 checks pass, 4 n/a"));
+  EXPECT_THAT(r.out, HasSubstr("QA PASS: 7 of 7 checks pass, 4 n/a"));
   const std::string result = ReadAll(Path("cal/result.yaml"));
   EXPECT_THAT(result, HasSubstr("\nreport:\n"));
   EXPECT_THAT(result, HasSubstr("matrix.flange_from_camera"));
@@ -68,7 +68,7 @@ TEST_F(ReportCli, QaStrictWithAnImpossibleThresholdExits4AfterWritingBoth) {
   const RunResult r =
       Calibrate("cal", "--noloo --qa_strict --qa_max_rms_px=0.001");
   EXPECT_EQ(r.exit_code, 4) << r.out << r.err;
-  EXPECT_THAT(r.err, HasSubstr("QA failed (--qa_strict): FAIL: 2 of 3"));
+  EXPECT_THAT(r.err, HasSubstr("QA failed (--qa_strict): FAIL: 5 of 6"));
   EXPECT_THAT(r.err, HasSubstr("reprojection RMS"));
   EXPECT_EQ(Lines(r.err), 1) << r.err;
   EXPECT_TRUE(std::filesystem::exists(Path("cal/result.yaml")));
@@ -77,7 +77,7 @@ TEST_F(ReportCli, QaStrictWithAnImpossibleThresholdExits4AfterWritingBoth) {
   // Without --qa_strict the same verdict is reported, not an exit code.
   const RunResult lax = Calibrate("lax", "--noloo --qa_max_rms_px=0.001");
   EXPECT_EQ(lax.exit_code, 0) << lax.err;
-  EXPECT_THAT(lax.out, HasSubstr("QA FAIL: 2 of 3 checks pass"));
+  EXPECT_THAT(lax.out, HasSubstr("QA FAIL: 5 of 6 checks pass"));
 }
 
 TEST_F(ReportCli, NoLooLeavesLeaveOneOutOut) {
@@ -87,7 +87,7 @@ TEST_F(ReportCli, NoLooLeavesLeaveOneOutOut) {
   EXPECT_THAT(result, Not(HasSubstr("leave_one_out:")));
   // Without refinement there is no covariance: the std checks cannot pass.
   EXPECT_THAT(result, HasSubstr("no covariance: refinement off"));
-  EXPECT_THAT(r.out, HasSubstr("QA FAIL: 1 of 3 checks pass"));
+  EXPECT_THAT(r.out, HasSubstr("QA FAIL: 4 of 6 checks pass"));
 }
 
 TEST_F(ReportCli, BadQaFlagIsRefused) {
