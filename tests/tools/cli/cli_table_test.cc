@@ -181,7 +181,7 @@ void CheckRow(const fs::path& root, const Row& row) {
                          kDegenerate);
   } else if (name == "calibrate_qa_strict") {
     EXPECT_EQ(first.rfind("handeye calibrate: QA failed (--qa_strict): FAIL: "
-                          "0 of 3 checks pass, 5 n/a (reprojection RMS ",
+                          "3 of 6 checks pass, 5 n/a (reprojection RMS ",
                           0),
               0u)
         << first;
