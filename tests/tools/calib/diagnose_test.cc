@@ -18,6 +18,7 @@
 
 #include "core/axyb_mapping.h"
 #include "core/rotation.h"
+#include "core/sim/synthetic_rig.h"
 #include "core/sim/synthetic_scene.h"
 #include "io/formats/dataset_io.h"
 #include "io/formats/diagnose_io.h"
@@ -189,6 +190,28 @@ TEST(DiagnoseTest, PoseOnlyDatasets) {
     Interpretation scale = Expected(setup);
     scale.camera_length_scale = 0.001;
     EXPECT_TRUE(Undoes(Diagnose(mm).file.diagnosis, scale));
+  }
+}
+
+// A camera rig is diagnosed on its first camera: the robot poses inverted
+// on a stereo pair in both setups.
+TEST(DiagnoseTest, CameraRigOnItsFirstCamera) {
+  for (handeye::Setup setup : {Setup::kEyeInHand, Setup::kEyeToHand}) {
+    SCOPED_TRACE(SetupName(setup));
+    RigSceneOptions options;
+    options.setup = setup;
+    const Dataset clean = MakeRigScene(options);
+    ASSERT_FALSE(clean.samples.empty());
+    const DatasetDiagnosis c = Diagnose(clean);
+    EXPECT_EQ(c.file.camera, clean.cameras.front().id);
+    EXPECT_EQ(c.file.diagnosis.as_given_index, 0);
+    Dataset inverted = clean;
+    for (Sample& s : inverted.samples) {
+      s.base_from_flange = s.base_from_flange->Inverse();
+    }
+    Interpretation want = Expected(setup);
+    want.robot_inverted = true;
+    EXPECT_TRUE(Undoes(Diagnose(inverted).file.diagnosis, want));
   }
 }
 
