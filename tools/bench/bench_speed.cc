@@ -324,8 +324,9 @@ bool SpeedOptions::IsValid(std::string* error) const {
       return false;
     }
   }
-  if (pipeline_views < 3 || !(max_seconds > 0.0)) {
-    *error = "pipeline views must be at least 3 and max_seconds positive";
+  if (pipeline_views < 3 || diagnose_views < 3 || !(max_seconds > 0.0)) {
+    *error = "pipeline and diagnose views must be at least 3 and "
+             "max_seconds positive";
     return false;
   }
   return true;

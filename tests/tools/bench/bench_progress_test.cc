@@ -58,6 +58,7 @@ SpeedOptions SmallSpeed(std::FILE* file) {
   options.repeats = 1;
   options.detection = false;
   options.pipeline_views = 6;
+  options.diagnose_views = 6;
   options.progress = Immediate(file);
   return options;
 }
@@ -70,8 +71,8 @@ TEST(BenchProgress, SpeedLineCountsEveryRowAndEndsAtItsTotal) {
   std::string error;
   ASSERT_TRUE(RunSpeed(options, &rows, &error)) << error;
   // 5 closed forms + 7 OpenCV solvers at n = 10, 4 refinements and the
-  // covariance at 6 views, the pipeline.
-  ASSERT_EQ(rows.size(), 18u);
+  // covariance at 6 views, the pipeline, the diagnosis.
+  ASSERT_EQ(rows.size(), 19u);
   const int total = static_cast<int>(rows.size());
   ExpectLineEndsAtTotal(FileContents(file), "speed", "cases", total, total);
   std::fclose(file);
