@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numeric>
 
 #include <glog/logging.h>
@@ -33,6 +35,15 @@ double Spread(const std::vector<Eigen::Vector3d>& points) {
   return std::sqrt(sum / points.size());
 }
 
+// "<what> would be <value> <unit><tail>" with 3 significant digits.
+std::string Would(const char* what, double value, const char* unit,
+                  const char* tail) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof(buffer), "%s would be %.3g %s%s", what, value,
+                unit, tail);
+  return buffer;
+}
+
 // Why the lengths of a fit are implausible, or "".
 std::string Implausible(const PoseReading& poses, const InterpretationFit& fit,
                         const DiagnosisOptions& options) {
@@ -42,12 +53,10 @@ std::string Implausible(const PoseReading& poses, const InterpretationFit& fit,
   }
   const double distance = Median(distances);
   if (distance > options.max_distance_m) {
-    return "the camera would be " + std::to_string(distance) +
-           " m from the target";
+    return Would("the camera", distance, "m", " from the target");
   }
   if (distance < options.min_camera_target_m) {
-    return "the camera would be " + std::to_string(distance * 1e3) +
-           " mm from the target";
+    return Would("the camera", distance * 1e3, "mm", " from the target");
   }
   double farthest = 0.0, travel = 0.0, turn = 0.0;
   const Rigid3d& first = poses.base_from_flange.front();
@@ -58,20 +67,18 @@ std::string Implausible(const PoseReading& poses, const InterpretationFit& fit,
                                            first.RotationMatrix()));
   }
   if (farthest > options.max_distance_m) {
-    return "the flange would be " + std::to_string(farthest) +
-           " m from the base";
+    return Would("the flange", farthest, "m", " from the base");
   }
   if (turn > kTurningRad && travel < options.min_flange_travel_m) {
     return "the flange would turn without moving";
   }
   if (fit.robot_side.translation.norm() > options.max_robot_side_m) {
-    return "the robot-side unknown would be " +
-           std::to_string(fit.robot_side.translation.norm()) + " m long";
+    return Would("the robot-side unknown", fit.robot_side.translation.norm(),
+                 "m", " long");
   }
   if (fit.world_side.translation.norm() > options.max_distance_m) {
-    return "the world-side unknown would be " +
-           std::to_string(fit.world_side.translation.norm()) +
-           " m from its frame";
+    return Would("the world-side unknown", fit.world_side.translation.norm(),
+                 "m", " from its frame");
   }
   return "";
 }
