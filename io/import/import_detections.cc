@@ -171,10 +171,22 @@ bool ImportDetections(const std::string& in_path,
       camera.width = int(w);
       camera.height = int(h);
     }
-    if (camera.width <= 0 || camera.height <= 0 || camera.width > 100000 ||
-        camera.height > 100000) {
-      *error = file + ": missing or invalid image size (image_size: [width, "
-                      "height], or image_width and image_height)";
+    const bool size_in_file = camera.width > 0 || camera.height > 0;
+    const bool size_given = options.camera.has_value() &&
+                            options.camera->width > 0 &&
+                            options.camera->height > 0;
+    if (!size_in_file && size_given) {
+      // --camera_width / --camera_height: the size the file does not give
+      // (the generic camera override in importers.cc then applies it).
+      camera.width = options.camera->width;
+      camera.height = options.camera->height;
+    } else if (camera.width <= 0 || camera.height <= 0 ||
+               camera.width > 100000 || camera.height > 100000) {
+      *error = file + (size_in_file ? ": invalid image size" :
+                                      ": missing image size") +
+               " (image_size: [width, height], or image_width and "
+               "image_height; or the flags --camera_width and "
+               "--camera_height)";
       return false;
     }
     if (Lookup(root, {"camera_matrix", "K", "cameraMatrix"}, &key, &k)) {

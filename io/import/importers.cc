@@ -119,7 +119,16 @@ bool ImportDatasetWithOrigins(const std::string& kind,
     dataset->target = options.target;
     notes->push_back("target: replaced by the given one");
   }
-  if (options.camera.has_value()) {
+  if (options.camera.has_value() && !options.camera->HasIntrinsics()) {
+    // An image size alone replaces the importer's size and keeps its
+    // intrinsics (or their absence).
+    CameraModel camera = dataset->camera.value_or(CameraModel{});
+    camera.width = options.camera->width;
+    camera.height = options.camera->height;
+    dataset->camera = camera;
+    notes->push_back("camera: image size " + std::to_string(camera.width) +
+                     "x" + std::to_string(camera.height) + " as given");
+  } else if (options.camera.has_value()) {
     // A given camera without an image size keeps the one the importer
     // read from the images.
     CameraModel camera = *options.camera;

@@ -217,15 +217,31 @@ bool TargetFromFlags(std::optional<TargetSpec>* target, std::string* error) {
   return true;
 }
 
+// The image size of --camera_width and --camera_height, both or neither.
+bool CameraSizeFromFlags(CameraModel* model, std::string* error) {
+  if (FLAGS_camera_width <= 0 || FLAGS_camera_height <= 0) {
+    *error = "flags --camera_width and --camera_height: both must be > 0";
+    return false;
+  }
+  model->width = FLAGS_camera_width;
+  model->height = FLAGS_camera_height;
+  return true;
+}
+
 // --intrinsics, --distortion_coeffs, --camera_width, --camera_height: the
-// camera. Without a size the importer's (from the images) is kept.
+// camera. Without a size the importer's (from the images) is kept; a size
+// without --intrinsics replaces only the importer's image size.
 bool CameraFromFlags(std::optional<CameraModel>* camera, std::string* error) {
   const bool size_given = IsGiven("camera_width") || IsGiven("camera_height");
   if (FLAGS_intrinsics.empty()) {
-    if (!FLAGS_distortion_coeffs.empty() || size_given) {
-      *error = "flags --distortion_coeffs, --camera_width and "
-               "--camera_height go with --intrinsics";
+    if (!FLAGS_distortion_coeffs.empty()) {
+      *error = "flag --distortion_coeffs goes with --intrinsics";
       return false;
+    }
+    if (size_given) {
+      CameraModel size_only;
+      if (!CameraSizeFromFlags(&size_only, error)) return false;
+      *camera = size_only;
     }
     return true;
   }
@@ -252,14 +268,7 @@ bool CameraFromFlags(std::optional<CameraModel>* camera, std::string* error) {
     }
     model.model = CameraModelType::kOpenCv;
   }
-  if (size_given) {
-    if (FLAGS_camera_width <= 0 || FLAGS_camera_height <= 0) {
-      *error = "flags --camera_width and --camera_height: both must be > 0";
-      return false;
-    }
-    model.width = FLAGS_camera_width;
-    model.height = FLAGS_camera_height;
-  }
+  if (size_given && !CameraSizeFromFlags(&model, error)) return false;
   *camera = model;
   return true;
 }

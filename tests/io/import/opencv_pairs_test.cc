@@ -269,5 +269,58 @@ TEST(ImportDetectionsTest, RefusalsNameTheFileAndLine) {
   EXPECT_FALSE(std::filesystem::exists(tmp.Sub("out/dataset.yaml")));
 }
 
+// A detections file without an image size (or intrinsics) takes the
+// camera flags: --camera_width / --camera_height alone set the size and
+// keep the file's camera matrix; --intrinsics replaces the matrix.
+TEST(ImportDetectionsTest, CameraFlagsSupplyWhatTheFileLacks) {
+  TempDir tmp;
+  const std::string points =
+      "object_points: [[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0.1, 0.1, 0]]\n"
+      "views:\n"
+      "  - image_points: [[100, 200], [300, 200], [100, 400], [300, 400]]\n"
+      "    base_from_flange: {rvec: [0, 0, 0], tvec: [0, 0, 1]}\n";
+  WriteFile(tmp.Sub("d.yaml"),
+            "camera_matrix: [[800, 0, 320], [0, 805, 240], [0, 0, 1]]\n" +
+                points);
+  Dataset d;
+  std::string error;
+  // Neither the file nor the flags: refused, naming the flags.
+  EXPECT_FALSE(
+      Import("detections", tmp.Sub("d.yaml"), ImportOptions(), &d, &error));
+  EXPECT_THAT(error, HasSubstr("missing image size"));
+  EXPECT_THAT(error, HasSubstr("--camera_width"));
+
+  ImportOptions size_only;
+  size_only.camera = CameraModel{};
+  size_only.camera->width = 1280;
+  size_only.camera->height = 960;
+  ASSERT_TRUE(
+      Import("detections", tmp.Sub("d.yaml"), size_only, &d, &error))
+      << error;
+  ASSERT_TRUE(d.camera.has_value());
+  EXPECT_EQ(d.camera->width, 1280);
+  EXPECT_EQ(d.camera->height, 960);
+  EXPECT_EQ(d.camera->fx, 800);
+  EXPECT_EQ(d.camera->fy, 805);
+
+  // No camera matrix in the file: --intrinsics with a size gives both.
+  WriteFile(tmp.Sub("e.yaml"), points);
+  ImportOptions given;
+  given.camera = CameraModel{};
+  given.camera->fx = 610;
+  given.camera->fy = 612;
+  given.camera->cx = 330;
+  given.camera->cy = 250;
+  given.camera->width = 640;
+  given.camera->height = 480;
+  ASSERT_TRUE(Import("detections", tmp.Sub("e.yaml"), given, &d, &error))
+      << error;
+  ASSERT_TRUE(d.camera.has_value());
+  EXPECT_EQ(d.camera->width, 640);
+  EXPECT_EQ(d.camera->height, 480);
+  EXPECT_EQ(d.camera->fx, 610);
+  EXPECT_EQ(d.camera->cy, 250);
+}
+
 }  // namespace
 }  // namespace handeye

@@ -324,7 +324,7 @@ TEST_F(ImportChainTest, CsvTargetAndCameraFlagsRefused) {
        "flag --intrinsics: expected fx,fy,cx,cy"},
       {"--intrinsics=600,600,320,240 --distortion_coeffs=0.1,0.2",
        "flag --distortion_coeffs: expected 4, 5 or 8 numbers"},
-      {"--distortion_coeffs=0,0,0,0", "go with --intrinsics"},
+      {"--distortion_coeffs=0,0,0,0", "goes with --intrinsics"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.flags);
