@@ -44,7 +44,7 @@ pybind11_add_module(handeye_python MODULE
   src/module.cc
   src/convert.h src/convert.cc
   src/drop_in.h src/drop_in.cc
-  src/pipeline.h src/pipeline.cc src/result.cc
+  src/pipeline.h src/pipeline.cc src/result.cc src/diagnose.cc
 )
 set_target_properties(handeye_python PROPERTIES
   OUTPUT_NAME _handeye

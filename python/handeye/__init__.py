@@ -179,6 +179,21 @@ def detect(dataset):
     return Dataset._wrap(d)
 
 
+def diagnose(dataset):
+    """Which convention mistake the data fit best, as ``handeye diagnose``
+    finds it: a dict with ``interpretations`` (best first; each with
+    robot_poses, camera_poses, setup, robot_length_scale,
+    camera_length_scale, angle_unit, rotation_residual_deg,
+    translation_residual_mm, consistent, plausible and ``equivalent``, the
+    interpretations the data cannot tell apart), ``as_given_rank`` (1 =
+    the file as given fits best), ``fix`` (one sentence in the file's
+    terms), ``views``, ``notes`` and ``yaml`` (diagnose.yaml's text)."""
+    if not isinstance(dataset, Dataset):
+        raise Error("diagnose: expected a handeye.Dataset, got " +
+                    type(dataset).__name__)
+    return _handeye._diagnose(dataset._d)
+
+
 def simulate(setup="eye_in_hand", views=20, pixel_noise=0.3, seed=1,
              robot="paper", joint_noise_deg=0.0, pose_noise_deg=0.0,
              pose_noise_mm=0.0, distortion=False, outliers=0.0,

@@ -36,4 +36,5 @@ PYBIND11_MODULE(_handeye, m) {
   handeye::python::DefineDropIns(m);
   handeye::python::DefineDatasets(m);
   handeye::python::DefineCalibrate(m);
+  handeye::python::DefineDiagnose(m);
 }

@@ -32,6 +32,9 @@ void DefineDatasets(pybind11::module_& m);
 // Defines the Result class and calibrate in `m` (after DefineDatasets).
 void DefineCalibrate(pybind11::module_& m);
 
+// Defines diagnose in `m` (python/src/diagnose.cc).
+void DefineDiagnose(pybind11::module_& m);
+
 }  // namespace python
 }  // namespace handeye
 

@@ -175,3 +175,28 @@ def test_detect_finds_what_the_command_finds(tmp_path, cli):
         assert a.shape == b.shape and a.shape[0] > 0
         assert np.abs(a - b).max() < 1e-9
 
+
+
+def test_diagnose_names_inverted_robot_poses(eye_in_hand):
+    ds = handeye.load_dataset(eye_in_hand)
+    doc = read_yaml(eye_in_hand)
+    clean = handeye.diagnose(ds)
+    assert clean["as_given_rank"] == 1
+    assert clean["interpretations"][0]["robot_poses"] == "as_given"
+    assert clean["fix"].startswith("none")
+    assert clean["yaml"].startswith("format: handeye-diagnose/1")
+    # The same views with every robot pose inverted (flange_from_base given
+    # as base_from_flange): the best reading inverts them back (or swaps
+    # the setup, which the data cannot tell apart), as given ranks lower.
+    spoiled = handeye.Dataset(
+        "eye_in_hand", camera=doc["camera"], target=doc["target"],
+        base_from_flange=[np.linalg.inv(T) for T in ds.base_from_flange],
+        corners=ds.corners, ids=ds.ids)
+    d = handeye.diagnose(spoiled)
+    assert d["as_given_rank"] > 1
+    best = [d["interpretations"][0]] + d["interpretations"][0]["equivalent"]
+    assert any(b["robot_poses"] == "inverted" and b["setup"] == "eye_in_hand"
+               and b["robot_length_scale"] == 1 for b in best), best
+    assert "flange_from_base" in d["fix"]
+    with pytest.raises(handeye.Error, match="diagnose"):
+        handeye.diagnose("not a dataset")
