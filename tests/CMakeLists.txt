@@ -171,6 +171,8 @@ endif()
 
 # tools/calib/: the pipeline library.
 handeye_add_test(tools_calib_plan_test SOURCES tools/calib/plan_test.cc LIBS handeye::calib)
+handeye_add_test(tools_calib_plan_noise_test
+                 SOURCES tools/calib/plan_noise_test.cc LIBS handeye::calib)
 handeye_add_test(tools_calib_calibrate_rig_test
                  SOURCES tools/calib/calibrate_rig_test.cc LIBS handeye::calib)
 

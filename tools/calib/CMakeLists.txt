@@ -15,7 +15,7 @@ handeye_add_library(calib EXPORT calib SOURCES
   report_next_views.cc
   calibrate_outputs.h calibrate_outputs.cc
   result_files.h result_files.cc
-  plan.h plan.cc plan_sampling.cc
+  plan.h plan.cc plan_problem.cc plan_sampling.cc
   progress.h progress.cc
 )
 target_link_libraries(handeye_calib PUBLIC handeye::core handeye::refine

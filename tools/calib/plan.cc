@@ -160,52 +160,6 @@ bool PlanOptions::IsValid(std::string* error) const {
   return true;
 }
 
-bool MakePlanProblem(const Dataset& used, const Rigid3d& robot_side,
-                     const Rigid3d& world_side, double pixel_sigma,
-                     PlanProblem* problem, std::string* error) {
-  if (!used.camera.has_value() || !used.camera->HasIntrinsics() ||
-      !used.target.has_value()) {
-    *error = "plan: the dataset needs a camera with intrinsics and a target";
-    return false;
-  }
-  if (!(pixel_sigma > 0.0) || !std::isfinite(pixel_sigma)) {
-    *error = "plan: the calibration's sigma_hat must be positive";
-    return false;
-  }
-  PlanProblem p;
-  p.setup = used.setup;
-  p.camera = *used.camera;
-  p.target = *used.target;
-  p.robot = used.robot;
-  p.robot_side = robot_side;
-  p.world_side = world_side;
-  p.pixel_sigma = pixel_sigma;
-  const std::vector<Eigen::Vector3d> points = CornersInTarget(*used.target);
-  std::vector<ViewCorners> views;
-  for (const Sample& s : used.samples) {
-    ViewCorners v;
-    if (!SampleBaseFromFlange(used, s, &v.base_from_flange)) {
-      *error = "plan: sample \"" + s.id + "\" has no robot pose";
-      return false;
-    }
-    for (const CornerObservation& c : s.corners) {
-      if (c.id >= 0 && c.id < static_cast<int>(points.size())) {
-        v.corners_in_target.push_back(points[c.id]);
-      }
-    }
-    views.push_back(std::move(v));
-    p.views.push_back(s);
-  }
-  std::vector<InformationMatrix> information;
-  if (!ViewInformation(p.setup, p.camera, robot_side, world_side, views,
-                       pixel_sigma, &information, error)) {
-    return false;
-  }
-  for (const InformationMatrix& m : information) p.information += m;
-  *problem = std::move(p);
-  return true;
-}
-
 PlanSigmas SigmasOfInformation(const InformationMatrix& information,
                                const PlanOptions& options) {
   PlanSigmas s;
@@ -349,11 +303,23 @@ bool PlanNextViews(const PlanProblem& problem,
                 FormatLimit(options.max_translation_std_mm) + " mm";
   r.current = SigmasOfInformation(problem.information, options);
 
+  const bool joints_model = problem.noise.robot == RobotNoise::kJoints;
   std::vector<Usable> usable;
   std::vector<ViewCorners> views;
   for (size_t i = 0; i < candidates.size(); ++i) {
     ViewCorners v;
     v.base_from_flange = poses[i];
+    if (joints_model) {
+      // The joints model's robot error is in the joint readings.
+      if (!candidates[i].joints.has_value()) {
+        r.skipped.push_back(
+            {candidates[i].id,
+             "the calibration's robot noise is in the joints: a candidate "
+             "needs joint readings"});
+        continue;
+      }
+      v.joints = *candidates[i].joints;
+    }
     std::string reason;
     if (!PredictCorners(problem, poses[i], options, &v.corners_in_target,
                         &reason)) {
@@ -369,7 +335,8 @@ bool PlanNextViews(const PlanProblem& problem,
   }
   std::vector<InformationMatrix> information;
   if (!ViewInformation(problem.setup, problem.camera, problem.robot_side,
-                       problem.world_side, views, problem.pixel_sigma,
+                       problem.world_side, views, problem.noise,
+                       problem.robot.has_value() ? &*problem.robot : nullptr,
                        &information, error)) {
     return false;
   }

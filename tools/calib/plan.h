@@ -7,9 +7,13 @@
 // corner counts when it is in front of the camera, inside the image and
 // seen at a usable angle (its line of sight at most max_view_angle_deg from
 // the target's normal). The information a view adds is that of the
-// refinement's pixel-only model at the current estimate, whitened by the
-// calibration's sigma_hat (refine/view_information.h); the predicted
-// covariance after adding views is the inverse of the summed information.
+// calibration's own noise model at the current estimate
+// (refine/view_information.h): its corners whitened by the estimated pixel
+// sigma and, when the model has a robot component, reduced by the robot
+// error the new view brings (its correction block marginalised at the
+// estimated robot sigma). The information of the views so far is the
+// inverse of the calibration's covariance of the two unknowns; the
+// predicted covariance after adding views is the inverse of the sum.
 // The criterion aims at the QA verdict's two std checks: the largest
 // standard deviation of any rotation component of the two unknowns divided
 // by max_rotation_std_deg, plus the largest of any translation component
@@ -33,7 +37,9 @@
 #include "core/kinematics.h"
 #include "core/rigid3.h"
 #include "core/target.h"
+#include "refine/refinement.h"
 #include "refine/view_information.h"
+#include "tools/calib/pipeline.h"
 
 namespace handeye {
 
@@ -60,8 +66,10 @@ struct PlanProblem {
   std::optional<RobotModel> robot;  // for candidates given as joints
   Rigid3d robot_side;               // the current estimate of X
   Rigid3d world_side;               // and of Y
-  double pixel_sigma = 1.0;         // sigma_hat of the calibration, px
-  // The information of the views collected so far (pixel-only model).
+  // The noise a new view carries: the calibration's estimated pixel sigma
+  // and robot component (refine/noise_model.h).
+  ViewNoise noise;
+  // The information of the views collected so far.
   InformationMatrix information = InformationMatrix::Zero();
   // Those views (ids and robot data): their ids are taken, and their
   // neighbourhood is where candidates are sampled without a candidate file.
@@ -69,12 +77,41 @@ struct PlanProblem {
 };
 
 // Builds the problem from the views the calibration used (`used`: camera
-// with intrinsics, target, corners), its estimate and sigma_hat. Returns
-// false with *error when a view has no robot pose or a corner would lie
-// behind the camera.
+// with intrinsics, target, corners), its estimate and its noise model, the
+// information of the views summed under that model. Returns false with
+// *error when a view has no robot pose (or no joints for the joints model)
+// or a corner would lie behind the camera.
+bool MakePlanProblem(const Dataset& used, const Rigid3d& robot_side,
+                     const Rigid3d& world_side, const ViewNoise& noise,
+                     PlanProblem* problem, std::string* error);
+// The pixel-only model at `pixel_sigma` (px).
 bool MakePlanProblem(const Dataset& used, const Rigid3d& robot_side,
                      const Rigid3d& world_side, double pixel_sigma,
                      PlanProblem* problem, std::string* error);
+
+// The noise model of a refinement (its summary's noise_model and
+// components) as the noise of a new view. False with *error when the
+// summary lacks a component the model needs.
+bool ViewNoiseOfRefinement(const RefineSummary& summary, ViewNoise* noise,
+                           std::string* error);
+
+// The 12 x 12 information of the two unknowns from a refinement's
+// covariance (the inverse of its block of the two unknowns, by label).
+// False when the covariance is not ok or that block is not invertible.
+bool InformationOfCovariance(Setup setup, const CovarianceReport& covariance,
+                             InformationMatrix* information);
+
+// The plan's problem from a calibration (tools/calib/calibrate.h): the views
+// it kept (`dataset` and `records` as Calibrate leaves them, the views the
+// refinement rejected left out), the refined estimate, camera and robot,
+// the refinement's noise model, and the information of the views so far
+// from its covariance (summed under the noise model when the covariance is
+// not available). Every id of `dataset` is taken.
+bool PlanProblemOfCalibration(const Dataset& dataset,
+                              const std::vector<ViewRecord>& records,
+                              const RefineResult& refined,
+                              const RefineSummary& summary,
+                              PlanProblem* problem, std::string* error);
 
 // The largest standard deviations of a 12 x 12 covariance of the two
 // unknowns (formats.md tangent), and the criterion value.

@@ -1,8 +1,8 @@
 // The report's "next views" (tools/calib/report_builder.h): when the QA
 // verdict fails on a standard deviation, the plan of tools/calib/plan.h
-// over the neighbourhood of the dataset's own views.
+// over the neighbourhood of the dataset's own views, from the answer's own
+// noise model and covariance (PlanProblemOfCalibration).
 #include <cmath>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -31,33 +31,20 @@ NextViews SuggestNextViewsForReport(const Dataset& dataset,
                                     const QaLimits& limits, int count) {
   NextViews next;
   next.present = true;
-  // The views the refinement kept, with the camera it ended with.
-  Dataset used = UsedSamples(dataset, records);
-  if (refined.camera.has_value()) used.camera = refined.camera;
-  std::set<std::string> rejected;
-  for (const RejectedView& v : summary.rejected_views) {
-    rejected.insert(v.sample_id);
-  }
-  std::vector<Sample> kept;
-  for (const Sample& s : used.samples) {
-    if (rejected.count(s.id) == 0 && !s.corners.empty()) kept.push_back(s);
-  }
-  used.samples = kept;
-
   PlanOptions options;
   options.count = count;
   options.max_rotation_std_deg = limits.max_rotation_std_deg;
   options.max_translation_std_mm = limits.max_translation_std_mm;
+  // The answer's own state: its kept views, estimate, noise model and
+  // covariance.
   PlanProblem problem;
   PlanResult plan;
   std::string error;
-  if (!MakePlanProblem(used, refined.robot_side, refined.world_side,
-                       summary.sigma_px, &problem, &error)) {
+  if (!PlanProblemOfCalibration(dataset, records, refined, summary, &problem,
+                                &error)) {
     next.notes.push_back("no suggestion: " + error);
     return next;
   }
-  // Every id of the dataset is taken, used or not.
-  problem.views = dataset.samples;
   if (!SuggestNextViews(problem, options, /*seed=*/1, &plan, &error)) {
     next.notes.push_back("no suggestion: " + error);
     return next;

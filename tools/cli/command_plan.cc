@@ -1,5 +1,5 @@
-// handeye plan --dataset=D --candidates=C --count=K --out=DIR: calibrates D,
-// then picks the K candidate robot poses of C that most reduce the largest
+// handeye plan --dataset=D --candidates=C --count=K --out=DIR: calibrates D
+// (Calibrate(), tools/calib/calibrate.h), then picks the K candidate robot poses of C that most reduce the largest
 // standard deviation of the two unknowns (tools/calib/plan.h); writes
 // DIR/plan.yaml and prints the same as a table. Without --candidates the
 // candidates are sampled (--samples, --seed).
@@ -12,12 +12,11 @@
 
 #include <gflags/gflags.h>
 
-#include "core/closed_form.h"
 #include "io/formats/candidates_io.h"
 #include "io/formats/dataset_io.h"
 #include "io/formats/plan_io.h"
 #include "io/formats/sha256.h"
-#include "refine/refinement.h"
+#include "tools/calib/calibrate.h"
 #include "tools/calib/pipeline.h"
 #include "tools/calib/plan.h"
 #include "tools/cli/commands.h"
@@ -47,64 +46,47 @@ namespace {
 
 constexpr char kName[] = "plan";
 
-struct Calibrated {
-  Dataset used;
-  Rigid3d robot_side;
-  Rigid3d world_side;
-  double sigma_px = 0.0;
-};
-
-// The calibration of D as `handeye calibrate` does it (default options).
-int CalibrateDataset(Dataset dataset, Calibrated* out) {
+// The calibration of D as `handeye calibrate` does it (its default options,
+// the QA limits of the flags, no leave-one-out: it does not enter the
+// covariance), and the plan's starting state from its answer: the views it
+// kept, the estimate, the noise model and the covariance.
+int CalibrateDataset(const Dataset& dataset, PlanProblem* problem,
+                     int* used_views) {
+  CalibrateOptions options;
+  options.dataset_path = FLAGS_dataset;
+  options.leave_one_out = false;
+  options.qa.max_rotation_std_deg = FLAGS_qa_max_rotation_std_deg;
+  options.qa.max_translation_std_mm = FLAGS_qa_max_translation_std_mm;
+  CalibrateOutput out;
   std::string error;
-  std::vector<ViewRecord> records;
-  if (!DetectCorners(FLAGS_dataset, &dataset, &records, false, &error)) {
+  if (!Calibrate(options, dataset, &out, &error)) {
     PrintError(kName, error);
-    return kExitBadInput;
-  }
-  IntrinsicsCalibration intrinsics;
-  if (!CalibrateIntrinsicsIfMissing(&dataset, records, &intrinsics, &error)) {
-    PrintError(kName, error);
-    return kExitUndetermined;
-  }
-  ComputeViewPoses(dataset, &records);
-  UnifyTargetLabels(&dataset, &records);
-  const std::vector<ClosedFormRun> runs =
-      RunClosedForms(dataset.setup, records, ClosedFormMethod::kDqTwoStep);
-  const ClosedFormRun& chosen = runs.front();
-  if (!chosen.ok) {
-    PrintError(kName, FLAGS_dataset + ": closed form: " +
-                          chosen.summary.message);
-    return chosen.summary.status == ClosedFormStatus::kInconsistent
-               ? kExitBadInput
-               : kExitUndetermined;
-  }
-  const Dataset used = UsedSamples(dataset, records);
-  RefineOptions options;
-  RefineResult refined;
-  RefineSummary summary;
-  if (!Refine(used, {chosen.robot_side, chosen.world_side}, options, &refined,
-              &summary)) {
-    PrintError(kName, FLAGS_dataset + ": refinement: " + summary.message);
-    return summary.status == RefineStatus::kInvalidInput ? kExitBadInput
-           : summary.status == RefineStatus::kDegenerate ? kExitUndetermined
-                                                          : kExitFailure;
-  }
-  // The views the refinement kept.
-  std::set<std::string> rejected;
-  for (const RejectedView& v : summary.rejected_views) {
-    rejected.insert(v.sample_id);
-  }
-  out->used = used;
-  out->used.samples.clear();
-  for (const Sample& s : used.samples) {
-    if (rejected.count(s.id) == 0 && !s.corners.empty()) {
-      out->used.samples.push_back(s);
+    switch (out.status) {
+      case CalibrateStatus::kBadInput:
+        return kExitBadInput;
+      case CalibrateStatus::kUndetermined:
+        return kExitUndetermined;
+      default:
+        return kExitFailure;
     }
   }
-  out->robot_side = refined.robot_side;
-  out->world_side = refined.world_side;
-  out->sigma_px = summary.sigma_px;
+  if (!out.refined) {
+    PrintError(kName, FLAGS_dataset + ": the calibration was not refined");
+    return kExitFailure;
+  }
+  if (!PlanProblemOfCalibration(out.dataset, out.records, out.refine_result,
+                                out.refine_summary, problem, &error)) {
+    PrintError(kName, FLAGS_dataset + ": " + error);
+    return kExitUndetermined;
+  }
+  *used_views = 0;
+  std::set<std::string> rejected;
+  for (const RejectedView& v : out.refine_summary.rejected_views) {
+    rejected.insert(v.sample_id);
+  }
+  for (const Sample& s : UsedSamples(out.dataset, out.records).samples) {
+    if (rejected.count(s.id) == 0 && !s.corners.empty()) ++*used_views;
+  }
   return kExitOk;
 }
 
@@ -218,18 +200,10 @@ int RunPlan() {
     std::fprintf(stderr, "warning: %s\n", w.c_str());
   }
 
-  Calibrated calibrated;
-  const int code = CalibrateDataset(dataset, &calibrated);
-  if (code != kExitOk) return code;
   PlanProblem problem;
-  if (!MakePlanProblem(calibrated.used, calibrated.robot_side,
-                       calibrated.world_side, calibrated.sigma_px, &problem,
-                       &error)) {
-    PrintError(kName, FLAGS_dataset + ": " + error);
-    return kExitUndetermined;
-  }
-  // The dataset's ids are all taken, used or not.
-  problem.views = dataset.samples;
+  int used_views = 0;
+  const int code = CalibrateDataset(dataset, &problem, &used_views);
+  if (code != kExitOk) return code;
   if (candidates.robot.has_value()) problem.robot = candidates.robot;
 
   std::string source = FLAGS_candidates;
@@ -259,7 +233,7 @@ int RunPlan() {
   std::string sha;
   if (!Sha256OfFile(FLAGS_dataset, &sha, &error)) sha.clear();
   const PlanFile file = ToPlanFile(plan, sha, source);
-  PrintPlan(file, static_cast<int>(calibrated.used.samples.size()));
+  PrintPlan(file, used_views);
 
   std::error_code ec;
   std::filesystem::create_directories(FLAGS_out, ec);

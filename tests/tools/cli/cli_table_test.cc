@@ -177,8 +177,8 @@ void CheckRow(const fs::path& root, const Row& row) {
     EXPECT_EQ(first, std::string("handeye calibrate: dq_two_step: ") +
                          kDegenerate);
   } else if (name == "plan_degenerate") {
-    EXPECT_EQ(first, "handeye plan: " + d + "/planar.yaml: closed form: " +
-                         kDegenerate);
+    // plan calibrates through Calibrate(): calibrate's own message.
+    EXPECT_EQ(first, std::string("handeye plan: dq_two_step: ") + kDegenerate);
   } else if (name == "calibrate_qa_strict") {
     EXPECT_EQ(first.rfind("handeye calibrate: QA failed (--qa_strict): FAIL: "
                           "0 of 3 checks pass, 5 n/a (reprojection RMS ",
