@@ -26,7 +26,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/rig_problem_output.cc
   internal/rig_noise.h internal/rig_noise.cc
   internal/leave_one_out_steps.h internal/leave_one_out_steps.cc
-  noise_model.h
+  noise_model.h noise_model.cc
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres
                       PRIVATE glog::glog)

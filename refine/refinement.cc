@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
+#include <functional>
 #include <memory>
 #include <utility>
 
@@ -15,6 +15,7 @@
 #include "core/target.h"
 #include "refine/cost_functions.h"
 #include "refine/identifiability.h"
+#include "refine/internal/model_choice.h"
 #include "refine/internal/refinement_pipeline.h"
 #include "refine/internal/refinement_problem.h"
 #include "refine/pose_manifold.h"
@@ -153,61 +154,18 @@ RobotNoise CandidateRobotModel(const Dataset& dataset,
   return RobotNoise::kNone;
 }
 
-}  // namespace
-
-const char* RobotNoiseName(RobotNoise noise) {
-  switch (noise) {
-    case RobotNoise::kAuto: return "auto";
-    case RobotNoise::kNone: return "none";
-    case RobotNoise::kJoints: return "joints";
-    case RobotNoise::kPose: return "pose";
-  }
-  return "auto";
-}
-
-std::string ScoreScreenReason(RobotNoise model, double score) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof(buffer),
-                "no robot noise detected: the score statistic of the %s "
-                "component at zero is %.3g <= %.3g, the robot poses are "
-                "taken as exact",
-                RobotNoiseName(model), score, kRobotNoiseScoreThreshold);
-  return buffer;
-}
-
-std::string LikelihoodRatioReason(RobotNoise model, double lr) {
-  char buffer[256];
-  if (lr > kRobotNoiseLrThreshold) {
-    std::snprintf(buffer, sizeof(buffer),
-                  "robot noise detected: -2 log(L_none / L_%s) = %.3g > "
-                  "%.3g (false alarm 1e-3)",
-                  RobotNoiseName(model), lr, kRobotNoiseLrThreshold);
+// The starting sigma of `model`'s robot component.
+void SetRobotStart(const RefineOptions& options, RobotNoise model,
+                   RunConfig* config) {
+  if (model == RobotNoise::kJoints) {
+    config->joint = options.robot_joint_sigma_start_rad;
   } else {
-    std::snprintf(buffer, sizeof(buffer),
-                  "no robot noise detected: -2 log(L_none / L_%s) = %.3g <= "
-                  "%.3g, the robot poses are taken as exact",
-                  RobotNoiseName(model), lr, kRobotNoiseLrThreshold);
+    config->rotation = options.robot_rotation_sigma_start_rad;
+    config->translation = options.robot_translation_sigma_start_m;
   }
-  return buffer;
 }
 
-std::string NotFittedReason(RobotNoise model, const std::string& why) {
-  return std::string("the ") + RobotNoiseName(model) +
-         " model could not be fitted (" + why +
-         "); the robot poses are taken as exact";
-}
-
-bool ParseRobotNoise(const std::string& name, RobotNoise* noise) {
-  CHECK(noise != nullptr);
-  for (RobotNoise n : {RobotNoise::kAuto, RobotNoise::kNone,
-                       RobotNoise::kJoints, RobotNoise::kPose}) {
-    if (name == RobotNoiseName(n)) {
-      *noise = n;
-      return true;
-    }
-  }
-  return false;
-}
+}  // namespace
 
 bool Refine(const Dataset& dataset, const RefineInput& initial,
             const RefineOptions& options, RefineResult* result,
@@ -260,66 +218,46 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
     summary->noise_reason = "robot poses taken as exact (robot_noise none)";
     return finish(ok);
   }
-  // kAuto: the pixel-only model first, with the score test of the robot
-  // component at zero; only when that test does not rule the component
-  // out is the robot model fitted and the likelihood-ratio test decides.
-  RefineResult none_result;
-  RefineSummary none_summary;
-  bool none_ok = false;
-  double score = -1.0;
-  if (config.likelihood_ratio) {
-    RunConfig screen;
-    screen.score_model = model;
-    screen.score = &score;
-    if (!options.robot_noise_screen) screen = RunConfig();
-    none_ok = RunPipeline(dataset, initial, options, screen, &none_result,
-                          &none_summary);
-    if (none_ok && score >= 0.0 && score <= kRobotNoiseScoreThreshold) {
-      *result = std::move(none_result);
-      *summary = std::move(none_summary);
-      summary->noise_model = RobotNoise::kNone;
-      summary->noise_reason = ScoreScreenReason(model, score);
-      summary->robot_noise_score = score;
-      return finish(true);
-    }
-  }
-  config.estimate_robot = true;
-  if (model == RobotNoise::kJoints) {
-    config.joint = options.robot_joint_sigma_start_rad;
-  } else {
-    config.rotation = options.robot_rotation_sigma_start_rad;
-    config.translation = options.robot_translation_sigma_start_m;
-  }
-  const bool ok = RunPipeline(dataset, initial, options, config, result,
-                              summary);
-  summary->noise_model = model;
   if (!config.likelihood_ratio) {
+    config.estimate_robot = true;
+    SetRobotStart(options, model, &config);
+    const bool ok = RunPipeline(dataset, initial, options, config, result,
+                                summary);
+    summary->noise_model = model;
     summary->noise_reason = std::string("robot component '") +
                             RobotNoiseName(model) +
                             "' estimated as asked (robot_noise)";
     return finish(ok);
   }
-  const double lr = ok ? summary->robot_noise_lr : 0.0;
-  if (ok && lr > kRobotNoiseLrThreshold) {
-    summary->noise_reason = LikelihoodRatioReason(model, lr);
-    summary->robot_noise_score = std::max(score, 0.0);
-    return finish(true);
-  }
-  const std::string reason = ok ? LikelihoodRatioReason(model, lr)
-                                : NotFittedReason(model, summary->message);
-  if (none_ok) {
-    // The pixel-only run above is that answer.
-    *result = std::move(none_result);
-    *summary = std::move(none_summary);
-  } else {
-    none_ok = RunPipeline(dataset, initial, options, RunConfig(), result,
-                          summary);
-  }
-  summary->noise_model = RobotNoise::kNone;
-  summary->noise_reason = reason;
-  summary->robot_noise_lr = lr;
-  summary->robot_noise_score = std::max(score, 0.0);
-  return finish(none_ok);
+  // kAuto (refine/internal/model_choice.h).
+  const std::function<internal::ModelFit(bool, RefineResult*,
+                                         RefineSummary*)>
+      fit_none = [&](bool with_score, RefineResult* r, RefineSummary* s) {
+        internal::ModelFit fit;
+        RunConfig screen;
+        if (with_score) {
+          screen.score_model = model;
+          screen.score = &fit.score;
+        }
+        fit.ok = RunPipeline(dataset, initial, options, screen, r, s);
+        fit.message = s->message;
+        return fit;
+      };
+  const std::function<internal::ModelFit(RefineResult*, RefineSummary*)>
+      fit_model = [&](RefineResult* r, RefineSummary* s) {
+        RunConfig robot = config;
+        robot.estimate_robot = true;
+        SetRobotStart(options, model, &robot);
+        internal::ModelFit fit;
+        fit.ok = RunPipeline(dataset, initial, options, robot, r, s);
+        fit.lr_formed = fit.ok;
+        fit.lr = s->robot_noise_lr;
+        fit.message = s->message;
+        return fit;
+      };
+  return finish(internal::ChooseRobotNoise(
+      model, options.robot_noise_screen, fit_none, fit_model, result,
+      summary));
 }
 
 }  // namespace handeye

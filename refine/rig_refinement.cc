@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <algorithm>
 #include <memory>
 #include <utility>
@@ -11,6 +12,7 @@
 #include "core/rig.h"
 #include "core/rotation.h"
 #include "core/statistics.h"
+#include "refine/internal/model_choice.h"
 #include "refine/internal/rig_derived.h"
 #include "refine/internal/rig_noise.h"
 #include "refine/internal/problem_size.h"
@@ -73,7 +75,6 @@ bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
     summary->message = "the final solve failed: " + summary->termination;
     return false;
   }
-  internal::RigGroups groups;
   if (rp.corrections()) {
     const bool joints = rp.correction_model() == RobotNoise::kJoints;
     // The robot groups are estimated unless a correction prior fixes them.
@@ -82,72 +83,46 @@ bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
                : options.robot_noise == RobotNoise::kPose &&
                      !(options.pose_correction_sigma_rad > 0.0) &&
                      !(options.pose_correction_sigma_m > 0.0);
-    const double floor_px = options.min_pixel_sigma;
-    for (int it = 0;; ++it) {
-      if (!internal::RigGroupStatistics(rp, problem.get(), &groups)) {
-        summary->status = RefineStatus::kDegenerate;
-        summary->message = "the rig's noise model cannot be estimated";
-        return false;
+    internal::NoiseConfig noise;
+    noise.estimate[internal::kPixelGroup] = options.estimate_pixel_sigma;
+    noise.estimate[internal::kRobotJointGroup] = joints && robot;
+    noise.estimate[internal::kRobotRotationGroup] = !joints && robot;
+    noise.estimate[internal::kRobotTranslationGroup] = !joints && robot;
+    bool solve_failed = false;
+    internal::VarianceSteps steps;
+    steps.statistics = [&](internal::GroupStatistics* s) {
+      return internal::ComputeGroupStatistics(problem.get(), rp.tags(),
+                                              rp.SampleBlocks(), s);
+    };
+    steps.resolve = [&](const double* sigma) {
+      for (int k = 0; k < internal::kNumGroups; ++k) {
+        rp.set_sigma(internal::Group(k), sigma[k]);
       }
-      double s[internal::kRigGroups] = {rp.sigma_px(), rp.sigma_rotation(),
-                                        rp.sigma_translation(),
-                                        rp.sigma_joint()};
-      double change = 0.0;
-      for (int g = 0; g < internal::kRigGroups; ++g) {
-        const bool estimate = g == 0 ? options.estimate_pixel_sigma : robot;
-        if (!estimate || !(groups.redundancy[g] > 0.0) ||
-            !(groups.ss[g] > 0.0)) {
-          continue;
-        }
-        double next = s[g] * std::sqrt(groups.ss[g] / groups.redundancy[g]);
-        if (g == 0) next = std::max(next, floor_px);
-        change = std::max(change, std::abs(next / s[g] - 1.0));
-        s[g] = next;
-      }
-      ++summary->variance_iterations;
-      if (change < 0.01 || it + 1 >= options.max_variance_iterations) break;
-      rp.SetWhitening(s[0], s[1], s[2], s[3]);
       problem = std::make_unique<ceres::Problem>();
       rp.Build(false, problem.get());
-      if (!rp.Solve(problem.get(), summary)) {
-        summary->status = RefineStatus::kFailed;
-        summary->message = "the final solve failed: " + summary->termination;
-        return false;
-      }
+      solve_failed = !rp.Solve(problem.get(), summary);
+      return !solve_failed;
+    };
+    double sigma[internal::kNumGroups];
+    for (int k = 0; k < internal::kNumGroups; ++k) {
+      sigma[k] = rp.sigma(internal::Group(k));
+    }
+    internal::GroupStatistics groups;
+    if (!internal::EstimateVarianceComponents(options, noise, steps, sigma,
+                                              &groups,
+                                              &summary->variance_iterations)) {
+      summary->status = solve_failed ? RefineStatus::kFailed
+                                     : RefineStatus::kDegenerate;
+      summary->message = solve_failed
+                             ? "the final solve failed: " + summary->termination
+                             : "the rig's noise model cannot be estimated";
+      return false;
     }
     summary->noise_model = rp.correction_model();
-    auto component = [&](const char* name, double sigma, int g,
-                         double to_unit, const char* unit, bool estimated) {
-      NoiseComponent c;
-      c.name = name;
-      c.sigma = sigma * to_unit;
-      c.estimated = estimated;
-      c.unit = unit;
-      c.redundancy = groups.redundancy[g];
-      c.observations = groups.rows[g];
-      c.std = estimated && groups.redundancy[g] > 0.0
-                  ? c.sigma / std::sqrt(2.0 * groups.redundancy[g])
-                  : 0.0;
-      summary->noise.push_back(c);
-    };
-    component("pixel", rp.sigma_px(), 0, 1.0, "px",
-              options.estimate_pixel_sigma);
-    if (joints) {
-      // One sigma shared by every joint, in deg (the same number in mm for
-      // a prismatic joint: rad -> deg as m -> mm x 180 / (pi 1000)).
-      component("robot_joint", rp.sigma_joint(), 3, kRadToDeg, "deg", robot);
-    } else {
-      component("robot_rotation", rp.sigma_rotation(), 1, kRadToDeg, "deg",
-                robot);
-      component("robot_translation", rp.sigma_translation(), 2, 1e3, "mm",
-                robot);
-    }
+    summary->noise = internal::Components(sigma, noise, groups);
     double null_value = 0.0;
     if (statistics->likelihood_ratio &&
         internal::RigPixelOnlyLikelihood(rp, &null_value)) {
-      const double sigma[internal::kRigGroups] = {
-          rp.sigma_px(), rp.sigma_rotation(), rp.sigma_translation(),
-          rp.sigma_joint()};
       statistics->lr_value = null_value - groups.MinusTwoLogLikelihood(sigma);
       statistics->lr_formed = true;
     }
@@ -168,7 +143,7 @@ bool RefineRigModel(const Dataset& dataset, const RigRefineInput& initial,
   // them: the estimated pixel sigma, and the covariance needs no scale.
   const double scale_sigma =
       rp.corrections() ? 1.0 : std::sqrt(2.0 * cost / dof);
-  summary->sigma_px = rp.corrections() ? rp.sigma_px()
+  summary->sigma_px = rp.corrections() ? rp.sigma(internal::kPixelGroup)
                                        : scale_sigma * options.pixel_sigma;
   const std::vector<double> norms = rp.KeptCornerNorms();
   if (!norms.empty()) {
@@ -271,47 +246,47 @@ bool RefineRig(const Dataset& dataset, const RigRefineInput& initial,
               static_cast<int>(s.joints->size()) == num_joints;
   }
   const RobotNoise candidate = joints ? RobotNoise::kJoints : RobotNoise::kPose;
-  RefineOptions none = options;
-  none.robot_noise = RobotNoise::kNone;
-  none_statistics.score_model = pose_only ? RobotNoise::kNone : candidate;
-  const bool none_ok = RefineRigModel(dataset, initial, none, result, summary,
-                                      &none_statistics);
   if (pose_only) {
+    RefineOptions none = options;
+    none.robot_noise = RobotNoise::kNone;
+    const bool ok = RefineRigModel(dataset, initial, none, result, summary,
+                                   &none_statistics);
     summary->noise_reason =
         "no robot component: a view gives a target pose only, and the "
         "robot corrections of a rig need corners in every view";
-    return none_ok;
+    return ok;
   }
-  const double score = none_statistics.score_value;
-  if (none_ok && score >= 0.0 && score <= kRobotNoiseScoreThreshold) {
-    summary->noise_reason = ScoreScreenReason(candidate, score);
-    summary->robot_noise_score = score;
-    return true;
-  }
-  RefineOptions model = options;
-  model.robot_noise = candidate;
-  RigRunStatistics model_statistics;
-  model_statistics.likelihood_ratio = true;
-  RigRefineResult model_result;
-  RigRefineSummary model_summary;
-  const bool model_ok = RefineRigModel(dataset, initial, model, &model_result,
-                                       &model_summary, &model_statistics);
-  const double lr = model_statistics.lr_value;
-  const bool keep = model_ok && model_statistics.lr_formed &&
-                    lr > kRobotNoiseLrThreshold;
-  if (keep) {
-    *result = std::move(model_result);
-    *summary = std::move(model_summary);
-  }
-  summary->noise_reason =
-      model_ok && model_statistics.lr_formed
-          ? LikelihoodRatioReason(candidate, lr)
-          : NotFittedReason(candidate,
-                            model_ok ? "its likelihood could not be formed"
-                                     : model_summary.message);
-  summary->robot_noise_score = std::max(score, 0.0);
-  summary->robot_noise_lr = lr;
-  return keep || none_ok;
+  // The choice of refine/internal/model_choice.h.
+  const std::function<internal::ModelFit(bool, RigRefineResult*,
+                                         RigRefineSummary*)>
+      fit_none = [&](bool with_score, RigRefineResult* r,
+                     RigRefineSummary* s) {
+        RefineOptions none = options;
+        none.robot_noise = RobotNoise::kNone;
+        RigRunStatistics statistics;
+        if (with_score) statistics.score_model = candidate;
+        internal::ModelFit fit;
+        fit.ok = RefineRigModel(dataset, initial, none, r, s, &statistics);
+        fit.score = statistics.score_value;
+        fit.message = s->message;
+        return fit;
+      };
+  const std::function<internal::ModelFit(RigRefineResult*,
+                                         RigRefineSummary*)>
+      fit_model = [&](RigRefineResult* r, RigRefineSummary* s) {
+        RefineOptions model = options;
+        model.robot_noise = candidate;
+        RigRunStatistics statistics;
+        statistics.likelihood_ratio = true;
+        internal::ModelFit fit;
+        fit.ok = RefineRigModel(dataset, initial, model, r, s, &statistics);
+        fit.lr_formed = statistics.lr_formed;
+        fit.lr = statistics.lr_value;
+        fit.message = s->message;
+        return fit;
+      };
+  return internal::ChooseRobotNoise(candidate, options.robot_noise_screen,
+                                    fit_none, fit_model, result, summary);
 }
 
 }  // namespace handeye

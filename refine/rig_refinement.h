@@ -32,17 +32,18 @@
 // every sample) frees each sample's joint correction dq instead, with
 // base_from_flange = FK(q + dq) and one sigma shared by every joint (the
 // single-camera joint model, refine/kinematic_corner_cost.h). The pixel
-// and robot sigmas are estimated by iterated variance components
-// (refine/internal/rig_noise.h) and the covariance is that of the whitened
-// problem. Pose-only views are refused under corrections.
+// and robot sigmas are estimated by the single camera's iterated variance
+// components (refine/internal/noise_estimation.h: its groups, floors and
+// iteration count) and the covariance is that of the whitened problem.
+// Pose-only views are refused under corrections.
 //
-// robot_noise kAuto chooses as the single-camera refinement does
-// (refine/noise_model.h): the candidate is kJoints when every sample has
-// the robot's joints, else kPose; the score statistic of its component(s)
-// at zero from the pixel-only solution, each sample's views sharing one
-// correction; above kRobotNoiseScoreThreshold the candidate is fitted and
-// kept when -2 log(L_none / L_model) > kRobotNoiseLrThreshold
-// (refine/internal/rig_noise.h). A rig with a pose-only view has no robot
+// robot_noise kAuto chooses with the single-camera refinement's code
+// (refine/internal/model_choice.h): the candidate is kJoints when every
+// sample has the robot's joints, else kPose; the score statistic of its
+// component(s) at zero from the pixel-only solution, each sample's views
+// sharing one correction; above kRobotNoiseScoreThreshold the candidate is
+// fitted and kept when -2 log(L_none / L_model) > kRobotNoiseLrThreshold
+// (the two statistics of a rig: refine/internal/rig_noise.h). A rig with a pose-only view has no robot
 // candidate (kNone). summary.noise_reason says what decided.
 //
 // Left out against the single-camera path (refused with kInvalidInput when

@@ -180,10 +180,11 @@ double GroupStatistics::MinusTwoLogLikelihood(
   return value;
 }
 
-bool ComputeGroupStatistics(RefinementProblem* rp, ceres::Problem* problem,
+bool ComputeGroupStatistics(ceres::Problem* problem,
+                            const std::vector<TaggedBlock>& tagged,
+                            const std::vector<double*>& nuisance_list,
                             GroupStatistics* statistics) {
   *statistics = GroupStatistics();
-  const std::vector<double*> nuisance_list = rp->NuisanceBlocks();
   const std::set<double*> nuisance(nuisance_list.begin(),
                                    nuisance_list.end());
   ceres::Problem::EvaluateOptions evaluate;
@@ -211,19 +212,19 @@ bool ComputeGroupStatistics(RefinementProblem* rp, ceres::Problem* problem,
     nuisance_sizes.push_back(problem->ParameterBlockTangentSize(b));
   }
   std::vector<int> row_group;
-  for (const BlockTag& tag : rp->block_tags()) {
-    evaluate.residual_blocks.push_back(tag.id);
-    switch (tag.kind) {
+  for (const auto& [id, kind] : tagged) {
+    evaluate.residual_blocks.push_back(id);
+    switch (kind) {
       case kCornerBlock:
         row_group.insert(
             row_group.end(),
-            problem->GetCostFunctionForResidualBlock(tag.id)->num_residuals(),
+            problem->GetCostFunctionForResidualBlock(id)->num_residuals(),
             kPixelGroup);
         break;
       case kJointPriorBlock:
         row_group.insert(
             row_group.end(),
-            problem->GetCostFunctionForResidualBlock(tag.id)->num_residuals(),
+            problem->GetCostFunctionForResidualBlock(id)->num_residuals(),
             kRobotJointGroup);
         break;
       case kPosePriorBlock:
@@ -262,19 +263,18 @@ bool ComputeGroupStatistics(RefinementProblem* rp, ceres::Problem* problem,
 
 bool EstimateVarianceComponents(const RefineOptions& options,
                                 const NoiseConfig& config,
-                                const SolveFunction& solve,
-                                RefinementProblem* rp,
-                                std::unique_ptr<ceres::Problem>* problem,
+                                const VarianceSteps& steps,
+                                double sigma[kNumGroups],
                                 GroupStatistics* statistics,
                                 int* iterations) {
   *iterations = 0;
   for (int pass = 0;; ++pass) {
-    if (!ComputeGroupStatistics(rp, problem->get(), statistics)) return false;
+    if (!steps.statistics(statistics)) return false;
     if (pass >= options.max_variance_iterations) break;
     double largest_change = 0.0;
     double updated[kNumGroups];
     for (int k = 0; k < kNumGroups; ++k) {
-      updated[k] = rp->sigma(static_cast<Group>(k));
+      updated[k] = sigma[k];
       if (!config.estimate[k] || statistics->rows[k] == 0 ||
           !(statistics->redundancy[k] > 1e-9)) {
         continue;
@@ -282,23 +282,33 @@ bool EstimateVarianceComponents(const RefineOptions& options,
       const double factor =
           std::sqrt(statistics->ss[k] / statistics->redundancy[k]);
       updated[k] = std::max(updated[k] * factor, Floor(options, k));
-      largest_change = std::max(
-          largest_change,
-          std::abs(updated[k] / rp->sigma(static_cast<Group>(k)) - 1.0));
+      largest_change =
+          std::max(largest_change, std::abs(updated[k] / sigma[k] - 1.0));
     }
     if (largest_change < 0.01) break;
-    for (int k = 0; k < kNumGroups; ++k) {
-      rp->set_sigma(static_cast<Group>(k), updated[k]);
-    }
-    *problem = std::make_unique<ceres::Problem>();
-    rp->Build(/*robust=*/false, problem->get());
-    if (!solve(problem->get())) return false;
+    for (int k = 0; k < kNumGroups; ++k) sigma[k] = updated[k];
+    if (!steps.resolve(sigma)) return false;
     ++*iterations;
   }
   return true;
 }
 
-std::vector<NoiseComponent> Components(const RefinementProblem& rp,
+double NullLikelihood(const double sigma[kNumGroups], const NoiseConfig& noise,
+                      const GroupStatistics& s) {
+  double value = s.log_det_nuisance;
+  for (int k = 0; k < kNumGroups; ++k) {
+    if (s.rows[k] == 0) continue;
+    if (noise.estimate[k] && s.ss[k] > 0.0) {
+      value += s.rows[k] * std::log(sigma[k] * sigma[k] * s.ss[k] / s.rows[k]) +
+               s.rows[k];
+    } else {
+      value += s.rows[k] * std::log(sigma[k] * sigma[k]) + s.ss[k];
+    }
+  }
+  return value;
+}
+
+std::vector<NoiseComponent> Components(const double sigma[kNumGroups],
                                        const NoiseConfig& config,
                                        const GroupStatistics& statistics) {
   static const char* const kNames[kNumGroups] = {
@@ -314,7 +324,7 @@ std::vector<NoiseComponent> Components(const RefinementProblem& rp,
     NoiseComponent c;
     c.name = kNames[k];
     c.unit = kUnits[k];
-    c.sigma = rp.sigma(static_cast<Group>(k)) * kScale[k];
+    c.sigma = sigma[k] * kScale[k];
     c.estimated = config.estimate[k];
     c.observations = statistics.rows[k];
     c.redundancy = statistics.redundancy[k];

@@ -4,6 +4,7 @@
 #include "refine/internal/refinement_pipeline.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -37,14 +38,6 @@ bool Fail(RefineStatus status, const std::string& message,
 bool Solve(const RefineOptions& options, ceres::Problem* problem,
            const std::vector<double*>& nuisance, RefineSummary* summary,
            std::string* termination) {
-  ceres::Solver::Options solver_options;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.parameter_tolerance = options.parameter_tolerance;
-  solver_options.gradient_tolerance = options.gradient_tolerance;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  solver_options.num_threads = 1;
   int tangent = 0;
   std::vector<double*> blocks;
   problem->GetParameterBlocks(&blocks);
@@ -53,31 +46,17 @@ bool Solve(const RefineOptions& options, ceres::Problem* problem,
       tangent += problem->ParameterBlockTangentSize(b);
     }
   }
-  bool free_nuisance = false;
-  for (double* b : nuisance) {
-    free_nuisance |= problem->HasParameterBlock(b) &&
-                     !problem->IsParameterBlockConstant(b);
-  }
-  // Dense QR suits the size without nuisance blocks (tens of parameters).
-  // Every residual touches at most one nuisance block, so with them the
-  // Schur complement eliminates them view by view and leaves a dense system
-  // in the shared parameters only: the same steps as dense QR on the whole
-  // Jacobian, at a fraction of its cost (it was ~45% of a joint-correction
-  // refinement), and it stays small for hundreds of views.
-  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  if (free_nuisance) {
-    solver_options.linear_solver_type = ceres::DENSE_SCHUR;
-    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (double* b : blocks) ordering->AddElementToGroup(b, 1);
-    for (double* b : nuisance) {
-      if (problem->HasParameterBlock(b)) ordering->AddElementToGroup(b, 0);
-    }
-    solver_options.linear_solver_ordering = ordering;
-  } else if (tangent > 400 &&
-             ceres::IsSparseLinearAlgebraLibraryTypeAvailable(
-                 ceres::SUITE_SPARSE)) {
-    solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  }
+  // Dense normal equations suit the size without nuisance blocks (tens of
+  // parameters); with them the Schur complement eliminates them view by
+  // view (it was ~45% of a joint-correction refinement as dense QR on the
+  // whole Jacobian), and it stays small for hundreds of views.
+  const ceres::LinearSolverType otherwise =
+      tangent > 400 && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(
+                           ceres::SUITE_SPARSE)
+          ? ceres::SPARSE_NORMAL_CHOLESKY
+          : ceres::DENSE_NORMAL_CHOLESKY;
+  const ceres::Solver::Options solver_options =
+      SolverOptions(options, problem, nuisance, otherwise);
   ceres::Solver::Summary solver_summary;
   ceres::Solve(solver_options, problem, &solver_summary);
   summary->iterations += static_cast<int>(solver_summary.iterations.size());
@@ -141,25 +120,23 @@ constexpr double kRobustFunctionTolerance = 1e-6;
 // model of the likelihood-ratio test (rad, m): far below any encoder.
 constexpr double kNullRobotSigma = 1e-7;
 
-// -2 log L of the null (pixel-only) model, solved: every estimated group at
-// its maximum-likelihood sigma (whitened sum of squares = rows), X and Y
-// profiled out. The robot model's value is GroupStatistics::
-// MinusTwoLogLikelihood at its estimated sigmas, which are not exactly its
-// maximiser: the statistic can only come out smaller (conservative).
-double NullLikelihood(const RefinementProblem& rp, const NoiseConfig& noise,
-                      const GroupStatistics& s) {
-  double value = s.log_det_nuisance;
-  for (int k = 0; k < kNumGroups; ++k) {
-    if (s.rows[k] == 0) continue;
-    const double sigma = rp.sigma(static_cast<Group>(k));
-    if (noise.estimate[k] && s.ss[k] > 0.0) {
-      value += s.rows[k] * std::log(sigma * sigma * s.ss[k] / s.rows[k]) +
-               s.rows[k];
-    } else {
-      value += s.rows[k] * std::log(sigma * sigma) + s.ss[k];
-    }
+// The group statistics of rp's last Build at the solution of `problem`.
+bool Statistics(RefinementProblem* rp, ceres::Problem* problem,
+                GroupStatistics* statistics) {
+  std::vector<TaggedBlock> blocks;
+  blocks.reserve(rp->block_tags().size());
+  for (const BlockTag& tag : rp->block_tags()) {
+    blocks.push_back({tag.id, tag.kind});
   }
-  return value;
+  return ComputeGroupStatistics(problem, blocks, rp->NuisanceBlocks(),
+                                statistics);
+}
+
+// rp's whitening sigma of every group.
+std::array<double, kNumGroups> Sigmas(const RefinementProblem& rp) {
+  std::array<double, kNumGroups> sigma;
+  for (int k = 0; k < kNumGroups; ++k) sigma[k] = rp.sigma(Group(k));
+  return sigma;
 }
 
 }  // namespace
@@ -308,28 +285,34 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
       GroupStatistics null_statistics;
       if (!Solve(options, &null_problem, null_model.NuisanceBlocks(),
                  summary, &termination) ||
-          !ComputeGroupStatistics(&null_model, &null_problem,
-                                            &null_statistics)) {
+          !Statistics(&null_model, &null_problem, &null_statistics)) {
         return Fail(RefineStatus::kFailed,
                     "the solver failed on the pixel-only model", summary);
       }
-      null_likelihood =
-          NullLikelihood(null_model, null_noise, null_statistics);
+      null_likelihood = NullLikelihood(Sigmas(null_model).data(), null_noise,
+                                       null_statistics);
     }
-    if (!EstimateVarianceComponents(
-            options, noise, solve, &rp, &problem, &statistics,
-            &summary->variance_iterations)) {
+    VarianceSteps steps;
+    steps.statistics = [&](GroupStatistics* s) {
+      return Statistics(&rp, problem.get(), s);
+    };
+    steps.resolve = [&](const double* sigma) {
+      for (int k = 0; k < kNumGroups; ++k) rp.set_sigma(Group(k), sigma[k]);
+      problem = std::make_unique<ceres::Problem>();
+      rp.Build(/*robust=*/false, problem.get());
+      return solve(problem.get());
+    };
+    std::array<double, kNumGroups> sigma = Sigmas(rp);
+    if (!EstimateVarianceComponents(options, noise, steps, sigma.data(),
+                                    &statistics,
+                                    &summary->variance_iterations)) {
       return Fail(RefineStatus::kFailed,
                   "the variance-component estimation failed: " + termination,
                   summary);
     }
     if (config.likelihood_ratio) {
-      double sigma[kNumGroups];
-      for (int k = 0; k < kNumGroups; ++k) {
-        sigma[k] = rp.sigma(static_cast<Group>(k));
-      }
       summary->robot_noise_lr =
-          null_likelihood - statistics.MinusTwoLogLikelihood(sigma);
+          null_likelihood - statistics.MinusTwoLogLikelihood(sigma.data());
     }
   } else if (estimate_sigma) {
     // Variance-component estimation of the corners only (the priors are
@@ -372,7 +355,7 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
   if (vce) {
     // Every group is whitened by its estimate (or its fixed sigma).
     summary->sigma_px = rp.has_corners() ? rp.corner_sigma() : 0.0;
-    summary->noise = Components(rp, noise, statistics);
+    summary->noise = Components(Sigmas(rp).data(), noise, statistics);
   } else {
     if (weigh_corners) {
       summary->sigma_px = EstimateCornerSigma(rp, problem.get());
@@ -384,8 +367,8 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
         options.check_identifiability &&
         CornerOnlyStatistics(&rp, problem.get(), cost, &statistics);
     if (corners_only ||
-        ComputeGroupStatistics(&rp, problem.get(), &statistics)) {
-      summary->noise = Components(rp, noise, statistics);
+        Statistics(&rp, problem.get(), &statistics)) {
+      summary->noise = Components(Sigmas(rp).data(), noise, statistics);
       for (NoiseComponent& c : summary->noise) {
         if (c.name != "pixel" || !rp.has_corners()) continue;
         c.sigma = summary->sigma_px;

@@ -15,6 +15,7 @@
 
 #include "core/dataset.h"
 #include "core/kinematics.h"
+#include "refine/internal/noise_estimation.h"
 #include "refine/kinematic_corner_cost.h"
 #include "refine/parameter_labels.h"
 #include "refine/pose_manifold.h"
@@ -23,29 +24,9 @@
 namespace handeye {
 namespace internal {
 
-// The variance-component groups (refine/noise_model.h), in the order of
-// RefinementProblem::sigma().
-enum Group {
-  kPixelGroup,             // corner coordinate, px
-  kRobotJointGroup,        // joint correction prior, rad
-  kRobotRotationGroup,     // base_from_flange correction prior, rad
-  kRobotTranslationGroup,  // base_from_flange correction prior, m
-  kPoseRotationGroup,      // camera_from_target observation, rad
-  kPoseTranslationGroup,   // camera_from_target observation, m
-  kNumGroups
-};
-
-// A residual block of the last Build and what it whitens: kCornerBlock (2
-// rows per corner, pixel: one corner under a robust loss, else all of a
-// view's kept corners in order, refine/stacked_cost.h), kJointPriorBlock
-// (one row per joint), kPosePriorBlock and kPoseObservationBlock (3
-// rotation rows, then 3 translation rows).
-enum BlockKind {
-  kCornerBlock,
-  kJointPriorBlock,
-  kPosePriorBlock,
-  kPoseObservationBlock
-};
+// A residual block of the last Build, what it whitens (kCornerBlock: one
+// corner under a robust loss, else all of a view's kept corners in order,
+// refine/stacked_cost.h) and its view.
 struct BlockTag {
   ceres::ResidualBlockId id = nullptr;
   BlockKind kind = kCornerBlock;

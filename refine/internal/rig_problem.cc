@@ -11,6 +11,7 @@
 #include "refine/analytic_corner_cost.h"
 #include "refine/cost_functions.h"
 #include "refine/internal/outlier_thresholds.h"
+#include "refine/internal/problem_size.h"
 #include "refine/internal/refinement_problem.h"
 #include "refine/pose_costs.h"
 
@@ -58,24 +59,26 @@ bool RigProblem::Initialize(const RigRefineInput& initial,
   if (dataset_.target.has_value()) {
     in_target = CornersInTarget(*dataset_.target);
   }
-  sigma_px_ = options_.pixel_sigma;
+  sigma_[kPixelGroup] = options_.pixel_sigma;
   const bool joints = options_.robot_noise == RobotNoise::kJoints ||
                       options_.joint_correction_sigma_rad > 0.0;
   if (joints) {
     model_ = RobotNoise::kJoints;
-    sigma_joint_ = options_.joint_correction_sigma_rad > 0.0
-                       ? options_.joint_correction_sigma_rad
-                       : options_.robot_joint_sigma_start_rad;
+    sigma_[kRobotJointGroup] = options_.joint_correction_sigma_rad > 0.0
+                                   ? options_.joint_correction_sigma_rad
+                                   : options_.robot_joint_sigma_start_rad;
   } else if (options_.robot_noise == RobotNoise::kPose ||
              options_.pose_correction_sigma_rad > 0.0 ||
              options_.pose_correction_sigma_m > 0.0) {
     model_ = RobotNoise::kPose;
-    sigma_rotation_ = options_.pose_correction_sigma_rad > 0.0
-                          ? options_.pose_correction_sigma_rad
-                          : options_.robot_rotation_sigma_start_rad;
-    sigma_translation_ = options_.pose_correction_sigma_m > 0.0
-                             ? options_.pose_correction_sigma_m
-                             : options_.robot_translation_sigma_start_m;
+    sigma_[kRobotRotationGroup] =
+        options_.pose_correction_sigma_rad > 0.0
+            ? options_.pose_correction_sigma_rad
+            : options_.robot_rotation_sigma_start_rad;
+    sigma_[kRobotTranslationGroup] =
+        options_.pose_correction_sigma_m > 0.0
+            ? options_.pose_correction_sigma_m
+            : options_.robot_translation_sigma_start_m;
   }
   // The joints of every sample through the dataset's robot (joint
   // corrections, or the score test of the joint component).
@@ -189,7 +192,7 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
       AddEuclideanBlock(problem, distortion_[c].data(), distortion_free_[c]);
     }
   }
-  const double sigma = sigma_px_;
+  const double sigma = sigma_[kPixelGroup];
   tags_.clear();
   for (RigView& view : views_) {
     if (!view.kept) continue;
@@ -204,9 +207,10 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
       problem->AddParameterBlock(dq, n);
       tags_.push_back(
           {problem->AddResidualBlock(
-               new JointCorrectionPriorN(std::vector<double>(n, sigma_joint_)),
+               new JointCorrectionPriorN(
+                   std::vector<double>(n, sigma_[kRobotJointGroup])),
                nullptr, dq),
-           2});
+           kJointPriorBlock});
       if (!problem->HasParameterBlock(kinematic_offsets_.data())) {
         problem->AddParameterBlock(
             kinematic_offsets_.data(),
@@ -222,10 +226,10 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
         tags_.push_back(
             {problem->AddResidualBlock(
                  PoseCorrectionPrior::Create(measured_poses_[view.sample],
-                                             sigma_rotation_,
-                                             sigma_translation_),
+                                             sigma_[kRobotRotationGroup],
+                                             sigma_[kRobotTranslationGroup]),
                  nullptr, pose),
-             1});
+             kPosePriorBlock});
       } else {
         problem->SetParameterBlockConstant(pose);
       }
@@ -266,33 +270,17 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
             loss, robot, world, pose, intrinsics_[view.camera].data(),
             distortion_[view.camera].data());
       }
-      tags_.push_back({id, 0});
+      tags_.push_back({id, kCornerBlock});
     }
   }
 }
 
 bool RigProblem::Solve(ceres::Problem* problem, RigRefineSummary* summary) {
-  ceres::Solver::Options solver_options;
-  solver_options.max_num_iterations = options_.max_iterations;
-  solver_options.function_tolerance = options_.function_tolerance;
-  solver_options.parameter_tolerance = options_.parameter_tolerance;
-  solver_options.gradient_tolerance = options_.gradient_tolerance;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  if (corrections()) {
-    // Each residual touches one sample's pose (or joint correction):
-    // eliminated by the Schur complement sample by sample.
-    solver_options.linear_solver_type = ceres::DENSE_SCHUR;
-    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    std::vector<double*> blocks;
-    problem->GetParameterBlocks(&blocks);
-    for (double* b : blocks) ordering->AddElementToGroup(b, 1);
-    for (double* b : SampleBlocks()) {
-      if (problem->HasParameterBlock(b)) ordering->AddElementToGroup(b, 0);
-    }
-    solver_options.linear_solver_ordering = ordering;
-  }
-  solver_options.num_threads = 1;
+  // With corrections every residual touches one sample's pose (or joint
+  // correction): eliminated by the Schur complement sample by sample.
+  const ceres::Solver::Options solver_options = SolverOptions(
+      options_, problem, corrections() ? SampleBlocks() : std::vector<double*>(),
+      ceres::DENSE_QR);
   ceres::Solver::Summary s;
   ceres::Solve(solver_options, problem, &s);
   summary->iterations += static_cast<int>(s.iterations.size());
@@ -305,10 +293,10 @@ void RigProblem::SetCorrections(RobotNoise model, double first,
                                 double second) {
   model_ = model;
   if (model == RobotNoise::kJoints) {
-    sigma_joint_ = first;
+    sigma_[kRobotJointGroup] = first;
   } else if (model == RobotNoise::kPose) {
-    sigma_rotation_ = first;
-    sigma_translation_ = second;
+    sigma_[kRobotRotationGroup] = first;
+    sigma_[kRobotTranslationGroup] = second;
   }
   for (size_t i = 0; i < sample_poses_.size(); ++i) {
     Rigid3ToParameters(measured_poses_[i], sample_poses_[i].data());

@@ -22,6 +22,7 @@
 #include <ceres/ceres.h>
 
 #include "core/dataset.h"
+#include "refine/internal/noise_estimation.h"
 #include "refine/kinematic_corner_cost.h"
 #include "refine/parameter_labels.h"
 #include "refine/pose_manifold.h"
@@ -104,24 +105,14 @@ class RigProblem {
     }
     return false;
   }
-  // The whitening of the corners (px) and of the priors (rad, m; the joint
-  // prior rad, or m for a prismatic joint).
-  void SetWhitening(double pixel, double rotation, double translation,
-                    double joint = 0.0) {
-    sigma_px_ = pixel;
-    sigma_rotation_ = rotation;
-    sigma_translation_ = translation;
-    sigma_joint_ = joint;
-  }
-  double sigma_px() const { return sigma_px_; }
-  double sigma_rotation() const { return sigma_rotation_; }
-  double sigma_translation() const { return sigma_translation_; }
-  double sigma_joint() const { return sigma_joint_; }
-  // The residual blocks of the last Build: 0 a corner, 1 a pose prior, 2 a
-  // joint prior (one row per joint).
-  const std::vector<std::pair<ceres::ResidualBlockId, int>>& tags() const {
-    return tags_;
-  }
+  // The whitening sigma of every group (refine/internal/noise_estimation.h:
+  // the corners px, the priors rad and m; the joint prior rad, or m for a
+  // prismatic joint).
+  double sigma(Group group) const { return sigma_[group]; }
+  void set_sigma(Group group, double sigma) { sigma_[group] = sigma; }
+  // The residual blocks of the last Build and what each whitens: corners
+  // (2 rows per corner), pose priors, joint priors (one row per joint).
+  const std::vector<TaggedBlock>& tags() const { return tags_; }
 
   double* robot_block(int camera) {
     return dataset_.setup == Setup::kEyeInHand ? cameras_[camera].data()
@@ -157,11 +148,8 @@ class RigProblem {
   std::vector<std::vector<double>> joint_corrections_;
   std::vector<double> kinematic_offsets_;
   RobotNoise model_ = RobotNoise::kNone;
-  double sigma_px_ = 1.0;
-  double sigma_rotation_ = 0.0;
-  double sigma_translation_ = 0.0;
-  double sigma_joint_ = 0.0;
-  std::vector<std::pair<ceres::ResidualBlockId, int>> tags_;
+  double sigma_[kNumGroups] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  std::vector<TaggedBlock> tags_;
 };
 
 }  // namespace internal
