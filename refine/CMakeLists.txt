@@ -16,7 +16,9 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/refinement_problem.h internal/refinement_problem.cc
   internal/refinement_problem_output.cc
   internal/noise_estimation.h internal/noise_estimation.cc
+  internal/model_choice.h
   internal/refinement_pipeline.h internal/refinement_pipeline.cc
+  internal/refinement_stages.h internal/refinement_stages.cc
   internal/robot_noise_score.h internal/robot_noise_score.cc
   internal/outlier_thresholds.h internal/outlier_thresholds.cc
   internal/outlier_rejection.h internal/outlier_rejection.cc

@@ -32,7 +32,8 @@ Eigen::MatrixXd JointTangent(const RobotModel& robot,
       pose.block<3, 3>(0, 0).transpose();
   Eigen::MatrixXd tangent(6, d_joints.size());
   for (size_t j = 0; j < d_joints.size(); ++j) {
-    const Eigen::Matrix3d s = rotation_transpose * d_joints[j].block<3, 3>(0, 0);
+    const Eigen::Matrix3d s =
+        rotation_transpose * d_joints[j].block<3, 3>(0, 0);
     const Eigen::Matrix3d skew = 0.5 * (s - s.transpose());
     tangent.col(j) << skew(2, 1), skew(0, 2), skew(1, 0),
         d_joints[j].block<3, 1>(0, 3);

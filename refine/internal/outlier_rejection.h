@@ -17,9 +17,11 @@ namespace internal {
 void RejectCornerOutliers(const RefineOptions& options, RefinementProblem* rp,
                           RefineSummary* summary);
 
-// Pose-only samples whose rotation or translation residual is an outlier
-// among pose-only samples (median + k * spread) are rejected, each listed
-// in summary->rejected_views with its reason.
+// Pose-only samples whose rotation or translation residual norm is above
+// k sqrt(3) sigma are rejected, sigma per axis from the median norm over
+// the pose-only samples (median / 1.538, a 3-D Gaussian's median norm),
+// the limit floored by options.min_rejection_deg / _mm; each is listed in
+// summary->rejected_views with its reason. Fewer than 3: none.
 void RejectPoseOutliers(const RefineOptions& options, RefinementProblem* rp,
                         RefineSummary* summary);
 

@@ -278,9 +278,10 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
 bool RigProblem::Solve(ceres::Problem* problem, RigRefineSummary* summary) {
   // With corrections every residual touches one sample's pose (or joint
   // correction): eliminated by the Schur complement sample by sample.
-  const ceres::Solver::Options solver_options = SolverOptions(
-      options_, problem, corrections() ? SampleBlocks() : std::vector<double*>(),
-      ceres::DENSE_QR);
+  const ceres::Solver::Options solver_options =
+      SolverOptions(options_, problem,
+                    corrections() ? SampleBlocks() : std::vector<double*>(),
+                    ceres::DENSE_QR);
   ceres::Solver::Summary s;
   ceres::Solve(solver_options, problem, &s);
   summary->iterations += static_cast<int>(s.iterations.size());

@@ -9,3 +9,5 @@ handeye_add_library(bench EXPORT bench SOURCES
 )
 target_link_libraries(handeye_bench PUBLIC handeye::calib
                       handeye_opencv::calib3d)
+# The real-data tables read the public layouts (tools/bench/bench_real.cc).
+target_link_libraries(handeye_bench PRIVATE handeye::import)

@@ -20,4 +20,4 @@ handeye_add_library(calib EXPORT calib SOURCES
 )
 target_link_libraries(handeye_calib PUBLIC handeye::core handeye::refine
                       handeye::formats handeye::vision handeye::report
-                      handeye::import PRIVATE glog::glog)
+                      PRIVATE glog::glog)

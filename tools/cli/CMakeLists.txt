@@ -17,6 +17,8 @@ add_executable(handeye
 )
 target_link_libraries(handeye PRIVATE handeye::calib handeye::bench gflags
                       glog::glog)
+# `handeye import` (command_import.cc).
+target_link_libraries(handeye PRIVATE handeye::import)
 set_target_properties(handeye PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS handeye RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,6 +1,7 @@
 // handeye plan --dataset=D --candidates=C --count=K --out=DIR: calibrates D
-// (Calibrate(), tools/calib/calibrate.h), then picks the K candidate robot poses of C that most reduce the largest
-// standard deviation of the two unknowns (tools/calib/plan.h); writes
+// (Calibrate(), tools/calib/calibrate.h), then picks the K candidate robot
+// poses of C that most reduce the largest standard deviation of the two
+// unknowns on the answer's own noise model (tools/calib/plan.h); writes
 // DIR/plan.yaml and prints the same as a table. Without --candidates the
 // candidates are sampled (--samples, --seed).
 #include <cmath>
