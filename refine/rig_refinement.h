@@ -43,8 +43,9 @@
 // component(s) at zero from the pixel-only solution, each sample's views
 // sharing one correction; above kRobotNoiseScoreThreshold the candidate is
 // fitted and kept when -2 log(L_none / L_model) > kRobotNoiseLrThreshold
-// (the two statistics of a rig: refine/internal/rig_noise.h). A rig with a pose-only view has no robot
-// candidate (kNone). summary.noise_reason says what decided.
+// (the two statistics of a rig: refine/internal/rig_noise.h). A rig with
+// a pose-only view has no robot candidate (kNone). summary.noise_reason
+// says what decided.
 //
 // Left out against the single-camera path (refused with kInvalidInput when
 // asked for): refine_robot. Pose-only views are weighed by the options'
