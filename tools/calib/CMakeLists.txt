@@ -18,9 +18,9 @@ handeye_add_library(calib EXPORT calib SOURCES
   calibrate_outputs.h calibrate_outputs.cc
   result_files.h result_files.cc
   calibrate_settings.h calibrate_settings.cc
-  plan.h plan.cc plan_sampling.cc
+  plan.h plan.cc plan_problem.cc plan_sampling.cc
   progress.h progress.cc
 )
 target_link_libraries(handeye_calib PUBLIC handeye::core handeye::refine
                       handeye::formats handeye::vision handeye::report
-                      handeye::import PRIVATE glog::glog)
+                      PRIVATE glog::glog)
