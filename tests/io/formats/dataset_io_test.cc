@@ -72,7 +72,7 @@ TEST_F(DatasetIoTest, WriteReadRoundTrip) {
     EXPECT_EQ(again.camera->cx, original.camera->cx);
     EXPECT_EQ(again.samples[3].corners[2].uv,
               original.samples[3].corners[2].uv);
-    EXPECT_EQ((*again.samples[0].joints)[4], (*original.samples[0].joints)[4]);
+    EXPECT_EQ((*again.samples[1].joints)[4], (*original.samples[1].joints)[4]);
     EXPECT_EQ(DatasetToYaml(again), text);
   }
 }

@@ -233,8 +233,9 @@ inline Dataset RandomDataset(Setup setup) {
   for (int i = 0; i < 6; ++i) {
     Sample s;
     s.id = (i < 9 ? "00" : "0") + std::to_string(i + 1);
+    // A pose or joints, never both (a dataset with both is refused).
     if (i % 2 == 0) s.base_from_flange = testing::RandomRigid(1.0);
-    if (i % 3 != 2) {
+    if (i % 3 != 2 && !s.base_from_flange) {
       s.joints = std::vector<double>(6);
       for (double& q : *s.joints) q = testing::Uniform(-3, 3);
     } else if (!s.base_from_flange) {

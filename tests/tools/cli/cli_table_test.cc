@@ -1,8 +1,7 @@
 // One table of (command, fault) -> (exit code, exact stderr line), every
 // command of `handeye` (io/formats/FORMATS.md "Command line"): 2 for unusable
-// input or flags, 3 when the data cannot determine the answer, 1 for
-// anything else (here: an output that cannot be created), 4 for a strict
-// QA failure. `{D}` in a row stands for the suite's scratch directory.
+// input or flags (and an output that cannot be created: README "Bad input"),
+// 3 when the data cannot determine the answer, 4 for a strict QA failure. `{D}` in a row stands for the suite's scratch directory.
 #include <sys/types.h>
 #include <unistd.h>
 
@@ -77,7 +76,7 @@ const Row kRows[] = {
      "", true},  // first line: see kDegenerate below
     {"calibrate_cannot_create",
      "calibrate --dataset={D}/sim/dataset.yaml --out={D}/afile/o --norefine",
-     1, "handeye calibrate: cannot create {D}/afile/o: Not a directory", true},
+     2, "handeye calibrate: cannot create {D}/afile/o: Not a directory", true},
     {"calibrate_qa_strict",
      "calibrate --dataset={D}/sim/dataset.yaml --out={D}/strict --norefine "
      "--qa_max_rms_px=0.001 --qa_strict",
@@ -88,7 +87,7 @@ const Row kRows[] = {
      "expected) (see 'handeye simulate --help')", true},
     {"simulate_no_out", "simulate", 2,
      "handeye simulate: flag --out is required (the output directory)", true},
-    {"simulate_cannot_create", "simulate --out={D}/afile/o", 1,
+    {"simulate_cannot_create", "simulate --out={D}/afile/o", 2,
      "handeye simulate: cannot create {D}/afile/o: Not a directory", true},
     // detect
     {"detect_flags", "detect --out={D}/o", 2,
@@ -97,7 +96,7 @@ const Row kRows[] = {
      2, "handeye detect: {D}/absent.yaml: cannot read: No such file or "
         "directory", true},
     {"detect_cannot_create",
-     "detect --dataset={D}/sim/dataset.yaml --out={D}/afile/o", 1,
+     "detect --dataset={D}/sim/dataset.yaml --out={D}/afile/o", 2,
      "handeye detect: cannot create {D}/afile/o: Not a directory", true},
     // report
     {"report_no_result", "report", 2,
@@ -106,7 +105,7 @@ const Row kRows[] = {
      2, "handeye report: {D}/absent.yaml: cannot read: No such file or "
         "directory", true},
     {"report_cannot_write",
-     "report --result={D}/cal/result.yaml --out={D}/afile/o", 1,
+     "report --result={D}/cal/result.yaml --out={D}/afile/o", 2,
      "handeye report: cannot write '{D}/afile/o': cannot create a temporary "
      "file in '{D}/afile': Not a directory", true},
     // import
@@ -129,7 +128,7 @@ const Row kRows[] = {
     {"plan_degenerate", "plan --dataset={D}/planar.yaml --out={D}/o", 3, "",
      true},  // first line: see kDegenerate below
     {"plan_cannot_create",
-     "plan --dataset={D}/sim/dataset.yaml --out={D}/afile/o", 1,
+     "plan --dataset={D}/sim/dataset.yaml --out={D}/afile/o", 2,
      "handeye plan: cannot create {D}/afile/o: Not a directory", true},
 };
 

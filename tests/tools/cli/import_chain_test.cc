@@ -427,7 +427,7 @@ TEST_F(ImportChainTest, CsvTargetAndCameraFlagsRefused) {
     const char* message;
   } cases[] = {
       {"--board=charuco", "flag --board: 'charuco' cannot be given by flags"},
-      {"--board_cols=1", "flags --board_cols and --board_rows: must be >= 2"},
+      {"--board_cols=1", "flags --board_cols and --board_rows: must be in [2, 1000]"},
       {"--square_mm=0", "flag --square_mm: must be > 0"},
       {"--intrinsics=600,600,320", "flag --intrinsics: expected fx,fy,cx,cy"},
       {"--intrinsics=-1,600,320,240",
