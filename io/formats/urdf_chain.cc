@@ -70,6 +70,12 @@ bool LoadUrdfChain(const std::string& file, const std::string& base_link,
   std::vector<urdf::JointConstSharedPtr> chain;
   urdf::LinkConstSharedPtr link = urdf->getLink(tip_link);
   while (link->name != base_link) {
+    // A chain longer than the URDF's joints has a cycle (fuzzer finding).
+    if (chain.size() > urdf->joints_.size()) {
+      return fail("the chain from '" + tip_link +
+                  "' upwards has a cycle: it never reaches link '" +
+                  base_link + "'");
+    }
     if (link->parent_joint == nullptr) {
       return fail("the chain does not connect: link '" + tip_link +
                   "' is not below link '" + base_link + "'");
