@@ -184,7 +184,7 @@ def test_diagnose_names_inverted_robot_poses(eye_in_hand):
     assert clean["as_given_rank"] == 1
     assert clean["interpretations"][0]["robot_poses"] == "as_given"
     assert clean["fix"].startswith("none")
-    assert clean["yaml"].startswith("format: handeye-diagnose/1")
+    assert 'format: "handeye-diagnose/1"' in clean["yaml"]
     # The same views with every robot pose inverted (flange_from_base given
     # as base_from_flange): the best reading inverts them back (or swaps
     # the setup, which the data cannot tell apart), as given ranks lower.

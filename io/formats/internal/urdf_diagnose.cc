@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -80,6 +81,27 @@ std::string CheckJoint(const XMLElement* joint,
   return "";
 }
 
+// A URDF is a tree: walking up from any link reaches a root. A cycle
+// (which urdfdom's parser accepts, and then leaks) is named by a link on it.
+std::string CycleFault(const std::map<std::string, std::string>& parent_of) {
+  std::set<std::string> reaches_root;
+  for (const auto& entry : parent_of) {
+    std::set<std::string> path;
+    std::string link = entry.first;
+    while (reaches_root.count(link) == 0) {
+      if (!path.insert(link).second) {
+        return "the joints form a cycle through link '" + link +
+               "' (a URDF is a tree)";
+      }
+      const auto up = parent_of.find(link);
+      if (up == parent_of.end()) break;  // a root
+      link = up->second;
+    }
+    reaches_root.insert(path.begin(), path.end());
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string DiagnoseUrdf(const std::string& file) {
@@ -97,6 +119,7 @@ std::string DiagnoseUrdf(const std::string& file) {
     if (name.empty()) return "a <link> without a name";
     if (!links.insert(name).second) return "link '" + name + "' given twice";
   }
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
   for (const XMLElement* joint = robot->FirstChildElement("joint");
        joint != nullptr; joint = joint->NextSiblingElement("joint")) {
     const std::string name = NameOf(joint);
@@ -104,8 +127,16 @@ std::string DiagnoseUrdf(const std::string& file) {
     if (!joints.insert(name).second) return "joint '" + name + "' given twice";
     const std::string fault = CheckJoint(joint, links);
     if (!fault.empty()) return fault;
+    const std::string child =
+        joint->FirstChildElement("child")->Attribute("link");
+    if (!parent_of.emplace(child,
+                           joint->FirstChildElement("parent")->Attribute("link"))
+             .second) {
+      return "joint '" + name + "': link '" + child +
+             "' is already the child of another joint";
+    }
   }
-  return "";
+  return CycleFault(parent_of);
 }
 
 }  // namespace internal

@@ -433,16 +433,24 @@ TEST(ImageFile, AJpegDeclaringAHugeImageIsRefusedBeforeItsBuffers) {
       << error;
 }
 
+// A PNG named .jpg decodes to its exact pixels, a JPEG named .png to its
+// pixels within JPEG's tolerance: each was decoded as what it is.
 TEST_F(ImageFileOnDisk, TheFormatIsToldByContentNotName) {
+  cv::Mat gray(kHeight, kWidth, CV_8UC1);
+  cv::randu(gray, 0, 256);
+  std::string png, error;
+  ASSERT_TRUE(EncodePng(gray, &png, &error)) << error;
   cv::Mat image;
-  std::string error;
-  EXPECT_TRUE(ReadImageFile(Put("a.jpg", SomePng()), ImageChannels::kGray,
+  ASSERT_TRUE(ReadImageFile(Put("a.jpg", png), ImageChannels::kGray, &image,
+                            &error))
+      << error;
+  EXPECT_EQ(MaxError(image, [&](int x, int y) { return gray.at<uchar>(y, x); }),
+            0.0);
+  ASSERT_TRUE(ReadImageFile(Put("b.png", SomeJpeg()), ImageChannels::kGray,
                             &image, &error))
       << error;
-  EXPECT_TRUE(ReadImageFile(Put("b.png", SomeJpeg()), ImageChannels::kGray,
-                            &image, &error))
-      << error;
-  EXPECT_EQ(image.cols, kWidth);
+  EXPECT_LE(MaxError(image, [](int x, int y) { return Smooth(x, y, 0); }),
+            4.0);
 }
 
 TEST_F(ImageFileOnDisk, BrokenFilesAreRefusedWithTheirPath) {

@@ -319,6 +319,22 @@ TEST_F(HostileInput, AUrdfFaultIsNamedByItsJoint) {
   ExpectRefused(Calibrate(dataset),
                 "joint 'j2': origin xyz '0 nan 0.2': expected 3 finite "
                 "numbers");
+  // A joint back from the tip to the base closes a cycle (urdfdom accepts
+  // it, then leaks the model); one back to l1 gives l1 two parents.
+  const auto closing = [&](const std::string& child) {
+    std::string text = urdf("tool0", "0 0 0.2");
+    text.insert(text.find("</robot>"),
+                "  <joint name=\"j3\" type=\"fixed\">\n"
+                "    <parent link=\"tool0\"/>\n    <child link=\"" +
+                    child + "\"/>\n  </joint>\n");
+    return text;
+  };
+  Write("arm.urdf", closing("base"));
+  ExpectRefused(Calibrate(dataset),
+                "the joints form a cycle through link 'base'");
+  Write("arm.urdf", closing("l1"));
+  ExpectRefused(Calibrate(dataset),
+                "joint 'j3': link 'l1' is already the child of another joint");
 }
 
 TEST_F(HostileInput, StreamStampsInMillisecondsAreNamedSo) {
