@@ -58,33 +58,6 @@ namespace {
 using internal::JoinPath;
 using internal::PoseNumbers;
 
-// a < b in natural order: runs of digits compare by value.
-bool NaturalLess(const std::string& a, const std::string& b) {
-  size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    const bool da = std::isdigit(static_cast<unsigned char>(a[i]));
-    const bool db = std::isdigit(static_cast<unsigned char>(b[j]));
-    if (da && db) {
-      size_t ie = i, je = j;
-      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie])))
-        ++ie;
-      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je])))
-        ++je;
-      std::string na = a.substr(i, ie - i), nb = b.substr(j, je - j);
-      na.erase(0, std::min(na.find_first_not_of('0'), na.size()));
-      nb.erase(0, std::min(nb.find_first_not_of('0'), nb.size()));
-      if (na.size() != nb.size()) return na.size() < nb.size();
-      if (na != nb) return na < nb;
-      i = ie;
-      j = je;
-    } else {
-      if (a[i] != b[j]) return a[i] < b[j];
-      ++i;
-      ++j;
-    }
-  }
-  return a.size() - i < b.size() - j || (a.size() - i == b.size() - j && a < b);
-}
 
 std::vector<std::string> ImagesIn(const std::string& dir) {
   std::vector<std::string> images;
@@ -131,7 +104,7 @@ bool FindImages(const std::string& dir, const ImportOptions& options,
   }
   std::sort(images->begin(), images->end(),
             [](const std::string& a, const std::string& b) {
-              return NaturalLess(a, b);
+              return internal::NaturalLess(a, b);
             });
   return true;
 }

@@ -31,32 +31,6 @@ namespace {
 using internal::JoinPath;
 using internal::Where;
 
-// Natural order: "image2" < "image10".
-bool NaturalLess(const std::string& a, const std::string& b) {
-  size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (std::isdigit(static_cast<unsigned char>(a[i])) &&
-        std::isdigit(static_cast<unsigned char>(b[j]))) {
-      size_t ie = i, je = j;
-      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie])))
-        ++ie;
-      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je])))
-        ++je;
-      std::string na = a.substr(i, ie - i), nb = b.substr(j, je - j);
-      na.erase(0, std::min(na.find_first_not_of('0'), na.size()));
-      nb.erase(0, std::min(nb.find_first_not_of('0'), nb.size()));
-      if (na.size() != nb.size()) return na.size() < nb.size();
-      if (na != nb) return na < nb;
-      i = ie;
-      j = je;
-    } else {
-      if (a[i] != b[j]) return a[i] < b[j];
-      ++i;
-      ++j;
-    }
-  }
-  return a.size() - i < b.size() - j;
-}
 
 // Parses robot_cali.txt into flange_from_base matrices (input units).
 bool ReadRobotCali(const std::string& path,
@@ -255,7 +229,7 @@ bool ImportTabb(const std::string& in_path,
         images.push_back(name);
       }
     }
-    std::sort(images.begin(), images.end(), NaturalLess);
+    std::sort(images.begin(), images.end(), internal::NaturalLess);
     if (!images.empty() && images.size() != matrices.size()) {
       *error = image_dir + ": " + std::to_string(images.size()) +
                " images for the " + std::to_string(matrices.size()) +

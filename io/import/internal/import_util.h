@@ -24,6 +24,10 @@ bool IsDirectory(const std::string& path);
 std::string AbsolutePath(const std::string& path);
 // `dir`/`name`, or `name` when it is already absolute.
 std::string JoinPath(const std::string& dir, const std::string& name);
+
+// a < b in natural order ("image2" < "image10"): runs of digits compare
+// by value, ties by the text; a strict weak order.
+bool NaturalLess(const std::string& a, const std::string& b);
 std::string ParentPath(const std::string& path);
 // Names (not paths) of the regular files in `dir`, sorted.
 std::vector<std::string> ListFiles(const std::string& dir);
