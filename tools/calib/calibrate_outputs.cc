@@ -5,9 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "core/rotation.h"
+#include "core/statistics.h"
 #include "io/formats/dataset_io.h"
 #include "io/vision/image_store.h"
 #include "io/vision/overlay.h"
@@ -143,6 +146,53 @@ std::string ResidualText(const Dataset& used, const ChainEstimate& chain,
                   std::sqrt(rot / n), std::sqrt(trans / n));
   }
   return text;
+}
+
+// "rot_err deg / trans_err mm" of an estimate against the truth.
+std::string FormatError(const Rigid3d& estimate, const Rigid3d& truth) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%8.4f deg %8.3f mm",
+                RotationDistance(estimate.RotationMatrix(),
+                                 truth.RotationMatrix()) *
+                    kRadToDeg,
+                1e3 * (estimate.translation - truth.translation).norm());
+  return buffer;
+}
+
+Uncertainty ToUncertainty(const RefineSummary& summary,
+                          const CovarianceReport& report) {
+  Uncertainty u;
+  u.sigma_px = summary.sigma_px;
+  for (const auto& p : report.parameters) {
+    u.parameters.push_back({p.name, p.value, p.std, p.unit});
+  }
+  u.covariance_labels = report.labels;
+  u.covariance = report.covariance;
+  for (const auto& f : summary.fixed) u.fixed.push_back({f.name, f.reason});
+  return u;
+}
+
+// Without the refinement, the residual statistics of the result come from
+// the closed form's per-corner residuals (the report's corners); median and
+// p95 are core/statistics.h's.
+void FillClosedFormResiduals(const ReportData& report, Residuals* residuals) {
+  std::map<std::string, std::pair<double, int>> per_view;  // sum |r|^2, count
+  std::vector<double> norms;
+  for (const CornerResidual& c : report.corners) {
+    const double n2 = c.du * c.du + c.dv * c.dv;
+    per_view[c.sample_id].first += n2;
+    ++per_view[c.sample_id].second;
+    if (c.kept) norms.push_back(std::sqrt(n2));
+  }
+  for (ResultSampleResidual& s : residuals->samples) {
+    const auto it = per_view.find(s.id);
+    if (it != per_view.end() && it->second.second > 0) {
+      s.rms_px = std::sqrt(it->second.first / it->second.second);
+    }
+  }
+  if (norms.empty()) return;
+  residuals->median_px = Median(norms);
+  residuals->p95_px = Quantile(norms, 0.95);
 }
 
 }  // namespace handeye

@@ -27,6 +27,17 @@ std::string FormatWithStd(const CalibrationResult& result,
                           const std::string& name,
                           const Rigid3d& transform);
 
+// "rot_err deg / trans_err mm" of an estimate against the truth.
+std::string FormatError(const Rigid3d& estimate, const Rigid3d& truth);
+
+// The refinement's covariance report as result.yaml's uncertainty.
+Uncertainty ToUncertainty(const RefineSummary& summary,
+                          const CovarianceReport& report);
+
+// Without the refinement, the residual statistics of the result come from
+// the closed form's per-corner residuals (the report's corners).
+void FillClosedFormResiduals(const ReportData& report, Residuals* residuals);
+
 // Pose-only data: no sample of `used` has corners (nor a rig's views).
 bool IsPoseOnly(const Dataset& used);
 // A chain's residual as the console prints it: for pose-only data the RMS
