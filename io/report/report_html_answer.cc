@@ -172,24 +172,11 @@ double ToReportUnit(double value, std::string* unit) {
 }
 
 std::string PoseOnlyResidualText(const CalibrationResult& result) {
-  const std::vector<ResultSampleResidual>& samples = result.residuals.samples;
-  if (samples.empty() ||
-      !std::all_of(samples.begin(), samples.end(),
-                   [](const ResultSampleResidual& s) { return s.pose; })) {
-    return "";
-  }
-  double rot = 0.0, trans = 0.0;
-  int used = 0;
-  for (const ResultSampleResidual& s : samples) {
-    if (s.status != "used") continue;
-    rot += s.rot_deg * s.rot_deg;
-    trans += s.trans_mm * s.trans_mm;
-    ++used;
-  }
+  PoseResidualRms rms;
+  if (!PoseOnlyResidualRms(result.residuals.samples, &rms)) return "";
   char text[128];
   std::snprintf(text, sizeof(text), "RMS %.3f deg and %.2f mm over the %d "
-                "used pairs", used ? std::sqrt(rot / used) : 0.0,
-                used ? std::sqrt(trans / used) : 0.0, used);
+                "used pairs", rms.rot_deg, rms.trans_mm, rms.used);
   return text;
 }
 

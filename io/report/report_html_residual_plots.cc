@@ -48,23 +48,14 @@ std::string PerViewRmsFigure(const Residuals& residuals) {
   }
   // Pose-only samples have no reprojection: their residual is an angle and
   // a length (the leave-one-out table and result.yaml give each pair's).
-  if (std::all_of(samples.begin(), samples.end(),
-                  [](const ResultSampleResidual& s) { return s.pose; })) {
-    double rot = 0.0, trans = 0.0;
-    int used = 0;
-    for (const ResultSampleResidual& s : samples) {
-      if (s.status != "used") continue;
-      rot += s.rot_deg * s.rot_deg;
-      trans += s.trans_mm * s.trans_mm;
-      ++used;
-    }
+  PoseResidualRms rms;
+  if (PoseOnlyResidualRms(samples, &rms)) {
     char text[160];
     std::snprintf(text, sizeof(text),
                   "per-view reprojection RMS: pose-only samples (no corners); "
                   "the pose residual RMS of the %d used pairs is %.3f deg and "
                   "%.2f mm",
-                  used, used ? std::sqrt(rot / used) : 0.0,
-                  used ? std::sqrt(trans / used) : 0.0);
+                  rms.used, rms.rot_deg, rms.trans_mm);
     return NotAvailable(text);
   }
   const int n = static_cast<int>(samples.size());

@@ -171,5 +171,26 @@ std::string Figure(const std::string& svg, const std::string& caption) {
          "</figcaption>\n</figure>\n";
 }
 
+bool PoseOnlyResidualRms(const std::vector<ResultSampleResidual>& samples,
+                         PoseResidualRms* rms) {
+  if (samples.empty() ||
+      !std::all_of(samples.begin(), samples.end(),
+                   [](const ResultSampleResidual& s) { return s.pose; })) {
+    return false;
+  }
+  double rot = 0.0, trans = 0.0;
+  int used = 0;
+  for (const ResultSampleResidual& s : samples) {
+    if (s.status != "used") continue;
+    rot += s.rot_deg * s.rot_deg;
+    trans += s.trans_mm * s.trans_mm;
+    ++used;
+  }
+  rms->used = used;
+  rms->rot_deg = used ? std::sqrt(rot / used) : 0.0;
+  rms->trans_mm = used ? std::sqrt(trans / used) : 0.0;
+  return true;
+}
+
 }  // namespace report_html
 }  // namespace handeye

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "io/formats/result_io.h"
+
 namespace handeye {
 namespace report_html {
 
@@ -48,6 +50,17 @@ std::string Table(const std::vector<std::string>& header,
 
 // <figure>svg<figcaption>caption</figcaption></figure>; `caption` is HTML.
 std::string Figure(const std::string& svg, const std::string& caption);
+
+// Pose-only samples (every sample a pose pair, no corners): the RMS of
+// the rotation (deg) and translation (mm) residuals over the used pairs.
+struct PoseResidualRms {
+  double rot_deg = 0.0;
+  double trans_mm = 0.0;
+  int used = 0;
+};
+// False when `samples` is empty or not every sample is a pose pair.
+bool PoseOnlyResidualRms(const std::vector<ResultSampleResidual>& samples,
+                         PoseResidualRms* rms);
 
 }  // namespace report_html
 }  // namespace handeye
