@@ -28,6 +28,8 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/rig_problem_output.cc
   internal/rig_noise.h internal/rig_noise.cc
   internal/leave_one_out_steps.h internal/leave_one_out_steps.cc
+  internal/sandwich_covariance.h internal/sandwich_covariance.cc
+  internal/covariance_report.h
   noise_model.h noise_model.cc
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres

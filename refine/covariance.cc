@@ -10,6 +10,8 @@
 #include <ceres/crs_matrix.h>
 #include <glog/logging.h>
 
+#include "refine/internal/covariance_report.h"
+
 namespace handeye {
 
 namespace {
@@ -83,19 +85,16 @@ bool CheckRank(ceres::Problem* problem,
   return false;
 }
 
-}  // namespace
-
-bool ComputeCovariance(ceres::Problem* problem,
-                       const std::vector<LabeledBlock>& blocks,
-                       const CovarianceOptions& options,
-                       CovarianceReport* report) {
-  CHECK(problem != nullptr);
-  CHECK(report != nullptr);
+// Resets *report and names its rows: the free coordinates of the blocks of
+// `blocks` that are free in `problem`, in order (their values into
+// report->parameters). Returns the tangent dimension of those blocks;
+// with none, *report says "no free parameters" and is complete.
+int DescribeBlocks(ceres::Problem* problem,
+                   const std::vector<LabeledBlock>& blocks,
+                   std::vector<const double*>* parameter_blocks,
+                   std::vector<const LabeledBlock*>* used,
+                   CovarianceReport* report) {
   *report = CovarianceReport();
-
-  std::vector<const double*> parameter_blocks;
-  std::vector<int> offsets;
-  std::vector<const LabeledBlock*> used;
   int dimension = 0;
   for (const LabeledBlock& block : blocks) {
     if (block.NumFree() == 0 ||
@@ -103,9 +102,8 @@ bool ComputeCovariance(ceres::Problem* problem,
         problem->IsParameterBlockConstant(block.values_ptr)) {
       continue;
     }
-    parameter_blocks.push_back(block.values_ptr);
-    offsets.push_back(dimension);
-    used.push_back(&block);
+    parameter_blocks->push_back(block.values_ptr);
+    used->push_back(&block);
     dimension += problem->ParameterBlockTangentSize(block.values_ptr);
     for (size_t c = 0; c < block.free.size(); ++c) {
       if (!block.free[c]) continue;
@@ -120,8 +118,29 @@ bool ComputeCovariance(ceres::Problem* problem,
   if (dimension == 0) {
     report->status = "ok";
     report->message = "no free parameters";
-    return true;
   }
+  return dimension;
+}
+
+// The correlations, standard deviations and high correlations of
+// report->covariance (rows as DescribeBlocks named them); status "ok".
+void FillFromCovariance(const CovarianceOptions& options,
+                        const std::vector<const LabeledBlock*>& used,
+                        CovarianceReport* report);
+
+}  // namespace
+
+bool ComputeCovariance(ceres::Problem* problem,
+                       const std::vector<LabeledBlock>& blocks,
+                       const CovarianceOptions& options,
+                       CovarianceReport* report) {
+  CHECK(problem != nullptr);
+  CHECK(report != nullptr);
+  std::vector<const double*> parameter_blocks;
+  std::vector<const LabeledBlock*> used;
+  const int dimension =
+      DescribeBlocks(problem, blocks, &parameter_blocks, &used, report);
+  if (dimension == 0) return true;
 
   // The rank check and the covariance from one SVD of the Jacobian of every
   // free block (ours first); a rank-deficient problem names its weakest
@@ -135,6 +154,35 @@ bool ComputeCovariance(ceres::Problem* problem,
     return false;
   }
   report->covariance = options.variance_scale * c;
+  FillFromCovariance(options, used, report);
+  return true;
+}
+
+bool ReportCovariance(ceres::Problem* problem,
+                      const std::vector<LabeledBlock>& blocks,
+                      const CovarianceOptions& options,
+                      const Eigen::MatrixXd& covariance,
+                      CovarianceReport* report) {
+  CHECK(problem != nullptr);
+  CHECK(report != nullptr);
+  std::vector<const double*> parameter_blocks;
+  std::vector<const LabeledBlock*> used;
+  const int dimension =
+      DescribeBlocks(problem, blocks, &parameter_blocks, &used, report);
+  if (dimension == 0) return true;
+  CHECK_EQ(covariance.rows(), dimension);
+  CHECK_EQ(covariance.cols(), dimension);
+  report->covariance = options.variance_scale * covariance;
+  FillFromCovariance(options, used, report);
+  return true;
+}
+
+namespace {
+
+void FillFromCovariance(const CovarianceOptions& options,
+                        const std::vector<const LabeledBlock*>& used,
+                        CovarianceReport* report) {
+  const int dimension = static_cast<int>(report->covariance.rows());
   report->correlation = Eigen::MatrixXd::Identity(dimension, dimension);
   const Eigen::VectorXd variances = report->covariance.diagonal();
   for (int i = 0; i < dimension; ++i) {
@@ -163,8 +211,9 @@ bool ComputeCovariance(ceres::Problem* problem,
     }
   }
   report->status = "ok";
-  return true;
 }
+
+}  // namespace
 
 Eigen::Vector3d ThreeSigmaSemiAxesMm(const Eigen::Matrix3d& covariance,
                                      Eigen::Matrix3d* axes) {

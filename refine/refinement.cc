@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <utility>
@@ -165,6 +166,57 @@ void SetRobotStart(const RefineOptions& options, RobotNoise model,
   }
 }
 
+// robot_noise auto detected a robot component (*result, *summary: that
+// model's fit). Which answer: the one that predicts held-out views through
+// their measured poses better, by the linearized leave-one-view-out of
+// refine/internal/sandwich_covariance.h (CompareHeldOut). The robot
+// model's weights win on independent per-view robot noise; the pixel-only
+// weights win when the robot's error is largely systematic (it varies
+// smoothly with the pose, as on real arms: README, "Robot noise"), and
+// then the answer is the pixel-only fit with the sandwich covariance under
+// the detected model. The summary keeps the model's components and the
+// test's figures either way. The fit is left as it was when the
+// comparison cannot be formed or the refit fails.
+bool ChooseWeights(const Dataset& dataset, const RefineInput& initial,
+                   const RefineOptions& options, RefineResult* result,
+                   RefineSummary* summary) {
+  RunConfig config;
+  config.sandwich = internal::SigmasOfFit(*summary);
+  if (!config.sandwich.usable()) return true;
+  internal::HeldOutComparison held_out;
+  config.held_out = &held_out;
+  RefineResult pixel_result;
+  RefineSummary pixel_summary;
+  if (!RunPipeline(dataset, initial, options, config, &pixel_result,
+                   &pixel_summary) ||
+      held_out.views == 0) {
+    return true;
+  }
+  char figures[160];
+  std::snprintf(figures, sizeof(figures),
+                "held-out views predicted to %.4g px with the robot "
+                "model's weights, %.4g px with the pixel-only weights",
+                held_out.robot_weights_px, held_out.pixel_weights_px);
+  if (held_out.robot_weights_px < held_out.pixel_weights_px) {
+    summary->noise_reason += std::string("; ") + figures +
+                             ": the robot model's answer";
+    return true;
+  }
+  pixel_summary.noise_model = summary->noise_model;
+  pixel_summary.noise_reason =
+      summary->noise_reason + "; " + figures +
+      ": the pixel-only answer, its covariance widened by the robot "
+      "component (sandwich)";
+  pixel_summary.robot_noise_lr = summary->robot_noise_lr;
+  pixel_summary.robot_noise_score = summary->robot_noise_score;
+  pixel_summary.variance_iterations = summary->variance_iterations;
+  pixel_summary.noise = summary->noise;
+  pixel_summary.iterations += summary->iterations;
+  *result = std::move(pixel_result);
+  *summary = std::move(pixel_summary);
+  return true;
+}
+
 }  // namespace
 
 bool Refine(const Dataset& dataset, const RefineInput& initial,
@@ -255,9 +307,12 @@ bool Refine(const Dataset& dataset, const RefineInput& initial,
         fit.message = s->message;
         return fit;
       };
-  return finish(internal::ChooseRobotNoise(
-      model, options.robot_noise_screen, fit_none, fit_model, result,
-      summary));
+  if (!internal::ChooseRobotNoise(model, options.robot_noise_screen,
+                                  fit_none, fit_model, result, summary)) {
+    return finish(false);
+  }
+  if (summary->noise_model == RobotNoise::kNone) return finish(true);
+  return finish(ChooseWeights(dataset, initial, options, result, summary));
 }
 
 }  // namespace handeye

@@ -80,6 +80,10 @@ handeye_add_test(refine_crlb_independent_test
 handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_score_test SOURCES refine/noise_model_score_test.cc LIBS handeye::refine)
 handeye_add_test(refine_pose_samples_test SOURCES refine/pose_samples_test.cc LIBS handeye::refine)
+handeye_add_test(refine_sandwich_covariance_test
+                 SOURCES refine/sandwich_covariance_test.cc LIBS handeye::refine)
+handeye_add_test(refine_pose_outlier_fixed_point_test
+                 SOURCES refine/pose_outlier_fixed_point_test.cc LIBS handeye::refine)
 handeye_add_test(refine_kinematic_chain_refine_test
                  SOURCES refine/kinematic_chain_refine_test.cc
                          refine/kinematic_test_util.h

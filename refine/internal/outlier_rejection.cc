@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "core/rotation.h"
@@ -68,23 +70,35 @@ void RejectCornerOutliers(const RefineOptions& options, RefinementProblem* rp,
   }
 }
 
-void RejectPoseOutliers(const RefineOptions& options, RefinementProblem* rp,
-                        RefineSummary* summary) {
+namespace {
+
+// Rounds of the pose-only rejection before it stops without a fixed point
+// (a cycle; not seen in practice).
+constexpr int kMaxPoseRejectionRounds = 10;
+
+// One round: the pose-only samples `index` (views of rp) whose rotation or
+// translation residual norm at rp's parameters is above k sqrt(3) sigma,
+// sigma per axis from the median norm over those not in `rejected` (the
+// kept ones, median / 1.538, a 3-D Gaussian's median norm), the limit
+// floored by options.min_rejection_deg / _mm. Their reasons into *reasons.
+std::vector<bool> PoseOutlierRound(const RefineOptions& options,
+                                   const RefinementProblem& rp,
+                                   const std::vector<int>& index,
+                                   const std::vector<bool>& rejected,
+                                   std::vector<std::string>* reasons) {
   const double k = options.outlier_k;
-  std::vector<int> index;
-  std::vector<double> rotations, translations;
-  for (size_t v = 0; v < rp->views().size(); ++v) {
-    const View& view = rp->views()[v];
-    if (!view.kept || !view.pose_only) continue;
+  std::vector<double> rotations, translations, kept_rot, kept_trans;
+  for (size_t i = 0; i < index.size(); ++i) {
     double rotation = 0.0, translation = 0.0;
-    rp->PoseResidual(view, &rotation, &translation);
-    index.push_back(static_cast<int>(v));
+    rp.PoseResidual(rp.views()[index[i]], &rotation, &translation);
     rotations.push_back(rotation * kRadToDeg);
     translations.push_back(translation * 1e3);
+    if (!rejected[i]) {
+      kept_rot.push_back(rotations.back());
+      kept_trans.push_back(translations.back());
+    }
   }
-  if (index.size() < 3) return;
-  // The median norm of a 3-D Gaussian residual with sigma s per axis is
-  // 1.538 s; as for the corners, the limit is k sqrt(3) s.
+  // As for the corners, the limit is k sqrt(3) s.
   auto threshold = [&](const std::vector<double>& x, double floor,
                        double* sigma) {
     *sigma = Median(x) / 1.538;
@@ -92,9 +106,11 @@ void RejectPoseOutliers(const RefineOptions& options, RefinementProblem* rp,
   };
   double rs = 0, ts = 0;
   const double rotation_limit =
-      threshold(rotations, options.min_rejection_deg, &rs);
+      threshold(kept_rot, options.min_rejection_deg, &rs);
   const double translation_limit =
-      threshold(translations, options.min_rejection_mm, &ts);
+      threshold(kept_trans, options.min_rejection_mm, &ts);
+  std::vector<bool> out(index.size(), false);
+  reasons->assign(index.size(), std::string());
   for (size_t i = 0; i < index.size(); ++i) {
     char buffer[192];
     if (rotations[i] > rotation_limit) {
@@ -110,11 +126,48 @@ void RejectPoseOutliers(const RefineOptions& options, RefinementProblem* rp,
     } else {
       continue;
     }
-    View& view = rp->mutable_views()[index[i]];
-    view.kept = false;
-    view.reason = buffer;
-    summary->rejected_views.push_back({view.id, buffer});
+    out[i] = true;
+    (*reasons)[i] = buffer;
   }
+  return out;
+}
+
+}  // namespace
+
+bool RejectPoseOutliers(const RefineOptions& options,
+                        const std::function<bool()>& solve,
+                        RefinementProblem* rp, RefineSummary* summary) {
+  std::vector<int> index;
+  for (size_t v = 0; v < rp->views().size(); ++v) {
+    const View& view = rp->views()[v];
+    if (view.kept && view.pose_only) index.push_back(static_cast<int>(v));
+  }
+  if (index.size() < 3) return true;
+  std::vector<bool> rejected(index.size(), false);
+  std::vector<std::string> reasons;
+  for (int round = 0; round < kMaxPoseRejectionRounds; ++round) {
+    const std::vector<bool> next =
+        PoseOutlierRound(options, *rp, index, rejected, &reasons);
+    if (next == rejected) break;
+    rejected = next;
+    // Fewer than 3 kept: no rejection can be judged.
+    if (std::count(rejected.begin(), rejected.end(), false) < 3) {
+      rejected.assign(index.size(), false);
+      break;
+    }
+    for (size_t i = 0; i < index.size(); ++i) {
+      rp->mutable_views()[index[i]].kept = !rejected[i];
+    }
+    if (!solve()) return false;
+  }
+  for (size_t i = 0; i < index.size(); ++i) {
+    View& view = rp->mutable_views()[index[i]];
+    view.kept = !rejected[i];
+    if (!rejected[i]) continue;
+    view.reason = reasons[i];
+    summary->rejected_views.push_back({view.id, view.reason});
+  }
+  return true;
 }
 
 }  // namespace internal

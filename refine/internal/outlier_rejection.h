@@ -4,6 +4,8 @@
 #ifndef HANDEYE_REFINE_INTERNAL_OUTLIER_REJECTION_H_
 #define HANDEYE_REFINE_INTERNAL_OUTLIER_REJECTION_H_
 
+#include <functional>
+
 #include "refine/internal/refinement_problem.h"
 #include "refine/refinement.h"
 
@@ -19,11 +21,19 @@ void RejectCornerOutliers(const RefineOptions& options, RefinementProblem* rp,
 
 // Pose-only samples whose rotation or translation residual norm is above
 // k sqrt(3) sigma are rejected, sigma per axis from the median norm over
-// the pose-only samples (median / 1.538, a 3-D Gaussian's median norm),
-// the limit floored by options.min_rejection_deg / _mm; each is listed in
-// summary->rejected_views with its reason. Fewer than 3: none.
-void RejectPoseOutliers(const RefineOptions& options, RefinementProblem* rp,
-                        RefineSummary* summary);
+// the kept pose-only samples (median / 1.538, a 3-D Gaussian's median
+// norm), the limit floored by options.min_rejection_deg / _mm. Iterated to
+// its fixed point: after a round that changes the rejected set, `solve`
+// re-solves rp's problem on what is kept, and the next round judges every
+// pose-only sample (a rejected one may come back) with sigma from the new
+// kept set; it stops when a round rejects the same set (at most 10
+// rounds). So a gross pair does not shield the others: the set rejected
+// with it is the set rejected without it, plus it. Each rejection is
+// listed in summary->rejected_views with its reason. Fewer than 3: none.
+// False when `solve` fails.
+bool RejectPoseOutliers(const RefineOptions& options,
+                        const std::function<bool()>& solve,
+                        RefinementProblem* rp, RefineSummary* summary);
 
 }  // namespace internal
 }  // namespace handeye

@@ -163,7 +163,14 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
   }
   if (reject) {
     RejectCornerOutliers(options, &rp, summary);
-    RejectPoseOutliers(options, &rp, summary);
+    const std::function<bool()> resolve = [&] {
+      return RobustSolve(options, vce, weigh_corners, &rp, summary,
+                         &termination);
+    };
+    if (!RejectPoseOutliers(options, resolve, &rp, summary)) {
+      return Fail(RefineStatus::kFailed, "the solver failed: " + termination,
+                  summary);
+    }
   }
   if (rp.NumKeptViews() < 3) {
     return Fail(RefineStatus::kDegenerate,
@@ -216,6 +223,16 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
                          : "iteration limit reached";
 
   FinishCovariance(options, vce, dof, &rp, problem.get(), result, summary);
+  if (config.sandwich.usable() && config.held_out != nullptr &&
+      !CompareHeldOut(dataset, options, rp, config.sandwich,
+                      config.held_out)) {
+    config.held_out->views = 0;
+  }
+  if (config.sandwich.usable() && options.compute_covariance &&
+      result->covariance.ok()) {
+    SandwichCovariance(dataset, options, rp, config.sandwich,
+                       &result->covariance);
+  }
   return true;
 }
 

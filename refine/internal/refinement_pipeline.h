@@ -4,6 +4,7 @@
 #define HANDEYE_REFINE_INTERNAL_REFINEMENT_PIPELINE_H_
 
 #include "core/dataset.h"
+#include "refine/internal/sandwich_covariance.h"
 #include "refine/refinement.h"
 
 namespace handeye {
@@ -22,6 +23,14 @@ struct RunConfig {
   // -1 when it cannot be formed. Only for runs without a robot component.
   RobotNoise score_model = RobotNoise::kNone;
   double* score = nullptr;
+  // Usable: the covariance of this run's answer is the sandwich under that
+  // robot model (refine/internal/sandwich_covariance.h), for a pixel-only
+  // run.
+  RobotModelSigmas sandwich;
+  // With `sandwich` usable: the held-out comparison of the pixel-only and
+  // the robot model's weights (refine/internal/sandwich_covariance.h) into
+  // *held_out, its `views` 0 when it cannot be formed.
+  HeldOutComparison* held_out = nullptr;
 };
 
 // Fills *summary and *result afresh (summary->seconds, noise_model and

@@ -9,11 +9,13 @@
 
 #include "core/axyb_mapping.h"
 #include "core/closed_form.h"
+#include "io/formats/dataset_io.h"
 #include "io/import/importers.h"
 #include "refine/refinement.h"
 #include "tools/bench/bench_opencv.h"
 #include "tools/bench/bench_trial.h"
 #include "tools/calib/leave_one_out.h"
+#include "tools/calib/noise_model_loo.h"
 #include "tools/calib/pipeline.h"
 #include "tools/calib/progress.h"
 
@@ -46,7 +48,9 @@ std::vector<Found> FindDatasets(const std::string& dir, std::string* error) {
     if (!it->is_regular_file()) continue;
     const std::string name = it->path().filename().string();
     const std::string parent = it->path().parent_path().string();
-    if (name == "cal_data.yaml") {
+    if (name == "dataset.yaml") {
+      found.push_back({"dataset", it->path().string()});
+    } else if (name == "cal_data.yaml") {
       found.push_back({"industrial_calibration", it->path().string()});
     } else if ((name.find("pose_rPe_") != std::string::npos ||
                 name.find("pose_fPe_") != std::string::npos) &&
@@ -148,18 +152,49 @@ std::string FoldMethodName(int e) {
              : BenchEstimatorName(e);
 }
 
+// The noise models side by side (tools/calib/noise_model_loo.h).
+void AddNoiseModelRows(const Dataset& dataset,
+                       const std::vector<ViewRecord>& records,
+                       const std::vector<std::string>& held_out,
+                       const std::string& label, size_t views,
+                       std::vector<RealRow>* rows) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  RefineOptions base;
+  base.leave_one_out_steps = false;
+  for (const NoiseModelLoo& m :
+       CompareNoiseModels(dataset, records, held_out, base)) {
+    RealRow row;
+    row.dataset = label;
+    row.name = "noise_model/" + m.model;
+    row.setup = SetupName(dataset.setup);
+    row.views = static_cast<int>(views);
+    row.folds = m.folds;
+    row.loo_rms_px = m.loo_rms_px >= 0.0 ? m.loo_rms_px : nan;
+    row.fit_rms_px = m.fit_rms_px >= 0.0 ? m.fit_rms_px : nan;
+    row.std_over_jackknife =
+        m.std_over_jackknife > 0.0 ? m.std_over_jackknife : nan;
+    row.min_std_over_jackknife =
+        m.min_std_over_jackknife > 0.0 ? m.min_std_over_jackknife : nan;
+    row.chosen = m.chosen;
+    rows->push_back(row);
+  }
+}
+
 void RunOne(const Found& found, const std::string& label,
             std::vector<RealRow>* rows, std::vector<std::string>* notes) {
   Dataset dataset;
   std::vector<std::string> import_notes;
   std::string error;
-  if (!ImportDataset(found.kind, found.path, &dataset, &import_notes,
-                     &error)) {
+  const bool imported = found.kind == "dataset";
+  if (imported ? !ReadDataset(found.path, &dataset, &import_notes, &error)
+               : !ImportDataset(found.kind, found.path, &dataset,
+                                &import_notes, &error)) {
     notes->push_back(label + ": skipped: import failed: " + error);
     return;
   }
   std::vector<ViewRecord> records;
-  if (!DetectCorners("", &dataset, &records, false, &error)) {
+  if (!DetectCorners(imported ? found.path : "", &dataset, &records, false,
+                     &error)) {
     notes->push_back(label + ": skipped: " + error);
     return;
   }
@@ -234,8 +269,11 @@ void RunOne(const Found& found, const std::string& label,
                          ? ChainReprojectionRms(all, fit[e]->robot_side,
                                                 fit[e]->world_side, nullptr)
                          : std::numeric_limits<double>::quiet_NaN();
+    row.std_over_jackknife = row.min_std_over_jackknife =
+        std::numeric_limits<double>::quiet_NaN();
     rows->push_back(row);
   }
+  AddNoiseModelRows(dataset, records, held_out, label, used.size(), rows);
   notes->push_back(label + ": " + found.kind + ", " +
                    std::to_string(used.size()) + " of " +
                    std::to_string(dataset.samples.size()) +
@@ -260,7 +298,7 @@ bool RunRealData(const std::string& dir, const BenchProgress& progress,
   for (const Found& f : found) {
     std::string label =
         fs::path(f.path).lexically_relative(fs::path(dir)).string();
-    if (f.kind == "industrial_calibration") {
+    if (f.kind == "industrial_calibration" || f.kind == "dataset") {
       label = fs::path(label).parent_path().string();
     }
     RunOne(f, label, rows, notes);

@@ -242,20 +242,64 @@ std::vector<std::string> SpeedJson(const std::vector<SpeedRow>& rows) {
   return out;
 }
 
+namespace {
+
+// The noise models of one dataset (rows[begin, end)): held-out RMS, its
+// ratio to the pixel-only fit's and to the best OpenCV solver's, and
+// std / jackknife.
+std::string NoiseModelTable(const std::vector<RealRow>& rows, size_t begin,
+                            size_t end) {
+  double none = NAN, opencv = NAN;
+  bool any = false;
+  for (size_t i = begin; i < end; ++i) {
+    const RealRow& r = rows[i];
+    if (r.name == "noise_model/none") none = r.loo_rms_px;
+    if (r.name.rfind("opencv/", 0) == 0 && std::isfinite(r.loo_rms_px)) {
+      opencv = std::isfinite(opencv) ? std::min(opencv, r.loo_rms_px)
+                                     : r.loo_rms_px;
+    }
+    any |= r.name.rfind("noise_model/", 0) == 0;
+  }
+  if (!any) return "";
+  std::string out = Format(
+      "noise models, every fold refitted: %-8s %14s %8s %8s %9s %9s\n",
+      "model", "leave-one-out", "/ none", "/ opencv", "std/jk", "min");
+  for (size_t i = begin; i < end; ++i) {
+    const RealRow& r = rows[i];
+    if (r.name.rfind("noise_model/", 0) != 0) continue;
+    std::string model = r.name.substr(12);
+    if (!r.chosen.empty() && r.chosen != model) model += "->" + r.chosen;
+    out += Format("%36s%-10s %14s %8s %8s %9s %9s\n", "", model.c_str(),
+                  Num(r.loo_rms_px, "%14.3f", 14).c_str(),
+                  Num(r.loo_rms_px / none, "%8.3f", 8).c_str(),
+                  Num(r.loo_rms_px / opencv, "%8.3f", 8).c_str(),
+                  Num(r.std_over_jackknife, "%9.2f", 9).c_str(),
+                  Num(r.min_std_over_jackknife, "%9.2f", 9).c_str());
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string RealTable(const std::vector<RealRow>& rows) {
   std::string out;
+  size_t begin = 0;
   for (size_t i = 0; i < rows.size(); ++i) {
     const RealRow& r = rows[i];
     if (i == 0 || rows[i - 1].dataset != r.dataset) {
+      if (i > 0) out += NoiseModelTable(rows, begin, i);
+      begin = i;
       out += Format("\n%s (%s, %d views): reprojection RMS, px\n",
                     r.dataset.c_str(), r.setup.c_str(), r.views);
       out += Format("%-26s %14s %10s %6s\n", "method", "leave-one-out",
                     "all views", "folds");
     }
+    if (r.name.rfind("noise_model/", 0) == 0) continue;
     out += Format("%-26s %14s %10s %6d\n", r.name.c_str(),
                   Num(r.loo_rms_px, "%14.3f", 14).c_str(),
                   Num(r.fit_rms_px, "%10.3f", 10).c_str(), r.folds);
   }
+  if (!rows.empty()) out += NoiseModelTable(rows, begin, rows.size());
   return out;
 }
 
@@ -271,6 +315,11 @@ std::vector<std::string> RealJson(const std::vector<RealRow>& rows) {
         .Add("folds", r.folds)
         .Add("loo_rms_px", r.loo_rms_px)
         .Add("fit_rms_px", r.fit_rms_px);
+    if (r.name.rfind("noise_model/", 0) == 0) {
+      o.Add("std_over_jackknife", r.std_over_jackknife)
+          .Add("min_std_over_jackknife", r.min_std_over_jackknife)
+          .Add("chosen", r.chosen);
+    }
     out.push_back(o.Str());
   }
   return out;

@@ -10,6 +10,7 @@ handeye_add_library(calib EXPORT calib SOURCES
   internal/rig_labels.h internal/rig_labels.cc
   internal/rig_leave_one_out.h internal/rig_leave_one_out.cc
   leave_one_out.h leave_one_out.cc
+  noise_model_loo.h noise_model_loo.cc
   motion_diversity.h motion_diversity.cc
   diagnose.h diagnose.cc diagnose_text.cc
   qa_verdict.h qa_verdict.cc plausibility.h plausibility.cc

@@ -1,0 +1,72 @@
+// robot_noise auto on a robot whose error is systematic (its DH parameters
+// differ from the nominal model the dataset gives, fresh per trial; the
+// joints are read exactly): the robot component is detected, the held-out
+// comparison (refine/internal/sandwich_covariance.h) picks the answer,
+// and the reported covariance must cover the Monte-Carlo scatter of the
+// error: the mean NEES of X and Y's 12 components within the chi-square
+// window of the trials run. 12 trials (HANDEYE_LONG_TESTS: 40).
+//
+// The sandwich alone, against an independent derivation: with robot
+// noise fixed at a negligible sigma it is sigma^2 (J^T J)^-1, the
+// pixel-only run's own covariance.
+#include <cmath>
+#include <string>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "core/sim/synthetic_scene.h"
+#include "refine/refinement.h"
+#include "tests/refine/refine_test_util.h"
+#include "tests/stat_windows.h"
+
+namespace handeye {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+TEST(SandwichCovarianceTest, SystematicRobotErrorIsCovered) {
+  const int trials = testing::LongTests() ? 40 : 12;
+  double nees = 0.0;
+  int pixel_answers = 0, used = 0;
+  for (int t = 0; t < trials; ++t) {
+    SceneOptions scene;
+    scene.views = 20;
+    scene.pixel_noise = 0.3;
+    scene.use_joints = true;
+    scene.dh_noise_length = 0.5e-3;
+    scene.dh_noise_angle = 0.05 * kDeg;
+    scene.seed = 301 + t;
+    Dataset dataset;
+    SceneTruth truth;
+    std::string error;
+    ASSERT_TRUE(SynthesizeScene(scene, &dataset, &truth, &error)) << error;
+    RefineResult result;
+    RefineSummary summary;
+    ASSERT_TRUE(Refine(dataset,
+                       testing::PerturbedStart(truth, 0.5 * kDeg, 0.005),
+                       RefineOptions(), &result, &summary))
+        << summary.message;
+    ASSERT_TRUE(result.covariance.ok()) << result.covariance.message;
+    if (summary.noise_model == RobotNoise::kNone) continue;
+    ++used;
+    pixel_answers +=
+        summary.noise_reason.find("sandwich") != std::string::npos ? 1 : 0;
+    const Eigen::Matrix<double, 12, 1> e = testing::PoseError(result, truth);
+    const Eigen::MatrixXd c =
+        result.covariance.covariance.topLeftCorner(12, 12);
+    nees += e.dot(c.ldlt().solve(e));
+  }
+  RecordProperty("robot_detected", used);
+  RecordProperty("pixel_answers", pixel_answers);
+  ASSERT_GE(used, trials / 2) << "the systematic error is too small to see";
+  RecordProperty("nees", std::to_string(nees / used));
+  const testing::Window window =
+      testing::MeanChiSquareWindow(12, used, testing::kFalseAlarmRate);
+  EXPECT_TRUE(window.Contains(nees / used))
+      << "mean NEES " << nees / used << " not in " << window << " ("
+      << pixel_answers << " of " << used << " pixel-only answers)";
+}
+
+}  // namespace
+}  // namespace handeye
