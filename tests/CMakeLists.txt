@@ -50,6 +50,8 @@ handeye_add_test(core_closed_form_reference_test
                  SOURCES core/closed_form_reference_test.cc LIBS yaml-cpp)
 handeye_add_test(core_closed_form_refusal_test
                  SOURCES core/closed_form_refusal_test.cc)
+handeye_add_test(core_decision_closed_form_test
+                 SOURCES core/decision_closed_form_test.cc)
 handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
 handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
@@ -79,6 +81,12 @@ handeye_add_test(refine_crlb_independent_test
                  SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_score_test SOURCES refine/noise_model_score_test.cc LIBS handeye::refine)
+# The decisions at their thresholds: robot_noise auto's screen and
+# likelihood ratio, the corner, view and pose-pair rejection.
+foreach(test decision_robot_noise decision_rejection)
+  handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
+                   LIBS handeye::refine)
+endforeach()
 handeye_add_test(refine_pose_samples_test SOURCES refine/pose_samples_test.cc LIBS handeye::refine)
 handeye_add_test(refine_kinematic_chain_refine_test
                  SOURCES refine/kinematic_chain_refine_test.cc
@@ -215,7 +223,7 @@ foreach(test calibrate calibrate_nees leave_one_out qa_verdict
              motion_diversity result_files result_files_interrupt
              result_numbers pose_only pose_only_mc
              report_next_views camera_model_check progress overlays
-             diagnose calibrate_conventions plausibility)
+             diagnose calibrate_conventions plausibility decision_limits)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h
