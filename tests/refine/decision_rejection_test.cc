@@ -106,10 +106,12 @@ TEST_P(CornerBoundaryTest, OutliersAroundTheLimitsAreKeptOrRejected) {
   ASSERT_TRUE(Refine(dataset, PerturbedStart(truth, 0.5 * kDeg, 0.005),
                      options, &result, &summary))
       << summary.message;
+  std::string views;
+  for (const RejectedView& v : summary.rejected_views) {
+    views += v.sample_id + ": " + v.reason + "; ";
+  }
   ASSERT_EQ(summary.rejected_views.size(), 1u)
-      << summary.rejected_views[0].sample_id << ": "
-      << summary.rejected_views[0].reason << " (view limit "
-      << rho + view_excess << " px)";
+      << views << "(view limit " << rho + view_excess << " px)";
   EXPECT_EQ(summary.rejected_views[0].sample_id,
             dataset.samples[rejected_view].id);
   std::set<std::pair<std::string, int>> rejected;

@@ -107,10 +107,14 @@ TEST(RobotNoiseDecisionTest, DecisionsFollowTheThresholdsAcrossTheBoundary) {
 }
 
 // Clean data (no robot noise), the likelihood-ratio test alone
-// (robot_noise_screen false): the robot model is kept in a 1e-3 fraction
-// of runs. `trials` runs tell 1e-3 from 1e-1 (and from the 0.16 of a
-// threshold at 0.955): the count's 1e-3 window at p = 1e-3 ends at 2,
-// where 0.1 gives at least 3 with probability 1 - 2e-3.
+// (robot_noise_screen false): the robot model may be kept in at most a
+// 1e-3 fraction of runs. `trials` runs tell 1e-3 from 1e-1: the count's
+// 1e-3 window at p = 1e-3 ends at 2, where 0.1 gives at least 3 with
+// probability 1 - 2e-3. (Measured: the statistic is negative in all 100
+// runs, at most -0.08: the robot model is evaluated at its
+// variance-component estimates, not at its maximum likelihood, so the test
+// is conservative and the rate is below 1e-3; a threshold moved to 0.955
+// or 4.77 does not show here, only in the sweep above.)
 TEST(RobotNoiseDecisionTest, CleanDataFalseAlarmRate) {
   Dataset truth_dataset;
   SceneTruth truth;
