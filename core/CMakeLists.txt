@@ -6,7 +6,8 @@ handeye_add_library(core EXPORT core SOURCES
   rotation.h rotation.cc
   dual_quaternion.h dual_quaternion.cc
   kinematics.h kinematics.cc
-  camera.h
+  camera.h camera.cc camera_models.h camera_jacobian.h camera_jacobian.cc
+  camera_unproject.h camera_unproject.cc
   target.h target.cc
   dataset.h dataset.cc
   rig.h rig.cc
@@ -18,6 +19,7 @@ handeye_add_library(core EXPORT core SOURCES
   internal/closed_form_internal.h internal/closed_form_internal.cc
   sim/synthetic_axyb.h sim/synthetic_axyb.cc
   sim/synthetic_scene.h sim/synthetic_scene.cc sim/scene_options.cc
+  sim/scene_camera.h sim/scene_camera.cc
   sim/synthetic_rig.h sim/synthetic_rig.cc
   sim/inverse_kinematics.h sim/inverse_kinematics.cc
 )
