@@ -4,7 +4,9 @@
 // options (robot_noise auto) on exact joints test for a robot component and
 // keep the pixel-only model (xy); xy_none skips the test; xy_noise has
 // 0.02 deg of unannounced encoder noise, so auto estimates the joint
-// component with the pixel one (the noise-model cost).
+// component with the pixel one (the noise-model cost). xy_kannala_brandt
+// is xy through a 190 deg Kannala-Brandt lens (core/sim/scene_camera.h), the
+// wide-angle models' cost against the pinhole's.
 //
 //   build/bin/refine_benchmark
 #include <cmath>
@@ -14,6 +16,7 @@
 
 #include "core/kinematics.h"
 
+#include "core/sim/scene_camera.h"
 #include "core/sim/synthetic_scene.h"
 #include "refine/refinement.h"
 
@@ -25,7 +28,8 @@ struct Scene {
   SceneTruth truth;
 };
 
-Scene MakeScene(int views, double joint_noise = 0.0) {
+Scene MakeScene(int views, double joint_noise = 0.0,
+                CameraModelType model = CameraModelType::kPinhole) {
   SceneOptions options;
   options.views = views;
   options.pixel_noise = 0.3;
@@ -33,6 +37,14 @@ Scene MakeScene(int views, double joint_noise = 0.0) {
   options.seed = 11;
   Scene scene;
   std::string error;
+  if (IsWideAngle(model)) {
+    if (!SceneCameraForFov(model, 190.0, 1600, 1200, &options.camera,
+                           &error)) {
+      return scene;
+    }
+    options.min_distance = 0.25;
+    options.max_distance = 0.6;
+  }
   if (!SynthesizeScene(options, &scene.dataset, &scene.truth, &error)) {
     scene.dataset.samples.clear();
   }
@@ -48,12 +60,22 @@ RefineInput Start(const SceneTruth& truth) {
   return {truth.robot_side * nudge, truth.world_side * nudge};
 }
 
-enum class Variant { kXy, kXyNone, kXyNoise, kXyDh, kXyIntrinsics };
+enum class Variant {
+  kXy,
+  kXyNone,
+  kXyNoise,
+  kXyDh,
+  kXyIntrinsics,
+  kXyKannalaBrandt
+};
 
 void BM_Refine(benchmark::State& state, Variant variant, bool covariance) {
   const Scene scene =
       MakeScene(static_cast<int>(state.range(0)),
-                variant == Variant::kXyNoise ? 0.02 * M_PI / 180.0 : 0.0);
+                variant == Variant::kXyNoise ? 0.02 * M_PI / 180.0 : 0.0,
+                variant == Variant::kXyKannalaBrandt
+                    ? CameraModelType::kKannalaBrandt
+                    : CameraModelType::kPinhole);
   if (scene.dataset.samples.empty()) {
     state.SkipWithError("no scene");
     return;
@@ -78,6 +100,10 @@ void BM_Refine(benchmark::State& state, Variant variant, bool covariance) {
 }
 
 BENCHMARK_CAPTURE(BM_Refine, xy, Variant::kXy, false)
+    ->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Refine, xy_kannala_brandt, Variant::kXyKannalaBrandt,
+                  false)
     ->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Refine, xy_none, Variant::kXyNone, false)

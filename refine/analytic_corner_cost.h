@@ -22,6 +22,7 @@
 #include <glog/logging.h>
 
 #include "core/camera.h"
+#include "core/camera_jacobian.h"
 #include "core/dataset.h"
 #include "core/rigid3.h"
 #include "core/rotation.h"
@@ -181,7 +182,9 @@ inline Eigen::Vector3d CornerInCamera(Setup setup, const double* robot,
 // (intrinsics 4, distortion 8, fixed) and, when `d_uv` is not null, its
 // derivative with respect to in_camera (2 x 3): ProjectPoint's pinhole and
 // rational + tangential distortion differentiated by hand (the residual is
-// ProjectPoint<double>'s). False behind the camera.
+// ProjectPoint<double>'s). The wide-angle models (corner.model) take
+// core/camera_jacobian.h's derivatives. False behind the camera or outside
+// the model's valid region.
 inline bool ProjectCorner(const double* intrinsics, const double* distortion,
                           const Eigen::Vector3d& in_camera,
                           const ObservedCorner& corner, double* residuals,
@@ -189,6 +192,25 @@ inline bool ProjectCorner(const double* intrinsics, const double* distortion,
                           double* d_intrinsics = nullptr,
                           double* d_distortion = nullptr) {
   double uv[2];
+  if (IsWideAngle(corner.model)) {
+    ProjectionPointJacobian d_point;
+    if (!ProjectWithJacobian(corner.model, intrinsics, distortion, in_camera,
+                             uv, d_uv != nullptr ? &d_point : nullptr,
+                             d_intrinsics, d_distortion)) {
+      return false;
+    }
+    const double s = corner.inv_sigma;
+    residuals[0] = (uv[0] - corner.observed_uv.x()) * s;
+    residuals[1] = (uv[1] - corner.observed_uv.y()) * s;
+    if (d_uv != nullptr) *d_uv = d_point * s;
+    if (d_intrinsics != nullptr) {
+      for (int i = 0; i < 2 * kIntrinsicsSize; ++i) d_intrinsics[i] *= s;
+    }
+    if (d_distortion != nullptr) {
+      for (int i = 0; i < 2 * kDistortionSize; ++i) d_distortion[i] *= s;
+    }
+    return true;
+  }
   if (!ProjectPoint<double>(intrinsics, distortion, in_camera, uv)) {
     return false;
   }
@@ -277,8 +299,10 @@ class AnalyticFixedCameraCornerCost
                                 const double* distortion,
                                 const Eigen::Vector3d& corner_in_target,
                                 const Eigen::Vector2d& observed_uv,
-                                double pixel_sigma)
-      : corner_(setup, corner_in_target, observed_uv, pixel_sigma),
+                                double pixel_sigma,
+                                CameraModelType model =
+                                    CameraModelType::kOpenCv)
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma, model),
         fixed_(base_from_flange, intrinsics, distortion) {
     CHECK_GT(pixel_sigma, 0.0);
   }
@@ -326,14 +350,15 @@ class ViewFixedCameraCornersCost : public ceres::CostFunction {
                              const double* distortion,
                              const std::vector<Eigen::Vector3d>& corners_in_target,
                              const std::vector<Eigen::Vector2d>& observed_uv,
-                             double pixel_sigma)
+                             double pixel_sigma,
+                             CameraModelType model = CameraModelType::kOpenCv)
       : setup_(setup), fixed_(base_from_flange, intrinsics, distortion) {
     CHECK_GT(pixel_sigma, 0.0);
     CHECK_EQ(corners_in_target.size(), observed_uv.size());
     CHECK(!corners_in_target.empty());
     for (size_t k = 0; k < corners_in_target.size(); ++k) {
       corners_.emplace_back(setup, corners_in_target[k], observed_uv[k],
-                            pixel_sigma);
+                            pixel_sigma, model);
     }
     set_num_residuals(2 * static_cast<int>(corners_.size()));
     *mutable_parameter_block_sizes() = {kPoseParameterSize,
@@ -389,8 +414,9 @@ class AnalyticPoseCornerCost
  public:
   AnalyticPoseCornerCost(Setup setup, const Eigen::Vector3d& corner_in_target,
                          const Eigen::Vector2d& observed_uv,
-                         double pixel_sigma)
-      : corner_(setup, corner_in_target, observed_uv, pixel_sigma) {}
+                         double pixel_sigma,
+                         CameraModelType model = CameraModelType::kOpenCv)
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma, model) {}
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {

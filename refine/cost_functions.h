@@ -6,7 +6,11 @@
 //   base_from_flange 7  a measured robot pose (held constant unless the
 //                   robot-noise option frees it, with a PoseCorrectionPrior)
 //   intrinsics   4  [fx fy cx cy], pixels
-//   distortion   8  [k1 k2 p1 p2 k3 k4 k5 k6]
+//   distortion   8  the model's coefficients, then zeros (core/camera.h:
+//                   opencv k1 k2 p1 p2 k3 k4 k5 k6, kannala_brandt k1..k4,
+//                   ...); the model itself is held by each functor
+//                   (ObservedCorner::model, default opencv = pinhole when
+//                   the coefficients are zero)
 //   dh_offsets   4N (da, dalpha, dd, dtheta) per joint, core/kinematics.h
 //   joint_correction N  per-view joint reading corrections, radians
 //
@@ -47,9 +51,11 @@ namespace internal {
 
 // Projects `corner_in_target` through the chain of `setup`, with the robot
 // pose given as base_from_flange = (r_bf, t_bf), and writes the whitened
-// residual. Returns false behind the camera.
+// residual through the camera `model`. Returns false behind the camera or
+// outside the model's valid region.
 template <typename T>
 bool CornerResidual(Setup setup,
+                    CameraModelType model,
                     const T* robot_side,
                     const T* world_side,
                     const Matrix3<T>& r_bf,
@@ -77,7 +83,7 @@ bool CornerResidual(Setup setup,
         world.rotation.conjugate() * (in_base - world.translation);
   }
   T uv[2];
-  if (!ProjectPoint(intrinsics, distortion, corner_in_camera, uv)) {
+  if (!ProjectPoint(model, intrinsics, distortion, corner_in_camera, uv)) {
     return false;
   }
   residuals[0] = (uv[0] - T(observed_uv.x())) * T(inv_sigma);
@@ -86,17 +92,19 @@ bool CornerResidual(Setup setup,
 }
 
 // The observation every corner functor holds: the setup, the corner on the
-// target, its observed pixel and 1 / pixel_sigma; Residual() is
-// CornerResidual with them.
+// target, its observed pixel, 1 / pixel_sigma and the camera model;
+// Residual() is CornerResidual with them.
 struct ObservedCorner {
   ObservedCorner(Setup setup,
              const Eigen::Vector3d& corner_in_target,
              const Eigen::Vector2d& observed_uv,
-             double pixel_sigma)
+             double pixel_sigma,
+             CameraModelType model = CameraModelType::kOpenCv)
       : setup(setup),
         corner_in_target(corner_in_target),
         observed_uv(observed_uv),
-        inv_sigma(1.0 / pixel_sigma) {}
+        inv_sigma(1.0 / pixel_sigma),
+        model(model) {}
 
   template <typename T>
   bool Residual(const T* robot_side,
@@ -107,6 +115,7 @@ struct ObservedCorner {
                 const T* distortion,
                 T* residuals) const {
     return CornerResidual<T>(setup,
+                             model,
                              robot_side,
                              world_side,
                              r_bf,
@@ -123,6 +132,7 @@ struct ObservedCorner {
   Eigen::Vector3d corner_in_target;
   Eigen::Vector2d observed_uv;
   double inv_sigma;
+  CameraModelType model;
 };
 
 // A measured base_from_flange and a known camera, stored in the functor
@@ -201,13 +211,14 @@ class PoseCornerCost {
   PoseCornerCost(Setup setup,
                  const Eigen::Vector3d& corner_in_target,
                  const Eigen::Vector2d& observed_uv,
-                 double pixel_sigma)
-      : corner_(setup, corner_in_target, observed_uv, pixel_sigma) {}
+                 double pixel_sigma,
+                 CameraModelType model = CameraModelType::kOpenCv)
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma, model) {}
 
-  static ceres::CostFunction* Create(Setup setup,
-                                     const Eigen::Vector3d& corner_in_target,
-                                     const Eigen::Vector2d& observed_uv,
-                                     double pixel_sigma) {
+  static ceres::CostFunction* Create(
+      Setup setup, const Eigen::Vector3d& corner_in_target,
+      const Eigen::Vector2d& observed_uv, double pixel_sigma,
+      CameraModelType model = CameraModelType::kOpenCv) {
     CHECK_GT(pixel_sigma, 0.0);
     return new ceres::AutoDiffCostFunction<PoseCornerCost,
                                            2,
@@ -216,7 +227,8 @@ class PoseCornerCost {
                                            kPoseParameterSize,
                                            kIntrinsicsSize,
                                            kDistortionSize>(
-        new PoseCornerCost(setup, corner_in_target, observed_uv, pixel_sigma));
+        new PoseCornerCost(setup, corner_in_target, observed_uv, pixel_sigma,
+                           model));
   }
 
   template <typename T>
@@ -242,8 +254,9 @@ class FixedCameraCornerCost {
   FixedCameraCornerCost(Setup setup, const Rigid3d& base_from_flange,
                         const double* intrinsics, const double* distortion,
                         const Eigen::Vector3d& corner_in_target,
-                        const Eigen::Vector2d& observed_uv, double pixel_sigma)
-      : corner_(setup, corner_in_target, observed_uv, pixel_sigma),
+                        const Eigen::Vector2d& observed_uv, double pixel_sigma,
+                        CameraModelType model = CameraModelType::kOpenCv)
+      : corner_(setup, corner_in_target, observed_uv, pixel_sigma, model),
         fixed_(base_from_flange, intrinsics, distortion) {}
 
   // `intrinsics` (4) and `distortion` (8) are copied.
@@ -253,14 +266,16 @@ class FixedCameraCornerCost {
                                      const double* distortion,
                                      const Eigen::Vector3d& corner_in_target,
                                      const Eigen::Vector2d& observed_uv,
-                                     double pixel_sigma) {
+                                     double pixel_sigma,
+                                     CameraModelType model =
+                                         CameraModelType::kOpenCv) {
     CHECK_GT(pixel_sigma, 0.0);
     return new ceres::AutoDiffCostFunction<FixedCameraCornerCost, 2,
                                            kPoseParameterSize,
                                            kPoseParameterSize>(
         new FixedCameraCornerCost(setup, base_from_flange, intrinsics,
                                   distortion, corner_in_target, observed_uv,
-                                  pixel_sigma));
+                                  pixel_sigma, model));
   }
 
   template <typename T>

@@ -198,7 +198,8 @@ namespace internal {
 // derivatives. `d_*` are row-major 2 x size, each may be null.
 template <bool kWithCamera>
 bool DifferentiateFlangePoseCorner(
-    Setup setup, const Eigen::Vector3d& corner_in_target,
+    Setup setup, CameraModelType model,
+    const Eigen::Vector3d& corner_in_target,
     const Eigen::Vector2d& observed_uv, double inv_sigma,
     const double* robot_side, const double* world_side,
     const double* intrinsics, const double* distortion,
@@ -211,7 +212,7 @@ bool DifferentiateFlangePoseCorner(
     const Eigen::Map<const Eigen::Matrix<double, 3, 4>> m(base_from_flange);
     const Eigen::Matrix3d r_bf = m.block<3, 3>(0, 0);
     const Eigen::Vector3d t_bf = m.col(3);
-    ObservedCorner corner(setup, corner_in_target, observed_uv, 1.0);
+    ObservedCorner corner(setup, corner_in_target, observed_uv, 1.0, model);
     corner.inv_sigma = inv_sigma;
     CornerInCameraJacobian d;
     const Eigen::Vector3d in_camera =
@@ -250,7 +251,7 @@ bool DifferentiateFlangePoseCorner(
   }
   const Eigen::Map<const Eigen::Matrix<Jet, 3, 4>> m(pose);
   Jet r[2];
-  if (!CornerResidual<Jet>(setup, robot, world, m.template block<3, 3>(0, 0),
+  if (!CornerResidual<Jet>(setup, model, robot, world, m.template block<3, 3>(0, 0),
                            m.col(3), camera, camera + kIntrinsicsSize,
                            corner_in_target, observed_uv, inv_sigma, r)) {
     return false;
@@ -286,8 +287,10 @@ class KinematicCornerCost : public ceres::CostFunction {
   KinematicCornerCost(Setup setup, std::shared_ptr<const Kinematics> view,
                       bool with_correction,
                       const Eigen::Vector3d& corner_in_target,
-                      const Eigen::Vector2d& observed_uv, double pixel_sigma)
+                      const Eigen::Vector2d& observed_uv, double pixel_sigma,
+                      CameraModelType model = CameraModelType::kOpenCv)
       : view_(std::move(view)),
+        model_(model),
         with_correction_(with_correction),
         setup_(setup),
         corner_in_target_(corner_in_target),
@@ -317,7 +320,7 @@ class KinematicCornerCost : public ceres::CostFunction {
                                     .template block<3, 3>(0, 0);
       const Eigen::Vector3d t(pose[9], pose[10], pose[11]);
       return internal::CornerResidual<double>(
-          setup_, parameters[0], parameters[1], r, t, parameters[2],
+          setup_, model_, parameters[0], parameters[1], r, t, parameters[2],
           parameters[3], corner_in_target_, observed_uv_, inv_sigma_,
           residuals);
     }
@@ -328,12 +331,12 @@ class KinematicCornerCost : public ceres::CostFunction {
     const bool ok =
         jacobians[2] != nullptr || jacobians[3] != nullptr
             ? internal::DifferentiateFlangePoseCorner<true>(
-                  setup_, corner_in_target_, observed_uv_, inv_sigma_,
+                  setup_, model_, corner_in_target_, observed_uv_, inv_sigma_,
                   parameters[0], parameters[1], parameters[2], parameters[3],
                   pose.data(), residuals, jacobians[0], jacobians[1],
                   jacobians[2], jacobians[3], d_pose_ptr)
             : internal::DifferentiateFlangePoseCorner<false>(
-                  setup_, corner_in_target_, observed_uv_, inv_sigma_,
+                  setup_, model_, corner_in_target_, observed_uv_, inv_sigma_,
                   parameters[0], parameters[1], parameters[2], parameters[3],
                   pose.data(), residuals, jacobians[0], jacobians[1], nullptr,
                   nullptr, d_pose_ptr);
@@ -347,6 +350,7 @@ class KinematicCornerCost : public ceres::CostFunction {
 
  private:
   std::shared_ptr<const Kinematics> view_;
+  CameraModelType model_;
   bool with_correction_;
   Setup setup_;
   Eigen::Vector3d corner_in_target_;

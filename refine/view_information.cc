@@ -125,7 +125,7 @@ bool ViewInformation(Setup setup, const CameraModel& camera,
       if (with_robot) {
         const std::unique_ptr<ceres::CostFunction> cost(
             PoseCornerCost::Create(setup, corner, Eigen::Vector2d::Zero(),
-                                   noise.pixel_sigma));
+                                   noise.pixel_sigma, camera.model));
         const double* parameters[5] = {robot_block, world_block, flange,
                                        intrinsics, distortion.data()};
         double* jacobians[5] = {j_robot.data(), j_world.data(), j_bf.data(),
@@ -135,7 +135,8 @@ bool ViewInformation(Setup setup, const CameraModel& camera,
         const std::unique_ptr<ceres::CostFunction> cost(
             FixedCameraCornerCost::Create(
                 setup, view.base_from_flange, intrinsics, distortion.data(),
-                corner, Eigen::Vector2d::Zero(), noise.pixel_sigma));
+                corner, Eigen::Vector2d::Zero(), noise.pixel_sigma,
+                camera.model));
         const double* parameters[2] = {robot_block, world_block};
         double* jacobians[2] = {j_robot.data(), j_world.data()};
         ok = cost->Evaluate(parameters, residuals, jacobians);

@@ -51,6 +51,8 @@ handeye_add_test(core_closed_form_reference_test
 handeye_add_test(core_closed_form_refusal_test
                  SOURCES core/closed_form_refusal_test.cc)
 handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
+handeye_add_test(core_camera_models_test SOURCES core/camera_models_test.cc
+                 LIBS Ceres::ceres)
 handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
 handeye_add_test(core_sim_scene_noise_test SOURCES core/sim/scene_noise_test.cc)
@@ -75,6 +77,8 @@ handeye_add_test(refine_rig_refinement_test
                  SOURCES refine/rig_refinement_test.cc LIBS handeye::refine)
 handeye_add_test(refine_rig_noise_test
                  SOURCES refine/rig_noise_test.cc LIBS handeye::refine)
+handeye_add_test(refine_wide_angle_test
+                 SOURCES refine/wide_angle_test.cc LIBS handeye::refine)
 handeye_add_test(refine_crlb_independent_test
                  SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
@@ -90,7 +94,8 @@ handeye_add_test(refine_urdf_refine_test
 
 # io/formats/
 foreach(test dataset_io dataset_poses dataset_samples dataset_models result_io
-             atomic_file sha256 report_data_io dataset_refusals dataset_rig)
+             atomic_file sha256 report_data_io dataset_refusals dataset_rig
+             camera_file)
   handeye_add_test(io_formats_${test}_test SOURCES io/formats/${test}_test.cc
                    LIBS handeye::formats)
 endforeach()
@@ -134,7 +139,8 @@ handeye_add_test(io_import_opencv_pairs_test
                  LIBS handeye::import handeye_opencv::core)
 
 # io/vision/
-foreach(test render detect pnp charuco marker modified_circle_grid intrinsics)
+foreach(test render detect pnp charuco marker modified_circle_grid intrinsics
+             wide_angle)
   handeye_add_test(io_vision_${test}_test SOURCES io/vision/${test}_test.cc
                    LIBS handeye::vision)
 endforeach()
@@ -215,7 +221,7 @@ foreach(test calibrate calibrate_nees leave_one_out qa_verdict
              motion_diversity result_files result_files_interrupt
              result_numbers pose_only pose_only_mc
              report_next_views camera_model_check progress overlays
-             diagnose calibrate_conventions plausibility)
+             diagnose calibrate_conventions plausibility camera_file_calibrate)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h

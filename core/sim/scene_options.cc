@@ -167,8 +167,13 @@ bool SceneOptions::IsValid(std::string* error) const {
                 std::to_string(target.cols) + "x" +
                 std::to_string(target.rows));
   const size_t nd = camera.distortion.size();
-  if (nd != 0 && nd != 4 && nd != 5 && nd != 8)
-    return fail("camera distortion must have 0, 4, 5 or 8 values");
+  std::string expected;
+  if (IsWideAngle(camera.model)
+          ? !IsValidDistortionSize(camera.model, nd, &expected)
+          : (nd != 0 && nd != 4 && nd != 5 && nd != 8))
+    return fail(std::string("camera distortion of model '") +
+                CameraModelName(camera.model) + "' must have " +
+                (expected.empty() ? "0, 4, 5 or 8" : expected) + " values");
   if (NumCorners(target) < 4) return fail("target needs at least 4 corners");
   if (target.type != TargetType::kPoints && !(target.square > 0.0))
     return fail("target square must be > 0");

@@ -113,13 +113,16 @@ bool ViewIsVisible(const SceneOptions& o,
   for (const Eigen::Vector3d& corner : corners) {
     const Eigen::Vector3d p = camera_from_target * corner;
     Eigen::Vector2d uv;
-    if (!(p.z() > 1e-3)) {
+    // A wide-angle model sees past 90 deg; its projection refuses what is
+    // outside its valid region.
+    const bool wide = IsWideAngle(camera.model);
+    if (!wide && !(p.z() > 1e-3)) {
       ++rejections->behind;
       return false;
     }
     // Beyond |x|, |y| = z a distortion polynomial may fold back into the
     // image; no sensible view needs that.
-    if (std::abs(p.x()) > p.z() || std::abs(p.y()) > p.z()) {
+    if (!wide && (std::abs(p.x()) > p.z() || std::abs(p.y()) > p.z())) {
       ++rejections->outside;
       return false;
     }

@@ -3,6 +3,7 @@
 # models, YAML/JSON reading and writing, atomic writes, SHA-256.
 handeye_add_library(formats EXPORT formats SOURCES
   atomic_file.h atomic_file.cc
+  camera_file.h camera_file.cc
   input_file.h input_file.cc
   temp_files.h temp_files.cc
   internal/read_input.cc internal/yaml_reader_checks.cc

@@ -17,6 +17,25 @@ namespace handeye {
 namespace report_html {
 namespace {
 
+// The camera model as the report names it.
+std::string CameraModelDescription(CameraModelType model) {
+  switch (model) {
+    case CameraModelType::kPinhole:
+      return "pinhole (no distortion)";
+    case CameraModelType::kOpenCv:
+      return "opencv (radial-tangential distortion)";
+    case CameraModelType::kKannalaBrandt:
+      return "kannala_brandt (equidistant fisheye, k1..k4)";
+    case CameraModelType::kDoubleSphere:
+      return "double_sphere (xi, alpha)";
+    case CameraModelType::kEucm:
+      return "eucm (enhanced unified, alpha, beta)";
+    case CameraModelType::kMei:
+      return "mei (unified + radial-tangential, xi, k1, k2, p1, p2)";
+  }
+  return CameraModelName(model);
+}
+
 // Inline only: the page must render the same with no network.
 constexpr char kStyle[] = R"css(
 body { font-family: "DejaVu Sans", "Liberation Sans", Arial, sans-serif;
@@ -273,10 +292,7 @@ std::string CameraSection(const CalibrationResult& result) {
   }
   std::string body = "<table>\n";
   body += Row2("intrinsics from", source);
-  body += Row2("model",
-               cam.model == CameraModelType::kOpenCv
-                   ? "opencv (radial-tangential distortion)"
-                   : "pinhole (no distortion)");
+  body += Row2("model", CameraModelDescription(cam.model));
   body += Row2(
       "image size",
       cam.width > 0 && cam.height > 0
@@ -290,11 +306,11 @@ std::string CameraSection(const CalibrationResult& result) {
     body += Row2("intrinsics", "not recorded");
   }
   if (!cam.distortion.empty()) {
-    static const char* kNames[] = {
-        "k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"};
+    const std::vector<std::string> names =
+        DistortionNames(cam.model, cam.distortion.size());
     std::string d;
-    for (size_t i = 0; i < cam.distortion.size() && i < 8; ++i) {
-      d += (i ? ", " : "") + std::string(kNames[i]) + " = " +
+    for (size_t i = 0; i < names.size(); ++i) {
+      d += (i ? ", " : "") + names[i] + " = " +
            General(cam.distortion[i], 6);
     }
     body += Row2("distortion", d);

@@ -6,10 +6,10 @@ handeye_add_library(vision EXPORT vision SOURCES
   circle_grid.h circle_grid.cc
   detect.h detect.cc chessboard.cc
   cv_pose.h cv_pose.cc
-  pnp.h pnp.cc
+  pnp.h pnp.cc pnp_rays.cc internal/pnp_rays.h
   aruco.h aruco.cc
   marker_edges.h marker_edges.cc
-  intrinsics.h intrinsics.cc
+  intrinsics.h intrinsics.cc intrinsics_wide.cc internal/intrinsics_wide.h
   overlay.h overlay.cc
   image_file.h image_file.cc image_png.cc image_jpeg.cc
   image_tiff.cc image_webp.cc image_bmp.cc image_pnm.cc

@@ -5,6 +5,8 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "io/vision/internal/intrinsics_wide.h"
+
 namespace handeye {
 
 bool IntrinsicsOptions::IsValid(std::string* error) const {
@@ -72,6 +74,13 @@ bool CalibrateIntrinsics(const TargetSpec& target,
     return false;
   }
 
+  if (IsWideAngle(camera->model)) {
+    // OpenCV has no such model: internal/intrinsics_wide.h.
+    std::vector<std::vector<CornerObservation>> used;
+    for (int i : summary->views) used.push_back(views[i]);
+    summary->views_used = static_cast<int>(used.size());
+    return internal::CalibrateWideAngle(points, used, camera, summary, error);
+  }
   int flags = 0;
   int num_distortion = 0;
   if (camera->model == CameraModelType::kPinhole) {

@@ -41,7 +41,9 @@ struct IntrinsicsSummary {
 // Calibrates *camera from views[i] (the corners of view i; ids on
 // `target`). camera->width, height and model must be set; the model
 // decides the distortion estimated: pinhole none, opencv k1 k2 p1 p2 k3 (or
-// k1 k2 p1 p2 when camera->distortion has 4 entries, all eight with 8).
+// k1 k2 p1 p2 when camera->distortion has 4 entries, all eight with 8),
+// the wide-angle models all their coefficients (internal/intrinsics_wide.h:
+// a bundle adjustment of our own, as OpenCV has none of them).
 // On success *camera holds fx, fy, cx, cy and the distortion. Fails (false,
 // *error naming the cause) for a target that is not planar, too few views
 // with enough corners, or a calibration that does not converge to finite

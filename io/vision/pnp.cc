@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "io/vision/cv_pose.h"
+#include "io/vision/internal/pnp_rays.h"
 
 namespace handeye {
 namespace {
@@ -13,6 +14,45 @@ namespace {
 bool Fail(const std::string& message, std::string* error) {
   if (error != nullptr) *error = message;
   return false;
+}
+
+// OpenCV's IPPE or SQPnP, then solvePnPRefineLM, through the pinhole and
+// OpenCV distortion model.
+bool SolvePinholePnP(const CameraModel& camera,
+                     const std::vector<cv::Point3d>& object,
+                     const std::vector<cv::Point2d>& image, bool planar,
+                     Rigid3d* pose, std::string* error) {
+  const cv::Matx33d k(
+      camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0);
+  const cv::Mat dist(camera.distortion, /*copyData=*/true);
+  cv::Mat rvec, tvec;
+  try {
+    const bool ok =
+        cv::solvePnP(object,
+                     image,
+                     k,
+                     dist,
+                     rvec,
+                     tvec,
+                     false,
+                     planar ? cv::SOLVEPNP_IPPE : cv::SOLVEPNP_SQPNP);
+    if (!ok) return Fail("PnP found no pose for the corners", error);
+    cv::solvePnPRefineLM(
+        object,
+        image,
+        k,
+        dist,
+        rvec,
+        tvec,
+        cv::TermCriteria(
+            cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-12));
+  } catch (const cv::Exception& e) {
+    return Fail(std::string("PnP failed in OpenCV: ") + e.what(), error);
+  }
+  if (!PoseFromCv(rvec, tvec, pose)) {
+    return Fail("PnP returned a non-finite pose", error);
+  }
+  return true;
 }
 
 }  // namespace
@@ -26,9 +66,16 @@ bool EstimateCameraFromTarget(const CameraModel& camera,
   if (!camera.HasIntrinsics()) {
     return Fail("pose estimation needs the camera intrinsics", error);
   }
-  const size_t nd = camera.distortion.size();
-  if (nd != 0 && nd != 4 && nd != 5 && nd != 8) {
-    return Fail("camera distortion must have 0, 4, 5 or 8 coefficients", error);
+  std::string expected;
+  if (!IsValidDistortionSize(camera.model, camera.distortion.size(),
+                             &expected) &&
+      !(camera.model == CameraModelType::kPinhole &&
+        IsValidDistortionSize(CameraModelType::kOpenCv,
+                              camera.distortion.size(), nullptr))) {
+    return Fail(std::string("camera distortion of model '") +
+                    CameraModelName(camera.model) + "' must have " +
+                    expected + " coefficients",
+                error);
   }
   if (corners.size() < 4) {
     return Fail("pose estimation needs at least 4 corners, got " +
@@ -63,38 +110,25 @@ bool EstimateCameraFromTarget(const CameraModel& camera,
     image.emplace_back(c.uv.x(), c.uv.y());
   }
 
-  const cv::Matx33d k(
-      camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0);
-  const cv::Mat dist(camera.distortion, /*copyData=*/true);
-  cv::Mat rvec, tvec;
-  try {
-    const bool ok =
-        cv::solvePnP(object,
-                     image,
-                     k,
-                     dist,
-                     rvec,
-                     tvec,
-                     false,
-                     planar ? cv::SOLVEPNP_IPPE : cv::SOLVEPNP_SQPNP);
-    if (!ok) return Fail("PnP found no pose for the corners", error);
-    cv::solvePnPRefineLM(
-        object,
-        image,
-        k,
-        dist,
-        rvec,
-        tvec,
-        cv::TermCriteria(
-            cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-12));
-  } catch (const cv::Exception& e) {
-    return Fail(std::string("PnP failed in OpenCV: ") + e.what(), error);
-  }
   Rigid3d pose;
-  if (!PoseFromCv(rvec, tvec, &pose)) {
-    return Fail("PnP returned a non-finite pose", error);
+  if (IsWideAngle(camera.model)) {
+    // Through the corners' rays (the pinhole path below is unchanged).
+    std::vector<Eigen::Vector3d> in_target;
+    std::vector<Eigen::Vector2d> uv;
+    std::vector<int> ids;
+    for (const CornerObservation& c : corners) {
+      in_target.push_back(points[c.id]);
+      uv.push_back(c.uv);
+      ids.push_back(c.id);
+    }
+    std::string message;
+    if (!internal::EstimatePoseFromRays(camera, in_target, uv, ids, &pose,
+                                        &message)) {
+      return Fail(message, error);
+    }
+  } else if (!SolvePinholePnP(camera, object, image, planar, &pose, error)) {
+    return false;
   }
-
   double sum2 = 0.0;
   for (const CornerObservation& c : corners) {
     Eigen::Vector2d uv;

@@ -9,6 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/camera_unproject.h"
 #include "io/vision/aruco.h"
 
 namespace handeye {
@@ -325,9 +326,13 @@ bool RenderTarget(const CameraModel& camera,
     return false;
   }
   const size_t nd = camera.distortion.size();
-  if (nd != 0 && nd != 4 && nd != 5 && nd != 8) {
+  const bool wide = IsWideAngle(camera.model);
+  if (wide ? !IsValidDistortionSize(camera.model, nd, nullptr)
+           : (nd != 0 && nd != 4 && nd != 5 && nd != 8)) {
     if (error != nullptr) {
-      *error = "cannot render: distortion must have 0, 4, 5 or 8 coefficients";
+      *error = std::string("cannot render: wrong number of distortion "
+                           "coefficients for model '") +
+               CameraModelName(camera.model) + "'";
     }
     return false;
   }
@@ -335,7 +340,7 @@ bool RenderTarget(const CameraModel& camera,
 
   const int width = camera.width, height = camera.height;
   const Eigen::Matrix<double, 8, 1> d = PaddedDistortion(camera);
-  const bool distorted = d.cwiseAbs().maxCoeff() > 0.0;
+  const bool distorted = !wide && d.cwiseAbs().maxCoeff() > 0.0;
   Eigen::Matrix<double, 8, 1> d_radial = d;
   d_radial[2] = d_radial[3] = 0.0;
   const double max_radius = distorted ? MonotonicRadius(d_radial.data()) : 1e9;
@@ -377,8 +382,12 @@ bool RenderTarget(const CameraModel& camera,
         gy = y;
       }
       const size_t k = static_cast<size_t>(j) * vw + i;
+      Eigen::Vector3d in_camera(x, y, 1.0);
+      // A wide-angle model's ray straight from its unprojection (outside
+      // the image circle or the valid region: background).
+      if (wide) ok = Unproject(camera, {i - 0.5, j - 0.5}, &in_camera);
       if (!ok) continue;
-      const Eigen::Vector3d ray = rotation * Eigen::Vector3d(x, y, 1.0);
+      const Eigen::Vector3d ray = rotation * in_camera;
       if (!(std::abs(ray.z()) > 1e-15)) continue;
       const double lambda = -origin.z() / ray.z();
       if (!(lambda > 0.0)) continue;

@@ -157,6 +157,7 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
     intrinsics_[3] = camera.cy;
     const Eigen::Matrix<double, 8, 1> d = PaddedDistortion(camera);
     for (int i = 0; i < 8; ++i) distortion_[i] = d[i];
+    camera_model_ = camera.model;
     if (options_.refine_intrinsics) {
       for (int i = 0; i < 4; ++i) {
         intrinsics_free_[i] = options_.intrinsics_mask[i];
@@ -166,9 +167,9 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
                                    "held fixed by the options"});
         }
       }
-      const int n = camera.model == CameraModelType::kOpenCv
-                        ? static_cast<int>(camera.distortion.size())
-                        : 0;
+      const int n = camera.model == CameraModelType::kPinhole
+                        ? 0
+                        : static_cast<int>(camera.distortion.size());
       for (int i = 0; i < n && i < 8; ++i) {
         distortion_free_[i] = options_.distortion_mask[i];
       }
@@ -252,7 +253,13 @@ bool RefinementProblem::Initialize(const RefineInput& initial,
     for (const CornerTerm& c : view.corners) {
       if (!std::isfinite(CornerResidualPx(view, c))) {
         view.usable = view.kept = false;
-        view.reason = "target behind the camera at the starting estimate";
+        view.reason =
+            IsWideAngle(camera_model_)
+                ? "corner " + std::to_string(c.id) +
+                      " outside the valid region of the " +
+                      CameraModelName(camera_model_) +
+                      " camera at the starting estimate"
+                : "target behind the camera at the starting estimate";
         summary->rejected_views.push_back({view.id, view.reason});
         break;
       }
@@ -269,16 +276,18 @@ ceres::CostFunction* RefinementProblem::MakeCornerCost(
     // FixedCameraCornerCost with hand-derived Jacobians.
     return new AnalyticFixedCameraCornerCost(
         setup, view.measured_base_from_flange, intrinsics_, distortion_,
-        c.in_target, c.uv, sigma);
+        c.in_target, c.uv, sigma, camera_model_);
   }
   if (!use_fk_) {
     // PoseCornerCost with hand-derived Jacobians.
-    return new AnalyticPoseCornerCost(setup, c.in_target, c.uv, sigma);
+    return new AnalyticPoseCornerCost(setup, c.in_target, c.uv, sigma,
+                                      camera_model_);
   }
   // JointsCornerCost / CorrectedJointsCornerCost with the view's kinematics
   // computed once for all its corners.
   return new KinematicCornerCost(
-      setup, view.kinematics, joint_corrections_, c.in_target, c.uv, sigma);
+      setup, view.kinematics, joint_corrections_, c.in_target, c.uv, sigma,
+      camera_model_);
 }
 
 std::vector<double*> RefinementProblem::CornerBlocks(View* view) {
@@ -404,7 +413,7 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
                     new ViewFixedCameraCornersCost(
                         dataset_.setup, view.measured_base_from_flange,
                         intrinsics_, distortion_, in_target, uv,
-                        sigma_[kPixelGroup]))
+                        sigma_[kPixelGroup], camera_model_))
               : new StackedCost(std::move(parts));
       block_tags_.push_back(
           {problem->AddResidualBlock(cost, nullptr, blocks), kCornerBlock,
@@ -450,7 +459,7 @@ double RefinementProblem::CornerResidualPx(const View& view,
     t_bf = m.col(3);
   }
   const ObservedCorner corner(dataset_.setup, c.in_target, c.uv,
-                              sigma_[kPixelGroup]);
+                              sigma_[kPixelGroup], camera_model_);
   const Eigen::Vector3d in_camera =
       CornerInCamera(dataset_.setup, robot_side_, world_side_, r_bf, t_bf,
                      c.in_target, false, nullptr);

@@ -155,6 +155,8 @@ class RefinementProblem {
   double world_side_[kPoseParameterSize];
   double intrinsics_[4] = {0, 0, 0, 0};
   double distortion_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  // The camera's model (which projection the corner costs use).
+  CameraModelType camera_model_ = CameraModelType::kPinhole;
   std::vector<double> dh_;
   std::vector<bool> intrinsics_free_ = std::vector<bool>(4, false);
   std::vector<bool> distortion_free_ = std::vector<bool>(8, false);

@@ -16,8 +16,6 @@ namespace {
 
 constexpr double kMToMm = 1e3;
 const char* const kIntrinsicsNames[4] = {"fx", "fy", "cx", "cy"};
-const char* const kDistortionNames[8] = {"k1", "k2", "p1", "p2",
-                                         "k3", "k4", "k5", "k6"};
 
 }  // namespace
 
@@ -87,8 +85,14 @@ std::vector<LabeledBlock> RefinementProblem::Labels() {
     intrinsics.values.push_back(intrinsics_[i]);
     intrinsics.free.push_back(intrinsics_free_[i]);
   }
+  // The model's coefficient names; the block's unused tail entries (never
+  // free) are named by their index.
+  std::vector<std::string> names = DistortionNames(camera_model_, 8);
+  for (int i = static_cast<int>(names.size()); i < 8; ++i) {
+    names.push_back("d" + std::to_string(i));
+  }
   for (int i = 0; i < 8; ++i) {
-    distortion.names.push_back(std::string("camera.") + kDistortionNames[i]);
+    distortion.names.push_back("camera." + names[i]);
     distortion.units.push_back("");
     distortion.to_human.push_back(1.0);
     distortion.values.push_back(distortion_[i]);

@@ -43,9 +43,9 @@ bool RigProblem::Initialize(const RigRefineInput& initial,
       for (int i = 0; i < 4; ++i) {
         intrinsics_free[i] = options_.intrinsics_mask[i];
       }
-      const int m = model.model == CameraModelType::kOpenCv
-                        ? static_cast<int>(model.distortion.size())
-                        : 0;
+      const int m = model.model == CameraModelType::kPinhole
+                        ? 0
+                        : static_cast<int>(model.distortion.size());
       for (int i = 0; i < m && i < 8; ++i) {
         distortion_free[i] = options_.distortion_mask[i];
       }
@@ -255,18 +255,20 @@ void RigProblem::Build(bool robust, ceres::Problem* problem) {
         id = problem->AddResidualBlock(
             new KinematicCornerCost(dataset_.setup, kinematics_[view.sample],
                                     /*with_correction=*/true, c.in_target,
-                                    c.uv, sigma),
+                                    c.uv, sigma, CameraType(view.camera)),
             loss, robot, world, intrinsics_[view.camera].data(),
             distortion_[view.camera].data(), kinematic_offsets_.data(), dq);
       } else if (fixed_cameras()) {
         id = problem->AddResidualBlock(
             new AnalyticFixedCameraCornerCost(
                 dataset_.setup, measured, intrinsics_[view.camera].data(),
-                distortion_[view.camera].data(), c.in_target, c.uv, sigma),
+                distortion_[view.camera].data(), c.in_target, c.uv, sigma,
+                CameraType(view.camera)),
             loss, robot, world);
       } else {
         id = problem->AddResidualBlock(
-            PoseCornerCost::Create(dataset_.setup, c.in_target, c.uv, sigma),
+            PoseCornerCost::Create(dataset_.setup, c.in_target, c.uv, sigma,
+                                   CameraType(view.camera)),
             loss, robot, world, pose, intrinsics_[view.camera].data(),
             distortion_[view.camera].data());
       }
@@ -330,7 +332,7 @@ double RigProblem::CornerResidualPx(const RigView& view,
                             : cameras_[k].data();
   AnalyticFixedCameraCornerCost cost(
       dataset_.setup, SamplePose(view.sample), intrinsics_[k].data(),
-      distortion_[k].data(), c.in_target, c.uv, 1.0);
+      distortion_[k].data(), c.in_target, c.uv, 1.0, CameraType(k));
   const double* parameters[2] = {robot, world};
   double r[2];
   if (!cost.Evaluate(parameters, r, nullptr)) return INFINITY;

@@ -134,6 +134,10 @@ class RigProblem {
   const RefineOptions& options_;
   std::vector<std::array<double, 4>> intrinsics_;
   std::vector<std::array<double, 8>> distortion_;
+  // Camera c's model (the projection of its corner costs).
+  CameraModelType CameraType(size_t c) const {
+    return dataset_.cameras[c].model.model;
+  }
   std::vector<std::array<bool, 4>> intrinsics_free_;
   std::vector<std::array<bool, 8>> distortion_free_;
   std::vector<std::array<double, kPoseParameterSize>> cameras_;

@@ -82,8 +82,6 @@ std::vector<LabeledBlock> RigProblem::Labels() {
       PoseLabels(RigSharedUnknownName(dataset_.setup), shared_.data()));
   if (fixed_cameras()) return blocks;
   static const char* const kIntrinsics[4] = {"fx", "fy", "cx", "cy"};
-  static const char* const kDistortion[8] = {"k1", "k2", "p1", "p2",
-                                             "k3", "k4", "k5", "k6"};
   for (size_t c = 0; c < cameras_.size(); ++c) {
     const std::string& id = dataset_.cameras[c].id;
     LabeledBlock intrinsics, distortion;
@@ -97,8 +95,12 @@ std::vector<LabeledBlock> RigProblem::Labels() {
       intrinsics.values.push_back(intrinsics_[c][i]);
       intrinsics.free.push_back(intrinsics_free_[c][i]);
     }
+    std::vector<std::string> names = DistortionNames(CameraType(c), 8);
+    for (int i = static_cast<int>(names.size()); i < 8; ++i) {
+      names.push_back("d" + std::to_string(i));
+    }
     for (int i = 0; i < 8; ++i) {
-      distortion.names.push_back(id + "." + kDistortion[i]);
+      distortion.names.push_back(id + "." + names[i]);
       distortion.units.push_back("");
       distortion.to_human.push_back(1.0);
       distortion.values.push_back(distortion_[c][i]);

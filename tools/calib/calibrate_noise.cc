@@ -104,7 +104,10 @@ DistortionCheck CheckCameraDistortion(const Dataset& used,
                                       const RefineSummary& summary) {
   DistortionCheck check;
   if (summary.noise_model == RobotNoise::kNone || !used.camera.has_value() ||
-      !used.camera->HasIntrinsics() || options.refine_robot) {
+      !used.camera->HasIntrinsics() || options.refine_robot ||
+      IsWideAngle(used.camera->model)) {
+    // A wide-angle model is a lens model already (its zero coefficients
+    // still bend the rays): the check is for pinhole-like cameras.
     return check;
   }
   for (double d : used.camera->distortion) {

@@ -12,6 +12,7 @@ add_executable(handeye
   command_calibrate.cc
   command_import.cc
   command_detect.cc
+  intrinsics_flag.h intrinsics_flag.cc
   command_bench.cc
   command_report.cc
   command_plan.cc

@@ -27,6 +27,7 @@
 #include "tools/calib/result_files.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/intrinsics_flag.h"
 #include "tools/cli/stage.h"
 #include "tools/cli/simulate_flags.h"
 
@@ -127,7 +128,8 @@ bool LoadOrSimulate(Dataset* dataset, std::string* source, std::string* error,
                     int* exit_code) {
   if (!FLAGS_dataset.empty()) {
     std::vector<std::string> warnings;
-    if (!ReadDataset(FLAGS_dataset, dataset, &warnings, error)) {
+    if (!ReadDataset(FLAGS_dataset, dataset, &warnings, error) ||
+        !ApplyIntrinsicsFlag(dataset, error)) {
       *exit_code = kExitBadInput;
       return false;
     }
@@ -343,7 +345,7 @@ const Command& CalibrateCommand() {
       "DIR/result.yaml and DIR/report.html (without "
       "--dataset: a built-in simulated dataset, configured by the simulate "
       "flags)",
-      {"dataset", "out", "method", "refine", "refine_robot", "export_urdf",
+      {"dataset", "intrinsics", "out", "method", "refine", "refine_robot", "export_urdf",
        "refine_intrinsics", "loss", "loss_scale_px", "seed",
        "joint_sigma_deg", "pose_sigma_deg", "pose_sigma_mm", "robot_noise",
        "pose_loss_scale_deg", "pose_loss_scale_mm",

@@ -15,6 +15,7 @@
 #include "tools/calib/pipeline.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/intrinsics_flag.h"
 #include "tools/cli/stage.h"
 
 DECLARE_string(out);
@@ -143,7 +144,8 @@ int RunDetect() {
   std::vector<std::string> warnings;
   std::string error;
   SetStage("reading the dataset");
-  if (!ReadDataset(FLAGS_dataset, &dataset, &warnings, &error)) {
+  if (!ReadDataset(FLAGS_dataset, &dataset, &warnings, &error) ||
+      !ApplyIntrinsicsFlag(&dataset, &error)) {
     PrintError("detect", error);
     return kExitBadInput;
   }
@@ -192,7 +194,7 @@ const Command& DetectCommand() {
       "detect",
       "target corners from the images into DIR/dataset.yaml (and the "
       "intrinsics, when the dataset has none)",
-      {"dataset", "out"},
+      {"dataset", "out", "intrinsics"},
       &RunDetect};
   return command;
 }

@@ -13,6 +13,7 @@
 #include "core/camera.h"
 #include "core/limits.h"
 #include "core/target.h"
+#include "io/formats/camera_file.h"
 #include "io/formats/dataset_io.h"
 #include "io/import/import_streams.h"
 #include "io/import/importers.h"
@@ -85,9 +86,11 @@ DEFINE_double(max_gap_s, 0.1,
               "streams: a robot interval longer than this is a gap (no "
               "camera sample is paired inside it), seconds");
 DEFINE_string(intrinsics, "",
-              "fx,fy,cx,cy in pixels: the camera, replacing the layout's (a "
-              "csv has none); image size from the images or --camera_width "
-              "and --camera_height");
+              "fx,fy,cx,cy in pixels, or a camera file (Kalibr camchain.yaml, "
+              "ROS camera_info YAML, OpenCV FileStorage calibration): the "
+              "camera, replacing the layout's or dataset's (a csv has none); "
+              "image size from the file, the images or --camera_width and "
+              "--camera_height");
 DEFINE_string(distortion_coeffs, "",
               "with --intrinsics: OpenCV distortion k1,k2,p1,p2[,k3[,k4,k5,"
               "k6]] (none: pinhole)");
@@ -246,8 +249,26 @@ bool CameraFromFlags(std::optional<CameraModel>* camera, std::string* error) {
     return true;
   }
   std::vector<double> k;
-  if (!ParseNumbers(FLAGS_intrinsics, &k) || k.size() != 4 || k[0] <= 0.0 ||
-      k[1] <= 0.0) {
+  if (!ParseNumbers(FLAGS_intrinsics, &k)) {
+    // Not numbers: a camera file (io/formats/camera_file.h).
+    if (!FLAGS_distortion_coeffs.empty()) {
+      *error = "flag --distortion_coeffs goes with --intrinsics=fx,fy,cx,cy, "
+               "not with a camera file";
+      return false;
+    }
+    CameraFile file;
+    if (!ReadCameraFile(FLAGS_intrinsics, &file, error)) return false;
+    if (file.cameras.size() != 1) {
+      *error = FLAGS_intrinsics + ": import takes a file of one camera; this " +
+               file.kind + " has " + std::to_string(file.cameras.size());
+      return false;
+    }
+    CameraModel model = file.cameras[0].model;
+    if (size_given && !CameraSizeFromFlags(&model, error)) return false;
+    *camera = model;
+    return true;
+  }
+  if (k.size() != 4 || k[0] <= 0.0 || k[1] <= 0.0) {
     *error = "flag --intrinsics: expected fx,fy,cx,cy in pixels (fx, fy > 0), "
              "got '" + FLAGS_intrinsics + "'";
     return false;

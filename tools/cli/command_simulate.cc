@@ -8,6 +8,7 @@
 
 #include <gflags/gflags.h>
 
+#include "core/sim/scene_camera.h"
 #include "core/sim/synthetic_scene.h"
 #include "io/formats/atomic_file.h"
 #include "io/formats/dataset_io.h"
@@ -55,6 +56,15 @@ DEFINE_double(square_mm, 25.0, "corner / dot spacing, mm");
 DEFINE_int32(camera_width, 1600, "image width, pixels");
 DEFINE_int32(camera_height, 1200, "image height, pixels");
 DEFINE_double(focal_px, 1400.0, "focal length, pixels");
+DEFINE_string(camera_model, "",
+              "pinhole | opencv | kannala_brandt | double_sphere | eucm | "
+              "mei: the camera model, with a typical lens of that model "
+              "(README, 'Camera models'); default pinhole (opencv with "
+              "--distortion)");
+DEFINE_double(fov_deg, 0.0,
+              "horizontal field of view, deg: the focal length that gives "
+              "it (instead of --focal_px); default 190 for the wide-angle "
+              "models");
 
 namespace handeye {
 
@@ -84,6 +94,49 @@ bool ParseDhNoise(const std::string& text, double* mm, double* deg,
     *error = "flag --dh_noise: must not be negative";
     return false;
   }
+  return true;
+}
+
+// --camera_model, --fov_deg, --focal_px, --distortion and the image size.
+bool SceneCameraFromFlags(CameraModel* camera, std::string* error) {
+  CameraModelType model = FLAGS_distortion ? CameraModelType::kOpenCv
+                                           : CameraModelType::kPinhole;
+  if (!FLAGS_camera_model.empty()) {
+    if (!ParseCameraModelName(FLAGS_camera_model, &model)) {
+      *error = "flag --camera_model: unknown model '" + FLAGS_camera_model +
+               "' (pinhole | opencv | kannala_brandt | double_sphere | eucm "
+               "| mei)";
+      return false;
+    }
+    if (FLAGS_distortion && model != CameraModelType::kOpenCv) {
+      *error = "flag --distortion goes with --camera_model=opencv only";
+      return false;
+    }
+  }
+  const double fov = FLAGS_fov_deg > 0.0     ? FLAGS_fov_deg
+                     : IsWideAngle(model) ? 190.0
+                                          : 0.0;
+  if (fov > 0.0) {
+    gflags::CommandLineFlagInfo info;
+    if (gflags::GetCommandLineFlagInfo("focal_px", &info) &&
+        !info.is_default) {
+      *error = "flags --focal_px and --fov_deg (or a wide-angle "
+               "--camera_model) both set the focal length; give one";
+      return false;
+    }
+    if (!SceneCameraForFov(model, fov, FLAGS_camera_width,
+                           FLAGS_camera_height, camera, error)) {
+      *error = "flag --fov_deg: " + *error;
+      return false;
+    }
+    return true;
+  }
+  *camera = DefaultSceneCamera(model == CameraModelType::kOpenCv);
+  camera->width = FLAGS_camera_width;
+  camera->height = FLAGS_camera_height;
+  camera->fx = camera->fy = FLAGS_focal_px;
+  camera->cx = 0.5 * (FLAGS_camera_width - 1);
+  camera->cy = 0.5 * (FLAGS_camera_height - 1);
   return true;
 }
 
@@ -131,12 +184,7 @@ bool SceneOptionsFromFlags(SceneOptions* options, std::string* error) {
   if (target.type == TargetType::kCharuco) target.marker = 0.75 * target.square;
   options->target = target;
 
-  options->camera = DefaultSceneCamera(FLAGS_distortion);
-  options->camera.width = FLAGS_camera_width;
-  options->camera.height = FLAGS_camera_height;
-  options->camera.fx = options->camera.fy = FLAGS_focal_px;
-  options->camera.cx = 0.5 * (FLAGS_camera_width - 1);
-  options->camera.cy = 0.5 * (FLAGS_camera_height - 1);
+  if (!SceneCameraFromFlags(&options->camera, error)) return false;
   return options->IsValid(error);
 }
 
@@ -271,7 +319,8 @@ const Command& SimulateCommand() {
        "joint_noise_deg", "dh_noise", "pose_noise_deg", "pose_noise_mm",
        "distortion", "outliers", "outlier_px", "bad_views", "board",
        "board_cols", "board_rows", "square_mm", "camera_width",
-       "camera_height", "focal_px", "cameras", "baseline_mm"},
+       "camera_height", "focal_px", "camera_model", "fov_deg", "cameras",
+       "baseline_mm"},
       &RunSimulate};
   return command;
 }

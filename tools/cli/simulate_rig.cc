@@ -35,7 +35,7 @@ bool RigSceneOptionsFromFlags(RigSceneOptions* options, std::string* error) {
        {"robot", "joint_noise_deg", "dh_noise", "pose_noise_deg",
         "pose_noise_mm", "distortion", "outliers", "outlier_px", "bad_views",
         "board", "board_cols", "board_rows", "square_mm", "camera_width",
-        "camera_height", "focal_px"}) {
+        "camera_height", "focal_px", "camera_model", "fov_deg"}) {
     gflags::CommandLineFlagInfo info;
     if (gflags::GetCommandLineFlagInfo(flag, &info) && !info.is_default) {
       *error = std::string("flag --") + flag +

@@ -12,6 +12,20 @@
 
 namespace handeye {
 namespace internal {
+namespace {
+
+// "expected 4 values [k1, k2, k3, k4] for model 'kannala_brandt', got 3".
+std::string WideDistortionText(CameraModelType model, size_t got) {
+  std::string expected, names;
+  IsValidDistortionSize(model, 0, &expected);
+  for (const std::string& n : DistortionNames(model, 8)) {
+    names += (names.empty() ? "" : ", ") + n;
+  }
+  return "expected " + expected + " values [" + names + "] for model '" +
+         CameraModelName(model) + "', got " + std::to_string(got);
+}
+
+}  // namespace
 
 RobotModel YamlReader::Robot(const YAML::Node& node,
                              const std::string& key) const {
@@ -221,14 +235,12 @@ CameraModel YamlReader::Camera(const YAML::Node& node,
       has_distortion ? CameraModelType::kOpenCv : CameraModelType::kPinhole;
   if (Has(node, "model")) {
     const std::string name = String(node["model"], JoinKey(key, "model"));
-    if (name == "pinhole") {
-      camera.model = CameraModelType::kPinhole;
-    } else if (name == "opencv") {
-      camera.model = CameraModelType::kOpenCv;
-    } else {
+    if (!ParseCameraModelName(name, &camera.model)) {
       Fail(node["model"],
            JoinKey(key, "model"),
-           "unknown camera model '" + name + "' (pinhole or opencv)");
+           "unknown camera model '" + name +
+               "' (pinhole, opencv, kannala_brandt, double_sphere, eucm or "
+               "mei)");
     }
   }
   if (Has(node, "intrinsics")) {
@@ -263,6 +275,16 @@ CameraModel YamlReader::Camera(const YAML::Node& node,
            "expected 4, 5 or 8 values (k1 k2 p1 p2 [k3 [k4 k5 k6]]), got " +
                std::to_string(n));
     }
+    std::string expected;
+    if (IsWideAngle(camera.model) &&
+        !IsValidDistortionSize(camera.model, n, &expected)) {
+      Fail(node["distortion"], path, WideDistortionText(camera.model, n));
+    }
+  } else if (IsWideAngle(camera.model) && camera.HasIntrinsics()) {
+    Fail(node, key,
+         std::string("model '") + CameraModelName(camera.model) +
+             "' with intrinsics needs distortion: " +
+             WideDistortionText(camera.model, 0));
   }
   return camera;
 }

@@ -196,7 +196,7 @@ void WriteCameraFields(const CameraModel& camera, YamlWriter* writer) {
   writer->Field("width", std::to_string(camera.width));
   writer->Field("height", std::to_string(camera.height));
   writer->Field(
-      "model", camera.model == CameraModelType::kOpenCv ? "opencv" : "pinhole");
+      "model", CameraModelName(camera.model));
   if (camera.HasIntrinsics()) {
     const double k[4] = {camera.fx, camera.fy, camera.cx, camera.cy};
     writer->Field("intrinsics", FormatNumbers(k, 4));
