@@ -1,5 +1,6 @@
 #include "io/vision/internal/intrinsics_wide.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -206,7 +207,11 @@ bool CalibrateWideAngle(const std::vector<Eigen::Vector3d>& points,
   }
   const int nc = 4 + static_cast<int>(c.distortion.size());
   double cost;
-  if (!TotalCost(c, data, &cost, nullptr)) return false;
+  if (!TotalCost(c, data, &cost, nullptr)) {
+    *error = "intrinsics calibration: a corner is outside the valid region "
+             "of the starting camera";
+    return false;
+  }
   double lambda = 1e-4;
   Normal n;
   for (int iteration = 0; iteration < 200 && lambda < 1e12; ++iteration) {

@@ -1,5 +1,6 @@
 #include "io/vision/internal/pnp_rays.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>

@@ -44,6 +44,9 @@ void MakeWideScene(CameraModelType model, uint64_t seed, Dataset* dataset,
   // covers a good part of the wide image.
   options.min_distance = 0.25;
   options.max_distance = 0.6;
+  // Boards up to 70 deg off the axis: the views reach into the periphery,
+  // where the models differ.
+  options.max_off_axis = 70.0 * kDeg;
   ASSERT_TRUE(SynthesizeScene(options, dataset, truth, &error)) << error;
 }
 

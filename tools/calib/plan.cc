@@ -210,7 +210,9 @@ bool PredictCorners(const PlanProblem& problem,
   for (const Eigen::Vector3d& point : points) {
     const Eigen::Vector3d in_camera = camera_from_target * point;
     Eigen::Vector2d uv;
-    if (!(in_camera.z() > 1e-3) || !Project(problem.camera, in_camera, &uv)) {
+    // A wide-angle model sees past 90 deg: its own valid region decides.
+    if ((!IsWideAngle(problem.camera.model) && !(in_camera.z() > 1e-3)) ||
+        !Project(problem.camera, in_camera, &uv)) {
       ++behind;
       continue;
     }

@@ -127,7 +127,15 @@ TEST_F(DatasetIoTest, CameraProblems) {
   ExpectError(
       Replace(base, "model: opencv", "model: fisheye"),
       "model:",
-      "key 'camera.model': unknown camera model 'fisheye' (pinhole or opencv)");
+      "key 'camera.model': unknown camera model 'fisheye' (pinhole, opencv, "
+      "kannala_brandt, double_sphere, eucm or mei)");
+  // A wide-angle model with the wrong number of coefficients, and one
+  // with intrinsics but no distortion.
+  ExpectError(Replace(Replace(base, "model: opencv", "model: double_sphere"),
+                      "[0.1, -0.05, 0.001, 0.002, 0.01]", "[0.1, -0.05, 0.5]"),
+              "distortion:",
+              "key 'camera.distortion': expected 2 values [xi, alpha] for "
+              "model 'double_sphere', got 3");
   ExpectError(
       Replace(base, "[0.1, -0.05, 0.001, 0.002, 0.01]", "[0.1, -0.05, 0.001]"),
       "distortion:",
@@ -152,6 +160,51 @@ TEST_F(DatasetIoTest, CameraProblems) {
               "key 'camera.intrinsics': expected 4 values, got 3");
 }
 
+
+}  // namespace
+}  // namespace handeye
+
+namespace handeye {
+namespace {
+
+// Every wide-angle model reads with its coefficients and writes back as it
+// was read.
+TEST_F(DatasetIoTest, WideAngleModelsReadAndWriteBack) {
+  const std::string base = std::string(kHeader) + kGoodSample;
+  const struct {
+    const char* name;
+    const char* distortion;
+    CameraModelType model;
+    size_t count;
+  } cases[] = {
+      {"kannala_brandt", "[0.02, -0.005, 0.001, -0.0002]",
+       CameraModelType::kKannalaBrandt, 4},
+      {"double_sphere", "[-0.2, 0.6]", CameraModelType::kDoubleSphere, 2},
+      {"eucm", "[0.6, 1.1]", CameraModelType::kEucm, 2},
+      {"mei", "[1.2, -0.15, 0.03, 0.0002, -0.0001]", CameraModelType::kMei, 5},
+  };
+  for (const auto& c : cases) {
+    const std::string text =
+        Replace(Replace(base, "model: opencv", std::string("model: ") + c.name),
+                "[0.1, -0.05, 0.001, 0.002, 0.01]", c.distortion);
+    ASSERT_TRUE(Read(text)) << error_;
+    ASSERT_TRUE(dataset_.camera.has_value());
+    EXPECT_EQ(dataset_.camera->model, c.model);
+    EXPECT_EQ(dataset_.camera->distortion.size(), c.count);
+    const Dataset first = dataset_;
+    ASSERT_TRUE(Read(DatasetToYaml(first))) << error_;
+    EXPECT_EQ(dataset_.camera->model, c.model);
+    EXPECT_EQ(dataset_.camera->distortion, first.camera->distortion);
+  }
+  // Intrinsics without the model's coefficients.
+  std::string missing = Replace(base, "model: opencv", "model: eucm");
+  missing = Replace(missing, "  distortion: [0.1, -0.05, 0.001, 0.002, 0.01]\n",
+                    "");
+  EXPECT_FALSE(Read(missing));
+  EXPECT_NE(error_.find("model 'eucm' with intrinsics needs distortion"),
+            std::string::npos)
+      << error_;
+}
 
 }  // namespace
 }  // namespace handeye
