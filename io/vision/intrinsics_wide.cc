@@ -56,12 +56,11 @@ bool PoseViews(const CameraModel& camera, std::vector<ViewData>* views) {
   return true;
 }
 
-// The image centre, the model's InitialDistortion and the focal length
-// (fields of view of 60 to 240 deg over the image diagonal) whose PnP of
-// the first views fits best.
+// The image centre, camera->distortion and the focal length (fields of
+// view of 60 to 240 deg over the image diagonal) whose PnP of the first
+// views fits best.
 bool InitialCamera(std::vector<ViewData>* views, CameraModel* camera) {
   CameraModel c = *camera;
-  c.distortion = InitialDistortion(c.model);
   c.cx = 0.5 * (c.width - 1);
   c.cy = 0.5 * (c.height - 1);
   const double half_diagonal = 0.5 * std::hypot(c.width, c.height);
@@ -179,6 +178,45 @@ void Apply(const Eigen::VectorXd& dc, const std::vector<Vector6d>& dv,
   }
 }
 
+// Levenberg-Marquardt from *camera and the views' poses; the final cost
+// (infinite when the start is outside the model).
+double Solve(CameraModel* c, std::vector<ViewData>* views) {
+  std::vector<ViewData>& data = *views;
+  const int nc = 4 + static_cast<int>(c->distortion.size());
+  double cost;
+  if (!TotalCost(*c, data, &cost, nullptr)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  double lambda = 1e-4;
+  Normal n;
+  for (int iteration = 0; iteration < 200 && lambda < 1e12; ++iteration) {
+    if (!BuildNormal(*c, data, nc, &n)) break;
+    bool improved = false;
+    while (!improved && lambda < 1e12) {
+      Eigen::VectorXd dc;
+      std::vector<Vector6d> dv;
+      SolveStep(n, lambda, &dc, &dv, nullptr);
+      CameraModel next = *c;
+      std::vector<ViewData> moved = data;
+      Apply(dc, dv, &next, &moved);
+      double next_cost;
+      if (dc.allFinite() && TotalCost(next, moved, &next_cost, nullptr) &&
+          next_cost < cost) {
+        const bool converged = cost - next_cost <= 1e-12 * cost;
+        *c = next;
+        data.swap(moved);
+        cost = next_cost;
+        lambda = std::max(0.1 * lambda, 1e-12);
+        improved = true;
+        if (converged) lambda = 1e12;
+      } else {
+        lambda *= 10.0;
+      }
+    }
+  }
+  return cost;
+}
+
 }  // namespace
 
 bool CalibrateWideAngle(const std::vector<Eigen::Vector3d>& points,
@@ -198,47 +236,35 @@ bool CalibrateWideAngle(const std::vector<Eigen::Vector3d>& points,
     corners += static_cast<int>(v.uv.size());
     data.push_back(v);
   }
-  CameraModel c = *camera;
-  if (!InitialCamera(&data, &c)) {
+  // From each start (the model's InitialDistortion; for the double
+  // sphere, whose xi and alpha trade against the focal length, a few),
+  // the solution of the lowest cost.
+  std::vector<std::vector<double>> starts = {InitialDistortion(camera->model)};
+  if (camera->model == CameraModelType::kDoubleSphere) {
+    starts = {{0.0, 0.5}, {-0.3, 0.55}, {-0.3, 0.65}, {0.3, 0.55}, {0.3, 0.65}};
+  }
+  CameraModel c;
+  double cost = std::numeric_limits<double>::infinity();
+  for (const std::vector<double>& start : starts) {
+    CameraModel trial = *camera;
+    trial.distortion = start;
+    std::vector<ViewData> posed = data;
+    if (!InitialCamera(&posed, &trial)) continue;
+    const double trial_cost = Solve(&trial, &posed);
+    if (trial_cost < cost) {
+      cost = trial_cost;
+      c = trial;
+      data.swap(posed);
+    }
+  }
+  if (!std::isfinite(cost)) {
     *error = std::string("intrinsics calibration of the ") +
-             CameraModelName(c.model) +
+             CameraModelName(camera->model) +
              " camera found no focal length that poses every view";
     return false;
   }
   const int nc = 4 + static_cast<int>(c.distortion.size());
-  double cost;
-  if (!TotalCost(c, data, &cost, nullptr)) {
-    *error = "intrinsics calibration: a corner is outside the valid region "
-             "of the starting camera";
-    return false;
-  }
-  double lambda = 1e-4;
   Normal n;
-  for (int iteration = 0; iteration < 200 && lambda < 1e12; ++iteration) {
-    if (!BuildNormal(c, data, nc, &n)) break;
-    bool improved = false;
-    while (!improved && lambda < 1e12) {
-      Eigen::VectorXd dc;
-      std::vector<Vector6d> dv;
-      SolveStep(n, lambda, &dc, &dv, nullptr);
-      CameraModel next = c;
-      std::vector<ViewData> moved = data;
-      Apply(dc, dv, &next, &moved);
-      double next_cost;
-      if (dc.allFinite() && TotalCost(next, moved, &next_cost, nullptr) &&
-          next_cost < cost) {
-        const bool converged = cost - next_cost <= 1e-12 * cost;
-        c = next;
-        data.swap(moved);
-        cost = next_cost;
-        lambda = std::max(0.1 * lambda, 1e-12);
-        improved = true;
-        if (converged) lambda = 1e12;
-      } else {
-        lambda *= 10.0;
-      }
-    }
-  }
   std::vector<double> per_view;
   if (!TotalCost(c, data, &cost, &per_view) || !BuildNormal(c, data, nc, &n) ||
       !(c.fx > 0.0) || !(c.fy > 0.0)) {

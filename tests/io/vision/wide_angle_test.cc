@@ -110,7 +110,8 @@ TEST_P(WideVisionTest, IntrinsicsFromTheViewsWithinFourSigma) {
   ASSERT_TRUE(CalibrateIntrinsics(*dataset.target, views, IntrinsicsOptions(),
                                   &camera, &summary, &error))
       << error;
-  EXPECT_NEAR(summary.rms_px, 0.3, 0.05);
+  // Per-corner Euclidean RMS: sqrt(2) x the per-axis sigma.
+  EXPECT_NEAR(summary.rms_px, 0.3 * std::sqrt(2.0), 0.05);
   const CameraModel& t = truth.camera;
   std::vector<double> expected = {t.fx, t.fy, t.cx, t.cy};
   expected.insert(expected.end(), t.distortion.begin(), t.distortion.end());
