@@ -3,6 +3,7 @@
 // camchain and as a ROS camera_info file (written here, every number with
 // 17 significant digits) gives the same calibration to 1e-9; and a
 // wide-angle dataset without intrinsics is calibrated from its views.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -103,8 +104,10 @@ TEST(CameraFileCalibrate, CamchainAndCameraInfoMatchTheDatasetsIntrinsics) {
 }
 
 // No intrinsics in the dataset: the pipeline calibrates the 190 deg lens
-// from the views first; the hand-eye then lands within 4 of its standard
-// deviations of the truth on every component.
+// from the views first, then refines them with the hand-eye
+// (--refine_intrinsics: covariance rows camera.fx .. camera.k4); the
+// hand-eye lands within 4 of its standard deviations of the truth on every
+// component.
 TEST(CameraFileCalibrate, WideAngleIntrinsicsFromTheViews) {
   Dataset dataset;
   SceneTruth truth;
@@ -113,6 +116,7 @@ TEST(CameraFileCalibrate, WideAngleIntrinsicsFromTheViews) {
   dataset.camera->distortion.clear();
   CalibrateOptions options;
   options.leave_one_out = false;
+  options.refine_options.refine_intrinsics = true;
   CalibrateOutput out;
   std::string error;
   ASSERT_TRUE(Calibrate(options, dataset, &out, &error)) << error;
@@ -122,7 +126,13 @@ TEST(CameraFileCalibrate, WideAngleIntrinsicsFromTheViews) {
   ASSERT_TRUE(out.result.refined.has_value());
   ASSERT_TRUE(out.result.uncertainty.has_value());
   const Eigen::MatrixXd& p = out.result.uncertainty->covariance;
-  ASSERT_GE(p.rows(), 12);
+  ASSERT_GE(p.rows(), 20);
+  const std::vector<std::string>& labels =
+      out.result.uncertainty->covariance_labels;
+  EXPECT_NE(std::find(labels.begin(), labels.end(), "camera.k4"),
+            labels.end());
+  EXPECT_NE(std::find(labels.begin(), labels.end(), "camera.fx"),
+            labels.end());
   Eigen::Matrix<double, 12, 1> e;
   e << PoseTangentError(out.result.refined->robot_side, truth.robot_side),
       PoseTangentError(out.result.refined->world_side, truth.world_side);
