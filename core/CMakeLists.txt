@@ -7,6 +7,7 @@ handeye_add_library(core EXPORT core SOURCES
   dual_quaternion.h dual_quaternion.cc
   kinematics.h kinematics.cc
   camera.h
+  intrinsics_provenance.h
   target.h target.cc
   dataset.h dataset.cc
   rig.h rig.cc

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "core/camera.h"
+#include "core/intrinsics_provenance.h"
 #include "core/kinematics.h"
 #include "core/rigid3.h"
 #include "core/target.h"
@@ -99,6 +100,8 @@ struct TimeOffset {
 struct Dataset {
   Setup setup = Setup::kEyeInHand;
   std::optional<CameraModel> camera;
+  // Where `camera`'s intrinsics came from (core/intrinsics_provenance.h).
+  std::optional<IntrinsicsProvenance> camera_provenance;
   // A camera rig (core/rig.h) instead of `camera`: one or more cameras,
   // observed through each sample's `views`.
   std::vector<RigCamera> cameras;

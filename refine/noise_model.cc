@@ -49,6 +49,43 @@ std::string NotFittedReason(RobotNoise model, const std::string& why) {
          "); the robot poses are taken as exact";
 }
 
+double CameraLrThreshold(int dof) {
+  // chi2 quantiles at 1 - 1e-3, dof 1..12.
+  static const double kTable[12] = {10.828, 13.816, 16.266, 18.467,
+                                    20.515, 22.458, 24.322, 26.124,
+                                    27.877, 29.588, 31.264, 32.909};
+  if (dof < 1) dof = 1;
+  if (dof > 12) dof = 12;
+  return kTable[dof - 1];
+}
+
+NoiseCause ChooseNoiseCause(double lr_robot, double lr_camera,
+                            int camera_dof) {
+  const double robot = lr_robot - kRobotNoiseLrThreshold;
+  const double camera =
+      camera_dof > 0 ? lr_camera - CameraLrThreshold(camera_dof) : -1.0;
+  if (robot <= 0.0 && camera <= 0.0) return NoiseCause::kNone;
+  return camera > robot ? NoiseCause::kCamera : NoiseCause::kRobot;
+}
+
+std::string CameraOrRobotReason(NoiseCause cause, RobotNoise robot,
+                                double lr_robot, double lr_camera,
+                                int camera_dof) {
+  char buffer[384];
+  const char* name = RobotNoiseName(robot);
+  const char* lead = cause == NoiseCause::kCamera
+                         ? "the camera: the intrinsics explain the data"
+                     : cause == NoiseCause::kRobot
+                         ? "robot noise detected: the robot explains the data"
+                         : "neither camera nor robot noise detected";
+  std::snprintf(buffer, sizeof(buffer),
+                "%s (camera-or-robot test: -2 log(L_none / L_camera) = %.3g "
+                "vs %.3g, %d dof; -2 log(L_none / L_%s) = %.3g vs %.3g)",
+                lead, lr_camera, CameraLrThreshold(camera_dof), camera_dof,
+                name, lr_robot, kRobotNoiseLrThreshold);
+  return buffer;
+}
+
 bool ParseRobotNoise(const std::string& name, RobotNoise* noise) {
   CHECK(noise != nullptr);
   for (RobotNoise n : {RobotNoise::kAuto, RobotNoise::kNone,

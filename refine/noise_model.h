@@ -76,6 +76,31 @@ std::string ScoreScreenReason(RobotNoise model, double score);
 std::string LikelihoodRatioReason(RobotNoise model, double lr);
 std::string NotFittedReason(RobotNoise model, const std::string& why);
 
+// Camera or robot? Intrinsics given from elsewhere and held fixed carry an
+// error that is the same in every view; the per-view robot corrections
+// absorb part of it and it looks like robot noise. The camera is then a
+// candidate cause beside the robot: the pixel-only model with the
+// intrinsics (and the model's distortion; a pinhole camera gets OpenCV's
+// five terms) free, `dof` free parameters after the identifiability check.
+// Its statistic -2 log(L_none / L_camera) = n log(s_none^2 / s_camera^2)
+// (n residual rows, s^2 the ML per-axis variances) is chi-square with dof
+// degrees of freedom when the intrinsics are right; its threshold is that
+// distribution's 1e-3 false-alarm point (CameraLrThreshold). Each candidate's
+// margin is its statistic minus its threshold (the robot's
+// kRobotNoiseLrThreshold); the candidate with the larger positive margin
+// explains the data and wins, neither when both margins are <= 0.
+enum class NoiseCause { kNone, kRobot, kCamera };
+
+// The 1e-3 upper point of chi-square with `dof` degrees of freedom (1..12;
+// clamped to that range).
+double CameraLrThreshold(int dof);
+NoiseCause ChooseNoiseCause(double lr_robot, double lr_camera,
+                            int camera_dof);
+// noise.chosen_by when the test ran: which cause won and both statistics.
+std::string CameraOrRobotReason(NoiseCause cause, RobotNoise robot,
+                                double lr_robot, double lr_camera,
+                                int camera_dof);
+
 struct NoiseComponent {
   std::string name;   // "pixel", "robot_joint", "robot_rotation", ...
   double sigma = 0.0;  // in `unit`

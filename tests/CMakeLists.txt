@@ -78,6 +78,7 @@ handeye_add_test(refine_rig_noise_test
 handeye_add_test(refine_crlb_independent_test
                  SOURCES refine/crlb_independent_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_test SOURCES refine/noise_model_test.cc LIBS handeye::refine)
+handeye_add_test(refine_noise_cause_test SOURCES refine/noise_cause_test.cc LIBS handeye::refine)
 handeye_add_test(refine_noise_model_score_test SOURCES refine/noise_model_score_test.cc LIBS handeye::refine)
 handeye_add_test(refine_pose_samples_test SOURCES refine/pose_samples_test.cc LIBS handeye::refine)
 handeye_add_test(refine_kinematic_chain_refine_test
@@ -108,6 +109,9 @@ handeye_add_test(io_formats_urdf_chain_test
 handeye_add_test(io_formats_dataset_time_offset_test
                  SOURCES io/formats/dataset_time_offset_test.cc
                  LIBS handeye::formats)
+handeye_add_test(io_formats_camera_provenance_test
+                 SOURCES io/formats/camera_provenance_test.cc
+                 LIBS handeye::formats)
 
 # The fuzzers' seeds, replayed through the readers and importers.
 handeye_add_test(io_formats_fuzz_seeds_test SOURCES io/formats/fuzz_seeds_test.cc
@@ -134,7 +138,8 @@ handeye_add_test(io_import_opencv_pairs_test
                  LIBS handeye::import handeye_opencv::core)
 
 # io/vision/
-foreach(test render detect pnp charuco marker modified_circle_grid intrinsics)
+foreach(test render detect pnp charuco marker modified_circle_grid intrinsics
+             intrinsics_covariance)
   handeye_add_test(io_vision_${test}_test SOURCES io/vision/${test}_test.cc
                    LIBS handeye::vision)
 endforeach()
@@ -214,7 +219,8 @@ add_dependencies(tools_cli_import_streams_cli_test handeye)
 foreach(test calibrate calibrate_nees leave_one_out qa_verdict
              motion_diversity result_files result_files_interrupt
              result_numbers pose_only pose_only_mc
-             report_next_views camera_model_check progress overlays
+             report_next_views camera_model_check camera_or_robot
+             progress overlays
              diagnose calibrate_conventions plausibility)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc

@@ -12,6 +12,7 @@ handeye_add_library(formats EXPORT formats SOURCES
   internal/yaml_reader.h internal/yaml_reader.cc
   internal/yaml_reader_models.cc internal/yaml_reader_urdf.cc
   internal/yaml_reader_rig.h internal/yaml_reader_rig.cc
+  internal/camera_provenance_io.h internal/camera_provenance_io.cc
   dataset_io.h dataset_io.cc dataset_write.cc
   dataset_angle_unit.h dataset_angle_unit.cc
   diagnose_io.h diagnose_io.cc

@@ -9,6 +9,7 @@
 
 #include "core/limits.h"
 #include "core/rig.h"
+#include "io/formats/internal/camera_provenance_io.h"
 #include "io/formats/internal/yaml_reader.h"
 #include "io/formats/internal/yaml_reader_rig.h"
 
@@ -106,6 +107,8 @@ void DatasetParser::Parse(const YAML::Node& root, Dataset* dataset) {
   }
   if (YamlReader::Has(root, "camera")) {
     dataset->camera = reader_.Camera(root["camera"], "camera");
+    dataset->camera_provenance =
+        internal::ReadCameraProvenance(reader_, root["camera"], "camera");
   }
   if (YamlReader::Has(root, "cameras")) {
     if (dataset->camera.has_value()) {

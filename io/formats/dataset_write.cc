@@ -6,6 +6,7 @@
 #include "core/rig.h"
 #include "io/formats/atomic_file.h"
 #include "io/formats/dataset_io.h"
+#include "io/formats/internal/camera_provenance_io.h"
 #include "io/formats/internal/yaml_reader_rig.h"
 #include "io/formats/internal/yaml_writer.h"
 
@@ -26,8 +27,14 @@ std::string DatasetToYaml(const Dataset& dataset) {
                                ", std_s: " + FormatNumber(offset.std_s) +
                                ", method: " + QuoteString(offset.method) + "}");
   }
-  if (dataset.camera.has_value())
-    internal::WriteCamera("camera", *dataset.camera, &w);
+  if (dataset.camera.has_value()) {
+    w.Open("camera");
+    internal::WriteCameraFields(*dataset.camera, &w);
+    if (dataset.camera_provenance.has_value()) {
+      internal::WriteCameraProvenance(*dataset.camera_provenance, &w);
+    }
+    w.Close();
+  }
   if (IsRig(dataset)) internal::WriteRigCameras(dataset, &w);
   if (dataset.target.has_value())
     internal::WriteTarget("target", *dataset.target, &w);

@@ -129,6 +129,19 @@ struct NoiseModelInfo {
   std::vector<ResultNoiseComponent> components;
 };
 
+// How the calibration treated the camera's intrinsics (`intrinsics`):
+// where they came from ("views": calibrated from the dataset's own views;
+// "given"), whether they were refined jointly with the two unknowns, and
+// why (one sentence: the source, the flag, or the camera-or-robot test).
+struct IntrinsicsInfo {
+  std::string source = "given";  // views | given
+  bool refined = false;
+  std::string reason;
+  // Their covariance entered the answer's (held intrinsics of known
+  // uncertainty).
+  bool covariance_propagated = false;
+};
+
 struct SolverInfo {
   int iterations = 0;
   std::string termination;
@@ -163,6 +176,7 @@ struct CalibrationResult {
   std::optional<RefinedSolution> refined;  // absent when refinement is off
   std::optional<Uncertainty> uncertainty;
   std::optional<NoiseModelInfo> noise;  // with the refinement
+  std::optional<IntrinsicsInfo> intrinsics;  // corner data, refined
   Residuals residuals;
   std::optional<SolverInfo> solver;
   // Free-form snippets for other tools, keyed by name (`exports`), e.g.

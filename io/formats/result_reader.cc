@@ -260,6 +260,7 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
                      "refined",
                      "uncertainty",
                      "noise",
+                     "intrinsics",
                      "residuals",
                      "solver",
                      "exports",
@@ -335,6 +336,27 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
   }
   if (YamlReader::Has(root, "noise")) {
     result->noise = ParseNoise(root["noise"]);
+  }
+  if (YamlReader::Has(root, "intrinsics")) {
+    const YAML::Node node = root["intrinsics"];
+    reader_.ExpectMap(node, "intrinsics",
+                      {"source", "refined", "covariance_propagated",
+                       "reason"});
+    IntrinsicsInfo info;
+    info.source = String(node, "intrinsics", "source");
+    if (info.source != "views" && info.source != "given") {
+      reader_.Fail(node["source"], "intrinsics.source",
+                   "unknown source '" + info.source + "' (views | given)");
+    }
+    for (const char* key : {"refined", "covariance_propagated"}) {
+      if (YamlReader::Has(node, key)) {
+        (std::string(key) == "refined" ? info.refined
+                                       : info.covariance_propagated) =
+            reader_.Bool(node[key], JoinKey("intrinsics", key));
+      }
+    }
+    info.reason = String(node, "intrinsics", "reason");
+    result->intrinsics = info;
   }
   result->residuals = ParseResiduals(reader_.Required(root, "", "residuals"));
   if (YamlReader::Has(root, "solver")) {

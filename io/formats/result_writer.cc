@@ -238,6 +238,15 @@ std::string ResultToYaml(const CalibrationResult& result) {
     w.Close();
     w.Close();
   }
+  if (result.intrinsics.has_value()) {
+    const IntrinsicsInfo& i = *result.intrinsics;
+    w.Field("intrinsics",
+            "{source: " + QuoteString(i.source) +
+                ", refined: " + (i.refined ? "true" : "false") +
+                ", covariance_propagated: " +
+                (i.covariance_propagated ? "true" : "false") +
+                ", reason: " + QuoteString(i.reason) + "}");
+  }
   w.Open("residuals");
   w.Field("rms_px", FormatNumber(result.residuals.rms_px));
   w.Field("median_px", FormatNumber(result.residuals.median_px));

@@ -10,6 +10,7 @@ handeye_add_library(vision EXPORT vision SOURCES
   aruco.h aruco.cc
   marker_edges.h marker_edges.cc
   intrinsics.h intrinsics.cc
+  internal/intrinsics_covariance.h intrinsics_covariance.cc
   overlay.h overlay.cc
   image_file.h image_file.cc image_png.cc image_jpeg.cc
   image_tiff.cc image_webp.cc image_bmp.cc image_pnm.cc

@@ -5,6 +5,8 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "io/vision/internal/intrinsics_covariance.h"
+
 namespace handeye {
 
 bool IntrinsicsOptions::IsValid(std::string* error) const {
@@ -128,6 +130,11 @@ bool CalibrateIntrinsics(const TargetSpec& target,
     p.value = i < 4 ? values[i] : camera->distortion[i - 4];
     p.stddev = std_intrinsics.at<double>(i);
     summary->parameters.push_back(p);
+  }
+  if (!internal::IntrinsicsCovariance(object, image, rvecs, tvecs, k, d,
+                                      4 + num_distortion,
+                                      &summary->covariance)) {
+    summary->covariance.resize(0, 0);
   }
   return true;
 }

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "core/camera.h"
 #include "core/dataset.h"
 #include "core/target.h"
@@ -36,6 +38,12 @@ struct IntrinsicsSummary {
   // Jacobian at the solution scaled by the residual variance per degree of
   // freedom (so they assume independent corner errors).
   std::vector<IntrinsicUncertainty> parameters;
+  // The full covariance of `parameters` (same order, px and unitless; the
+  // poses profiled out; io/vision/internal/intrinsics_covariance.h), scaled
+  // by the residual rows' degrees of freedom (OpenCV's stds above divide by
+  // corners - parameters instead, about sqrt(2) larger); empty when it
+  // could not be formed.
+  Eigen::MatrixXd covariance;
 };
 
 // Calibrates *camera from views[i] (the corners of view i; ids on

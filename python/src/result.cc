@@ -82,6 +82,7 @@ CalibrateSettings SettingsFromOptions(const py::dict& options) {
         throw Error(what + ": expected True or False");
       }
       *f.value = value.cast<bool>();
+      if (key == "refine_intrinsics") s.refine_intrinsics_given = true;
     }
     for (const auto& t : strings) {
       if (key != t.name) continue;

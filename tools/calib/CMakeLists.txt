@@ -5,6 +5,7 @@
 handeye_add_library(calib EXPORT calib SOURCES
   pipeline.h pipeline.cc
   calibrate.h calibrate.cc calibrate_noise.h calibrate_noise.cc
+  intrinsics_plan.h intrinsics_plan.cc camera_or_robot.h camera_or_robot.cc
   calibrate_rig.h calibrate_rig.cc
   calibrate_conventions.h calibrate_conventions.cc
   internal/rig_labels.h internal/rig_labels.cc

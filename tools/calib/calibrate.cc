@@ -19,6 +19,7 @@
 #include "tools/calib/calibrate_noise.h"
 #include "tools/calib/calibrate_outputs.h"
 #include "tools/calib/calibrate_rig.h"
+#include "tools/calib/intrinsics_plan.h"
 #include "tools/calib/leave_one_out.h"
 #include "tools/calib/plausibility.h"
 
@@ -308,11 +309,17 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   result.residuals.rms_px = closed_rms;
 
   DistortionCheck distortion;
+  // The options the refinement ran with (the intrinsics' plan), for the
+  // report's leave-one-view-out too.
+  CalibrateOptions effective = options;
   if (options.refine) {
     RefineResult& refined = out->refine_result;
     RefineSummary& summary = out->refine_summary;
+    const IntrinsicsPlan plan = PlanIntrinsics(options, dataset,
+                                               out->intrinsics);
+    RefineOptions& refine_options = effective.refine_options;
+    refine_options.refine_intrinsics |= plan.refine;
     // The report's leave-one-view-out takes its folds from this solve.
-    RefineOptions refine_options = options.refine_options;
     refine_options.leave_one_out_steps = options.leave_one_out;
     if (!Refine(used_dataset, RefineInput{chosen.robot_side, chosen.world_side},
                 refine_options, &refined, &summary)) {
@@ -321,6 +328,12 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
       return false;
     }
     out->refined = true;
+    RefitWithoutWeakDistortion(
+        used_dataset, RefineInput{chosen.robot_side, chosen.world_side},
+        &refine_options, &refined, &summary);
+    const std::string intrinsics_text = SettleIntrinsics(
+        plan, used_dataset, &refine_options, out, &distortion);
+    refine_options.leave_one_out_steps = false;
     console->Printf("  %-14s %-6s %9s", "refined",
                     RefineStatusName(summary.status),
                     ResidualText(used_dataset, EstimateOf(refined),
@@ -333,15 +346,13 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
           FormatError(refined.world_side, truth->world_side).c_str());
     }
     console->Printf("\n");
+    console->Printf("%s", intrinsics_text.c_str());
     const RefineOptions& ro = options.refine_options;
     const bool chosen_by_flag = ro.robot_noise != RobotNoise::kAuto ||
                                 ro.joint_correction_sigma_rad > 0.0 ||
                                 ro.pose_correction_sigma_rad > 0.0;
-    AddRefinement(dataset, records, refined, summary, chosen_by_flag,
+    AddRefinement(out->dataset, records, refined, summary, chosen_by_flag,
                   &result, console);
-    if (!out->intrinsics.performed) {
-      distortion = CheckCameraDistortion(used_dataset, ro, refined, summary);
-    }
   } else {
     for (const ViewRecord& r : records) {
       result.residuals.samples.push_back(
@@ -353,7 +364,7 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
 
   const auto report_start = std::chrono::steady_clock::now();
   std::map<std::string, double> jackknife;
-  ReportInputs report_inputs = MakeReportInputs(options, *out);
+  ReportInputs report_inputs = MakeReportInputs(effective, *out);
   report_inputs.jackknife_std = &jackknife;
   result.report = BuildReportData(report_inputs, result);
   result.report->camera.distortion_check = distortion.text;

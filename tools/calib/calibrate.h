@@ -32,6 +32,12 @@ struct CalibrateOptions {
   // Loss, loss scale, refine_robot, refine_intrinsics, the joint and pose
   // correction priors (SI: radians, metres).
   RefineOptions refine_options;
+  // Intrinsics calibrated from the dataset's own views (by this run, or by
+  // `handeye detect`: camera.calibrated_from) are refined jointly with the
+  // two unknowns even when refine_options.refine_intrinsics is false (the
+  // identifiability check fixes what the views cannot separate). False:
+  // refine_options.refine_intrinsics alone decides.
+  bool refine_intrinsics_from_views = true;
   QaLimits qa;
   bool leave_one_out = true;
   LeaveOneOutProgress leave_one_out_progress;  // may be empty

@@ -163,6 +163,7 @@ bool CalibrateOptionsFromSettings(const CalibrateSettings& settings,
     return false;
   }
   options->refine = settings.refine;
+  options->refine_intrinsics_from_views = !settings.refine_intrinsics_given;
   options->leave_one_out = settings.loo;
   return true;
 }

@@ -18,6 +18,10 @@ struct CalibrateSettings {
   bool refine = true;
   bool refine_robot = false;
   bool refine_intrinsics = false;
+  // The user named refine_intrinsics (either way): then it decides alone;
+  // else intrinsics calibrated from the same views are refined by default
+  // (CalibrateOptions::refine_intrinsics_from_views).
+  bool refine_intrinsics_given = false;
   std::string loss = "huber";
   double loss_scale_px = 1.0;
   double joint_sigma_deg = 0.0;

@@ -157,6 +157,18 @@ bool CalibrateIntrinsicsIfMissing(Dataset* dataset,
   out->performed = true;
   out->rms_px = summary.rms_px;
   out->parameters = summary.parameters;
+  // The record that goes into a dataset written from this one (detect),
+  // so that a later calibration knows the intrinsics came from these views.
+  IntrinsicsProvenance provenance;
+  provenance.calibrated_from = kCalibratedFromViews;
+  if (summary.covariance.rows() ==
+      static_cast<int>(summary.parameters.size())) {
+    for (const IntrinsicUncertainty& p : summary.parameters) {
+      provenance.labels.push_back("camera." + p.name);
+    }
+    provenance.covariance = summary.covariance;
+  }
+  dataset->camera_provenance = provenance;
   return true;
 }
 

@@ -40,7 +40,10 @@ DEFINE_string(method, "dq_two_step",
               "computed and reported)");
 DEFINE_bool(refine, true, "refine on the corner reprojection error");
 DEFINE_bool(refine_robot, false, "also refine the robot's DH offsets");
-DEFINE_bool(refine_intrinsics, false, "also refine the camera intrinsics");
+DEFINE_bool(refine_intrinsics, false,
+            "also refine the camera intrinsics (default: refined when they "
+            "were calibrated from the same views, by detect or by this run; "
+            "--refine_intrinsics=false holds them)");
 DEFINE_string(export_urdf, "",
               "with --refine_robot and a URDF robot: also write the refined "
               "chain to this file as a URDF (its joint origins carry the "
@@ -175,6 +178,8 @@ CalibrateSettings SettingsFromFlags() {
   s.refine = FLAGS_refine;
   s.refine_robot = FLAGS_refine_robot;
   s.refine_intrinsics = FLAGS_refine_intrinsics;
+  s.refine_intrinsics_given =
+      !gflags::GetCommandLineFlagInfoOrDie("refine_intrinsics").is_default;
   s.loss = FLAGS_loss;
   s.loss_scale_px = FLAGS_loss_scale_px;
   s.joint_sigma_deg = FLAGS_joint_sigma_deg;

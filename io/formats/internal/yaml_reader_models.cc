@@ -201,7 +201,8 @@ std::vector<double> YamlReader::JointReadings(const YAML::Node& node,
 CameraModel YamlReader::Camera(const YAML::Node& node,
                                const std::string& key) const {
   ExpectMap(
-      node, key, {"width", "height", "model", "intrinsics", "distortion"});
+      node, key, {"width", "height", "model", "intrinsics", "distortion",
+                  "calibrated_from", "covariance"});
   CameraModel camera;
   for (const char* name : {"width", "height"}) {
     const YAML::Node value = Required(node, key, name, "image size in pixels");
