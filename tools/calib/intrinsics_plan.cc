@@ -277,6 +277,13 @@ std::string SettleIntrinsics(const IntrinsicsPlan& plan, const Dataset& used,
         info.refined = true;
         info.reason = "given, refined jointly with the two unknowns: " +
                       test.reason;
+      } else {
+        // The robot explains more than the camera alone, yet a lens
+        // distortion the intrinsics leave out may still carry most of the
+        // robot's estimated error: the camera-model check says so.
+        const DistortionCheck distortion = CheckCameraDistortion(
+            used, *options, out->refine_result, out->refine_summary);
+        if (distortion.suspect) *check = distortion;
       }
     } else {
       *check = CheckCameraDistortion(used, *options, out->refine_result,
