@@ -8,6 +8,7 @@ handeye_add_library(core EXPORT core SOURCES
   kinematics.h kinematics.cc
   camera.h camera.cc camera_models.h camera_jacobian.h camera_jacobian.cc
   camera_unproject.h camera_unproject.cc
+  intrinsics_provenance.h
   target.h target.cc
   dataset.h dataset.cc
   rig.h rig.cc

@@ -301,6 +301,7 @@ bool CalibrateWideAngle(const std::vector<Eigen::Vector3d>& points,
     p.stddev = std::sqrt(std::max(covariance(i, i), 0.0));
     summary->parameters.push_back(p);
   }
+  summary->covariance = covariance;
   return true;
 }
 
