@@ -12,6 +12,7 @@ handeye_add_library(core EXPORT core SOURCES
   rig.h rig.cc
   axyb_mapping.h
   statistics.h statistics.cc
+  chi_square.h chi_square.cc
   target_symmetry.h target_symmetry.cc
   closed_form.h closed_form.cc
   diagnosis.h diagnosis.cc

@@ -29,6 +29,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/rig_noise.h internal/rig_noise.cc
   internal/leave_one_out_steps.h internal/leave_one_out_steps.cc
   noise_model.h noise_model.cc
+  unknowns_prior.h unknowns_prior.cc
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres
                       PRIVATE glog::glog)

@@ -41,6 +41,7 @@
 #include "core/rigid3.h"
 #include "refine/covariance.h"
 #include "refine/noise_model.h"
+#include "refine/unknowns_prior.h"
 
 namespace handeye {
 
@@ -162,6 +163,12 @@ struct RefineOptions {
   // Also form the one-step leave-one-view-out estimates
   // (RefineResult::leave_one_out) from the final solve.
   bool leave_one_out_steps = false;
+
+  // A Gaussian prior on the two unknowns (refine/unknowns_prior.h): a
+  // stored estimate and its covariance, so that new views update it. The
+  // corners are then whitened by their actual noise (as with the robot
+  // correction priors). One camera only (not a rig).
+  std::optional<UnknownsPrior> prior;
 
   bool IsValid(std::string* error) const;
 };

@@ -52,6 +52,7 @@ handeye_add_test(core_closed_form_refusal_test
                  SOURCES core/closed_form_refusal_test.cc)
 handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
 handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
+handeye_add_test(core_chi_square_test SOURCES core/chi_square_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
 handeye_add_test(core_sim_scene_noise_test SOURCES core/sim/scene_noise_test.cc)
 handeye_add_test(core_axyb_mapping_test SOURCES core/axyb_mapping_test.cc)
@@ -194,13 +195,16 @@ handeye_add_test(tools_bench_progress_test
 # tools/cli/: the handeye command, run as a user runs it.
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
              import_chain relabel_guard cli_table rig_cli import_layouts
-             robot_models_cli hostile_input_cli jackknife_cli diagnose_cli)
+             robot_models_cli hostile_input_cli jackknife_cli diagnose_cli
+             verify_cli)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE
     HANDEYE_BINARY="$<TARGET_FILE:handeye>")
   add_dependencies(tools_cli_${test}_test handeye)
 endforeach()
+target_compile_definitions(tools_cli_verify_cli_test PRIVATE
+  HANDEYE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The bound that the simulate -> calibrate sigmas are checked against.
 target_link_libraries(tools_cli_calibrate_e2e_test PRIVATE handeye::refine)
 handeye_add_test(tools_cli_import_streams_cli_test
@@ -215,7 +219,8 @@ foreach(test calibrate calibrate_nees leave_one_out qa_verdict
              motion_diversity result_files result_files_interrupt
              result_numbers pose_only pose_only_mc
              report_next_views camera_model_check progress overlays
-             diagnose calibrate_conventions plausibility)
+             diagnose calibrate_conventions plausibility verify prior
+             working_points)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h

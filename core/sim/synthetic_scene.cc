@@ -213,6 +213,10 @@ bool SynthesizeScene(const SceneOptions& options,
   t.world_side = setup == Setup::kEyeInHand
                      ? home_pose * x * home_view
                      : home_pose * x * home_view.Inverse();
+  // A bumped camera: moved in its own frame after the cell was laid out.
+  Rigid3d& camera_pose =
+      setup == Setup::kEyeInHand ? t.robot_side : t.world_side;
+  camera_pose.translation += camera_pose.rotation * options.camera_shift;
   const Rigid3d& y = t.world_side;
 
   // Views: sample, solve IK on the true robot, keep the visible ones.

@@ -127,6 +127,10 @@ struct SceneOptions {
   TargetSpec target = DefaultSceneTarget();
   // The unknown on the robot; unset: DefaultRobotSide(setup, target).
   std::optional<Rigid3d> robot_side;
+  // A bumped camera: after the world unknown is laid out from the robot
+  // side, the camera is moved by this much in its own frame (metres;
+  // flange_from_camera or base_from_camera), the target staying put.
+  Eigen::Vector3d camera_shift = Eigen::Vector3d::Zero();
 
   double outlier_fraction = 0.0;  // of all corners of the dataset, [0, 1)
   double outlier_px = 20.0;       // displacement of an outlier, px

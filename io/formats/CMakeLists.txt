@@ -15,6 +15,8 @@ handeye_add_library(formats EXPORT formats SOURCES
   dataset_io.h dataset_io.cc dataset_write.cc
   dataset_angle_unit.h dataset_angle_unit.cc
   diagnose_io.h diagnose_io.cc
+  verify_io.h verify_io.cc
+  working_point_io.h working_point_io.cc internal/working_point_writer.h
   result_io.h result_writer.cc result_reader.cc result_reader_rig.cc
   internal/result_parser.h
   report_data.h report_data_io.h report_data_io.cc

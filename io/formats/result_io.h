@@ -28,6 +28,7 @@
 #include "core/kinematics.h"
 #include "core/rigid3.h"
 #include "io/formats/report_data.h"
+#include "io/formats/working_point_io.h"
 
 namespace handeye {
 
@@ -172,6 +173,11 @@ struct CalibrationResult {
   std::optional<ReportData> report;
   // A camera rig (see RigSolution).
   std::optional<RigSolution> rig;
+  // calibrate --prior=R: the stored result this one updates, its path and
+  // sha256 (`updated_from`).
+  std::optional<std::pair<std::string, std::string>> updated_from;
+  // --point_mm / --points (`points`; written, not read back).
+  std::vector<WorkingPoint> points;
 
   // The answer: the refined transforms when present, else the closed form.
   const Rigid3d& RobotSide() const {

@@ -264,7 +264,9 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
                      "solver",
                      "exports",
                      "report",
-                     "derived"});
+                     "derived",
+                     "updated_from",
+                     "points"});
   const YAML::Node setup = reader_.Required(root, "", "setup");
   const std::string setup_name = reader_.String(setup, "setup");
   if (!ParseSetup(setup_name, &result->setup)) {
@@ -359,6 +361,16 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
       result->exports[key] =
           reader_.String(it->second, JoinKey("exports", key));
     }
+  }
+  if (YamlReader::Has(root, "updated_from")) {
+    const YAML::Node node = root["updated_from"];
+    reader_.ExpectMap(node, "updated_from", {"path", "sha256"});
+    result->updated_from = std::make_pair(
+        reader_.String(reader_.Required(node, "updated_from", "path"),
+                       "updated_from.path"),
+        YamlReader::Has(node, "sha256")
+            ? reader_.String(node["sha256"], "updated_from.sha256")
+            : std::string());
   }
   if (YamlReader::Has(root, "report")) {
     result->report =

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "io/formats/atomic_file.h"
+#include "io/formats/internal/working_point_writer.h"
 #include "io/formats/internal/yaml_writer.h"
 #include "io/formats/report_data_io.h"
 #include "io/formats/result_io.h"
@@ -151,6 +152,13 @@ std::string ResultToYaml(const CalibrationResult& result) {
   w.Field("dataset",
           "{path: " + QuoteString(result.dataset_path) +
               ", sha256: " + QuoteString(result.dataset_sha256) + "}");
+  if (result.updated_from.has_value()) {
+    w.Comment("updated: the stored result below was the prior (its answer "
+              "and covariance)");
+    w.Field("updated_from",
+            "{path: " + QuoteString(result.updated_from->first) +
+                ", sha256: " + QuoteString(result.updated_from->second) + "}");
+  }
   w.Open("closed_form");
   if (result.rig.has_value()) {
     w.Field("method", QuoteString(result.closed_form.method));
@@ -267,6 +275,7 @@ std::string ResultToYaml(const CalibrationResult& result) {
     }
     w.Close();
   }
+  internal::WriteWorkingPoints(result.points, &w);
   if (result.report.has_value()) {
     internal::WriteReportData("report", setup, *result.report, &w);
   }

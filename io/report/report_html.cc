@@ -392,6 +392,7 @@ std::string RenderReportHtml(const CalibrationResult& result) {
     page += MethodsSection(result);
   }
   page += UncertaintySection(result);
+  page += WorkingPointsSection(result);
   page += NextViewsSection(result);
   page += ResidualsSection(result);
   if (!result.rig.has_value()) page += MotionSection(result);

@@ -1,5 +1,7 @@
 #include "refine/internal/refinement_problem.h"
 
+#include "refine/unknowns_prior.h"
+
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -421,6 +423,12 @@ void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
   }
   if (loss != nullptr && !loss_used) delete loss;
   if (pose_loss != nullptr && !pose_loss_used) delete pose_loss;
+  // The stored estimate as a prior (not tagged: it belongs to no variance
+  // component; EstimateCornerSigma takes its share out of the redundancy).
+  if (options_.prior.has_value()) {
+    problem->AddResidualBlock(UnknownsPriorCost::Create(*options_.prior),
+                              nullptr, robot_side_, world_side_);
+  }
 }
 
 double RefinementProblem::CornerResidualPx(const View& view,

@@ -99,7 +99,11 @@ class RefinementProblem {
   // Problems with terms of known sigma besides the corners: the joint or
   // pose correction priors, whose weight against the corners is only right
   // when the corners are whitened by their actual noise.
-  bool has_priors() const { return joint_corrections_ || pose_corrections_; }
+  // The prior on the two unknowns (options.prior) counts too.
+  bool has_priors() const {
+    return joint_corrections_ || pose_corrections_ ||
+           options_.prior.has_value();
+  }
 
   // Euclidean reprojection error of one corner at the current parameters
   // (infinity behind the camera).

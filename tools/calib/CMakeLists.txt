@@ -20,6 +20,9 @@ handeye_add_library(calib EXPORT calib SOURCES
   calibrate_settings.h calibrate_settings.cc
   plan.h plan.cc plan_problem.cc plan_sampling.cc
   progress.h progress.cc
+  stored_calibration.h stored_calibration.cc
+  working_points.h working_points.cc
+  verify.h verify.cc internal/verify_views.h internal/verify_views.cc
 )
 target_link_libraries(handeye_calib PUBLIC handeye::core handeye::refine
                       handeye::formats handeye::vision handeye::report

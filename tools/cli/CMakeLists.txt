@@ -17,6 +17,8 @@ add_executable(handeye
   command_plan.cc
   print_warnings.cc
   command_diagnose.cc
+  command_verify.cc
+  point_flags.h point_flags.cc
 )
 target_link_libraries(handeye PRIVATE handeye::calib handeye::bench gflags
                       glog::glog)

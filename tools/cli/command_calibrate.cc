@@ -27,6 +27,7 @@
 #include "tools/calib/result_files.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/point_flags.h"
 #include "tools/cli/stage.h"
 #include "tools/cli/simulate_flags.h"
 
@@ -268,7 +269,11 @@ int RunCalibrate() {
                "in the dataset");
     return kExitBadInput;
   }
-
+  std::string prior_sha256;
+  if (!ApplyPriorFlag(&dataset, &options, &prior_sha256, &error)) {
+    PrintError("calibrate", error);
+    return kExitBadInput;
+  }
 
   CalibrateOutput out;
   if (IsRig(dataset)) *loo_unit = "robot poses";
@@ -280,6 +285,10 @@ int RunCalibrate() {
     return ExitCodeOf(out.status);
   }
 
+  if (!AddPriorAndPoints(prior_sha256, &out, &exit_code, &error)) {
+    PrintError("calibrate", error);
+    return exit_code;
+  }
   std::string path, html;
   SetStage("writing result.yaml and report.html");
   if (!WriteResultFiles(out.result, FLAGS_out, &path, &html, &error)) {
@@ -357,7 +366,8 @@ const Command& CalibrateCommand() {
        "qa_max_pose_translation_mm", "qa_max_robot_rotation_deg",
        "qa_max_robot_translation_mm", "qa_max_robot_joint_deg", "qa_strict",
        "qa_max_robot_deg", "qa_max_robot_mm",
-       "overlays", "loo", "cameras", "baseline_mm"},
+       "overlays", "loo", "cameras", "baseline_mm", "prior", "point_mm",
+       "points"},
       &RunCalibrate};
   return command;
 }

@@ -10,6 +10,9 @@
 namespace handeye {
 
 namespace {
+// Flags that may be given more than once: their values are joined with ';'.
+bool IsRepeatable(const std::string& name) { return name == "point_mm"; }
+
 bool IsAllowed(const std::vector<std::string>& allowed,
                const std::string& name) {
   return std::find(allowed.begin(), allowed.end(), name) != allowed.end();
@@ -67,6 +70,12 @@ bool ParseCommandFlags(int argc, char** argv, int first,
         *error = "flag --" + name + " needs a value";
         return false;
       }
+    }
+    std::string current;
+    if (IsRepeatable(name) &&
+        gflags::GetCommandLineOption(name.c_str(), &current) &&
+        !current.empty()) {
+      value = current + ";" + value;
     }
     if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
       *error = "invalid value '" + value + "' for flag --" + name + " (" +

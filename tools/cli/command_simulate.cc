@@ -55,6 +55,10 @@ DEFINE_double(square_mm, 25.0, "corner / dot spacing, mm");
 DEFINE_int32(camera_width, 1600, "image width, pixels");
 DEFINE_int32(camera_height, 1200, "image height, pixels");
 DEFINE_double(focal_px, 1400.0, "focal length, pixels");
+DEFINE_string(camera_shift_mm, "",
+              "x,y,z: a bumped camera, moved by this much in its own frame "
+              "(mm) after the cell was laid out, the target staying put "
+              "(for handeye verify)");
 
 namespace handeye {
 
@@ -116,6 +120,17 @@ bool SceneOptionsFromFlags(SceneOptions* options, std::string* error) {
   options->outlier_fraction = FLAGS_outliers;
   options->outlier_px = FLAGS_outlier_px;
   options->bad_views = FLAGS_bad_views;
+  if (!FLAGS_camera_shift_mm.empty()) {
+    double v[3];
+    char tail = 0;
+    if (std::sscanf(FLAGS_camera_shift_mm.c_str(), "%lf,%lf,%lf%c", &v[0],
+                    &v[1], &v[2], &tail) != 3) {
+      *error = "flag --camera_shift_mm: expected x,y,z in mm, got '" +
+               FLAGS_camera_shift_mm + "'";
+      return false;
+    }
+    options->camera_shift = Eigen::Vector3d(v[0], v[1], v[2]) * 1e-3;
+  }
 
   TargetSpec target;
   if (!ParseTargetType(FLAGS_board, &target.type) ||
@@ -271,7 +286,8 @@ const Command& SimulateCommand() {
        "joint_noise_deg", "dh_noise", "pose_noise_deg", "pose_noise_mm",
        "distortion", "outliers", "outlier_px", "bad_views", "board",
        "board_cols", "board_rows", "square_mm", "camera_width",
-       "camera_height", "focal_px", "cameras", "baseline_mm"},
+       "camera_height", "focal_px", "cameras", "baseline_mm",
+       "camera_shift_mm"},
       &RunSimulate};
   return command;
 }

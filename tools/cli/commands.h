@@ -24,6 +24,7 @@ const Command& BenchCommand();
 const Command& ReportCommand();
 const Command& PlanCommand();
 const Command& DiagnoseCommand();
+const Command& VerifyCommand();
 
 // The image path of a sample of `dataset_path`, rewritten to be valid in
 // a dataset written to `out_dir`: relative to it when both are on one tree,

@@ -9,6 +9,7 @@ inline constexpr int kExitFailure = 1;       // anything else
 inline constexpr int kExitBadInput = 2;      // unusable input or flags
 inline constexpr int kExitUndetermined = 3;  // the data cannot determine it
 inline constexpr int kExitQaFailed = 4;      // --qa_strict and the verdict failed
+inline constexpr int kExitMoved = 4;  // verify: the camera (or target) moved
 
 }  // namespace handeye
 

@@ -24,7 +24,7 @@ namespace {
 std::vector<const Command*> AllCommands() {
   return {&CalibrateCommand(), &SimulateCommand(), &DetectCommand(), &ImportCommand(),
           &ReportCommand(), &BenchCommand(), &PlanCommand(),
-          &DiagnoseCommand()};
+          &DiagnoseCommand(), &VerifyCommand()};
 }
 
 void PrintUsage(FILE* out) {

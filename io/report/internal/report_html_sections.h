@@ -6,6 +6,7 @@
 #define HANDEYE_IO_REPORT_INTERNAL_REPORT_HTML_SECTIONS_H_
 
 #include <string>
+#include <vector>
 
 #include "io/formats/result_io.h"
 
@@ -23,6 +24,13 @@ std::string SetupSection(const CalibrationResult& result);
 std::string DataSection(const CalibrationResult& result);
 std::string CameraSection(const CalibrationResult& result);
 std::string TargetSection(const CalibrationResult& result);
+
+// io/report/report_html_points.cc: the working points and the prior (empty
+// when the result has neither); the points' table, shared with the verify
+// page; "a / b / c" in mm.
+std::string WorkingPointsSection(const CalibrationResult& result);
+std::string WorkingPointsTable(const std::vector<WorkingPoint>& points);
+std::string Triple(const Eigen::Vector3d& v);
 
 // io/report/report_html_answer.cc
 std::string AnswerSection(const CalibrationResult& result);

@@ -1,0 +1,16 @@
+// The chi-square distribution's tail: the p-value of a chi-square statistic
+// (handeye verify's tests).
+#ifndef HANDEYE_CORE_CHI_SQUARE_H_
+#define HANDEYE_CORE_CHI_SQUARE_H_
+
+namespace handeye {
+
+// P(chi2(dof) >= x) = Q(dof / 2, x / 2), the regularised upper incomplete
+// gamma function (series below a + 1, Lentz's continued fraction above;
+// Numerical Recipes 6.2). 1 for x <= 0; dof > 0. Relative accuracy ~1e-14
+// down to the smallest double.
+double ChiSquareSurvival(double x, double dof);
+
+}  // namespace handeye
+
+#endif  // HANDEYE_CORE_CHI_SQUARE_H_
