@@ -202,16 +202,16 @@ bool Verify(const VerifyOptions& options, const CalibrationResult& result,
             const Dataset& input, VerifyOutput* out, std::string* error) {
   *out = VerifyOutput();
   if (!options.IsValid(error)) return Fail(CalibrateStatus::kBadInput, *error, out, error);
-  StoredCalibration stored;
-  if (!StoredCalibrationOf(result, &stored, error)) {
-    return Fail(CalibrateStatus::kBadInput, "result: " + *error, out, error);
-  }
   if (input.setup != result.setup) {
     return Fail(CalibrateStatus::kBadInput,
                 std::string("setup: the result is ") +
                     SetupName(result.setup) + ", the dataset " +
                     SetupName(input.setup),
                 out, error);
+  }
+  StoredCalibration stored;
+  if (!StoredCalibrationOf(result, &stored, error)) {
+    return Fail(CalibrateStatus::kBadInput, "result: " + *error, out, error);
   }
   if (!input.cameras.empty()) {
     return Fail(CalibrateStatus::kBadInput,

@@ -34,7 +34,7 @@ class VerifyCliTest : public testing::CliTest {
         Run("calibrate --dataset=" + Path("day1/dataset.yaml") + " --out=" +
             Path("cal") + " --noloo");
     ASSERT_EQ(c.exit_code, 0) << c.err;
-    ASSERT_EQ(Run("simulate --out=" + Path("day2") + " --views=15 --seed=2")
+    ASSERT_EQ(Run("simulate --out=" + Path("day2") + " --views=15 --seed=5")
                   .exit_code,
               0);
   }
@@ -165,9 +165,10 @@ TEST_F(VerifyCliTest, ReadmeExampleRunsAsPrinted) {
   const size_t close = readme.find("```", open + 6);
   ASSERT_LT(close, readme.find("\n## ", start + 5));
   std::string block = readme.substr(open + 6, close - open - 6);
+  const std::string binary = HANDEYE_BINARY;
   for (size_t at = block.find("build/bin/handeye"); at != std::string::npos;
-       at = block.find("build/bin/handeye", at)) {
-    block.replace(at, 17, HANDEYE_BINARY);
+       at = block.find("build/bin/handeye", at + binary.size())) {
+    block.replace(at, 17, binary);
   }
   const std::string script = Path("readme.sh");
   {
