@@ -31,6 +31,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/sandwich_covariance.h internal/sandwich_covariance.cc
   internal/covariance_report.h
   noise_model.h noise_model.cc
+  unknowns_prior.h unknowns_prior.cc
 )
 target_link_libraries(handeye_refine PUBLIC handeye::core Ceres::ceres
                       PRIVATE glog::glog)

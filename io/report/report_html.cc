@@ -408,6 +408,7 @@ std::string RenderReportHtml(const CalibrationResult& result) {
     page += MethodsSection(result);
   }
   page += UncertaintySection(result);
+  page += WorkingPointsSection(result);
   page += NextViewsSection(result);
   page += ResidualsSection(result);
   if (!result.rig.has_value()) page += MotionSection(result);

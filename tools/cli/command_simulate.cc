@@ -65,6 +65,10 @@ DEFINE_double(fov_deg, 0.0,
               "horizontal field of view, deg: the focal length that gives "
               "it (instead of --focal_px); default 190 for the wide-angle "
               "models");
+DEFINE_string(camera_shift_mm, "",
+              "x,y,z: a bumped camera, moved by this much in its own frame "
+              "(mm) after the cell was laid out, the target staying put "
+              "(for handeye verify)");
 
 namespace handeye {
 
@@ -169,6 +173,17 @@ bool SceneOptionsFromFlags(SceneOptions* options, std::string* error) {
   options->outlier_fraction = FLAGS_outliers;
   options->outlier_px = FLAGS_outlier_px;
   options->bad_views = FLAGS_bad_views;
+  if (!FLAGS_camera_shift_mm.empty()) {
+    double v[3];
+    char tail = 0;
+    if (std::sscanf(FLAGS_camera_shift_mm.c_str(), "%lf,%lf,%lf%c", &v[0],
+                    &v[1], &v[2], &tail) != 3) {
+      *error = "flag --camera_shift_mm: expected x,y,z in mm, got '" +
+               FLAGS_camera_shift_mm + "'";
+      return false;
+    }
+    options->camera_shift = Eigen::Vector3d(v[0], v[1], v[2]) * 1e-3;
+  }
 
   TargetSpec target;
   if (!ParseTargetType(FLAGS_board, &target.type) ||
@@ -320,7 +335,7 @@ const Command& SimulateCommand() {
        "distortion", "outliers", "outlier_px", "bad_views", "board",
        "board_cols", "board_rows", "square_mm", "camera_width",
        "camera_height", "focal_px", "camera_model", "fov_deg", "cameras",
-       "baseline_mm"},
+       "baseline_mm", "camera_shift_mm"},
       &RunSimulate};
   return command;
 }
