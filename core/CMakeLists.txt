@@ -13,12 +13,13 @@ handeye_add_library(core EXPORT core SOURCES
   axyb_mapping.h
   statistics.h statistics.cc
   target_symmetry.h target_symmetry.cc
-  closed_form.h closed_form.cc
+  closed_form.h closed_form.cc closed_form_one_axis.cc
   diagnosis.h diagnosis.cc
   internal/closed_form_internal.h internal/closed_form_internal.cc
   sim/synthetic_axyb.h sim/synthetic_axyb.cc
   sim/synthetic_scene.h sim/synthetic_scene.cc sim/scene_options.cc
   sim/synthetic_rig.h sim/synthetic_rig.cc
   sim/inverse_kinematics.h sim/inverse_kinematics.cc
+  sim/planar_views.h sim/planar_views.cc
 )
 target_link_libraries(handeye_core PUBLIC Eigen3::Eigen PRIVATE glog::glog)

@@ -88,6 +88,45 @@ double TranslationLimit(const internal::AxybInput& problem, const Rigid3d& x,
       options.inconsistent_translation_fraction * spread);
 }
 
+// Rotations about one axis with translations across it: the one-axis
+// solution (core/closed_form_one_axis.cc), status kUnderdetermined. False
+// when the translations do not decide the turn about the axis either.
+bool SolveOneAxisCase(const internal::AxybInput& problem,
+                      const ClosedFormOptions& options, Rigid3d* x,
+                      Rigid3d* y, ClosedFormSummary* summary) {
+  Rigid3d xs, ys;
+  Eigen::Matrix<double, 6, 1> null;
+  if (!internal::SolveOneAxis(problem, options.one_axis_hold_y,
+                              options.degenerate_rho * options.degenerate_rho,
+                              &xs, &ys, &null)) {
+    return false;
+  }
+  internal::PoseResiduals(problem, xs, ys, &summary->mean_rotation_residual,
+                          &summary->mean_translation_residual);
+  if (options.check_translation &&
+      !(summary->mean_translation_residual <=
+        TranslationLimit(problem, xs, *summary, options))) {
+    return false;
+  }
+  summary->status = ClosedFormStatus::kUnderdetermined;
+  summary->undetermined_translation = null;
+  const int held = options.one_axis_hold_y ? 3 : 0;
+  // Sign: the held unknown's largest component positive.
+  Eigen::Index largest = 0;
+  null.segment<3>(held).cwiseAbs().maxCoeff(&largest);
+  if (null[held + largest] < 0.0) summary->undetermined_translation *= -1.0;
+  summary->message =
+      "underdetermined: all relative rotations are about one axis " +
+      FormatAxis(summary->undetermined_axis) +
+      " (in the source frame of B_i); the translations of X and Y along it "
+      "are not determined: " +
+      std::string(options.one_axis_hold_y ? "Y" : "X") +
+      "'s component along it is set to 0";
+  *x = xs;
+  *y = ys;
+  return true;
+}
+
 }  // namespace
 
 const char* ClosedFormMethodName(ClosedFormMethod method) {
@@ -135,6 +174,8 @@ const char* ClosedFormStatusName(ClosedFormStatus status) {
       return "degenerate";
     case ClosedFormStatus::kInconsistent:
       return "inconsistent";
+    case ClosedFormStatus::kUnderdetermined:
+      return "underdetermined";
   }
   return "unknown";
 }
@@ -253,6 +294,8 @@ bool SolveAxyb(const std::vector<Rigid3d>& a,
           "orientation; add rotations about two different axes";
     } else {
       summary->undetermined_axis = CommonAxis(problem);
+      if (SolveOneAxisCase(problem, options, x, y, summary)) return true;
+      summary->status = ClosedFormStatus::kDegenerate;
       summary->message =
           "degenerate: all relative rotations are about one common axis; "
           "rotation about and translation along axis " +

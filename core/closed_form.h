@@ -49,8 +49,19 @@ bool ParseClosedFormMethod(const std::string& name, ClosedFormMethod* method);
 // All five, in the order above.
 std::vector<ClosedFormMethod> AllClosedFormMethods();
 
-enum class ClosedFormStatus { kOk, kWeak, kDegenerate, kInconsistent };
-// "ok", "weak", "degenerate", "inconsistent".
+// kUnderdetermined: every relative rotation is about one axis (a SCARA, a
+// palletiser) but the translations vary across it: X and Y are solved
+// except one translation, the shift of both along the axis
+// (`undetermined_translation`), held at a stated value (see
+// ClosedFormOptions::one_axis_hold_y).
+enum class ClosedFormStatus {
+  kOk,
+  kWeak,
+  kDegenerate,
+  kInconsistent,
+  kUnderdetermined
+};
+// "ok", "weak", "degenerate", "inconsistent", "underdetermined".
 const char* ClosedFormStatusName(ClosedFormStatus status);
 
 struct ClosedFormOptions {
@@ -87,6 +98,10 @@ struct ClosedFormOptions {
   double degenerate_rho = 10.0;
   double weak_rho = 1000.0;
   double weak_gap = 5e-3;
+  // Rotations about one axis (kUnderdetermined): the undetermined
+  // translation is held by setting X's component along it to zero, or Y's
+  // when set (the caller holds the robot-side unknown: Y for eye_to_hand).
+  bool one_axis_hold_y = false;
 
   bool IsValid(std::string* error) const;
 };
@@ -108,6 +123,11 @@ struct ClosedFormSummary {
   // For degenerate motion: the rotation axis common to all relative motions,
   // in the frame of B's source (the camera for eye_in_hand); zero otherwise.
   Eigen::Vector3d undetermined_axis = Eigen::Vector3d::Zero();
+  // kUnderdetermined: the unit direction [d_X; d_Y] (X's translation in its
+  // target frame, Y's in its) along which the data do not determine the
+  // translations; zero otherwise.
+  Eigen::Matrix<double, 6, 1> undetermined_translation =
+      Eigen::Matrix<double, 6, 1>::Zero();
 
   // The paper's per-pose residuals at the solution (means over poses):
   // angle((R_Y R_Bi)^T R_Ai R_X) [rad] and |R_Ai t_X + t_Ai - R_Y t_Bi - t_Y|
@@ -116,12 +136,15 @@ struct ClosedFormSummary {
   double mean_translation_residual = 0.0;
 
   bool Usable() const {
-    return status == ClosedFormStatus::kOk || status == ClosedFormStatus::kWeak;
+    return status == ClosedFormStatus::kOk ||
+           status == ClosedFormStatus::kWeak ||
+           status == ClosedFormStatus::kUnderdetermined;
   }
 };
 
 // Solves A_i X = Y B_i with options.method. Returns true and fills x, y when
-// the status is ok or weak; returns false with summary->status degenerate
+// the status is ok, weak or underdetermined (every method then gives the
+// one-axis solution of core/closed_form_one_axis.cc); returns false with summary->status degenerate
 // (fewer than 3 poses, parallel relative rotation axes, pure translation) or
 // inconsistent (rotation or translation residual far above the noise: an
 // inverted pose, lengths in another unit, a mismatched ordering, outliers),

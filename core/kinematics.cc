@@ -78,8 +78,41 @@ RobotModel PositionerRobot() {
   return model;
 }
 
+RobotModel ScaraRobot() {
+  RobotModel model;
+  model.name = "scara";
+  model.convention = DhConvention::kModified;
+  // Shoulder and elbow about the vertical, the quill along it (alpha = 180
+  // deg turns z down, so a positive reading lowers the flange), the wrist
+  // about it again.
+  DhJoint quill = Revolute(0.30, 180.0 * kDeg, 0.0, 0.0, 0.30);
+  quill.type = JointType::kPrismatic;
+  model.joints = {
+      Revolute(0.0, 0.0, 0.0, -130.0 * kDeg, 130.0 * kDeg),
+      Revolute(0.35, 0.0, 0.0, -145.0 * kDeg, 145.0 * kDeg),
+      quill,
+      Revolute(0.0, 0.0, 0.0, -360.0 * kDeg, 360.0 * kDeg),
+  };
+  model.base_from_link0 =
+      Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, 0.45));
+  return model;
+}
+
+bool IsPlanarChain(const RobotModel& model) {
+  if (model.IsUrdf() || model.NumJoints() < 2) return false;
+  for (int i = 1; i < model.NumJoints(); ++i) {
+    const double s = std::sin(model.joints[i].alpha);
+    if (std::abs(s) > 1e-9) return false;
+  }
+  return true;
+}
+
 bool BuiltinRobot(const std::string& name, RobotModel* model) {
   CHECK(model != nullptr);
+  if (name == "scara") {
+    *model = ScaraRobot();
+    return true;
+  }
   if (name == "paper") {
     *model = PaperRobot();
     return true;

@@ -132,8 +132,21 @@ RobotModel PandaRobot();
 // revolute with limits [-135, 135] and [-360, 360] deg.
 RobotModel PositionerRobot();
 
-// A robot model by name ("paper", "panda", "positioner"). Returns false for
-// an unknown name.
+// A SCARA arm, R R P R with every axis vertical (modified DH): the shoulder
+// 0.45 m above the base origin, links of 0.35 m and 0.30 m, the quill
+// (prismatic, 0-0.30 m, positive down: alpha = 180 deg, so the flange's z
+// points down) and the wrist; limits +-130, +-145 deg, 0-0.30 m, +-360 deg.
+// Every flange rotation is about the vertical.
+RobotModel ScaraRobot();
+
+// True for a DH chain whose joint axes are all parallel (every alpha_i,
+// i >= 1, 0 or 180 deg): a SCARA or a palletiser, whose flange turns about
+// one axis only. Its views are realised by inverse kinematics on poses that
+// turn about that axis.
+bool IsPlanarChain(const RobotModel& model);
+
+// A robot model by name ("paper", "panda", "positioner", "scara"). Returns
+// false for an unknown name.
 bool BuiltinRobot(const std::string& name, RobotModel* model);
 
 namespace internal {

@@ -3,6 +3,8 @@
 # io/.
 handeye_add_library(refine EXPORT refine SOURCES
   pose_manifold.h pose_manifold.cc
+  pose_subset_manifold.h pose_subset_manifold.cc
+  fixed_parameters.h fixed_parameters.cc
   stacked_cost.h
   cost_functions.h pose_costs.h kinematic_corner_cost.h
   analytic_corner_cost.h
@@ -18,6 +20,7 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/noise_estimation.h internal/noise_estimation.cc
   internal/model_choice.h
   internal/refinement_pipeline.h internal/refinement_pipeline.cc
+  internal/held_directions.h internal/held_directions.cc
   internal/refinement_stages.h internal/refinement_stages.cc
   internal/robot_noise_score.h internal/robot_noise_score.cc
   internal/outlier_thresholds.h internal/outlier_thresholds.cc

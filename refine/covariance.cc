@@ -97,6 +97,8 @@ bool ComputeCovariance(ceres::Problem* problem,
   std::vector<int> offsets;
   std::vector<const LabeledBlock*> used;
   int dimension = 0;
+  std::vector<int> tangent_index;  // per label: its tangent column or -1
+  int next_tangent = 0;
   for (const LabeledBlock& block : blocks) {
     if (block.NumFree() == 0 ||
         !problem->HasParameterBlock(block.values_ptr) ||
@@ -107,8 +109,12 @@ bool ComputeCovariance(ceres::Problem* problem,
     offsets.push_back(dimension);
     used.push_back(&block);
     dimension += problem->ParameterBlockTangentSize(block.values_ptr);
+    // A pose keeps the labels of its held coordinates (zero rows and
+    // columns); a Euclidean block lists its free ones.
+    const bool pose = block.kind == LabeledBlock::Kind::kPose;
     for (size_t c = 0; c < block.free.size(); ++c) {
-      if (!block.free[c]) continue;
+      if (!block.free[c] && !pose) continue;
+      tangent_index.push_back(block.free[c] ? next_tangent++ : -1);
       report->labels.push_back(block.names[c]);
       ParameterUncertainty p;
       p.name = block.names[c];
@@ -128,13 +134,26 @@ bool ComputeCovariance(ceres::Problem* problem,
   // direction. Dense: the problems are small (tens of parameters plus
   // per-view nuisance blocks).
   Eigen::MatrixXd c;
-  if (!CheckRank(problem, parameter_blocks, report->labels,
+  std::vector<std::string> free_labels;
+  for (size_t i = 0; i < tangent_index.size(); ++i) {
+    if (tangent_index[i] >= 0) free_labels.push_back(report->labels[i]);
+  }
+  if (!CheckRank(problem, parameter_blocks, free_labels,
                  options.min_reciprocal_condition_number, dimension, &c,
                  &report->message)) {
     report->status = "rank_deficient";
     return false;
   }
-  report->covariance = options.variance_scale * c;
+  dimension = static_cast<int>(tangent_index.size());
+  report->covariance = Eigen::MatrixXd::Zero(dimension, dimension);
+  for (int i = 0; i < dimension; ++i) {
+    for (int j = 0; j < dimension; ++j) {
+      if (tangent_index[i] >= 0 && tangent_index[j] >= 0) {
+        report->covariance(i, j) =
+            options.variance_scale * c(tangent_index[i], tangent_index[j]);
+      }
+    }
+  }
   report->correlation = Eigen::MatrixXd::Identity(dimension, dimension);
   const Eigen::VectorXd variances = report->covariance.diagonal();
   for (int i = 0; i < dimension; ++i) {
@@ -147,8 +166,9 @@ bool ComputeCovariance(ceres::Problem* problem,
   }
   int k = 0;
   for (const LabeledBlock* block : used) {
+    const bool pose = block->kind == LabeledBlock::Kind::kPose;
     for (size_t ci = 0; ci < block->free.size(); ++ci) {
-      if (!block->free[ci]) continue;
+      if (!block->free[ci] && !pose) continue;
       report->parameters[k].std =
           std::sqrt(std::max(0.0, variances[k])) * block->to_human[ci];
       ++k;

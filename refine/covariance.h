@@ -37,8 +37,9 @@ struct CovarianceReport {
   // parameter; `message` says so) or "failed".
   std::string status = "failed";
   std::string message;
-  // One label per free coordinate: poses first (rx .. tz), then the
-  // Euclidean blocks' free coordinates, in the order of the blocks given.
+  // One label per free coordinate: poses first (rx .. tz, all six: a held
+  // coordinate has a zero row and column), then the Euclidean blocks' free
+  // coordinates, in the order of the blocks given.
   std::vector<std::string> labels;
   Eigen::MatrixXd covariance;   // SI (rad, m, px), tangent space
   Eigen::MatrixXd correlation;  // same order

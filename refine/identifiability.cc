@@ -28,22 +28,17 @@ Eigen::MatrixXd DenseFromCrs(const ceres::CRSMatrix& crs) {
   return dense;
 }
 
-}  // namespace
-
-bool FindUnidentifiableParameters(ceres::Problem* problem,
-                                  const std::vector<LabeledBlock>& blocks,
-                                  const IdentifiabilityOptions& options,
-                                  std::vector<UnidentifiableParameter>* out,
-                                  std::string* error) {
-  CHECK(problem != nullptr);
-  CHECK(out != nullptr);
-  out->clear();
-
-  // The evaluated blocks and the coordinate behind each Jacobian column;
-  // the residuals' own Jacobian, without a robust loss the problem has.
+// The Jacobian of `problem` (without its robust loss) over the free
+// coordinates of `blocks` and the coordinate behind each column. False
+// (with `error`) when the evaluation fails.
+bool EvaluateJacobian(ceres::Problem* problem,
+                      const std::vector<LabeledBlock>& blocks,
+                      Eigen::MatrixXd* jacobian, std::vector<Column>* out,
+                      std::string* error) {
+  std::vector<Column>& columns = *out;
+  columns.clear();
   ceres::Problem::EvaluateOptions evaluate_options;
   evaluate_options.apply_loss_function = false;
-  std::vector<Column> columns;
   for (int b = 0; b < static_cast<int>(blocks.size()); ++b) {
     const LabeledBlock& block = blocks[b];
     if (block.NumFree() == 0 ||
@@ -58,16 +53,80 @@ bool FindUnidentifiableParameters(ceres::Problem* problem,
       if (block.free[c]) columns.push_back({b, c});
     }
   }
-  if (columns.empty()) return true;
-
+  if (columns.empty()) {
+    *jacobian = Eigen::MatrixXd();
+    return true;
+  }
   ceres::CRSMatrix crs;
   double cost = 0.0;
   if (!problem->Evaluate(evaluate_options, &cost, nullptr, nullptr, &crs)) {
     if (error != nullptr) *error = "the Jacobian could not be evaluated";
     return false;
   }
-  Eigen::MatrixXd jacobian = DenseFromCrs(crs);
-  CHECK_EQ(jacobian.cols(), static_cast<int>(columns.size()));
+  *jacobian = DenseFromCrs(crs);
+  CHECK_EQ(jacobian->cols(), static_cast<int>(columns.size()));
+  return true;
+}
+
+}  // namespace
+
+bool FindUndeterminedDirections(ceres::Problem* problem,
+                                const std::vector<LabeledBlock>& blocks,
+                                const IdentifiabilityOptions& options,
+                                std::vector<UndeterminedDirection>* out,
+                                std::string* error) {
+  CHECK(problem != nullptr);
+  CHECK(out != nullptr);
+  out->clear();
+  Eigen::MatrixXd jacobian;
+  std::vector<Column> columns;
+  if (!EvaluateJacobian(problem, blocks, &jacobian, &columns, error)) {
+    return false;
+  }
+  if (columns.empty()) return true;
+  Eigen::VectorXd norms(jacobian.cols());
+  for (int j = 0; j < jacobian.cols(); ++j) {
+    norms[j] = jacobian.col(j).norm();
+    if (norms[j] > 0.0) jacobian.col(j) /= norms[j];
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian, Eigen::ComputeThinV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  for (int k = 0; k < s.size(); ++k) {
+    if (!(s[k] <= options.tolerance)) continue;
+    // Back to SI: a unit step along normalised column j is 1 / norm_j.
+    Eigen::VectorXd w = svd.matrixV().col(k);
+    for (int j = 0; j < w.size(); ++j) {
+      if (norms[j] > 0.0) w[j] /= norms[j];
+    }
+    w.normalize();
+    const double largest = w.cwiseAbs().maxCoeff();
+    UndeterminedDirection d;
+    d.singular_value = s[k];
+    for (int j = 0; j < w.size(); ++j) {
+      if (std::abs(w[j]) < 0.1 * largest) continue;
+      d.block.push_back(columns[j].block);
+      d.coordinate.push_back(columns[j].coordinate);
+      d.weights.push_back(w[j]);
+    }
+    out->push_back(d);
+  }
+  return true;
+}
+
+bool FindUnidentifiableParameters(ceres::Problem* problem,
+                                  const std::vector<LabeledBlock>& blocks,
+                                  const IdentifiabilityOptions& options,
+                                  std::vector<UnidentifiableParameter>* out,
+                                  std::string* error) {
+  CHECK(problem != nullptr);
+  CHECK(out != nullptr);
+  out->clear();
+  Eigen::MatrixXd jacobian;
+  std::vector<Column> columns;
+  if (!EvaluateJacobian(problem, blocks, &jacobian, &columns, error)) {
+    return false;
+  }
+  if (columns.empty()) return true;
 
   // Column normalisation: the test is then about directions, not units. A
   // column of zeros is a parameter no residual depends on.

@@ -50,6 +50,30 @@ bool FindUnidentifiableParameters(ceres::Problem* problem,
                                   std::vector<UnidentifiableParameter>* out,
                                   std::string* error);
 
+// A direction of the free coordinates of the listed blocks along which the
+// residuals do not change (to first order): the right singular vectors of
+// the column-normalised Jacobian whose singular value is at most
+// `tolerance` (IdentifiabilityOptions). A SCARA's rotations, all about one
+// axis, leave X's and Y's translations along it undetermined together; a
+// single parameter then trades against the other and the Gram-Schmidt test
+// above names one of them, this names the pair.
+struct UndeterminedDirection {
+  std::vector<int> block;       // index into the `blocks` argument
+  std::vector<int> coordinate;  // into that block's names
+  std::vector<double> weights;  // SI (unnormalised columns), unit norm
+  double singular_value = 0.0;  // of the normalised Jacobian
+};
+
+// Evaluates `problem` like FindUnidentifiableParameters and lists the
+// undetermined directions (each with the coordinates whose |weight| is at
+// least 0.1 of the largest). False (with `error`) only when the evaluation
+// fails.
+bool FindUndeterminedDirections(ceres::Problem* problem,
+                                const std::vector<LabeledBlock>& blocks,
+                                const IdentifiabilityOptions& options,
+                                std::vector<UndeterminedDirection>* out,
+                                std::string* error);
+
 }  // namespace handeye
 
 #endif  // HANDEYE_REFINE_IDENTIFIABILITY_H_

@@ -40,6 +40,7 @@
 #include "core/kinematics.h"
 #include "core/rigid3.h"
 #include "refine/covariance.h"
+#include "refine/fixed_parameters.h"
 #include "refine/noise_model.h"
 
 namespace handeye {
@@ -144,6 +145,16 @@ struct RefineOptions {
 
   bool check_identifiability = true;
   double identifiability_tolerance = 1e-6;
+  // Parameters held at a value (in the console's units; names as in the
+  // covariance labels; a pose's translation, a camera or a robot
+  // parameter), e.g. a measured height of the camera on the flange.
+  std::vector<HeldValue> held_values;
+  // A direction of the poses that the data do not determine (every
+  // rotation about one axis: X's and Y's translations along it) is held:
+  // at the user's value when one of its parameters is in held_values, else
+  // one translation at the starting value (RefineSummary::unobservable).
+  // False: such data are refused as degenerate.
+  bool hold_undetermined = true;
 
   bool compute_covariance = true;
   // > 0: scale the covariance by this known per-axis pixel sigma instead of
@@ -230,6 +241,14 @@ struct RefineSummary {
   std::vector<RejectedView> rejected_views;
   std::vector<SampleResidual> samples;
   std::vector<FixedParameter> fixed;
+  // The directions the data do not determine and the value each was held
+  // at (RefineOptions::hold_undetermined), and the check of the user's
+  // held values that the data do determine.
+  std::vector<UnobservableDirection> unobservable;
+  std::optional<HeldValueCheck> held_check;
+  // Every parameter held at a value: the user's, then those chosen for an
+  // undetermined direction.
+  std::vector<HeldRecord> held;
 
   // The noise model used: the robot component, why (one sentence), the
   // likelihood-ratio statistic -2 log(L_none / L_robot) when kAuto compared

@@ -78,6 +78,15 @@ void SolveUnchecked(const AxybInput& problem,
                     Rigid3d* x,
                     Rigid3d* y);
 
+// Rotations about one common axis (core/closed_form_one_axis.cc): X and Y
+// with the held unknown's (Y when hold_y, else X) translation component
+// along the undetermined direction set to zero, and that direction, the
+// unit null vector [d_X; d_Y] of the translation system. False when the
+// translations do not decide the turn about the axis either (its residual
+// rises by less than min_rise times the residual variance over the turn).
+bool SolveOneAxis(const AxybInput& problem, bool hold_y, double min_rise,
+                  Rigid3d* x, Rigid3d* y,
+                  Eigen::Matrix<double, 6, 1>* null_direction);
 // The Dornaika-Horaud translation (core/CLOSED_FORM.md §4.2): least squares of
 // [R_Ai, -I] [t_X; t_Y] = R_Y t_Bi - t_Ai (3n x 6) for the given R_Y.
 void SolveTranslationsLeastSquares(const AxybInput& problem,

@@ -81,11 +81,15 @@ bool SolveInverseKinematics(const RobotModel& robot,
     const Eigen::Matrix<double, 6, 6> jjt = jacobian * jacobian.transpose();
     if (e.head<3>().norm() < kTolerance && e.tail<3>().norm() < kTolerance) {
       // Smallest singular value of J = sqrt of the smallest eigenvalue of
-      // J J^T (6 x 6, cheaper than an SVD of J).
+      // J J^T (6 x 6, cheaper than an SVD of J); of J^T J for fewer than six
+      // joints (a SCARA), whose J J^T is singular by construction.
       const double smallest =
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(
-              jjt, Eigen::EigenvaluesOnly)
-              .eigenvalues()[0];
+          n >= 6 ? Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(
+                       jjt, Eigen::EigenvaluesOnly)
+                       .eigenvalues()[0]
+                 : Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
+                       jacobian.transpose() * jacobian, Eigen::EigenvaluesOnly)
+                       .eigenvalues()[0];
       if (!(smallest >= kMinSingular * kMinSingular)) return false;
       for (int i = 0; i < n; ++i) {
         if (robot.joints[i].type == JointType::kRevolute) {

@@ -15,8 +15,8 @@ namespace handeye {
 // to 1e-10 m / rad in a few iterations near the start; returns false when it
 // does not within the iteration cap, or when the solution is within
 // 1e-2 of a kinematic singularity (smallest singular value of the 6 x n
-// Jacobian, whose columns mix m and rad: for an arm of ~0.5 m scale the two
-// are comparable).
+// Jacobian, of its n nonzero ones for fewer than six joints; the columns
+// mix m and rad: for an arm of ~0.5 m scale the two are comparable).
 bool SolveInverseKinematics(const RobotModel& robot,
                             const Rigid3d& goal,
                             const std::vector<double>& start,

@@ -120,6 +120,10 @@ std::vector<double> DefaultHomeJoints(Setup setup, const RobotModel& robot) {
     // Franka's "ready" pose: the flange pointing down, mid-range joints.
     return {0.0, -M_PI / 4, 0.0, -3.0 * M_PI / 4, 0.0, M_PI / 2, M_PI / 4};
   }
+  if (robot.name == "scara") {
+    // The elbow bent at 90 deg, the quill half out.
+    return {0.0, 90.0 * kDeg, 0.15, 0.0};
+  }
   if (robot.NumJoints() < 6) return std::vector<double>(robot.NumJoints(), 0.0);
   return DefaultHomeJoints(setup);
 }
@@ -152,7 +156,8 @@ bool SceneOptions::IsValid(std::string* error) const {
       static_cast<int>(home_joints.size()) != robot.NumJoints())
     return fail("home_joints must have one value per joint of the robot");
   if (home_joints.empty() && robot.NumJoints() != 6 &&
-      robot.name != "panda" && robot.name != "positioner")
+      robot.name != "panda" && robot.name != "positioner" &&
+      robot.name != "scara")
     return fail("home_joints must be given for a robot that is not 6-joint");
   if (camera.width <= 0 || camera.height <= 0 || !camera.HasIntrinsics())
     return fail("camera needs a positive size and fx, fy");

@@ -13,6 +13,7 @@
 #include "core/axyb_mapping.h"
 #include "core/rotation.h"
 #include "core/sim/inverse_kinematics.h"
+#include "core/sim/planar_views.h"
 
 namespace handeye {
 
@@ -203,7 +204,11 @@ bool SynthesizeScene(const SceneOptions& options,
   // Fewer than six joints cannot realise a sampled view: such a robot (a
   // positioner) samples its joints instead, uniformly within its limits
   // (else home +- pi), and keeps the visible views.
-  const bool joint_space = n < 6;
+  // A chain with parallel axes (a SCARA) turns about one axis only: its
+  // views are sampled as turns and shifts of the moving frame
+  // (core/sim/planar_views.h) and realised by inverse kinematics.
+  const bool planar = IsPlanarChain(options.robot);
+  const bool joint_space = n < 6 && !planar;
   t.robot_side = options.robot_side.has_value()
                      ? *options.robot_side
                      : DefaultRobotSide(setup, options.target);
@@ -245,10 +250,22 @@ bool SynthesizeScene(const SceneOptions& options,
       t.views.push_back(std::move(view));
       continue;
     }
-    const Rigid3d wanted = SampleCameraFromTarget(options, centre, &rng);
-    const Rigid3d goal = setup == Setup::kEyeInHand
-                             ? y * wanted.Inverse() * x.Inverse()
-                             : y * wanted * x.Inverse();
+    Rigid3d wanted, goal;
+    if (planar) {
+      // The pivot: the camera's centre (eye_in_hand) or the board's.
+      const Rigid3d moving = home_pose * x;
+      const Eigen::Vector3d pivot = setup == Setup::kEyeInHand
+                                        ? moving.translation
+                                        : moving * centre;
+      goal = SamplePlanarFlangePose(home_pose, x,
+                                    PlanarChainAxis(true_robot), pivot,
+                                    PlanarViewRange(), &rng);
+      wanted = SceneCameraFromTarget(setup, x, y, goal);
+    } else {
+      wanted = SampleCameraFromTarget(options, centre, &rng);
+      goal = setup == Setup::kEyeInHand ? y * wanted.Inverse() * x.Inverse()
+                                        : y * wanted * x.Inverse();
+    }
     // A converged IK realises `wanted` to 1e-10, so an invisible candidate
     // is refused before the (costlier) IK; the view is checked again below
     // on the pose actually reached.

@@ -15,6 +15,7 @@
 
 #include "core/statistics.h"
 #include "refine/identifiability.h"
+#include "refine/internal/held_directions.h"
 #include "refine/internal/leave_one_out_steps.h"
 #include "refine/internal/noise_estimation.h"
 #include "refine/internal/outlier_rejection.h"
@@ -37,6 +38,7 @@ constexpr double kRobustFunctionTolerance = 1e-6;
 bool FixUnidentifiable(const RefineOptions& options, RefinementProblem* rp,
                        RefineSummary* summary) {
   std::string error;
+  if (!HoldUndetermined(options, rp, summary)) return false;
   ceres::Problem plain;
   rp->Build(/*robust=*/false, &plain);
   IdentifiabilityOptions identifiability;
@@ -121,9 +123,11 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
   rp.set_sigma(kRobotJointGroup, config.joint);
   rp.set_sigma(kRobotRotationGroup, config.rotation);
   rp.set_sigma(kRobotTranslationGroup, config.translation);
-  if (!rp.Initialize(initial, summary, &error)) {
+  if (!rp.Initialize(initial, summary, &error) ||
+      !rp.HoldValues(options.held_values, &error)) {
     return Fail(RefineStatus::kInvalidInput, error, summary);
   }
+  summary->held = rp.UserHeldRecords();
   if (rp.NumKeptViews() < 3) {
     return Fail(RefineStatus::kDegenerate,
                 "too few usable views (" + std::to_string(rp.NumKeptViews()) +
@@ -216,6 +220,7 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
                          : "iteration limit reached";
 
   FinishCovariance(options, vce, dof, &rp, problem.get(), result, summary);
+  CheckHeldValues(CovarianceScale(options, vce, rp, *summary), &rp, summary);
   return true;
 }
 

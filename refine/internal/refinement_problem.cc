@@ -1,5 +1,7 @@
 #include "refine/internal/refinement_problem.h"
 
+#include "refine/pose_subset_manifold.h"
+
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -295,10 +297,13 @@ std::vector<double*> RefinementProblem::CornerBlocks(View* view) {
 }
 
 void RefinementProblem::Build(bool robust, ceres::Problem* problem) {
-  problem->AddParameterBlock(robot_side_, kPoseParameterSize,
-                             new RigidRightManifold);
-  problem->AddParameterBlock(world_side_, kPoseParameterSize,
-                             new RigidRightManifold);
+  const std::array<bool, kPoseTangentSize> none = {};
+  problem->AddParameterBlock(
+      robot_side_, kPoseParameterSize,
+      MakePoseManifold(release_held_ ? none : robot_side_held_));
+  problem->AddParameterBlock(
+      world_side_, kPoseParameterSize,
+      MakePoseManifold(release_held_ ? none : world_side_held_));
   bool any_corners = false;
   for (const View& v : views_) any_corners |= v.kept && !v.pose_only;
   if (any_corners && !fixed_camera_) {

@@ -17,6 +17,7 @@
 #include "core/kinematics.h"
 #include "refine/internal/noise_estimation.h"
 #include "refine/kinematic_corner_cost.h"
+#include "refine/fixed_parameters.h"
 #include "refine/parameter_labels.h"
 #include "refine/pose_manifold.h"
 #include "refine/refinement.h"
@@ -59,8 +60,10 @@ struct View {
 // The robust loss of `type` at `scale` (whitened units); null for kNone.
 ceres::LossFunction* MakeLoss(LossType type, double scale);
 // The labels of a pose block named `name` (formats.md's tangent
-// [rx ry rz tx ty tz], reported in degrees and millimetres).
-LabeledBlock PoseLabels(const std::string& name, double* values);
+// [rx ry rz tx ty tz], reported in degrees and millimetres); `held`
+// coordinates are not free.
+LabeledBlock PoseLabels(const std::string& name, double* values,
+                        const std::array<bool, kPoseTangentSize>& held = {});
 
 class RefinementProblem {
  public:
@@ -109,7 +112,28 @@ class RefinementProblem {
 
   // Poses, then the robot's DH offsets, then the camera (formats.md order).
   std::vector<LabeledBlock> Labels();
+  // Holds a coordinate at its current value (a pose's too: its manifold
+  // then leaves it out, refine/pose_subset_manifold.h).
   void FixCoordinate(const LabeledBlock& block, int coordinate);
+  // Sets each named coordinate to its value (SI) and holds it (after
+  // Initialize). False (with `error`, one line) for an unknown name (the
+  // valid ones listed) or a pose's rotation coordinate.
+  bool HoldValues(const std::vector<HeldValue>& values, std::string* error);
+  // Whether a coordinate is held by HoldValues (the user's), by name.
+  bool HeldByUser(const std::string& name) const;
+  const std::vector<std::string>& UserHeldNames() const {
+    return held_by_user_;
+  }
+  const std::vector<HeldRecord>& UserHeldRecords() const {
+    return user_held_records_;
+  }
+  // Build(robust = false) with the named held coordinates free again (the
+  // state otherwise unchanged).
+  void BuildWithUserHeldFree(const std::vector<std::string>& names,
+                             ceres::Problem* problem);
+  // While set, Build gives every pose block all six coordinates (for the
+  // undetermined-direction test and the check of the held values).
+  void set_release_held(bool release) { release_held_ = release; }
   const std::vector<FixedParameter>& OptionFixed() const {
     return option_fixed_;
   }
@@ -160,6 +184,11 @@ class RefinementProblem {
   std::vector<bool> distortion_free_ = std::vector<bool>(8, false);
   std::vector<bool> dh_free_;
   std::vector<FixedParameter> option_fixed_;
+  std::array<bool, kPoseTangentSize> robot_side_held_ = {};
+  std::array<bool, kPoseTangentSize> world_side_held_ = {};
+  std::vector<std::string> held_by_user_;
+  std::vector<HeldRecord> user_held_records_;
+  bool release_held_ = false;
   std::vector<View> views_;
 };
 

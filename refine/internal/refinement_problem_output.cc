@@ -21,7 +21,8 @@ const char* const kDistortionNames[8] = {"k1", "k2", "p1", "p2",
 
 }  // namespace
 
-LabeledBlock PoseLabels(const std::string& name, double* values) {
+LabeledBlock PoseLabels(const std::string& name, double* values,
+                        const std::array<bool, kPoseTangentSize>& held) {
   LabeledBlock block;
   block.values_ptr = values;
   block.kind = LabeledBlock::Kind::kPose;
@@ -34,15 +35,18 @@ LabeledBlock PoseLabels(const std::string& name, double* values) {
     block.units.push_back(i < 3 ? "deg" : "mm");
     block.to_human.push_back(i < 3 ? kRadToDeg : kMToMm);
     block.values.push_back(i < 3 ? rotvec[i] : pose.translation[i - 3]);
-    block.free.push_back(true);
+    block.free.push_back(!held[i]);
   }
   return block;
 }
 
 std::vector<LabeledBlock> RefinementProblem::Labels() {
   std::vector<LabeledBlock> blocks;
-  blocks.push_back(PoseLabels(RobotSideName(dataset_.setup), robot_side_));
-  blocks.push_back(PoseLabels(WorldSideName(dataset_.setup), world_side_));
+  const std::array<bool, kPoseTangentSize> none = {};
+  blocks.push_back(PoseLabels(RobotSideName(dataset_.setup), robot_side_,
+                              release_held_ ? none : robot_side_held_));
+  blocks.push_back(PoseLabels(WorldSideName(dataset_.setup), world_side_,
+                              release_held_ ? none : world_side_held_));
   if (use_fk_) {
     LabeledBlock robot;
     robot.values_ptr = dh_.data();
@@ -101,12 +105,85 @@ std::vector<LabeledBlock> RefinementProblem::Labels() {
 
 void RefinementProblem::FixCoordinate(const LabeledBlock& block,
                                       int coordinate) {
+  if (block.values_ptr == robot_side_ || block.values_ptr == world_side_) {
+    CHECK(coordinate >= 0 && coordinate < kPoseTangentSize);
+    (block.values_ptr == robot_side_ ? robot_side_held_
+                                     : world_side_held_)[coordinate] = true;
+    return;
+  }
   std::vector<bool>* mask = nullptr;
   if (block.values_ptr == intrinsics_) mask = &intrinsics_free_;
   if (block.values_ptr == distortion_) mask = &distortion_free_;
   if (block.values_ptr == dh_.data()) mask = &dh_free_;
   CHECK(mask != nullptr) << "only Euclidean blocks can be fixed";
   (*mask)[coordinate] = false;
+}
+
+bool RefinementProblem::HoldValues(const std::vector<HeldValue>& values,
+                                   std::string* error) {
+  for (const HeldValue& held : values) {
+    const std::vector<LabeledBlock> blocks = Labels();
+    int b = 0, c = 0;
+    if (!FindLabel(blocks, held.name, &b, &c)) {
+      *error = "--fix: unknown parameter '" + held.name +
+               "'; valid names: " + AllLabelNames(blocks);
+      return false;
+    }
+    const LabeledBlock& block = blocks[b];
+    const double value = held.human_value / block.to_human[c];
+    if (!std::isfinite(value)) {
+      *error = "--fix: " + held.name + ": the value must be finite";
+      return false;
+    }
+    if (block.kind == LabeledBlock::Kind::kPose) {
+      if (c < 3) {
+        *error = "--fix: " + held.name +
+                 ": a rotation component cannot be held; hold a translation "
+                 "(tx, ty, tz), a camera or a robot parameter";
+        return false;
+      }
+      block.values_ptr[4 + (c - 3)] = value;
+    } else {
+      // A robot parameter's label value is nominal + offset.
+      const double nominal = block.values[c] - block.values_ptr[c];
+      block.values_ptr[c] =
+          block.values_ptr == dh_.data() ? value - nominal : value;
+    }
+    FixCoordinate(block, c);
+    held_by_user_.push_back(held.name);
+    user_held_records_.push_back({held.name, value, held.human_value,
+                                  block.units[c], kFixSourceUser});
+  }
+  return true;
+}
+
+void RefinementProblem::BuildWithUserHeldFree(
+    const std::vector<std::string>& names, ceres::Problem* problem) {
+  const auto robot_held = robot_side_held_, world_held = world_side_held_;
+  const auto intrinsics = intrinsics_free_, distortion = distortion_free_;
+  const auto dh = dh_free_;
+  const std::vector<LabeledBlock> blocks = Labels();
+  for (const std::string& name : names) {
+    int b = 0, c = 0;
+    if (!FindLabel(blocks, name, &b, &c)) continue;
+    const double* values = blocks[b].values_ptr;
+    if (values == robot_side_) robot_side_held_[c] = false;
+    if (values == world_side_) world_side_held_[c] = false;
+    if (values == intrinsics_) intrinsics_free_[c] = true;
+    if (values == distortion_) distortion_free_[c] = true;
+    if (values == dh_.data()) dh_free_[c] = true;
+  }
+  Build(/*robust=*/false, problem);
+  robot_side_held_ = robot_held;
+  world_side_held_ = world_held;
+  intrinsics_free_ = intrinsics;
+  distortion_free_ = distortion;
+  dh_free_ = dh;
+}
+
+bool RefinementProblem::HeldByUser(const std::string& name) const {
+  return std::find(held_by_user_.begin(), held_by_user_.end(), name) !=
+         held_by_user_.end();
 }
 
 std::vector<double*> RefinementProblem::NuisanceBlocks() {
@@ -218,6 +295,9 @@ bool RefinementProblem::AdoptState(const RefinementProblem& solved) {
             robot_side_);
   std::copy(solved.world_side_, solved.world_side_ + kPoseParameterSize,
             world_side_);
+  robot_side_held_ = solved.robot_side_held_;
+  world_side_held_ = solved.world_side_held_;
+  held_by_user_ = solved.held_by_user_;
   std::copy(solved.intrinsics_, solved.intrinsics_ + 4, intrinsics_);
   std::copy(solved.distortion_, solved.distortion_ + 8, distortion_);
   intrinsics_free_ = solved.intrinsics_free_;

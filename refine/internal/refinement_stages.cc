@@ -213,29 +213,27 @@ int FillStatistics(const RefineOptions& options, const NoiseConfig& noise,
 // The one-step leave-one-out estimates (when asked) and the covariance of
 // the final solve, scaled by sigma_hat unless every group is whitened by
 // its estimate (`vce`).
+double CovarianceScale(const RefineOptions& options, bool vce,
+                       const RefinementProblem& rp,
+                       const RefineSummary& summary) {
+  if (vce) return 1.0;
+  const double sigma = options.known_pixel_sigma > 0.0
+                           ? options.known_pixel_sigma
+                           : summary.sigma_px;
+  return (sigma / rp.corner_sigma()) * (sigma / rp.corner_sigma());
+}
+
 void FinishCovariance(const RefineOptions& options, bool vce, int dof,
                       RefinementProblem* rp, ceres::Problem* problem,
                       RefineResult* result, RefineSummary* summary) {
   if (options.leave_one_out_steps) {
-    const double sigma = options.known_pixel_sigma > 0.0
-                             ? options.known_pixel_sigma
-                             : summary->sigma_px;
-    const double scale = vce ? 1.0
-                             : (sigma / rp->corner_sigma()) *
-                                   (sigma / rp->corner_sigma());
+    const double scale = CovarianceScale(options, vce, *rp, *summary);
     ComputeLeaveOneOutSteps(rp, problem, scale, &result->leave_one_out);
   }
   if (!options.compute_covariance) return;
   CovarianceOptions covariance_options;
-  if (vce) {
-    covariance_options.variance_scale = 1.0;
-  } else {
-    const double sigma = options.known_pixel_sigma > 0.0
-                             ? options.known_pixel_sigma
-                             : summary->sigma_px;
-    covariance_options.variance_scale =
-        (sigma / rp->corner_sigma()) * (sigma / rp->corner_sigma());
-  }
+  covariance_options.variance_scale =
+      CovarianceScale(options, vce, *rp, *summary);
   if (dof <= 0 && options.known_pixel_sigma <= 0.0) {
     result->covariance.status = "failed";
     result->covariance.message =

@@ -70,6 +70,11 @@ int FillStatistics(const RefineOptions& options, const NoiseConfig& noise,
                    RefinementProblem* rp, ceres::Problem* problem,
                    RefineSummary* summary);
 
+// The scale of the covariance: 1 with variance components (the residuals
+// whitened by their estimates), else (sigma_hat / whitening sigma)^2.
+double CovarianceScale(const RefineOptions& options, bool vce,
+                       const RefinementProblem& rp,
+                       const RefineSummary& summary);
 // The one-step leave-one-out estimates (when asked) and the covariance.
 void FinishCovariance(const RefineOptions& options, bool vce, int dof,
                       RefinementProblem* rp, ceres::Problem* problem,

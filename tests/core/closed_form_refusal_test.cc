@@ -45,9 +45,12 @@ Problem MakeParallelAxesProblem(int n, const Eigen::Vector3d& v) {
   const Eigen::Matrix3d r0 = RandomRotation();
   const Eigen::Vector3d w = p.x.RotationMatrix() * v;
   for (int i = 0; i < n; ++i) {
-    // A_i = R0 Rot(w, theta_i): relative flange motions all about w.
+    // A_i = R0 Rot(w, theta_i): relative flange motions all about w, the
+    // flange in one place (with translations across the axis the data
+    // determine all but one translation: closed_form_one_axis_test.cc).
     p.a[i].rotation = Eigen::Quaterniond(
         Eigen::Matrix3d(r0 * ExpSO3(w * Uniform(-1.5, 1.5))));
+    p.a[i].translation = p.a[0].translation;
     p.b[i] = p.y.Inverse() * p.a[i] * p.x;
   }
   return p;
