@@ -54,6 +54,9 @@ handeye_add_test(core_camera_test SOURCES core/camera_test.cc)
 handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
 handeye_add_test(core_sim_scene_noise_test SOURCES core/sim/scene_noise_test.cc)
+handeye_add_test(core_sim_scara_scene_test SOURCES core/sim/scara_scene_test.cc)
+handeye_add_test(core_closed_form_one_axis_test
+                 SOURCES core/closed_form_one_axis_test.cc)
 handeye_add_test(core_axyb_mapping_test SOURCES core/axyb_mapping_test.cc)
 handeye_add_test(core_diagnosis_test SOURCES core/diagnosis_test.cc)
 handeye_add_test(core_closed_form_accuracy_test
@@ -67,7 +70,8 @@ handeye_add_test(core_closed_form_opencv_test
 # refine/
 foreach(test pose_manifold cost_functions view_costs prior_costs identifiability
              refinement
-             covariance crlb dh_refinement joint_noise efficiency)
+             covariance crlb dh_refinement joint_noise efficiency
+             held_parameters)
   handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
                    LIBS handeye::refine)
 endforeach()
@@ -215,7 +219,7 @@ foreach(test calibrate calibrate_nees leave_one_out qa_verdict
              motion_diversity result_files result_files_interrupt
              result_numbers pose_only pose_only_mc
              report_next_views camera_model_check progress overlays
-             diagnose calibrate_conventions plausibility)
+             diagnose calibrate_conventions plausibility calibrate_held)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h

@@ -92,6 +92,21 @@ struct Uncertainty {
   std::vector<ResultFixedParameter> fixed;
 };
 
+// A direction the data do not determine and the value it was held at
+// (`unobservable:`), and a parameter held at a value (`fixed:`); values SI.
+struct ResultUnobservable {
+  std::string direction;  // "flange_from_camera.tz - base_from_target.tz"
+  std::vector<std::string> parameters;
+  std::string fixed;
+  double value = 0.0;
+  std::string source;  // "--fix" | "none given: set to the closed form's value"
+};
+struct ResultHeldValue {
+  std::string name;
+  double value = 0.0;
+  std::string source;
+};
+
 struct ResultSampleResidual {
   std::string id;
   double rms_px = 0.0;
@@ -163,6 +178,10 @@ struct CalibrationResult {
   std::optional<RefinedSolution> refined;  // absent when refinement is off
   std::optional<Uncertainty> uncertainty;
   std::optional<NoiseModelInfo> noise;  // with the refinement
+  // With the refinement: the undetermined directions (empty when the data
+  // determine everything) and every held parameter.
+  std::vector<ResultUnobservable> unobservable;
+  std::vector<ResultHeldValue> fixed;
   Residuals residuals;
   std::optional<SolverInfo> solver;
   // Free-form snippets for other tools, keyed by name (`exports`), e.g.

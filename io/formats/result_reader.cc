@@ -194,6 +194,43 @@ NoiseModelInfo ResultParser::ParseNoise(const YAML::Node& node) const {
   return n;
 }
 
+void ResultParser::ParseHeld(const YAML::Node& root,
+                             CalibrationResult* result) const {
+  for (const char* name : {"unobservable", "fixed"}) {
+    if (!YamlReader::Has(root, name)) continue;
+    const YAML::Node list = root[name];
+    if (!list.IsSequence()) reader_.Fail(list, name, "expected a list");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string key = Index(name, i);
+      if (std::string(name) == "fixed") {
+        reader_.ExpectMap(list[i], key, {"name", "value", "source"});
+        result->fixed.push_back({String(list[i], key, "name"),
+                                 Number(list[i], key, "value"),
+                                 String(list[i], key, "source")});
+        continue;
+      }
+      reader_.ExpectMap(list[i], key, {"direction", "parameters", "fixed",
+                                       "value", "source"});
+      ResultUnobservable u;
+      u.direction = String(list[i], key, "direction");
+      if (YamlReader::Has(list[i], "parameters")) {
+        const YAML::Node p = list[i]["parameters"];
+        if (!p.IsSequence()) {
+          reader_.Fail(p, JoinKey(key, "parameters"), "expected a list");
+        }
+        for (size_t k = 0; k < p.size(); ++k) {
+          u.parameters.push_back(
+              reader_.String(p[k], Index(JoinKey(key, "parameters"), k)));
+        }
+      }
+      u.fixed = String(list[i], key, "fixed");
+      u.value = Number(list[i], key, "value");
+      u.source = String(list[i], key, "source");
+      result->unobservable.push_back(u);
+    }
+  }
+}
+
 Residuals ResultParser::ParseResiduals(const YAML::Node& node) const {
   const std::string path = "residuals";
   reader_.ExpectMap(node, path, {"rms_px", "median_px", "p95_px", "samples"});
@@ -260,6 +297,8 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
                      "refined",
                      "uncertainty",
                      "noise",
+                     "unobservable",
+                     "fixed",
                      "residuals",
                      "solver",
                      "exports",
@@ -336,6 +375,7 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
   if (YamlReader::Has(root, "noise")) {
     result->noise = ParseNoise(root["noise"]);
   }
+  ParseHeld(root, result);
   result->residuals = ParseResiduals(reader_.Required(root, "", "residuals"));
   if (YamlReader::Has(root, "solver")) {
     const YAML::Node node = root["solver"];

@@ -223,6 +223,33 @@ std::string ResultToYaml(const CalibrationResult& result) {
     w.Close();
     w.Close();
   }
+  if (result.refined.has_value()) {
+    auto list = [](const std::vector<std::string>& names) {
+      std::string out = "[";
+      for (size_t i = 0; i < names.size(); ++i) {
+        out += (i > 0 ? ", " : "") + QuoteString(names[i]);
+      }
+      return out + "]";
+    };
+    if (result.unobservable.empty()) w.Field("unobservable", "[]");
+    if (!result.unobservable.empty()) w.Open("unobservable");
+    for (const ResultUnobservable& u : result.unobservable) {
+      w.Item("{direction: " + QuoteString(u.direction) +
+             ", parameters: " + list(u.parameters) +
+             ", fixed: " + QuoteString(u.fixed) +
+             ", value: " + FormatNumber(u.value) +
+             ", source: " + QuoteString(u.source) + "}");
+    }
+    if (!result.unobservable.empty()) w.Close();
+    if (result.fixed.empty()) w.Field("fixed", "[]");
+    if (!result.fixed.empty()) w.Open("fixed");
+    for (const ResultHeldValue& f : result.fixed) {
+      w.Item("{name: " + QuoteString(f.name) +
+             ", value: " + FormatNumber(f.value) +
+             ", source: " + QuoteString(f.source) + "}");
+    }
+    if (!result.fixed.empty()) w.Close();
+  }
   if (result.noise.has_value()) {
     const NoiseModelInfo& n = *result.noise;
     w.Open("noise");

@@ -75,7 +75,7 @@ PyDataset Simulate(const std::string& setup, int views, double pixel_noise,
         Finite(pose_noise_mm, "pose_noise_mm") * 1e-3;
   } else if (!BuiltinRobot(robot, &options.robot)) {
     throw Error("robot: unknown robot model '" + robot +
-                "' (paper | panda | positioner | none)");
+                "' (paper | panda | positioner | scara | none)");
   }
   options.joint_noise =
       Finite(joint_noise_deg, "joint_noise_deg") * M_PI / 180.0;

@@ -16,6 +16,7 @@ handeye_add_library(calib EXPORT calib SOURCES
   report_builder.h report_builder.cc report_loo.cc report_assemble.cc
   report_next_views.cc
   calibrate_outputs.h calibrate_outputs.cc
+  calibrate_held.h calibrate_held.cc
   result_files.h result_files.cc
   calibrate_settings.h calibrate_settings.cc
   plan.h plan.cc plan_problem.cc plan_sampling.cc

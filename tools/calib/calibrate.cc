@@ -16,6 +16,7 @@
 #include "io/formats/sha256.h"
 #include "io/report/report_html.h"
 #include "tools/calib/calibrate_conventions.h"
+#include "tools/calib/calibrate_held.h"
 #include "tools/calib/calibrate_noise.h"
 #include "tools/calib/calibrate_outputs.h"
 #include "tools/calib/calibrate_rig.h"
@@ -249,7 +250,9 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
     out->status = FromClosedForm(chosen.summary.status);
     return false;
   }
-  if (chosen.summary.status == ClosedFormStatus::kWeak) {
+  if (chosen.summary.status == ClosedFormStatus::kWeak ||
+      (chosen.summary.status == ClosedFormStatus::kUnderdetermined &&
+       !options.refine)) {
     console->Printf("  warning: %s\n", chosen.summary.message.c_str());
   }
 
@@ -339,6 +342,11 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
                                 ro.pose_correction_sigma_rad > 0.0;
     AddRefinement(dataset, records, refined, summary, chosen_by_flag,
                   &result, console);
+    AddHeldToResult(summary, &result);
+    const std::string held_check = HeldCheckSentence(summary);
+    if (!held_check.empty()) {
+      console->Printf("  warning: %s\n", held_check.c_str());
+    }
     if (!out->intrinsics.performed) {
       distortion = CheckCameraDistortion(used_dataset, ro, refined, summary);
     }
@@ -353,9 +361,16 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
 
   const auto report_start = std::chrono::steady_clock::now();
   std::map<std::string, double> jackknife;
-  ReportInputs report_inputs = MakeReportInputs(options, *out);
+  // The leave-one-view-out refits hold what the full solve held.
+  CalibrateOptions report_options = options;
+  if (out->refined) {
+    report_options.refine_options = WithChosenValuesHeld(
+        options.refine_options, out->refine_summary);
+  }
+  ReportInputs report_inputs = MakeReportInputs(report_options, *out);
   report_inputs.jackknife_std = &jackknife;
   result.report = BuildReportData(report_inputs, result);
+  if (out->refined) AddHeldAdvice(out->refine_summary, &*result.report);
   result.report->camera.distortion_check = distortion.text;
   result.report->camera.distortion_suspect = distortion.suspect;
   if (result.uncertainty.has_value() && !jackknife.empty()) {
@@ -449,6 +464,12 @@ bool Calibrate(const CalibrateOptions& options, const Dataset& dataset,
   if (IsRig(dataset)) {
     // Several cameras: tools/calib/calibrate_rig.h.
     if (!options.IsValid(error)) {
+      out->status = CalibrateStatus::kBadInput;
+      return false;
+    }
+    if (!options.refine_options.held_values.empty()) {
+      *error = "flag --fix: holding parameters is for one camera; this "
+               "dataset is a camera rig";
       out->status = CalibrateStatus::kBadInput;
       return false;
     }

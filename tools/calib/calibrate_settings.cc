@@ -1,5 +1,7 @@
 #include "tools/calib/calibrate_settings.h"
 
+#include "tools/calib/calibrate_held.h"
+
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -104,6 +106,7 @@ bool RefineOptionsFromSettings(const CalibrateSettings& s,
   options->pose_correction_sigma_m = s.pose_sigma_mm * 1e-3;
   options->pose_loss_scale_deg = s.pose_loss_scale_deg;
   options->pose_loss_scale_mm = s.pose_loss_scale_mm;
+  if (!ParseHeldValues(s.fix, &options->held_values, error)) return false;
   return options->IsValid(error);
 }
 

@@ -38,6 +38,8 @@ struct CalibrateSettings {
   double qa_max_robot_deg = 1.0;
   double qa_max_robot_mm = 10.0;
   bool loo = true;
+  // "NAME=VALUE[,...]": parameters held (tools/calib/calibrate_held.h).
+  std::string fix;
 };
 
 // How a message names an option: the command line's

@@ -312,6 +312,9 @@ std::vector<ClosedFormRun> RunClosedForms(Setup setup,
     run.method = method;
     ClosedFormOptions options;
     options.method = method;
+    // One rotation axis: hold the robot side's translation along it (Y is
+    // flange_from_target for eye_to_hand, core/axyb_mapping.h).
+    options.one_axis_hold_y = setup == Setup::kEyeToHand;
     Rigid3d x, y;
     run.ok = SolveAxyb(a, b, options, &x, &y, &run.summary);
     if (run.ok) AxybToNamed(setup, x, y, &run.robot_side, &run.world_side);

@@ -207,6 +207,20 @@ bool PlanProblemOfCalibration(const Dataset& dataset,
                               &information)) {
     p.information = information;
   }
+  // A held pose coordinate (a SCARA's undetermined height, a --fix) is
+  // known: the information of a value known to 1 nm (or 1 nrad), so that
+  // the views the plan weighs are judged on the rest.
+  static const char* const kSuffixes[6] = {".rx", ".ry", ".rz",
+                                           ".tx", ".ty", ".tz"};
+  for (const HeldRecord& held : summary.held) {
+    for (int k = 0; k < 12; ++k) {
+      const std::string name =
+          std::string(k < 6 ? RobotSideName(dataset.setup)
+                            : WorldSideName(dataset.setup)) +
+          kSuffixes[k % 6];
+      if (name == held.name) p.information(k, k) += 1e18;
+    }
+  }
   // Every id of the dataset is taken, used or not.
   p.views = dataset.samples;
   *problem = std::move(p);

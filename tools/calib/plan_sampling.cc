@@ -125,9 +125,22 @@ bool SampleCandidates(const PlanProblem& problem,
       const Sample& view = problem.views[random.UniformInt(
           problem.views.size())];
       if (view.joints.has_value() && problem.robot.has_value()) {
+        // A revolute joint steps by joint_step_deg, a prismatic one (a
+        // SCARA's quill) by translation_step_mm; a step beyond the joint's
+        // limits is drawn again.
         std::vector<double> q = *view.joints;
         const double step = sampling.joint_step_deg * kDegToRad;
-        for (double& v : q) v += random.Uniform(-step, step);
+        const double length = sampling.translation_step_mm * 1e-3;
+        bool inside = static_cast<int>(q.size()) ==
+                      problem.robot->NumJoints();
+        for (size_t i = 0; inside && i < q.size(); ++i) {
+          const DhJoint& joint = problem.robot->joints[i];
+          const double s =
+              joint.type == JointType::kPrismatic ? length : step;
+          q[i] += random.Uniform(-s, s);
+          inside = JointReadingInRange(joint, q[i]);
+        }
+        if (!inside) continue;
         c.joints = q;
       } else if (view.base_from_flange.has_value()) {
         c.base_from_flange = NeighbourPose(problem, *view.base_from_flange,

@@ -77,6 +77,10 @@ QaCheck SigmaRatioCheck(const CalibrationResult& result,
       if (!component || !p.jackknife_std.has_value()) continue;
       ++found;
       if (!(*p.jackknife_std > 0.0)) continue;  // no scatter: nothing to miss
+      // A held parameter (result.yaml `fixed:`) is not uncertain.
+      bool held = false;
+      for (const ResultHeldValue& f : result.fixed) held |= f.name == p.name;
+      if (held) continue;
       const double ratio = p.stddev / *p.jackknife_std;
       if (ratio < smallest) {
         smallest = ratio;

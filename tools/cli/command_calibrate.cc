@@ -114,6 +114,11 @@ DEFINE_bool(qa_strict, false,
 DEFINE_bool(overlays, false,
             "write DIR/overlays/<id>.png for every view with an image: "
             "detected and reprojected corners, residuals magnified");
+DEFINE_string(fix, "",
+              "hold parameters at measured values: NAME=VALUE[,NAME=VALUE...] "
+              "with the names of result.yaml's uncertainty.parameters and "
+              "the console's units (mm, deg, px), e.g. "
+              "--fix=flange_from_camera.tz=71.2 (a SCARA's camera height)");
 DEFINE_bool(loo, true,
             "leave-one-view-out: solve without each used view (on a camera "
             "rig: each robot pose, with all its views) in turn and report "
@@ -195,6 +200,7 @@ CalibrateSettings SettingsFromFlags() {
   s.qa_max_robot_deg = FLAGS_qa_max_robot_deg;
   s.qa_max_robot_mm = FLAGS_qa_max_robot_mm;
   s.loo = FLAGS_loo;
+  s.fix = FLAGS_fix;
   return s;
 }
 
@@ -357,7 +363,7 @@ const Command& CalibrateCommand() {
        "qa_max_pose_translation_mm", "qa_max_robot_rotation_deg",
        "qa_max_robot_translation_mm", "qa_max_robot_joint_deg", "qa_strict",
        "qa_max_robot_deg", "qa_max_robot_mm",
-       "overlays", "loo", "cameras", "baseline_mm"},
+       "overlays", "loo", "cameras", "baseline_mm", "fix"},
       &RunCalibrate};
   return command;
 }

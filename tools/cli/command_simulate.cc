@@ -32,7 +32,8 @@ DEFINE_string(robot, "paper",
               "Table 4), 'panda' (the Franka Panda's seven-joint modified-DH "
               "table, with joint limits), 'positioner' (a two-axis part "
               "positioner; use with --setup=eye_to_hand: the target on its "
-              "table), or 'none' for samples that carry base_from_flange "
+              "table), 'scara' (R R P R, every axis vertical: one translation "
+              "is then undetermined, see README), or 'none' for samples that carry base_from_flange "
               "poses only; import --from=streams: the robot pose stream CSV "
               "(t,x,y,z,qx,qy,qz,qw), which must then be given");
 DEFINE_double(joint_noise_deg, 0.0, "encoder noise on the reported joints, deg");
@@ -104,7 +105,7 @@ bool SceneOptionsFromFlags(SceneOptions* options, std::string* error) {
     options->pose_noise_translation = FLAGS_pose_noise_mm * 1e-3;
   } else if (!BuiltinRobot(FLAGS_robot, &options->robot)) {
     *error = "flag --robot: unknown robot model '" + FLAGS_robot +
-             "' (paper | panda | positioner | none)";
+             "' (paper | panda | positioner | scara | none)";
     return false;
   }
   options->joint_noise = FLAGS_joint_noise_deg * M_PI / 180.0;

@@ -48,6 +48,8 @@ class ResultParser {
   void ParseRig(const YAML::Node& root, CalibrationResult* result) const;
   Uncertainty ParseUncertainty(const YAML::Node& node) const;
   Residuals ParseResiduals(const YAML::Node& node) const;
+  // `unobservable:` and `fixed:`.
+  void ParseHeld(const YAML::Node& root, CalibrationResult* result) const;
   NoiseModelInfo ParseNoise(const YAML::Node& node) const;
 
   YamlReader reader_;

@@ -22,7 +22,7 @@ RobotModel YamlReader::Robot(const YAML::Node& node,
       Fail(node,
            key,
            "unknown built-in robot '" + name +
-               "' (known: paper, panda, positioner); or give {convention, "
+               "' (known: paper, panda, positioner, scara); or give {convention, "
                "joints}");
     }
     return model;
@@ -49,7 +49,7 @@ RobotModel YamlReader::Robot(const YAML::Node& node,
       Fail(node["model"],
            JoinKey(key, "model"),
            "unknown built-in robot '" + name +
-               "' (known: paper, panda, positioner)");
+               "' (known: paper, panda, positioner, scara)");
     }
   } else {
     const YAML::Node convention =
