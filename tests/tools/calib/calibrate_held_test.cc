@@ -7,7 +7,10 @@
 // Each Monte-Carlo run is a fresh noise-free scene (seed) with N(0, 0.3^2)
 // pixel noise on top (20 views): the runs are independent draws. The
 // default suite runs kFastRuns per case; HANDEYE_LONG_TESTS five times as
-// many.
+// many. Measured (mean NEES of the 11 free pose components, chi2(11) mean
+// 11): 12 runs, window [7.08, 16.01]: SCARA eye_in_hand 9.96, eye_to_hand
+// 11.97, six-axis 12.89; 60 runs, window [9.12, 13.10]: 10.91, 12.17,
+// 12.51. The direction was named on 12/12 and 60/60 runs of each setup.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -22,6 +25,7 @@
 #include "tests/stat_windows.h"
 #include "tools/calib/calibrate.h"
 #include "tools/calib/calibrate_held.h"
+#include "tools/calib/plan.h"
 
 namespace handeye {
 namespace {
@@ -190,6 +194,43 @@ INSTANTIATE_TEST_SUITE_P(Setups, ScaraHeld,
                                       ? std::string("EyeInHand")
                                       : std::string("EyeToHand");
                          });
+
+TEST(ScaraPlan, ProposesViewsWithinTheJointLimits) {
+  const Scene s = MakeScene(Setup::kEyeInHand, /*scara=*/true, 7);
+  Dataset dataset = s.clean;
+  AddPixelNoise(kPixelNoise, &dataset);
+  CalibrateOutput out;
+  std::string error;
+  ASSERT_TRUE(Calibrate(Options(""), dataset, &out, &error)) << error;
+  PlanProblem problem;
+  ASSERT_TRUE(PlanProblemOfCalibration(out.dataset, out.records,
+                                       out.refine_result, out.refine_summary,
+                                       &problem, &error))
+      << error;
+  // The held height is known: the current sigmas are finite.
+  PlanOptions options;
+  options.count = 4;
+  EXPECT_TRUE(std::isfinite(
+      SigmasOfInformation(problem.information, options).criterion));
+  std::vector<Sample> pool;
+  std::string how;
+  ASSERT_TRUE(SampleCandidates(problem, CandidateSampling(), options, &pool,
+                               &how, &error))
+      << error;
+  ASSERT_FALSE(pool.empty());
+  PlanResult plan;
+  ASSERT_TRUE(PlanNextViews(problem, pool, options, &plan, &error)) << error;
+  ASSERT_EQ(plan.selected.size(), 4u);
+  const RobotModel robot = ScaraRobot();
+  for (const PlannedView& v : plan.selected) {
+    ASSERT_TRUE(v.joints.has_value()) << v.id;
+    for (int j = 0; j < robot.NumJoints(); ++j) {
+      EXPECT_GE((*v.joints)[j], robot.joints[j].lower) << v.id << " joint " << j;
+      EXPECT_LE((*v.joints)[j], robot.joints[j].upper) << v.id << " joint " << j;
+    }
+    EXPECT_TRUE(std::isfinite(v.sigmas.criterion)) << v.id;
+  }
+}
 
 TEST(SixAxisHeld, NeesOfTheOther11WithTheTrueHeightHeld) {
   const int runs = Runs();
