@@ -131,7 +131,10 @@ INSTANTIATE_TEST_SUITE_P(ClosedForm,
                          ReferenceVectors,
                          ::testing::Values("noise_free_n5", "noisy_n12"));
 
-TEST(ClosedForm, ReferenceParallelAxesCaseIsRefused) {
+// One rotation axis with the flange moving across it: solved except the
+// translation along the axis (core/closed_form_one_axis.cc; the truly
+// degenerate case, the flange in one place, is closed_form_refusal_test's).
+TEST(ClosedForm, ReferenceParallelAxesCaseIsUnderdetermined) {
   const YAML::Node c = LoadReferenceCase("parallel_axes_n6");
   ASSERT_TRUE(c.IsDefined());
   const std::vector<Rigid3d> a = ReadPoses(c["A"]);
@@ -140,10 +143,12 @@ TEST(ClosedForm, ReferenceParallelAxesCaseIsRefused) {
     SCOPED_TRACE(m.key);
     Rigid3d x, y;
     ClosedFormSummary summary;
-    EXPECT_FALSE(SolveAxyb(a, b, m.options, &x, &y, &summary));
-    EXPECT_EQ(summary.status, ClosedFormStatus::kDegenerate);
+    EXPECT_TRUE(SolveAxyb(a, b, m.options, &x, &y, &summary));
+    EXPECT_EQ(summary.status, ClosedFormStatus::kUnderdetermined);
     EXPECT_THAT(summary.message,
-                HasSubstr("add rotations about an axis perpendicular to it"));
+                HasSubstr("underdetermined: all relative rotations are about "
+                          "one axis"));
+    EXPECT_NEAR(summary.undetermined_translation.norm(), 1.0, 1e-9);
     EXPECT_NEAR(summary.undetermined_axis.norm(), 1.0, 1e-12);
     for (int k = 0; k < 4; ++k) {
       EXPECT_NEAR(summary.singular_values[k],

@@ -70,7 +70,7 @@ TEST_F(DatasetIoTest, BuiltinRobotForms) {
   ExpectError(head + "robot: ur5\n" + samples,
               "robot: ur5",
               "key 'robot': unknown built-in robot 'ur5' (known: paper, panda, "
-              "positioner); or give {convention, joints}");
+              "positioner, scara); or give {convention, joints}");
   ExpectError(
       head + "robot: {model: paper, convention: modified_dh}\n" + samples,
       "robot:",
