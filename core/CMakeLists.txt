@@ -16,7 +16,7 @@ handeye_add_library(core EXPORT core SOURCES
   statistics.h statistics.cc
   chi_square.h chi_square.cc
   target_symmetry.h target_symmetry.cc
-  closed_form.h closed_form.cc
+  closed_form.h closed_form.cc closed_form_one_axis.cc
   diagnosis.h diagnosis.cc
   internal/closed_form_internal.h internal/closed_form_internal.cc
   sim/synthetic_axyb.h sim/synthetic_axyb.cc
@@ -24,5 +24,6 @@ handeye_add_library(core EXPORT core SOURCES
   sim/scene_camera.h sim/scene_camera.cc
   sim/synthetic_rig.h sim/synthetic_rig.cc
   sim/inverse_kinematics.h sim/inverse_kinematics.cc
+  sim/planar_views.h sim/planar_views.cc
 )
 target_link_libraries(handeye_core PUBLIC Eigen3::Eigen PRIVATE glog::glog)

@@ -87,15 +87,20 @@ bool CheckRank(ceres::Problem* problem,
 
 // Resets *report and names its rows: the free coordinates of the blocks of
 // `blocks` that are free in `problem`, in order (their values into
-// report->parameters). Returns the tangent dimension of those blocks;
-// with none, *report says "no free parameters" and is complete.
+// report->parameters); a pose keeps the labels of its held coordinates
+// (zero rows and columns), a Euclidean block lists its free ones.
+// *tangent_index gets, per row, its tangent column or -1 (held). Returns
+// the tangent dimension of those blocks; with none, *report says "no free
+// parameters" and is complete.
 int DescribeBlocks(ceres::Problem* problem,
                    const std::vector<LabeledBlock>& blocks,
                    std::vector<const double*>* parameter_blocks,
                    std::vector<const LabeledBlock*>* used,
+                   std::vector<int>* tangent_index,
                    CovarianceReport* report) {
   *report = CovarianceReport();
   int dimension = 0;
+  int next_tangent = 0;
   for (const LabeledBlock& block : blocks) {
     if (block.NumFree() == 0 ||
         !problem->HasParameterBlock(block.values_ptr) ||
@@ -105,8 +110,10 @@ int DescribeBlocks(ceres::Problem* problem,
     parameter_blocks->push_back(block.values_ptr);
     used->push_back(&block);
     dimension += problem->ParameterBlockTangentSize(block.values_ptr);
+    const bool pose = block.kind == LabeledBlock::Kind::kPose;
     for (size_t c = 0; c < block.free.size(); ++c) {
-      if (!block.free[c]) continue;
+      if (!block.free[c] && !pose) continue;
+      tangent_index->push_back(block.free[c] ? next_tangent++ : -1);
       report->labels.push_back(block.names[c]);
       ParameterUncertainty p;
       p.name = block.names[c];
@@ -122,11 +129,14 @@ int DescribeBlocks(ceres::Problem* problem,
   return dimension;
 }
 
-// The correlations, standard deviations and high correlations of
-// report->covariance (rows as DescribeBlocks named them); status "ok".
+// report->covariance from the free coordinates' covariance `c` (tangent
+// order) scaled by options.variance_scale, held rows and columns zero; then
+// its correlations, standard deviations and high correlations (rows as
+// DescribeBlocks named them); status "ok".
 void FillFromCovariance(const CovarianceOptions& options,
                         const std::vector<const LabeledBlock*>& used,
-                        CovarianceReport* report);
+                        const std::vector<int>& tangent_index,
+                        const Eigen::MatrixXd& c, CovarianceReport* report);
 
 }  // namespace
 
@@ -138,8 +148,9 @@ bool ComputeCovariance(ceres::Problem* problem,
   CHECK(report != nullptr);
   std::vector<const double*> parameter_blocks;
   std::vector<const LabeledBlock*> used;
-  const int dimension =
-      DescribeBlocks(problem, blocks, &parameter_blocks, &used, report);
+  std::vector<int> tangent_index;
+  const int dimension = DescribeBlocks(problem, blocks, &parameter_blocks,
+                                       &used, &tangent_index, report);
   if (dimension == 0) return true;
 
   // The rank check and the covariance from one SVD of the Jacobian of every
@@ -147,14 +158,17 @@ bool ComputeCovariance(ceres::Problem* problem,
   // direction. Dense: the problems are small (tens of parameters plus
   // per-view nuisance blocks).
   Eigen::MatrixXd c;
-  if (!CheckRank(problem, parameter_blocks, report->labels,
+  std::vector<std::string> free_labels;
+  for (size_t i = 0; i < tangent_index.size(); ++i) {
+    if (tangent_index[i] >= 0) free_labels.push_back(report->labels[i]);
+  }
+  if (!CheckRank(problem, parameter_blocks, free_labels,
                  options.min_reciprocal_condition_number, dimension, &c,
                  &report->message)) {
     report->status = "rank_deficient";
     return false;
   }
-  report->covariance = options.variance_scale * c;
-  FillFromCovariance(options, used, report);
+  FillFromCovariance(options, used, tangent_index, c, report);
   return true;
 }
 
@@ -167,13 +181,13 @@ bool ReportCovariance(ceres::Problem* problem,
   CHECK(report != nullptr);
   std::vector<const double*> parameter_blocks;
   std::vector<const LabeledBlock*> used;
-  const int dimension =
-      DescribeBlocks(problem, blocks, &parameter_blocks, &used, report);
+  std::vector<int> tangent_index;
+  const int dimension = DescribeBlocks(problem, blocks, &parameter_blocks,
+                                       &used, &tangent_index, report);
   if (dimension == 0) return true;
   CHECK_EQ(covariance.rows(), dimension);
   CHECK_EQ(covariance.cols(), dimension);
-  report->covariance = options.variance_scale * covariance;
-  FillFromCovariance(options, used, report);
+  FillFromCovariance(options, used, tangent_index, covariance, report);
   return true;
 }
 
@@ -181,8 +195,18 @@ namespace {
 
 void FillFromCovariance(const CovarianceOptions& options,
                         const std::vector<const LabeledBlock*>& used,
-                        CovarianceReport* report) {
-  const int dimension = static_cast<int>(report->covariance.rows());
+                        const std::vector<int>& tangent_index,
+                        const Eigen::MatrixXd& c, CovarianceReport* report) {
+  const int dimension = static_cast<int>(tangent_index.size());
+  report->covariance = Eigen::MatrixXd::Zero(dimension, dimension);
+  for (int i = 0; i < dimension; ++i) {
+    for (int j = 0; j < dimension; ++j) {
+      if (tangent_index[i] >= 0 && tangent_index[j] >= 0) {
+        report->covariance(i, j) =
+            options.variance_scale * c(tangent_index[i], tangent_index[j]);
+      }
+    }
+  }
   report->correlation = Eigen::MatrixXd::Identity(dimension, dimension);
   const Eigen::VectorXd variances = report->covariance.diagonal();
   for (int i = 0; i < dimension; ++i) {
@@ -195,8 +219,9 @@ void FillFromCovariance(const CovarianceOptions& options,
   }
   int k = 0;
   for (const LabeledBlock* block : used) {
+    const bool pose = block->kind == LabeledBlock::Kind::kPose;
     for (size_t ci = 0; ci < block->free.size(); ++ci) {
-      if (!block->free[ci]) continue;
+      if (!block->free[ci] && !pose) continue;
       report->parameters[k].std =
           std::sqrt(std::max(0.0, variances[k])) * block->to_human[ci];
       ++k;

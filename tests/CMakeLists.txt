@@ -59,6 +59,9 @@ handeye_add_test(core_statistics_test SOURCES core/statistics_test.cc)
 handeye_add_test(core_chi_square_test SOURCES core/chi_square_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
 handeye_add_test(core_sim_scene_noise_test SOURCES core/sim/scene_noise_test.cc)
+handeye_add_test(core_sim_scara_scene_test SOURCES core/sim/scara_scene_test.cc)
+handeye_add_test(core_closed_form_one_axis_test
+                 SOURCES core/closed_form_one_axis_test.cc)
 handeye_add_test(core_axyb_mapping_test SOURCES core/axyb_mapping_test.cc)
 handeye_add_test(core_diagnosis_test SOURCES core/diagnosis_test.cc)
 handeye_add_test(core_closed_form_accuracy_test
@@ -72,7 +75,8 @@ handeye_add_test(core_closed_form_opencv_test
 # refine/
 foreach(test pose_manifold cost_functions view_costs prior_costs identifiability
              refinement
-             covariance crlb dh_refinement joint_noise efficiency)
+             covariance crlb dh_refinement joint_noise efficiency
+             held_parameters)
   handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
                    LIBS handeye::refine)
 endforeach()
@@ -243,7 +247,7 @@ foreach(test calibrate calibrate_nees leave_one_out qa_verdict
              report_next_views camera_model_check camera_or_robot
              progress overlays
              diagnose calibrate_conventions plausibility decision_limits
-             camera_file_calibrate verify prior working_points)
+             camera_file_calibrate verify prior working_points calibrate_held)
   handeye_add_test(tools_calib_${test}_test
                    SOURCES tools/calib/${test}_test.cc
                            tools/calib/calib_test_util.h
