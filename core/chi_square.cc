@@ -40,4 +40,16 @@ double ChiSquareSurvival(double x, double dof) {
   return std::exp(log_prefix) * f;
 }
 
+double ChiSquareUpperQuantile(double alpha, double dof) {
+  CHECK(alpha > 0.0 && alpha < 1.0) << alpha;
+  CHECK_GT(dof, 0.0);
+  double lo = 0.0, hi = dof + 10.0;
+  while (ChiSquareSurvival(hi, dof) > alpha) hi *= 2.0;
+  while (hi - lo > 1e-12 * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (ChiSquareSurvival(mid, dof) > alpha ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace handeye

@@ -1,9 +1,12 @@
 // The noise model's names and the reasons of its choice (refine/noise_model.h).
 #include "refine/noise_model.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <glog/logging.h>
+
+#include "core/chi_square.h"
 
 namespace handeye {
 
@@ -50,13 +53,8 @@ std::string NotFittedReason(RobotNoise model, const std::string& why) {
 }
 
 double CameraLrThreshold(int dof) {
-  // chi2 quantiles at 1 - 1e-3, dof 1..12.
-  static const double kTable[12] = {10.828, 13.816, 16.266, 18.467,
-                                    20.515, 22.458, 24.322, 26.124,
-                                    27.877, 29.588, 31.264, 32.909};
-  if (dof < 1) dof = 1;
-  if (dof > 12) dof = 12;
-  return kTable[dof - 1];
+  // The chi2 quantile at 1 - 1e-3.
+  return ChiSquareUpperQuantile(1e-3, std::max(dof, 1));
 }
 
 NoiseCause ChooseNoiseCause(double lr_robot, double lr_camera,

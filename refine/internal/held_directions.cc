@@ -7,6 +7,7 @@
 #include <ceres/crs_matrix.h>
 #include <glog/logging.h>
 
+#include "core/chi_square.h"
 #include "refine/identifiability.h"
 #include "refine/internal/refinement_stages.h"
 
@@ -91,14 +92,6 @@ bool HoldUndetermined(const RefineOptions& options, RefinementProblem* rp,
   return true;
 }
 
-double ChiSquareQuantile999(int dof) {
-  CHECK_GT(dof, 0);
-  constexpr double kZ = 3.090232306167813;  // the normal's 99.9 % point
-  const double k = dof;
-  const double c = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - c + kZ * std::sqrt(c), 3.0);
-}
-
 void CheckHeldValues(double variance_scale, RefinementProblem* rp,
                      RefineSummary* summary) {
   HeldValueCheck check;
@@ -132,7 +125,7 @@ void CheckHeldValues(double variance_scale, RefinementProblem* rp,
   }
   check.chi2 = score / variance_scale;
   check.dof = static_cast<int>(check.names.size());
-  check.threshold = ChiSquareQuantile999(check.dof);
+  check.threshold = ChiSquareUpperQuantile(1e-3, check.dof);
   check.consistent = check.chi2 <= check.threshold;
   summary->held_check = check;
 }

@@ -31,10 +31,6 @@ bool HoldUndetermined(const RefineOptions& options, RefinementProblem* rp,
 void CheckHeldValues(double variance_scale, RefinementProblem* rp,
                      RefineSummary* summary);
 
-// The chi-square quantile (Wilson-Hilferty; within 1 % from 1 degree of
-// freedom on at p = 0.999).
-double ChiSquareQuantile999(int dof);
-
 }  // namespace internal
 }  // namespace handeye
 

@@ -35,5 +35,22 @@ TEST(ChiSquareTest, TabulatedQuantiles) {
               0.5, 1e-4);
 }
 
+TEST(ChiSquareTest, UpperQuantilesInvertTheTail) {
+  // Closed forms: dof 2 has Q = exp(-x/2), so x = -2 log(alpha); dof 1 has
+  // Q = erfc(sqrt(x/2)).
+  for (double alpha : {0.5, 0.05, 1e-3, 1e-9}) {
+    EXPECT_NEAR(ChiSquareUpperQuantile(alpha, 2), -2.0 * std::log(alpha),
+                1e-9 * -std::log(alpha))
+        << alpha;
+    const double x = ChiSquareUpperQuantile(alpha, 1);
+    EXPECT_NEAR(std::erfc(std::sqrt(0.5 * x)) / alpha, 1.0, 1e-9) << alpha;
+  }
+  // NIST/SEMATECH upper critical values at 1e-3.
+  EXPECT_NEAR(ChiSquareUpperQuantile(1e-3, 1), 10.828, 1e-3);
+  EXPECT_NEAR(ChiSquareUpperQuantile(1e-3, 5), 20.515, 1e-3);
+  EXPECT_NEAR(ChiSquareUpperQuantile(1e-3, 12), 32.909, 1e-3);
+  EXPECT_NEAR(ChiSquareUpperQuantile(0.05, 100), 124.342, 1e-3);
+}
+
 }  // namespace
 }  // namespace handeye

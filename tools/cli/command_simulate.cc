@@ -178,7 +178,9 @@ bool SceneOptionsFromFlags(SceneOptions* options, std::string* error) {
     double v[3];
     char tail = 0;
     if (std::sscanf(FLAGS_camera_shift_mm.c_str(), "%lf,%lf,%lf%c", &v[0],
-                    &v[1], &v[2], &tail) != 3) {
+                    &v[1], &v[2], &tail) != 3 ||
+        !std::isfinite(v[0]) || !std::isfinite(v[1]) ||
+        !std::isfinite(v[2])) {
       *error = "flag --camera_shift_mm: expected x,y,z in mm, got '" +
                FLAGS_camera_shift_mm + "'";
       return false;
