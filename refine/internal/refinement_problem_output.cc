@@ -2,10 +2,13 @@
 // per-sample residuals, the result and the target-origin propagation.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glog/logging.h>
 
 #include "core/rotation.h"
+#include "refine/analytic_corner_cost.h"
+#include "refine/cost_functions.h"
 #include "refine/covariance.h"
 #include "refine/internal/refinement_problem.h"
 
@@ -346,6 +349,61 @@ void RefinementProblem::PropagateTargetOrigin(
   }
   report->target_origin_semi_axes_mm =
       ThreeSigmaSemiAxesMm(covariance, &report->target_origin_axes);
+}
+
+double RefinementProblem::CornerResidualPx(const View& view,
+                                           const CornerTerm& c) const {
+  // The corner costs' residual (MakeCornerCost), without making a cost:
+  // base_from_flange as measured, as freed, or through the kinematics.
+  Eigen::Matrix3d r_bf;
+  Eigen::Vector3d t_bf;
+  if (fixed_camera_) {
+    const FixedRobotAndCamera fixed(view.measured_base_from_flange,
+                                    intrinsics_, distortion_);
+    r_bf = fixed.r_bf;
+    t_bf = fixed.t_bf;
+  } else if (!use_fk_) {
+    // The freed pose, read as AnalyticPoseCornerCost reads it.
+    const Rigid3d bf = RigidFromParameters(view.base_from_flange);
+    r_bf = bf.RotationMatrix();
+    t_bf = bf.translation;
+  } else {
+    ViewKinematics::Pose pose;
+    view.kinematics->EvaluatePose(
+        dh_.data(),
+        joint_corrections_ ? view.joint_correction.data() : nullptr,
+        /*with_jacobian=*/false, &pose);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 4>> m(pose.data());
+    r_bf = m.leftCols<3>();
+    t_bf = m.col(3);
+  }
+  const ObservedCorner corner(dataset_.setup, c.in_target, c.uv,
+                              sigma_[kPixelGroup], camera_model_);
+  const Eigen::Vector3d in_camera =
+      CornerInCamera(dataset_.setup, robot_side_, world_side_, r_bf, t_bf,
+                     c.in_target, false, nullptr);
+  double r[2];
+  if (!ProjectCorner(intrinsics_, distortion_, in_camera, corner, r,
+                     nullptr)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return std::hypot(r[0], r[1]) * sigma_[kPixelGroup];
+}
+
+double RefinementProblem::CornerRms(std::vector<double>* residuals) const {
+  double sum = 0.0;
+  int n = 0;
+  for (const View& view : views_) {
+    if (!view.kept || view.pose_only) continue;
+    for (const CornerTerm& c : view.corners) {
+      if (!c.kept) continue;
+      const double r = CornerResidualPx(view, c);
+      if (residuals != nullptr) residuals->push_back(r);
+      sum += r * r;
+      ++n;
+    }
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
 }
 
 }  // namespace internal
