@@ -46,15 +46,9 @@ OneAxisTrial Evaluate(const AxybInput& problem, const Eigen::Matrix4d& cr,
   trial.qx = WxyzToQuaternion(qx).normalized();
   trial.qy = WxyzToQuaternion(qy).normalized();
   const Eigen::Matrix3d ry = trial.qy.toRotationMatrix();
-  const Eigen::Index n = problem.NumPoses();
-  Eigen::MatrixXd lhs(3 * n, 6);
-  Eigen::VectorXd rhs(3 * n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    lhs.block<3, 3>(3 * i, 0) = problem.rotation_a[i];
-    lhs.block<3, 3>(3 * i, 3) = -Eigen::Matrix3d::Identity();
-    rhs.segment<3>(3 * i) =
-        ry * problem.translation_b[i] - problem.translation_a[i];
-  }
+  Eigen::MatrixXd lhs;
+  Eigen::VectorXd rhs;
+  TranslationSystem(problem, ry, &lhs, &rhs);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(
       lhs, Eigen::ComputeThinU | Eigen::ComputeThinV);
   // Rank 5: drop the smallest singular value (the null direction).

@@ -193,20 +193,28 @@ void SolveDqTwoStep(const AxybInput& problem,
   *y = DualQuaternion(qy, dy).ToRigid();
 }
 
+void TranslationSystem(const AxybInput& problem,
+                       const Eigen::Matrix3d& rotation_y, Eigen::MatrixXd* lhs,
+                       Eigen::VectorXd* rhs) {
+  const Eigen::Index n = problem.NumPoses();
+  lhs->resize(3 * n, 6);
+  rhs->resize(3 * n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    lhs->block<3, 3>(3 * i, 0) = problem.rotation_a[i];
+    lhs->block<3, 3>(3 * i, 3) = -Eigen::Matrix3d::Identity();
+    rhs->segment<3>(3 * i) =
+        rotation_y * problem.translation_b[i] - problem.translation_a[i];
+  }
+}
+
 void SolveTranslationsLeastSquares(const AxybInput& problem,
                                    const Eigen::Matrix3d& rotation_y,
                                    Eigen::Vector3d* translation_x,
                                    Eigen::Vector3d* translation_y) {
   CHECK(translation_x != nullptr && translation_y != nullptr);
-  const Eigen::Index n = problem.NumPoses();
-  Eigen::MatrixXd lhs(3 * n, 6);
-  Eigen::VectorXd rhs(3 * n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    lhs.block<3, 3>(3 * i, 0) = problem.rotation_a[i];
-    lhs.block<3, 3>(3 * i, 3) = -Eigen::Matrix3d::Identity();
-    rhs.segment<3>(3 * i) =
-        rotation_y * problem.translation_b[i] - problem.translation_a[i];
-  }
+  Eigen::MatrixXd lhs;
+  Eigen::VectorXd rhs;
+  TranslationSystem(problem, rotation_y, &lhs, &rhs);
   const Eigen::VectorXd t = lhs.colPivHouseholderQr().solve(rhs);
   *translation_x = t.head<3>();
   *translation_y = t.tail<3>();

@@ -87,6 +87,11 @@ void SolveUnchecked(const AxybInput& problem,
 bool SolveOneAxis(const AxybInput& problem, bool hold_y, double min_rise,
                   Rigid3d* x, Rigid3d* y,
                   Eigen::Matrix<double, 6, 1>* null_direction);
+// The stacked translation equations R_A,i t_X - t_Y = R_Y t_B,i - t_A,i of
+// every pose: lhs (3n x 6) [t_X; t_Y] = rhs.
+void TranslationSystem(const AxybInput& problem,
+                       const Eigen::Matrix3d& rotation_y, Eigen::MatrixXd* lhs,
+                       Eigen::VectorXd* rhs);
 // The Dornaika-Horaud translation (core/CLOSED_FORM.md §4.2): least squares of
 // [R_Ai, -I] [t_X; t_Y] = R_Y t_Bi - t_Ai (3n x 6) for the given R_Y.
 void SolveTranslationsLeastSquares(const AxybInput& problem,
