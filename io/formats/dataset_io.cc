@@ -16,13 +16,10 @@
 namespace handeye {
 namespace {
 
+using internal::IndexKey;
 using internal::JoinKey;
 using internal::YamlInputError;
 using internal::YamlReader;
-
-std::string Index(const std::string& key, size_t i) {
-  return key + "[" + std::to_string(i) + "]";
-}
 
 std::string TargetDescription(const TargetSpec& target) {
   if (target.type == TargetType::kPoints) {
@@ -351,7 +348,7 @@ void DatasetParser::ParseCornerList(const YAML::Node& node,
   std::set<int> seen;
   for (size_t i = 0; i < node.size(); ++i) {
     const YAML::Node& entry = node[i];
-    const std::string key = Index(corners_key, i);
+    const std::string key = IndexKey(corners_key, i);
     if (!entry.IsSequence() || entry.size() != 3) {
       reader_.Fail(
           entry,

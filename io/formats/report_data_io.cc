@@ -14,10 +14,6 @@ namespace {
 
 std::string Bool(bool value) { return value ? "true" : "false"; }
 
-std::string Index(const std::string& key, size_t i) {
-  return key + "[" + std::to_string(i) + "]";
-}
-
 std::string Vector3Flow(const Eigen::Vector3d& v) {
   return FormatNumbers(v.data(), 3);
 }
@@ -284,7 +280,7 @@ class ReportParser {
         }
         for (int row = 0; row < 3; ++row) {
           d.target_origin_axes.row(row) =
-              Vector3(axes[row], Index(ak, row)).transpose();
+              Vector3(axes[row], IndexKey(ak, row)).transpose();
         }
       }
     }
@@ -306,7 +302,7 @@ class ReportParser {
     const YAML::Node list = map[key];
     const std::string k = JoinKey(path, key);
     if (!list.IsSequence()) r_.Fail(list, k, "expected a list");
-    for (size_t i = 0; i < list.size(); ++i) body(list[i], Index(k, i));
+    for (size_t i = 0; i < list.size(); ++i) body(list[i], IndexKey(k, i));
   }
 
   double Number(const YAML::Node& map,
@@ -410,13 +406,13 @@ class ReportParser {
       r_.Fail(n, k, "expected [sample, corner, u, v, du, dv, kept]");
     }
     CornerResidual c;
-    c.sample_id = r_.String(n[0], Index(k, 0));
-    c.corner_id = r_.Integer(n[1], Index(k, 1));
-    c.u = r_.Number(n[2], Index(k, 2));
-    c.v = r_.Number(n[3], Index(k, 3));
-    c.du = r_.Number(n[4], Index(k, 4));
-    c.dv = r_.Number(n[5], Index(k, 5));
-    c.kept = r_.Bool(n[6], Index(k, 6));
+    c.sample_id = r_.String(n[0], IndexKey(k, 0));
+    c.corner_id = r_.Integer(n[1], IndexKey(k, 1));
+    c.u = r_.Number(n[2], IndexKey(k, 2));
+    c.v = r_.Number(n[3], IndexKey(k, 3));
+    c.du = r_.Number(n[4], IndexKey(k, 4));
+    c.dv = r_.Number(n[5], IndexKey(k, 5));
+    c.kept = r_.Bool(n[6], IndexKey(k, 6));
     return c;
   }
 

@@ -10,14 +10,6 @@
 
 namespace handeye {
 namespace internal {
-namespace {
-
-std::string Index(const std::string& key, size_t i) {
-  return key + "[" + std::to_string(i) + "]";
-}
-
-}  // namespace
-
 
 ClosedFormDiagnostics ResultParser::Diagnostics(const YAML::Node& node,
                                                 const std::string& path) const {
@@ -97,7 +89,7 @@ Uncertainty ResultParser::ParseUncertainty(const YAML::Node& node) const {
       reader_.Fail(list, "uncertainty.parameters", "expected a list");
     }
     for (size_t i = 0; i < list.size(); ++i) {
-      const std::string key = Index("uncertainty.parameters", i);
+      const std::string key = IndexKey("uncertainty.parameters", i);
       reader_.ExpectMap(list[i], key,
                         {"name", "value", "std", "jackknife_std", "unit"});
       ResultParameter p;
@@ -122,7 +114,7 @@ Uncertainty ResultParser::ParseUncertainty(const YAML::Node& node) const {
     }
     for (size_t i = 0; i < labels.size(); ++i) {
       u.covariance_labels.push_back(
-          reader_.String(labels[i], Index(JoinKey(key, "labels"), i)));
+          reader_.String(labels[i], IndexKey(JoinKey(key, "labels"), i)));
     }
     const int n = static_cast<int>(u.covariance_labels.size());
     const YAML::Node matrix = reader_.Required(cov, key, "matrix");
@@ -137,7 +129,7 @@ Uncertainty ResultParser::ParseUncertainty(const YAML::Node& node) const {
     u.covariance.resize(n, n);
     for (int r = 0; r < n; ++r) {
       const std::vector<double> row =
-          reader_.Numbers(matrix[r], Index(JoinKey(key, "matrix"), r), n);
+          reader_.Numbers(matrix[r], IndexKey(JoinKey(key, "matrix"), r), n);
       for (int c = 0; c < n; ++c) u.covariance(r, c) = row[c];
     }
   }
@@ -146,7 +138,7 @@ Uncertainty ResultParser::ParseUncertainty(const YAML::Node& node) const {
     if (!list.IsSequence())
       reader_.Fail(list, "uncertainty.fixed", "expected a list");
     for (size_t i = 0; i < list.size(); ++i) {
-      const std::string key = Index("uncertainty.fixed", i);
+      const std::string key = IndexKey("uncertainty.fixed", i);
       reader_.ExpectMap(list[i], key, {"name", "reason"});
       ResultFixedParameter f;
       f.name = reader_.String(reader_.Required(list[i], key, "name"),
@@ -175,7 +167,7 @@ NoiseModelInfo ResultParser::ParseNoise(const YAML::Node& node) const {
       reader_.Fail(list, "noise.components", "expected a list");
     }
     for (size_t i = 0; i < list.size(); ++i) {
-      const std::string key = Index("noise.components", i);
+      const std::string key = IndexKey("noise.components", i);
       reader_.ExpectMap(list[i], key,
                         {"name", "sigma", "std", "unit", "estimated"});
       ResultNoiseComponent c;
@@ -201,7 +193,7 @@ void ResultParser::ParseHeld(const YAML::Node& root,
     const YAML::Node list = root[name];
     if (!list.IsSequence()) reader_.Fail(list, name, "expected a list");
     for (size_t i = 0; i < list.size(); ++i) {
-      const std::string key = Index(name, i);
+      const std::string key = IndexKey(name, i);
       if (std::string(name) == "fixed") {
         reader_.ExpectMap(list[i], key, {"name", "value", "source"});
         result->fixed.push_back({String(list[i], key, "name"),
@@ -220,7 +212,7 @@ void ResultParser::ParseHeld(const YAML::Node& root,
         }
         for (size_t k = 0; k < p.size(); ++k) {
           u.parameters.push_back(
-              reader_.String(p[k], Index(JoinKey(key, "parameters"), k)));
+              reader_.String(p[k], IndexKey(JoinKey(key, "parameters"), k)));
         }
       }
       u.fixed = String(list[i], key, "fixed");
@@ -243,7 +235,7 @@ Residuals ResultParser::ParseResiduals(const YAML::Node& node) const {
     if (!list.IsSequence())
       reader_.Fail(list, "residuals.samples", "expected a list");
     for (size_t i = 0; i < list.size(); ++i) {
-      const std::string key = Index("residuals.samples", i);
+      const std::string key = IndexKey("residuals.samples", i);
       reader_.ExpectMap(list[i], key,
                         {"id", "rms_px", "corners", "rot_deg", "trans_mm",
                          "status", "reason"});
@@ -346,7 +338,7 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
       reader_.Fail(list, "alternatives", "expected a list");
     for (size_t i = 0; i < list.size(); ++i) {
       result->alternatives.push_back(
-          Solution(list[i], Index("alternatives", i), s));
+          Solution(list[i], IndexKey("alternatives", i), s));
     }
   }
   if (YamlReader::Has(root, "refined") && !result->rig.has_value()) {

@@ -6,13 +6,6 @@
 
 namespace handeye {
 namespace internal {
-namespace {
-
-std::string Index(const std::string& key, size_t i) {
-  return key + "[" + std::to_string(i) + "]";
-}
-
-}  // namespace
 
 std::optional<IntrinsicsProvenance> ReadCameraProvenance(
     const YamlReader& reader, const YAML::Node& node, const std::string& key) {
@@ -41,14 +34,14 @@ std::optional<IntrinsicsProvenance> ReadCameraProvenance(
   }
   std::set<std::string> seen;
   for (size_t i = 0; i < labels.size(); ++i) {
-    const std::string name = reader.String(labels[i], Index(labels_key, i));
+    const std::string name = reader.String(labels[i], IndexKey(labels_key, i));
     if (name.rfind("camera.", 0) != 0 || name.size() <= 7) {
-      reader.Fail(labels[i], Index(labels_key, i),
+      reader.Fail(labels[i], IndexKey(labels_key, i),
                   "expected a name camera.fx, camera.fy, ..., got '" + name +
                       "'");
     }
     if (!seen.insert(name).second) {
-      reader.Fail(labels[i], Index(labels_key, i),
+      reader.Fail(labels[i], IndexKey(labels_key, i),
                   "'" + name + "' is named twice");
     }
     p.labels.push_back(name);
@@ -63,19 +56,19 @@ std::optional<IntrinsicsProvenance> ReadCameraProvenance(
   p.covariance.resize(n, n);
   for (int r = 0; r < n; ++r) {
     const std::vector<double> row =
-        reader.Numbers(matrix[r], Index(matrix_key, r), n);
+        reader.Numbers(matrix[r], IndexKey(matrix_key, r), n);
     for (int k = 0; k < n; ++k) p.covariance(r, k) = row[k];
   }
   for (int r = 0; r < n; ++r) {
     if (!(p.covariance(r, r) >= 0.0)) {
-      reader.Fail(matrix[r], Index(matrix_key, r),
+      reader.Fail(matrix[r], IndexKey(matrix_key, r),
                   "the variance of " + p.labels[r] + " is negative");
     }
     for (int k = 0; k < r; ++k) {
       const double scale = std::sqrt(p.covariance(r, r) * p.covariance(k, k));
       if (std::abs(p.covariance(r, k) - p.covariance(k, r)) >
           1e-9 * scale + 1e-300) {
-        reader.Fail(matrix[r], Index(matrix_key, r),
+        reader.Fail(matrix[r], IndexKey(matrix_key, r),
                     "not symmetric: (" + p.labels[r] + ", " + p.labels[k] +
                         ") differs from its transpose");
       }

@@ -96,6 +96,10 @@ std::string JoinKey(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
+std::string IndexKey(const std::string& key, size_t i) {
+  return key + "[" + std::to_string(i) + "]";
+}
+
 int YamlReader::Line(const YAML::Node& node) {
   if (!node.IsDefined()) return 0;
   const YAML::Mark mark = node.Mark();

@@ -75,6 +75,8 @@ bool CatchInputErrors(const std::string& path, std::string* error,
 
 // "a.b" (or "b" when `path` is empty).
 std::string JoinKey(const std::string& path, const std::string& key);
+// "key[i]": an element of a sequence, as the messages name it.
+std::string IndexKey(const std::string& key, size_t i);
 
 class YamlReader {
  public:

@@ -11,10 +11,6 @@ namespace handeye {
 namespace internal {
 namespace {
 
-std::string Index(const std::string& key, size_t i) {
-  return key + "[" + std::to_string(i) + "]";
-}
-
 // The names a rig's ground truth may hold.
 std::vector<std::string> RigUnknownNames(const Dataset& dataset) {
   std::vector<std::string> names;
@@ -42,7 +38,7 @@ std::vector<RigCamera> ReadRigCameras(const YamlReader& reader,
   std::map<std::string, int> lines;
   for (size_t i = 0; i < node.size(); ++i) {
     const YAML::Node& entry = node[i];
-    const std::string key = Index("cameras", i);
+    const std::string key = IndexKey("cameras", i);
     reader.ExpectMap(entry, key,
                      {"id", "width", "height", "model", "intrinsics",
                       "distortion"});
@@ -86,7 +82,7 @@ void ReadRigViews(const YamlReader& reader, const YAML::Node& node,
   std::set<std::string> seen;
   for (size_t i = 0; i < node.size(); ++i) {
     const YAML::Node& entry = node[i];
-    const std::string key = Index("views", i);
+    const std::string key = IndexKey("views", i);
     reader.ExpectMap(entry, key,
                      {"camera", "image", "corners", "camera_from_target"});
     const YAML::Node camera_node = reader.Required(
