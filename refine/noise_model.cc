@@ -74,7 +74,7 @@ std::string CameraOrRobotReason(NoiseCause cause, RobotNoise robot,
   const char* lead = cause == NoiseCause::kCamera
                          ? "the camera: the intrinsics explain the data"
                      : cause == NoiseCause::kRobot
-                         ? "robot noise detected: the robot explains the data"
+                         ? "the robot, not the camera, explains the data"
                          : "neither camera nor robot noise detected";
   std::snprintf(buffer, sizeof(buffer),
                 "%s (camera-or-robot test: -2 log(L_none / L_camera) = %.3g "

@@ -192,17 +192,20 @@ bool ChooseWeights(const Dataset& dataset, const RefineInput& initial,
       held_out.views == 0) {
     return true;
   }
-  char figures[160];
+  char figures[224];
   std::snprintf(figures, sizeof(figures),
                 "held-out views predicted to %.4g px with the robot "
-                "model's weights, %.4g px with the pixel-only weights",
-                held_out.robot_weights_px, held_out.pixel_weights_px);
-  if (held_out.robot_weights_px < held_out.pixel_weights_px) {
+                "model's weights, %.4g px with the pixel-only weights "
+                "(paired z %.2g, the pixel-only answer needs %.3g)",
+                held_out.robot_weights_px, held_out.pixel_weights_px,
+                held_out.pixel_better_z, internal::kPixelAnswerMinZ);
+  if (!(held_out.pixel_better_z > internal::kPixelAnswerMinZ)) {
     summary->noise_reason += std::string("; ") + figures +
                              ": the robot model's answer";
     return true;
   }
   pixel_summary.noise_model = summary->noise_model;
+  pixel_summary.pixel_answer = true;
   pixel_summary.noise_reason =
       summary->noise_reason + "; " + figures +
       ": the pixel-only answer, its covariance widened by the robot "

@@ -263,6 +263,10 @@ struct RefineSummary {
   // unit (estimated or fixed by the options).
   RobotNoise noise_model = RobotNoise::kNone;
   std::string noise_reason;
+  // robot_noise auto only: true when the answer is the pixel-only fit with
+  // its covariance widened by the robot component (the sandwich), false
+  // when it is the robot model's weighted fit.
+  bool pixel_answer = false;
   double robot_noise_lr = 0.0;
   // kAuto: the score statistic of the robot component at zero, from the
   // pixel-only fit (refine/noise_model.h); when it is at most

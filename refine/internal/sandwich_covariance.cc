@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
@@ -339,6 +340,7 @@ bool CompareHeldOut(const Dataset& dataset, const RefineOptions& options,
   }
   double pixel_ss = 0.0, robot_ss = 0.0;
   int rows = 0;
+  std::vector<double> differences;  // per view: robot minus pixel-only
   for (const auto& [view, v] : terms.views) {
     const Share& s = shares.at(view);
     // One Gauss-Newton step of each estimator on the other views from the
@@ -347,10 +349,21 @@ bool CompareHeldOut(const Dataset& dataset, const RefineOptions& options,
         -(a - s.a).ldlt().solve(g - s.g);
     const Eigen::VectorXd robot_step =
         -(m - s.m).ldlt().solve(h - s.h);
-    pixel_ss += (v.r + v.j * pixel_step).squaredNorm();
-    robot_ss += (v.r + v.j * robot_step).squaredNorm();
+    const double pixel_v = (v.r + v.j * pixel_step).squaredNorm();
+    const double robot_v = (v.r + v.j * robot_step).squaredNorm();
+    pixel_ss += pixel_v;
+    robot_ss += robot_v;
+    differences.push_back(robot_v - pixel_v);
     rows += static_cast<int>(v.r.size());
   }
+  const double n = static_cast<double>(differences.size());
+  double mean = 0.0, spread = 0.0;
+  for (double d : differences) mean += d / n;
+  for (double d : differences) spread += (d - mean) * (d - mean);
+  const double standard_error = std::sqrt(spread / (n - 1.0) / n);
+  out->pixel_better_z =
+      standard_error > 0.0 ? mean / standard_error
+                           : (mean > 0.0 ? kPixelAnswerMinZ + 1.0 : 0.0);
   // Whitened by sigmas.pixel; two rows per corner.
   const double corners = 0.5 * rows;
   out->pixel_weights_px = sigmas.pixel * std::sqrt(pixel_ss / corners);

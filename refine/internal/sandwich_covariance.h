@@ -77,11 +77,20 @@ bool SandwichCovariance(const Dataset& dataset, const RefineOptions& options,
 // same residuals, so the held-out view's own robot error, common to both,
 // does not decide. False when it cannot be formed (fewer than 3 views
 // with corrections, a singular fold).
+// pixel_better_z is the paired t statistic of the per-view differences of
+// squared held-out residuals (robot weights minus pixel-only weights): how
+// many standard errors the pixel-only weights predict better by. Under
+// independent per-view robot errors (the model) the two differ by noise;
+// a systematic robot error or a camera error makes it large.
 struct HeldOutComparison {
   double pixel_weights_px = 0.0;
   double robot_weights_px = 0.0;
+  double pixel_better_z = 0.0;
   int views = 0;
 };
+// The pixel-only answer replaces the robot model's weighted one only when it
+// predicts the held-out views better by this many standard errors.
+inline constexpr double kPixelAnswerMinZ = 2.0;
 bool CompareHeldOut(const Dataset& dataset, const RefineOptions& options,
                     const RefinementProblem& solved,
                     const RobotModelSigmas& sigmas, HeldOutComparison* out);

@@ -124,8 +124,13 @@ TEST(ClosedFormDecisionTest, DegenerateAndWeakAtTheirLimits) {
         continue;
       }
       ASSERT_NE(s.status, ClosedFormStatus::kInconsistent);
+      // Below the limit the rotations share one axis: refused as degenerate,
+      // or, with the flange moving across the axis, solved with the
+      // translation along it named as undetermined.
       const bool is_degenerate = s.rho < 10.0;
-      EXPECT_EQ(s.status == ClosedFormStatus::kDegenerate, is_degenerate);
+      EXPECT_EQ(s.status == ClosedFormStatus::kDegenerate ||
+                    s.status == ClosedFormStatus::kUnderdetermined,
+                is_degenerate);
       if (is_degenerate) {
         degenerate.Add(s.rho, 10.0);
         continue;

@@ -49,7 +49,7 @@ TEST(NoiseCause, ReasonNamesTheWinnerAndBothStatistics) {
   EXPECT_NE(camera.find("L_pose"), std::string::npos) << camera;
   const std::string robot = CameraOrRobotReason(
       NoiseCause::kRobot, RobotNoise::kPose, 120.0, 20.0, 9);
-  EXPECT_NE(robot.find("robot noise detected"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("the robot, not the camera, explains the data"), std::string::npos) << robot;
 }
 
 }  // namespace

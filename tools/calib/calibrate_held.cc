@@ -123,6 +123,16 @@ void AddHeldToResult(const RefineSummary& summary, CalibrationResult* result) {
 RefineOptions WithChosenValuesHeld(const RefineOptions& options,
                                    const RefineSummary& summary) {
   RefineOptions out = options;
+  // robot_noise auto's choice, held too, so that a fold does not flip
+  // between the robot model's answer and the pixel-only one: the fold's
+  // estimate is then the same estimator's (the pixel-only answer's estimate
+  // is the pixel-only fit's).
+  if (options.robot_noise == RobotNoise::kAuto &&
+      options.joint_correction_sigma_rad <= 0.0 &&
+      options.pose_correction_sigma_rad <= 0.0) {
+    out.robot_noise =
+        summary.pixel_answer ? RobotNoise::kNone : summary.noise_model;
+  }
   for (const HeldRecord& h : summary.held) {
     if (h.source != kFixSourceUser) {
       out.held_values.push_back({h.name, h.human_value});

@@ -35,7 +35,8 @@ std::string HeldCheckSentence(const RefineSummary& summary);
 void AddHeldToResult(const RefineSummary& summary, CalibrationResult* result);
 
 // `options` with the values chosen for undetermined directions added as
-// held values, so that the leave-one-view-out refits hold the same value.
+// held values, and robot_noise auto's choice of model and answer, so that
+// the leave-one-view-out refits hold what the full solve chose.
 RefineOptions WithChosenValuesHeld(const RefineOptions& options,
                                    const RefineSummary& summary);
 

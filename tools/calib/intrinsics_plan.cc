@@ -267,7 +267,6 @@ std::string SettleIntrinsics(const IntrinsicsPlan& plan, const Dataset& used,
       check->performed = true;
       check->suspect = false;
       check->text = test.reason;
-      out->refine_summary.noise_reason = test.reason;
       if (test.cause == NoiseCause::kCamera) {
         out->refine_result = test.camera_result;
         out->refine_summary = test.camera_summary;
@@ -278,6 +277,9 @@ std::string SettleIntrinsics(const IntrinsicsPlan& plan, const Dataset& used,
         info.reason = "given, refined jointly with the two unknowns: " +
                       test.reason;
       } else {
+        // The robot's reason (and how its answer was chosen) stays; the
+        // test's figures follow it.
+        out->refine_summary.noise_reason += "; " + test.reason;
         // The robot explains more than the camera alone, yet a lens
         // distortion the intrinsics leave out may still carry most of the
         // robot's estimated error: the camera-model check says so.

@@ -172,7 +172,7 @@ TEST(CameraOrRobot, RealRobotNoiseStaysTheRobots) {
   ASSERT_TRUE(Calibrate(options, dataset, &out, &error)) << error;
   EXPECT_EQ(out.refine_summary.noise_model, RobotNoise::kPose);
   ASSERT_TRUE(out.result.noise.has_value());
-  EXPECT_NE(out.result.noise->chosen_by.find("robot explains"),
+  EXPECT_NE(out.result.noise->chosen_by.find("the robot, not the camera, explains"),
             std::string::npos)
       << out.result.noise->chosen_by;
   EXPECT_FALSE(out.result.intrinsics->refined);

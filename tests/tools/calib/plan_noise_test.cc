@@ -187,6 +187,8 @@ TEST_P(PlanNoiseTest, PredictedStdMatchesARefitWithThePlannedViews) {
   const CalibrateOutput after = CalibrateDefault(refit);
   ASSERT_TRUE(after.refined);
   const PlanSigmas measured = ReportedSigmas(after);
+  SCOPED_TRACE("before: " + out.refine_summary.noise_reason + "; after: " +
+               after.refine_summary.noise_reason);
   ExpectNear(predicted, measured, 0.2);
 
   // The pixel-only prediction of the same views.
