@@ -99,6 +99,9 @@ TEST(RobotNoiseDecisionTest, DecisionsFollowTheThresholdsAcrossTheBoundary) {
     lr_above += lr > lr_limit && lr <= 2.0 * lr_limit;
     kept_under_40 += lr > lr_limit && score <= 10.0 * s_limit;
   }
+  // The sanitizer pass runs 8 of the sweep's 24 levels: too few to reach
+  // every band, so it checks the decisions of the runs it makes only.
+  if (UnderSanitizer()) return;
   EXPECT_GE(score_below, 1) << "no run with S in (2, 4]";
   EXPECT_GE(score_above, 1) << "no run with S in (4, 8]";
   EXPECT_GE(lr_below, 1) << "no run with the ratio in (4.77, 9.55]";
