@@ -27,9 +27,6 @@ handeye_add_library(refine EXPORT refine SOURCES
   internal/outlier_rejection.h internal/outlier_rejection.cc
   internal/problem_size.h
   internal/rig_derived.h internal/rig_derived.cc
-  internal/rig_problem.h internal/rig_problem.cc
-  internal/rig_problem_output.cc
-  internal/rig_noise.h internal/rig_noise.cc
   internal/leave_one_out_steps.h internal/leave_one_out_steps.cc
   internal/sandwich_covariance.h internal/sandwich_covariance.cc
   internal/covariance_report.h

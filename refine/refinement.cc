@@ -11,6 +11,7 @@
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
+#include "core/rig.h"
 #include "core/rotation.h"
 #include "core/statistics.h"
 #include "core/target.h"
@@ -138,12 +139,20 @@ RobotNoise CandidateRobotModel(const Dataset& dataset,
                                std::string* why_not) {
   bool joints = dataset.robot.has_value() && dataset.robot->NumJoints() > 0;
   bool corners = false, pose_only = false;
+  const bool rig = IsRig(dataset);
   for (const Sample& s : dataset.samples) {
+    // The sample's corners and target poses (a rig's: over its views).
+    bool has_corners = !rig && !s.corners.empty();
+    bool has_pose = !rig && s.corners.empty() && s.camera_from_target;
+    for (const CameraView& v : s.views) {
+      has_corners |= rig && !v.corners.empty();
+      has_pose |= rig && v.corners.empty() && v.camera_from_target;
+    }
     joints &= s.joints.has_value() &&
               static_cast<int>(s.joints->size()) == dataset.robot->NumJoints() &&
-              !s.corners.empty();
-    corners |= !s.corners.empty();
-    pose_only |= s.corners.empty() && s.camera_from_target.has_value();
+              has_corners;
+    corners |= has_corners;
+    pose_only |= has_pose;
   }
   if (joints) return RobotNoise::kJoints;
   if (corners && !options.refine_robot) return RobotNoise::kPose;

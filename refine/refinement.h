@@ -188,6 +188,11 @@ struct RefineOptions {
 struct RefineInput {
   Rigid3d robot_side;  // flange_from_camera | flange_from_target
   Rigid3d world_side;  // base_from_target | base_from_camera
+  // A camera rig (core/rig.h): each camera's unknown (flange_from_<id> |
+  // base_from_<id>) in dataset.cameras' order; the shared unknown is then
+  // world_side (eye_in_hand) or robot_side (eye_to_hand), the other one
+  // unused. Empty for one camera.
+  std::vector<Rigid3d> cameras;
 };
 
 enum class RefineStatus {
@@ -213,6 +218,7 @@ struct RejectedView {
 
 struct SampleResidual {
   std::string sample_id;
+  std::string camera;   // a rig's view: its camera id (else empty)
   bool pose = false;    // a pose-only sample (rot_deg, trans_mm apply)
   double rms_px = 0.0;  // per-corner Euclidean RMS at the final estimate
   int corners = 0;      // corners used
@@ -324,6 +330,11 @@ struct RefineResult {
   std::vector<double> dh_offsets;
   // When the intrinsics were refined.
   std::optional<CameraModel> camera;
+  // A camera rig: each camera's unknown and model (its intrinsics refined
+  // when asked), in dataset.cameras' order; robot_side / world_side hold
+  // the shared unknown and camera 0's.
+  std::vector<Rigid3d> cameras;
+  std::vector<CameraModel> camera_models;
   // Robot-noise nuisance, by sample id.
   std::map<std::string, std::vector<double>> joint_corrections;
   std::map<std::string, Rigid3d> corrected_base_from_flange;

@@ -3,57 +3,25 @@
 // (base_from_target or flange_from_target) against every corner of every
 // camera and every pose-only view, in one problem.
 //
-// Costs, manifold and covariance are the single-camera refinement's
-// (refine/analytic_corner_cost.h, refine/pose_costs.h,
-// refine/pose_manifold.h, refine/covariance.h): a corner of camera c in
-// sample i is the single-camera residual with robot_side = camera c's
-// unknown and world_side = the shared one (eye_in_hand), or robot_side =
-// the shared one and world_side = camera c's (eye_to_hand).
-//
-// Sequence: solve with the robust loss -> reject, with the single-camera
-// refinement's thresholds (refine/internal/outlier_thresholds.h), the views
-// whose median residual is an outlier among all views of all cameras and
-// the corners above k sqrt(2) sigma; a view is one camera in one sample,
-// named "<sample id>/<camera id>" -> solve again without the loss on what
-// is kept -> the covariance of all unknowns in formats.md's tangent scaled
-// by sigma_hat^2
-// -> each camera pair's <a>_from_<b> with its covariance propagated through
-// the analytic Jacobian of the composition (CameraFromCameraJacobian).
-//
-// refine_intrinsics refines each camera's [fx fy cx cy] and the distortion
-// coefficients its model has (intrinsics_mask, distortion_mask), labelled
-// "<camera id>.fx" .. "<camera id>.k1" .., after the transforms' rows.
-//
-// The noise model: robot_noise kPose (or the pose correction priors fixed
-// by pose_correction_sigma_*) frees each sample's base_from_flange with a
-// prior, one correction shared by every camera's view of the sample (the
-// robot's error is the sample's, not the camera's); robot_noise kJoints
-// (or joint_correction_sigma_rad; needs dataset.robot and its joints in
-// every sample) frees each sample's joint correction dq instead, with
-// base_from_flange = FK(q + dq) and one sigma shared by every joint (the
-// single-camera joint model, refine/kinematic_corner_cost.h). The pixel
-// and robot sigmas are estimated by the single camera's iterated variance
-// components (refine/internal/noise_estimation.h: its groups, floors and
-// iteration count) and the covariance is that of the whitened problem.
-// Pose-only views are refused under corrections.
-//
-// robot_noise kAuto chooses with the single-camera refinement's code
-// (refine/internal/model_choice.h): the candidate is kJoints when every
-// sample has the robot's joints, else kPose; the score statistic of its
-// component(s) at zero from the pixel-only solution, each sample's views
-// sharing one correction; above kRobotNoiseScoreThreshold the candidate is
-// fitted and kept when -2 log(L_none / L_model) > kRobotNoiseLrThreshold
-// (the two statistics of a rig: refine/internal/rig_noise.h). A rig with
-// a pose-only view has no robot candidate (kNone). summary.noise_reason
-// says what decided.
-//
-// Left out against the single-camera path (refused with kInvalidInput when
-// asked for): refine_robot. Pose-only views are weighed by the options'
-// fixed pose sigmas.
+// It is the refinement of refine/refinement.h on a rig dataset: the same
+// problem (refine/internal/refinement_problem.h: per-camera blocks, one
+// robot pose per sample shared by all its cameras' views), the same
+// sequence (identifiability, robust solve, rejection, variance components,
+// covariance) and the same robot_noise choice, with every option a single
+// camera has (refine_robot, refine_intrinsics, the correction priors, the
+// held values). A view is one camera in one sample, named
+// "<sample id>/<camera id>" in the rejections; a robot correction (pose or
+// joints) is the sample's, shared by its cameras' views, and the clusters
+// of the score test, the sandwich and the held-out comparison are the
+// samples. Read out per camera, with each camera pair's <a>_from_<b> and
+// its covariance propagated through the analytic Jacobian of the
+// composition (CameraFromCameraJacobian). Intrinsics are labelled
+// "<camera id>.fx" .., after the transforms' rows.
 #ifndef HANDEYE_REFINE_RIG_REFINEMENT_H_
 #define HANDEYE_REFINE_RIG_REFINEMENT_H_
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -109,6 +77,8 @@ struct RigRefineSummary {
   std::vector<RejectedCorner> rejected_corners;
   std::vector<RejectedView> rejected_views;
   std::vector<RigViewResidual> views;
+  // Parameters fixed as the data cannot separate them, or by the options.
+  std::vector<FixedParameter> fixed;
   // The noise model: kNone (pixels only), kPose with the components
   // (pixel, robot_rotation, robot_translation; refine/noise_model.h) or
   // kJoints (pixel, robot_joint).
@@ -119,6 +89,9 @@ struct RigRefineSummary {
   std::string noise_reason;
   double robot_noise_score = 0.0;  // the score statistic (auto), else 0
   double robot_noise_lr = 0.0;     // -2 log(L_none / L_model) when fitted
+  // robot_noise auto: the answer is the pixel-only fit with the sandwich
+  // covariance (RefineSummary::pixel_answer).
+  bool pixel_answer = false;
 };
 
 struct RigRefineResult {
@@ -131,6 +104,9 @@ struct RigRefineResult {
   // With robot corrections (robot_noise pose or joints): each sample's
   // corrected base_from_flange by sample id, shared by its cameras.
   std::map<std::string, Rigid3d> corrected_base_from_flange;
+  // With refine_robot: the refined robot and its offsets.
+  std::optional<RobotModel> robot;
+  std::vector<double> dh_offsets;
   // Labels: each camera's unknown, the shared one, then each derived
   // transform (its rows propagated, so its correlations with the unknowns
   // are in `correlation`).

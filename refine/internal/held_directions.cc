@@ -37,7 +37,9 @@ bool HoldUndetermined(const RefineOptions& options, RefinementProblem* rp,
     ceres::Problem plain;
     rp->Build(/*robust=*/false, &plain);
     std::vector<LabeledBlock> poses = rp->Labels();
-    poses.resize(2);  // the robot side and the world side
+    // The pose blocks (they come first): the robot side and the world
+    // side, or a rig's cameras and the shared one.
+    poses.resize(rp->rig() ? rp->num_cameras() + 1 : 2);
     IdentifiabilityOptions identifiability;
     identifiability.tolerance = options.identifiability_tolerance;
     const bool ok = FindUndeterminedDirections(&plain, poses, identifiability,

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,8 @@ namespace internal {
 struct BlockTag {
   ceres::ResidualBlockId id = nullptr;
   BlockKind kind = kCornerBlock;
-  int view = -1;  // index into views()
+  int view = -1;   // index into views()
+  int robot = -1;  // the view's robot pose (its correction's cluster)
 };
 
 struct CornerTerm {
@@ -41,20 +43,44 @@ struct CornerTerm {
   bool kept = true;
 };
 
+// One robot pose (a sample): its measured base_from_flange and the blocks
+// its robot correction lives in, shared by every camera's view of it.
+struct RobotPose {
+  std::string id;  // the sample's id
+  Rigid3d measured_base_from_flange;
+  double base_from_flange[kPoseParameterSize] = {0, 0, 0, 1, 0, 0, 0};
+  std::vector<double> joints;            // one per robot joint
+  std::vector<double> joint_correction;  // same size (when the joints used)
+  // FK of the pose, shared by its corner costs (when the joints are used).
+  std::shared_ptr<const ViewKinematics> kinematics;
+};
+
+// One camera's observation of the target in one sample: for one camera
+// the sample itself (id = the sample's id), for a rig "<sample>/<camera>".
 struct View {
   std::string id;
+  int robot = 0;   // index into robot_poses()
+  int camera = 0;  // index into the cameras (0 for one camera)
   bool usable = true;  // false: left out from the start (see reason)
   bool kept = true;    // false: unusable or rejected as an outlier
   std::string reason;
   bool pose_only = false;
   Rigid3d camera_from_target;
-  Rigid3d measured_base_from_flange;
-  double base_from_flange[kPoseParameterSize] = {0, 0, 0, 1, 0, 0, 0};
-  std::vector<double> joints;            // one per robot joint
-  std::vector<double> joint_correction;  // same size (when the joints used)
-  // FK of the view, shared by its corner costs (when the joints are used).
-  std::shared_ptr<const ViewKinematics> kinematics;
   std::vector<CornerTerm> corners;
+};
+
+// One camera's blocks: its unknown (flange_from_camera | base_from_camera,
+// for a rig flange_from_<id> | base_from_<id>), the coordinates of it held,
+// and its intrinsics and distortion with their free masks.
+struct CameraBlocks {
+  std::string id;  // "camera" for one camera, the rig's camera id
+  CameraModel model;
+  double unknown[kPoseParameterSize] = {0, 0, 0, 1, 0, 0, 0};
+  std::array<bool, kPoseTangentSize> held = {};
+  double intrinsics[4] = {0, 0, 0, 0};
+  double distortion[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::vector<bool> intrinsics_free = std::vector<bool>(4, false);
+  std::vector<bool> distortion_free = std::vector<bool>(8, false);
 };
 
 // The robust loss of `type` at `scale` (whitened units); null for kNone.
@@ -72,6 +98,8 @@ class RefinementProblem {
   // Checks the input against the options, builds the views and the starting
   // parameters. Unusable samples are recorded in summary->rejected_views;
   // returns false (with `error`) when the input cannot be refined as asked.
+  // A rig (core/rig.h): one view per camera that saw the target in a
+  // sample, every view of a sample sharing its robot pose.
   bool Initialize(const RefineInput& initial, RefineSummary* summary,
                   std::string* error);
 
@@ -79,12 +107,22 @@ class RefinementProblem {
   // corners to `problem` (empty), with the robust loss when `robust`.
   void Build(bool robust, ceres::Problem* problem);
 
+  bool rig() const { return rig_; }
+  int num_cameras() const { return static_cast<int>(cameras_.size()); }
+  // The unknowns a view of camera `camera` sees: robot_side is
+  // flange_from_<camera> (eye_in_hand) or the shared flange_from_target,
+  // world_side the shared base_from_target or base_from_<camera>.
+  double* robot_side(int camera);
+  double* world_side(int camera);
+  const double* robot_side(int camera) const;
+  const double* world_side(int camera) const;
+
   // The whitening sigma of a corner coordinate (pixels) in the costs built
   // from now on; options.pixel_sigma until set.
   double corner_sigma() const { return sigma_[kPixelGroup]; }
   void set_corner_sigma(double sigma) { sigma_[kPixelGroup] = sigma; }
   // The whitening sigma of every group (SI, px for the corners). Before
-  // Initialize: a robot group set > 0 turns its per-view corrections on
+  // Initialize: a robot group set > 0 turns its per-sample corrections on
   // (the options' joint_correction_sigma_rad / pose_correction_sigma_*
   // are the defaults).
   double sigma(Group group) const { return sigma_[group]; }
@@ -114,7 +152,9 @@ class RefinementProblem {
   // Per-corner RMS over kept corners of kept views; the norms when asked.
   double CornerRms(std::vector<double>* residuals) const;
 
-  // Poses, then the robot's DH offsets, then the camera (formats.md order).
+  // One camera: the poses, then the robot's DH offsets, then the camera
+  // (formats.md order). A rig: each camera's unknown, the shared one, the
+  // DH offsets, then each camera's intrinsics and distortion.
   std::vector<LabeledBlock> Labels();
   // Holds a coordinate at its current value (a pose's too: its manifold
   // then leaves it out, refine/pose_subset_manifold.h).
@@ -142,17 +182,23 @@ class RefinementProblem {
     return option_fixed_;
   }
 
-  // The per-view nuisance blocks of the kept views: joint corrections, or
-  // the base_from_flange blocks (free only with pose corrections or for
-  // pose-only samples).
+  // The per-sample nuisance blocks of the robot poses with a kept view:
+  // joint corrections, or the base_from_flange blocks (free only with pose
+  // corrections or for pose-only samples).
   std::vector<double*> NuisanceBlocks();
+  // The nuisance block of a view's robot pose in the last Build (null
+  // when it has none).
+  const double* NuisanceBlock(const View& view) const;
 
   int NumKeptViews() const;
   const std::vector<View>& views() const { return views_; }
   std::vector<View>& mutable_views() { return views_; }
+  const std::vector<RobotPose>& robot_poses() const { return robot_poses_; }
   std::vector<SampleResidual> SampleResiduals() const;
 
   void FillResult(RefineResult* result) const;
+  // The starting point that is `result`'s answer (a rig's cameras too).
+  static RefineInput InputOf(const RefineResult& result);
   // Takes the state of `solved` (a problem of the same dataset and options,
   // another robot model, initialized): X, Y, the camera and DH values and
   // their free masks, the sigmas of the non-robot groups, and which views
@@ -163,38 +209,60 @@ class RefinementProblem {
   void PropagateTargetOrigin(CovarianceReport* report) const;
 
  private:
+  bool InitializeRobot(std::string* error);
+  bool InitializeCameras(const RefineInput& initial, std::string* error);
+  // The views of one sample (one per camera that saw the target), robot
+  // pose `robot`; false (with `error`) when the input is refused.
+  bool AddSampleViews(const Sample& sample, int robot,
+                      const std::vector<Eigen::Vector3d>& corners_in_target,
+                      RefineSummary* summary, std::string* error);
+  bool AddViewObservation(const std::vector<CornerObservation>& corners,
+                          const std::optional<Rigid3d>& camera_from_target,
+                          const std::vector<Eigen::Vector3d>& in_target,
+                          View* view, RefineSummary* summary,
+                          std::string* error);
+  void DropViewsBehindCamera(RefineSummary* summary);
+  // Adds a robot pose's nuisance block (and its prior) the first time one
+  // of its views is built.
+  void AddRobotPoseBlocks(View* view, ceres::Problem* problem);
+  void AddPoseObservation(View* view, bool robust, ceres::LossFunction* loss,
+                          ceres::Problem* problem);
   ceres::CostFunction* MakeCornerCost(const View& view,
                                       const CornerTerm& corner) const;
   std::vector<double*> CornerBlocks(View* view);
   Rigid3d CurrentBaseFromFlange(const View& view) const;
+  // The camera blocks of a pose block (null when it is none), and which
+  // held mask is its.
+  std::array<bool, kPoseTangentSize>* HeldOf(const double* pose_block);
+  const CameraBlocks& camera(const View& view) const {
+    return cameras_[view.camera];
+  }
 
   const Dataset& dataset_;
   const RefineOptions& options_;
+  bool rig_ = false;
   bool use_fk_ = false;             // base_from_flange = FK(joints)
-  bool joint_corrections_ = false;  // with per-view joint corrections
+  bool joint_corrections_ = false;  // with per-sample joint corrections
   bool pose_corrections_ = false;   // measured poses freed with a prior
-  // Measured poses and a known camera: the 14-derivative functor.
+  // Measured poses and known cameras: the 14-derivative functor.
   bool fixed_camera_ = false;
   std::shared_ptr<const RobotModel> robot_;
   double sigma_[kNumGroups];
   std::vector<BlockTag> block_tags_;
+  // Which robot poses' blocks the current Build added.
+  std::vector<bool> robot_built_;
 
-  double robot_side_[kPoseParameterSize];
-  double world_side_[kPoseParameterSize];
-  double intrinsics_[4] = {0, 0, 0, 0};
-  double distortion_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  // The camera's model (which projection the corner costs use).
-  CameraModelType camera_model_ = CameraModelType::kPinhole;
+  // The unknown every camera shares (base_from_target | flange_from_target).
+  double shared_[kPoseParameterSize] = {0, 0, 0, 1, 0, 0, 0};
+  std::array<bool, kPoseTangentSize> shared_held_ = {};
+  std::vector<CameraBlocks> cameras_;
   std::vector<double> dh_;
-  std::vector<bool> intrinsics_free_ = std::vector<bool>(4, false);
-  std::vector<bool> distortion_free_ = std::vector<bool>(8, false);
   std::vector<bool> dh_free_;
   std::vector<FixedParameter> option_fixed_;
-  std::array<bool, kPoseTangentSize> robot_side_held_ = {};
-  std::array<bool, kPoseTangentSize> world_side_held_ = {};
   std::vector<std::string> held_by_user_;
   std::vector<HeldRecord> user_held_records_;
   bool release_held_ = false;
+  std::vector<RobotPose> robot_poses_;
   std::vector<View> views_;
 };
 

@@ -6,6 +6,7 @@
 
 #include <glog/logging.h>
 
+#include "core/rig.h"
 #include "core/rotation.h"
 #include "refine/analytic_corner_cost.h"
 #include "refine/cost_functions.h"
@@ -41,13 +42,31 @@ LabeledBlock PoseLabels(const std::string& name, double* values,
   return block;
 }
 
+std::array<bool, kPoseTangentSize>* RefinementProblem::HeldOf(
+    const double* pose_block) {
+  if (pose_block == shared_) return &shared_held_;
+  for (CameraBlocks& camera : cameras_) {
+    if (pose_block == camera.unknown) return &camera.held;
+  }
+  return nullptr;
+}
+
 std::vector<LabeledBlock> RefinementProblem::Labels() {
   std::vector<LabeledBlock> blocks;
   const std::array<bool, kPoseTangentSize> none = {};
-  blocks.push_back(PoseLabels(RobotSideName(dataset_.setup), robot_side_,
-                              release_held_ ? none : robot_side_held_));
-  blocks.push_back(PoseLabels(WorldSideName(dataset_.setup), world_side_,
-                              release_held_ ? none : world_side_held_));
+  auto pose = [&](const std::string& name, double* values) {
+    blocks.push_back(
+        PoseLabels(name, values, release_held_ ? none : *HeldOf(values)));
+  };
+  if (rig_) {
+    for (CameraBlocks& camera : cameras_) {
+      pose(RigCameraUnknownName(dataset_.setup, camera.id), camera.unknown);
+    }
+    pose(RigSharedUnknownName(dataset_.setup), shared_);
+  } else {
+    pose(RobotSideName(dataset_.setup), robot_side(0));
+    pose(WorldSideName(dataset_.setup), world_side(0));
+  }
   if (use_fk_) {
     LabeledBlock robot;
     robot.values_ptr = dh_.data();
@@ -81,46 +100,51 @@ std::vector<LabeledBlock> RefinementProblem::Labels() {
     }
     blocks.push_back(robot);
   }
-  LabeledBlock intrinsics, distortion;
-  intrinsics.values_ptr = intrinsics_;
-  distortion.values_ptr = distortion_;
-  intrinsics.block_name = distortion.block_name = "camera";
-  for (int i = 0; i < 4; ++i) {
-    intrinsics.names.push_back(std::string("camera.") + kIntrinsicsNames[i]);
-    intrinsics.units.push_back("px");
-    intrinsics.to_human.push_back(1.0);
-    intrinsics.values.push_back(intrinsics_[i]);
-    intrinsics.free.push_back(intrinsics_free_[i]);
+  // A rig lists its cameras' models only when they are refined.
+  if (rig_ && fixed_camera_) return blocks;
+  for (CameraBlocks& camera : cameras_) {
+    LabeledBlock intrinsics, distortion;
+    intrinsics.values_ptr = camera.intrinsics;
+    distortion.values_ptr = camera.distortion;
+    intrinsics.block_name = distortion.block_name = camera.id;
+    for (int i = 0; i < 4; ++i) {
+      intrinsics.names.push_back(camera.id + "." + kIntrinsicsNames[i]);
+      intrinsics.units.push_back("px");
+      intrinsics.to_human.push_back(1.0);
+      intrinsics.values.push_back(camera.intrinsics[i]);
+      intrinsics.free.push_back(camera.intrinsics_free[i]);
+    }
+    // The model's coefficient names; the block's unused tail entries (never
+    // free) are named by their index.
+    std::vector<std::string> names = DistortionNames(camera.model.model, 8);
+    for (int i = static_cast<int>(names.size()); i < 8; ++i) {
+      names.push_back("d" + std::to_string(i));
+    }
+    for (int i = 0; i < 8; ++i) {
+      distortion.names.push_back(camera.id + "." + names[i]);
+      distortion.units.push_back("");
+      distortion.to_human.push_back(1.0);
+      distortion.values.push_back(camera.distortion[i]);
+      distortion.free.push_back(camera.distortion_free[i]);
+    }
+    blocks.push_back(intrinsics);
+    blocks.push_back(distortion);
   }
-  // The model's coefficient names; the block's unused tail entries (never
-  // free) are named by their index.
-  std::vector<std::string> names = DistortionNames(camera_model_, 8);
-  for (int i = static_cast<int>(names.size()); i < 8; ++i) {
-    names.push_back("d" + std::to_string(i));
-  }
-  for (int i = 0; i < 8; ++i) {
-    distortion.names.push_back("camera." + names[i]);
-    distortion.units.push_back("");
-    distortion.to_human.push_back(1.0);
-    distortion.values.push_back(distortion_[i]);
-    distortion.free.push_back(distortion_free_[i]);
-  }
-  blocks.push_back(intrinsics);
-  blocks.push_back(distortion);
   return blocks;
 }
 
 void RefinementProblem::FixCoordinate(const LabeledBlock& block,
                                       int coordinate) {
-  if (block.values_ptr == robot_side_ || block.values_ptr == world_side_) {
+  if (std::array<bool, kPoseTangentSize>* held = HeldOf(block.values_ptr)) {
     CHECK(coordinate >= 0 && coordinate < kPoseTangentSize);
-    (block.values_ptr == robot_side_ ? robot_side_held_
-                                     : world_side_held_)[coordinate] = true;
+    (*held)[coordinate] = true;
     return;
   }
   std::vector<bool>* mask = nullptr;
-  if (block.values_ptr == intrinsics_) mask = &intrinsics_free_;
-  if (block.values_ptr == distortion_) mask = &distortion_free_;
+  for (CameraBlocks& camera : cameras_) {
+    if (block.values_ptr == camera.intrinsics) mask = &camera.intrinsics_free;
+    if (block.values_ptr == camera.distortion) mask = &camera.distortion_free;
+  }
   if (block.values_ptr == dh_.data()) mask = &dh_free_;
   CHECK(mask != nullptr) << "only Euclidean blocks can be fixed";
   (*mask)[coordinate] = false;
@@ -166,25 +190,30 @@ bool RefinementProblem::HoldValues(const std::vector<HeldValue>& values,
 
 void RefinementProblem::BuildWithUserHeldFree(
     const std::vector<std::string>& names, ceres::Problem* problem) {
-  const auto robot_held = robot_side_held_, world_held = world_side_held_;
-  const auto intrinsics = intrinsics_free_, distortion = distortion_free_;
+  const std::vector<CameraBlocks> cameras = cameras_;
+  const auto shared_held = shared_held_;
   const auto dh = dh_free_;
   const std::vector<LabeledBlock> blocks = Labels();
   for (const std::string& name : names) {
     int b = 0, c = 0;
     if (!FindLabel(blocks, name, &b, &c)) continue;
     const double* values = blocks[b].values_ptr;
-    if (values == robot_side_) robot_side_held_[c] = false;
-    if (values == world_side_) world_side_held_[c] = false;
-    if (values == intrinsics_) intrinsics_free_[c] = true;
-    if (values == distortion_) distortion_free_[c] = true;
+    if (std::array<bool, kPoseTangentSize>* held = HeldOf(values)) {
+      (*held)[c] = false;
+    }
+    for (CameraBlocks& camera : cameras_) {
+      if (values == camera.intrinsics) camera.intrinsics_free[c] = true;
+      if (values == camera.distortion) camera.distortion_free[c] = true;
+    }
     if (values == dh_.data()) dh_free_[c] = true;
   }
   Build(/*robust=*/false, problem);
-  robot_side_held_ = robot_held;
-  world_side_held_ = world_held;
-  intrinsics_free_ = intrinsics;
-  distortion_free_ = distortion;
+  for (size_t c = 0; c < cameras_.size(); ++c) {
+    cameras_[c].held = cameras[c].held;
+    cameras_[c].intrinsics_free = cameras[c].intrinsics_free;
+    cameras_[c].distortion_free = cameras[c].distortion_free;
+  }
+  shared_held_ = shared_held;
   dh_free_ = dh;
 }
 
@@ -195,15 +224,33 @@ bool RefinementProblem::HeldByUser(const std::string& name) const {
 
 std::vector<double*> RefinementProblem::NuisanceBlocks() {
   std::vector<double*> blocks;
+  std::vector<bool> added(robot_poses_.size(), false);
   for (View& view : views_) {
-    if (!view.kept) continue;
+    if (!view.kept || added[view.robot]) continue;
+    RobotPose& pose = robot_poses_[view.robot];
     if (joint_corrections_) {
-      blocks.push_back(view.joint_correction.data());
+      blocks.push_back(pose.joint_correction.data());
     } else if (!use_fk_ && (view.pose_only || !fixed_camera_)) {
-      blocks.push_back(view.base_from_flange);
+      blocks.push_back(pose.base_from_flange);
+    } else {
+      continue;
     }
+    added[view.robot] = true;
   }
   return blocks;
+}
+
+const double* RefinementProblem::NuisanceBlock(const View& view) const {
+  const RobotPose& pose = robot_poses_[view.robot];
+  if (joint_corrections_) return pose.joint_correction.data();
+  if (use_fk_) return nullptr;
+  // A pose block is in the problem when a view of the pose needs it.
+  for (const View& v : views_) {
+    if (v.kept && v.robot == view.robot && (v.pose_only || !fixed_camera_)) {
+      return pose.base_from_flange;
+    }
+  }
+  return nullptr;
 }
 
 int RefinementProblem::NumKeptViews() const {
@@ -216,7 +263,8 @@ std::vector<SampleResidual> RefinementProblem::SampleResiduals() const {
   std::vector<SampleResidual> out;
   for (const View& view : views_) {
     SampleResidual s;
-    s.sample_id = view.id;
+    s.sample_id = robot_poses_[view.robot].id;
+    if (rig_) s.camera = cameras_[view.camera].id;
     s.used = view.kept;
     s.reason = view.reason;
     if (view.usable && !view.pose_only) {
@@ -244,43 +292,63 @@ std::vector<SampleResidual> RefinementProblem::SampleResiduals() const {
 }
 
 Rigid3d RefinementProblem::CurrentBaseFromFlange(const View& view) const {
-  if (!use_fk_) return ParametersToRigid3(view.base_from_flange);
-  std::vector<double> q(view.joints.size());
+  const RobotPose& pose = robot_poses_[view.robot];
+  if (!use_fk_) return ParametersToRigid3(pose.base_from_flange);
+  std::vector<double> q(pose.joints.size());
   for (size_t i = 0; i < q.size(); ++i) {
-    q[i] = view.joints[i] + view.joint_correction[i];
+    q[i] = pose.joints[i] + pose.joint_correction[i];
   }
   return Rigid3d::FromMatrix(
       ForwardKinematicsMatrix<double>(*robot_, q.data(), dh_.data()));
 }
 
 void RefinementProblem::FillResult(RefineResult* result) const {
-  result->robot_side = ParametersToRigid3(robot_side_);
-  result->world_side = ParametersToRigid3(world_side_);
+  result->robot_side = ParametersToRigid3(robot_side(0));
+  result->world_side = ParametersToRigid3(world_side(0));
   if (options_.refine_robot) {
     result->robot = ApplyKinematicOffsets(*robot_, dh_);
     result->dh_offsets = dh_;
   }
-  if (options_.refine_intrinsics && dataset_.camera.has_value()) {
-    CameraModel camera = *dataset_.camera;
-    camera.fx = intrinsics_[0];
-    camera.fy = intrinsics_[1];
-    camera.cx = intrinsics_[2];
-    camera.cy = intrinsics_[3];
+  auto model_of = [](const CameraBlocks& blocks) {
+    CameraModel camera = blocks.model;
+    camera.fx = blocks.intrinsics[0];
+    camera.fy = blocks.intrinsics[1];
+    camera.cx = blocks.intrinsics[2];
+    camera.cy = blocks.intrinsics[3];
     for (size_t i = 0; i < camera.distortion.size() && i < 8; ++i) {
-      camera.distortion[i] = distortion_[i];
+      camera.distortion[i] = blocks.distortion[i];
     }
-    result->camera = camera;
+    return camera;
+  };
+  if (rig_) {
+    result->cameras.clear();
+    result->camera_models.clear();
+    for (const CameraBlocks& camera : cameras_) {
+      result->cameras.push_back(ParametersToRigid3(camera.unknown));
+      result->camera_models.push_back(model_of(camera));
+    }
+  } else if (options_.refine_intrinsics && dataset_.camera.has_value()) {
+    result->camera = model_of(cameras_[0]);
   }
   for (const View& view : views_) {
     if (!view.kept) continue;
+    const RobotPose& pose = robot_poses_[view.robot];
     if (joint_corrections_) {
-      result->joint_corrections[view.id] = view.joint_correction;
+      result->joint_corrections[pose.id] = pose.joint_correction;
     }
     if (pose_corrections_) {
-      result->corrected_base_from_flange[view.id] =
-          ParametersToRigid3(view.base_from_flange);
+      result->corrected_base_from_flange[pose.id] =
+          ParametersToRigid3(pose.base_from_flange);
     }
   }
+}
+
+RefineInput RefinementProblem::InputOf(const RefineResult& result) {
+  RefineInput input;
+  input.robot_side = result.robot_side;
+  input.world_side = result.world_side;
+  input.cameras = result.cameras;
+  return input;
 }
 
 bool RefinementProblem::AdoptState(const RefinementProblem& solved) {
@@ -298,17 +366,11 @@ bool RefinementProblem::AdoptState(const RefinementProblem& solved) {
       to.corners[c].kept = from.corners[c].kept;
     }
   }
-  std::copy(solved.robot_side_, solved.robot_side_ + kPoseParameterSize,
-            robot_side_);
-  std::copy(solved.world_side_, solved.world_side_ + kPoseParameterSize,
-            world_side_);
-  robot_side_held_ = solved.robot_side_held_;
-  world_side_held_ = solved.world_side_held_;
+  if (solved.cameras_.size() != cameras_.size()) return false;
+  cameras_ = solved.cameras_;
+  std::copy(solved.shared_, solved.shared_ + kPoseParameterSize, shared_);
+  shared_held_ = solved.shared_held_;
   held_by_user_ = solved.held_by_user_;
-  std::copy(solved.intrinsics_, solved.intrinsics_ + 4, intrinsics_);
-  std::copy(solved.distortion_, solved.distortion_ + 8, distortion_);
-  intrinsics_free_ = solved.intrinsics_free_;
-  distortion_free_ = solved.distortion_free_;
   if (solved.dh_.size() == dh_.size()) {
     dh_ = solved.dh_;
     dh_free_ = solved.dh_free_;
@@ -357,33 +419,35 @@ double RefinementProblem::CornerResidualPx(const View& view,
   // base_from_flange as measured, as freed, or through the kinematics.
   Eigen::Matrix3d r_bf;
   Eigen::Vector3d t_bf;
+  const CameraBlocks& cam = camera(view);
+  const RobotPose& robot = robot_poses_[view.robot];
   if (fixed_camera_) {
-    const FixedRobotAndCamera fixed(view.measured_base_from_flange,
-                                    intrinsics_, distortion_);
+    const FixedRobotAndCamera fixed(robot.measured_base_from_flange,
+                                    cam.intrinsics, cam.distortion);
     r_bf = fixed.r_bf;
     t_bf = fixed.t_bf;
   } else if (!use_fk_) {
     // The freed pose, read as AnalyticPoseCornerCost reads it.
-    const Rigid3d bf = RigidFromParameters(view.base_from_flange);
+    const Rigid3d bf = RigidFromParameters(robot.base_from_flange);
     r_bf = bf.RotationMatrix();
     t_bf = bf.translation;
   } else {
     ViewKinematics::Pose pose;
-    view.kinematics->EvaluatePose(
+    robot.kinematics->EvaluatePose(
         dh_.data(),
-        joint_corrections_ ? view.joint_correction.data() : nullptr,
+        joint_corrections_ ? robot.joint_correction.data() : nullptr,
         /*with_jacobian=*/false, &pose);
     const Eigen::Map<const Eigen::Matrix<double, 3, 4>> m(pose.data());
     r_bf = m.leftCols<3>();
     t_bf = m.col(3);
   }
   const ObservedCorner corner(dataset_.setup, c.in_target, c.uv,
-                              sigma_[kPixelGroup], camera_model_);
-  const Eigen::Vector3d in_camera =
-      CornerInCamera(dataset_.setup, robot_side_, world_side_, r_bf, t_bf,
-                     c.in_target, false, nullptr);
+                              sigma_[kPixelGroup], cam.model.model);
+  const Eigen::Vector3d in_camera = CornerInCamera(
+      dataset_.setup, robot_side(view.camera), world_side(view.camera), r_bf,
+      t_bf, c.in_target, false, nullptr);
   double r[2];
-  if (!ProjectCorner(intrinsics_, distortion_, in_camera, corner, r,
+  if (!ProjectCorner(cam.intrinsics, cam.distortion, in_camera, corner, r,
                      nullptr)) {
     return std::numeric_limits<double>::infinity();
   }

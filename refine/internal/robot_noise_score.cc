@@ -259,7 +259,7 @@ bool RobotNoiseScore(const Dataset& dataset, const RefineOptions& options,
   std::string error;
   RefineResult at;
   solved.FillResult(&at);
-  if (!rp.Initialize({at.robot_side, at.world_side}, &scratch,
+  if (!rp.Initialize(RefinementProblem::InputOf(at), &scratch,
                      &error) ||
       !rp.AdoptState(solved)) {
     return false;

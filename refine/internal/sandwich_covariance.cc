@@ -42,18 +42,16 @@ struct SandwichBlocks {
 SandwichBlocks CollectBlocks(RefinementProblem* rp, ceres::Problem* problem) {
   SandwichBlocks b;
   std::vector<const double*> corrections;
-  const std::vector<View>& views = rp->views();
-  for (size_t v = 0; v < views.size(); ++v) {
-    const View& view = views[v];
-    if (!view.kept || view.pose_only) continue;
-    const double* block = rp->joint_corrections()
-                              ? view.joint_correction.data()
-                              : view.base_from_flange;
-    if (!problem->HasParameterBlock(block) ||
+  for (const View& view : rp->views()) {
+    if (!view.kept || view.pose_only || b.correction.count(view.robot) > 0) {
+      continue;
+    }
+    const double* block = rp->NuisanceBlock(view);
+    if (block == nullptr || !problem->HasParameterBlock(block) ||
         problem->IsParameterBlockConstant(block)) {
       continue;
     }
-    b.correction[static_cast<int>(v)] = const_cast<double*>(block);
+    b.correction[view.robot] = const_cast<double*>(block);
     corrections.push_back(block);
   }
   auto is_correction = [&](const double* block) {
@@ -162,7 +160,7 @@ bool CollectTerms(const RefinementProblem& solved,
   rp->set_sigma(kRobotTranslationGroup, joints ? 0.0 : sigmas.translation);
   RefineSummary scratch;
   std::string error;
-  if (!rp->Initialize(RefineInput{at.robot_side, at.world_side}, &scratch,
+  if (!rp->Initialize(RefinementProblem::InputOf(at), &scratch,
                       &error) ||
       !rp->AdoptState(solved)) {
     *message = "the robot model could not be set up at the pixel-only "
@@ -190,7 +188,7 @@ bool CollectTerms(const RefinementProblem& solved,
   for (const BlockTag& tag : rp->block_tags()) {
     const int rows =
         problem->GetCostFunctionForResidualBlock(tag.id)->num_residuals();
-    const auto correction = blocks.correction.find(tag.view);
+    const auto correction = blocks.correction.find(tag.robot);
     const bool corrected = correction != blocks.correction.end();
     const int d =
         corrected ? problem->ParameterBlockTangentSize(correction->second)
@@ -198,10 +196,10 @@ bool CollectTerms(const RefinementProblem& solved,
     const int c = corrected ? blocks.column.at(correction->second) : 0;
     if (tag.kind == kJointPriorBlock || tag.kind == kPosePriorBlock) {
       if (corrected) {
-        AppendRows(j, r, row, rows, c, d, &prior_of[tag.view], nullptr);
+        AppendRows(j, r, row, rows, c, d, &prior_of[tag.robot], nullptr);
       }
     } else if (tag.kind == kCornerBlock && corrected) {
-      ViewTerms& v = terms->views[tag.view];
+      ViewTerms& v = terms->views[tag.robot];
       AppendRows(j, r, row, rows, 0, p, &v.j, &v.r);
       AppendRows(j, r, row, rows, c, d, &v.d, nullptr);
     } else {

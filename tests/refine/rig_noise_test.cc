@@ -6,7 +6,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/rig.h"
@@ -322,6 +324,92 @@ TEST(RigNoiseTest, AutoTakesExactJointReadingsAsExact) {
   }
   // P(S > 4) = P(z > 2) = 2.3% for the one component.
   ExpectNullWindows(counts, 0.5, 1.25, 0.023);
+}
+
+// The largest rotation (deg) and translation (mm) error of the three
+// unknowns of the stereo pair against the scene's truth.
+void LargestError(const RigRefineResult& r, const Scene& s, double* deg,
+                  double* mm) {
+  *deg = *mm = 0.0;
+  const Rigid3d estimates[3] = {r.cameras[0], r.cameras[1], r.shared};
+  const Rigid3d truths[3] = {s.cameras[0], s.cameras[1], s.shared};
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Matrix<double, 6, 1> e =
+        PoseTangentError(estimates[k], truths[k]);
+    *deg = std::max(*deg, e.head<3>().norm() * kRadToDeg);
+    *mm = std::max(*mm, e.tail<3>().norm() * 1e3);
+  }
+}
+
+// One recorded robot pose 2 deg off (the cameras saw the true one): both
+// cameras' views of that sample are rejected, by "<sample>/<camera>", and
+// no other; the answer is that of the clean data.
+TEST(RigNoiseTest, AWrongRobotPoseIsRejectedWithItsSample) {
+  Scene s = NoisyRobotScene(31, 0.0, 0.0);
+  Sample& bad = s.dataset.samples[5];
+  bad.base_from_flange = Rigid3d::FromRotationTranslation(
+      bad.base_from_flange->RotationMatrix() *
+          ExpSO3(Eigen::Vector3d(2.0, 0.0, 0.0) * kDegToRad),
+      bad.base_from_flange->translation);
+  const RigRun run = Refined(s, RobotNoise::kNone);
+  ASSERT_TRUE(run.ok) << run.summary.message;
+  std::vector<std::string> rejected;
+  for (const RejectedView& v : run.summary.rejected_views) {
+    rejected.push_back(v.sample_id);
+  }
+  std::vector<std::string> expected;
+  for (const CameraView& v : bad.views) {
+    expected.push_back(bad.id + "/" + v.camera);
+  }
+  EXPECT_THAT(rejected, ::testing::UnorderedElementsAreArray(expected));
+  // 0.3 px on ~17 views of two cameras: the unknowns are good to a few
+  // hundredths of a degree and a few tenths of a millimetre; the bad pose
+  // kept would move them by about a degree.
+  double deg = 0.0, mm = 0.0;
+  LargestError(run.result, s, &deg, &mm);
+  EXPECT_LT(deg, 0.05);
+  EXPECT_LT(mm, 0.5);
+}
+
+// The rig's robot model off from the robot that moved it (joints 2-4:
+// 0.3 deg in theta, 1 mm in a): with the recorded joints taken through the
+// nominal model the answer is biased; --refine_robot refines the offsets
+// with the unknowns (the identifiability check holding what the data
+// cannot separate) and recovers the truth.
+TEST(RigNoiseTest, RefineRobotRemovesTheBiasOfAWrongRobotModel) {
+  Scene s;
+  ASSERT_TRUE(JointScene(47, 0.0, 5000, &s));
+  for (int j = 1; j <= 3; ++j) {
+    s.dataset.robot->joints[j].theta += 0.3 * kDegToRad;
+    s.dataset.robot->joints[j].a += 1e-3;
+  }
+  RefineOptions options;
+  options.robot_noise = RobotNoise::kNone;
+  RigRun nominal;
+  nominal.ok = RefineRig(s.dataset, Start(s), options, &nominal.result,
+                         &nominal.summary);
+  ASSERT_TRUE(nominal.ok) << nominal.summary.message;
+  options.refine_robot = true;
+  RigRun refined;
+  refined.ok = RefineRig(s.dataset, Start(s), options, &refined.result,
+                         &refined.summary);
+  ASSERT_TRUE(refined.ok) << refined.summary.message;
+  ASSERT_TRUE(refined.result.robot.has_value());
+  // The identifiability check ran: a 6-joint chain seen through two
+  // unknown poses always has offsets the data cannot separate from them.
+  EXPECT_FALSE(refined.summary.fixed.empty());
+  // Measured: nominal 4.3 deg / 17 mm off, refined 0.06 deg / 0.2 mm (the
+  // offsets the data cannot separate stay at the wrong nominal values and
+  // move the unknowns by that much).
+  double nominal_deg = 0.0, nominal_mm = 0.0, deg = 0.0, mm = 0.0;
+  LargestError(nominal.result, s, &nominal_deg, &nominal_mm);
+  LargestError(refined.result, s, &deg, &mm);
+  EXPECT_GT(nominal_mm, 5.0);
+  EXPECT_LT(mm, 0.2 * nominal_mm) << "nominal " << nominal_mm << " mm";
+  EXPECT_LT(deg, 0.2 * nominal_deg) << "nominal " << nominal_deg << " deg";
+  // The refined model's corners fit to the pixel noise; the nominal's not.
+  EXPECT_NEAR(refined.summary.sigma_px / kPixelSigma, 1.0, 0.1);
+  EXPECT_GT(nominal.summary.sigma_px, 2.0 * kPixelSigma);
 }
 
 }  // namespace

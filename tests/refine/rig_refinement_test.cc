@@ -290,7 +290,9 @@ TEST(RigRefinementTest, SharedUnknownIsBetterDeterminedThanByOneCamera) {
   }
 }
 
-TEST(RigRefinementTest, RefusesWhatTheRigPathLeavesOut) {
+// The rig scene has no robot model or joints: the options that need them
+// are refused by name, as for one camera.
+TEST(RigRefinementTest, RefusesWhatTheDataCannotGive) {
   RigSceneOptions o;
   const Dataset d = MakeRigScene(o);
   const Truth truth = TruthOf(d);
@@ -304,7 +306,8 @@ TEST(RigRefinementTest, RefusesWhatTheRigPathLeavesOut) {
   options = RefineOptions();
   options.robot_noise = RobotNoise::kJoints;
   EXPECT_FALSE(RefineRig(d, PerturbedStart(truth), options, &result, &summary));
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("joint-noise"));
+  EXPECT_EQ(summary.status, RefineStatus::kInvalidInput);
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("joint corrections"));
 }
 
 // One camera's view of one sample shifted by 8 px (a bad view) among 0.3 px

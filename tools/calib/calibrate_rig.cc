@@ -86,10 +86,6 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
     return false;
   }
   const RefineOptions& ro = options.refine_options;
-  if (ro.refine_robot) {
-    return Refuse(out, error, CalibrateStatus::kBadInput,
-                  "--refine_robot is not available for a camera rig");
-  }
   const Setup setup = rig.setup;
   const bool eih = setup == Setup::kEyeInHand;
   const std::string& source = options.dataset_path.empty()
@@ -268,12 +264,17 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   RefinedSolution single_view;
   single_view.robot_side = eih ? refined.cameras[0] : refined.shared;
   single_view.world_side = eih ? refined.shared : refined.cameras[0];
+  single_view.robot = refined.robot;
   result.refined = single_view;
   const CovarianceReport& cov = refined.covariance;
   Uncertainty u;
   u.sigma_px = summary.sigma_px;
   for (const ParameterUncertainty& p : cov.parameters) {
     u.parameters.push_back({p.name, p.value, p.std, p.unit});
+  }
+  for (const FixedParameter& f : summary.fixed) {
+    u.fixed.push_back({f.name, f.reason});
+    lines.push_back("  held fixed " + f.name + ": " + f.reason);
   }
   u.covariance_labels = cov.labels;
   u.covariance = cov.covariance;
@@ -351,6 +352,7 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   for (size_t k = 0; k < views.size(); ++k) {
     ChainEstimate chain = eih ? EstimateOf(refined.cameras[k], refined.shared)
                               : EstimateOf(refined.shared, refined.cameras[k]);
+    chain.robot = refined.robot;
     // The residuals at the corrected robot poses (views[k]'s sample ids are
     // "<sample>/<camera>").
     for (const auto& [id, pose] : refined.corrected_base_from_flange) {

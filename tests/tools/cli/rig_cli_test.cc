@@ -385,11 +385,9 @@ TEST_F(RigCli, RefusesBadRigsAndLeftOutFeaturesWithExitCode2) {
   r = RunHandeye(dir_, "calibrate --robot_noise=joints --dataset=" +
                            Path("sim/dataset.yaml") + " --out=" + Path("cal"));
   // The simulated rig records poses, not joints: joint noise has nothing
-  // to correct, said with the first sample.
+  // to correct, said as for one camera.
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("joint-noise estimation needs a robot model "
-                               "and joint readings"));
-  EXPECT_THAT(r.err, HasSubstr("sample \"001\""));
+  EXPECT_THAT(r.err, HasSubstr("joint corrections needs the robot model"));
   EXPECT_FALSE(std::filesystem::exists(Path("cal/result.yaml")));
   r = RunHandeye(dir_, "simulate --cameras=2 --board=circles --out=" +
                            Path("sim2"));
