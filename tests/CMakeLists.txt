@@ -76,7 +76,7 @@ handeye_add_test(core_closed_form_opencv_test
 foreach(test pose_manifold cost_functions view_costs prior_costs identifiability
              refinement
              covariance crlb dh_refinement joint_noise efficiency
-             held_parameters)
+             held_parameters leave_one_out_steps)
   handeye_add_test(refine_${test}_test SOURCES refine/${test}_test.cc
                    LIBS handeye::refine)
 endforeach()
