@@ -27,3 +27,6 @@ handeye_add_benchmark(detect_benchmark
 handeye_add_benchmark(plan_benchmark
   SOURCES plan_benchmark.cc
   LIBS handeye::calib)
+handeye_add_benchmark(leave_one_out_benchmark
+  SOURCES leave_one_out_benchmark.cc
+  LIBS handeye::calib)
