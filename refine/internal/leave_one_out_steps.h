@@ -22,8 +22,9 @@ namespace internal {
 // Cost: one evaluation of the Jacobian of every residual block, H_v and
 // g_v accumulated per view from its rows, one Cholesky factor of H; then
 // per view only dense work in the free parameters (n of them): the
-// leverage from the symmetric eigenvalues of L^-1 H_v L^-T, one Cholesky
-// solve of (H - H_v), and the estimate read out at the stepped parameters.
+// leverage from the symmetric eigenvalues of L^-1 H_v L^-T, a Cholesky
+// factor and solve of (H - H_v), and the estimate read out at the stepped
+// parameters.
 // All views together are linear in the number of views.
 void ComputeLeaveOneOutSteps(RefinementProblem* rp, ceres::Problem* problem,
                              double variance_scale,
