@@ -111,6 +111,52 @@ bool RobustSolve(const RefineOptions& options, bool vce, bool weigh_corners,
                termination);
 }
 
+// After the final solve: the residual statistics, sigma_hat and the
+// components, the score test (when asked), the result and its status, the
+// covariance (one-step leave-one-out, the held values' check) and, for a
+// pixel-only run under a robot model, the held-out comparison and the
+// sandwich.
+void FinishRun(const Dataset& dataset, const RefineOptions& options,
+               const RunConfig& config, const NoiseConfig& noise, bool vce,
+               bool weigh_corners, GroupStatistics* statistics,
+               RefinementProblem* rp, ceres::Problem* problem,
+               RefineResult* result, RefineSummary* summary) {
+  // Residual statistics, sigma_hat and the components.
+  const int dof = FillStatistics(options, noise, vce, weigh_corners,
+                                 statistics, rp, problem, summary);
+  for (const FixedParameter& f : rp->OptionFixed()) summary->fixed.push_back(f);
+  if (config.score != nullptr) {
+    *config.score = -1.0;
+    double score = 0.0;
+    if (config.score_model != RobotNoise::kNone && !rp->has_priors() &&
+        RobotNoiseScore(dataset, options, *rp, summary->sigma_px,
+                        config.score_model, &score)) {
+      *config.score = score;
+    }
+  }
+
+  rp->FillResult(result);
+  summary->status = summary->termination == "NO_CONVERGENCE"
+                        ? RefineStatus::kNoConvergence
+                        : RefineStatus::kOk;
+  summary->message = summary->status == RefineStatus::kOk
+                         ? "converged"
+                         : "iteration limit reached";
+
+  FinishCovariance(options, vce, dof, rp, problem, result, summary);
+  CheckHeldValues(CovarianceScale(options, vce, *rp, *summary), rp, summary);
+  if (config.sandwich.usable() && config.held_out != nullptr &&
+      !CompareHeldOut(dataset, options, *rp, config.sandwich,
+                      config.held_out)) {
+    config.held_out->views = 0;
+  }
+  if (config.sandwich.usable() && options.compute_covariance &&
+      result->covariance.ok()) {
+    SandwichCovariance(dataset, options, *rp, config.sandwich,
+                       &result->covariance);
+  }
+}
+
 }  // namespace
 
 bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
@@ -203,41 +249,8 @@ bool RunPipeline(const Dataset& dataset, const RefineInput& initial,
                 summary);
   }
   summary->termination = termination;
-
-  // Residual statistics, sigma_hat and the components.
-  const int dof = FillStatistics(options, noise, vce, weigh_corners,
-                                 &statistics, &rp, problem.get(), summary);
-  for (const FixedParameter& f : rp.OptionFixed()) summary->fixed.push_back(f);
-  if (config.score != nullptr) {
-    *config.score = -1.0;
-    double score = 0.0;
-    if (config.score_model != RobotNoise::kNone && !rp.has_priors() &&
-        RobotNoiseScore(dataset, options, rp, summary->sigma_px,
-                        config.score_model, &score)) {
-      *config.score = score;
-    }
-  }
-
-  rp.FillResult(result);
-  summary->status = termination == "NO_CONVERGENCE"
-                        ? RefineStatus::kNoConvergence
-                        : RefineStatus::kOk;
-  summary->message = summary->status == RefineStatus::kOk
-                         ? "converged"
-                         : "iteration limit reached";
-
-  FinishCovariance(options, vce, dof, &rp, problem.get(), result, summary);
-  CheckHeldValues(CovarianceScale(options, vce, rp, *summary), &rp, summary);
-  if (config.sandwich.usable() && config.held_out != nullptr &&
-      !CompareHeldOut(dataset, options, rp, config.sandwich,
-                      config.held_out)) {
-    config.held_out->views = 0;
-  }
-  if (config.sandwich.usable() && options.compute_covariance &&
-      result->covariance.ok()) {
-    SandwichCovariance(dataset, options, rp, config.sandwich,
-                       &result->covariance);
-  }
+  FinishRun(dataset, options, config, noise, vce, weigh_corners, &statistics,
+            &rp, problem.get(), result, summary);
   return true;
 }
 

@@ -28,12 +28,21 @@ struct ViewTerms {
   int prior_rows = 0;
 };
 
-}  // namespace
+// The sums the statistic is formed from: the shared parameters' normal
+// matrix N_s (p x p), each correction block's terms, and the rows of each
+// observation group.
+struct ScoreTerms {
+  int p = 0;
+  Eigen::MatrixXd normal;
+  std::vector<ViewTerms> views;
+  std::map<int, int> group_rows;
+};
 
-bool CorrectionScore(ceres::Problem* problem,
-                     const std::vector<double*>& corrections,
-                     const ScoreRows& rows, double* statistic) {
-  *statistic = 0.0;
+// Block by block over `rows`: false when a row touches two corrections, a
+// prior row none, or the rows do not match the problem.
+bool AccumulateScoreTerms(ceres::Problem* problem,
+                          const std::vector<double*>& corrections,
+                          const ScoreRows& rows, ScoreTerms* out) {
   // Where each free block's tangent columns go: the correction block of a
   // view (and its tangent size), or the shared columns of A at an offset.
   std::map<const double*, int> correction_view, shared_offset;
@@ -61,8 +70,11 @@ bool CorrectionScore(ceres::Problem* problem,
 
   const std::vector<int>& row_group = rows.row_group;
   const std::vector<bool>& row_prior = rows.row_prior;
-  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(p, p);
-  std::vector<ViewTerms> views(size.size());
+  out->p = p;
+  out->normal = Eigen::MatrixXd::Zero(p, p);
+  Eigen::MatrixXd& normal = out->normal;
+  std::vector<ViewTerms>& views = out->views;
+  views.resize(size.size());
   for (size_t v = 0; v < views.size(); ++v) {
     const int t = size[v];
     views[v].t = t;
@@ -71,7 +83,7 @@ bool CorrectionScore(ceres::Problem* problem,
     views[v].gram = Eigen::MatrixXd::Zero(t, t);
     views[v].prior = Eigen::MatrixXd::Zero(t, t);
   }
-  std::map<int, int> group_rows;
+  std::map<int, int>& group_rows = out->group_rows;
 
   // Block by block: the cost functions' Jacobians in the tangent spaces
   // (each manifold's PlusJacobian applied here), a block's rows as the
@@ -181,6 +193,21 @@ bool CorrectionScore(ceres::Problem* problem,
       gram_g = gram_g.selfadjointView<Eigen::Lower>();
     }
   }
+  return true;
+}
+
+}  // namespace
+
+bool CorrectionScore(ceres::Problem* problem,
+                     const std::vector<double*>& corrections,
+                     const ScoreRows& rows, double* statistic) {
+  *statistic = 0.0;
+  ScoreTerms sums;
+  if (!AccumulateScoreTerms(problem, corrections, rows, &sums)) return false;
+  const int p = sums.p;
+  const Eigen::MatrixXd& normal = sums.normal;
+  std::vector<ViewTerms>& views = sums.views;
+  const std::map<int, int>& group_rows = sums.group_rows;
 
   // N_s^+ (directions the data leave free count for nothing).
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(normal);
@@ -233,7 +260,8 @@ bool CorrectionScore(ceres::Problem* problem,
   for (const auto& [k, u] : score) {
     double info = information[k];
     for (const auto& [g, cross_info] : with_group[k]) {
-      const int n = group_rows[g];
+      const auto found = group_rows.find(g);
+      const int n = found == group_rows.end() ? 0 : found->second;
       if (n > 0) info -= cross_info * cross_info / (0.5 * n);
     }
     if (!(info > 0.0)) return false;
