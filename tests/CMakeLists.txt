@@ -60,6 +60,7 @@ handeye_add_test(core_chi_square_test SOURCES core/chi_square_test.cc)
 handeye_add_test(core_sim_synthetic_scene_test SOURCES core/sim/synthetic_scene_test.cc)
 handeye_add_test(core_sim_scene_noise_test SOURCES core/sim/scene_noise_test.cc)
 handeye_add_test(core_sim_scara_scene_test SOURCES core/sim/scara_scene_test.cc)
+handeye_add_test(core_sim_rig_scene_test SOURCES core/sim/rig_scene_test.cc)
 handeye_add_test(core_closed_form_one_axis_test
                  SOURCES core/closed_form_one_axis_test.cc)
 handeye_add_test(core_axyb_mapping_test SOURCES core/axyb_mapping_test.cc)

@@ -8,6 +8,7 @@
 
 #include "core/rotation.h"
 #include "core/limits.h"
+#include "core/rig.h"
 #include "core/sim/synthetic_scene.h"
 
 namespace handeye {
@@ -200,6 +201,14 @@ bool SceneOptions::IsValid(std::string* error) const {
     return fail("image_margin must be >= 0 and leave part of the image");
   if (max_attempts_per_view < 1)
     return fail("max_attempts_per_view must be at least 1");
+  if (cameras < 1 || cameras > kMaxSceneCameras)
+    return fail("cameras must be in 1.." + std::to_string(kMaxSceneCameras) +
+                ", got " + std::to_string(cameras));
+  if (cameras > 1 && !(baseline > 0.0 && baseline <= 1.0))
+    return fail("baseline must be in (0, 1] m");
+  if (cameras > 1 && views < kMinRigSamplesPerCamera)
+    return fail("a rig needs at least " +
+                std::to_string(kMinRigSamplesPerCamera) + " views");
   return true;
 }
 

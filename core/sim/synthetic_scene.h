@@ -33,10 +33,24 @@
 //  * Corners are the true projections + N(0, pixel_noise) per axis; a chosen
 //    subset (outlier_fraction of all corners of the dataset, exactly rounded)
 //    is displaced by outlier_px in a uniformly random direction.
+//  * A camera rig (cameras > 1, core/rig.h): camera 0 is the camera above;
+//    camera k sits k * baseline along camera 0's x axis, turned about its y
+//    axis to look at the point of camera 0's optical axis at the home
+//    distance. Each unknown of camera k is camera 0's times
+//    camera0_from_camera; a view is kept when every camera sees the whole
+//    board by the rules above. The robot pose of a sample (its joints, their
+//    noise, a bad view's wrong joint, the pose noise) is shared by all
+//    cameras; pixel noise and outliers are drawn per camera's corner. The
+//    dataset then lists `cameras` ("left", "right" for two, else "cam0",
+//    "cam1", ...), every sample one view per camera and the ground truth
+//    every camera's unknown.
 //
 // Determinism: everything is drawn from one std::mt19937_64 stream through
 // SceneRandom (own uniform and Box-Muller normal, no std:: distributions), so
-// a seed gives the same scene on every platform and compiler.
+// a seed gives the same scene on every platform and compiler. With
+// noise_seed set, the robot-report, pixel and outlier draws come from a
+// second stream of that seed, so that the noise can be redrawn on one
+// geometry.
 #ifndef HANDEYE_CORE_SIM_SYNTHETIC_SCENE_H_
 #define HANDEYE_CORE_SIM_SYNTHETIC_SCENE_H_
 
@@ -143,10 +157,22 @@ struct SceneOptions {
   double max_off_axis = 10.0 * M_PI / 180.0;    // board centre off the axis
   double image_margin = 10.0;                   // px from the image border
   int max_attempts_per_view = 200;
+  // The first view is the home view (the home joints, camera 0 straight on
+  // at mid-range); the others sampled.
+  bool home_view_first = false;
   uint64_t seed = 1;
+  // The second stream of the noise draws (see the top); unset: `seed`'s.
+  std::optional<uint64_t> noise_seed;
+
+  // A camera rig (see the top): the number of cameras, 1..kMaxSceneCameras,
+  // and the distance between neighbours, metres.
+  int cameras = 1;
+  double baseline = 0.1;
 
   bool IsValid(std::string* error) const;
 };
+
+inline constexpr int kMaxSceneCameras = 16;
 
 // The truth of one accepted view (same order as dataset.samples).
 struct SceneView {
@@ -155,11 +181,20 @@ struct SceneView {
   std::vector<double> reported_joints;  // what the sample carries (or the
                                         // basis of its pose in pose-only mode)
   Rigid3d base_from_flange;             // FK of the true robot
-  Rigid3d camera_from_target;
+  Rigid3d camera_from_target;           // camera 0's
   bool bad = false;    // the reported robot pose is wrong
   int bad_joint = -1;  // which joint, and by how much (rad)
   double bad_offset = 0.0;
-  std::vector<int> outlier_ids;  // corner ids displaced by outlier_px
+  // Per camera (index as SceneTruth::cameras): the corner ids displaced by
+  // outlier_px, ascending.
+  std::vector<std::vector<int>> outlier_ids;
+};
+
+// One camera of the scene: its id in a rig dataset and its pose in camera
+// 0's frame (identity for camera 0).
+struct SceneCamera {
+  std::string id;
+  Rigid3d camera0_from_camera;
 };
 
 struct SceneTruth {
@@ -169,18 +204,29 @@ struct SceneTruth {
   // dalpha, dd, dtheta; a URDF chain kUrdfParametersPerJoint): the layout
   // of ForwardKinematicsMatrix's offsets.
   std::vector<double> dh_offsets;
-  CameraModel camera;
-  Rigid3d robot_side;  // flange_from_camera / flange_from_target
-  Rigid3d world_side;  // base_from_target / base_from_camera
+  CameraModel camera;  // the model of every camera
+  // Camera 0's unknowns: flange_from_camera / flange_from_target, and
+  // base_from_target / base_from_camera.
+  Rigid3d robot_side;
+  Rigid3d world_side;
+  std::vector<SceneCamera> cameras;  // one for a single camera
   std::vector<SceneView> views;
   int attempts = 0;  // candidate views tried (accepted: views.size())
   int num_corners = 0;
   int num_outliers = 0;
+
+  // camera_from_target of camera `camera` in view `view`.
+  Rigid3d CameraFromTarget(int view, int camera) const;
+  // Camera `camera`'s own unknown: flange_from_<id> (eye_in_hand) or
+  // base_from_<id> (eye_to_hand); camera 0's robot_side / world_side.
+  Rigid3d CameraUnknown(int camera) const;
 };
 
 // Fills `dataset` (setup, camera, target, nominal robot when use_joints,
 // samples "001", "002", ... with joints or base_from_flange and all corners
-// of the board, ground_truth) and `truth` (may be null). Returns false with
+// of the board, ground_truth; a rig: `cameras` instead of camera, the
+// corners in each sample's `views`, ground_truth.cameras) and `truth` (may
+// be null). Returns false with
 // `error` set when the options are invalid or fewer than options.views
 // views could be found in views * max_attempts_per_view attempts (the
 // message counts the candidates each check rejected). `dataset` is left

@@ -174,6 +174,8 @@ bool SceneOptionsFromFlags(SceneOptions* options, std::string* error) {
   options->outlier_fraction = FLAGS_outliers;
   options->outlier_px = FLAGS_outlier_px;
   options->bad_views = FLAGS_bad_views;
+  options->cameras = RigCamerasFlag();
+  options->baseline = RigBaselineFlag();
   if (!FLAGS_camera_shift_mm.empty()) {
     double v[3];
     char tail = 0;
@@ -208,8 +210,10 @@ bool SceneOptionsFromFlags(SceneOptions* options, std::string* error) {
 
 namespace {
 
-// Renders every view into DIR/images/<id>.png and points the samples at
-// them (their corners are dropped: detection finds them in the images).
+// Renders every camera's view of every sample into DIR/images/<id>.png
+// (one camera; the sample then names its image) or
+// DIR/images/<id>_<camera>.png (a rig; the sample's view of that camera
+// names it); the corners are dropped: detection finds them in the images.
 bool RenderImages(const SceneTruth& truth, const std::string& out_dir,
                   Dataset* dataset, std::string* error) {
   const std::filesystem::path images = std::filesystem::path(out_dir) / "images";
@@ -225,63 +229,39 @@ bool RenderImages(const SceneTruth& truth, const std::string& out_dir,
   render.light_gradient = 0.2;
   render.light_gradient_angle = 0.7;
   render.vignette = 0.2;
+  const size_t num_cameras = truth.cameras.size();
   for (size_t i = 0; i < dataset->samples.size(); ++i) {
     Sample& sample = dataset->samples[i];
-    render.seed = FLAGS_seed * 1000003u + i;
-    std::string png;
-    if (!RenderTargetPng(truth.camera, *dataset->target,
-                         truth.views[i].camera_from_target, render, &png,
-                         error)) {
-      *error = "sample \"" + sample.id + "\": " + *error;
-      return false;
+    for (size_t k = 0; k < num_cameras; ++k) {
+      render.seed = FLAGS_seed * 1000003u + i * num_cameras + k;
+      const std::string name =
+          num_cameras == 1 ? sample.id : sample.id + "_" + truth.cameras[k].id;
+      std::string png;
+      if (!RenderTargetPng(truth.camera, *dataset->target,
+                           truth.CameraFromTarget(static_cast<int>(i),
+                                                  static_cast<int>(k)),
+                           render, &png, error)) {
+        *error = "sample \"" + sample.id + "\"" +
+                 (num_cameras == 1 ? "" : " camera '" + truth.cameras[k].id +
+                                              "'") +
+                 ": " + *error;
+        return false;
+      }
+      if (!WriteFileAtomically((images / (name + ".png")).string(), png,
+                               error)) {
+        return false;
+      }
+      const std::string relative = "images/" + name + ".png";
+      if (num_cameras == 1) {
+        sample.image = relative;
+        sample.corners.clear();
+      } else {
+        sample.views[k].image = relative;
+        sample.views[k].corners.clear();
+      }
     }
-    const std::string relative = "images/" + sample.id + ".png";
-    const std::string path = (images / (sample.id + ".png")).string();
-    if (!WriteFileAtomically(path, png, error)) {
-      return false;
-    }
-    sample.image = relative;
-    sample.corners.clear();
   }
   return true;
-}
-
-// --cameras > 1: a camera rig (tools/cli/simulate_rig.cc).
-int RunSimulateRig() {
-  RigSceneOptions options;
-  std::string error;
-  if (!RigSceneOptionsFromFlags(&options, &error)) {
-    PrintError("simulate", error);
-    return kExitBadInput;
-  }
-  Dataset dataset = MakeRigScene(options);
-  if (static_cast<int>(dataset.samples.size()) < options.num_views) {
-    PrintError("simulate", "only " + std::to_string(dataset.samples.size()) +
-                               " views with the board inside every camera");
-    return kExitUndetermined;
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(FLAGS_out, ec);
-  if (ec) {
-    PrintError("simulate", "cannot create " + FLAGS_out + ": " + ec.message());
-    return kExitBadInput;
-  }
-  if (FLAGS_render && !RenderRigImages(FLAGS_out, &dataset, &error)) {
-    PrintError("simulate", error);
-    return kExitBadInput;
-  }
-  const std::string path =
-      (std::filesystem::path(FLAGS_out) / "dataset.yaml").string();
-  if (!WriteDataset(dataset, path, &error)) {
-    PrintError("simulate", error);
-    return kExitBadInput;
-  }
-  std::printf("wrote %s: %s, a rig of %zu cameras %.0f mm apart, %zu views, "
-              "%s\n",
-              path.c_str(), SetupName(dataset.setup), dataset.cameras.size(),
-              options.baseline_m * 1e3, dataset.samples.size(),
-              FLAGS_render ? "with rendered images" : "with corners");
-  return kExitOk;
 }
 
 int RunSimulate() {
@@ -289,7 +269,6 @@ int RunSimulate() {
     PrintError("simulate", "flag --out is required (the output directory)");
     return kExitBadInput;
   }
-  if (RigCamerasFlag() > 1) return RunSimulateRig();
   SceneOptions options;
   std::string error;
   if (!SceneOptionsFromFlags(&options, &error)) {
@@ -319,9 +298,16 @@ int RunSimulate() {
     PrintError("simulate", error);
     return kExitBadInput;
   }
-  std::printf("wrote %s: %s, %zu views (%d candidates tried), %s\n",
-              path.c_str(), SetupName(dataset.setup), dataset.samples.size(),
-              truth.attempts,
+  std::string rig;
+  if (options.cameras > 1) {
+    char text[64];
+    std::snprintf(text, sizeof(text), "a rig of %d cameras %.0f mm apart, ",
+                  options.cameras, options.baseline * 1e3);
+    rig = text;
+  }
+  std::printf("wrote %s: %s, %s%zu views (%d candidates tried), %s\n",
+              path.c_str(), SetupName(dataset.setup), rig.c_str(),
+              dataset.samples.size(), truth.attempts,
               FLAGS_render ? "with rendered images" : "with corners");
   return kExitOk;
 }

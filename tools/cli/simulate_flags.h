@@ -15,15 +15,14 @@ namespace handeye {
 // flag when one is unusable.
 bool SceneOptionsFromFlags(SceneOptions* options, std::string* error);
 
-// --cameras (tools/cli/simulate_rig.cc): > 1 simulates a camera rig.
+// --cameras and --baseline_mm (tools/cli/simulate_rig.cc, metres): the
+// rig of SceneOptionsFromFlags' scene when > 1.
 int RigCamerasFlag();
-// The rig simulator's options from the flags; false naming a flag the rig
-// does not model (set on the command line) or an unusable value.
+double RigBaselineFlag();
+// The built-in rig preset of `handeye calibrate --cameras=N` from the
+// flags; false naming a scene flag the preset does not take (set on the
+// command line) or an unusable value.
 bool RigSceneOptionsFromFlags(RigSceneOptions* options, std::string* error);
-// Renders every view of every camera into DIR/images/<id>_<camera>.png and
-// points the views at them (their corners are dropped).
-bool RenderRigImages(const std::string& out_dir, Dataset* dataset,
-                     std::string* error);
 
 }  // namespace handeye
 

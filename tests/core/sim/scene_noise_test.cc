@@ -61,7 +61,7 @@ TEST(SynthesizeScene, OutlierFractionRespected) {
   EXPECT_EQ(scene.truth.num_outliers, 108);
   int counted = 0;
   for (const SceneView& view : scene.truth.views) {
-    counted += static_cast<int>(view.outlier_ids.size());
+    counted += static_cast<int>(view.outlier_ids[0].size());
   }
   EXPECT_EQ(counted, 108);
   // Outliers are off by outlier_px, the rest by the noise only.
@@ -75,7 +75,7 @@ TEST(SynthesizeScene, OutlierFractionRespected) {
           *scene.dataset.camera, view.camera_from_target * corners[c.id], &uv));
       const double error = (c.uv - uv).norm();
       const bool outlier = std::binary_search(
-          view.outlier_ids.begin(), view.outlier_ids.end(), c.id);
+          view.outlier_ids[0].begin(), view.outlier_ids[0].end(), c.id);
       if (outlier) {
         EXPECT_NEAR(error, 20.0, 2.0);
       } else {

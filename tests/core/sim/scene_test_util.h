@@ -55,7 +55,7 @@ inline std::vector<double> ResidualCoordinates(const Scene& scene,
   for (size_t v = 0; v < scene.dataset.samples.size(); ++v) {
     const Rigid3d camera_from_target =
         ChainCameraFromTarget(scene, static_cast<int>(v));
-    const std::vector<int>& outliers = scene.truth.views[v].outlier_ids;
+    const std::vector<int>& outliers = scene.truth.views[v].outlier_ids[0];
     for (const CornerObservation& c : scene.dataset.samples[v].corners) {
       if (skip_outliers &&
           std::binary_search(outliers.begin(), outliers.end(), c.id)) {

@@ -98,7 +98,7 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
   EXPECT_THAT(html, HasSubstr("Camera right"));
   EXPECT_THAT(html, HasSubstr("id=\"rig\""));
   EXPECT_THAT(html, HasSubstr("left_from_right"));
-  // Each camera's residuals over its own 1280 x 1024 image, and the
+  // Each camera's residuals over its own 1600 x 1200 image, and the
   // leave-one-out section named for what it holds out (a robot pose).
   for (const char* id : {"left", "right"}) {
     const std::string heading =
@@ -106,7 +106,7 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
     const size_t at = html.find(heading);
     ASSERT_NE(at, std::string::npos) << heading;
     const std::string figure = html.substr(at, html.find("</figure>", at) - at);
-    EXPECT_THAT(figure, HasSubstr("1280 × 1024 px image"));
+    EXPECT_THAT(figure, HasSubstr("1600 × 1200 px image"));
     EXPECT_THAT(figure, HasSubstr("540 kept corners"));  // 10 poses x 54
   }
   EXPECT_THAT(html, ::testing::Not(HasSubstr("image size is not known")));
@@ -174,9 +174,13 @@ TEST_F(RigCli, DetectsTheCornersOfRenderedImagesPerCamera) {
 // camera, indexed by corner id.
 std::vector<Eigen::Vector2d> TrueCorners(const Dataset& d, const Sample& s,
                                          int k) {
+  // The recorded joints are the true ones (no joint noise) and the
+  // nominal robot the true one (no DH errors).
+  Rigid3d base_from_flange;
+  EXPECT_TRUE(SampleBaseFromFlange(d, s, &base_from_flange));
   const Rigid3d camera_from_target =
       d.ground_truth->cameras[k].second.Inverse() *
-      s.base_from_flange->Inverse() * d.ground_truth->world_side;
+      base_from_flange.Inverse() * d.ground_truth->world_side;
   std::vector<Eigen::Vector2d> out;
   for (const Eigen::Vector3d& p : CornersInTarget(*d.target)) {
     Eigen::Vector2d uv(NAN, NAN);
@@ -382,19 +386,23 @@ TEST_F(RigCli, RefusesBadRigsAndLeftOutFeaturesWithExitCode2) {
   EXPECT_THAT(r.err, HasSubstr("\"001\""));
   EXPECT_FALSE(std::filesystem::exists(Path("cal/result.yaml")));
 
+  ASSERT_EQ(RunHandeye(dir_, "simulate --cameras=2 --views=6 --robot=none "
+                             "--out=" + Path("poses"))
+                .exit_code,
+            0);
   r = RunHandeye(dir_, "calibrate --robot_noise=joints --dataset=" +
-                           Path("sim/dataset.yaml") + " --out=" + Path("cal"));
-  // The simulated rig records poses, not joints: joint noise has nothing
-  // to correct, said with the first sample.
+                           Path("poses/dataset.yaml") + " --out=" +
+                           Path("cal"));
+  // A rig simulated with --robot=none records poses, not joints: joint
+  // noise has nothing to correct, said with the first sample.
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("joint-noise estimation needs a robot model "
                                "and joint readings"));
   EXPECT_THAT(r.err, HasSubstr("sample \"001\""));
   EXPECT_FALSE(std::filesystem::exists(Path("cal/result.yaml")));
-  r = RunHandeye(dir_, "simulate --cameras=2 --board=circles --out=" +
-                           Path("sim2"));
+  r = RunHandeye(dir_, "simulate --cameras=17 --out=" + Path("sim2"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--board"));
+  EXPECT_THAT(r.err, HasSubstr("cameras must be in 1..16"));
 }
 
 // The QA verdict on a rig: PASS in the report's verdict, and --qa_strict
