@@ -223,7 +223,7 @@ handeye_add_test(tools_bench_progress_test
 foreach(test handeye_cli bench_cli detect_cli calibrate_e2e report_cli
              import_chain relabel_guard cli_table rig_cli import_layouts
              robot_models_cli hostile_input_cli jackknife_cli diagnose_cli
-             wide_angle_cli verify_cli)
+             wide_angle_cli verify_cli simulate_rig_cli)
   handeye_add_test(tools_cli_${test}_test SOURCES tools/cli/${test}_test.cc
                    LIBS handeye::formats handeye::vision yaml-cpp)
   target_compile_definitions(tools_cli_${test}_test PRIVATE
