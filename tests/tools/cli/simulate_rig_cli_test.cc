@@ -6,8 +6,6 @@
 // each found where they should be; rendered images detected and compared
 // with the true robot's pose; and `handeye calibrate` on a rig with bad
 // views, which sets aside exactly the bad samples' views.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -33,26 +31,15 @@ namespace {
 
 using ::testing::HasSubstr;
 using testing::ReadAll;
-using testing::RunHandeye;
 using testing::RunResult;
 
-class SimulateRigCli : public ::testing::Test {
+class SimulateRigCli : public testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("handeye_simrig_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const {
-    return (dir_ / name).string();
-  }
+  SimulateRigCli() : CliTest("simrig") {}
   // simulate --cameras=2 with `flags` into DIR/`name`, read back.
   Dataset Simulate(const std::string& name, const std::string& flags) {
-    const RunResult r = RunHandeye(
-        dir_, "simulate --cameras=2 --out=" + Path(name) + " " + flags);
+    const RunResult r =
+        Run("simulate --cameras=2 --out=" + Path(name) + " " + flags);
     EXPECT_EQ(r.exit_code, 0) << flags << ": " << r.err;
     Dataset d;
     std::string error;
@@ -60,7 +47,6 @@ class SimulateRigCli : public ::testing::Test {
         << error;
     return d;
   }
-  std::filesystem::path dir_;
 };
 
 // The recorded robot pose of a sample: its pose, or its joints through
@@ -314,8 +300,8 @@ TEST_F(SimulateRigCli, DistortionIsEachCamerasOwnModel) {
 // projects through that camera (within 0.3 px, labelled either way round
 // for the half-turn symmetric 9x6 board), not the nominal robot's.
 TEST_F(SimulateRigCli, RendersEachCamerasViewOfTheTrueRobotPose) {
-  const RunResult sim = RunHandeye(
-      dir_, "simulate --cameras=2 --views=3 --seed=9 --render --distortion "
+  const RunResult sim = Run(
+      "simulate --cameras=2 --views=3 --seed=9 --render --distortion "
             "--dh_noise=1,0.1 --out=" + Path("sim"));
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   EXPECT_THAT(sim.out, HasSubstr("a rig of 2 cameras 100 mm apart"));
@@ -331,8 +317,8 @@ TEST_F(SimulateRigCli, RendersEachCamerasViewOfTheTrueRobotPose) {
       EXPECT_TRUE(std::filesystem::exists(Path("sim/" + v.image)));
     }
   }
-  const RunResult det = RunHandeye(
-      dir_, "detect --dataset=" + Path("sim/dataset.yaml") + " --out=" +
+  const RunResult det = Run(
+      "detect --dataset=" + Path("sim/dataset.yaml") + " --out=" +
                 Path("det"));
   ASSERT_EQ(det.exit_code, 0) << det.out << det.err;
   Dataset detected;
@@ -387,8 +373,8 @@ TEST_F(SimulateRigCli, CalibrateOnARigWithBadViewsSetsThemAside) {
     }
   }
   ASSERT_EQ(bad.size(), 4u);  // two samples, both cameras
-  const RunResult cal = RunHandeye(
-      dir_, "calibrate --dataset=" + Path("sim/dataset.yaml") + " --out=" +
+  const RunResult cal = Run(
+      "calibrate --dataset=" + Path("sim/dataset.yaml") + " --out=" +
                 Path("cal"));
   ASSERT_TRUE(cal.exit_code == 0 || cal.exit_code == 4)
       << cal.out << cal.err;
@@ -422,11 +408,11 @@ TEST_F(SimulateRigCli, CalibrateOnARigWithBadViewsSetsThemAside) {
 
 // Rig options the scene refuses, with exit code 2.
 TEST_F(SimulateRigCli, RefusesAnUnusableRig) {
-  RunResult r = RunHandeye(dir_, "simulate --cameras=2 --views=2 --out=" +
+  RunResult r = Run("simulate --cameras=2 --views=2 --out=" +
                                      Path("few"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("a rig needs at least 3 views"));
-  r = RunHandeye(dir_, "simulate --cameras=2 --baseline_mm=0 --out=" +
+  r = Run("simulate --cameras=2 --baseline_mm=0 --out=" +
                            Path("zero"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("baseline"));
