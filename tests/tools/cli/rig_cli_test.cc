@@ -146,7 +146,7 @@ TEST_F(RigCli, SimulatesAndCalibratesAStereoPair) {
   EXPECT_THAT(again, ::testing::Not(HasSubstr("image size is not known")));
 }
 
-// Rendering ten 1280x1024 images and detecting them takes seconds: in the
+// Rendering ten 1600x1200 images and detecting them takes seconds: in the
 // long suite only (HANDEYE_LONG_TESTS=1).
 TEST_F(RigCli, DetectsTheCornersOfRenderedImagesPerCamera) {
   if (!testing::LongTests()) GTEST_SKIP() << "HANDEYE_LONG_TESTS=1 runs it";
