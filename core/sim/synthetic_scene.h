@@ -115,6 +115,9 @@ std::vector<double> DefaultHomeJoints(Setup setup);
 // views are drawn in joint space instead of by inverse kinematics).
 std::vector<double> DefaultHomeJoints(Setup setup, const RobotModel& robot);
 
+// The most cameras of a rig.
+inline constexpr int kMaxSceneCameras = 16;
+
 struct SceneOptions {
   Setup setup = Setup::kEyeInHand;
   int views = 20;
@@ -134,8 +137,9 @@ struct SceneOptions {
   RobotModel robot = PaperRobot();  // the nominal model
   // Home configuration (robot.NumJoints() values); empty: DefaultHomeJoints.
   std::vector<double> home_joints;
-  // The camera. With `distortion` set and camera.distortion empty, the
-  // default mild distortion is added (and the model becomes OpenCV).
+  // The camera (every camera of a rig). With `distortion` set and
+  // camera.distortion empty, the default mild distortion is added (and the
+  // model becomes OpenCV).
   CameraModel camera = DefaultSceneCamera(false);
   bool distortion = false;
   TargetSpec target = DefaultSceneTarget();
@@ -171,8 +175,6 @@ struct SceneOptions {
 
   bool IsValid(std::string* error) const;
 };
-
-inline constexpr int kMaxSceneCameras = 16;
 
 // The truth of one accepted view (same order as dataset.samples).
 struct SceneView {
