@@ -2,7 +2,7 @@
 # dual quaternions, kinematics, the AX=YB frame mapping, statistics, closed
 # forms; sim/: synthetic scenes.
 handeye_add_library(core EXPORT core SOURCES
-  rigid3.h
+  rigid3.h pose_error.h pose_error.cc
   rotation.h rotation.cc
   dual_quaternion.h dual_quaternion.cc
   kinematics.h kinematics.cc

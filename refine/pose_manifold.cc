@@ -74,14 +74,4 @@ bool RigidRightManifold::MinusJacobian(const double* x,
   return true;
 }
 
-Eigen::Matrix<double, 6, 1> PoseTangentError(const Rigid3d& estimate,
-                                             const Rigid3d& reference) {
-  double y[kPoseParameterSize], x[kPoseParameterSize];
-  Rigid3ToParameters(estimate, y);
-  Rigid3ToParameters(reference, x);
-  Eigen::Matrix<double, 6, 1> d;
-  RigidRightManifold().Minus(y, x, d.data());
-  return d;
-}
-
 }  // namespace handeye

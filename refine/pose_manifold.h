@@ -20,6 +20,7 @@
 #include <Eigen/Geometry>
 #include <ceres/manifold.h>
 
+#include "core/pose_error.h"  // PoseTangentError: Minus of two poses
 #include "core/rigid3.h"
 #include "core/rotation.h"
 
@@ -73,11 +74,6 @@ class RigidRightManifold final : public ceres::Manifold {
   // 6 x 7, row-major.
   bool MinusJacobian(const double* x, double* jacobian) const override;
 };
-
-// Convenience: the tangent error of `estimate` relative to `reference` in the
-// convention above, [Log(R_ref^T R_est), t_est - t_ref].
-Eigen::Matrix<double, 6, 1> PoseTangentError(const Rigid3d& estimate,
-                                             const Rigid3d& reference);
 
 }  // namespace handeye
 

@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "core/dataset.h"
+#include "core/pose_error.h"
 #include "core/rotation.h"
 #include "core/sim/synthetic_scene.h"
-#include "refine/pose_manifold.h"
 #include "refine/refinement.h"
 #include "tests/test_util.h"
 

@@ -9,13 +9,13 @@
 #include <cmath>
 #include <vector>
 
+#include "core/pose_error.h"
 #include "core/rig.h"
 #include "core/rotation.h"
 #include "core/kinematics.h"
 #include "core/sim/inverse_kinematics.h"
 #include "core/sim/synthetic_rig.h"
 #include "core/sim/synthetic_scene.h"
-#include "refine/pose_manifold.h"
 #include "refine/rig_refinement.h"
 #include "tests/refine/refine_test_util.h"
 #include "tests/stat_windows.h"

@@ -13,9 +13,9 @@
 #include <cmath>
 #include <vector>
 
+#include "core/pose_error.h"
 #include "core/rig.h"
 #include "core/sim/synthetic_rig.h"
-#include "refine/pose_manifold.h"
 #include "refine/rig_refinement.h"
 #include "tests/refine/refine_test_util.h"
 #include "tests/stat_windows.h"

@@ -7,8 +7,8 @@
 
 #include "core/axyb_mapping.h"
 #include "core/closed_form.h"
+#include "core/pose_error.h"
 #include "core/rotation.h"
-#include "refine/pose_manifold.h"
 #include "refine/refinement.h"
 #include "tools/bench/bench_opencv.h"
 #include "tools/calib/pipeline.h"

@@ -6,7 +6,7 @@
 
 #include "core/axyb_mapping.h"
 #include "core/rotation.h"
-#include "refine/pose_manifold.h"
+#include "core/pose_error.h"
 
 namespace handeye {
 

@@ -30,9 +30,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "core/pose_error.h"
 #include "core/sim/synthetic_scene.h"
 #include "refine/crlb.h"
-#include "refine/pose_manifold.h"
 #include "tests/refine/refine_test_util.h"
 #include "tests/stat_windows.h"
 #include "tools/calib/calibrate.h"

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include "core/pose_error.h"
 #include "core/sim/scene_camera.h"
 #include "core/sim/synthetic_scene.h"
 #include "io/formats/camera_file.h"
-#include "refine/pose_manifold.h"
 #include "tests/io/io_test_util.h"
 #include "tests/test_util.h"
 #include "tools/calib/calibrate.h"

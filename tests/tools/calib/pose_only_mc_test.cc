@@ -12,9 +12,9 @@
 
 #include <gtest/gtest.h>
 
+#include "core/pose_error.h"
 #include "core/rotation.h"
 #include "core/sim/synthetic_scene.h"
-#include "refine/pose_manifold.h"
 #include "tests/stat_windows.h"
 #include "tests/test_util.h"
 #include "tools/calib/calibrate.h"
