@@ -15,6 +15,7 @@ handeye_add_library(calib EXPORT calib SOURCES
   motion_diversity.h motion_diversity.cc
   diagnose.h diagnose.cc diagnose_text.cc
   qa_verdict.h qa_verdict.cc plausibility.h plausibility.cc
+  chain_evaluation.h chain_evaluation.cc
   report_builder.h report_builder.cc report_loo.cc report_assemble.cc
   report_next_views.cc
   calibrate_outputs.h calibrate_outputs.cc

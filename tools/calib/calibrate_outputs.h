@@ -13,7 +13,7 @@
 #include "io/formats/report_data.h"
 #include "io/formats/result_io.h"
 #include "refine/refinement.h"
-#include "tools/calib/report_builder.h"
+#include "tools/calib/chain_evaluation.h"
 
 namespace handeye {
 

@@ -23,7 +23,7 @@
 
 #include "core/dataset.h"
 #include "tools/calib/pipeline.h"
-#include "tools/calib/report_builder.h"
+#include "tools/calib/chain_evaluation.h"
 
 namespace handeye {
 

@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/calib/chain_evaluation.h"
 #include "tools/calib/leave_one_out.h"
 #include "tools/calib/report_builder.h"
 

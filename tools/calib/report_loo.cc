@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "tools/calib/leave_one_out.h"
-#include "tools/calib/report_builder.h"
+#include "tools/calib/chain_evaluation.h"
 
 namespace handeye {
 

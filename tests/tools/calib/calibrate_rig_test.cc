@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "core/pose_error.h"
 #include "core/rig.h"
 #include "core/rotation.h"
 #include "core/sim/synthetic_rig.h"
-#include "refine/pose_manifold.h"
 #include "tests/test_util.h"
 #include "tools/calib/calibrate.h"
-#include "tools/calib/report_builder.h"
+#include "tools/calib/chain_evaluation.h"
 
 namespace handeye {
 namespace {

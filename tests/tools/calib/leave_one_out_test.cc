@@ -13,7 +13,7 @@
 
 #include "tests/tools/calib/calib_test_util.h"
 #include "tools/calib/calibrate.h"
-#include "tools/calib/report_builder.h"
+#include "tools/calib/chain_evaluation.h"
 
 namespace handeye {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "core/rig.h"
 #include "tools/calib/pipeline.h"
-#include "tools/calib/report_builder.h"
+#include "tools/calib/chain_evaluation.h"
 
 namespace handeye {
 namespace {
