@@ -315,11 +315,9 @@ bool ImportFolder(const std::string& in_path, const ImportOptions& options,
     if (width == 0) internal::ReadImageSize(images[k], &width, &height);
     d.samples.push_back(sample);
   }
-  d.setup = options.setup.value_or(Setup::kEyeInHand);
-  notes->push_back(std::string("setup: ") + SetupName(d.setup) +
-                   (options.setup ? " (given)"
-                                  : " (a folder does not say; assumed, "
-                                    "override with --setup)"));
+  d.setup = internal::SetupOrEyeInHand(
+      options, "a folder does not say; assumed, override with --setup",
+      notes);
   if (width > 0) {
     CameraModel camera;
     camera.model = CameraModelType::kOpenCv;

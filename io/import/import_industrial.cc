@@ -24,7 +24,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <map>
-#include <set>
 #include <sstream>
 
 #include "core/target.h"
@@ -215,6 +214,232 @@ bool MapTargetFinder(const std::string& file,
   return true;
 }
 
+// Setup: given, else cal_data's static_camera (true: eye_to_hand), else
+// eye_in_hand.
+bool ReadIndustrialSetup(const YAML::Node& config, const std::string& file,
+                         const ImportOptions& options, Setup* setup,
+                         std::vector<std::string>* notes, std::string* error) {
+  if (options.setup.has_value()) {
+    *setup = *options.setup;
+    notes->push_back(std::string("setup: ") + SetupName(*setup) + " (given)");
+  } else if (const YAML::Node s = config["static_camera"]) {
+    bool static_camera = false;
+    try {
+      static_camera = s.as<bool>();
+    } catch (const YAML::Exception&) {
+      *error = Where(file, LineOf(s)) + ": static_camera is not a boolean";
+      return false;
+    }
+    *setup = static_camera ? Setup::kEyeToHand : Setup::kEyeInHand;
+    notes->push_back(std::string("setup: ") + SetupName(*setup) +
+                     " (static_camera: " + (static_camera ? "true" : "false") +
+                     ")");
+  } else {
+    *setup = Setup::kEyeInHand;
+    notes->push_back("setup: eye_in_hand (no static_camera key; assumed)");
+  }
+  return true;
+}
+
+// Data entry `i` of `file` as a sample: its pose file (base_from_flange)
+// and image, relative to `dir`; the id is the image's (else the pose
+// file's) stem. The first image's size into *image_w / *image_h.
+bool ReadIndustrialSample(const YAML::Node& entry, size_t i,
+                          const std::string& file, const std::string& dir,
+                          internal::RotationTolerance* tolerance,
+                          int* image_w, int* image_h, Sample* sample,
+                          std::string* error) {
+  const int line = LineOf(entry);
+  if (!entry.IsMap()) {
+    *error = Where(file, line) + ": data entry " + std::to_string(i) +
+             " is not a {pose, image} map";
+    return false;
+  }
+  const YAML::Node pose = entry["pose"];
+  if (!pose || !pose.IsScalar()) {
+    *error = Where(file, line) + ": data entry " + std::to_string(i) +
+             " has no 'pose' file (a hand-eye sample needs the robot pose)";
+    return false;
+  }
+  const std::string pose_file = JoinPath(dir, pose.Scalar());
+  YAML::Node pose_node;
+  if (!LoadYamlFile(pose_file, &pose_node, error)) {
+    if (!internal::IsRegularFile(pose_file)) {
+      *error = Where(file, LineOf(pose)) + ": pose file " + pose_file +
+               " does not exist";
+    }
+    return false;
+  }
+  Rigid3d base_from_flange;
+  if (!ReadRctPose(pose_file, pose_node, &base_from_flange, tolerance,
+                   error)) {
+    return false;
+  }
+  sample->base_from_flange = base_from_flange;
+  if (const YAML::Node image = entry["image"]) {
+    sample->image = JoinPath(dir, image.Scalar());
+    if (!internal::IsRegularFile(sample->image)) {
+      *error = Where(file, LineOf(image)) + ": image " + sample->image +
+               " does not exist";
+      return false;
+    }
+    if (*image_w == 0) {
+      internal::ReadImageSize(sample->image, image_w, image_h);
+    }
+  }
+  sample->id = internal::Stem(sample->image.empty() ? pose_file
+                                                    : sample->image);
+  return true;
+}
+
+// cal_data's `data:` list as samples, numbered by position when their
+// file names repeat.
+bool ReadIndustrialSamples(const YAML::Node& config, const std::string& file,
+                           const std::string& dir, Dataset* d, int* image_w,
+                           int* image_h, std::vector<std::string>* notes,
+                           std::string* error) {
+  const YAML::Node data = config["data"];
+  if (!data || !data.IsSequence() || data.size() == 0) {
+    *error = file + ": no 'data:' list of {pose, image} entries";
+    return false;
+  }
+  internal::RotationTolerance tolerance;
+  for (size_t i = 0; i < data.size(); ++i) {
+    Sample sample;
+    if (!ReadIndustrialSample(data[i], i, file, dir, &tolerance, image_w,
+                              image_h, &sample, error)) {
+      return false;
+    }
+    d->samples.push_back(sample);
+  }
+  if (internal::NumberSamplesIfIdsRepeat(d)) {
+    notes->push_back(
+        "ids: file names repeat, samples numbered by position "
+        "in data:");
+  } else {
+    notes->push_back("ids: image file names without extension");
+  }
+  notes->push_back(
+      "robot poses: " + std::to_string(d->samples.size()) +
+      " pose files {x, y, z, qx, qy, qz, qw} = the wrist (tool0) in the robot "
+      "base (RCT's to_*_mount): base_from_flange, taken as is; metres, "
+      "Hamilton quaternion with named components (w given as qw)");
+  tolerance.Report("the robot poses", notes);
+  return true;
+}
+
+// cal_data's section `key`, else the first of `side_files` next to it (in
+// `dir`) that exists: that file's `key` when it is a map holding one, else
+// the whole file. *node is left undefined when none is found; *node_file
+// names where it came from. (`config` by value: yaml-cpp rebinds only
+// nodes taken from a non-const map.)
+bool FindSection(YAML::Node config, const char* key, const std::string& file,
+                 const std::string& dir,
+                 std::initializer_list<const char*> side_files,
+                 YAML::Node* node, std::string* node_file,
+                 std::string* error) {
+  YAML::Node section = config[key];
+  std::string section_file = file;
+  if (!section) {
+    for (const char* name : side_files) {
+      const std::string side = JoinPath(dir, name);
+      if (!internal::IsRegularFile(side)) continue;
+      YAML::Node side_root;
+      if (!LoadYamlFile(side, &side_root, error)) return false;
+      section = side_root.IsMap() && side_root[key] ? side_root[key]
+                                                    : side_root;
+      section_file = side;
+      break;
+    }
+  }
+  node->reset(section);
+  *node_file = section_file;
+  return true;
+}
+
+// The camera: `intrinsics` {fx, fy, cx, cy} of `intrinsics_file` as a
+// pinhole, else only the images' size (to be calibrated).
+bool ReadIndustrialCamera(const YAML::Node& intrinsics,
+                          const std::string& intrinsics_file, int image_w,
+                          int image_h, Dataset* d,
+                          std::vector<std::string>* notes,
+                          std::string* error) {
+  if (!intrinsics) {
+    notes->push_back(
+        "camera: no intrinsics found; to be calibrated from the "
+        "images");
+    if (image_w > 0) {
+      d->camera = CameraModel();
+      d->camera->model = CameraModelType::kOpenCv;
+      d->camera->width = image_w;
+      d->camera->height = image_h;
+    }
+    return true;
+  }
+  CameraModel camera;
+  if (!GetNumber(intrinsics_file, intrinsics, "fx", &camera.fx, error) ||
+      !GetNumber(intrinsics_file, intrinsics, "fy", &camera.fy, error) ||
+      !GetNumber(intrinsics_file, intrinsics, "cx", &camera.cx, error) ||
+      !GetNumber(intrinsics_file, intrinsics, "cy", &camera.cy, error)) {
+    return false;
+  }
+  if (!(camera.fx > 0.0 && camera.fy > 0.0)) {
+    *error = Where(intrinsics_file, LineOf(intrinsics)) +
+             ": fx and fy must be positive";
+    return false;
+  }
+  camera.model = CameraModelType::kPinhole;
+  camera.width = image_w;
+  camera.height = image_h;
+  std::ostringstream s;
+  s << "camera: intrinsics from " << intrinsics_file << ": pinhole fx "
+    << camera.fx << " fy " << camera.fy << " cx " << camera.cx << " cy "
+    << camera.cy
+    << ", no distortion (RCT's model has none); whether they are nominal "
+       "or calibrated is not recorded in the file";
+  notes->push_back(s.str());
+  d->camera = camera;
+  return true;
+}
+
+// Notes on what a Dataset has no place for: the initial guesses (with
+// their meaning under `setup`), the solver settings and the intrinsic
+// example's guess.
+bool NoteUnmappedKeys(const YAML::Node& config, const std::string& file,
+                      Setup setup, std::vector<std::string>* notes,
+                      std::string* error) {
+  const bool static_camera = setup == Setup::kEyeToHand;
+  for (const char* key :
+       {"camera_mount_to_camera_guess", "target_mount_to_target_guess"}) {
+    const YAML::Node guess = config[key];
+    if (!guess) continue;
+    Rigid3d pose;
+    if (!ReadRctPose(file, guess, &pose, nullptr, error)) return false;
+    const bool camera_side = std::string(key).find("camera") == 0;
+    const char* meaning =
+        camera_side
+            ? (static_camera ? "base_from_camera" : "flange_from_camera")
+            : (static_camera ? "flange_from_target" : "base_from_target");
+    notes->push_back(std::string("could not map (a dataset has no initial "
+                                 "guesses): ") +
+                     key + " = " + meaning + ": " + DescribePose(pose));
+  }
+  for (const char* key :
+       {"homography_threshold", "use_extrinsic_guesses", "use_opencv"}) {
+    if (config[key]) {
+      notes->push_back(std::string("not mapped: ") + key +
+                       " (an industrial_calibration solver setting)");
+    }
+  }
+  if (config["x"] && config["qw"]) {
+    notes->push_back(
+        "not mapped: the top-level x y z qx qy qz qw (the "
+        "intrinsic calibration example's camera-to-target "
+        "guess)");
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ImportIndustrialCalibration(const std::string& in_path,
@@ -249,166 +474,31 @@ bool ImportIndustrialCalibration(const std::string& in_path,
     return false;
   }
   Dataset& d = *dataset;
-
-  // Setup.
-  if (options.setup.has_value()) {
-    d.setup = *options.setup;
-    notes->push_back(std::string("setup: ") + SetupName(d.setup) + " (given)");
-  } else if (const YAML::Node s = config["static_camera"]) {
-    bool static_camera = false;
-    try {
-      static_camera = s.as<bool>();
-    } catch (const YAML::Exception&) {
-      *error = Where(file, LineOf(s)) + ": static_camera is not a boolean";
-      return false;
-    }
-    d.setup = static_camera ? Setup::kEyeToHand : Setup::kEyeInHand;
-    notes->push_back(std::string("setup: ") + SetupName(d.setup) +
-                     " (static_camera: " + (static_camera ? "true" : "false") +
-                     ")");
-  } else {
-    d.setup = Setup::kEyeInHand;
-    notes->push_back("setup: eye_in_hand (no static_camera key; assumed)");
-  }
-
-  // Samples.
-  const YAML::Node data = config["data"];
-  if (!data || !data.IsSequence() || data.size() == 0) {
-    *error = file + ": no 'data:' list of {pose, image} entries";
+  if (!ReadIndustrialSetup(config, file, options, &d.setup, notes, error)) {
     return false;
   }
-  internal::RotationTolerance tolerance;
-  std::set<std::string> stems;
-  bool stems_unique = true;
   int image_w = 0, image_h = 0;
-  for (size_t i = 0; i < data.size(); ++i) {
-    const YAML::Node entry = data[i];
-    const int line = LineOf(entry);
-    if (!entry.IsMap()) {
-      *error = Where(file, line) + ": data entry " + std::to_string(i) +
-               " is not a {pose, image} map";
-      return false;
-    }
-    const YAML::Node pose = entry["pose"];
-    if (!pose || !pose.IsScalar()) {
-      *error = Where(file, line) + ": data entry " + std::to_string(i) +
-               " has no 'pose' file (a hand-eye sample needs the robot pose)";
-      return false;
-    }
-    Sample sample;
-    const std::string pose_file = JoinPath(dir, pose.Scalar());
-    YAML::Node pose_node;
-    if (!LoadYamlFile(pose_file, &pose_node, error)) {
-      if (!internal::IsRegularFile(pose_file)) {
-        *error = Where(file, LineOf(pose)) + ": pose file " + pose_file +
-                 " does not exist";
-      }
-      return false;
-    }
-    Rigid3d base_from_flange;
-    if (!ReadRctPose(
-            pose_file, pose_node, &base_from_flange, &tolerance, error)) {
-      return false;
-    }
-    sample.base_from_flange = base_from_flange;
-    if (const YAML::Node image = entry["image"]) {
-      sample.image = JoinPath(dir, image.Scalar());
-      if (!internal::IsRegularFile(sample.image)) {
-        *error = Where(file, LineOf(image)) + ": image " + sample.image +
-                 " does not exist";
-        return false;
-      }
-      if (image_w == 0) {
-        internal::ReadImageSize(sample.image, &image_w, &image_h);
-      }
-    }
-    sample.id = internal::Stem(sample.image.empty() ? pose_file : sample.image);
-    if (!stems.insert(sample.id).second) stems_unique = false;
-    d.samples.push_back(sample);
+  if (!ReadIndustrialSamples(config, file, dir, &d, &image_w, &image_h, notes,
+                             error)) {
+    return false;
   }
-  if (!stems_unique) {
-    for (size_t i = 0; i < d.samples.size(); ++i) {
-      d.samples[i].id = std::to_string(i);
-    }
-    notes->push_back(
-        "ids: file names repeat, samples numbered by position "
-        "in data:");
-  } else {
-    notes->push_back("ids: image file names without extension");
-  }
-  notes->push_back(
-      "robot poses: " + std::to_string(d.samples.size()) +
-      " pose files {x, y, z, qx, qy, qz, qw} = the wrist (tool0) in the robot "
-      "base (RCT's to_*_mount): base_from_flange, taken as is; metres, "
-      "Hamilton quaternion with named components (w given as qw)");
-  tolerance.Report("the robot poses", notes);
-
   // Intrinsics: cal_data.yaml, else a camera_intr.yaml next to it.
-  YAML::Node intrinsics = config["intrinsics"];
-  std::string intrinsics_file = file;
-  if (!intrinsics) {
-    const std::string side = JoinPath(dir, "camera_intr.yaml");
-    YAML::Node side_root;
-    if (internal::IsRegularFile(side)) {
-      if (!LoadYamlFile(side, &side_root, error)) return false;
-      intrinsics = side_root.IsMap() && side_root["intrinsics"]
-                       ? side_root["intrinsics"]
-                       : side_root;
-      intrinsics_file = side;
-    }
+  YAML::Node intrinsics;
+  std::string intrinsics_file;
+  if (!FindSection(config, "intrinsics", file, dir, {"camera_intr.yaml"},
+                   &intrinsics, &intrinsics_file, error) ||
+      !ReadIndustrialCamera(intrinsics, intrinsics_file, image_w, image_h, &d,
+                            notes, error)) {
+    return false;
   }
-  if (intrinsics) {
-    CameraModel camera;
-    if (!GetNumber(intrinsics_file, intrinsics, "fx", &camera.fx, error) ||
-        !GetNumber(intrinsics_file, intrinsics, "fy", &camera.fy, error) ||
-        !GetNumber(intrinsics_file, intrinsics, "cx", &camera.cx, error) ||
-        !GetNumber(intrinsics_file, intrinsics, "cy", &camera.cy, error)) {
-      return false;
-    }
-    if (!(camera.fx > 0.0 && camera.fy > 0.0)) {
-      *error = Where(intrinsics_file, LineOf(intrinsics)) +
-               ": fx and fy must be positive";
-      return false;
-    }
-    camera.model = CameraModelType::kPinhole;
-    camera.width = image_w;
-    camera.height = image_h;
-    std::ostringstream s;
-    s << "camera: intrinsics from " << intrinsics_file << ": pinhole fx "
-      << camera.fx << " fy " << camera.fy << " cx " << camera.cx << " cy "
-      << camera.cy
-      << ", no distortion (RCT's model has none); whether they are nominal "
-         "or calibrated is not recorded in the file";
-    notes->push_back(s.str());
-    d.camera = camera;
-  } else {
-    notes->push_back(
-        "camera: no intrinsics found; to be calibrated from the "
-        "images");
-    if (image_w > 0) {
-      d.camera = CameraModel();
-      d.camera->model = CameraModelType::kOpenCv;
-      d.camera->width = image_w;
-      d.camera->height = image_h;
-    }
-  }
-
   // Target: cal_data.yaml's target_finder, else target_finder.yaml or
   // target.yaml next to it (older layouts).
-  YAML::Node finder = config["target_finder"];
-  std::string finder_file = file;
-  if (!finder) {
-    for (const char* name : {"target_finder.yaml", "target.yaml"}) {
-      const std::string side = JoinPath(dir, name);
-      if (!internal::IsRegularFile(side)) continue;
-      YAML::Node side_root;
-      if (!LoadYamlFile(side, &side_root, error)) return false;
-      finder = side_root.IsMap() && side_root["target_finder"]
-                   ? side_root["target_finder"]
-                   : side_root;
-      finder_file = side;
-      break;
-    }
+  YAML::Node finder;
+  std::string finder_file;
+  if (!FindSection(config, "target_finder", file, dir,
+                   {"target_finder.yaml", "target.yaml"}, &finder,
+                   &finder_file, error)) {
+    return false;
   }
   if (finder) {
     if (!MapTargetFinder(finder_file, finder, &d.target, notes, error)) {
@@ -417,37 +507,7 @@ bool ImportIndustrialCalibration(const std::string& in_path,
   } else {
     notes->push_back("target: no target_finder found; set `target` by hand");
   }
-
-  // What a Dataset has no place for.
-  const bool static_camera = d.setup == Setup::kEyeToHand;
-  for (const char* key :
-       {"camera_mount_to_camera_guess", "target_mount_to_target_guess"}) {
-    const YAML::Node guess = config[key];
-    if (!guess) continue;
-    Rigid3d pose;
-    if (!ReadRctPose(file, guess, &pose, nullptr, error)) return false;
-    const bool camera_side = std::string(key).find("camera") == 0;
-    const char* meaning =
-        camera_side
-            ? (static_camera ? "base_from_camera" : "flange_from_camera")
-            : (static_camera ? "flange_from_target" : "base_from_target");
-    notes->push_back(std::string("could not map (a dataset has no initial "
-                                 "guesses): ") +
-                     key + " = " + meaning + ": " + DescribePose(pose));
-  }
-  for (const char* key :
-       {"homography_threshold", "use_extrinsic_guesses", "use_opencv"}) {
-    if (config[key]) {
-      notes->push_back(std::string("not mapped: ") + key +
-                       " (an industrial_calibration solver setting)");
-    }
-  }
-  if (config["x"] && config["qw"]) {
-    notes->push_back(
-        "not mapped: the top-level x y z qx qy qz qw (the "
-        "intrinsic calibration example's camera-to-target "
-        "guess)");
-  }
+  if (!NoteUnmappedKeys(config, file, d.setup, notes, error)) return false;
   notes->push_back("units: metres (ROS REP-103), radians");
   return true;
 }

@@ -117,6 +117,142 @@ bool PoseOf(const YAML::Node& node, const std::string& file,
   return true;
 }
 
+// The file's matrices grouped into series by name: a sequence of
+// matrices under one key, or keys "name_i" / "namei"; other keys into
+// *ignored. False on an index given twice.
+bool CollectSeries(const YAML::Node& root, const std::string& file,
+                   std::vector<Series>* series,
+                   std::vector<std::string>* ignored, std::string* error) {
+  auto series_named = [series](const std::string& name, int line) -> Series& {
+    for (Series& s : *series) {
+      if (s.name == name) return s;
+    }
+    series->push_back(Series{name, line, {}});
+    return series->back();
+  };
+  for (const auto& entry : root) {
+    const std::string key = entry.first.Scalar();
+    const YAML::Node& value = entry.second;
+    const int line = LineOf(entry.first);
+    if (value.IsSequence() && value.size() > 0 &&
+        internal::IsOpenCvMatrix(value[0])) {
+      Series& s = series_named(key, line);
+      for (size_t i = 0; i < value.size(); ++i) {
+        s.matrices[long(i)] = {value[i], key + "[" + std::to_string(i) + "]"};
+      }
+      continue;
+    }
+    std::string name;
+    long index = 0;
+    if ((internal::IsOpenCvMatrix(value) || value.IsSequence()) &&
+        SplitIndexedKey(key, &name, &index)) {
+      Series& s = series_named(name, line);
+      if (!s.matrices.emplace(index, std::make_pair(value, key)).second) {
+        *error = Where(file, line) + ": '" + key +
+                 "': index " + std::to_string(index) + " of '" + name +
+                 "' appears twice";
+        return false;
+      }
+      continue;
+    }
+    ignored->push_back(key);
+  }
+  return true;
+}
+
+// Which of the two series is the hand's (by name, else the first in the
+// file); *hand is its index in `series`.
+bool ChooseHandSeries(const std::vector<Series>& series,
+                      const std::string& file, int* hand,
+                      std::vector<std::string>* notes, std::string* error) {
+  *hand = 0;
+  const Role r0 = RoleOf(series[0].name), r1 = RoleOf(series[1].name);
+  if (r0 == Role::kCamera || r1 == Role::kHand) *hand = 1;
+  if (r0 == r1 && r0 != Role::kUnknown) {
+    *error = file + ": both series '" + series[0].name + "' and '" +
+             series[1].name + "' name the same side";
+    return false;
+  }
+  notes->push_back("pairs: hand series '" + series[*hand].name +
+                   "', camera series '" + series[1 - *hand].name + "'" +
+                   (r0 == Role::kUnknown && r1 == Role::kUnknown
+                        ? " (names not recognised: the first in the file is "
+                          "the hand)"
+                        : ""));
+  return true;
+}
+
+// Every hand matrix has the camera matrix of its index and back, and a
+// pair count the file states is the pairs it holds.
+bool CheckPairs(const YAML::Node& root, const std::string& file,
+                const Series& hands, const Series& cameras,
+                std::string* error) {
+  for (const auto& [index, entry] : hands.matrices) {
+    if (!cameras.matrices.count(index)) {
+      *error = Where(file, LineOf(entry.first)) + ": '" + entry.second +
+               "' has no camera matrix of index " + std::to_string(index) +
+               " in '" + cameras.name + "'";
+      return false;
+    }
+  }
+  for (const auto& [index, entry] : cameras.matrices) {
+    if (!hands.matrices.count(index)) {
+      *error = Where(file, LineOf(entry.first)) + ": '" + entry.second +
+               "' has no hand matrix of index " + std::to_string(index) +
+               " in '" + hands.name + "'";
+      return false;
+    }
+  }
+  for (const char* count_key : {"frameCount", "frame_count", "count"}) {
+    if (!root[count_key] || !root[count_key].IsScalar()) continue;
+    const std::string stated = root[count_key].Scalar();
+    if (stated != std::to_string(hands.matrices.size())) {
+      *error = Where(file, LineOf(root[count_key])) + ": '" + count_key +
+               ": " + stated + "' but the file holds " +
+               std::to_string(hands.matrices.size()) + " pairs";
+      return false;
+    }
+  }
+  return true;
+}
+
+// The hand matrices are base2gripper (flange_from_base), the camera
+// matrices cam2target (target_from_camera): inverted on reading.
+bool InvertsHand(const ImportOptions& options) {
+  return options.opencv_hand == "base2gripper";
+}
+bool InvertsCamera(const ImportOptions& options) {
+  return options.opencv_camera == "cam2target";
+}
+
+// One sample per index: base_from_flange and camera_from_target, inverted
+// when options say the matrices are base2gripper / cam2target.
+bool ReadPairs(const Series& hands, const Series& cameras,
+               const std::string& file, const ImportOptions& options,
+               internal::RotationTolerance* tolerance, Dataset* d,
+               std::string* error) {
+  const double metres_per_unit = options.metres_per_unit.value_or(1.0);
+  const bool invert_hand = InvertsHand(options);
+  const bool invert_camera = InvertsCamera(options);
+  for (const auto& [index, entry] : hands.matrices) {
+    const auto& camera_entry = cameras.matrices.at(index);
+    Rigid3d hand_pose, camera_pose;
+    if (!PoseOf(entry.first, file, entry.second, metres_per_unit,
+                &hand_pose, tolerance, error) ||
+        !PoseOf(camera_entry.first, file, camera_entry.second,
+                metres_per_unit, &camera_pose, tolerance, error)) {
+      return false;
+    }
+    Sample sample;
+    sample.id = std::to_string(index);
+    sample.base_from_flange = invert_hand ? hand_pose.Inverse() : hand_pose;
+    sample.camera_from_target =
+        invert_camera ? camera_pose.Inverse() : camera_pose;
+    d->samples.push_back(sample);
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ImportOpenCvPairs(const std::string& in_path,
@@ -136,41 +272,8 @@ bool ImportOpenCvPairs(const std::string& in_path,
       return false;
     }
     std::vector<Series> series;
-    auto series_named = [&](const std::string& name, int line) -> Series& {
-      for (Series& s : series) {
-        if (s.name == name) return s;
-      }
-      series.push_back(Series{name, line, {}});
-      return series.back();
-    };
     std::vector<std::string> ignored;
-    for (const auto& entry : root) {
-      const std::string key = entry.first.Scalar();
-      const YAML::Node& value = entry.second;
-      const int line = LineOf(entry.first);
-      if (value.IsSequence() && value.size() > 0 &&
-          internal::IsOpenCvMatrix(value[0])) {
-        Series& s = series_named(key, line);
-        for (size_t i = 0; i < value.size(); ++i) {
-          s.matrices[long(i)] = {value[i], key + "[" + std::to_string(i) + "]"};
-        }
-        continue;
-      }
-      std::string name;
-      long index = 0;
-      if ((internal::IsOpenCvMatrix(value) || value.IsSequence()) &&
-          SplitIndexedKey(key, &name, &index)) {
-        Series& s = series_named(name, line);
-        if (!s.matrices.emplace(index, std::make_pair(value, key)).second) {
-          *error = Where(file, line) + ": '" + key +
-                   "': index " + std::to_string(index) + " of '" + name +
-                   "' appears twice";
-          return false;
-        }
-        continue;
-      }
-      ignored.push_back(key);
-    }
+    if (!CollectSeries(root, file, &series, &ignored, error)) return false;
     if (series.size() != 2) {
       std::string names;
       for (const Series& s : series) names += " " + s.name;
@@ -181,69 +284,17 @@ bool ImportOpenCvPairs(const std::string& in_path,
       return false;
     }
     int hand = 0;
-    const Role r0 = RoleOf(series[0].name), r1 = RoleOf(series[1].name);
-    if (r0 == Role::kCamera || r1 == Role::kHand) hand = 1;
-    if (r0 == r1 && r0 != Role::kUnknown) {
-      *error = file + ": both series '" + series[0].name + "' and '" +
-               series[1].name + "' name the same side";
-      return false;
-    }
+    if (!ChooseHandSeries(series, file, &hand, notes, error)) return false;
     const Series& hands = series[hand];
     const Series& cameras = series[1 - hand];
-    notes->push_back("pairs: hand series '" + hands.name + "', camera series '" +
-                     cameras.name + "'" +
-                     (r0 == Role::kUnknown && r1 == Role::kUnknown
-                          ? " (names not recognised: the first in the file is "
-                            "the hand)"
-                          : ""));
-    for (const auto& [index, entry] : hands.matrices) {
-      if (!cameras.matrices.count(index)) {
-        *error = Where(file, LineOf(entry.first)) + ": '" + entry.second +
-                 "' has no camera matrix of index " + std::to_string(index) +
-                 " in '" + cameras.name + "'";
-        return false;
-      }
-    }
-    for (const auto& [index, entry] : cameras.matrices) {
-      if (!hands.matrices.count(index)) {
-        *error = Where(file, LineOf(entry.first)) + ": '" + entry.second +
-                 "' has no hand matrix of index " + std::to_string(index) +
-                 " in '" + hands.name + "'";
-        return false;
-      }
-    }
-    // A pair count the file states must be the pairs it holds.
-    for (const char* count_key : {"frameCount", "frame_count", "count"}) {
-      if (!root[count_key] || !root[count_key].IsScalar()) continue;
-      const std::string stated = root[count_key].Scalar();
-      if (stated != std::to_string(hands.matrices.size())) {
-        *error = Where(file, LineOf(root[count_key])) + ": '" + count_key +
-                 ": " + stated + "' but the file holds " +
-                 std::to_string(hands.matrices.size()) + " pairs";
-        return false;
-      }
-    }
-    const double metres_per_unit = options.metres_per_unit.value_or(1.0);
-    const bool invert_hand = options.opencv_hand == "base2gripper";
-    const bool invert_camera = options.opencv_camera == "cam2target";
     internal::RotationTolerance tolerance;
     Dataset& d = *dataset;
-    for (const auto& [index, entry] : hands.matrices) {
-      const auto& camera_entry = cameras.matrices.at(index);
-      Rigid3d hand_pose, camera_pose;
-      if (!PoseOf(entry.first, file, entry.second, metres_per_unit,
-                  &hand_pose, &tolerance, error) ||
-          !PoseOf(camera_entry.first, file, camera_entry.second,
-                  metres_per_unit, &camera_pose, &tolerance, error)) {
-        return false;
-      }
-      Sample sample;
-      sample.id = std::to_string(index);
-      sample.base_from_flange = invert_hand ? hand_pose.Inverse() : hand_pose;
-      sample.camera_from_target =
-          invert_camera ? camera_pose.Inverse() : camera_pose;
-      d.samples.push_back(sample);
+    if (!CheckPairs(root, file, hands, cameras, error) ||
+        !ReadPairs(hands, cameras, file, options, &tolerance, &d, error)) {
+      return false;
     }
+    const bool invert_hand = InvertsHand(options);
+    const bool invert_camera = InvertsCamera(options);
     notes->push_back(
         "hand matrices: " + options.opencv_hand +
         (invert_hand ? " = flange_from_base, inverted"
@@ -260,11 +311,9 @@ bool ImportOpenCvPairs(const std::string& in_path,
       notes->push_back("not mapped:" + list);
     }
     tolerance.Report(file, notes);
-    d.setup = options.setup.value_or(Setup::kEyeInHand);
-    notes->push_back(std::string("setup: ") + SetupName(d.setup) +
-                     (options.setup ? " (given)"
-                                    : " (the file does not say; assumed, "
-                                      "override with --setup)"));
+    d.setup = internal::SetupOrEyeInHand(
+        options, "the file does not say; assumed, override with --setup",
+        notes);
   } catch (const YAML::Exception& e) {
     *error = Where(file, e.mark.line + 1) + ": " + e.msg;
     return false;

@@ -237,13 +237,11 @@ bool ImportMoveit(const std::string& in_path, const ImportOptions& options,
                    "(camera -> board) = camera_from_target, taken as is");
   tolerance.Report(file, notes);
   ApplyOverrides(options, false, &d, notes);
-  d.setup = options.setup.value_or(Setup::kEyeInHand);
-  notes->push_back(
-      std::string("setup: ") + SetupName(d.setup) +
-      (options.setup ? " (given)"
-                     : " (MoveIt's samples file does not record the sensor "
-                       "mount; assumed, override with --setup=eye_to_hand; "
-                       "`handeye diagnose` checks it)"));
+  d.setup = internal::SetupOrEyeInHand(
+      options,
+      "MoveIt's samples file does not record the sensor mount; assumed, "
+      "override with --setup=eye_to_hand; `handeye diagnose` checks it",
+      notes);
   return true;
 }
 

@@ -169,6 +169,145 @@ bool ParseRobotPose(const std::string& name,
   return true;
 }
 
+namespace {
+
+// Both streams as base_from_flange and camera_from_target (inverted when
+// options say they hold the other direction), with a note on each.
+void OrientStreams(const StreamImportOptions& options, PoseStream* robot,
+                   PoseStream* camera, std::vector<std::string>* notes) {
+  const bool flange_from_base =
+      options.robot_pose == StreamImportOptions::RobotPose::kFlangeFromBase;
+  const bool target_from_camera =
+      options.camera_pose ==
+      StreamImportOptions::CameraPose::kTargetFromCamera;
+  for (Rigid3d& pose : robot->pose) {
+    if (flange_from_base) pose = pose.Inverse();
+  }
+  for (Rigid3d& pose : camera->pose) {
+    if (target_from_camera) pose = pose.Inverse();
+  }
+  for (const PoseStream* s : {robot, camera}) {
+    notes->push_back(
+        (s == robot ? "robot stream: " : "camera stream: ") + s->file + ", " +
+        std::to_string(s->t.size()) + " rows from " + Seconds(s->Begin()) +
+        " to " + Seconds(s->End()) +
+        (s->header ? " (columns by header name)"
+                   : " (no header: t,x,y,z,qx,qy,qz,qw)") +
+        (s == robot ? (flange_from_base ? ", flange_from_base, inverted"
+                                        : ", base_from_flange as is")
+                    : (target_from_camera ? ", target_from_camera, inverted"
+                                          : ", camera_from_target as is")));
+    if (s->renormalised > 0) {
+      notes->push_back(s->file + ": " + std::to_string(s->renormalised) +
+                       " quaternions normalised (norm off by more than 1e-6)");
+    }
+  }
+}
+
+// The streams must overlap for some offset the search allows (the given
+// offset exactly).
+bool CheckOverlap(const PoseStream& robot, const PoseStream& camera,
+                  const StreamImportOptions& options, std::string* error) {
+  const double slack =
+      options.time_offset_s.has_value() ? 0.0 : options.max_time_offset_s;
+  const double shift = options.time_offset_s.value_or(0.0);
+  if (camera.End() + shift + slack < robot.Begin() ||
+      camera.Begin() + shift - slack > robot.End()) {
+    *error = "the streams do not overlap: robot " + robot.file + " covers " +
+             Seconds(robot.Begin()) + " .. " + Seconds(robot.End()) +
+             ", camera " + camera.file + " " + Seconds(camera.Begin()) +
+             " .. " + Seconds(camera.End()) +
+             (options.time_offset_s.has_value()
+                  ? " (with --time_offset_s " + Ms(shift) + ")"
+                  : " (offsets searched up to +-" + Seconds(slack) +
+                        ", --max_time_offset_s)");
+    return false;
+  }
+  return true;
+}
+
+// The clock offset: given, else estimated (internal::EstimateClockOffset),
+// into *offset and the summary.
+bool FindTimeOffset(const PoseStream& robot, const PoseStream& camera,
+                    const StreamImportOptions& options, TimeOffset* offset,
+                    StreamImportSummary* summary,
+                    std::vector<std::string>* notes, std::string* error) {
+  if (options.time_offset_s.has_value()) {
+    offset->value_s = *options.time_offset_s;
+    offset->std_s = 0.0;
+    offset->method = "given (--time_offset_s)";
+  } else {
+    internal::ClockOffsetOptions clock;
+    clock.setup = options.setup;
+    clock.max_gap_s = options.max_gap_s;
+    clock.max_offset_s = options.max_time_offset_s;
+    internal::ClockOffsetEstimate estimate;
+    if (!internal::EstimateClockOffset(robot, camera, clock, &estimate,
+                                       &summary->undetermined, error)) {
+      *error = "clock offset between " + robot.file + " and " + camera.file +
+               ": " + *error;
+      return false;
+    }
+    summary->coarse_offset_s = estimate.coarse_s;
+    summary->correlation = estimate.correlation;
+    offset->value_s = estimate.value_s;
+    offset->std_s = estimate.std_s;
+    offset->method =
+        "angular-speed correlation, then the closed-form AX=YB residual "
+        "minimised over the offset; std from its curvature";
+    char line[160];
+    std::snprintf(line, sizeof(line),
+                  "clock offset: angular-speed correlation %.3f at %.1f ms; "
+                  "refined on %d camera samples",
+                  estimate.correlation, estimate.coarse_s * 1e3,
+                  estimate.poses_used);
+    notes->push_back(line);
+  }
+  summary->time_offset = *offset;
+  notes->push_back("time offset: camera stamp t = robot time t + " +
+                   TimeOffsetText(*offset));
+  return true;
+}
+
+// Every camera sample inside the robot stream at `offset`, paired with the
+// robot pose interpolated at its time: its camera row into *rows, the pose
+// into *base_from_flange. At least 3 pairs are needed.
+bool PairCameraSamples(const PoseStream& robot, const PoseStream& camera,
+                       const TimeOffset& offset,
+                       const StreamImportOptions& options,
+                       std::vector<size_t>* rows,
+                       std::vector<Rigid3d>* base_from_flange,
+                       StreamImportSummary* summary,
+                       std::vector<std::string>* notes, std::string* error) {
+  for (size_t j = 0; j < camera.t.size(); ++j) {
+    const double time = camera.t[j] + offset.value_s;
+    if (time < robot.Begin() || time > robot.End()) continue;
+    Rigid3d pose;
+    if (!internal::Interpolate(robot, time, options.max_gap_s, &pose)) {
+      ++summary->in_gaps;
+      continue;
+    }
+    rows->push_back(j);
+    base_from_flange->push_back(pose);
+  }
+  summary->paired = int(rows->size());
+  if (rows->size() < 3) {
+    *error = "only " + std::to_string(rows->size()) + " camera samples of " +
+             camera.file + " fall inside the robot stream " + robot.file +
+             " at the offset " + Ms(offset.value_s) +
+             " (need 3; check the time stamps' units and epoch)";
+    return false;
+  }
+  if (summary->in_gaps > 0) {
+    notes->push_back(std::to_string(summary->in_gaps) +
+                     " camera samples dropped: in robot gaps longer than " +
+                     Ms(options.max_gap_s) + " (--max_gap_s)");
+  }
+  return true;
+}
+
+}  // namespace
+
 bool ImportStreams(const std::string& robot_csv,
                    const std::string& camera_csv,
                    const StreamImportOptions& options, Dataset* dataset,
@@ -186,113 +325,16 @@ bool ImportStreams(const std::string& robot_csv,
   }
   summary->robot_rows = int(robot.t.size());
   summary->camera_rows = int(camera.t.size());
-  const bool flange_from_base =
-      options.robot_pose == StreamImportOptions::RobotPose::kFlangeFromBase;
-  const bool target_from_camera =
-      options.camera_pose ==
-      StreamImportOptions::CameraPose::kTargetFromCamera;
-  for (Rigid3d& pose : robot.pose) {
-    if (flange_from_base) pose = pose.Inverse();
-  }
-  for (Rigid3d& pose : camera.pose) {
-    if (target_from_camera) pose = pose.Inverse();
-  }
-  for (const PoseStream* s : {&robot, &camera}) {
-    notes->push_back(
-        (s == &robot ? "robot stream: " : "camera stream: ") + s->file + ", " +
-        std::to_string(s->t.size()) + " rows from " + Seconds(s->Begin()) +
-        " to " + Seconds(s->End()) +
-        (s->header ? " (columns by header name)"
-                   : " (no header: t,x,y,z,qx,qy,qz,qw)") +
-        (s == &robot ? (flange_from_base ? ", flange_from_base, inverted"
-                                         : ", base_from_flange as is")
-                     : (target_from_camera ? ", target_from_camera, inverted"
-                                           : ", camera_from_target as is")));
-    if (s->renormalised > 0) {
-      notes->push_back(s->file + ": " + std::to_string(s->renormalised) +
-                       " quaternions normalised (norm off by more than 1e-6)");
-    }
-  }
-
-  // The streams must overlap for some offset the search allows.
-  const double slack =
-      options.time_offset_s.has_value() ? 0.0 : options.max_time_offset_s;
-  const double shift = options.time_offset_s.value_or(0.0);
-  if (camera.End() + shift + slack < robot.Begin() ||
-      camera.Begin() + shift - slack > robot.End()) {
-    *error = "the streams do not overlap: robot " + robot.file + " covers " +
-             Seconds(robot.Begin()) + " .. " + Seconds(robot.End()) +
-             ", camera " + camera.file + " " + Seconds(camera.Begin()) +
-             " .. " + Seconds(camera.End()) +
-             (options.time_offset_s.has_value()
-                  ? " (with --time_offset_s " + Ms(shift) + ")"
-                  : " (offsets searched up to +-" + Seconds(slack) +
-                        ", --max_time_offset_s)");
-    return false;
-  }
-
+  OrientStreams(options, &robot, &camera, notes);
   TimeOffset offset;
-  if (options.time_offset_s.has_value()) {
-    offset.value_s = *options.time_offset_s;
-    offset.std_s = 0.0;
-    offset.method = "given (--time_offset_s)";
-  } else {
-    internal::ClockOffsetOptions clock;
-    clock.setup = options.setup;
-    clock.max_gap_s = options.max_gap_s;
-    clock.max_offset_s = options.max_time_offset_s;
-    internal::ClockOffsetEstimate estimate;
-    if (!internal::EstimateClockOffset(robot, camera, clock, &estimate,
-                                       &summary->undetermined, error)) {
-      *error = "clock offset between " + robot.file + " and " + camera.file +
-               ": " + *error;
-      return false;
-    }
-    summary->coarse_offset_s = estimate.coarse_s;
-    summary->correlation = estimate.correlation;
-    offset.value_s = estimate.value_s;
-    offset.std_s = estimate.std_s;
-    offset.method =
-        "angular-speed correlation, then the closed-form AX=YB residual "
-        "minimised over the offset; std from its curvature";
-    char line[160];
-    std::snprintf(line, sizeof(line),
-                  "clock offset: angular-speed correlation %.3f at %.1f ms; "
-                  "refined on %d camera samples",
-                  estimate.correlation, estimate.coarse_s * 1e3,
-                  estimate.poses_used);
-    notes->push_back(line);
-  }
-  summary->time_offset = offset;
-  notes->push_back("time offset: camera stamp t = robot time t + " +
-                   TimeOffsetText(offset));
-
-  // Pair every camera sample inside the robot stream.
   std::vector<size_t> rows;
   std::vector<Rigid3d> base_from_flange;
-  for (size_t j = 0; j < camera.t.size(); ++j) {
-    const double time = camera.t[j] + offset.value_s;
-    if (time < robot.Begin() || time > robot.End()) continue;
-    Rigid3d pose;
-    if (!internal::Interpolate(robot, time, options.max_gap_s, &pose)) {
-      ++summary->in_gaps;
-      continue;
-    }
-    rows.push_back(j);
-    base_from_flange.push_back(pose);
-  }
-  summary->paired = int(rows.size());
-  if (rows.size() < 3) {
-    *error = "only " + std::to_string(rows.size()) + " camera samples of " +
-             camera.file + " fall inside the robot stream " + robot.file +
-             " at the offset " + Ms(offset.value_s) +
-             " (need 3; check the time stamps' units and epoch)";
+  if (!CheckOverlap(robot, camera, options, error) ||
+      !FindTimeOffset(robot, camera, options, &offset, summary, notes,
+                      error) ||
+      !PairCameraSamples(robot, camera, offset, options, &rows,
+                         &base_from_flange, summary, notes, error)) {
     return false;
-  }
-  if (summary->in_gaps > 0) {
-    notes->push_back(std::to_string(summary->in_gaps) +
-                     " camera samples dropped: in robot gaps longer than " +
-                     Ms(options.max_gap_s) + " (--max_gap_s)");
   }
   const std::vector<size_t> chosen =
       SpreadSubset(base_from_flange, size_t(options.max_samples));

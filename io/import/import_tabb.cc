@@ -188,6 +188,89 @@ bool ReadCalibrationObject(const std::string& path,
   return true;
 }
 
+// The images of camera 0: images/camera0/, or images/ itself when it has
+// no camera folders, in natural name order; as many as `num_poses` (Tabb's
+// layout pairs them by position) or none.
+bool ListTabbImages(const std::string& dir, const std::string& robot_file,
+                    size_t num_poses, std::string* image_dir,
+                    std::vector<std::string>* images,
+                    std::vector<std::string>* notes, std::string* error) {
+  *image_dir = JoinPath(dir, "images/camera0");
+  if (!internal::IsDirectory(*image_dir)) *image_dir = JoinPath(dir, "images");
+  if (internal::IsDirectory(*image_dir)) {
+    for (const std::string& name : internal::ListFiles(*image_dir)) {
+      if (internal::IsImageExtension(internal::Extension(name))) {
+        images->push_back(name);
+      }
+    }
+    std::sort(images->begin(), images->end(), internal::NaturalLess);
+    if (!images->empty() && images->size() != num_poses) {
+      *error = *image_dir + ": " + std::to_string(images->size()) +
+               " images for the " + std::to_string(num_poses) +
+               " poses of " + robot_file +
+               " (Tabb's layout pairs them by position)";
+      return false;
+    }
+    if (internal::IsDirectory(JoinPath(dir, "images/camera1"))) {
+      notes->push_back(
+          "could not map: images/camera1 and further cameras "
+          "(a dataset has one camera); camera0 imported");
+    }
+  }
+  if (images->empty()) {
+    notes->push_back(
+        "images: none found (images/camera0/); pose-only "
+        "samples");
+  } else {
+    notes->push_back("images: " + std::to_string(images->size()) + " in " +
+                     *image_dir +
+                     ", paired with the poses in natural name "
+                     "order");
+  }
+  if (internal::IsDirectory(JoinPath(dir, "internal_images"))) {
+    notes->push_back(
+        "not imported: internal_images/ (extra views for the "
+        "intrinsic calibration only)");
+  }
+  return true;
+}
+
+// One sample per matrix of robot_cali.txt (Tabb's B_i = flange_from_base,
+// inverted), with the image of the same position (its stem the id; else
+// the position).
+bool ReadTabbSamples(const std::vector<Eigen::Matrix4d>& matrices,
+                     const std::vector<int>& lines,
+                     const std::string& robot_file,
+                     const std::string& image_dir,
+                     const std::vector<std::string>& images,
+                     double metres_per_unit,
+                     internal::RotationTolerance* tolerance, Dataset* d,
+                     std::string* error) {
+  for (size_t i = 0; i < matrices.size(); ++i) {
+    Eigen::Matrix3d r;
+    double deviation = 0.0;
+    std::string why;
+    if (!internal::CheckedRotation(
+            matrices[i].block<3, 3>(0, 0), &r, &deviation, &why)) {
+      *error = Where(robot_file, lines[i]) + ": " + why;
+      return false;
+    }
+    tolerance->AddMatrix(deviation);
+    const Rigid3d flange_from_base = Rigid3d::FromRotationTranslation(
+        r, matrices[i].block<3, 1>(0, 3) * metres_per_unit);
+    Sample sample;
+    sample.base_from_flange = flange_from_base.Inverse();
+    if (!images.empty()) {
+      sample.image = JoinPath(image_dir, images[i]);
+      sample.id = internal::Stem(images[i]);
+    } else {
+      sample.id = std::to_string(i);
+    }
+    d->samples.push_back(sample);
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ImportTabb(const std::string& in_path,
@@ -213,74 +296,19 @@ bool ImportTabb(const std::string& in_path,
   if (!ReadRobotCali(robot_file, &matrices, &lines, error)) return false;
 
   Dataset& d = *dataset;
-  d.setup = options.setup.value_or(Setup::kEyeInHand);
-  notes->push_back(std::string("setup: ") + SetupName(d.setup) +
-                   (options.setup ? " (given)"
-                                  : " (Tabb's datasets have robot-mounted "
-                                    "cameras; assumed)"));
+  d.setup = internal::SetupOrEyeInHand(
+      options, "Tabb's datasets have robot-mounted cameras; assumed", notes);
 
-  // Images: images/camera0/, or images/ itself when it has no camera folders.
-  std::string image_dir = JoinPath(dir, "images/camera0");
-  if (!internal::IsDirectory(image_dir)) image_dir = JoinPath(dir, "images");
+  std::string image_dir;
   std::vector<std::string> images;
-  if (internal::IsDirectory(image_dir)) {
-    for (const std::string& name : internal::ListFiles(image_dir)) {
-      if (internal::IsImageExtension(internal::Extension(name))) {
-        images.push_back(name);
-      }
-    }
-    std::sort(images.begin(), images.end(), internal::NaturalLess);
-    if (!images.empty() && images.size() != matrices.size()) {
-      *error = image_dir + ": " + std::to_string(images.size()) +
-               " images for the " + std::to_string(matrices.size()) +
-               " poses of " + robot_file +
-               " (Tabb's layout pairs them by position)";
-      return false;
-    }
-    if (internal::IsDirectory(JoinPath(dir, "images/camera1"))) {
-      notes->push_back(
-          "could not map: images/camera1 and further cameras "
-          "(a dataset has one camera); camera0 imported");
-    }
+  if (!ListTabbImages(dir, robot_file, matrices.size(), &image_dir, &images,
+                      notes, error)) {
+    return false;
   }
-  if (images.empty()) {
-    notes->push_back(
-        "images: none found (images/camera0/); pose-only "
-        "samples");
-  } else {
-    notes->push_back("images: " + std::to_string(images.size()) + " in " +
-                     image_dir +
-                     ", paired with the poses in natural name "
-                     "order");
-  }
-  if (internal::IsDirectory(JoinPath(dir, "internal_images"))) {
-    notes->push_back(
-        "not imported: internal_images/ (extra views for the "
-        "intrinsic calibration only)");
-  }
-
   internal::RotationTolerance tolerance;
-  for (size_t i = 0; i < matrices.size(); ++i) {
-    Eigen::Matrix3d r;
-    double deviation = 0.0;
-    std::string why;
-    if (!internal::CheckedRotation(
-            matrices[i].block<3, 3>(0, 0), &r, &deviation, &why)) {
-      *error = Where(robot_file, lines[i]) + ": " + why;
-      return false;
-    }
-    tolerance.AddMatrix(deviation);
-    const Rigid3d flange_from_base = Rigid3d::FromRotationTranslation(
-        r, matrices[i].block<3, 1>(0, 3) * metres_per_unit);
-    Sample sample;
-    sample.base_from_flange = flange_from_base.Inverse();
-    if (!images.empty()) {
-      sample.image = JoinPath(image_dir, images[i]);
-      sample.id = internal::Stem(images[i]);
-    } else {
-      sample.id = std::to_string(i);
-    }
-    d.samples.push_back(sample);
+  if (!ReadTabbSamples(matrices, lines, robot_file, image_dir, images,
+                       metres_per_unit, &tolerance, &d, error)) {
+    return false;
   }
   {
     std::ostringstream s;
@@ -295,16 +323,7 @@ bool ImportTabb(const std::string& in_path,
   tolerance.Report("robot_cali.txt", notes);
 
   // Sample ids must be unique (images with the same stem, other extension).
-  {
-    std::vector<std::string> ids;
-    for (const Sample& s : d.samples) ids.push_back(s.id);
-    std::sort(ids.begin(), ids.end());
-    if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) {
-      for (size_t i = 0; i < d.samples.size(); ++i) {
-        d.samples[i].id = std::to_string(i);
-      }
-    }
-  }
+  internal::NumberSamplesIfIdsRepeat(&d);
 
   const std::string object_file = JoinPath(dir, "calibration_object.txt");
   if (internal::IsRegularFile(object_file)) {

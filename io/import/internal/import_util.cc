@@ -396,5 +396,26 @@ std::string WithoutLocation(const std::string& message,
   return message.substr(k);
 }
 
+Setup SetupOrEyeInHand(const ImportOptions& options,
+                       const std::string& why_assumed,
+                       std::vector<std::string>* notes) {
+  const Setup setup = options.setup.value_or(Setup::kEyeInHand);
+  notes->push_back(std::string("setup: ") + SetupName(setup) +
+                   (options.setup ? std::string(" (given)")
+                                  : " (" + why_assumed + ")"));
+  return setup;
+}
+
+bool NumberSamplesIfIdsRepeat(Dataset* dataset) {
+  std::vector<std::string> ids;
+  for (const Sample& s : dataset->samples) ids.push_back(s.id);
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) == ids.end()) return false;
+  for (size_t i = 0; i < dataset->samples.size(); ++i) {
+    dataset->samples[i].id = std::to_string(i);
+  }
+  return true;
+}
+
 }  // namespace internal
 }  // namespace handeye

@@ -61,6 +61,21 @@ std::string Where(const std::string& file, int line);
 std::string WithoutLocation(const std::string& message,
                             const std::string& file);
 
+// ---- Setup ----------------------------------------------------------------
+
+// ImportOptions::setup, else eye_in_hand, for a layout that does not
+// record it; noted as "setup: eye_in_hand (given)" or, when assumed,
+// "setup: eye_in_hand (<why_assumed>)".
+Setup SetupOrEyeInHand(const ImportOptions& options,
+                       const std::string& why_assumed,
+                       std::vector<std::string>* notes);
+
+// ---- Sample ids -----------------------------------------------------------
+
+// When two samples' ids repeat, every sample is numbered by its position
+// ("0", "1", ...) instead; true when it did.
+bool NumberSamplesIfIdsRepeat(Dataset* dataset);
+
 // ---- Origins --------------------------------------------------------------
 
 // Sample id -> "file:line" of the input row it came from, for the messages of

@@ -8,21 +8,33 @@
 namespace handeye {
 namespace internal {
 
-// Reads the ViSP camera file into `camera`.
-bool ParseVispCamera(const std::string& path,
-                     CameraModel* camera,
-                     std::vector<std::string>* notes,
-                     std::string* error) {
-  std::string text;
-  if (!ReadTextFile(path, &text, error)) return false;
-  XmlElement root;
-  if (!ParseXml(path, text, &root, error)) return false;
-  const std::vector<const XmlElement*> cameras =
-      root.Children("camera");
-  if (cameras.empty()) {
-    *error = path + ": no <camera> element (expected a vpXmlParserCamera file)";
+namespace {
+
+// The number of `parent`'s child <key> into *value; a missing one is an
+// error only when `required`.
+bool ReadNumber(const std::string& path, const XmlElement* parent,
+                const char* key, bool required, double* value,
+                std::string* error) {
+  const XmlElement* e = parent->Child(key);
+  if (e == nullptr) {
+    if (required) {
+      *error = Where(path, parent->line) + ": <" + parent->name +
+               "> has no <" + key + ">";
+    }
+    return !required;
+  }
+  if (!ParseDouble(e->text, value)) {
+    *error = Where(path, e->line) + ": <" + key + "> '" + e->text +
+             "' is not a number";
     return false;
   }
+  return true;
+}
+
+// The <camera> entry named "Camera" (ViSP's default), else the first.
+const XmlElement* ChooseCamera(const std::string& path,
+                               const std::vector<const XmlElement*>& cameras,
+                               std::vector<std::string>* notes) {
   const XmlElement* cam = cameras.front();
   for (const XmlElement* c : cameras) {
     const XmlElement* name = c->Child("name");
@@ -39,28 +51,61 @@ bool ParseVispCamera(const std::string& path,
                      (name ? name->text : std::string("(unnamed)")) +
                      "' (ViSP's default name 'Camera', else the first)");
   }
-  auto read_number = [&](const XmlElement* parent,
-                         const char* key,
-                         bool required,
-                         double* value) {
-    const XmlElement* e = parent->Child(key);
-    if (e == nullptr) {
-      if (required) {
-        *error = Where(path, parent->line) + ": <" + parent->name +
-                 "> has no <" + key + ">";
-      }
-      return !required;
-    }
-    if (!ParseDouble(e->text, value)) {
-      *error = Where(path, e->line) + ": <" + key + "> '" + e->text +
-               "' is not a number";
-      return false;
-    }
-    return true;
-  };
+  return cam;
+}
+
+// The distortion of a perspectiveProjWithDistortion model `with`: kud as
+// OpenCV's k1 (kud = 0: a pinhole), kdu dropped; described into `s`.
+bool ReadDistortionModel(const std::string& path, const XmlElement* with,
+                         bool has_without, CameraModel* camera,
+                         std::ostringstream* s, std::string* error) {
+  double kud = 0.0, kdu = 0.0;
+  if (!ReadNumber(path, with, "kud", true, &kud, error) ||
+      !ReadNumber(path, with, "kdu", false, &kdu, error)) {
+    return false;
+  }
+  if (kud == 0.0) {
+    camera->model = CameraModelType::kPinhole;
+    camera->distortion.clear();
+    *s << "perspectiveProjWithDistortion with kud = 0 -> pinhole "
+          "fx=px fy=py cx=u0 cy=v0 (no distortion)";
+  } else {
+    camera->model = CameraModelType::kOpenCv;
+    camera->distortion = {kud, 0.0, 0.0, 0.0};
+    *s << "perspectiveProjWithDistortion -> opencv with k1 = kud = " << kud
+       << ", k2 = p1 = p2 = 0 (ViSP's u = u0 + px x (1 + kud r^2) is "
+          "OpenCV's radial term exactly)";
+  }
+  *s << "; kdu = " << kdu
+     << " (ViSP's approximate pixel->metre inverse) dropped";
+  if (has_without) {
+    *s << "; the perspectiveProjWithoutDistortion parameters (a different "
+          "px py u0 v0 fit) are not used";
+  }
+  return true;
+}
+
+}  // namespace
+
+// Reads the ViSP camera file into `camera`.
+bool ParseVispCamera(const std::string& path,
+                     CameraModel* camera,
+                     std::vector<std::string>* notes,
+                     std::string* error) {
+  std::string text;
+  if (!ReadTextFile(path, &text, error)) return false;
+  XmlElement root;
+  if (!ParseXml(path, text, &root, error)) return false;
+  const std::vector<const XmlElement*> cameras =
+      root.Children("camera");
+  if (cameras.empty()) {
+    *error = path + ": no <camera> element (expected a vpXmlParserCamera file)";
+    return false;
+  }
+  const XmlElement* cam = ChooseCamera(path, cameras, notes);
   double width = 0.0, height = 0.0;
-  if (!read_number(cam, "image_width", false, &width) ||
-      !read_number(cam, "image_height", false, &height)) {
+  if (!ReadNumber(path, cam, "image_width", false, &width, error) ||
+      !ReadNumber(path, cam, "image_height", false, &height, error)) {
     return false;
   }
   camera->width = int(width);
@@ -91,10 +136,10 @@ bool ParseVispCamera(const std::string& path,
              "perspectiveProjWithDistortion <model>";
     return false;
   }
-  if (!read_number(model, "px", true, &camera->fx) ||
-      !read_number(model, "py", true, &camera->fy) ||
-      !read_number(model, "u0", true, &camera->cx) ||
-      !read_number(model, "v0", true, &camera->cy)) {
+  if (!ReadNumber(path, model, "px", true, &camera->fx, error) ||
+      !ReadNumber(path, model, "py", true, &camera->fy, error) ||
+      !ReadNumber(path, model, "u0", true, &camera->cx, error) ||
+      !ReadNumber(path, model, "v0", true, &camera->cy, error)) {
     return false;
   }
   if (!(camera->fx > 0.0 && camera->fy > 0.0)) {
@@ -104,28 +149,9 @@ bool ParseVispCamera(const std::string& path,
   std::ostringstream s;
   s << "camera: " << path << ": ";
   if (with != nullptr) {
-    double kud = 0.0, kdu = 0.0;
-    if (!read_number(with, "kud", true, &kud) ||
-        !read_number(with, "kdu", false, &kdu)) {
+    if (!ReadDistortionModel(path, with, without != nullptr, camera, &s,
+                             error)) {
       return false;
-    }
-    if (kud == 0.0) {
-      camera->model = CameraModelType::kPinhole;
-      camera->distortion.clear();
-      s << "perspectiveProjWithDistortion with kud = 0 -> pinhole "
-           "fx=px fy=py cx=u0 cy=v0 (no distortion)";
-    } else {
-      camera->model = CameraModelType::kOpenCv;
-      camera->distortion = {kud, 0.0, 0.0, 0.0};
-      s << "perspectiveProjWithDistortion -> opencv with k1 = kud = " << kud
-        << ", k2 = p1 = p2 = 0 (ViSP's u = u0 + px x (1 + kud r^2) is "
-           "OpenCV's radial term exactly)";
-    }
-    s << "; kdu = " << kdu
-      << " (ViSP's approximate pixel->metre inverse) dropped";
-    if (without != nullptr) {
-      s << "; the perspectiveProjWithoutDistortion parameters (a different "
-           "px py u0 v0 fit) are not used";
     }
   } else {
     camera->model = CameraModelType::kPinhole;
