@@ -43,6 +43,16 @@ class DatasetParser {
   Sample ParseSample(const YAML::Node& node,
                      size_t index,
                      const Dataset& dataset);
+  // The parts of ParseSample: the id (unique in the file), the robot pose
+  // (base_from_flange or joints), a rig sample's views, and a single
+  // camera's image, corners and camera_from_target.
+  void ParseSampleId(const YAML::Node& node, size_t index, Sample* sample);
+  void ParseRobotPose(const YAML::Node& node, const Dataset& dataset,
+                      Sample* sample);
+  void ParseRigViews(const YAML::Node& node, const Dataset& dataset,
+                     Sample* sample);
+  void ParseObservations(const YAML::Node& node, const Dataset& dataset,
+                         Sample* sample);
   void ParseCorners(const YAML::Node& node,
                     const Dataset& dataset,
                     Sample* sample);
@@ -183,10 +193,8 @@ void DatasetParser::ParseSamples(const YAML::Node& samples, Dataset* dataset) {
   if (IsRig(*dataset)) internal::CheckRigCoverage(reader_, samples, *dataset);
 }
 
-Sample DatasetParser::ParseSample(const YAML::Node& node,
-                                  size_t index,
-                                  const Dataset& dataset) {
-  Sample sample;
+void DatasetParser::ParseSampleId(const YAML::Node& node, size_t index,
+                                  Sample* sample) {
   reader_.set_context("sample #" + std::to_string(index + 1) + ": ");
   if (!node.IsMap()) {
     reader_.Fail(node,
@@ -196,9 +204,9 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
   }
   const YAML::Node id = reader_.Required(
       node, "", "id", "every sample needs a unique id, e.g. id: \"001\"");
-  sample.id = reader_.String(id, "id");
-  if (sample.id.empty()) reader_.Fail(id, "id", "empty id");
-  reader_.set_context("sample \"" + sample.id + "\": ");
+  sample->id = reader_.String(id, "id");
+  if (sample->id.empty()) reader_.Fail(id, "id", "empty id");
+  reader_.set_context("sample \"" + sample->id + "\": ");
   reader_.ExpectMap(node,
                     "",
                     {"id",
@@ -208,14 +216,17 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
                      "corners",
                      "camera_from_target",
                      "views"});
-  const auto [first, inserted] = ids_.emplace(sample.id, YamlReader::Line(id));
+  const auto [first, inserted] = ids_.emplace(sample->id, YamlReader::Line(id));
   if (!inserted) {
     reader_.Fail(id,
                  "id",
                  "duplicate id (first used at line " +
                      std::to_string(first->second) + ")");
   }
+}
 
+void DatasetParser::ParseRobotPose(const YAML::Node& node,
+                                   const Dataset& dataset, Sample* sample) {
   if (YamlReader::Has(node, "base_from_flange") &&
       YamlReader::Has(node, "joints")) {
     reader_.Fail(node["joints"], "joints",
@@ -223,7 +234,7 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
                  "both (the pose would be used and the joints ignored)");
   }
   if (YamlReader::Has(node, "base_from_flange")) {
-    sample.base_from_flange =
+    sample->base_from_flange =
         reader_.Pose(node["base_from_flange"], "base_from_flange");
   }
   if (YamlReader::Has(node, "joints")) {
@@ -236,36 +247,40 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
     }
     std::vector<double> q =
         reader_.JointReadings(joints, "joints", *dataset.robot);
-    sample.joints = q;
+    sample->joints = q;
   }
-  if (!sample.base_from_flange.has_value() && !sample.joints.has_value()) {
+  if (!sample->base_from_flange.has_value() && !sample->joints.has_value()) {
     reader_.Fail(node,
                  "",
                  "no robot pose: give 'base_from_flange' (a pose) or "
                  "'joints' (with a 'robot')");
   }
+}
 
-  if (IsRig(dataset)) {
-    for (const char* single : {"image", "corners", "camera_from_target"}) {
-      if (YamlReader::Has(node, single)) {
-        reader_.Fail(node[single], single,
-                     "a dataset with 'cameras' gives each camera's "
-                     "observation in 'views' ({camera: ID, " +
-                         std::string(single) + ": ...})");
-      }
+void DatasetParser::ParseRigViews(const YAML::Node& node,
+                                  const Dataset& dataset, Sample* sample) {
+  for (const char* single : {"image", "corners", "camera_from_target"}) {
+    if (YamlReader::Has(node, single)) {
+      reader_.Fail(node[single], single,
+                   "a dataset with 'cameras' gives each camera's "
+                   "observation in 'views' ({camera: ID, " +
+                       std::string(single) + ": ...})");
     }
-    internal::ReadRigViews(
-        reader_, reader_.Required(node, "", "views",
-                                  "one entry per camera that saw the target"),
-        dataset, path_,
-        [&](const YAML::Node& corners, const std::string& key,
-            const CameraModel& camera,
-            std::vector<CornerObservation>* out) {
-          ParseCornerList(corners, key, *dataset.target, camera, out);
-        },
-        &sample);
-    return sample;
   }
+  internal::ReadRigViews(
+      reader_, reader_.Required(node, "", "views",
+                                "one entry per camera that saw the target"),
+      dataset, path_,
+      [&](const YAML::Node& corners, const std::string& key,
+          const CameraModel& camera,
+          std::vector<CornerObservation>* out) {
+        ParseCornerList(corners, key, *dataset.target, camera, out);
+      },
+      sample);
+}
+
+void DatasetParser::ParseObservations(const YAML::Node& node,
+                                      const Dataset& dataset, Sample* sample) {
   if (YamlReader::Has(node, "views")) {
     reader_.Fail(node["views"], "views",
                  "views need 'cameras' (the rig) at the top level of the "
@@ -276,7 +291,7 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
   YAML::Node image_node;
   if (YamlReader::Has(node, "image")) {
     image_node = node["image"];
-    sample.image = reader_.String(image_node, "image");
+    sample->image = reader_.String(image_node, "image");
     if (!dataset.camera.has_value() || !dataset.target.has_value()) {
       reader_.Fail(image_node,
                    "image",
@@ -285,7 +300,7 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
     }
     std::error_code ec;
     const auto status =
-        std::filesystem::status(ResolveDatasetPath(path_, sample.image), ec);
+        std::filesystem::status(ResolveDatasetPath(path_, sample->image), ec);
     image_found = std::filesystem::is_regular_file(status);
     image_kind = std::filesystem::is_directory(status) ? "is a directory"
                  : std::filesystem::exists(status)
@@ -293,18 +308,19 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
                      : "not found";
   }
   if (YamlReader::Has(node, "corners")) {
-    ParseCorners(node["corners"], dataset, &sample);
+    ParseCorners(node["corners"], dataset, sample);
   }
   if (YamlReader::Has(node, "camera_from_target")) {
-    sample.camera_from_target =
+    sample->camera_from_target =
         reader_.Pose(node["camera_from_target"], "camera_from_target");
   }
   const bool has_other_observation =
-      YamlReader::Has(node, "corners") || sample.camera_from_target.has_value();
-  if (!sample.image.empty() && !image_found) {
-    const std::string what = "file '" + sample.image + "' " + image_kind +
+      YamlReader::Has(node, "corners") ||
+      sample->camera_from_target.has_value();
+  if (!sample->image.empty() && !image_found) {
+    const std::string what = "file '" + sample->image + "' " + image_kind +
                              " (looked for '" +
-                             ResolveDatasetPath(path_, sample.image) +
+                             ResolveDatasetPath(path_, sample->image) +
                              "'; image paths are relative to the dataset file)";
     if (has_other_observation) {
       reader_.Warn(image_node, "image", what);
@@ -312,11 +328,24 @@ Sample DatasetParser::ParseSample(const YAML::Node& node,
       reader_.Fail(image_node, "image", what);
     }
   }
-  if (sample.image.empty() && !has_other_observation) {
+  if (sample->image.empty() && !has_other_observation) {
     reader_.Fail(node,
                  "",
                  "no observation of the target: give 'image', 'corners' or "
                  "'camera_from_target'");
+  }
+}
+
+Sample DatasetParser::ParseSample(const YAML::Node& node,
+                                  size_t index,
+                                  const Dataset& dataset) {
+  Sample sample;
+  ParseSampleId(node, index, &sample);
+  ParseRobotPose(node, dataset, &sample);
+  if (IsRig(dataset)) {
+    ParseRigViews(node, dataset, &sample);
+  } else {
+    ParseObservations(node, dataset, &sample);
   }
   return sample;
 }

@@ -260,7 +260,8 @@ Residuals ResultParser::ParseResiduals(const YAML::Node& node) const {
   return r;
 }
 
-void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
+void ResultParser::ParseFormatAndSetup(const YAML::Node& root,
+                                       CalibrationResult* result) const {
   if (!root.IsMap()) {
     reader_.Fail(root,
                  "",
@@ -307,11 +308,10 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
         "setup",
         "unknown setup '" + setup_name + "' (eye_in_hand or eye_to_hand)");
   }
-  const Setup s = result->setup;
+}
 
-  if (IsRigResult(root, s)) {
-    ParseRig(root, result);
-  }
+void ResultParser::ParseDataset(const YAML::Node& root,
+                                CalibrationResult* result) const {
   const YAML::Node dataset = reader_.Required(root, "", "dataset");
   reader_.ExpectMap(dataset, "dataset", {"path", "sha256"});
   result->dataset_path = String(dataset, "dataset", "path");
@@ -327,7 +327,84 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
                    "expected 64 hexadecimal digits");
     }
   }
+}
 
+RefinedSolution ResultParser::ParseRefined(const YAML::Node& node,
+                                           Setup setup) const {
+  const std::string robot_side = RobotSideName(setup);
+  const std::string world_side = WorldSideName(setup);
+  reader_.ExpectMap(
+      node, "refined", {robot_side, world_side, "robot", "camera"});
+  RefinedSolution refined;
+  refined.robot_side =
+      reader_.Pose(reader_.Required(node, "refined", robot_side),
+                   JoinKey("refined", robot_side),
+                   true);
+  refined.world_side =
+      reader_.Pose(reader_.Required(node, "refined", world_side),
+                   JoinKey("refined", world_side),
+                   true);
+  if (YamlReader::Has(node, "robot")) {
+    refined.robot = reader_.Robot(node["robot"], "refined.robot");
+  }
+  if (YamlReader::Has(node, "camera")) {
+    refined.camera = reader_.Camera(node["camera"], "refined.camera");
+  }
+  return refined;
+}
+
+IntrinsicsInfo ResultParser::ParseIntrinsics(const YAML::Node& node) const {
+  reader_.ExpectMap(node, "intrinsics",
+                    {"source", "refined", "covariance_propagated",
+                     "reason"});
+  IntrinsicsInfo info;
+  info.source = String(node, "intrinsics", "source");
+  if (info.source != "views" && info.source != "given") {
+    reader_.Fail(node["source"], "intrinsics.source",
+                 "unknown source '" + info.source + "' (views | given)");
+  }
+  for (const char* key : {"refined", "covariance_propagated"}) {
+    if (YamlReader::Has(node, key)) {
+      (std::string(key) == "refined" ? info.refined
+                                     : info.covariance_propagated) =
+          reader_.Bool(node[key], JoinKey("intrinsics", key));
+    }
+  }
+  info.reason = String(node, "intrinsics", "reason");
+  return info;
+}
+
+SolverInfo ResultParser::ParseSolver(const YAML::Node& node) const {
+  reader_.ExpectMap(node, "solver", {"iterations", "termination", "seconds"});
+  SolverInfo solver;
+  if (YamlReader::Has(node, "iterations")) {
+    solver.iterations =
+        reader_.Integer(node["iterations"], "solver.iterations");
+  }
+  solver.termination = String(node, "solver", "termination");
+  solver.seconds = Number(node, "solver", "seconds");
+  return solver;
+}
+
+void ResultParser::ParseExports(const YAML::Node& node,
+                                CalibrationResult* result) const {
+  if (!node.IsMap()) {
+    reader_.Fail(node, "exports", "expected a mapping of name: text");
+  }
+  for (YAML::const_iterator it = node.begin(); it != node.end(); ++it) {
+    const std::string key = reader_.String(it->first, "exports");
+    result->exports[key] =
+        reader_.String(it->second, JoinKey("exports", key));
+  }
+}
+
+void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
+  ParseFormatAndSetup(root, result);
+  const Setup s = result->setup;
+  if (IsRigResult(root, s)) {
+    ParseRig(root, result);
+  }
+  ParseDataset(root, result);
   if (!result->rig.has_value()) {
     result->closed_form =
         Solution(reader_.Required(root, "", "closed_form"), "closed_form", s);
@@ -342,27 +419,7 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
     }
   }
   if (YamlReader::Has(root, "refined") && !result->rig.has_value()) {
-    const YAML::Node node = root["refined"];
-    const std::string robot_side = RobotSideName(s);
-    const std::string world_side = WorldSideName(s);
-    reader_.ExpectMap(
-        node, "refined", {robot_side, world_side, "robot", "camera"});
-    RefinedSolution refined;
-    refined.robot_side =
-        reader_.Pose(reader_.Required(node, "refined", robot_side),
-                     JoinKey("refined", robot_side),
-                     true);
-    refined.world_side =
-        reader_.Pose(reader_.Required(node, "refined", world_side),
-                     JoinKey("refined", world_side),
-                     true);
-    if (YamlReader::Has(node, "robot")) {
-      refined.robot = reader_.Robot(node["robot"], "refined.robot");
-    }
-    if (YamlReader::Has(node, "camera")) {
-      refined.camera = reader_.Camera(node["camera"], "refined.camera");
-    }
-    result->refined = refined;
+    result->refined = ParseRefined(root["refined"], s);
   }
   if (YamlReader::Has(root, "uncertainty")) {
     result->uncertainty = ParseUncertainty(root["uncertainty"]);
@@ -371,50 +428,15 @@ void ResultParser::Parse(const YAML::Node& root, CalibrationResult* result) {
     result->noise = ParseNoise(root["noise"]);
   }
   if (YamlReader::Has(root, "intrinsics")) {
-    const YAML::Node node = root["intrinsics"];
-    reader_.ExpectMap(node, "intrinsics",
-                      {"source", "refined", "covariance_propagated",
-                       "reason"});
-    IntrinsicsInfo info;
-    info.source = String(node, "intrinsics", "source");
-    if (info.source != "views" && info.source != "given") {
-      reader_.Fail(node["source"], "intrinsics.source",
-                   "unknown source '" + info.source + "' (views | given)");
-    }
-    for (const char* key : {"refined", "covariance_propagated"}) {
-      if (YamlReader::Has(node, key)) {
-        (std::string(key) == "refined" ? info.refined
-                                       : info.covariance_propagated) =
-            reader_.Bool(node[key], JoinKey("intrinsics", key));
-      }
-    }
-    info.reason = String(node, "intrinsics", "reason");
-    result->intrinsics = info;
+    result->intrinsics = ParseIntrinsics(root["intrinsics"]);
   }
   ParseHeld(root, result);
   result->residuals = ParseResiduals(reader_.Required(root, "", "residuals"));
   if (YamlReader::Has(root, "solver")) {
-    const YAML::Node node = root["solver"];
-    reader_.ExpectMap(node, "solver", {"iterations", "termination", "seconds"});
-    SolverInfo solver;
-    if (YamlReader::Has(node, "iterations")) {
-      solver.iterations =
-          reader_.Integer(node["iterations"], "solver.iterations");
-    }
-    solver.termination = String(node, "solver", "termination");
-    solver.seconds = Number(node, "solver", "seconds");
-    result->solver = solver;
+    result->solver = ParseSolver(root["solver"]);
   }
   if (YamlReader::Has(root, "exports")) {
-    const YAML::Node node = root["exports"];
-    if (!node.IsMap()) {
-      reader_.Fail(node, "exports", "expected a mapping of name: text");
-    }
-    for (YAML::const_iterator it = node.begin(); it != node.end(); ++it) {
-      const std::string key = reader_.String(it->first, "exports");
-      result->exports[key] =
-          reader_.String(it->second, JoinKey("exports", key));
-    }
+    ParseExports(root["exports"], result);
   }
   if (YamlReader::Has(root, "updated_from")) {
     const YAML::Node node = root["updated_from"];

@@ -143,6 +143,164 @@ void WriteNamed(const std::vector<NamedTransform>& transforms, YamlWriter* w) {
 
 }  // namespace
 
+namespace {
+
+// closed_form (a rig's named transforms, else the two unknowns) and the
+// other closed forms under `alternatives`.
+void WriteClosedForms(const CalibrationResult& result, YamlWriter* w) {
+  const Setup setup = result.setup;
+  w->Open("closed_form");
+  if (result.rig.has_value()) {
+    w->Field("method", QuoteString(result.closed_form.method));
+    WriteNamed(result.rig->closed_form, w);
+    WriteDiagnostics(result.closed_form.diagnostics, w);
+  } else {
+    WriteSolutionBody(setup, result.closed_form, w);
+  }
+  w->Close();
+  if (!result.alternatives.empty()) {
+    w->Open("alternatives");
+    for (const ClosedFormSolution& s : result.alternatives) {
+      w->OpenItem();
+      WriteSolutionBody(setup, s, w);
+      w->CloseItem();
+    }
+    w->Close();
+  }
+}
+
+// refined (a rig's named transforms and `derived`, else the two unknowns
+// with the refined robot and camera).
+void WriteRefined(const CalibrationResult& result, YamlWriter* w) {
+  const Setup setup = result.setup;
+  if (result.rig.has_value() && !result.rig->refined.empty()) {
+    w->Open("refined");
+    WriteNamed(result.rig->refined, w);
+    w->Close();
+    if (!result.rig->derived.empty()) {
+      w->Open("derived");
+      WriteNamed(result.rig->derived, w);
+      w->Close();
+    }
+  } else if (result.refined.has_value()) {
+    const RefinedSolution& r = *result.refined;
+    w->Open("refined");
+    internal::WritePoseAllEncodings(RobotSideName(setup), r.robot_side, w);
+    internal::WritePoseAllEncodings(WorldSideName(setup), r.world_side, w);
+    if (r.robot.has_value()) internal::WriteRobot("robot", *r.robot, w);
+    if (r.camera.has_value()) internal::WriteCamera("camera", *r.camera, w);
+    w->Close();
+  }
+}
+
+// uncertainty: sigma_px, the parameters, the labelled covariance and the
+// fixed parameters.
+void WriteUncertainty(const Uncertainty& u, YamlWriter* w) {
+  w->Open("uncertainty");
+  w->Field("sigma_px", FormatNumber(u.sigma_px));
+  w->Open("parameters");
+  for (const ResultParameter& p : u.parameters) {
+    w->Item("{name: " + QuoteString(p.name) + ", value: " +
+            FormatNumber(p.value) + ", std: " + FormatNumber(p.stddev) +
+            (p.jackknife_std.has_value()
+                 ? ", jackknife_std: " + FormatNumber(*p.jackknife_std)
+                 : std::string()) +
+            ", unit: " + QuoteString(p.unit) + "}");
+  }
+  w->Close();
+  w->Open("covariance");
+  std::string labels = "[";
+  for (size_t i = 0; i < u.covariance_labels.size(); ++i) {
+    labels += (i > 0 ? ", " : "") + QuoteString(u.covariance_labels[i]);
+  }
+  w->Field("labels", labels + "]");
+  w->Open("matrix");
+  for (int r = 0; r < u.covariance.rows(); ++r) {
+    std::vector<double> row(u.covariance.cols());
+    for (int c = 0; c < u.covariance.cols(); ++c) row[c] = u.covariance(r, c);
+    w->Item(FormatNumbers(row));
+  }
+  w->Close();
+  w->Close();
+  w->Open("fixed");
+  for (const ResultFixedParameter& f : u.fixed) {
+    w->Item("{name: " + QuoteString(f.name) +
+            ", reason: " + QuoteString(f.reason) + "}");
+  }
+  w->Close();
+  w->Close();
+}
+
+// The refinement's unobservable directions and held values (`[]` when
+// there are none).
+void WriteUnobservableAndFixed(const CalibrationResult& result,
+                               YamlWriter* w) {
+  auto list = [](const std::vector<std::string>& names) {
+    std::string out = "[";
+    for (size_t i = 0; i < names.size(); ++i) {
+      out += (i > 0 ? ", " : "") + QuoteString(names[i]);
+    }
+    return out + "]";
+  };
+  if (result.unobservable.empty()) w->Field("unobservable", "[]");
+  if (!result.unobservable.empty()) w->Open("unobservable");
+  for (const ResultUnobservable& u : result.unobservable) {
+    w->Item("{direction: " + QuoteString(u.direction) +
+            ", parameters: " + list(u.parameters) +
+            ", fixed: " + QuoteString(u.fixed) +
+            ", value: " + FormatNumber(u.value) +
+            ", source: " + QuoteString(u.source) + "}");
+  }
+  if (!result.unobservable.empty()) w->Close();
+  if (result.fixed.empty()) w->Field("fixed", "[]");
+  if (!result.fixed.empty()) w->Open("fixed");
+  for (const ResultHeldValue& f : result.fixed) {
+    w->Item("{name: " + QuoteString(f.name) +
+            ", value: " + FormatNumber(f.value) +
+            ", source: " + QuoteString(f.source) + "}");
+  }
+  if (!result.fixed.empty()) w->Close();
+}
+
+// noise: the model, how it was chosen and its components.
+void WriteNoise(const NoiseModelInfo& n, YamlWriter* w) {
+  w->Open("noise");
+  w->Field("model", QuoteString(n.model));
+  w->Field("chosen_by", QuoteString(n.chosen_by));
+  w->Open("components");
+  for (const ResultNoiseComponent& c : n.components) {
+    w->Item("{name: " + QuoteString(c.name) + ", sigma: " +
+            FormatNumber(c.sigma) + ", std: " + FormatNumber(c.stddev) +
+            ", unit: " + QuoteString(c.unit) +
+            ", estimated: " + (c.estimated ? "true" : "false") + "}");
+  }
+  w->Close();
+  w->Close();
+}
+
+// residuals: the summary figures and one line per sample.
+void WriteResiduals(const Residuals& residuals, YamlWriter* w) {
+  w->Open("residuals");
+  w->Field("rms_px", FormatNumber(residuals.rms_px));
+  w->Field("median_px", FormatNumber(residuals.median_px));
+  w->Field("p95_px", FormatNumber(residuals.p95_px));
+  w->Open("samples");
+  for (const ResultSampleResidual& s : residuals.samples) {
+    const std::string residual =
+        s.pose ? "rot_deg: " + FormatNumber(s.rot_deg) +
+                     ", trans_mm: " + FormatNumber(s.trans_mm)
+               : "rms_px: " + FormatNumber(s.rms_px) +
+                     ", corners: " + std::to_string(s.corners);
+    w->Item("{id: " + QuoteString(s.id) + ", " + residual + ", status: " +
+            QuoteString(s.status) + ", reason: " + QuoteString(s.reason) +
+            "}");
+  }
+  w->Close();
+  w->Close();
+}
+
+}  // namespace
+
 std::string ResultToYaml(const CalibrationResult& result) {
   const Setup setup = result.setup;
   YamlWriter w;
@@ -159,120 +317,11 @@ std::string ResultToYaml(const CalibrationResult& result) {
             "{path: " + QuoteString(result.updated_from->first) +
                 ", sha256: " + QuoteString(result.updated_from->second) + "}");
   }
-  w.Open("closed_form");
-  if (result.rig.has_value()) {
-    w.Field("method", QuoteString(result.closed_form.method));
-    WriteNamed(result.rig->closed_form, &w);
-    WriteDiagnostics(result.closed_form.diagnostics, &w);
-  } else {
-    WriteSolutionBody(setup, result.closed_form, &w);
-  }
-  w.Close();
-  if (!result.alternatives.empty()) {
-    w.Open("alternatives");
-    for (const ClosedFormSolution& s : result.alternatives) {
-      w.OpenItem();
-      WriteSolutionBody(setup, s, &w);
-      w.CloseItem();
-    }
-    w.Close();
-  }
-  if (result.rig.has_value() && !result.rig->refined.empty()) {
-    w.Open("refined");
-    WriteNamed(result.rig->refined, &w);
-    w.Close();
-    if (!result.rig->derived.empty()) {
-      w.Open("derived");
-      WriteNamed(result.rig->derived, &w);
-      w.Close();
-    }
-  } else if (result.refined.has_value()) {
-    const RefinedSolution& r = *result.refined;
-    w.Open("refined");
-    internal::WritePoseAllEncodings(RobotSideName(setup), r.robot_side, &w);
-    internal::WritePoseAllEncodings(WorldSideName(setup), r.world_side, &w);
-    if (r.robot.has_value()) internal::WriteRobot("robot", *r.robot, &w);
-    if (r.camera.has_value()) internal::WriteCamera("camera", *r.camera, &w);
-    w.Close();
-  }
-  if (result.uncertainty.has_value()) {
-    const Uncertainty& u = *result.uncertainty;
-    w.Open("uncertainty");
-    w.Field("sigma_px", FormatNumber(u.sigma_px));
-    w.Open("parameters");
-    for (const ResultParameter& p : u.parameters) {
-      w.Item("{name: " + QuoteString(p.name) + ", value: " +
-             FormatNumber(p.value) + ", std: " + FormatNumber(p.stddev) +
-             (p.jackknife_std.has_value()
-                  ? ", jackknife_std: " + FormatNumber(*p.jackknife_std)
-                  : std::string()) +
-             ", unit: " + QuoteString(p.unit) + "}");
-    }
-    w.Close();
-    w.Open("covariance");
-    std::string labels = "[";
-    for (size_t i = 0; i < u.covariance_labels.size(); ++i) {
-      labels += (i > 0 ? ", " : "") + QuoteString(u.covariance_labels[i]);
-    }
-    w.Field("labels", labels + "]");
-    w.Open("matrix");
-    for (int r = 0; r < u.covariance.rows(); ++r) {
-      std::vector<double> row(u.covariance.cols());
-      for (int c = 0; c < u.covariance.cols(); ++c) row[c] = u.covariance(r, c);
-      w.Item(FormatNumbers(row));
-    }
-    w.Close();
-    w.Close();
-    w.Open("fixed");
-    for (const ResultFixedParameter& f : u.fixed) {
-      w.Item("{name: " + QuoteString(f.name) +
-             ", reason: " + QuoteString(f.reason) + "}");
-    }
-    w.Close();
-    w.Close();
-  }
-  if (result.refined.has_value()) {
-    auto list = [](const std::vector<std::string>& names) {
-      std::string out = "[";
-      for (size_t i = 0; i < names.size(); ++i) {
-        out += (i > 0 ? ", " : "") + QuoteString(names[i]);
-      }
-      return out + "]";
-    };
-    if (result.unobservable.empty()) w.Field("unobservable", "[]");
-    if (!result.unobservable.empty()) w.Open("unobservable");
-    for (const ResultUnobservable& u : result.unobservable) {
-      w.Item("{direction: " + QuoteString(u.direction) +
-             ", parameters: " + list(u.parameters) +
-             ", fixed: " + QuoteString(u.fixed) +
-             ", value: " + FormatNumber(u.value) +
-             ", source: " + QuoteString(u.source) + "}");
-    }
-    if (!result.unobservable.empty()) w.Close();
-    if (result.fixed.empty()) w.Field("fixed", "[]");
-    if (!result.fixed.empty()) w.Open("fixed");
-    for (const ResultHeldValue& f : result.fixed) {
-      w.Item("{name: " + QuoteString(f.name) +
-             ", value: " + FormatNumber(f.value) +
-             ", source: " + QuoteString(f.source) + "}");
-    }
-    if (!result.fixed.empty()) w.Close();
-  }
-  if (result.noise.has_value()) {
-    const NoiseModelInfo& n = *result.noise;
-    w.Open("noise");
-    w.Field("model", QuoteString(n.model));
-    w.Field("chosen_by", QuoteString(n.chosen_by));
-    w.Open("components");
-    for (const ResultNoiseComponent& c : n.components) {
-      w.Item("{name: " + QuoteString(c.name) + ", sigma: " +
-             FormatNumber(c.sigma) + ", std: " + FormatNumber(c.stddev) +
-             ", unit: " + QuoteString(c.unit) +
-             ", estimated: " + (c.estimated ? "true" : "false") + "}");
-    }
-    w.Close();
-    w.Close();
-  }
+  WriteClosedForms(result, &w);
+  WriteRefined(result, &w);
+  if (result.uncertainty.has_value()) WriteUncertainty(*result.uncertainty, &w);
+  if (result.refined.has_value()) WriteUnobservableAndFixed(result, &w);
+  if (result.noise.has_value()) WriteNoise(*result.noise, &w);
   if (result.intrinsics.has_value()) {
     const IntrinsicsInfo& i = *result.intrinsics;
     w.Field("intrinsics",
@@ -282,22 +331,7 @@ std::string ResultToYaml(const CalibrationResult& result) {
                 (i.covariance_propagated ? "true" : "false") +
                 ", reason: " + QuoteString(i.reason) + "}");
   }
-  w.Open("residuals");
-  w.Field("rms_px", FormatNumber(result.residuals.rms_px));
-  w.Field("median_px", FormatNumber(result.residuals.median_px));
-  w.Field("p95_px", FormatNumber(result.residuals.p95_px));
-  w.Open("samples");
-  for (const ResultSampleResidual& s : result.residuals.samples) {
-    const std::string residual =
-        s.pose ? "rot_deg: " + FormatNumber(s.rot_deg) +
-                     ", trans_mm: " + FormatNumber(s.trans_mm)
-               : "rms_px: " + FormatNumber(s.rms_px) +
-                     ", corners: " + std::to_string(s.corners);
-    w.Item("{id: " + QuoteString(s.id) + ", " + residual + ", status: " +
-           QuoteString(s.status) + ", reason: " + QuoteString(s.reason) + "}");
-  }
-  w.Close();
-  w.Close();
+  WriteResiduals(result.residuals, &w);
   if (result.solver.has_value()) {
     w.Field("solver",
             "{iterations: " + std::to_string(result.solver->iterations) +

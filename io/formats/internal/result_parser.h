@@ -46,6 +46,16 @@ class ResultParser {
   std::vector<NamedTransform> NamedPoses(const YAML::Node& node,
                                          const std::string& path) const;
   void ParseRig(const YAML::Node& root, CalibrationResult* result) const;
+  // `format:` (the one this reader knows), the top-level keys and `setup:`.
+  void ParseFormatAndSetup(const YAML::Node& root,
+                           CalibrationResult* result) const;
+  // `dataset:` {path, sha256} (sha256 64 hexadecimal digits or empty).
+  void ParseDataset(const YAML::Node& root, CalibrationResult* result) const;
+  // A single camera's `refined:` (the two unknowns, robot and camera).
+  RefinedSolution ParseRefined(const YAML::Node& node, Setup setup) const;
+  IntrinsicsInfo ParseIntrinsics(const YAML::Node& node) const;
+  SolverInfo ParseSolver(const YAML::Node& node) const;
+  void ParseExports(const YAML::Node& node, CalibrationResult* result) const;
   Uncertainty ParseUncertainty(const YAML::Node& node) const;
   Residuals ParseResiduals(const YAML::Node& node) const;
   // `unobservable:` and `fixed:`.

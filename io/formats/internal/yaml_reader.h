@@ -170,6 +170,22 @@ class YamlReader {
                  const std::string& text) const;
 
  private:
+  // The parts of Target (yaml_reader_models.cc): a positive length under
+  // `name`, the ArUco dictionary, the warning for keys a target type does
+  // not use, and the fields of a marker, a points and a grid target.
+  double PositiveLength(const YAML::Node& node, const std::string& key,
+                        const char* name) const;
+  void ReadDictionary(const YAML::Node& node, const std::string& key,
+                      TargetSpec* target) const;
+  void WarnUnused(const YAML::Node& node, const std::string& key,
+                  std::initializer_list<const char*> names,
+                  const std::string& why) const;
+  void MarkerTarget(const YAML::Node& node, const std::string& key,
+                    TargetSpec* target) const;
+  void PointsTarget(const YAML::Node& node, const std::string& key,
+                    TargetSpec* target) const;
+  void GridTarget(const YAML::Node& node, const std::string& key,
+                  TargetSpec* target) const;
   Eigen::Quaterniond Quaternion(const YAML::Node& node,
                                 const std::string& key,
                                 bool xyzw) const;

@@ -290,6 +290,135 @@ CameraModel YamlReader::Camera(const YAML::Node& node,
   return camera;
 }
 
+double YamlReader::PositiveLength(const YAML::Node& node,
+                                  const std::string& key,
+                                  const char* name) const {
+  const YAML::Node value = node[name];
+  const double length = Length(value, JoinKey(key, name));
+  if (!(length > 0.0)) {
+    Fail(value,
+         JoinKey(key, name),
+         "must be positive, got " + FormatNumber(Number(value, name)));
+  }
+  return length;
+}
+
+void YamlReader::ReadDictionary(const YAML::Node& node,
+                                const std::string& key,
+                                TargetSpec* target) const {
+  if (!Has(node, "dictionary")) return;
+  target->dictionary = String(node["dictionary"], JoinKey(key, "dictionary"));
+  if (ArucoDictionaryIndex(target->dictionary) < 0) {
+    Fail(node["dictionary"],
+         JoinKey(key, "dictionary"),
+         "expected an OpenCV predefined dictionary name such as "
+         "DICT_6X6_250, got '" +
+             target->dictionary + "'");
+  }
+}
+
+void YamlReader::WarnUnused(const YAML::Node& node, const std::string& key,
+                            std::initializer_list<const char*> names,
+                            const std::string& why) const {
+  for (const char* unused : names) {
+    if (Has(node, unused)) Warn(node[unused], JoinKey(key, unused), why);
+  }
+}
+
+void YamlReader::MarkerTarget(const YAML::Node& node, const std::string& key,
+                              TargetSpec* target) const {
+  // One ArUco / AprilTag marker: its side, dictionary and id.
+  Required(node, key, "marker", "the marker side");
+  target->marker = PositiveLength(node, key, "marker");
+  ReadDictionary(node, key, target);
+  if (Has(node, "marker_id")) {
+    target->marker_id =
+        Integer(node["marker_id"], JoinKey(key, "marker_id"));
+    const int count = ArucoDictionarySize(target->dictionary);
+    if (target->marker_id < 0 || target->marker_id >= count) {
+      Fail(node["marker_id"],
+           JoinKey(key, "marker_id"),
+           "marker id " + std::to_string(target->marker_id) + " is not in " +
+               target->dictionary + " (ids 0.." + std::to_string(count - 1) +
+               ")");
+    }
+  }
+  WarnUnused(node, key, {"cols", "rows", "square", "points"},
+             "not used by a marker target (ignored)");
+}
+
+void YamlReader::PointsTarget(const YAML::Node& node, const std::string& key,
+                              TargetSpec* target) const {
+  const YAML::Node list = Required(node, key, "points", "[[x, y, z], ...]");
+  if (!list.IsSequence() || list.size() == 0) {
+    Fail(list,
+         JoinKey(key, "points"),
+         "expected a non-empty list of [x, y, z]");
+  }
+  if (list.size() > static_cast<size_t>(kMaxTargetPoints)) {
+    Fail(list, JoinKey(key, "points"),
+         "expected at most " + std::to_string(kMaxTargetPoints) +
+             " points, got " + std::to_string(list.size()));
+  }
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::vector<double> p = Numbers(
+        list[i], JoinKey(key, "points") + "[" + std::to_string(i) + "]", 3);
+    target->points.push_back(Eigen::Vector3d(p[0], p[1], p[2]) *
+                             units_.length);
+  }
+  if (Has(node, "square")) target->square = PositiveLength(node, key, "square");
+  WarnUnused(node, key, {"cols", "rows", "marker", "dictionary"},
+             "not used by a points target (ignored)");
+}
+
+void YamlReader::GridTarget(const YAML::Node& node, const std::string& key,
+                            TargetSpec* target) const {
+  const bool charuco = target->type == TargetType::kCharuco;
+  const char* what =
+      charuco ? "squares"
+              : (target->type == TargetType::kChessboard ? "inner corners"
+                                                         : "dots");
+  for (const char* name : {"cols", "rows"}) {
+    const YAML::Node value =
+        Required(node, key, name, std::string("number of ") + what);
+    const int count = Integer(value, JoinKey(key, name));
+    if (count < 2 || count > kMaxTargetSide) {
+      Fail(value,
+           JoinKey(key, name),
+           std::string(count < 2 ? "expected at least 2 " : "expected at most ") +
+               (count < 2 ? "" : std::to_string(kMaxTargetSide) + " ") + what +
+               ", got " + std::to_string(count));
+    }
+    (std::string(name) == "cols" ? target->cols : target->rows) = count;
+  }
+  Required(node, key, "square", "the corner spacing");
+  target->square = PositiveLength(node, key, "square");
+  if (charuco) {
+    Required(node, key, "marker", "the ArUco marker side");
+    target->marker = PositiveLength(node, key, "marker");
+    if (!(target->marker < target->square)) {
+      Fail(node["marker"],
+           JoinKey(key, "marker"),
+           "the marker must be smaller than the square");
+    }
+    ReadDictionary(node, key, target);
+  } else {
+    WarnUnused(node, key, {"marker", "dictionary"},
+               "used only by a charuco target (ignored)");
+  }
+  if (target->type == TargetType::kCircles && Has(node, "origin_marker")) {
+    const std::string name =
+        String(node["origin_marker"], JoinKey(key, "origin_marker"));
+    if (!ParseOriginMarker(name, &target->origin_marker)) {
+      Fail(node["origin_marker"],
+           JoinKey(key, "origin_marker"),
+           "unknown origin marker '" + name +
+               "' (none, or large_dot: ROS-Industrial's modified circle "
+               "grid)");
+    }
+  }
+}
+
 TargetSpec YamlReader::Target(const YAML::Node& node,
                               const std::string& key) const {
   ExpectMap(
@@ -312,29 +441,6 @@ TargetSpec YamlReader::Target(const YAML::Node& node,
              "' (chessboard, charuco, circles, asymmetric_circles, points or "
              "marker)");
   }
-  const bool charuco = target.type == TargetType::kCharuco;
-  const bool points = target.type == TargetType::kPoints;
-  auto positive_length = [&](const char* name) {
-    const YAML::Node value = node[name];
-    const double length = Length(value, JoinKey(key, name));
-    if (!(length > 0.0)) {
-      Fail(value,
-           JoinKey(key, name),
-           "must be positive, got " + FormatNumber(Number(value, name)));
-    }
-    return length;
-  };
-  auto dictionary = [&]() {
-    if (!Has(node, "dictionary")) return;
-    target.dictionary = String(node["dictionary"], JoinKey(key, "dictionary"));
-    if (ArucoDictionaryIndex(target.dictionary) < 0) {
-      Fail(node["dictionary"],
-           JoinKey(key, "dictionary"),
-           "expected an OpenCV predefined dictionary name such as "
-           "DICT_6X6_250, got '" +
-               target.dictionary + "'");
-    }
-  };
   const bool marker = target.type == TargetType::kMarker;
   for (const char* only : {"marker_id", "origin_marker"}) {
     const bool used = std::string(only) == "marker_id"
@@ -349,111 +455,12 @@ TargetSpec YamlReader::Target(const YAML::Node& node,
     }
   }
   if (marker) {
-    // One ArUco / AprilTag marker: its side, dictionary and id.
-    Required(node, key, "marker", "the marker side");
-    target.marker = positive_length("marker");
-    dictionary();
-    if (Has(node, "marker_id")) {
-      target.marker_id =
-          Integer(node["marker_id"], JoinKey(key, "marker_id"));
-      const int count = ArucoDictionarySize(target.dictionary);
-      if (target.marker_id < 0 || target.marker_id >= count) {
-        Fail(node["marker_id"],
-             JoinKey(key, "marker_id"),
-             "marker id " + std::to_string(target.marker_id) + " is not in " +
-                 target.dictionary + " (ids 0.." + std::to_string(count - 1) +
-                 ")");
-      }
-    }
-    for (const char* unused : {"cols", "rows", "square", "points"}) {
-      if (Has(node, unused)) {
-        Warn(node[unused],
-             JoinKey(key, unused),
-             "not used by a marker target (ignored)");
-      }
-    }
-    return target;
-  }
-  if (points) {
-    const YAML::Node list = Required(node, key, "points", "[[x, y, z], ...]");
-    if (!list.IsSequence() || list.size() == 0) {
-      Fail(list,
-           JoinKey(key, "points"),
-           "expected a non-empty list of [x, y, z]");
-    }
-    if (list.size() > static_cast<size_t>(kMaxTargetPoints)) {
-      Fail(list, JoinKey(key, "points"),
-           "expected at most " + std::to_string(kMaxTargetPoints) +
-               " points, got " + std::to_string(list.size()));
-    }
-    for (size_t i = 0; i < list.size(); ++i) {
-      const std::vector<double> p = Numbers(
-          list[i], JoinKey(key, "points") + "[" + std::to_string(i) + "]", 3);
-      target.points.push_back(Eigen::Vector3d(p[0], p[1], p[2]) *
-                              units_.length);
-    }
-    if (Has(node, "square")) target.square = positive_length("square");
-    for (const char* unused : {"cols", "rows", "marker", "dictionary"}) {
-      if (Has(node, unused)) {
-        Warn(node[unused],
-             JoinKey(key, unused),
-             "not used by a points target (ignored)");
-      }
-    }
-    return target;
-  }
-  if (Has(node, "points")) {
-    Warn(node["points"],
-         JoinKey(key, "points"),
-         "used only by a points target (ignored)");
-  }
-  const char* what =
-      charuco
-          ? "squares"
-          : (target.type == TargetType::kChessboard ? "inner corners" : "dots");
-  for (const char* name : {"cols", "rows"}) {
-    const YAML::Node value =
-        Required(node, key, name, std::string("number of ") + what);
-    const int count = Integer(value, JoinKey(key, name));
-    if (count < 2 || count > kMaxTargetSide) {
-      Fail(value,
-           JoinKey(key, name),
-           std::string(count < 2 ? "expected at least 2 " : "expected at most ") +
-               (count < 2 ? "" : std::to_string(kMaxTargetSide) + " ") + what +
-               ", got " + std::to_string(count));
-    }
-    (std::string(name) == "cols" ? target.cols : target.rows) = count;
-  }
-  Required(node, key, "square", "the corner spacing");
-  target.square = positive_length("square");
-  if (charuco) {
-    Required(node, key, "marker", "the ArUco marker side");
-    target.marker = positive_length("marker");
-    if (!(target.marker < target.square)) {
-      Fail(node["marker"],
-           JoinKey(key, "marker"),
-           "the marker must be smaller than the square");
-    }
-    dictionary();
+    MarkerTarget(node, key, &target);
+  } else if (target.type == TargetType::kPoints) {
+    PointsTarget(node, key, &target);
   } else {
-    for (const char* unused : {"marker", "dictionary"}) {
-      if (Has(node, unused)) {
-        Warn(node[unused],
-             JoinKey(key, unused),
-             "used only by a charuco target (ignored)");
-      }
-    }
-  }
-  if (target.type == TargetType::kCircles && Has(node, "origin_marker")) {
-    const std::string name =
-        String(node["origin_marker"], JoinKey(key, "origin_marker"));
-    if (!ParseOriginMarker(name, &target.origin_marker)) {
-      Fail(node["origin_marker"],
-           JoinKey(key, "origin_marker"),
-           "unknown origin marker '" + name +
-               "' (none, or large_dot: ROS-Industrial's modified circle "
-               "grid)");
-    }
+    WarnUnused(node, key, {"points"}, "used only by a points target (ignored)");
+    GridTarget(node, key, &target);
   }
   return target;
 }
