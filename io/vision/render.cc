@@ -313,12 +313,12 @@ bool UndistortNormalized(
   return false;
 }
 
-bool RenderTarget(const CameraModel& camera,
-                  const TargetSpec& target,
-                  const Rigid3d& camera_from_target,
-                  const RenderOptions& options,
-                  cv::Mat* image_u8,
-                  std::string* error) {
+namespace {
+
+// A camera the renderer can draw through (positive size, intrinsics, a
+// distortion vector its model knows) and a drawable board.
+bool CheckRenderable(const CameraModel& camera, const TargetSpec& target,
+                     const RenderOptions& options, std::string* error) {
   if (camera.width <= 0 || camera.height <= 0 || !camera.HasIntrinsics()) {
     if (error != nullptr) {
       *error = "cannot render: the camera needs a positive size and intrinsics";
@@ -336,9 +336,23 @@ bool RenderTarget(const CameraModel& camera,
     }
     return false;
   }
-  if (!BoardIsDrawable(target, options, error)) return false;
+  return BoardIsDrawable(target, options, error);
+}
 
-  const int width = camera.width, height = camera.height;
+// Board coordinates at every pixel corner (u, v) = (i - 1/2, j - 1/2) of
+// a (width + 1) x (height + 1) grid, row-major; `valid` where the ray
+// meets the board's plane in front of the camera.
+struct PixelCornerGrid {
+  int vw = 0, vh = 0;
+  std::vector<double> board_x, board_y;
+  std::vector<unsigned char> valid;
+};
+
+// Inside one pixel the map is smooth to far below the supersampling step,
+// so the samples interpolate it bilinearly from the four corners.
+PixelCornerGrid IntersectPixelCorners(const CameraModel& camera,
+                                      const Rigid3d& camera_from_target) {
+  const bool wide = IsWideAngle(camera.model);
   const Eigen::Matrix<double, 8, 1> d = PaddedDistortion(camera);
   const bool distorted = !wide && d.cwiseAbs().maxCoeff() > 0.0;
   Eigen::Matrix<double, 8, 1> d_radial = d;
@@ -350,13 +364,13 @@ bool RenderTarget(const CameraModel& camera,
   const Eigen::Matrix3d rotation = target_from_camera.RotationMatrix();
   const Eigen::Vector3d origin = target_from_camera.translation;
 
-  // Board coordinates at every pixel corner (u, v) = (i - 1/2, j - 1/2).
-  // Inside one pixel the map is smooth to far below the supersampling
-  // step, so the samples interpolate it bilinearly from the four corners.
-  const int vw = width + 1, vh = height + 1;
-  std::vector<double> board_x(static_cast<size_t>(vw) * vh);
-  std::vector<double> board_y(board_x.size());
-  std::vector<unsigned char> valid(board_x.size(), 0);
+  PixelCornerGrid grid;
+  grid.vw = camera.width + 1;
+  grid.vh = camera.height + 1;
+  const int vw = grid.vw, vh = grid.vh;
+  grid.board_x.assign(static_cast<size_t>(vw) * vh, 0.0);
+  grid.board_y.assign(grid.board_x.size(), 0.0);
+  grid.valid.assign(grid.board_x.size(), 0);
   for (int j = 0; j < vh; ++j) {
     double gx = 0.0, gy = 0.0;
     bool have_guess = false;
@@ -391,13 +405,18 @@ bool RenderTarget(const CameraModel& camera,
       if (!(std::abs(ray.z()) > 1e-15)) continue;
       const double lambda = -origin.z() / ray.z();
       if (!(lambda > 0.0)) continue;
-      board_x[k] = origin.x() + lambda * ray.x();
-      board_y[k] = origin.y() + lambda * ray.y();
-      valid[k] = 1;
+      grid.board_x[k] = origin.x() + lambda * ray.x();
+      grid.board_y[k] = origin.y() + lambda * ray.y();
+      grid.valid[k] = 1;
     }
   }
+  return grid;
+}
 
-  std::vector<cv::Mat> markers;
+// The bits of the target's markers: a marker target's one, a ChArUco
+// board's cols * rows / 2 (ids 0, 1, ...); none for the other types.
+bool TargetMarkerBits(const TargetSpec& target, std::vector<cv::Mat>* markers,
+                      std::string* error) {
   if (target.type == TargetType::kMarker ||
       target.type == TargetType::kCharuco) {
     const int count = target.type == TargetType::kMarker
@@ -407,10 +426,22 @@ bool RenderTarget(const CameraModel& camera,
       cv::Mat bits;
       const int id = target.type == TargetType::kMarker ? target.marker_id : k;
       if (!ArucoMarkerBits(target.dictionary, id, &bits, error)) return false;
-      markers.push_back(bits);
+      markers->push_back(bits);
     }
   }
-  const Board board(target, options, std::move(markers));
+  return true;
+}
+
+// The float image: each pixel supersampled over the board between its four
+// corners of `grid` (more finely when it straddles an edge; background
+// where a corner misses the board), times the lighting gain (gradient and
+// vignette).
+cv::Mat ShadePixels(const Board& board, const PixelCornerGrid& grid,
+                    int width, int height, const RenderOptions& options) {
+  const int vw = grid.vw;
+  const std::vector<double>& board_x = grid.board_x;
+  const std::vector<double>& board_y = grid.board_y;
+  const std::vector<unsigned char>& valid = grid.valid;
   std::vector<signed char> vertex_albedo(board_x.size(), -1);
   for (size_t k = 0; k < board_x.size(); ++k) {
     if (valid[k]) {
@@ -473,10 +504,14 @@ bool RenderTarget(const CameraModel& camera,
       row[i] = static_cast<float>(value * gain);
     }
   }
+  return image;
+}
 
+// The optics' blur and the sensor's noise (seeded by options.seed).
+void BlurAndAddNoise(const RenderOptions& options, cv::Mat* image) {
   if (options.blur_sigma_px > 0.0) {
-    cv::GaussianBlur(image,
-                     image,
+    cv::GaussianBlur(*image,
+                     *image,
                      cv::Size(0, 0),
                      options.blur_sigma_px,
                      options.blur_sigma_px,
@@ -486,11 +521,30 @@ bool RenderTarget(const CameraModel& camera,
     std::mt19937_64 rng(options.seed);
     std::normal_distribution<float> noise(
         0.0f, static_cast<float>(options.noise_sigma));
-    for (int j = 0; j < height; ++j) {
-      float* row = image.ptr<float>(j);
-      for (int i = 0; i < width; ++i) row[i] += noise(rng);
+    for (int j = 0; j < image->rows; ++j) {
+      float* row = image->ptr<float>(j);
+      for (int i = 0; i < image->cols; ++i) row[i] += noise(rng);
     }
   }
+}
+
+}  // namespace
+
+bool RenderTarget(const CameraModel& camera,
+                  const TargetSpec& target,
+                  const Rigid3d& camera_from_target,
+                  const RenderOptions& options,
+                  cv::Mat* image_u8,
+                  std::string* error) {
+  if (!CheckRenderable(camera, target, options, error)) return false;
+  const PixelCornerGrid grid =
+      IntersectPixelCorners(camera, camera_from_target);
+  std::vector<cv::Mat> markers;
+  if (!TargetMarkerBits(target, &markers, error)) return false;
+  const Board board(target, options, std::move(markers));
+  cv::Mat image = ShadePixels(board, grid, camera.width, camera.height,
+                              options);
+  BlurAndAddNoise(options, &image);
   image.convertTo(*image_u8, CV_8U);  // rounds and saturates
   return true;
 }
