@@ -127,6 +127,116 @@ bool SolveOneAxisCase(const internal::AxybInput& problem,
   return true;
 }
 
+// 1. Consistency: an inverted A_i or B_i gives phi_rms ~ 25 degrees. Pure
+// translation and parallel axes without noise have phi_rms ~ 0 and fall
+// through to the degeneracy tests. False (kInconsistent) above the limit.
+bool RotationsConsistent(const ClosedFormOptions& options,
+                         ClosedFormSummary* summary) {
+  const double inconsistent_limit = std::max(
+      5.0 * options.expected_rotation_noise, options.inconsistent_rotation_rms);
+  if (!(summary->rotation_noise_rms <= inconsistent_limit)) {
+    summary->status = ClosedFormStatus::kInconsistent;
+    summary->message =
+        "inconsistent: the rotation residual phi_rms = " +
+        FormatDouble("%.2f", summary->rotation_noise_rms * kRadToDeg) +
+        " deg is far above the expected noise (limit " +
+        FormatDouble("%.2f", inconsistent_limit * kRadToDeg) +
+        " deg): the poses do not follow one convention (an inverted robot "
+        "or camera pose, the other setup), are paired in different orders, "
+        "or include outliers";
+    return false;
+  }
+  return true;
+}
+
+// 2-3. The rotation gap is degenerate (exactly, or under noise): pure
+// translation is refused; rotations about one common axis are solved by
+// the one-axis closed form when it can (true), else refused naming the
+// axis.
+bool SolveOrRefuseDegenerate(const internal::AxybInput& problem,
+                             const ClosedFormOptions& options, double noise,
+                             int n, Rigid3d* x, Rigid3d* y,
+                             ClosedFormSummary* summary) {
+  const Eigen::Vector4d& s = summary->singular_values;
+  summary->status = ClosedFormStatus::kDegenerate;
+  // Pure translation: sv(C_r) = {n, n, n, n}, so s3 collapses onto s1 too.
+  if (GapIsDegenerate(s[0] - s[2], noise, n, options)) {
+    summary->message =
+        "degenerate: the rotation is undetermined: all poses have the same "
+        "orientation; add rotations about two different axes";
+  } else {
+    summary->undetermined_axis = CommonAxis(problem);
+    if (SolveOneAxisCase(problem, options, x, y, summary)) return true;
+    summary->status = ClosedFormStatus::kDegenerate;
+    summary->message =
+        "degenerate: all relative rotations are about one common axis; "
+        "rotation about and translation along axis " +
+        FormatAxis(summary->undetermined_axis) +
+        " undetermined; add rotations about an axis perpendicular to it "
+        "(the axis is in the source frame of B_i: the camera for "
+        "eye_in_hand)";
+  }
+  return false;
+}
+
+// False (kDegenerate) when the linear solve gave non-finite transforms.
+bool SolutionIsFinite(const Rigid3d& x, const Rigid3d& y,
+                      const ClosedFormOptions& options,
+                      ClosedFormSummary* summary) {
+  if (!x.rotation.coeffs().allFinite() || !x.translation.allFinite() ||
+      !y.rotation.coeffs().allFinite() || !y.translation.allFinite()) {
+    summary->status = ClosedFormStatus::kDegenerate;
+    summary->message =
+        "degenerate: the linear system of the " +
+        std::string(ClosedFormMethodName(options.method)) +
+        " solver is rank deficient; add rotations about different axes";
+    return false;
+  }
+  return true;
+}
+
+// Translation consistency (ClosedFormOptions::check_translation): false
+// (kInconsistent) when the mean translation residual is above what the
+// rotation residual explains.
+bool TranslationsConsistent(const internal::AxybInput& problem,
+                            const Rigid3d& x, const ClosedFormOptions& options,
+                            ClosedFormSummary* summary) {
+  if (!options.check_translation) return true;
+  const double limit = TranslationLimit(problem, x, *summary, options);
+  if (!(summary->mean_translation_residual <= limit)) {
+    summary->status = ClosedFormStatus::kInconsistent;
+    summary->message =
+        "inconsistent: the translation residual " +
+        FormatDouble("%.4g", summary->mean_translation_residual) +
+        " (input length unit) is far above what the rotation residual "
+        "explains (limit " +
+        FormatDouble("%.4g", limit) +
+        "): the rotations agree but the lengths do not (a length unit, "
+        "an inverted pose, the other setup, mispaired poses)";
+    return false;
+  }
+  return true;
+}
+
+// 4. Weak excitation: solved, but the user should know (kWeak); else kOk.
+void GradeExcitation(const ClosedFormOptions& options,
+                     ClosedFormSummary* summary) {
+  if (summary->rho < options.weak_rho || summary->gap < options.weak_gap) {
+    summary->status = ClosedFormStatus::kWeak;
+    std::ostringstream out;
+    out << "weak: the rotations are weakly excited (gap g = "
+        << FormatDouble("%.3g", summary->gap)
+        << ", noise-relative gap rho = " << FormatDouble("%.3g", summary->rho)
+        << "); expected rotation error about "
+        << FormatDouble("%.2g", summary->predicted_rotation_error * kRadToDeg)
+        << " deg. Spread the poses over a wider range of orientations "
+           "(tens of degrees about at least two different axes)";
+    summary->message = out.str();
+  } else {
+    summary->status = ClosedFormStatus::kOk;
+  }
+}
+
 }  // namespace
 
 const char* ClosedFormMethodName(ClosedFormMethod method) {
@@ -265,59 +375,14 @@ bool SolveAxyb(const std::vector<Rigid3d>& a,
       internal::RealSum(problem), n, summary);
   const Eigen::Vector4d& s = summary->singular_values;
   const double noise = std::max(0.0, n - s[0]);
-
-  // 1. Consistency: an inverted A_i or B_i gives phi_rms ~ 25 degrees. Pure
-  // translation and parallel axes without noise have phi_rms ~ 0 and fall
-  // through to the degeneracy tests.
-  const double inconsistent_limit = std::max(
-      5.0 * options.expected_rotation_noise, options.inconsistent_rotation_rms);
-  if (!(summary->rotation_noise_rms <= inconsistent_limit)) {
-    summary->status = ClosedFormStatus::kInconsistent;
-    summary->message =
-        "inconsistent: the rotation residual phi_rms = " +
-        FormatDouble("%.2f", summary->rotation_noise_rms * kRadToDeg) +
-        " deg is far above the expected noise (limit " +
-        FormatDouble("%.2f", inconsistent_limit * kRadToDeg) +
-        " deg): the poses do not follow one convention (an inverted robot "
-        "or camera pose, the other setup), are paired in different orders, "
-        "or include outliers";
-    return false;
-  }
-
-  // 2-3. Exact degeneracy (g < 1e-9) or degenerate under noise (rho < 10).
+  if (!RotationsConsistent(options, summary)) return false;
+  // Exact degeneracy (g < 1e-9) or degenerate under noise (rho < 10).
   if (GapIsDegenerate(s[0] - s[1], noise, n, options)) {
-    summary->status = ClosedFormStatus::kDegenerate;
-    // Pure translation: sv(C_r) = {n, n, n, n}, so s3 collapses onto s1 too.
-    if (GapIsDegenerate(s[0] - s[2], noise, n, options)) {
-      summary->message =
-          "degenerate: the rotation is undetermined: all poses have the same "
-          "orientation; add rotations about two different axes";
-    } else {
-      summary->undetermined_axis = CommonAxis(problem);
-      if (SolveOneAxisCase(problem, options, x, y, summary)) return true;
-      summary->status = ClosedFormStatus::kDegenerate;
-      summary->message =
-          "degenerate: all relative rotations are about one common axis; "
-          "rotation about and translation along axis " +
-          FormatAxis(summary->undetermined_axis) +
-          " undetermined; add rotations about an axis perpendicular to it "
-          "(the axis is in the source frame of B_i: the camera for "
-          "eye_in_hand)";
-    }
-    return false;
+    return SolveOrRefuseDegenerate(problem, options, noise, n, x, y, summary);
   }
-
   Rigid3d x_solution, y_solution;
   internal::SolveUnchecked(problem, options, &x_solution, &y_solution);
-  if (!x_solution.rotation.coeffs().allFinite() ||
-      !x_solution.translation.allFinite() ||
-      !y_solution.rotation.coeffs().allFinite() ||
-      !y_solution.translation.allFinite()) {
-    summary->status = ClosedFormStatus::kDegenerate;
-    summary->message =
-        "degenerate: the linear system of the " +
-        std::string(ClosedFormMethodName(options.method)) +
-        " solver is rank deficient; add rotations about different axes";
+  if (!SolutionIsFinite(x_solution, y_solution, options, summary)) {
     return false;
   }
   internal::PoseResiduals(problem,
@@ -325,40 +390,10 @@ bool SolveAxyb(const std::vector<Rigid3d>& a,
                           y_solution,
                           &summary->mean_rotation_residual,
                           &summary->mean_translation_residual);
-
-  // Translation consistency (ClosedFormOptions::check_translation).
-  if (options.check_translation) {
-    const double limit = TranslationLimit(problem, x_solution, *summary,
-                                          options);
-    if (!(summary->mean_translation_residual <= limit)) {
-      summary->status = ClosedFormStatus::kInconsistent;
-      summary->message =
-          "inconsistent: the translation residual " +
-          FormatDouble("%.4g", summary->mean_translation_residual) +
-          " (input length unit) is far above what the rotation residual "
-          "explains (limit " +
-          FormatDouble("%.4g", limit) +
-          "): the rotations agree but the lengths do not (a length unit, "
-          "an inverted pose, the other setup, mispaired poses)";
-      return false;
-    }
+  if (!TranslationsConsistent(problem, x_solution, options, summary)) {
+    return false;
   }
-
-  // 4. Weak excitation: solved, but the user should know.
-  if (summary->rho < options.weak_rho || summary->gap < options.weak_gap) {
-    summary->status = ClosedFormStatus::kWeak;
-    std::ostringstream out;
-    out << "weak: the rotations are weakly excited (gap g = "
-        << FormatDouble("%.3g", summary->gap)
-        << ", noise-relative gap rho = " << FormatDouble("%.3g", summary->rho)
-        << "); expected rotation error about "
-        << FormatDouble("%.2g", summary->predicted_rotation_error * kRadToDeg)
-        << " deg. Spread the poses over a wider range of orientations "
-           "(tens of degrees about at least two different axes)";
-    summary->message = out.str();
-  } else {
-    summary->status = ClosedFormStatus::kOk;
-  }
+  GradeExcitation(options, summary);
   *x = x_solution;
   *y = y_solution;
   return true;
