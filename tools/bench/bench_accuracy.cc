@@ -16,7 +16,6 @@
 #include "core/rotation.h"
 #include "core/statistics.h"
 #include "refine/crlb.h"
-#include "refine/pose_manifold.h"
 #include "tools/bench/bench_trial.h"
 #include "tools/calib/progress.h"
 
@@ -135,6 +134,200 @@ bool AccuracyOptions::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// One configuration's noise-free scene and, per pixel-noise level, the
+// bound against the truth: zero without pixel noise (exact corners
+// determine X, Y and, with robot error, every view's joints).
+bool MakeBenchScene(const AccuracyOptions& options, Setup setup,
+                    bool robot_error, int views, BenchScene* scene,
+                    std::string* error) {
+  SceneOptions scene_options;
+  scene_options.setup = setup;
+  scene_options.views = views;
+  scene_options.pixel_noise = 0.0;
+  scene_options.seed = MixSeed(options.seed * 1000 + views * 10 +
+                               (robot_error ? 1 : 0) +
+                               (setup == Setup::kEyeToHand ? 5 : 0));
+  if (robot_error) {
+    scene_options.dh_noise_length = options.dh_noise_length;
+    scene_options.dh_noise_angle = options.dh_noise_angle;
+  }
+  if (!SynthesizeScene(scene_options, &scene->dataset, &scene->truth,
+                       error)) {
+    return false;
+  }
+  const double joint_sigma = robot_error ? options.joint_noise : 0.0;
+  for (double noise : options.pixel_noise) {
+    Eigen::Matrix<double, 12, 12> bound =
+        Eigen::Matrix<double, 12, 12>::Zero();
+    if (noise > 0.0) {
+      CrlbOptions crlb;
+      crlb.pixel_sigma = noise;
+      crlb.joint_sigma_rad = joint_sigma;
+      if (!CramerRaoBound(scene->dataset, scene->truth, crlb, &bound,
+                          error)) {
+        return false;
+      }
+    }
+    scene->crlb_noise.push_back(noise);
+    scene->crlb.push_back(bound);
+  }
+  return true;
+}
+
+// With robot error: the DH refinement of the noise-free scene is its
+// identifiable truth (into *scene; its distance from the truth into
+// *identifiable_offset), and the DH model's bound at it per noise level
+// into *crlb_dh, with the offsets the refinement keeps free (all but those
+// its identifiability check fixed, "robot.joint<k>.<a|alpha|d|theta>").
+bool IdentifiableTruth(const AccuracyOptions& options, Setup setup, int views,
+                       BenchScene* scene,
+                       ErrorComponents* identifiable_offset,
+                       std::map<double, ErrorComponents>* crlb_dh,
+                       std::string* error) {
+  RefineOptions dh;
+  dh.refine_robot = true;
+  dh.compute_covariance = false;
+  RefineResult result;
+  RefineSummary summary;
+  if (!Refine(scene->dataset,
+              {scene->truth.robot_side, scene->truth.world_side}, dh,
+              &result, &summary)) {
+    *error = "DH refinement on the noise-free scene: " + summary.message;
+    return false;
+  }
+  scene->has_identifiable = true;
+  scene->identifiable_robot_side = result.robot_side;
+  scene->identifiable_world_side = result.world_side;
+  BenchOutcome offset;
+  FillBenchOutcome(setup, scene->truth, {}, {}, result.robot_side,
+       result.world_side, &offset);
+  *identifiable_offset = Summarise("", {&offset}).rmse;
+
+  const int joints = scene->truth.robot.NumJoints();
+  std::vector<bool> dh_free(kDhParametersPerJoint * joints, true);
+  const char* const kinds[kDhParametersPerJoint] = {"a", "alpha", "d",
+                                                    "theta"};
+  for (const FixedParameter& f : summary.fixed) {
+    for (int i = 0; i < static_cast<int>(dh_free.size()); ++i) {
+      if (f.name == "robot.joint" +
+                        std::to_string(i / kDhParametersPerJoint + 1) +
+                        "." + kinds[i % kDhParametersPerJoint]) {
+        dh_free[i] = false;
+      }
+    }
+  }
+  SceneTruth identifiable = scene->truth;
+  identifiable.robot_side = result.robot_side;
+  identifiable.world_side = result.world_side;
+  if (result.robot.has_value()) identifiable.robot = *result.robot;
+  for (double noise : options.pixel_noise) {
+    if (noise <= 0.0) continue;
+    CrlbOptions crlb;
+    crlb.pixel_sigma = noise;
+    // The data's joint noise, whether or not refined_dh models it.
+    crlb.joint_sigma_rad = options.joint_noise;
+    crlb.dh_free = dh_free;
+    Eigen::Matrix<double, 12, 12> bound;
+    std::string crlb_error;
+    if (CramerRaoBound(scene->dataset, identifiable, crlb, &bound,
+                       &crlb_error)) {
+      (*crlb_dh)[noise] = BoundComponents(bound);
+    } else {
+      std::fprintf(stderr, "accuracy: %s, %d views: crlb_dh: %s\n",
+                   SetupName(setup), views, crlb_error.c_str());
+    }
+  }
+  return true;
+}
+
+// `trials` Monte-Carlo trials of the scene at pixel noise `noise` on
+// `threads` workers (trial t seeded by config_seed + t), counted on `line`.
+std::vector<std::array<BenchOutcome, kBenchNumEstimators>> RunTrials(
+    const BenchScene& scene, double noise, bool robot_error,
+    const AccuracyOptions& options, int trials, uint64_t config_seed,
+    unsigned threads, ProgressLine* line, std::atomic<int>* trials_done) {
+  std::vector<std::array<BenchOutcome, kBenchNumEstimators>> outcomes(trials);
+  std::atomic<int> next{0};
+  auto worker = [&]() {
+    for (int t = next++; t < trials; t = next++) {
+      RunBenchTrial(scene, noise, robot_error, options,
+               MixSeed(config_seed + t), &outcomes[t]);
+      line->Update(++*trials_done);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  return outcomes;
+}
+
+// The rows of one noise level: every estimator that ran (refined_dh also
+// against the identifiable truth and its bound), then "crlb" and, with
+// robot error, "crlb_dh".
+void AppendRows(
+    const std::vector<std::array<BenchOutcome, kBenchNumEstimators>>& outcomes,
+    const BenchScene& scene, double noise, bool robot_error, int trials,
+    const ErrorComponents& identifiable_offset,
+    const std::map<double, ErrorComponents>& crlb_dh,
+    std::vector<AccuracyRow>* rows) {
+  const size_t level = static_cast<size_t>(
+      std::find(scene.crlb_noise.begin(), scene.crlb_noise.end(),
+                noise) -
+      scene.crlb_noise.begin());
+  const ErrorComponents bound = BoundComponents(scene.crlb[level]);
+  const ErrorComponents kNone = {kNaN, kNaN, kNaN, kNaN};
+  const auto dh_bound = crlb_dh.find(noise);
+  for (int k = 0; k < kBenchNumEstimators; ++k) {
+    if (!outcomes.front()[k].ran) continue;
+    std::vector<const BenchOutcome*> column;
+    for (const auto& trial : outcomes) column.push_back(&trial[k]);
+    AccuracyRow row = Summarise(BenchEstimatorName(k), column);
+    row.rmse_vs_identifiable =
+        k == kBenchRefinedDh ? row.rmse_vs_identifiable
+                        : ErrorComponents{kNaN, kNaN, kNaN, kNaN};
+    row.identifiable_offset =
+        k == kBenchRefinedDh ? identifiable_offset
+                        : ErrorComponents{kNaN, kNaN, kNaN, kNaN};
+    row.identifiable_crlb_ratio =
+        k == kBenchRefinedDh && dh_bound != crlb_dh.end()
+            ? Ratio(row.rmse_vs_identifiable, dh_bound->second)
+            : kNone;
+    row.crlb_ratio = noise > 0.0 ? Ratio(row.rmse, bound)
+                                 : ErrorComponents{kNaN, kNaN, kNaN,
+                                                   kNaN};
+    rows->push_back(row);
+  }
+  AccuracyRow crlb;
+  crlb.name = "crlb";
+  crlb.trials = trials;
+  crlb.rmse = bound;
+  crlb.crlb_ratio = noise > 0.0 ? ErrorComponents{1.0, 1.0, 1.0, 1.0}
+                                : ErrorComponents{kNaN, kNaN, kNaN,
+                                                  kNaN};
+  crlb.rmse_vs_identifiable = {kNaN, kNaN, kNaN, kNaN};
+  crlb.identifiable_offset = {kNaN, kNaN, kNaN, kNaN};
+  crlb.nees_mean = kNaN;
+  crlb.coverage95 = kNaN;
+  crlb.nees_vs_identifiable = kNaN;
+  crlb.coverage95_vs_identifiable = kNaN;
+  crlb.residual_rot_deg = kNaN;
+  crlb.residual_trans_mm = kNaN;
+  crlb.identifiable_crlb_ratio = kNone;
+  rows->push_back(crlb);
+  if (robot_error) {
+    AccuracyRow row = crlb;
+    row.name = "crlb_dh";
+    row.rmse = dh_bound != crlb_dh.end() ? dh_bound->second : kNone;
+    row.crlb_ratio =
+        noise > 0.0 ? Ratio(row.rmse, bound) : kNone;
+    rows->push_back(row);
+  }
+}
+
+}  // namespace
+
 bool RunAccuracy(const AccuracyOptions& options, std::vector<AccuracyRow>* rows,
                  std::string* error) {
   if (!options.IsValid(error)) return false;
@@ -160,170 +353,28 @@ bool RunAccuracy(const AccuracyOptions& options, std::vector<AccuracyRow>* rows,
     for (bool robot_error : options.robot_error) {
       for (int views : options.views) {
         BenchScene scene;
-        SceneOptions scene_options;
-        scene_options.setup = setup;
-        scene_options.views = views;
-        scene_options.pixel_noise = 0.0;
-        scene_options.seed = MixSeed(options.seed * 1000 + views * 10 +
-                                     (robot_error ? 1 : 0) +
-                                     (setup == Setup::kEyeToHand ? 5 : 0));
-        if (robot_error) {
-          scene_options.dh_noise_length = options.dh_noise_length;
-          scene_options.dh_noise_angle = options.dh_noise_angle;
-        }
-        if (!SynthesizeScene(scene_options, &scene.dataset, &scene.truth,
-                             error)) {
+        if (!MakeBenchScene(options, setup, robot_error, views, &scene,
+                            error)) {
           return false;
-        }
-        // The bound against the truth per noise level: zero without pixel
-        // noise (exact corners determine X, Y and, with robot error, every
-        // view's joints).
-        const double joint_sigma = robot_error ? options.joint_noise : 0.0;
-        for (double noise : options.pixel_noise) {
-          Eigen::Matrix<double, 12, 12> bound =
-              Eigen::Matrix<double, 12, 12>::Zero();
-          if (noise > 0.0) {
-            CrlbOptions crlb;
-            crlb.pixel_sigma = noise;
-            crlb.joint_sigma_rad = joint_sigma;
-            if (!CramerRaoBound(scene.dataset, scene.truth, crlb, &bound,
-                                error)) {
-              return false;
-            }
-          }
-          scene.crlb_noise.push_back(noise);
-          scene.crlb.push_back(bound);
         }
         ErrorComponents identifiable_offset = {kNaN, kNaN, kNaN, kNaN};
         // The DH model's bound at its identifiable truth, per noise level.
         std::map<double, ErrorComponents> crlb_dh;
-        if (robot_error) {
-          RefineOptions dh;
-          dh.refine_robot = true;
-          dh.compute_covariance = false;
-          RefineResult result;
-          RefineSummary summary;
-          if (!Refine(scene.dataset,
-                      {scene.truth.robot_side, scene.truth.world_side}, dh,
-                      &result, &summary)) {
-            *error = "DH refinement on the noise-free scene: " + summary.message;
-            return false;
-          }
-          scene.has_identifiable = true;
-          scene.identifiable_robot_side = result.robot_side;
-          scene.identifiable_world_side = result.world_side;
-          BenchOutcome offset;
-          FillBenchOutcome(setup, scene.truth, {}, {}, result.robot_side,
-               result.world_side, &offset);
-          identifiable_offset = Summarise("", {&offset}).rmse;
-
-          // The offsets the refinement keeps free: all but those its
-          // identifiability check fixed ("robot.joint<k>.<a|alpha|d|theta>").
-          const int joints = scene.truth.robot.NumJoints();
-          std::vector<bool> dh_free(kDhParametersPerJoint * joints, true);
-          const char* const kinds[kDhParametersPerJoint] = {"a", "alpha", "d",
-                                                            "theta"};
-          for (const FixedParameter& f : summary.fixed) {
-            for (int i = 0; i < static_cast<int>(dh_free.size()); ++i) {
-              if (f.name == "robot.joint" +
-                                std::to_string(i / kDhParametersPerJoint + 1) +
-                                "." + kinds[i % kDhParametersPerJoint]) {
-                dh_free[i] = false;
-              }
-            }
-          }
-          SceneTruth identifiable = scene.truth;
-          identifiable.robot_side = result.robot_side;
-          identifiable.world_side = result.world_side;
-          if (result.robot.has_value()) identifiable.robot = *result.robot;
-          for (double noise : options.pixel_noise) {
-            if (noise <= 0.0) continue;
-            CrlbOptions crlb;
-            crlb.pixel_sigma = noise;
-            // The data's joint noise, whether or not refined_dh models it.
-            crlb.joint_sigma_rad = joint_sigma;
-            crlb.dh_free = dh_free;
-            Eigen::Matrix<double, 12, 12> bound;
-            std::string crlb_error;
-            if (CramerRaoBound(scene.dataset, identifiable, crlb, &bound,
-                               &crlb_error)) {
-              crlb_dh[noise] = BoundComponents(bound);
-            } else {
-              std::fprintf(stderr, "accuracy: %s, %d views: crlb_dh: %s\n",
-                           SetupName(setup), views, crlb_error.c_str());
-            }
-          }
+        if (robot_error &&
+            !IdentifiableTruth(options, setup, views, &scene,
+                               &identifiable_offset, &crlb_dh, error)) {
+          return false;
         }
         for (double noise : options.pixel_noise) {
           const int trials =
               robot_error ? options.robot_error_trials : options.trials;
-          std::vector<std::array<BenchOutcome, kBenchNumEstimators>> outcomes(trials);
-          std::atomic<int> next{0};
           const uint64_t config_seed = MixSeed(options.seed + 7919 * ++config);
-          auto worker = [&]() {
-            for (int t = next++; t < trials; t = next++) {
-              RunBenchTrial(scene, noise, robot_error, options,
-                       MixSeed(config_seed + t), &outcomes[t]);
-              line.Update(++trials_done);
-            }
-          };
-          std::vector<std::thread> pool;
-          for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
-          for (std::thread& t : pool) t.join();
-
-          const size_t level = static_cast<size_t>(
-              std::find(scene.crlb_noise.begin(), scene.crlb_noise.end(),
-                        noise) -
-              scene.crlb_noise.begin());
-          const ErrorComponents bound = BoundComponents(scene.crlb[level]);
-          const ErrorComponents kNone = {kNaN, kNaN, kNaN, kNaN};
-          const auto dh_bound = crlb_dh.find(noise);
+          const auto outcomes =
+              RunTrials(scene, noise, robot_error, options, trials,
+                        config_seed, threads, &line, &trials_done);
           const size_t first = rows->size();
-          for (int k = 0; k < kBenchNumEstimators; ++k) {
-            if (!outcomes.front()[k].ran) continue;
-            std::vector<const BenchOutcome*> column;
-            for (const auto& trial : outcomes) column.push_back(&trial[k]);
-            AccuracyRow row = Summarise(BenchEstimatorName(k), column);
-            row.rmse_vs_identifiable =
-                k == kBenchRefinedDh ? row.rmse_vs_identifiable
-                                : ErrorComponents{kNaN, kNaN, kNaN, kNaN};
-            row.identifiable_offset =
-                k == kBenchRefinedDh ? identifiable_offset
-                                : ErrorComponents{kNaN, kNaN, kNaN, kNaN};
-            row.identifiable_crlb_ratio =
-                k == kBenchRefinedDh && dh_bound != crlb_dh.end()
-                    ? Ratio(row.rmse_vs_identifiable, dh_bound->second)
-                    : kNone;
-            row.crlb_ratio = noise > 0.0 ? Ratio(row.rmse, bound)
-                                         : ErrorComponents{kNaN, kNaN, kNaN,
-                                                           kNaN};
-            rows->push_back(row);
-          }
-          AccuracyRow crlb;
-          crlb.name = "crlb";
-          crlb.trials = trials;
-          crlb.rmse = bound;
-          crlb.crlb_ratio = noise > 0.0 ? ErrorComponents{1.0, 1.0, 1.0, 1.0}
-                                        : ErrorComponents{kNaN, kNaN, kNaN,
-                                                          kNaN};
-          crlb.rmse_vs_identifiable = {kNaN, kNaN, kNaN, kNaN};
-          crlb.identifiable_offset = {kNaN, kNaN, kNaN, kNaN};
-          crlb.nees_mean = kNaN;
-          crlb.coverage95 = kNaN;
-          crlb.nees_vs_identifiable = kNaN;
-          crlb.coverage95_vs_identifiable = kNaN;
-          crlb.residual_rot_deg = kNaN;
-          crlb.residual_trans_mm = kNaN;
-          crlb.identifiable_crlb_ratio = kNone;
-          rows->push_back(crlb);
-          if (robot_error) {
-            AccuracyRow row = crlb;
-            row.name = "crlb_dh";
-            row.rmse = dh_bound != crlb_dh.end() ? dh_bound->second : kNone;
-            row.crlb_ratio =
-                noise > 0.0 ? Ratio(row.rmse, bound) : kNone;
-            rows->push_back(row);
-          }
+          AppendRows(outcomes, scene, noise, robot_error, trials,
+                     identifiable_offset, crlb_dh, rows);
           for (size_t i = first; i < rows->size(); ++i) {
             AccuracyRow& r = (*rows)[i];
             r.setup = setup;

@@ -230,6 +230,48 @@ void PrintLines(const std::vector<std::string>& lines) {
   for (const std::string& line : lines) std::printf("%s\n", line.c_str());
 }
 
+// --export_urdf: the refined robot as a URDF file (kExitOk when the flag
+// is not given).
+int ExportRefinedUrdf(const CalibrateOutput& out) {
+  if (FLAGS_export_urdf.empty()) return kExitOk;
+  if (!out.refined || !out.refine_result.robot.has_value()) {
+    PrintError("calibrate", "--export_urdf: the robot was not refined");
+    return kExitFailure;
+  }
+  std::string error;
+  if (!ExportUrdf(*out.refine_result.robot, FLAGS_export_urdf, &error)) {
+    PrintError("calibrate", error);
+    return kExitBadInput;
+  }
+  std::printf("  wrote %s\n", FLAGS_export_urdf.c_str());
+  return kExitOk;
+}
+
+// --overlays: the residuals drawn on the views' images, from the images
+// detection kept (`images`).
+void WriteOverlayImages(const CalibrateOutput& out, const ReportData& report,
+                        ImageStore* images) {
+  SetStage("writing the overlays");
+  std::vector<std::string> warnings;
+  std::string dir;
+  // A camera rig: every camera's views, "<sample>_<camera>.png". The
+  // kept images are keyed by sample id alone, so a rig's cameras decode
+  // their own images again.
+  const bool rig = IsRig(out.dataset);
+  const std::vector<Dataset> views =
+      rig ? RigViewDatasets(out.dataset) : std::vector<Dataset>{out.dataset};
+  int written = 0;
+  for (const Dataset& d : views) {
+    written += WriteOverlays(d, FLAGS_dataset, report, FLAGS_out, &warnings,
+                             &dir, rig ? nullptr : images);
+  }
+  PrintWarnings(warnings);
+  if (written > 0) {
+    std::printf("  wrote %d overlays in %s (residuals magnified, the factor "
+                "is printed in each image)\n", written, dir.c_str());
+  }
+}
+
 int RunCalibrate() {
   if (FLAGS_out.empty()) {
     PrintError("calibrate", "flag --out is required (the output directory)");
@@ -309,40 +351,11 @@ int RunCalibrate() {
     return kExitBadInput;
   }
   std::printf("\n  wrote %s\n  wrote %s\n", path.c_str(), html.c_str());
-  if (!FLAGS_export_urdf.empty()) {
-    if (!out.refined || !out.refine_result.robot.has_value()) {
-      PrintError("calibrate", "--export_urdf: the robot was not refined");
-      return kExitFailure;
-    }
-    if (!ExportUrdf(*out.refine_result.robot, FLAGS_export_urdf, &error)) {
-      PrintError("calibrate", error);
-      return kExitBadInput;
-    }
-    std::printf("  wrote %s\n", FLAGS_export_urdf.c_str());
-  }
+  exit_code = ExportRefinedUrdf(out);
+  if (exit_code != kExitOk) return exit_code;
   if (!out.result.report.has_value()) return kExitOk;
   const ReportData& report = *out.result.report;
-  if (FLAGS_overlays) {
-    SetStage("writing the overlays");
-    std::vector<std::string> warnings;
-    std::string dir;
-    // A camera rig: every camera's views, "<sample>_<camera>.png". The
-    // kept images are keyed by sample id alone, so a rig's cameras decode
-    // their own images again.
-    const bool rig = IsRig(out.dataset);
-    const std::vector<Dataset> views =
-        rig ? RigViewDatasets(out.dataset) : std::vector<Dataset>{out.dataset};
-    int written = 0;
-    for (const Dataset& d : views) {
-      written += WriteOverlays(d, FLAGS_dataset, report, FLAGS_out, &warnings,
-                               &dir, rig ? nullptr : &images);
-    }
-    PrintWarnings(warnings);
-    if (written > 0) {
-      std::printf("  wrote %d overlays in %s (residuals magnified, the factor "
-                  "is printed in each image)\n", written, dir.c_str());
-    }
-  }
+  if (FLAGS_overlays) WriteOverlayImages(out, report, &images);
   if (!out.conventions_fix.empty()) {
     PrintError("calibrate", "refused: the answer is implausible, the data's "
                             "conventions are the likelier cause: " +

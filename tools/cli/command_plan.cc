@@ -144,7 +144,9 @@ void PrintPlan(const PlanFile& file, int used_views) {
   }
 }
 
-int RunPlan() {
+// The plan's options from the flags, and the flags' bounds: kExitOk, or
+// kExitBadInput with the message printed.
+int PlanOptionsFromFlags(PlanOptions* options) {
   if (FLAGS_out.empty()) {
     PrintError(kName, "flag --out is required (the output directory)");
     return kExitBadInput;
@@ -153,13 +155,12 @@ int RunPlan() {
     PrintError(kName, "flag --dataset is required (the views so far)");
     return kExitBadInput;
   }
-  PlanOptions options;
-  options.count = FLAGS_count;
-  options.max_rotation_std_deg = FLAGS_qa_max_rotation_std_deg;
-  options.max_translation_std_mm = FLAGS_qa_max_translation_std_mm;
-  options.max_view_angle_deg = FLAGS_max_view_angle_deg;
+  options->count = FLAGS_count;
+  options->max_rotation_std_deg = FLAGS_qa_max_rotation_std_deg;
+  options->max_translation_std_mm = FLAGS_qa_max_translation_std_mm;
+  options->max_view_angle_deg = FLAGS_max_view_angle_deg;
   std::string error;
-  if (!options.IsValid(&error)) {
+  if (!options->IsValid(&error)) {
     PrintError(kName, "flag --" + error);
     return kExitBadInput;
   }
@@ -178,40 +179,74 @@ int RunPlan() {
       return kExitBadInput;
     }
   }
+  return kExitOk;
+}
 
-  Dataset dataset;
+// --dataset and --candidates (when given: the dataset's setup, and ids
+// its views do not use); false with the message printed.
+bool ReadPlanInputs(Dataset* dataset, CandidatePoses* candidates) {
   std::vector<std::string> warnings;
+  std::string error;
   SetStage("reading the dataset and the candidates");
-  if (!ReadDataset(FLAGS_dataset, &dataset, &warnings, &error)) {
+  if (!ReadDataset(FLAGS_dataset, dataset, &warnings, &error)) {
     PrintError(kName, error);
-    return kExitBadInput;
+    return false;
   }
-  CandidatePoses candidates;
   if (!FLAGS_candidates.empty()) {
     if (!ReadCandidates(FLAGS_candidates,
-                        dataset.robot.has_value() ? &*dataset.robot : nullptr,
-                        &candidates, &warnings, &error)) {
+                        dataset->robot.has_value() ? &*dataset->robot : nullptr,
+                        candidates, &warnings, &error)) {
       PrintError(kName, error);
-      return kExitBadInput;
+      return false;
     }
-    if (candidates.setup.has_value() && *candidates.setup != dataset.setup) {
+    if (candidates->setup.has_value() && *candidates->setup != dataset->setup) {
       PrintError(kName, FLAGS_candidates + ": key 'setup': " +
-                            SetupName(*candidates.setup) + ", but " +
-                            FLAGS_dataset + " is " + SetupName(dataset.setup));
-      return kExitBadInput;
+                            SetupName(*candidates->setup) + ", but " +
+                            FLAGS_dataset + " is " + SetupName(dataset->setup));
+      return false;
     }
     std::set<std::string> ids;
-    for (const Sample& s : dataset.samples) ids.insert(s.id);
-    for (const Sample& c : candidates.samples) {
+    for (const Sample& s : dataset->samples) ids.insert(s.id);
+    for (const Sample& c : candidates->samples) {
       if (ids.count(c.id) != 0) {
         PrintError(kName, FLAGS_candidates + ": sample \"" + c.id +
                               "\": id already used by a view of " +
                               FLAGS_dataset);
-        return kExitBadInput;
+        return false;
       }
     }
   }
   PrintWarnings(warnings);
+  return true;
+}
+
+// DIR/plan.yaml; false with the message printed.
+bool WritePlanFile(const PlanFile& file) {
+  std::error_code ec;
+  std::filesystem::create_directories(FLAGS_out, ec);
+  if (ec) {
+    PrintError(kName, "cannot create " + FLAGS_out + ": " + ec.message());
+    return false;
+  }
+  const std::string path =
+      (std::filesystem::path(FLAGS_out) / "plan.yaml").string();
+  SetStage("writing plan.yaml");
+  std::string error;
+  if (!WritePlan(file, path, &error)) {
+    PrintError(kName, error);
+    return false;
+  }
+  std::printf("\n  wrote %s\n", path.c_str());
+  return true;
+}
+
+int RunPlan() {
+  PlanOptions options;
+  const int flags_code = PlanOptionsFromFlags(&options);
+  if (flags_code != kExitOk) return flags_code;
+  Dataset dataset;
+  CandidatePoses candidates;
+  if (!ReadPlanInputs(&dataset, &candidates)) return kExitBadInput;
 
   SetStage("calibrating and planning");
   PlanProblem problem;
@@ -220,6 +255,7 @@ int RunPlan() {
   if (code != kExitOk) return code;
   if (candidates.robot.has_value()) problem.robot = candidates.robot;
 
+  std::string error;
   std::string source = FLAGS_candidates;
   std::vector<Sample> pool = candidates.samples;
   if (FLAGS_candidates.empty()) {
@@ -248,22 +284,7 @@ int RunPlan() {
   if (!Sha256OfFile(FLAGS_dataset, &sha, &error)) sha.clear();
   const PlanFile file = ToPlanFile(plan, sha, source);
   PrintPlan(file, used_views);
-
-  std::error_code ec;
-  std::filesystem::create_directories(FLAGS_out, ec);
-  if (ec) {
-    PrintError(kName, "cannot create " + FLAGS_out + ": " + ec.message());
-    return kExitBadInput;
-  }
-  const std::string path =
-      (std::filesystem::path(FLAGS_out) / "plan.yaml").string();
-  SetStage("writing plan.yaml");
-  if (!WritePlan(file, path, &error)) {
-    PrintError(kName, error);
-    return kExitBadInput;
-  }
-  std::printf("\n  wrote %s\n", path.c_str());
-  return kExitOk;
+  return WritePlanFile(file) ? kExitOk : kExitBadInput;
 }
 
 }  // namespace
