@@ -29,8 +29,9 @@ void RejectCornerOutliers(const RefineOptions& options, RefinementProblem* rp,
 // kept set; it stops when a round rejects the same set (at most 10
 // rounds). So a gross pair does not shield the others: the set rejected
 // with it is the set rejected without it, plus it. Each rejection is
-// listed in summary->rejected_views with its reason. Fewer than 3: none.
-// False when `solve` fails.
+// listed in summary->rejected_views with its reason. Fewer than 3
+// pose-only samples, or a round that would keep fewer than 3: none is
+// rejected. False when `solve` fails.
 bool RejectPoseOutliers(const RefineOptions& options,
                         const std::function<bool()>& solve,
                         RefinementProblem* rp, RefineSummary* summary);
