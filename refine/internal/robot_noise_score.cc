@@ -28,6 +28,76 @@ struct ViewTerms {
   int prior_rows = 0;
 };
 
+using RowMajor =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Where each free block's tangent columns go: the correction block of a
+// view (its index, and its tangent size), or the shared columns of A at an
+// offset (p of them).
+struct BlockColumns {
+  const std::map<const double*, int>* correction_view;
+  const std::map<const double*, int>* shared_offset;
+  const std::vector<int>* size;
+  int p = 0;
+};
+
+// One residual block's Jacobian in the tangent spaces (each manifold's
+// PlusJacobian applied): *a_rows its shared columns, *c_rows its
+// correction's (when *view >= 0), *e its residuals. False when it touches
+// two corrections or cannot be evaluated.
+bool BlockRows(ceres::Problem* problem, ceres::ResidualBlockId id,
+               const BlockColumns& columns, Eigen::VectorXd* e,
+               RowMajor* a_rows, RowMajor* c_rows, int* view) {
+  const ceres::CostFunction* cost =
+      problem->GetCostFunctionForResidualBlock(id);
+  std::vector<double*> parameters;
+  problem->GetParameterBlocksForResidualBlock(id, &parameters);
+  const int m = cost->num_residuals();
+  const int n_blocks = static_cast<int>(parameters.size());
+  std::vector<RowMajor> ambient(n_blocks);
+  std::vector<double*> jacobian_ptrs(n_blocks, nullptr);
+  *view = -1;
+  for (int j = 0; j < n_blocks; ++j) {
+    const bool is_shared = columns.shared_offset->count(parameters[j]) > 0;
+    const auto c = columns.correction_view->find(parameters[j]);
+    if (c != columns.correction_view->end()) {
+      if (*view >= 0 && *view != c->second) return false;  // two corrections
+      *view = c->second;
+    } else if (!is_shared) {
+      continue;  // constant
+    }
+    ambient[j].resize(m, problem->ParameterBlockSize(parameters[j]));
+    jacobian_ptrs[j] = ambient[j].data();
+  }
+  e->resize(m);
+  if (!cost->Evaluate(parameters.data(), e->data(), jacobian_ptrs.data())) {
+    return false;
+  }
+  a_rows->setZero(m, columns.p);
+  if (*view >= 0) c_rows->setZero(m, (*columns.size)[*view]);
+  RowMajor plus;
+  for (int j = 0; j < n_blocks; ++j) {
+    if (jacobian_ptrs[j] == nullptr) continue;
+    const int tangent = problem->ParameterBlockTangentSize(parameters[j]);
+    const ceres::Manifold* manifold = problem->GetManifold(parameters[j]);
+    RowMajor in_tangent;
+    if (manifold != nullptr) {
+      plus.resize(ambient[j].cols(), tangent);
+      if (!manifold->PlusJacobian(parameters[j], plus.data())) return false;
+      in_tangent.noalias() = ambient[j] * plus;
+    } else {
+      in_tangent = ambient[j];
+    }
+    const auto s = columns.shared_offset->find(parameters[j]);
+    if (s != columns.shared_offset->end()) {
+      a_rows->middleCols(s->second, tangent) += in_tangent;
+    } else {
+      *c_rows += in_tangent;
+    }
+  }
+  return true;
+}
+
 // The sums the statistic is formed from: the shared parameters' normal
 // matrix N_s (p x p), each correction block's terms, and the rows of each
 // observation group.
@@ -85,64 +155,18 @@ bool AccumulateScoreTerms(ceres::Problem* problem,
   }
   std::map<int, int>& group_rows = out->group_rows;
 
-  // Block by block: the cost functions' Jacobians in the tangent spaces
-  // (each manifold's PlusJacobian applied here), a block's rows as the
-  // dense A (shared columns) and C (its correction's columns), so that the
-  // sums below are matrix products.
-  using RowMajor =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  std::vector<RowMajor> ambient;
-  std::vector<double*> jacobian_ptrs;
-  std::vector<double*> parameters;
+  // Block by block, its rows as the dense A (shared columns) and C (its
+  // correction's columns), so that the sums below are matrix products.
+  const BlockColumns columns{&correction_view, &shared_offset, &size, p};
   Eigen::VectorXd e;
-  RowMajor a_rows, c_rows, plus;
+  RowMajor a_rows, c_rows;
   int row = 0;
   for (ceres::ResidualBlockId id : rows.residual_blocks) {
-    const ceres::CostFunction* cost =
-        problem->GetCostFunctionForResidualBlock(id);
-    problem->GetParameterBlocksForResidualBlock(id, &parameters);
-    const int m = cost->num_residuals();
+    const int m = problem->GetCostFunctionForResidualBlock(id)->num_residuals();
     if (row + m > static_cast<int>(row_group.size())) return false;
-    const int n_blocks = static_cast<int>(parameters.size());
-    ambient.resize(n_blocks);
-    jacobian_ptrs.assign(n_blocks, nullptr);
     int view = -1;
-    for (int j = 0; j < n_blocks; ++j) {
-      const bool is_shared = shared_offset.count(parameters[j]) > 0;
-      const auto c = correction_view.find(parameters[j]);
-      if (c != correction_view.end()) {
-        if (view >= 0 && view != c->second) return false;  // two corrections
-        view = c->second;
-      } else if (!is_shared) {
-        continue;  // constant
-      }
-      ambient[j].resize(m, problem->ParameterBlockSize(parameters[j]));
-      jacobian_ptrs[j] = ambient[j].data();
-    }
-    e.resize(m);
-    if (!cost->Evaluate(parameters.data(), e.data(), jacobian_ptrs.data())) {
+    if (!BlockRows(problem, id, columns, &e, &a_rows, &c_rows, &view)) {
       return false;
-    }
-    a_rows.setZero(m, p);
-    if (view >= 0) c_rows.setZero(m, size[view]);
-    for (int j = 0; j < n_blocks; ++j) {
-      if (jacobian_ptrs[j] == nullptr) continue;
-      const int tangent = problem->ParameterBlockTangentSize(parameters[j]);
-      const ceres::Manifold* manifold = problem->GetManifold(parameters[j]);
-      RowMajor in_tangent;
-      if (manifold != nullptr) {
-        plus.resize(ambient[j].cols(), tangent);
-        if (!manifold->PlusJacobian(parameters[j], plus.data())) return false;
-        in_tangent.noalias() = ambient[j] * plus;
-      } else {
-        in_tangent = ambient[j];
-      }
-      const auto s = shared_offset.find(parameters[j]);
-      if (s != shared_offset.end()) {
-        a_rows.middleCols(s->second, tangent) += in_tangent;
-      } else {
-        c_rows += in_tangent;
-      }
     }
     if (row_prior[row]) {
       if (view < 0) return false;

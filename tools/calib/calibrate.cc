@@ -221,6 +221,152 @@ ReportInputs MakeReportInputs(const CalibrateOptions& options,
   return inputs;
 }
 
+// The closed forms' table: each method's status, residual and (with a
+// ground truth) its errors.
+void PrintClosedFormTable(const Dataset& used_dataset,
+                          const std::optional<GroundTruth>& truth,
+                          const std::vector<ClosedFormRun>& runs,
+                          bool pose_only, Console* console) {
+  const char* robot_name = RobotSideName(used_dataset.setup);
+  const char* world_name = WorldSideName(used_dataset.setup);
+  console->Printf("\n  %-14s %-6s %9s", "method", "status",
+                  pose_only ? "pose residual RMS" : "reproj px");
+  if (truth) {
+    console->Printf("   %-23s   %-23s",
+                    (std::string(robot_name) + " error").c_str(),
+                    (std::string(world_name) + " error").c_str());
+  }
+  console->Printf("\n");
+  for (const ClosedFormRun& run : runs) {
+    console->Printf("  %-14s %-6s", ClosedFormMethodName(run.method),
+                    ClosedFormStatusName(run.summary.status));
+    if (!run.ok) {
+      console->Printf(" %9s\n", "-");
+      continue;
+    }
+    const double run_px = ChainReprojectionRms(used_dataset, run.robot_side,
+                                               run.world_side, nullptr);
+    console->Printf(" %9s", ResidualText(used_dataset,
+                                         EstimateOf(run.robot_side,
+                                                    run.world_side),
+                                         run_px).c_str());
+    if (truth) {
+      console->Printf("   %s   %s",
+                      FormatError(run.robot_side, truth->robot_side).c_str(),
+                      FormatError(run.world_side, truth->world_side).c_str());
+    }
+    console->Printf("\n");
+  }
+}
+
+// The closing summary: the closed form's and the refinement's residual,
+// the two unknowns with their std, the robot's error and the camera-model
+// check.
+void PrintSummary(const Dataset& used_dataset, const ClosedFormRun& chosen,
+                  double closed_rms, const CalibrateOutput& out_ref,
+                  const DistortionCheck& distortion, bool pose_only,
+                  Console* console) {
+  const CalibrateOutput* out = &out_ref;
+  const CalibrationResult& result = out->result;
+  const char* robot_name = RobotSideName(used_dataset.setup);
+  const char* world_name = WorldSideName(used_dataset.setup);
+  console->Printf("\n  summary\n  %s: closed form (%s) %s%s",
+                  pose_only ? "pose residual RMS" : "reprojection RMS",
+                  ClosedFormMethodName(chosen.method),
+                  ResidualText(used_dataset,
+                               EstimateOf(chosen.robot_side, chosen.world_side),
+                               closed_rms).c_str(),
+                  pose_only ? "" : " px");
+  if (out->refined) {
+    console->Printf(", refined %s%s",
+                    ResidualText(used_dataset, EstimateOf(out->refine_result),
+                                 out->refine_summary.final_rms_px,
+                                 out->refine_summary.rejected_views).c_str(),
+                    pose_only ? "" : " px");
+  }
+  console->Printf(
+      "\n  %s: %s\n  %s: %s\n", robot_name,
+      FormatWithStd(result, robot_name, result.RobotSide()).c_str(),
+      world_name,
+      FormatWithStd(result, world_name, result.WorldSide()).c_str());
+  const std::string robot_sentence = RobotErrorSentence(result);
+  if (!robot_sentence.empty()) {
+    console->Printf("  %c%s.\n", std::toupper(robot_sentence[0]),
+                    robot_sentence.c_str() + 1);
+  }
+  if (distortion.performed && !distortion.suspect) {
+    console->Printf("  Camera-model check: %s.\n", distortion.text.c_str());
+  }
+}
+
+// The refinement of the closed form's answer (the intrinsics' plan, the
+// weak-distortion refit, the console's row), into out->refine_* and the
+// result; without --refine the views' rows. *effective: the options it ran
+// with. False (out->status and *error set) when it fails.
+bool RefineStage(const CalibrateOptions& options,
+                 const std::vector<ViewRecord>& records,
+                 const Dataset& used_dataset, const ClosedFormRun& chosen,
+                 CalibrateOptions* effective_out, DistortionCheck* distortion,
+                 CalibrateOutput* out, Console* console, std::string* error) {
+  CalibrateOptions& effective = *effective_out;
+  const Dataset& dataset = out->dataset;
+  const std::optional<GroundTruth>& truth = dataset.ground_truth;
+  CalibrationResult& result = out->result;
+  if (options.refine) {
+    RefineResult& refined = out->refine_result;
+    RefineSummary& summary = out->refine_summary;
+    const IntrinsicsPlan plan = PlanIntrinsics(options, dataset,
+                                               out->intrinsics);
+    RefineOptions& refine_options = effective.refine_options;
+    refine_options.refine_intrinsics |= plan.refine;
+    // The report's leave-one-view-out takes its folds from this solve.
+    refine_options.leave_one_out_steps = options.leave_one_out;
+    if (!Refine(used_dataset, RefineInput{chosen.robot_side, chosen.world_side},
+                refine_options, &refined, &summary)) {
+      *error = "refinement: " + summary.message;
+      out->status = FromRefine(summary.status);
+      return false;
+    }
+    out->refined = true;
+    RefitWithoutWeakDistortion(
+        used_dataset, RefineInput{chosen.robot_side, chosen.world_side},
+        &refine_options, &refined, &summary);
+    const std::string intrinsics_text = SettleIntrinsics(
+        plan, used_dataset, &refine_options, out, distortion);
+    refine_options.leave_one_out_steps = false;
+    console->Printf("  %-14s %-6s %9s", "refined",
+                    RefineStatusName(summary.status),
+                    ResidualText(used_dataset, EstimateOf(refined),
+                                 summary.final_rms_px,
+                                 summary.rejected_views).c_str());
+    if (truth) {
+      console->Printf(
+          "   %s   %s",
+          FormatError(refined.robot_side, truth->robot_side).c_str(),
+          FormatError(refined.world_side, truth->world_side).c_str());
+    }
+    console->Printf("\n");
+    console->Printf("%s", intrinsics_text.c_str());
+    const RefineOptions& ro = options.refine_options;
+    const bool chosen_by_flag = ro.robot_noise != RobotNoise::kAuto ||
+                                ro.joint_correction_sigma_rad > 0.0 ||
+                                ro.pose_correction_sigma_rad > 0.0;
+    AddRefinement(out->dataset, records, refined, summary, chosen_by_flag,
+                  &result, console);
+    AddHeldToResult(summary, &result);
+    const std::string held_check = HeldCheckSentence(summary);
+    if (!held_check.empty()) {
+      console->Printf("  warning: %s\n", held_check.c_str());
+    }
+  } else {
+    for (const ViewRecord& r : records) {
+      result.residuals.samples.push_back(
+          {r.id, 0.0, r.corners, r.used ? "used" : "set_aside", r.reason});
+    }
+  }
+  return true;
+}
+
 bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
                    Console* console, std::string* error) {
   if (!options.IsValid(error)) {
@@ -259,39 +405,10 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
 
   const Dataset used_dataset = UsedSamples(dataset, records);
   const std::optional<GroundTruth>& truth = dataset.ground_truth;
-  const char* robot_name = RobotSideName(dataset.setup);
-  const char* world_name = WorldSideName(dataset.setup);
 
   // Pose-only data: residuals in deg / mm, not a reprojection in px.
   const bool pose_only = IsPoseOnly(used_dataset);
-  console->Printf("\n  %-14s %-6s %9s", "method", "status",
-                  pose_only ? "pose residual RMS" : "reproj px");
-  if (truth) {
-    console->Printf("   %-23s   %-23s",
-                    (std::string(robot_name) + " error").c_str(),
-                    (std::string(world_name) + " error").c_str());
-  }
-  console->Printf("\n");
-  for (const ClosedFormRun& run : runs) {
-    console->Printf("  %-14s %-6s", ClosedFormMethodName(run.method),
-                    ClosedFormStatusName(run.summary.status));
-    if (!run.ok) {
-      console->Printf(" %9s\n", "-");
-      continue;
-    }
-    const double run_px = ChainReprojectionRms(used_dataset, run.robot_side,
-                                               run.world_side, nullptr);
-    console->Printf(" %9s", ResidualText(used_dataset,
-                                         EstimateOf(run.robot_side,
-                                                    run.world_side),
-                                         run_px).c_str());
-    if (truth) {
-      console->Printf("   %s   %s",
-                      FormatError(run.robot_side, truth->robot_side).c_str(),
-                      FormatError(run.world_side, truth->world_side).c_str());
-    }
-    console->Printf("\n");
-  }
+  PrintClosedFormTable(used_dataset, truth, runs, pose_only, console);
 
   CalibrationResult& result = out->result;
   result.setup = dataset.setup;
@@ -315,57 +432,9 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
   // The options the refinement ran with (the intrinsics' plan), for the
   // report's leave-one-view-out too.
   CalibrateOptions effective = options;
-  if (options.refine) {
-    RefineResult& refined = out->refine_result;
-    RefineSummary& summary = out->refine_summary;
-    const IntrinsicsPlan plan = PlanIntrinsics(options, dataset,
-                                               out->intrinsics);
-    RefineOptions& refine_options = effective.refine_options;
-    refine_options.refine_intrinsics |= plan.refine;
-    // The report's leave-one-view-out takes its folds from this solve.
-    refine_options.leave_one_out_steps = options.leave_one_out;
-    if (!Refine(used_dataset, RefineInput{chosen.robot_side, chosen.world_side},
-                refine_options, &refined, &summary)) {
-      *error = "refinement: " + summary.message;
-      out->status = FromRefine(summary.status);
-      return false;
-    }
-    out->refined = true;
-    RefitWithoutWeakDistortion(
-        used_dataset, RefineInput{chosen.robot_side, chosen.world_side},
-        &refine_options, &refined, &summary);
-    const std::string intrinsics_text = SettleIntrinsics(
-        plan, used_dataset, &refine_options, out, &distortion);
-    refine_options.leave_one_out_steps = false;
-    console->Printf("  %-14s %-6s %9s", "refined",
-                    RefineStatusName(summary.status),
-                    ResidualText(used_dataset, EstimateOf(refined),
-                                 summary.final_rms_px,
-                                 summary.rejected_views).c_str());
-    if (truth) {
-      console->Printf(
-          "   %s   %s",
-          FormatError(refined.robot_side, truth->robot_side).c_str(),
-          FormatError(refined.world_side, truth->world_side).c_str());
-    }
-    console->Printf("\n");
-    console->Printf("%s", intrinsics_text.c_str());
-    const RefineOptions& ro = options.refine_options;
-    const bool chosen_by_flag = ro.robot_noise != RobotNoise::kAuto ||
-                                ro.joint_correction_sigma_rad > 0.0 ||
-                                ro.pose_correction_sigma_rad > 0.0;
-    AddRefinement(out->dataset, records, refined, summary, chosen_by_flag,
-                  &result, console);
-    AddHeldToResult(summary, &result);
-    const std::string held_check = HeldCheckSentence(summary);
-    if (!held_check.empty()) {
-      console->Printf("  warning: %s\n", held_check.c_str());
-    }
-  } else {
-    for (const ViewRecord& r : records) {
-      result.residuals.samples.push_back(
-          {r.id, 0.0, r.corners, r.used ? "used" : "set_aside", r.reason});
-    }
+  if (!RefineStage(options, records, used_dataset, chosen, &effective,
+                   &distortion, out, console, error)) {
+    return false;
   }
   result.exports =
       StandardExports(dataset.setup, result.RobotSide(), result.WorldSide());
@@ -412,33 +481,8 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
     console->Printf("  motion: %s\n", report.motion.advice.c_str());
   }
 
-  console->Printf("\n  summary\n  %s: closed form (%s) %s%s",
-                  pose_only ? "pose residual RMS" : "reprojection RMS",
-                  ClosedFormMethodName(chosen.method),
-                  ResidualText(used_dataset,
-                               EstimateOf(chosen.robot_side, chosen.world_side),
-                               closed_rms).c_str(),
-                  pose_only ? "" : " px");
-  if (options.refine) {
-    console->Printf(", refined %s%s",
-                    ResidualText(used_dataset, EstimateOf(out->refine_result),
-                                 out->refine_summary.final_rms_px,
-                                 out->refine_summary.rejected_views).c_str(),
-                    pose_only ? "" : " px");
-  }
-  console->Printf(
-      "\n  %s: %s\n  %s: %s\n", robot_name,
-      FormatWithStd(result, robot_name, result.RobotSide()).c_str(),
-      world_name,
-      FormatWithStd(result, world_name, result.WorldSide()).c_str());
-  const std::string robot_sentence = RobotErrorSentence(result);
-  if (!robot_sentence.empty()) {
-    console->Printf("  %c%s.\n", std::toupper(robot_sentence[0]),
-                    robot_sentence.c_str() + 1);
-  }
-  if (distortion.performed && !distortion.suspect) {
-    console->Printf("  Camera-model check: %s.\n", distortion.text.c_str());
-  }
+  PrintSummary(used_dataset, chosen, closed_rms, *out, distortion, pose_only,
+               console);
   console->Printf("  QA %s\n", report.qa.summary.c_str());
   out->status = CalibrateStatus::kOk;
   return true;

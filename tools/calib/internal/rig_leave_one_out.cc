@@ -51,6 +51,25 @@ bool EveryCameraHasEnoughSamples(const Dataset& fold) {
   return true;
 }
 
+// The jackknife scatter of every camera's unknown, the shared one and the
+// derived transforms from their folds.
+void RigJackknife(const Dataset& rig, const RigRefineResult& full,
+                  const std::vector<std::vector<Rigid3d>>& camera_folds,
+                  const std::vector<Rigid3d>& shared_folds,
+                  const std::vector<std::vector<Rigid3d>>& derived_folds,
+                  std::map<std::string, double>* jackknife_std) {
+  for (size_t k = 0; k < rig.cameras.size(); ++k) {
+    AddJackknife(RigCameraUnknownName(rig.setup, rig.cameras[k].id),
+                 full.cameras[k], camera_folds[k], jackknife_std);
+  }
+  AddJackknife(RigSharedUnknownName(rig.setup), full.shared, shared_folds,
+               jackknife_std);
+  for (size_t d = 0; d < full.derived.size(); ++d) {
+    AddJackknife(full.derived[d].name, full.derived[d].pose, derived_folds[d],
+                 jackknife_std);
+  }
+}
+
 }  // namespace
 
 RigLeaveOneOut RigLeaveOneSampleOut(const Dataset& rig,
@@ -161,16 +180,8 @@ RigLeaveOneOut RigLeaveOneSampleOut(const Dataset& rig,
     out.pooled_closed_form_px = std::sqrt(sum_closed / corners_closed);
   }
   if (out.failed == 0 && out.folds >= 2) {
-    for (size_t k = 0; k < n; ++k) {
-      AddJackknife(RigCameraUnknownName(setup, rig.cameras[k].id),
-                   full.cameras[k], camera_folds[k], &out.jackknife_std);
-    }
-    AddJackknife(RigSharedUnknownName(setup), full.shared, shared_folds,
+    RigJackknife(rig, full, camera_folds, shared_folds, derived_folds,
                  &out.jackknife_std);
-    for (size_t d = 0; d < full.derived.size(); ++d) {
-      AddJackknife(full.derived[d].name, full.derived[d].pose,
-                   derived_folds[d], &out.jackknife_std);
-    }
   }
   return out;
 }
