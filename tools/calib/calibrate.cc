@@ -412,14 +412,7 @@ bool CalibrateImpl(const CalibrateOptions& options, CalibrateOutput* out,
 
   CalibrationResult& result = out->result;
   result.setup = dataset.setup;
-  result.dataset_path = options.dataset_path.empty() ? "builtin:simulated"
-                                                     : options.dataset_path;
-  if (!options.dataset_path.empty()) {
-    std::string sha, sha_error;
-    if (Sha256OfFile(options.dataset_path, &sha, &sha_error)) {
-      result.dataset_sha256 = sha;
-    }
-  }
+  RecordDatasetSource(options, &result);
   result.closed_form = ToSolution(chosen);
   for (size_t i = 1; i < runs.size(); ++i) {
     result.alternatives.push_back(ToSolution(runs[i]));
@@ -511,6 +504,18 @@ bool CalibrateOptions::IsValid(std::string* error) const {
     }
   }
   return refine_options.IsValid(error);
+}
+
+void RecordDatasetSource(const CalibrateOptions& options,
+                         CalibrationResult* result) {
+  result->dataset_path = options.dataset_path.empty() ? "builtin:simulated"
+                                                      : options.dataset_path;
+  if (!options.dataset_path.empty()) {
+    std::string sha, sha_error;
+    if (Sha256OfFile(options.dataset_path, &sha, &sha_error)) {
+      result->dataset_sha256 = sha;
+    }
+  }
 }
 
 bool Calibrate(const CalibrateOptions& options, const Dataset& dataset,

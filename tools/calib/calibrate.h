@@ -87,6 +87,11 @@ struct CalibrateOutput {
 bool Calibrate(const CalibrateOptions& options, const Dataset& dataset,
                CalibrateOutput* out, std::string* error);
 
+// The result's record of its input: the dataset's path ("builtin:simulated"
+// without one) and, for a file, its SHA-256.
+void RecordDatasetSource(const CalibrateOptions& options,
+                         CalibrationResult* result);
+
 }  // namespace handeye
 
 #endif  // HANDEYE_TOOLS_CALIB_CALIBRATE_H_

@@ -5,7 +5,6 @@
 
 #include "core/rig.h"
 #include "core/rotation.h"
-#include "io/formats/sha256.h"
 #include "refine/rig_refinement.h"
 #include "tools/calib/calibrate_noise.h"
 #include "tools/calib/internal/rig_labels.h"
@@ -398,14 +397,7 @@ bool CalibrateRig(const CalibrateOptions& options, const Dataset& dataset,
   }
   solution.closed_form.push_back({RigSharedUnknownName(setup), start.shared});
   result.setup = setup;
-  result.dataset_path = options.dataset_path.empty() ? "builtin:simulated"
-                                                     : options.dataset_path;
-  if (!options.dataset_path.empty()) {
-    std::string sha, sha_error;
-    if (Sha256OfFile(options.dataset_path, &sha, &sha_error)) {
-      result.dataset_sha256 = sha;
-    }
-  }
+  RecordDatasetSource(options, &result);
   result.closed_form = ToSolution(out->runs.front());
   lines.push_back(std::string("  closed form: ") +
                   ClosedFormMethodName(options.method) +
