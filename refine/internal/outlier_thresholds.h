@@ -1,7 +1,6 @@
 // Internal to the refinement: the outlier thresholds between the robust
-// and the plain solve, one definition for the single-camera refinement
-// (refine/internal/refinement_pipeline.cc) and the rig's
-// (refine/rig_refinement.cc).
+// and the plain solve (refine/internal/outlier_rejection.cc), for one
+// camera and a rig alike (a rig's view is one camera in one sample).
 //   corner: k sqrt(2) sigma, sigma from the median corner residual norm
 //     (the median norm of a 2-D Gaussian residual is sigma sqrt(2 ln 2)),
 //     floored at min_rejection_px;
