@@ -1,6 +1,6 @@
 // The projection of every camera model of core/camera.h with its analytic
 // derivatives, in double: what the refinement's hand-differentiated cost
-// functors (refine/analytic_corner_cost.h) and the pose and intrinsics
+// functors (refine/internal/analytic_corner_cost.h) and the pose and intrinsics
 // estimators use. tests/core/camera_models_test.cc checks each model
 // against Ceres' Jets of core/camera_models.h.
 #ifndef HANDEYE_CORE_CAMERA_JACOBIAN_H_

@@ -3,13 +3,13 @@
 # io/.
 handeye_add_library(refine EXPORT refine SOURCES
   pose_manifold.h pose_manifold.cc
-  pose_subset_manifold.h pose_subset_manifold.cc
+  internal/pose_subset_manifold.h internal/pose_subset_manifold.cc
   fixed_parameters.h fixed_parameters.cc
-  stacked_cost.h
-  cost_functions.h pose_costs.h kinematic_corner_cost.h
-  analytic_corner_cost.h
+  internal/stacked_cost.h
+  internal/cost_functions.h internal/pose_costs.h
+  internal/kinematic_corner_cost.h internal/analytic_corner_cost.h
   parameter_labels.h
-  identifiability.h identifiability.cc
+  internal/identifiability.h internal/identifiability.cc
   covariance.h covariance.cc
   crlb.h crlb.cc
   view_information.h view_information.cc

@@ -11,8 +11,8 @@
 #include "core/camera.h"
 #include "core/kinematics.h"
 #include "core/target.h"
-#include "refine/cost_functions.h"
-#include "refine/kinematic_corner_cost.h"
+#include "refine/internal/cost_functions.h"
+#include "refine/internal/kinematic_corner_cost.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {

@@ -6,7 +6,7 @@
 #include <Eigen/Cholesky>
 #include <ceres/cost_function.h>
 
-#include "refine/cost_functions.h"
+#include "refine/internal/cost_functions.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {

@@ -62,7 +62,7 @@ struct ViewNoise {
 
 // Fills *information with one 12 x 12 matrix per view (same order) at
 // (robot_side, world_side) under `noise`, using the refinement's corner
-// functor (refine/cost_functions.h). `robot`: the kinematic model of the
+// functor (refine/internal/cost_functions.h). `robot`: the kinematic model of the
 // joints model (may be null otherwise). Returns false with *error naming the
 // view index when a corner lies at or behind the camera or a view lacks the
 // joints the model needs, or when the camera has no intrinsics or the noise

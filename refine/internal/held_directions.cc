@@ -8,7 +8,7 @@
 #include <glog/logging.h>
 
 #include "core/chi_square.h"
-#include "refine/identifiability.h"
+#include "refine/internal/identifiability.h"
 #include "refine/internal/refinement_stages.h"
 
 namespace handeye {

@@ -1,5 +1,5 @@
 // The refinement's handling of held parameters: the directions the data do
-// not determine (found on the Jacobian, refine/identifiability.h, and held
+// not determine (found on the Jacobian, refine/internal/identifiability.h, and held
 // at the user's value or the start's), and the check of the user's values
 // against the data.
 #ifndef HANDEYE_REFINE_INTERNAL_HELD_DIRECTIONS_H_

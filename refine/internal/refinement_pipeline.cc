@@ -14,7 +14,7 @@
 #include <glog/logging.h>
 
 #include "core/statistics.h"
-#include "refine/identifiability.h"
+#include "refine/internal/identifiability.h"
 #include "refine/internal/held_directions.h"
 #include "refine/internal/leave_one_out_steps.h"
 #include "refine/internal/noise_estimation.h"

@@ -11,10 +11,10 @@
 #include "core/rig.h"
 #include "core/rotation.h"
 #include "core/target.h"
-#include "refine/analytic_corner_cost.h"
-#include "refine/cost_functions.h"
-#include "refine/pose_subset_manifold.h"
-#include "refine/stacked_cost.h"
+#include "refine/internal/analytic_corner_cost.h"
+#include "refine/internal/cost_functions.h"
+#include "refine/internal/pose_subset_manifold.h"
+#include "refine/internal/stacked_cost.h"
 #include "refine/unknowns_prior.h"
 
 namespace handeye {

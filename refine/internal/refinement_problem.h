@@ -17,7 +17,7 @@
 #include "core/dataset.h"
 #include "core/kinematics.h"
 #include "refine/internal/noise_estimation.h"
-#include "refine/kinematic_corner_cost.h"
+#include "refine/internal/kinematic_corner_cost.h"
 #include "refine/fixed_parameters.h"
 #include "refine/parameter_labels.h"
 #include "refine/pose_manifold.h"
@@ -28,7 +28,7 @@ namespace internal {
 
 // A residual block of the last Build, what it whitens (kCornerBlock: one
 // corner under a robust loss, else all of a view's kept corners in order,
-// refine/stacked_cost.h) and its view.
+// refine/internal/stacked_cost.h) and its view.
 struct BlockTag {
   ceres::ResidualBlockId id = nullptr;
   BlockKind kind = kCornerBlock;
@@ -157,7 +157,7 @@ class RefinementProblem {
   // DH offsets, then each camera's intrinsics and distortion.
   std::vector<LabeledBlock> Labels();
   // Holds a coordinate at its current value (a pose's too: its manifold
-  // then leaves it out, refine/pose_subset_manifold.h).
+  // then leaves it out, refine/internal/pose_subset_manifold.h).
   void FixCoordinate(const LabeledBlock& block, int coordinate);
   // Sets each named coordinate to its value (SI) and holds it (after
   // Initialize). False (with `error`, one line) for an unknown name (the

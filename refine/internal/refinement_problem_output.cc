@@ -8,8 +8,8 @@
 
 #include "core/rig.h"
 #include "core/rotation.h"
-#include "refine/analytic_corner_cost.h"
-#include "refine/cost_functions.h"
+#include "refine/internal/analytic_corner_cost.h"
+#include "refine/internal/cost_functions.h"
 #include "refine/covariance.h"
 #include "refine/internal/refinement_problem.h"
 

@@ -1,4 +1,4 @@
-#include "refine/cost_functions.h"
+#include "refine/internal/cost_functions.h"
 
 #include <cmath>
 #include <memory>
@@ -9,8 +9,8 @@
 
 #include "core/camera.h"
 #include "core/rotation.h"
-#include "refine/analytic_corner_cost.h"
-#include "refine/kinematic_corner_cost.h"
+#include "refine/internal/analytic_corner_cost.h"
+#include "refine/internal/kinematic_corner_cost.h"
 #include "tests/test_util.h"
 
 namespace handeye {

@@ -1,5 +1,5 @@
 // Held parameters in refine/: the pose manifold with held coordinates, and
-// the undetermined-direction test of refine/identifiability.h at its
+// the undetermined-direction test of refine/internal/identifiability.h at its
 // threshold (a test that fails if the threshold moves by a factor of 2).
 #include <array>
 #include <cmath>
@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "refine/fixed_parameters.h"
-#include "refine/identifiability.h"
+#include "refine/internal/identifiability.h"
 #include "refine/pose_manifold.h"
-#include "refine/pose_subset_manifold.h"
+#include "refine/internal/pose_subset_manifold.h"
 #include "refine/refinement.h"
 
 namespace handeye {

@@ -1,4 +1,4 @@
-#include "refine/identifiability.h"
+#include "refine/internal/identifiability.h"
 
 #include <ceres/ceres.h>
 #include <gmock/gmock.h>

@@ -18,7 +18,7 @@
 #include "core/kinematics.h"
 #include "core/sim/synthetic_scene.h"
 #include "refine/crlb.h"
-#include "refine/kinematic_corner_cost.h"
+#include "refine/internal/kinematic_corner_cost.h"
 #include "refine/pose_manifold.h"
 #include "refine/refinement.h"
 #include "tests/refine/kinematic_test_util.h"

@@ -16,7 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "core/kinematics.h"
-#include "refine/kinematic_corner_cost.h"
+#include "refine/internal/kinematic_corner_cost.h"
 #include "refine/pose_manifold.h"
 #include "refine/refinement.h"
 #include "tests/core/urdf_test_util.h"

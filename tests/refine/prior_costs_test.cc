@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/rigid3.h"
-#include "refine/cost_functions.h"
+#include "refine/internal/cost_functions.h"
 #include "refine/pose_manifold.h"
 #include "tests/refine/kinematic_test_util.h"
 #include "tests/test_util.h"

@@ -16,7 +16,7 @@
 
 #include "core/kinematics.h"
 #include "core/sim/synthetic_scene.h"
-#include "refine/kinematic_corner_cost.h"
+#include "refine/internal/kinematic_corner_cost.h"
 #include "refine/pose_manifold.h"
 #include "refine/refinement.h"
 #include "tests/core/urdf_test_util.h"

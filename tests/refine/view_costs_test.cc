@@ -8,10 +8,10 @@
 #include <gtest/gtest.h>
 
 #include "core/rigid3.h"
-#include "refine/analytic_corner_cost.h"
-#include "refine/cost_functions.h"
+#include "refine/internal/analytic_corner_cost.h"
+#include "refine/internal/cost_functions.h"
 #include "refine/pose_manifold.h"
-#include "refine/stacked_cost.h"
+#include "refine/internal/stacked_cost.h"
 #include "tests/test_util.h"
 
 namespace handeye {

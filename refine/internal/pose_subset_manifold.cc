@@ -1,4 +1,4 @@
-#include "refine/pose_subset_manifold.h"
+#include "refine/internal/pose_subset_manifold.h"
 
 #include <glog/logging.h>
 

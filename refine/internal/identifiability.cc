@@ -1,4 +1,4 @@
-#include "refine/identifiability.h"
+#include "refine/internal/identifiability.h"
 
 #include <algorithm>
 #include <cmath>

@@ -9,8 +9,8 @@
 // rows are exactly the parts' in order, so the problem is the same problem.
 // A robust loss acts on one block's whole residual, so corners under a loss
 // stay one block each.
-#ifndef HANDEYE_REFINE_STACKED_COST_H_
-#define HANDEYE_REFINE_STACKED_COST_H_
+#ifndef HANDEYE_REFINE_INTERNAL_STACKED_COST_H_
+#define HANDEYE_REFINE_INTERNAL_STACKED_COST_H_
 
 #include <array>
 #include <memory>
@@ -74,4 +74,4 @@ class StackedCost : public ceres::CostFunction {
 
 }  // namespace handeye
 
-#endif  // HANDEYE_REFINE_STACKED_COST_H_
+#endif  // HANDEYE_REFINE_INTERNAL_STACKED_COST_H_

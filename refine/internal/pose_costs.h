@@ -2,9 +2,9 @@
 // of pose-only samples, and the priors of the robot-noise nuisances (a freed
 // base_from_flange, per-view joint corrections). Residuals in the
 // right-perturbation tangent of refine/pose_manifold.h (radians, metres).
-// Included by refine/cost_functions.h.
-#ifndef HANDEYE_REFINE_POSE_COSTS_H_
-#define HANDEYE_REFINE_POSE_COSTS_H_
+// Included by refine/internal/cost_functions.h.
+#ifndef HANDEYE_REFINE_INTERNAL_POSE_COSTS_H_
+#define HANDEYE_REFINE_INTERNAL_POSE_COSTS_H_
 
 #include <Eigen/Core>
 #include <ceres/autodiff_cost_function.h>
@@ -158,4 +158,4 @@ class PoseCorrectionPrior {
 
 }  // namespace handeye
 
-#endif  // HANDEYE_REFINE_POSE_COSTS_H_
+#endif  // HANDEYE_REFINE_INTERNAL_POSE_COSTS_H_

@@ -3,8 +3,8 @@
 // tangent [rx ry rz tx ty tz], as ceres::SubsetManifold restricts a
 // Euclidean block. A held translation coordinate (t <- t + dt) is held
 // exactly: the pose's translation keeps its value on every step.
-#ifndef HANDEYE_REFINE_POSE_SUBSET_MANIFOLD_H_
-#define HANDEYE_REFINE_POSE_SUBSET_MANIFOLD_H_
+#ifndef HANDEYE_REFINE_INTERNAL_POSE_SUBSET_MANIFOLD_H_
+#define HANDEYE_REFINE_INTERNAL_POSE_SUBSET_MANIFOLD_H_
 
 #include <array>
 #include <vector>
@@ -39,4 +39,4 @@ ceres::Manifold* MakePoseManifold(
 
 }  // namespace handeye
 
-#endif  // HANDEYE_REFINE_POSE_SUBSET_MANIFOLD_H_
+#endif  // HANDEYE_REFINE_INTERNAL_POSE_SUBSET_MANIFOLD_H_

@@ -23,9 +23,9 @@
 // covariance comes out in real units). A corner at or behind the camera makes
 // the functor return false, so Ceres rejects the step.
 // The costs on whole poses (pose-only samples, the noise priors) are in
-// refine/pose_costs.h, included here.
-#ifndef HANDEYE_REFINE_COST_FUNCTIONS_H_
-#define HANDEYE_REFINE_COST_FUNCTIONS_H_
+// refine/internal/pose_costs.h, included here.
+#ifndef HANDEYE_REFINE_INTERNAL_COST_FUNCTIONS_H_
+#define HANDEYE_REFINE_INTERNAL_COST_FUNCTIONS_H_
 
 #include <array>
 #include <memory>
@@ -39,7 +39,7 @@
 #include "core/dataset.h"
 #include "core/kinematics.h"
 #include "core/rigid3.h"
-#include "refine/pose_costs.h"
+#include "refine/internal/pose_costs.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {
@@ -391,4 +391,4 @@ class CorrectedJointsCornerCost {
 
 }  // namespace handeye
 
-#endif  // HANDEYE_REFINE_COST_FUNCTIONS_H_
+#endif  // HANDEYE_REFINE_INTERNAL_COST_FUNCTIONS_H_

@@ -11,8 +11,8 @@
 // This is a pivoted QR whose pivot order is fixed by preference rather than
 // by column norm (all norms are 1 after normalisation), so poses are kept
 // before intrinsics and intrinsics before DH offsets.
-#ifndef HANDEYE_REFINE_IDENTIFIABILITY_H_
-#define HANDEYE_REFINE_IDENTIFIABILITY_H_
+#ifndef HANDEYE_REFINE_INTERNAL_IDENTIFIABILITY_H_
+#define HANDEYE_REFINE_INTERNAL_IDENTIFIABILITY_H_
 
 #include <string>
 #include <vector>
@@ -76,4 +76,4 @@ bool FindUndeterminedDirections(ceres::Problem* problem,
 
 }  // namespace handeye
 
-#endif  // HANDEYE_REFINE_IDENTIFIABILITY_H_
+#endif  // HANDEYE_REFINE_INTERNAL_IDENTIFIABILITY_H_

@@ -10,8 +10,8 @@
 // differentiated by hand too (ProjectCorner).
 // tests/refine/cost_functions_test.cc checks it against the autodiff
 // functor and by GradientChecker.
-#ifndef HANDEYE_REFINE_ANALYTIC_CORNER_COST_H_
-#define HANDEYE_REFINE_ANALYTIC_CORNER_COST_H_
+#ifndef HANDEYE_REFINE_INTERNAL_ANALYTIC_CORNER_COST_H_
+#define HANDEYE_REFINE_INTERNAL_ANALYTIC_CORNER_COST_H_
 
 #include <algorithm>
 #include <vector>
@@ -26,7 +26,7 @@
 #include "core/dataset.h"
 #include "core/rigid3.h"
 #include "core/rotation.h"
-#include "refine/cost_functions.h"
+#include "refine/internal/cost_functions.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {
@@ -472,4 +472,4 @@ class AnalyticPoseCornerCost
 
 }  // namespace handeye
 
-#endif  // HANDEYE_REFINE_ANALYTIC_CORNER_COST_H_
+#endif  // HANDEYE_REFINE_INTERNAL_ANALYTIC_CORNER_COST_H_

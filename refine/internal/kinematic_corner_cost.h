@@ -19,8 +19,8 @@
 //     the kinematic Jacobian. Residuals and Jacobians are
 //     those of the reference functors (tests/refine/cost_functions_test.cc
 //     checks both).
-#ifndef HANDEYE_REFINE_KINEMATIC_CORNER_COST_H_
-#define HANDEYE_REFINE_KINEMATIC_CORNER_COST_H_
+#ifndef HANDEYE_REFINE_INTERNAL_KINEMATIC_CORNER_COST_H_
+#define HANDEYE_REFINE_INTERNAL_KINEMATIC_CORNER_COST_H_
 
 #include <algorithm>
 #include <array>
@@ -36,8 +36,8 @@
 #include <glog/logging.h>
 
 #include "core/kinematics.h"
-#include "refine/analytic_corner_cost.h"
-#include "refine/cost_functions.h"
+#include "refine/internal/analytic_corner_cost.h"
+#include "refine/internal/cost_functions.h"
 #include "refine/pose_manifold.h"
 
 namespace handeye {
@@ -435,4 +435,4 @@ class KinematicPoseCost : public ceres::CostFunction {
 
 }  // namespace handeye
 
-#endif  // HANDEYE_REFINE_KINEMATIC_CORNER_COST_H_
+#endif  // HANDEYE_REFINE_INTERNAL_KINEMATIC_CORNER_COST_H_
