@@ -245,12 +245,11 @@ bool RefinementProblem::InitializeCameras(const RefineInput& initial,
   return true;
 }
 
-bool RefinementProblem::AddViewObservation(
+void RefinementProblem::AddViewObservation(
     const std::vector<CornerObservation>& corners,
     const std::optional<Rigid3d>& camera_from_target,
     const std::vector<Eigen::Vector3d>& in_target, View* view,
-    RefineSummary* summary, std::string* error) {
-  (void)error;
+    RefineSummary* summary) {
   auto drop = [&](const std::string& reason) {
     view->usable = view->kept = false;
     view->reason = reason;
@@ -279,7 +278,6 @@ bool RefinementProblem::AddViewObservation(
   } else {
     drop("no corners and no camera_from_target");
   }
-  return true;
 }
 
 bool RefinementProblem::AddSampleViews(
@@ -355,10 +353,9 @@ bool RefinementProblem::AddSampleViews(
       view.reason =
           "no robot pose (neither base_from_flange nor joints with a robot)";
       summary->rejected_views.push_back({view.id, view.reason});
-    } else if (!AddViewObservation(*o.corners, *o.camera_from_target,
-                                   corners_in_target, &view, summary,
-                                   error)) {
-      return false;
+    } else {
+      AddViewObservation(*o.corners, *o.camera_from_target, corners_in_target,
+                         &view, summary);
     }
     views_.push_back(view);
   }
@@ -459,7 +456,11 @@ std::vector<double*> RefinementProblem::CornerBlocks(View* view) {
 
 void RefinementProblem::AddRobotPoseBlocks(View* view,
                                            ceres::Problem* problem) {
-  if (robot_built_[view->robot]) return;
+  // The joint correction's prior, or the pose block (a measured pose the
+  // fixed-camera corner costs hold inside needs none).
+  const bool needed = joint_corrections_ ||
+                      (!use_fk_ && (view->pose_only || !fixed_camera_));
+  if (robot_built_[view->robot] || !needed) return;
   robot_built_[view->robot] = true;
   RobotPose& pose = robot_poses_[view->robot];
   const int index = static_cast<int>(view - views_.data());
@@ -471,11 +472,6 @@ void RefinementProblem::AddRobotPoseBlocks(View* view,
                  pose.joints.size(), sigma_[kRobotJointGroup])),
              nullptr, pose.joint_correction.data()),
          kJointPriorBlock, index, view->robot});
-    return;
-  }
-  if (use_fk_ || !(view->pose_only || !fixed_camera_)) {
-    // Measured and fixed: this view needs no block (another may).
-    robot_built_[view->robot] = false;
     return;
   }
   problem->AddParameterBlock(pose.base_from_flange, kPoseParameterSize,

@@ -186,8 +186,9 @@ class RefinementProblem {
   // joint corrections, or the base_from_flange blocks (free only with pose
   // corrections or for pose-only samples).
   std::vector<double*> NuisanceBlocks();
-  // The nuisance block of a view's robot pose in the last Build (null
-  // when it has none).
+  // The nuisance block of a view's robot pose (null when the pose goes
+  // through the kinematics uncorrected); whether the last Build added it
+  // and left it free is the problem's to say.
   const double* NuisanceBlock(const View& view) const;
 
   int NumKeptViews() const;
@@ -216,11 +217,10 @@ class RefinementProblem {
   bool AddSampleViews(const Sample& sample, int robot,
                       const std::vector<Eigen::Vector3d>& corners_in_target,
                       RefineSummary* summary, std::string* error);
-  bool AddViewObservation(const std::vector<CornerObservation>& corners,
+  void AddViewObservation(const std::vector<CornerObservation>& corners,
                           const std::optional<Rigid3d>& camera_from_target,
                           const std::vector<Eigen::Vector3d>& in_target,
-                          View* view, RefineSummary* summary,
-                          std::string* error);
+                          View* view, RefineSummary* summary);
   void DropViewsBehindCamera(RefineSummary* summary);
   // Adds a robot pose's nuisance block (and its prior) the first time one
   // of its views is built.

@@ -243,14 +243,7 @@ std::vector<double*> RefinementProblem::NuisanceBlocks() {
 const double* RefinementProblem::NuisanceBlock(const View& view) const {
   const RobotPose& pose = robot_poses_[view.robot];
   if (joint_corrections_) return pose.joint_correction.data();
-  if (use_fk_) return nullptr;
-  // A pose block is in the problem when a view of the pose needs it.
-  for (const View& v : views_) {
-    if (v.kept && v.robot == view.robot && (v.pose_only || !fixed_camera_)) {
-      return pose.base_from_flange;
-    }
-  }
-  return nullptr;
+  return use_fk_ ? nullptr : pose.base_from_flange;
 }
 
 int RefinementProblem::NumKeptViews() const {
